@@ -1,0 +1,59 @@
+# kin: set-up and everyday commands. Each target works on a fresh machine with Python 3.11 and make.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
+export MPLBACKEND := Agg
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+
+.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean
+
+## setup: create .venv and install the pinned environment and kin (editable)
+setup: $(STAMP)
+
+$(STAMP): environment.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $@
+
+## lab: start JupyterLab on the notebooks (the main job)
+lab: setup
+	$(BIN)/jupyter lab --notebook-dir=notebooks
+
+## test: lint, unit and property tests, docstring examples, notebooks (nbval, strict), browser tests
+test: setup lint unit doctest nbval browser
+
+lint: setup
+	$(BIN)/ruff check .
+
+unit: setup
+	$(BIN)/python -m pytest tests -q
+
+doctest: setup
+	$(BIN)/python -m pytest --doctest-modules kin -q
+
+nbval: setup
+	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg notebooks -q
+
+browser: setup
+	$(BIN)/python -m pytest tests/browser -q
+
+## html: execute every notebook headless and write static HTML to build/html/
+html: setup
+	mkdir -p build/html
+	$(BIN)/jupyter nbconvert --to html --execute --output-dir build/html \
+	    --NbConvertBase.display_data_priority='["text/html","image/svg+xml","image/png","text/latex","text/markdown","text/plain"]' \
+	    $(NOTEBOOKS)
+
+## notebooks: re-run every notebook in a fresh kernel and save it with its outputs (restart-and-run-all)
+notebooks: setup
+	$(BIN)/jupyter nbconvert --to notebook --execute --inplace $(NOTEBOOKS)
+
+## bench: the speed benchmarks (not part of make test); prints a table of figures and ratios
+bench: setup
+	$(BIN)/python -m tests.benchmarks
+
+clean:
+	rm -rf build .pytest_cache .hypothesis .ruff_cache

@@ -1,0 +1,112 @@
+"""Matplotlib drawings of the mechanisms (kept out of the maths modules).
+
+Every drawing object creates its artists once and then only moves them
+(``set_data_3d``), so the same object serves a static figure, a slider panel
+that redraws in place, and an animation.
+"""
+
+import numpy as np
+
+__all__ = ["ArmDrawing", "arm_axes", "workspace_views"]
+
+_AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # x, y, z of each joint frame
+
+
+def arm_axes(ax, arm, *, view=(25, -60)):
+    """Fixed, labelled 3D axes that hold every pose of ``arm`` (mm).
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+    arm : kin.lynx.Lynxmotion
+    view : (elev, azim) in degrees
+    """
+    reach = arm.L1 + arm.L2 + arm.L3
+    ax.set_xlim(-reach, reach)
+    ax.set_ylim(-reach, reach)
+    ax.set_zlim(min(0.0, arm.d1 - reach), arm.d1 + reach)
+    ax.set_box_aspect((2 * reach, 2 * reach, ax.get_zlim()[1] - ax.get_zlim()[0]))
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.set_zlabel("z [mm]")
+    ax.view_init(*view)
+    return ax
+
+
+class ArmDrawing:
+    """The arm as a polyline through its joints, with the joint frames as short axes.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+        Axes to draw in (see :func:`arm_axes`).
+    arm : kin.lynx.Lynxmotion
+    q : array_like, shape (5,), optional
+        Initial joint angles (rad); zeros if omitted.
+    frames : bool
+        Draw the x (red), y (green), z (blue) axes of frames {1}..{5}.
+    frame_size : float
+        Length of the drawn frame axes (mm).
+    **style
+        Passed to the link line (colour, alpha, label, ...).
+    """
+
+    def __init__(self, ax, arm, q=None, *, frames=True, frame_size=60.0, **style):
+        self.arm = arm
+        self.frame_size = frame_size
+        style = {"color": "0.25", "lw": 3, "marker": "o", "ms": 5} | style
+        (self.links,) = ax.plot([], [], [], **style)
+        self.frames = [ax.plot([], [], [], color=c, lw=1.5)[0] for c in _AXIS_COLOURS] if frames else []
+        self.update(np.zeros(5) if q is None else q)
+
+    def joint_points(self, q):
+        """Base, joint origins and end of the chain, shape (6, 3) (mm)."""
+        T = self.arm.transforms(q)
+        return np.vstack([np.zeros(3), T[:, :3, 3]])
+
+    def update(self, q):
+        """Move the drawing to joint angles ``q`` (rad); returns the changed artists."""
+        T = self.arm.transforms(q)
+        pts = np.vstack([np.zeros(3), T[:, :3, 3]])
+        self.links.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
+        origins = T[:, :3, 3]
+        for k, line in enumerate(self.frames):
+            tips = origins + self.frame_size * T[:, :3, k]
+            seg = np.stack([origins, tips, np.full_like(origins, np.nan)], axis=1).reshape(-1, 3)
+            line.set_data_3d(seg[:, 0], seg[:, 1], seg[:, 2])
+        return [self.links, *self.frames]
+
+
+def workspace_views(fig, points, *, row=0, rows=1, title="", colour="tab:blue", size=0.3):
+    """A 3D point cloud and its XZ, XY and YZ views in one row of ``fig`` (report Fig. 3).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    points : array_like, shape (N, 3)
+        Positions (mm).
+    row, rows : int
+        Which row of a ``rows`` x 4 grid to fill.
+    title : str
+        Put before each panel title.
+
+    Returns
+    -------
+    list of Axes
+    """
+    points = np.asarray(points)
+    axes = [fig.add_subplot(rows, 4, 4 * row + 1, projection="3d")]
+    axes[0].scatter(*points.T, s=size, color=colour, alpha=0.4, rasterized=True, depthshade=False)
+    axes[0].set_xlabel("x [mm]")
+    axes[0].set_ylabel("y [mm]")
+    axes[0].set_zlabel("z [mm]")
+    axes[0].set_title(f"{title}3D")
+    for k, (i, j, name) in enumerate([(0, 2, "XZ"), (0, 1, "XY"), (1, 2, "YZ")], start=2):
+        ax = fig.add_subplot(rows, 4, 4 * row + k)
+        ax.scatter(points[:, i], points[:, j], s=size, color=colour, alpha=0.3, rasterized=True)
+        ax.set_xlabel(f"{'xyz'[i]} [mm]")
+        ax.set_ylabel(f"{'xyz'[j]} [mm]")
+        ax.set_aspect("equal")
+        ax.set_title(f"{title}{name} plane")
+        axes.append(ax)
+    return axes

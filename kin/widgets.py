@@ -1,0 +1,238 @@
+"""Slider panels for the notebooks: one line to build, redrawn in place.
+
+A panel owns a matplotlib figure, a dict of ``sliders`` (ipywidgets) and a
+``message`` area. Moving a slider calls :meth:`Panel.redraw`, which moves the
+existing artists (``set_data``) and asks the canvas to ``draw_idle``: no new
+figure, no new PNG cell, no flicker. In JupyterLab the canvas is an ipympl
+widget; without a front end (nbval, nbconvert) the same code runs on an Agg
+canvas, so a notebook can set ``panel.sliders[name].value`` and assert on the
+drawn data. Angles are in degrees on the slider labels only; everything
+passed to :mod:`kin` is in radians and millimetres.
+"""
+
+import base64
+import html
+import io
+import time
+
+import ipywidgets as W
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .errors import Unreachable
+from .plotting import ArmDrawing, arm_axes
+
+__all__ = ["Panel", "ArmPanel", "IKPanel"]
+
+
+def _canvas(fig):
+    """An ipympl canvas widget for ``fig`` if ipympl is available, else an Agg canvas."""
+    try:
+        from ipympl.backend_nbagg import Canvas, FigureManager
+    except ImportError:  # pragma: no cover - ipympl is pinned in environment.txt
+        return FigureCanvasAgg(fig)
+    canvas = Canvas(fig)
+    FigureManager(canvas, 0)  # gives draw_idle somewhere to send its refresh
+    canvas.header_visible = False
+    canvas.footer_visible = False
+    canvas.resizable = False
+    canvas.toolbar_visible = False
+    return canvas
+
+
+def _slider(description, value, lo, hi, step, unit):
+    return W.FloatSlider(value=value, min=lo, max=hi, step=step, description=f"{description} [{unit}]",
+                         continuous_update=True, readout_format=".1f",
+                         style={"description_width": "6em"}, layout=W.Layout(width="22em"))
+
+
+class Panel:
+    """Base class: a figure, its sliders and a message line, shown side by side.
+
+    Subclasses create ``self.sliders`` (name -> widget) and the artists, then
+    call :meth:`_finish`; they implement :meth:`redraw`.
+    """
+
+    figsize = (5.0, 4.5)
+    dpi = 80
+
+    def __init__(self):
+        self.fig = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained")
+        self.canvas = _canvas(self.fig)
+        self.sliders = {}
+        self.message = W.HTML(layout=W.Layout(width="24em"))
+        self.error = None  # text of the last friendly error shown, or None
+        self.last_redraw_ms = float("nan")
+
+    def _finish(self, extra=()):
+        controls = W.VBox([*self.sliders.values(), *extra, self.message])
+        view = self.canvas if isinstance(self.canvas, W.DOMWidget) else W.HTML("")
+        self.widget = W.HBox([controls, view])
+        for s in self.sliders.values():
+            s.observe(self._on_change, names="value")
+        self.redraw()
+
+    def _on_change(self, _change):
+        self.redraw()
+
+    def redraw(self):
+        """Recompute from the slider values and move the artists."""
+        start = time.perf_counter()
+        self._update()
+        self.canvas.draw_idle()
+        self.last_redraw_ms = 1e3 * (time.perf_counter() - start)
+
+    def _update(self):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _say(self, text, *, error=False):
+        self.error = text if error else None
+        colour = "#b00020" if error else "#333"
+        style = f"color:{colour}; white-space:pre-wrap; font-size:11px"
+        self.message.value = f"<pre class='kin-message' style='{style}'>{html.escape(text)}</pre>"
+
+    def time_redraw(self, repeats=10):
+        """Median wall time (ms) of a full redraw including rendering the figure."""
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            self._update()
+            self.fig.canvas.draw()
+            times.append(time.perf_counter() - start)
+        return 1e3 * float(np.median(times))
+
+    def png(self):
+        """The figure as PNG bytes (what a static page shows)."""
+        buf = io.BytesIO()
+        self.fig.savefig(buf, format="png", dpi=self.dpi)
+        return buf.getvalue()
+
+    def _repr_mimebundle_(self, **kwargs):
+        data = self.widget._repr_mimebundle_(**kwargs)
+        if isinstance(data, tuple):
+            data = data[0]
+        data["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        data["text/plain"] = f"{type(self).__name__}: open the notebook in JupyterLab to use the sliders"
+        return data
+
+
+class ArmPanel(Panel):
+    """One slider per joint of the arm; draws links and joint frames, prints the pose and T05.
+
+    Parameters
+    ----------
+    arm : kin.lynx.Lynxmotion
+    q : array_like, shape (5,), optional
+        Initial joint angles (rad).
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> panel = ArmPanel(Lynxmotion())
+    >>> panel.sliders["theta2"].value = 90.0             # degrees on the slider
+    >>> panel.sliders["theta3"].value = 0.0
+    >>> float(panel.drawing.links.get_data_3d()[2][-2])  # the wrist, straight up: d1 + L1 + L2
+    700.0
+    """
+
+    def __init__(self, arm, q=(0.0, np.pi / 4, -np.pi / 2, 0.0, 0.0)):
+        super().__init__()
+        self.arm = arm
+        ax = self.fig.add_subplot(projection="3d")
+        arm_axes(ax, arm)
+        self.ax = ax
+        self.drawing = ArmDrawing(ax, arm, q)
+        deg = np.degrees(np.asarray(q, float))
+        ranges = [(0, 360), (0, 180), (-180, 180), (-180, 180), (-180, 180)]
+        for i, ((lo, hi), v) in enumerate(zip(ranges, deg), start=1):
+            self.sliders[f"theta{i}"] = _slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
+        self._finish()
+
+    def q(self):
+        """Joint angles from the sliders (rad), shape (5,)."""
+        return np.radians([self.sliders[f"theta{i}"].value for i in range(1, 6)])
+
+    def _update(self):
+        q = self.q()
+        self.drawing.update(q)
+        pose = self.arm.fk(q)
+        T = self.arm.transforms(q)[-1]
+        rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in T)
+        self._say(f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
+                  f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n"
+                  f"in joint ranges: {bool(self.arm.within_limits(q))}\n\nT05 =\n{rows}")
+
+
+class IKPanel(Panel):
+    """Target sliders (x, y, z, psi, mu) and branch selectors; the arm follows the chosen solution.
+
+    The reach limits of the wrist centre (circles of radius L1 + L2 and
+    |L1 - L2| about the shoulder, in the arm's vertical plane) are drawn; an
+    unreachable target leaves the arm where it was and shows why.
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> panel = IKPanel(Lynxmotion())
+    >>> panel.sliders["x"].value = 900.0
+    >>> "beyond the reach" in panel.error
+    True
+    """
+
+    def __init__(self, arm, pose=(350.0, 300.0, 250.0, 0.0, 0.0)):
+        super().__init__()
+        self.arm = arm
+        ax = self.fig.add_subplot(projection="3d")
+        arm_axes(ax, arm)
+        self.ax = ax
+        self.drawing = ArmDrawing(ax, arm)
+        (self.outer,) = ax.plot([], [], [], ls="--", lw=1, color="tab:orange", label="wrist reach L1 + L2")
+        (self.inner,) = ax.plot([], [], [], ls=":", lw=1, color="tab:purple", label="wrist reach |L1 - L2|")
+        (self.target,) = ax.plot([], [], [], "x", color="tab:red", ms=8, mew=2, label="target")
+        ax.legend(loc="upper left", fontsize=7)
+        reach = arm.L1 + arm.L2 + arm.L3
+        x, y, z, psi, mu = pose
+        self.sliders["x"] = _slider("x", x, -reach, reach, 5.0, "mm")
+        self.sliders["y"] = _slider("y", y, -reach, reach, 5.0, "mm")
+        self.sliders["z"] = _slider("z", z, arm.d1 - reach, arm.d1 + reach, 5.0, "mm")
+        self.sliders["psi"] = _slider("ψ", np.degrees(psi), -180, 180, 1.0, "deg")
+        self.sliders["mu"] = _slider("μ", np.degrees(mu), -180, 180, 1.0, "deg")
+        self.shoulder = W.ToggleButtons(options=["front", "back"], description="shoulder")
+        self.elbow = W.ToggleButtons(options=["up", "down"], description="elbow")
+        for w in (self.shoulder, self.elbow):
+            w.style.button_width = "5em"
+            w.observe(self._on_change, names="value")
+        self._finish(extra=[self.shoulder, self.elbow])
+
+    def pose(self):
+        """Target pose from the sliders, ``[x, y, z, psi, mu]`` (mm, rad)."""
+        s = self.sliders
+        return np.array([s["x"].value, s["y"].value, s["z"].value,
+                         np.radians(s["psi"].value), np.radians(s["mu"].value)])
+
+    def _update(self):
+        pose = self.pose()
+        self.target.set_data_3d([pose[0]], [pose[1]], [pose[2]])
+        shoulder = self.shoulder.value
+        yaw = np.arctan2(pose[1], pose[0]) + (np.pi if shoulder == "back" else 0.0)
+        a = np.linspace(0, 2 * np.pi, 121)
+        for line, radius in ((self.outer, self.arm.L1 + self.arm.L2), (self.inner, abs(self.arm.L1 - self.arm.L2))):
+            u, v = radius * np.cos(a), radius * np.sin(a)
+            line.set_data_3d(u * np.cos(yaw), u * np.sin(yaw), self.arm.d1 + v)
+        try:
+            q = self.arm.ik(pose, elbow=self.elbow.value, shoulder=shoulder)
+        except Unreachable as exc:
+            self.links_alpha(0.25)
+            self._say(f"Unreachable: {exc}", error=True)
+            return
+        self.links_alpha(1.0)
+        self.drawing.update(q)
+        deg = ", ".join(f"{v:.1f}" for v in np.degrees(q))
+        inside = bool(self.arm.within_limits(q))
+        self._say(f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
+                  + ("" if inside else "  (theta2 outside [0, 180] deg)"))
+
+    def links_alpha(self, alpha):
+        for artist in (self.drawing.links, *self.drawing.frames):
+            artist.set_alpha(alpha)

@@ -1,0 +1,21 @@
+"""Shared fixtures and hypothesis settings for the unit tests."""
+
+import numpy as np
+import pytest
+from hypothesis import settings
+
+settings.register_profile("kin", max_examples=200, deadline=None)
+settings.load_profile("kin")
+
+#: Arms of several shapes: the report's, its trajectory variant, unequal links, no base height.
+ARMS = {
+    "report": dict(),
+    "L3=0": dict(L3=0.0),
+    "L1!=L2": dict(L1=250.0, L2=400.0, L3=80.0),
+    "d1=0": dict(d1=0.0, L1=320.0, L2=180.0, L3=200.0),
+}
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(12345)

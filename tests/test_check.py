@@ -1,0 +1,31 @@
+"""The private input checks and the angle wrap every module relies on."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from kin._check import choice, finite_array, wrap
+
+
+@given(st.floats(-1e6, 1e6))
+def test_wrap_range_and_equivalence(a):
+    w = wrap(a)
+    assert -np.pi < w <= np.pi
+    turns = (a - w) / (2 * np.pi)
+    assert abs(turns - round(turns)) < 1e-6
+
+
+@pytest.mark.parametrize("a, expected", [(np.pi, np.pi), (-np.pi, np.pi), (3 * np.pi, np.pi), (-1e-17, -1e-17),
+                                         (np.nextafter(-np.pi, 0), np.nextafter(-np.pi, 0)), (0.0, 0.0)])
+def test_wrap_edges(a, expected):
+    assert wrap(a) == expected
+
+
+def test_finite_array_messages():
+    with pytest.raises(ValueError, match=r"x must be finite, got nan at index \(1,\)"):
+        finite_array([1.0, np.nan], "x")
+    with pytest.raises(ValueError, match="3 entries along its last axis"):
+        finite_array(np.zeros((2, 4)), "x", last=3)
+    with pytest.raises(ValueError, match="one of 'a', 'b'"):
+        choice("c", "mode", ("a", "b"))

@@ -1,0 +1,238 @@
+"""Closed-form inverse kinematics of the Lynxmotion arm (section 1.4, corrected)."""
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from kin import Unreachable
+from kin._check import wrap
+from kin.lynx import BRANCHES, Lynxmotion
+
+from .conftest import ARMS
+from .test_lynx_fk import TABLE3
+
+TABLE2 = np.array([
+    [500, 250, 100, 0, 0],
+    [350, 300, 250, 0, 0],
+    [200, 400, 300, 0, 0],
+    [150, 200, 150, 0, 0],
+    [400, 0, 100, 0, 0],
+], dtype=float)
+
+
+def pose_error(arm, q, pose):
+    """Largest position error (mm) and angle error modulo 2 pi (rad)."""
+    got = arm.fk(q)
+    return (np.abs(got[..., :3] - pose[..., :3]).max(), np.abs(wrap(got[..., 3:] - pose[..., 3:])).max())
+
+
+def all_branches(arm, poses):
+    return np.stack([arm.ik(poses, elbow=e, shoulder=s) for s, e in BRANCHES], axis=1)
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_every_configuration_is_recovered(dims, rng):
+    arm = Lynxmotion(**dims)
+    q = wrap(rng.uniform(-np.pi, np.pi, (20000, 5)))
+    pose = arm.fk(q)
+    sols = all_branches(arm, pose)                      # (N, 4, 5)
+    gap = np.abs(wrap(sols - q[:, None, :])).max(axis=2)
+    assert np.all(np.nanmin(gap, axis=1) < 1e-7)        # q is one of the branches
+    ok = ~np.isnan(sols[..., 0])
+    assert ok.any(axis=1).all()
+    pos_err, ang_err = pose_error(arm, sols[ok], np.repeat(pose[:, None], 4, axis=1)[ok])
+    assert pos_err <= 1e-9 and ang_err <= 1e-12
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+@given(q=arrays(float, 5, elements=st.floats(-np.pi, np.pi)))
+def test_property_ik_all_contains_q_and_maps_back(dims, q):
+    arm = Lynxmotion(**dims)
+    pose = arm.fk(q)
+    assume(np.hypot(pose[0], pose[1]) > 1e-6)  # on the base axis theta1 is free: tested separately
+    assume(arm.L1 != arm.L2 or np.cos(q[2]) > -1 + 1e-9)  # wrist on the shoulder: theta2 free, tested separately
+    sols = arm.ik_all(pose)
+    assert 1 <= len(sols) <= 4
+    assert np.all((sols > -np.pi) & (sols <= np.pi))
+    assert np.min(np.abs(wrap(sols - q)).max(axis=1)) < 1e-6
+    pos_err, ang_err = pose_error(arm, sols, np.broadcast_to(pose, sols.shape))
+    assert pos_err <= 1e-9 and ang_err <= 1e-12
+
+
+@given(pose=arrays(float, 5, elements=st.floats(-700, 700)))
+def test_property_reachable_poses_round_trip(pose):
+    arm = Lynxmotion()
+    pose = pose.copy()
+    pose[3:] = wrap(pose[3:] / 100)
+    try:
+        q = arm.ik(pose)
+    except Unreachable:
+        assert len(arm.ik_all(pose)) == 0 or not np.isfinite(arm.ik(pose[None])[0]).all()
+        return
+    pos_err, ang_err = pose_error(arm, q, pose)
+    assert pos_err <= 1e-9 and ang_err <= 1e-12
+
+
+def test_table3_is_the_elbow_down_branch():
+    arm = Lynxmotion(L3=0.0)
+    np.testing.assert_allclose(arm.ik(TABLE2, elbow="down").round(4), TABLE3, atol=1e-12)
+
+
+def test_report_branch_is_outside_the_shoulder_range_and_elbow_up_inside():
+    arm = Lynxmotion(L3=0.0)
+    assert not arm.within_limits(arm.ik(TABLE2, elbow="down")).any()
+    up = arm.ik(TABLE2, elbow="up")
+    assert arm.within_limits(up).all()
+    np.testing.assert_allclose(arm.ik(TABLE2, limits=True), up)
+    np.testing.assert_allclose(arm.ik(TABLE2, elbow="down", limits=True), up)
+
+
+def test_default_wrist_offset_round_trip():
+    arm = Lynxmotion()  # L3 = 150 mm: the report's Eq. 18 does not invert Eq. 6 here
+    sols = arm.ik_all(TABLE2[1])
+    assert len(sols) == 4
+    pos_err, ang_err = pose_error(arm, sols, np.broadcast_to(TABLE2[1], sols.shape))
+    assert pos_err <= 1e-9 and ang_err <= 1e-12
+
+
+def test_report_wrist_step_fails_with_offset():
+    # Eq. 9 takes the offset along (cos psi, sin psi); with L3 = 150 its answer misses the target
+    arm = Lynxmotion()
+    x, y, z, psi = 350.0, 300.0, 250.0, 0.3
+    X4, Z4 = np.hypot(x, y) - arm.L3 * np.cos(psi), z - arm.L3 * np.sin(psi)
+    c3 = (X4**2 + (Z4 - arm.d1) ** 2 - arm.L1**2 - arm.L2**2) / (2 * arm.L1 * arm.L2)
+    t3 = np.arccos(c3)
+    t2 = np.arctan2(Z4 - arm.d1, X4) - np.arctan2(arm.L2 * np.sin(t3), arm.L1 + arm.L2 * np.cos(t3))
+    q = [np.arctan2(y, x), t2, t3, psi - t2 - t3, 0]
+    assert np.linalg.norm(arm.fk(q)[:3] - [x, y, z]) > 50
+    assert pose_error(arm, arm.ik([x, y, z, psi, 0]), np.array([x, y, z, psi, 0]))[0] < 1e-9
+
+
+@pytest.mark.parametrize("dims", [dict(), dict(L1=250.0, L2=400.0)], ids=["equal", "unequal"])
+def test_stretched_elbow_gives_one_solution(dims):
+    arm = Lynxmotion(**dims)
+    pose = arm.fk([0.3, 0.5, 0.0, 0.2, 0.1])
+    sols = arm.ik_all(pose)
+    front = sols[np.isclose(sols[:, 0], 0.3)]
+    assert len(front) == 1 and front[0, 2] == 0.0
+    for eps in (1e-13, -1e-13):  # rounding past the reach: still one clean solution, no NaN
+        nudged = pose + [eps * 600, 0, 0, 0, 0]
+        q = arm.ik(nudged)
+        assert np.isfinite(q).all()
+        assert pose_error(arm, q, nudged)[0] < 1e-9
+
+
+def test_folded_elbow_gives_one_solution():
+    arm = Lynxmotion(L1=250.0, L2=400.0)
+    pose = arm.fk([-1.0, 0.7, np.pi, 0.4, 0.0])
+    sols = arm.ik_all(pose)
+    assert np.sum(np.isclose(sols[:, 0], -1.0)) == 1
+    assert pose_error(arm, sols, np.broadcast_to(pose, sols.shape))[0] < 1e-9
+
+
+def test_folded_equal_links_wrist_on_shoulder():
+    arm = Lynxmotion()
+    pose = arm.fk([0.2, 0.9, np.pi, 0.1, 0.0])  # forearm back onto the upper arm: wrist at the shoulder
+    sols = arm.ik_all(pose)
+    front = sols[np.isclose(sols[:, 0], 0.2)]
+    assert len(front) == 1 and np.isfinite(sols).all()     # folded: one front solution, not two
+    np.testing.assert_allclose(front[0, 1:3], [np.pi / 2, np.pi])  # documented choice: upper arm vertical
+    assert pose_error(arm, sols, np.broadcast_to(pose, sols.shape))[0] < 1e-9
+
+
+def test_end_on_base_axis():
+    arm = Lynxmotion()
+    pose = np.array([0.0, 0.0, 500.0, 0.0, 0.0])
+    sols = arm.ik_all(pose)
+    assert len(sols) == 4 and np.isfinite(sols).all()
+    np.testing.assert_allclose(sols[:2, 0], 0.0)      # documented choice: theta1 = 0 in front
+    np.testing.assert_allclose(sols[2:, 0], np.pi)    # and pi behind
+    assert pose_error(arm, sols, np.broadcast_to(pose, sols.shape))[0] < 1e-9
+
+
+def test_wrist_centre_on_axis_theta1_fixed_by_offset():
+    arm = Lynxmotion()
+    # wrist centre on the z axis, the offset L3 sin(psi) puts the end point off it
+    pose = np.array([150 * np.cos(0.7), 150 * np.sin(0.7), 350.0, np.pi / 2, 0.0])
+    q = arm.ik(pose)
+    assert np.isclose(q[0], 0.7)
+    assert pose_error(arm, q, pose)[0] < 1e-9
+
+
+def test_unreachable_single_raises_with_reason():
+    arm = Lynxmotion(L3=0.0)
+    with pytest.raises(Unreachable, match=r"100 mm beyond the reach L1 \+ L2 = 600 mm"):
+        arm.ik([700, 0, 100, 0, 0])
+    assert issubclass(Unreachable, ValueError)
+    short = Lynxmotion(L1=400.0, L2=250.0, L3=0.0)
+    with pytest.raises(Unreachable, match=r"100 mm closer than \|L1 - L2\| = 150 mm"):
+        short.ik([50, 0, 100, 0, 0])
+
+
+def test_unreachable_pose_gives_empty_ik_all():
+    assert Lynxmotion().ik_all([2000, 0, 0, 0, 0]).shape == (0, 5)
+
+
+def test_batch_gives_nan_rows_not_errors():
+    arm = Lynxmotion()
+    poses = np.array([TABLE2[0], [2000, 0, 0, 0, 0], TABLE2[2]])
+    q = arm.ik(poses)
+    assert q.shape == (3, 5)
+    assert np.isnan(q[1]).all() and np.isfinite(q[[0, 2]]).all()
+
+
+def test_no_solution_within_limits():
+    arm = Lynxmotion(L3=0.0)
+    pose = arm.fk([0.0, -1.2, 0.3, 0.0, 0.0])  # well below the shoulder, reached only with theta2 < 0
+    assert len(arm.ik_all(pose)) > 0
+    with pytest.raises(Unreachable, match="within the joint ranges"):
+        arm.ik(pose, limits=True)
+
+
+def test_within_limits():
+    arm = Lynxmotion()
+    q = np.array([[0, 0, 0, 0, 0], [0, np.pi, 0, 0, 0], [0, -0.1, 0, 0, 0], [0, 2 * np.pi + 0.1, 0, 0, 0],
+                  [-3, 1, -3, -3, 100.0]])
+    np.testing.assert_array_equal(arm.within_limits(q), [True, True, False, True, True])
+    assert arm.within_limits(q[0]) == np.True_
+
+
+def test_near_picks_the_closest_branch_and_unwraps():
+    arm = Lynxmotion()
+    pose = TABLE2[1]
+    for s, e in BRANCHES:
+        target = arm.ik(pose, elbow=e, shoulder=s)
+        prev = target + 0.05 + 2 * np.pi   # near that branch, one turn away
+        q = arm.ik(pose, near=prev)
+        np.testing.assert_allclose(q, target + 2 * np.pi, atol=1e-12)
+
+
+def test_ik_path_keeps_one_branch():
+    arm = Lynxmotion()
+    s = np.linspace(0, 1, 2001)[:, None]
+    path = (1 - s) * [450, -200, 150, -0.3, -3.0] + s * [300, 350, 350, 0.4, 3.0]
+    q = arm.ik_path(path)
+    assert np.max(np.abs(np.diff(q, axis=0))) < 0.02       # no jumps between branches
+    pos_err, ang_err = pose_error(arm, q, path)
+    assert pos_err <= 1e-9 and ang_err <= 1e-12
+    q0 = arm.ik(path[0], elbow="down")
+    qd = arm.ik_path(path, q0=q0)
+    np.testing.assert_allclose(qd[0], q0, atol=1e-12)
+    assert np.all(np.sign(qd[:, 2]) == np.sign(q0[2]))     # stayed elbow-down
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda a: a.ik([1, 2, np.nan, 0, 0]), "finite"),
+    (lambda a: a.ik([1, 2, 3]), "5 entries"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], elbow="sideways"), "elbow must be one of"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], shoulder="left"), "shoulder must be one of"),
+    (lambda a: a.ik_all(np.zeros((2, 5))), "one pose"),
+    (lambda a: a.ik(np.zeros((3, 5)), near=np.zeros((2, 5))), "near must have shape"),
+    (lambda a: a.ik_path(np.zeros(5)), r"shape \(N, 5\)"),
+    (lambda a: a.ik([300, 0, 200, np.inf, 0]), "finite"),
+])
+def test_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call(Lynxmotion())
