@@ -110,3 +110,57 @@ def workspace_views(fig, points, *, row=0, rows=1, title="", colour="tab:blue", 
         ax.set_title(f"{title}{name} plane")
         axes.append(ax)
     return axes
+
+
+class Planar3RRRDrawing:
+    """The 3-RRR robot in the plane: base, platform, and each leg B_i -> E_i -> P_i.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    robot : kin.parallel.Planar3RRR
+    labels : bool
+        Name the joints and frames (B_i, E_i, P_i, {B}, {C}).
+    """
+
+    def __init__(self, ax, robot, *, labels=False, colour="tab:blue", alpha=1.0):
+        self.robot = robot
+        B = robot.base_joints
+        ax.fill(*B.T, color="0.85", zorder=0)
+        ax.plot(*np.vstack([B, B[:1]]).T, color="tab:red", lw=2, label="base")
+        ax.plot(0, 0, "r+", ms=10)
+        (self.platform,) = ax.fill([0, 0, 0], [0, 0, 0], color=colour, alpha=0.25 * alpha, zorder=1)
+        (self.outline,) = ax.plot([], [], color=colour, lw=2, alpha=alpha, label="platform")
+        (self.actuated,) = ax.plot([], [], color="k", lw=3, alpha=alpha, solid_capstyle="round", label="S_A")
+        (self.passive,) = ax.plot([], [], color="0.45", lw=2, alpha=alpha, label="L")
+        (self.joints,) = ax.plot([], [], "o", color="k", ms=4, alpha=alpha)
+        (self.centre,) = ax.plot([], [], "+", color=colour, ms=10, alpha=alpha)
+        self.texts = []
+        if labels:
+            for i, b in enumerate(B, start=1):
+                ax.annotate(f"$B_{i}$", b, xytext=(6, -10), textcoords="offset points", color="tab:red")
+            ax.annotate("{B}", (0, 0), xytext=(6, -12), textcoords="offset points", color="tab:red")
+            self.texts = [ax.annotate("", (0, 0), xytext=(5, 5), textcoords="offset points", fontsize=8)
+                          for _ in range(7)]
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+
+    def update(self, x, y, alpha, theta):
+        """Draw the pose ``(x, y, alpha)`` (mm, mm, rad) with actuated angles ``theta`` (rad, shape (3,))."""
+        P = self.robot.platform_joints(x, y, alpha)
+        E = self.robot.elbows(theta)
+        B = self.robot.base_joints
+        nan = np.full((3, 2), np.nan)
+        self.platform.set_xy(P)
+        self.outline.set_data(*np.vstack([P, P[:1]]).T)
+        self.actuated.set_data(*np.stack([B, E, nan], axis=1).reshape(-1, 2).T)
+        self.passive.set_data(*np.stack([E, P, nan], axis=1).reshape(-1, 2).T)
+        self.joints.set_data(*np.vstack([B, E, P]).T)
+        self.centre.set_data([x], [y])
+        if self.texts:
+            names = [f"$E_{i}$" for i in (1, 2, 3)] + [f"$P_{i}$" for i in (1, 2, 3)] + ["{C}"]
+            for t, name, xy in zip(self.texts, names, [*E, *P, (x, y)]):
+                t.set_text(name)
+                t.xy = tuple(xy)
+        return [self.platform, self.outline, self.actuated, self.passive, self.joints, self.centre]
