@@ -21,9 +21,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .errors import Unreachable
-from .plotting import ArmDrawing, arm_axes
+from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes
 
-__all__ = ["Panel", "ArmPanel", "IKPanel"]
+__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel"]
 
 
 def _canvas(fig):
@@ -71,6 +71,9 @@ class Panel:
         self.widget = W.HBox([controls, view])
         for s in self.sliders.values():
             s.observe(self._on_change, names="value")
+        self._update()
+        self.fig.canvas.draw()
+        self.fig.set_layout_engine("none")  # layout fixed after the first draw: later redraws skip it
         self.redraw()
 
     def _on_change(self, _change):
@@ -236,3 +239,79 @@ class IKPanel(Panel):
     def links_alpha(self, alpha):
         for artist in (self.drawing.links, *self.drawing.frames):
             artist.set_alpha(alpha)
+
+
+class ParallelPanel(Panel):
+    """Pose sliders (alpha, X_c, Y_c) and the working mode of the planar 3-RRR robot.
+
+    The exact workspace boundary for the current orientation is drawn; an
+    unreachable pose says which leg fails and by how much; a pose close to a
+    singularity (either measure of :meth:`kin.parallel.Planar3RRR.singularity`
+    below ``near_singular``) is flagged.
+
+    Examples
+    --------
+    >>> from kin.parallel import Planar3RRR
+    >>> panel = ParallelPanel(Planar3RRR())
+    >>> panel.sliders["x"].value = 200.0
+    >>> "leg" in panel.error
+    True
+    """
+
+    figsize = (5.0, 4.6)
+    near_singular = 0.05
+
+    def __init__(self, robot, pose=(50.0, 50.0, np.radians(30.0)), mode="+++"):
+        super().__init__()
+        from .parallel import MODES
+
+        self.robot = robot
+        ax = self.fig.add_subplot()
+        self.ax = ax
+        reach = robot.R + robot.SA + 10
+        ax.set_xlim(-reach, reach)
+        ax.set_ylim(-reach, reach)
+        (self.boundary,) = ax.plot([], [], color="tab:green", lw=1, label="workspace for this alpha")
+        self.drawing = Planar3RRRDrawing(ax, robot)
+        ax.legend(loc="upper right", fontsize=7)
+        ax.set_title("planar 3-RRR robot", fontsize=9)
+        x, y, alpha = pose
+        self.sliders["alpha"] = _slider("α", float(np.degrees(alpha)), -90, 90, 1.0, "deg")
+        self.sliders["x"] = _slider("X_c", x, -200, 200, 2.0, "mm")
+        self.sliders["y"] = _slider("Y_c", y, -200, 200, 2.0, "mm")
+        self.mode = W.Dropdown(options=list(MODES), value=mode, description="mode",
+                               style={"description_width": "6em"}, layout=W.Layout(width="14em"))
+        self.mode.observe(self._on_change, names="value")
+        self._alpha_drawn = None
+        self._finish(extra=[self.mode])
+
+    def pose(self):
+        """``(x, y, alpha)`` from the sliders (mm, mm, rad)."""
+        s = self.sliders
+        return s["x"].value, s["y"].value, float(np.radians(s["alpha"].value))
+
+    def _update(self):
+        x, y, alpha = self.pose()
+        if alpha != self._alpha_drawn:  # the boundary only depends on alpha
+            loops = self.robot.workspace_boundary(alpha)
+            pts = np.vstack([np.vstack([lp, [np.nan, np.nan]]) for lp in loops]) if loops else np.empty((0, 2))
+            self.boundary.set_data(pts[:, 0], pts[:, 1])
+            self._alpha_drawn = alpha
+        try:
+            theta = self.robot.ik(x, y, alpha, self.mode.value)
+        except Unreachable as exc:
+            for artist in (self.drawing.outline, self.drawing.actuated, self.drawing.passive):
+                artist.set_alpha(0.25)
+            self._say(f"Unreachable: {exc}", error=True)
+            return
+        for artist in (self.drawing.outline, self.drawing.actuated, self.drawing.passive):
+            artist.set_alpha(1.0)
+        self.drawing.update(x, y, alpha, theta)
+        t1, t2 = (float(v) for v in self.robot.singularity(x, y, alpha, self.mode.value))
+        flag = ""
+        if t1 < self.near_singular:
+            flag += "\nNEAR A TYPE I SINGULARITY (a leg stretched or folded)"
+        if abs(t2) < self.near_singular:
+            flag += "\nNEAR A TYPE II SINGULARITY (the platform gains a freedom)"
+        deg = ", ".join(f"{v:.1f}" for v in np.degrees(theta))
+        self._say(f"theta1..3 = [{deg}] deg\ntype I measure {t1:.3f}, type II measure {t2:+.3f}{flag}")
