@@ -261,7 +261,7 @@ class ParallelPanel(Panel):
     figsize = (5.0, 4.6)
     near_singular = 0.05
 
-    def __init__(self, robot, pose=(50.0, 50.0, np.radians(30.0)), mode="+++"):
+    def __init__(self, robot, pose=(50.0, 50.0, np.pi / 6), mode="+++"):
         super().__init__()
         from .parallel import MODES
 
