@@ -164,3 +164,49 @@ class Planar3RRRDrawing:
                 t.set_text(name)
                 t.xy = tuple(xy)
         return [self.platform, self.outline, self.actuated, self.passive, self.joints, self.centre]
+
+
+def sphere_wireframe(centre, radius, n=12):
+    """Points of a wireframe sphere as one polyline with NaN breaks, shape (M, 3) (mm)."""
+    c = np.asarray(centre, float)
+    u = np.linspace(0, 2 * np.pi, 4 * n + 1)
+    rings = []
+    for lat in np.linspace(-np.pi / 2, np.pi / 2, n + 1)[1:-1]:  # parallels
+        rings.append(np.column_stack([np.cos(lat) * np.cos(u), np.cos(lat) * np.sin(u), np.full_like(u, np.sin(lat))]))
+    v = np.linspace(-np.pi / 2, np.pi / 2, 2 * n + 1)
+    for lon in np.linspace(0, np.pi, n // 2 + 1)[:-1]:  # meridians (full circles)
+        ring = np.column_stack([np.cos(v) * np.cos(lon), np.cos(v) * np.sin(lon), np.sin(v)])
+        rings.append(np.vstack([ring, (ring * [-1, -1, 1])[::-1]]))
+    gap = np.full((1, 3), np.nan)
+    return c + radius * np.vstack([np.vstack([r, gap]) for r in rings])
+
+
+def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=60):
+    """A matplotlib animation of the arm along a trajectory (embed with ``to_jshtml()``).
+
+    Parameters
+    ----------
+    arm : kin.lynx.Lynxmotion
+    trajectory : kin.trajectory.Trajectory
+    frames : int
+        Number of frames, evenly spaced in time.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+    """
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
+    ax = arm_axes(fig.add_subplot(projection="3d"), arm)
+    ax.plot(*trajectory.p.T, color="tab:green", lw=1)
+    drawing = ArmDrawing(ax, arm, trajectory.q[0], frame_size=40)
+    title = ax.set_title("")
+    idx = np.unique(np.linspace(0, len(trajectory.t) - 1, frames).round().astype(int))
+
+    def step(i):
+        title.set_text(f"{trajectory.name}: t = {trajectory.t[i]:.2f} s")
+        return drawing.update(trajectory.q[i]) + [title]
+
+    return FuncAnimation(fig, step, frames=idx, interval=120, blit=False)

@@ -21,9 +21,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .errors import Unreachable
-from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes
+from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes, sphere_wireframe
 
-__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel"]
+__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel"]
 
 
 def _canvas(fig):
@@ -315,3 +315,135 @@ class ParallelPanel(Panel):
             flag += "\nNEAR A TYPE II SINGULARITY (the platform gains a freedom)"
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(theta))
         self._say(f"theta1..3 = [{deg}] deg\ntype I measure {t1:.3f}, type II measure {t2:+.3f}{flag}")
+
+
+class TrajectoryPanel(Panel):
+    """Scrub time along one of several trajectories and see the arm at that instant.
+
+    Parameters
+    ----------
+    arm : kin.lynx.Lynxmotion
+    trajectories : dict of str -> kin.trajectory.Trajectory
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> from kin.trajectory import TABLE2, free_motion, keyframe_joints
+    >>> arm = Lynxmotion(L3=0.0)
+    >>> panel = TrajectoryPanel(arm, {"free": free_motion(arm, keyframe_joints(arm, TABLE2))})
+    >>> panel.sliders["t"].value = 4.0                         # the keyframe K2, reached at 4 s
+    >>> [round(float(c[-1]), 6) for c in panel.drawing.links.get_data_3d()]
+    [200.0, 400.0, 300.0]
+    """
+
+    def __init__(self, arm, trajectories):
+        super().__init__()
+        self.arm = arm
+        self.trajectories = dict(trajectories)
+        ax = self.fig.add_subplot(projection="3d")
+        arm_axes(ax, arm)
+        self.ax = ax
+        (self.path,) = ax.plot([], [], [], color="tab:green", lw=1.2, label="end-effector path")
+        (self.keys,) = ax.plot([], [], [], "s", color="k", ms=4, label="keyframes")
+        (self.obstacle,) = ax.plot([], [], [], color="tab:red", lw=0.5, alpha=0.6)
+        self.drawing = ArmDrawing(ax, arm, frame_size=40)
+        ax.legend(loc="upper left", fontsize=7)
+        longest = max(tr.t[-1] for tr in self.trajectories.values())
+        self.choice = W.Dropdown(options=list(self.trajectories), description="trajectory",
+                                 style={"description_width": "6em"}, layout=W.Layout(width="22em"))
+        self.choice.observe(self._on_choice, names="value")
+        self.sliders["t"] = _slider("t", 0.0, 0.0, float(longest), 0.05, "s")
+        self._shown = None
+        self._finish(extra=[self.choice])
+
+    def _on_choice(self, _change):
+        traj = self.trajectories[self.choice.value]
+        self.sliders["t"].max = float(traj.t[-1])
+        self.redraw()
+
+    def _update(self):
+        traj = self.trajectories[self.choice.value]
+        if self._shown is not traj:  # the static layers only change with the choice
+            self.path.set_data_3d(*traj.p.T)
+            keys = traj.p[[traj.at(tk) for tk in traj.keyframe_times]]
+            self.keys.set_data_3d(*keys.T)
+            sphere = traj.info.get("sphere")
+            wire = sphere_wireframe(*sphere) if sphere else np.empty((0, 3))
+            self.obstacle.set_data_3d(*wire.T)
+            self._shown = traj
+        i = traj.at(min(self.sliders["t"].value, traj.t[-1]))
+        self.drawing.update(traj.q[i])
+        x, y, z = traj.p[i]
+        deg = ", ".join(f"{v:.1f}" for v in np.degrees(traj.q[i]))
+        self._say(f"t = {traj.t[i]:.2f} s of {traj.t[-1]:.2f} s\nend effector ({x:.1f}, {y:.1f}, {z:.1f}) mm\n"
+                  f"theta1..5 = [{deg}] deg")
+
+
+class ObstaclePanel(Panel):
+    """Move a spherical obstacle between two poses; the avoidance path is planned again on every change.
+
+    Sliders: the sphere's centre (mm), its radius R and the safe distance D
+    (mm). The panel shows the minimum clearance of the end effector and of
+    the links, or, when no plan exists (for instance the goal inside the
+    sphere), says why.
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> panel = ObstaclePanel(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0])
+    >>> panel.sliders["cy"].value = 20.0          # the sphere swallows the goal
+    >>> panel.error.startswith("No plan")
+    True
+    """
+
+    def __init__(self, arm, start, goal, centre=(500.0, 125.0, 100.0), radius=50.0, safe=100.0, speed=20.0):
+        super().__init__()
+        self.arm = arm
+        self.start, self.goal, self.speed = np.asarray(start, float), np.asarray(goal, float), speed
+        ax = self.fig.add_subplot(projection="3d")
+        arm_axes(ax, arm)
+        self.ax = ax
+        (self.path,) = ax.plot([], [], [], color="tab:green", lw=1.5, label="planned path")
+        (self.sphere,) = ax.plot([], [], [], color="tab:red", lw=0.5, alpha=0.7, label="obstacle")
+        ax.plot(*np.vstack([self.start[:3], self.goal[:3]]).T, "s", color="k", ms=4, label="start, goal")
+        self.drawing = ArmDrawing(ax, arm, frame_size=40)
+        ax.legend(loc="upper left", fontsize=7)
+        for key, value in zip(("cx", "cy", "cz"), centre):
+            self.sliders[key] = _slider(f"centre {key[1]}", float(value), -600, 600, 5.0, "mm")
+        self.sliders["R"] = _slider("R", radius, 5, 200, 5.0, "mm")
+        self.sliders["D"] = _slider("D", safe, 0, 200, 5.0, "mm")
+        self.plan = None
+        self._finish()
+
+    def _update(self):
+        import warnings
+
+        from .trajectory import avoid_sphere
+
+        s = self.sliders
+        centre = np.array([s["cx"].value, s["cy"].value, s["cz"].value])
+        R, D = s["R"].value, s["D"].value
+        self.sphere.set_data_3d(*sphere_wireframe(centre, R).T)
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", UserWarning)
+                plan = avoid_sphere(self.arm, self.start, self.goal, centre, R, D, self.speed, dt=0.1)
+        except ValueError as exc:
+            self.plan = None
+            self.path.set_data_3d([], [], [])
+            self.links_alpha(0.2)
+            self._say(f"No plan: {exc}".replace("No plan: no plan: ", "No plan: "), error=True)
+            return
+        self.plan = plan
+        self.links_alpha(1.0)
+        self.path.set_data_3d(*plan.p.T)
+        self.drawing.update(plan.q[len(plan.q) // 2])
+        note = "\n".join(str(w.message) for w in caught)
+        info = plan.info
+        self._say(f"required clearance {info['required_clearance']:.1f} mm\n"
+                  f"end effector keeps {info['min_clearance']:.1f} mm, links keep {info['min_link_clearance']:.1f} mm\n"
+                  f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
+
+    def links_alpha(self, alpha):
+        for artist in (self.drawing.links, *self.drawing.frames):
+            artist.set_alpha(alpha)

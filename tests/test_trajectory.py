@@ -7,8 +7,16 @@ import pytest
 
 from kin import Unreachable
 from kin.lynx import Lynxmotion
-from kin.trajectory import (TABLE2, PiecewisePolynomial, avoid_sphere, free_motion, keyframe_joints,
-                            link_clearance, sphere_clearance, straight_line)
+from kin.trajectory import (
+    TABLE2,
+    PiecewisePolynomial,
+    avoid_sphere,
+    free_motion,
+    keyframe_joints,
+    link_clearance,
+    sphere_clearance,
+    straight_line,
+)
 
 
 @pytest.fixture
