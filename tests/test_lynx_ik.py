@@ -53,6 +53,9 @@ def test_property_ik_all_contains_q_and_maps_back(dims, q):
     pose = arm.fk(q)
     assume(np.hypot(pose[0], pose[1]) > 1e-6)  # on the base axis theta1 is free: tested separately
     assume(arm.L1 != arm.L2 or np.cos(q[2]) > -1 + 1e-9)  # wrist on the shoulder: theta2 free, tested separately
+    # within 1e-4 rad of a stretched or folded elbow the position fixes theta3 only to about sqrt(rounding):
+    # those poses are tested separately (one clean solution, position exact)
+    assume(abs(np.sin(q[2])) > 1e-4)
     sols = arm.ik_all(pose)
     assert 1 <= len(sols) <= 4
     assert np.all((sols > -np.pi) & (sols <= np.pi))
