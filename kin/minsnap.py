@@ -92,7 +92,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
         self.info = info
 
     def snap_cost(self):
-        r"""The objective of Eq. 48, :math:`\sum_k \int_0^{T_k} \lVert p_k^{(4)} \rVert^2 d\tau`, over all dimensions."""
+        r"""The objective of Eq. 48, :math:`\sum_k \int_0^{T_k} \lVert p_k^{(4)} \rVert^2 d\tau`, all dimensions."""
         Q = snap_matrix(self.order)
         w = self.durations ** -7.0
         return float(np.einsum("k,kid,ij,kjd->", w, self.normalised, Q, self.normalised))
