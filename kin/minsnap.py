@@ -301,31 +301,48 @@ def qp_matrices(W, T, v0, v1, order):
     """
     M, D = W.shape[0] - 1, W.shape[1]
     m = order + 1
-    Qbar = snap_matrix(order)
-    Q = sps.block_diag([Qbar * t**-7.0 for t in T], format="csr")
-    rows, rhs = [], []
+    Q = sps.block_diag([snap_matrix(order) * t**-7.0 for t in T], format="csr")
+    at0 = np.array([_derivative_rows(order, r, 0.0) for r in range(4)])
+    at1 = np.array([_derivative_rows(order, r, 1.0) for r in range(4)])
+    j = np.arange(m)
+    blocks = []                                                       # (rows, cols, values, right-hand sides)
 
-    def row(entries, value):
-        r = np.zeros(M * m)
-        for k, vec in entries:
-            r[k * m:(k + 1) * m] += vec
-        big = np.max(np.abs(r))
-        rows.append(r / big)
-        rhs.append(np.asarray(value, float) / big)
+    def add(n_rows, block, left, value, right_block=None, right=None):
+        """n_rows constraint rows: left (n_rows, m) on segment `block`, optional right on `right_block`."""
+        r = np.arange(n_rows)[:, None]
+        rr, cc, vv = [np.broadcast_to(r, left.shape)], [block[:, None] * m + j], [left]
+        if right is not None:
+            rr.append(np.broadcast_to(r, right.shape))
+            cc.append(right_block[:, None] * m + j)
+            vv.append(right)
+        big = np.max(np.abs(np.concatenate(vv, axis=1)), axis=1)     # each row scaled to a largest entry of 1
+        blocks.append(([x.ravel() for x in rr], [x.ravel() for x in cc], [(x / big[:, None]).ravel() for x in vv],
+                       np.asarray(value, float).reshape(n_rows, D) / big[:, None]))
 
-    for k in range(M):  # the constraint rows of Eq. 48, written once per segment: this builds the literal QP
-        row([(k, _derivative_rows(order, 0, 0.0))], W[k])
-        row([(k, _derivative_rows(order, 0, 1.0))], W[k + 1])
-    for r, value in enumerate(v0, start=1):
-        row([(0, _derivative_rows(order, r, 0.0))], value * T[0] ** r)
-    for r, value in enumerate(v1, start=1):
-        row([(M - 1, _derivative_rows(order, r, 1.0))], value * T[-1] ** r)
-    for k in range(M - 1):
-        for r in range(1, 4):
-            ratio = (T[k] / T[k + 1]) ** r
-            row([(k, _derivative_rows(order, r, 1.0)), (k + 1, -ratio * _derivative_rows(order, r, 0.0))],
-                np.zeros(D))
-    return Q, sps.csr_matrix(np.array(rows)), np.array(rhs)
+    k = np.arange(M)
+    add(M, k, np.tile(at0[0], (M, 1)), W[:-1])                        # p_k(0) = w_k
+    add(M, k, np.tile(at1[0], (M, 1)), W[1:])                         # p_k(1) = w_{k+1}
+    if len(v0):
+        r = np.arange(1, len(v0) + 1)
+        add(len(v0), np.zeros(len(v0), int), at0[r], v0 * T[0] ** r[:, None])
+    if len(v1):
+        r = np.arange(1, len(v1) + 1)
+        add(len(v1), np.full(len(v1), M - 1), at1[r], v1 * T[-1] ** r[:, None])
+    if M > 1:
+        kk = np.repeat(np.arange(M - 1), 3)
+        r = np.tile(np.arange(1, 4), M - 1)
+        ratio = (T[kk] / T[kk + 1]) ** r
+        add(3 * (M - 1), kk, at1[r], np.zeros((3 * (M - 1), D)), kk + 1, -ratio[:, None] * at0[r])
+    rows, cols, vals, rhs, offset = [], [], [], [], 0
+    for rr, cc, vv, d in blocks:  # the five kinds of rows, each already vectorised
+        rows += [x + offset for x in rr]
+        cols += cc
+        vals += vv
+        rhs.append(d)
+        offset += len(d)
+    A = sps.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(offset, M * m))
+    A.eliminate_zeros()
+    return Q, A, np.concatenate(rhs)
 
 
 def _cvxpy(W, T, v0, v1, order, max_speed, max_accel, keep_out, samples):
