@@ -26,6 +26,7 @@ Two solvers give the same trajectory:
 Units: whatever the waypoints are in (mm here) and seconds.
 """
 
+import warnings
 from math import factorial
 
 import numpy as np
@@ -390,28 +391,43 @@ def _cvxpy(W, T, v0, v1, order, max_speed, max_accel, keep_out, samples):
             centre, radius = keep_out
             c = finite_array(centre, "keep_out centre", last=D, ndim=(1,))
             rad = float(finite_array(radius, "keep_out radius"))
-            nominal = min_snap(W, T, order=7, start=v0, end=v1, method="fast")  # linearise about the free optimum
             E0 = _evaluation_matrix(order, 0, s, T, M)
-            t_glob = np.concatenate([[0.0], np.cumsum(T)])[:-1, None] + s[None, :] * T[:, None]
-            p_nom = nominal(t_glob.ravel())
-            normal = p_nom - c
-            length = np.linalg.norm(normal, axis=1, keepdims=True)
-            normal = np.where(length > 1e-9, normal / np.maximum(length, 1e-300), np.eye(D)[0])
-            constraints.append(cp.sum(cp.multiply(normal, E0 @ x), axis=1) >= normal @ c + rad)
+            E1 = _evaluation_matrix(order, 1, s, T, M)
             names.append("keep-out sphere")
-    problem = cp.Problem(cp.Minimize(cp.sum_squares(F @ z)), constraints)
-    try:
-        problem.solve(solver=cp.CLARABEL, tol_gap_abs=1e-12, tol_gap_rel=1e-12, tol_feas=1e-12, max_iter=400)
-    except cp.error.SolverError as exc:
-        raise ValueError(f"the QP solver failed: {exc}") from exc
-    if problem.status in ("infeasible", "infeasible_inaccurate"):
-        raise ValueError("the minimum-snap QP is infeasible: no trajectory meets the "
-                         + ", ".join(sorted(set(names[1:]))) + " constraints together with the waypoints")
-    if problem.status != "optimal":
-        raise ValueError(f"the QP solver did not report an optimal solution (status: {problem.status})")
+    # tolerances: equality-only problems reach 1e-12; with inequalities 1e-8, where interior-point methods stall
+    tol = 1e-12 if len(names) == 1 else 1e-8
+
+    def solve(extra):
+        problem = cp.Problem(cp.Minimize(cp.sum_squares(F @ z)), constraints + extra)
+        try:
+            with warnings.catch_warnings():  # the status is checked below; cvxpy's warning would only repeat it
+                warnings.simplefilter("ignore", UserWarning)
+                problem.solve(solver=cp.CLARABEL, tol_gap_abs=tol, tol_gap_rel=tol, tol_feas=tol, max_iter=400)
+        except cp.error.SolverError as exc:
+            raise ValueError(f"the QP solver failed: {exc}") from exc
+        if problem.status in ("infeasible", "infeasible_inaccurate"):
+            raise ValueError("the minimum-snap QP is infeasible: no trajectory meets the "
+                             + ", ".join(sorted(set(names[1:]))) + " constraints together with the waypoints")
+        if problem.status != "optimal":
+            raise ValueError(f"the QP solver did not report an optimal solution (status: {problem.status})")
+        return problem
+
+    if keep_out is None:
+        problem = solve([])
+    else:
+        # Sequential convex programming: linearise the sphere as the tangent half-space facing each sample of the
+        # current path, solve, and linearise again about the result (three rounds). A sample inside the sphere is
+        # pushed sideways, perpendicular to the path (over the top when the path runs through the centre).
+        nominal = min_snap(W, T, order=7, start=v0, end=v1, method="fast")
+        t_glob = (np.concatenate([[0.0], np.cumsum(T)])[:-1, None] + s[None, :] * T[:, None]).ravel()
+        p_nom, v_nom = nominal(t_glob), nominal(t_glob, 1)
+        for _ in range(3):  # a fixed number of linearisation rounds
+            normal = _keep_out_normals(p_nom - c, v_nom, rad)
+            problem = solve([cp.sum(cp.multiply(normal, E0 @ x), axis=1) >= normal @ c + rad])
+            p_nom, v_nom = E0 @ (Sg @ z.value), E1 @ (Sg @ z.value)
     a = np.asarray(Sg @ z.value)
     info = {"method": "cvxpy"}
-    if len(constraints) == 1:
+    if len(names) == 1:
         # Polish (as OSQP does): the interior-point answer meets A a = d only to the solver's tolerance in
         # the scaled rows, 1e-5 relative when durations differ 1000-fold; one least-norm correction onto
         # the equality constraints brings that to rounding level and moves the cost by far less than its
@@ -424,6 +440,19 @@ def _cvxpy(W, T, v0, v1, order, max_speed, max_accel, keep_out, samples):
     traj.info.update(residual=_residual(traj, W, v0, v1), status=problem.status,
                      solve_time=time.perf_counter() - t_start)
     return traj
+
+
+def _keep_out_normals(offset, velocity, radius):
+    """Unit normals of the tangent half-spaces for samples at ``offset`` from a sphere's centre, shape (K, D)."""
+    D = offset.shape[1]
+    length = np.linalg.norm(offset, axis=1, keepdims=True)
+    tangent = velocity / np.maximum(np.linalg.norm(velocity, axis=1, keepdims=True), 1e-300)
+    side = offset - np.sum(offset * tangent, axis=1, keepdims=True) * tangent
+    up = np.eye(D)[-1] - tangent * tangent[:, -1:]                     # "over the top": +z made perpendicular
+    up = np.where(np.linalg.norm(up, axis=1, keepdims=True) > 1e-9, up, np.eye(D)[0])
+    side = np.where(np.linalg.norm(side, axis=1, keepdims=True) > 1e-6 * radius, side, up)
+    n = np.where(length >= radius, offset, side)                       # outside: radial; inside: sideways
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
 
 
 def _evaluation_matrix(order, r, s, T, M):

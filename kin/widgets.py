@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 from .errors import Unreachable
 from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes, sphere_wireframe
 
-__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel"]
+__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel", "MinSnapPanel"]
 
 
 def _canvas(fig):
@@ -447,3 +447,83 @@ class ObstaclePanel(Panel):
     def links_alpha(self, alpha):
         for artist in (self.drawing.links, *self.drawing.frames):
             artist.set_alpha(alpha)
+
+
+class MinSnapPanel(Panel):
+    """Minimum-snap trajectory through waypoints: order, time allocation, total time and one waypoint.
+
+    The position, velocity and acceleration of every axis redraw on each
+    change. With an ``arm``, the path is also followed by the IK; a path that
+    leaves the workspace (or a waypoint out of reach) is reported in the panel.
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> from kin.trajectory import TABLE2
+    >>> panel = MinSnapPanel(TABLE2[:, :3], arm=Lynxmotion(L3=0.0))
+    >>> panel.sliders["x"].value = 750.0                  # K2 pulled out of reach
+    >>> "leaves the workspace" in panel.error
+    True
+    """
+
+    figsize = (6.0, 5.0)
+
+    def __init__(self, waypoints, arm=None, moving=2, total=8.0):
+        super().__init__()
+        self.waypoints = np.array(waypoints, dtype=float)
+        self.arm, self.moving = arm, moving
+        self.axes = [self.fig.add_subplot(3, 1, i + 1) for i in range(3)]
+        colours = ("tab:red", "tab:green", "tab:cyan")
+        self.lines = [[ax.plot([], [], color=c, label=f"{n}")[0] for c, n in zip(colours, "xyz")] for ax in self.axes]
+        (self.marks,) = self.axes[0].plot([], [], "ks", ms=3)
+        for ax, label in zip(self.axes, ("position [mm]", "velocity [mm/s]", "acceleration [mm/s^2]")):
+            ax.set_ylabel(label, fontsize=8)
+            ax.grid(True)
+        self.axes[0].legend(fontsize=7, ncol=3, loc="upper right")
+        self.axes[-1].set_xlabel("t [s]")
+        self.order = W.Dropdown(options=[5, 7, 9], value=7, description="order",
+                                style={"description_width": "6em"}, layout=W.Layout(width="14em"))
+        self.allocation = W.ToggleButtons(options=["equal", "distance", "optimal"], description="times")
+        self.allocation.style.button_width = "5.5em"
+        self.sliders["total"] = _slider("total time", total, 2.0, 20.0, 0.5, "s")
+        for key, v in zip("xyz", self.waypoints[moving]):
+            self.sliders[key] = _slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
+        for w in (self.order, self.allocation):
+            w.observe(self._on_change, names="value")
+        self.trajectory = None
+        self._finish(extra=[self.order, self.allocation])
+
+    def _update(self):
+        from .minsnap import allocate_times, min_snap
+
+        W = self.waypoints.copy()
+        W[self.moving] = [self.sliders[k].value for k in "xyz"]
+        total = self.sliders["total"].value
+        T = allocate_times(W, total, self.allocation.value)
+        try:
+            traj = min_snap(W, T, order=self.order.value, method="fast" if self.order.value == 7 else "cvxpy")
+        except ValueError as exc:
+            self._say(f"No trajectory: {exc}", error=True)
+            return
+        self.trajectory = traj
+        t = np.linspace(0.0, total, 400)
+        for ax, lines, nu in zip(self.axes, self.lines, range(3)):
+            values = traj(t, nu)
+            for i, line in enumerate(lines):
+                line.set_data(t, values[:, i])
+            ax.relim()
+            ax.autoscale_view()
+        self.marks.set_data(traj.breaks, W[:, 0])
+        text = (f"durations {np.array2string(T, precision=2)} s\nsnap cost {traj.snap_cost():.4g} mm^2/s^7\n"
+                f"peak speed {np.linalg.norm(traj(t, 1), axis=1).max():.1f} mm/s")
+        if self.arm is not None:
+            poses = np.column_stack([traj(t), np.zeros((len(t), 2))])
+            q = self.arm.ik_path(poses)
+            bad = np.isnan(q[:, 0]) | ~np.where(np.isnan(q[:, 0]), True, self.arm.within_limits(np.nan_to_num(q)))
+            if bad.any():
+                i = int(np.argmax(bad))
+                self._say(text + f"\nthe path leaves the workspace at t = {t[i]:.2f} s, point "
+                          f"({poses[i, 0]:.0f}, {poses[i, 1]:.0f}, {poses[i, 2]:.0f}) mm", error=True)
+                return
+            text += "\nthe arm can follow it (IK at 400 samples, joint ranges kept)"
+        self._say(text)
