@@ -20,7 +20,7 @@ $(STAMP): environment.txt pyproject.toml
 
 ## lab: start JupyterLab on the notebooks (the main job)
 lab: setup
-	$(BIN)/jupyter lab --notebook-dir=notebooks
+	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
 ## test: lint, unit and property tests, docstring examples, notebooks (nbval, strict), browser tests
 test: setup lint unit doctest nbval browser

@@ -112,10 +112,16 @@ class Panel:
         return buf.getvalue()
 
     def _repr_mimebundle_(self, **kwargs):
+        if isinstance(self.canvas, W.DOMWidget):
+            # ipympl's own display sets the canvas size and first image that its front-end view starts from
+            # (without them the view draws a broken image at 0 x 0 px); its PNG is also the static fallback
+            png = self.canvas._repr_mimebundle_(**kwargs)["image/png"]
+        else:
+            png = base64.b64encode(self.png()).decode("ascii")
         data = self.widget._repr_mimebundle_(**kwargs)
         if isinstance(data, tuple):
             data = data[0]
-        data["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        data["image/png"] = png
         data["text/plain"] = f"{type(self).__name__}: open the notebook in JupyterLab to use the sliders"
         return data
 
@@ -137,6 +143,9 @@ class ArmPanel(Panel):
     >>> panel.sliders["theta3"].value = 0.0
     >>> float(panel.drawing.links.get_data_3d()[2][-2])  # the wrist, straight up: d1 + L1 + L2
     700.0
+    >>> panel.sliders["theta2"].value = -30.0            # below the shoulder range [0, 180] deg
+    >>> panel.error.startswith("Outside the joint ranges")
+    True
     """
 
     def __init__(self, arm, q=(0.0, np.pi / 4, -np.pi / 2, 0.0, 0.0)):
@@ -147,7 +156,8 @@ class ArmPanel(Panel):
         self.ax = ax
         self.drawing = ArmDrawing(ax, arm, q)
         deg = np.degrees(np.asarray(q, float))
-        ranges = [(0, 360), (0, 180), (-180, 180), (-180, 180), (-180, 180)]
+        # theta2 reaches past its range [0, 180] deg so that a student sees what the real arm cannot do
+        ranges = [(0, 360), (-90, 270), (-180, 180), (-180, 180), (-180, 180)]
         for i, ((lo, hi), v) in enumerate(zip(ranges, deg), start=1):
             self.sliders[f"theta{i}"] = _slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
         self._finish()
@@ -162,9 +172,17 @@ class ArmPanel(Panel):
         pose = self.arm.fk(q)
         T = self.arm.transforms(q)[-1]
         rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in T)
-        self._say(f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
-                  f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n"
-                  f"in joint ranges: {bool(self.arm.within_limits(q))}\n\nT05 =\n{rows}")
+        text = (f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
+                f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n\nT05 =\n{rows}")
+        inside = bool(self.arm.within_limits(q))
+        for artist in (self.drawing.links, *self.drawing.frames):
+            artist.set_alpha(1.0 if inside else 0.35)
+        if not inside:
+            lo, hi = np.degrees(self.arm.limits[1])
+            self._say(f"Outside the joint ranges: theta2 = {np.degrees(q[1]):.0f} deg, the shoulder turns only "
+                      f"within [{lo:g}, {hi:g}] deg, so a real arm cannot take this pose.\n\n" + text, error=True)
+            return
+        self._say(text)
 
 
 class IKPanel(Panel):
@@ -484,8 +502,8 @@ class MinSnapPanel(Panel):
         self.order = W.Dropdown(options=[5, 7, 9], value=7, description="order",
                                 style={"description_width": "6em"}, layout=W.Layout(width="14em"))
         self.allocation = W.ToggleButtons(options=["equal", "distance", "optimal"], description="times")
-        self.allocation.style.button_width = "5.5em"
-        self.sliders["total"] = _slider("total time", total, 2.0, 20.0, 0.5, "s")
+        self.allocation.style.button_width = "6.5em"
+        self.sliders["total"] = _slider("T total", total, 2.0, 20.0, 0.5, "s")
         for key, v in zip("xyz", self.waypoints[moving]):
             self.sliders[key] = _slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
         for w in (self.order, self.allocation):
