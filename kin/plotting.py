@@ -64,6 +64,11 @@ class ArmDrawing:
         T = self.arm.transforms(q)
         return np.vstack([np.zeros(3), T[:, :3, 3]])
 
+    def set_alpha(self, alpha):
+        """Fade the whole drawing (0 transparent .. 1 opaque), e.g. to show a pose that is not valid."""
+        for artist in (self.links, *self.frames):
+            artist.set_alpha(alpha)
+
     def update(self, q):
         """Move the drawing to joint angles ``q`` (rad); returns the changed artists."""
         T = self.arm.transforms(q)

@@ -175,8 +175,7 @@ class ArmPanel(Panel):
         text = (f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
                 f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n\nT05 =\n{rows}")
         inside = bool(self.arm.within_limits(q))
-        for artist in (self.drawing.links, *self.drawing.frames):
-            artist.set_alpha(1.0 if inside else 0.35)
+        self.drawing.set_alpha(1.0 if inside else 0.35)
         if not inside:
             lo, hi = np.degrees(self.arm.limits[1])
             self._say(f"Outside the joint ranges: theta2 = {np.degrees(q[1]):.0f} deg, the shoulder turns only "
@@ -244,19 +243,15 @@ class IKPanel(Panel):
         try:
             q = self.arm.ik(pose, elbow=self.elbow.value, shoulder=shoulder)
         except Unreachable as exc:
-            self.links_alpha(0.25)
+            self.drawing.set_alpha(0.25)
             self._say(f"Unreachable: {exc}", error=True)
             return
-        self.links_alpha(1.0)
+        self.drawing.set_alpha(1.0)
         self.drawing.update(q)
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(q))
         inside = bool(self.arm.within_limits(q))
         self._say(f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
                   + ("" if inside else "  (theta2 outside [0, 180] deg)"))
-
-    def links_alpha(self, alpha):
-        for artist in (self.drawing.links, *self.drawing.frames):
-            artist.set_alpha(alpha)
 
 
 class ParallelPanel(Panel):
@@ -449,11 +444,11 @@ class ObstaclePanel(Panel):
         except ValueError as exc:
             self.plan = None
             self.path.set_data_3d([], [], [])
-            self.links_alpha(0.2)
+            self.drawing.set_alpha(0.2)
             self._say(f"No plan: {exc}".replace("No plan: no plan: ", "No plan: "), error=True)
             return
         self.plan = plan
-        self.links_alpha(1.0)
+        self.drawing.set_alpha(1.0)
         self.path.set_data_3d(*plan.p.T)
         self.drawing.update(plan.q[len(plan.q) // 2])
         note = "\n".join(str(w.message) for w in caught)
@@ -461,10 +456,6 @@ class ObstaclePanel(Panel):
         self._say(f"required clearance {info['required_clearance']:.1f} mm\n"
                   f"end effector keeps {info['min_clearance']:.1f} mm, links keep {info['min_link_clearance']:.1f} mm\n"
                   f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
-
-    def links_alpha(self, alpha):
-        for artist in (self.drawing.links, *self.drawing.frames):
-            artist.set_alpha(alpha)
 
 
 class MinSnapPanel(Panel):
