@@ -1,12 +1,14 @@
-"""Redraw time of the slider panels (render included): target under about 100 ms."""
+"""Redraw time of every slider panel (render included): target under about 100 ms."""
 
 from kin.lynx import Lynxmotion
-from kin.widgets import ArmPanel, IKPanel
+from kin.parallel import Planar3RRR
+from kin.trajectory import TABLE2, free_motion, keyframe_joints
+from kin.widgets import ArmPanel, IKPanel, MinSnapPanel, ObstaclePanel, ParallelPanel, TrajectoryPanel
 
 
 def run():
-    arm = Lynxmotion()
-    rows = []
-    for panel in (ArmPanel(arm), IKPanel(arm)):
-        rows.append((f"{type(panel).__name__} redraw + render", f"{panel.time_redraw():.0f} ms", "", "< ~100 ms"))
-    return rows
+    arm, arm0 = Lynxmotion(), Lynxmotion(L3=0.0)
+    panels = [ArmPanel(arm), IKPanel(arm), ParallelPanel(Planar3RRR()),
+              TrajectoryPanel(arm0, {"free": free_motion(arm0, keyframe_joints(arm0, TABLE2))}),
+              ObstaclePanel(arm0, TABLE2[0], [500, 0, 100, 0, 0]), MinSnapPanel(TABLE2[:, :3], arm=arm0)]
+    return [(f"{type(p).__name__} redraw + render", f"{p.time_redraw():.0f} ms", "", "< ~100 ms") for p in panels]
