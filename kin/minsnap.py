@@ -302,7 +302,7 @@ def qp_matrices(W, T, v0, v1, order):
     """
     M, D = W.shape[0] - 1, W.shape[1]
     m = order + 1
-    Q = sps.block_diag([snap_matrix(order) * t**-7.0 for t in T], format="csr")
+    Q = sps.kron(sps.diags(T**-7.0), snap_matrix(order), format="csr")    # block diagonal, T_k^-7 Qbar
     at0 = np.array([_derivative_rows(order, r, 0.0) for r in range(4)])
     at1 = np.array([_derivative_rows(order, r, 1.0) for r in range(4)])
     j = np.arange(m)
@@ -362,7 +362,7 @@ def _cvxpy(W, T, v0, v1, order, max_speed, max_accel, keep_out, samples):
     Rbar = np.sqrt(evals[keep])[:, None] * evecs[:, keep].T
     sigma = (T / T.min()) ** 3.5
     Sg = sps.diags(np.repeat(sigma, m))
-    F = sps.block_diag([Rbar] * M, format="csr")
+    F = sps.kron(sps.eye(M), Rbar, format="csr")
     A = A @ Sg
     big = abs(A).max(axis=1).toarray().ravel()                       # row equilibration after the scaling
     A = sps.diags(1.0 / big) @ A
@@ -461,7 +461,7 @@ def _evaluation_matrix(order, r, s, T, M):
     j = np.arange(m)
     fall = np.array([factorial(k) / factorial(k - r) if k >= r else 0.0 for k in j])
     base = fall[None, :] * s[:, None] ** np.maximum(j - r, 0)[None, :] * (j >= r)[None, :]   # (samples, m)
-    return sps.block_diag([base / t**r for t in T], format="csr")
+    return sps.kron(sps.diags(T ** -float(r)), base, format="csr")
 
 
 # ----------------------------------------------------------------------------- time allocation
