@@ -1,11 +1,16 @@
 """Shared fixtures and hypothesis settings for the unit tests."""
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import settings
 
 settings.register_profile("kin", max_examples=200, deadline=None)
-settings.load_profile("kin")
+# CI replays the same examples every run (a landing must not hinge on luck); locally each run explores new ones
+settings.register_profile("ci", max_examples=200, deadline=None, derandomize=True, database=None)
+settings.register_profile("explore", max_examples=2000, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "kin"))
 
 #: Arms of several shapes: the report's, its trajectory variant, unequal links, no base height.
 ARMS = {
