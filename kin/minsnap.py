@@ -26,6 +26,7 @@ Two solvers give the same trajectory:
 Units: whatever the waypoints are in (mm here) and seconds.
 """
 
+import time
 import warnings
 from math import factorial
 
@@ -214,8 +215,6 @@ def _fast(W, T, v0, v1):
     time, and each row is scaled to a largest entry of 1, so that durations
     spread over [0.02, 50] s lose no segment's information to rounding.
     """
-    import time
-
     t_start = time.perf_counter()
     M, D = W.shape[0] - 1, W.shape[1]
     n = 8
@@ -347,14 +346,12 @@ def qp_matrices(W, T, v0, v1, order):
 
 
 def _cvxpy(W, T, v0, v1, order, max_speed, max_accel, keep_out, samples):
-    import time
-
     import cvxpy as cp
 
     t_start = time.perf_counter()
     M, D = W.shape[0] - 1, W.shape[1]
     m = order + 1
-    Q, A, d = qp_matrices(W, T, v0, v1, order)
+    _, A, d = qp_matrices(W, T, v0, v1, order)  # Q enters through its factor F below
     # Scale the problem: with a = sigma_k z_k, sigma_k = (T_k / T_min)^3.5, every segment's snap weight
     # T_k^-7 becomes the same, so the objective is sum_k z_k^T Qbar z_k (up to T_min^-7) whatever the durations.
     evals, evecs = np.linalg.eigh(snap_matrix(order))

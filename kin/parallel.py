@@ -102,13 +102,16 @@ class Planar3RRR:
         return np.linalg.norm(self.platform_joints(x, y, alpha) - self.elbows(theta), axis=-1)
 
     @staticmethod
-    def _pose(x, y, alpha):
+    def _pose(x, y, alpha, broadcast=True):
+        """Checked pose arrays, alpha wrapped; broadcast to one shape unless ``broadcast`` is False."""
         x, y, alpha = (finite_array(v, n) for v, n in zip((x, y, alpha), ("x", "y", "alpha")))
         try:
-            return np.broadcast_arrays(x, y, wrap(alpha))
+            np.broadcast_shapes(x.shape, y.shape, alpha.shape)
         except ValueError as exc:
             raise ValueError(f"x, y, alpha must broadcast together, got shapes {x.shape}, {y.shape}, "
                              f"{alpha.shape}") from exc
+        alpha = wrap(alpha)
+        return tuple(np.broadcast_arrays(x, y, alpha)) if broadcast else (x, y, alpha)
 
     def _legs(self, x, y, alpha):
         """Vectors ``d_i = P_i - B_i`` (..., 3, 2) and their lengths (..., 3)."""
@@ -134,14 +137,10 @@ class Planar3RRR:
         >>> robot.reachable([0.0, 50.0, 400.0], 0.0, 0.0)
         array([ True,  True, False])
         """
-        x, y, alpha = (finite_array(v, n) for v, n in zip((x, y, alpha), ("x", "y", "alpha")))
+        x, y, alpha = self._pose(x, y, alpha, broadcast=False)  # a scalar alpha stays scalar: 6 trig calls, not 6e6
         tol = self._tol()
         hi2, lo2 = (self.SA + self.L + tol) ** 2, max(abs(self.SA - self.L) - tol, 0.0) ** 2
-        try:
-            shape = np.broadcast_shapes(x.shape, y.shape, alpha.shape)
-        except ValueError as exc:
-            raise ValueError(f"x, y, alpha must broadcast together, got shapes {x.shape}, {y.shape}, "
-                             f"{alpha.shape}") from exc
+        shape = np.broadcast_shapes(x.shape, y.shape, alpha.shape)
         ok = np.ones(shape, dtype=bool)
         for (bx, by), phi in zip(self.base_joints, PHI):  # three legs; squared distances, no square roots
             dx = x + (self.r * np.cos(alpha + phi) - bx)
@@ -163,7 +162,9 @@ class Planar3RRR:
         theta = wrap(direction[..., None] + np.stack([beta, -beta], axis=-1))
         return theta, ok
 
-    def _unreachable_message(self, n):
+    def _unreachable(self, x, y, alpha):
+        """The Unreachable error for one pose, naming each leg that fails and by how many mm."""
+        _, n = self._legs(x, y, alpha)
         parts = []
         for i, ni in enumerate(np.asarray(n).ravel(), start=1):
             if ni > self.SA + self.L + self._tol():
@@ -172,7 +173,8 @@ class Planar3RRR:
             elif ni < abs(self.SA - self.L) - self._tol():
                 parts.append(f"leg {i}: |P{i} - B{i}| = {ni:.6g} mm is {abs(self.SA - self.L) - ni:.6g} mm "
                              f"short of |S_A - L| = {abs(self.SA - self.L):g} mm")
-        return "; ".join(parts)
+        pose = ", ".join(f"{float(np.asarray(v)):g}" for v in (x, y, alpha))
+        return Unreachable(f"pose ({pose}): " + "; ".join(parts))
 
     def ik_all(self, x, y, alpha):
         """Actuated angles of all 8 working modes of one pose (corrected Eqs. 41-47).
@@ -210,8 +212,7 @@ class Planar3RRR:
             raise ValueError(f"ik_all takes one pose (scalars), got shape {x.shape}; use ik for arrays")
         theta, ok = self._solve(x, y, alpha)
         if not ok.all():
-            _, n = self._legs(x, y, alpha)
-            raise Unreachable(f"pose ({float(x):g}, {float(y):g}, {float(alpha):g}): {self._unreachable_message(n)}")
+            raise self._unreachable(x, y, alpha)
         pick = (_modes_signs() < 0).astype(int)  # column 0 is "+", 1 is "-"
         return theta[np.arange(3), pick]
 
@@ -244,9 +245,7 @@ class Planar3RRR:
         reach = ok.all(axis=-1)
         if out.ndim == 1:
             if not reach:
-                _, n = self._legs(x, y, alpha)
-                raise Unreachable(f"pose ({float(np.asarray(x)):g}, {float(np.asarray(y)):g}, "
-                                  f"{float(np.asarray(alpha)):g}): {self._unreachable_message(n)}")
+                raise self._unreachable(x, y, alpha)
             return out
         return np.where(reach[..., None], out, np.nan)
 

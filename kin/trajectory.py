@@ -362,11 +362,14 @@ def _follow(arm, poses, t, keyframe_times, name, q0, limits, *, pd=None, info=No
 
 
 def _check_motion(speed, accel, profile, dt):
+    """Check the timing arguments; return the acceleration (default: reach ``speed`` in 0.5 s)."""
     choice(profile, "profile", ("constant", "trapezoid"))
+    accel = speed / 0.5 if accel is None else accel
     for value, name in ((speed, "speed"), (dt, "dt")) + (((accel, "accel"),) if profile == "trapezoid" else ()):
         v = float(finite_array(value, name))
         if v <= 0:
             raise ValueError(f"{name} must be positive, got {v:g}")
+    return accel
 
 
 def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0.05, t0=0.0, q0=None,
@@ -424,8 +427,7 @@ def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0
     P = finite_array(keyframes, "keyframes", last=5, ndim=(2,))
     if len(P) < 2:
         raise ValueError(f"straight_line needs at least 2 keyframes, got {len(P)}")
-    accel = speed / 0.5 if accel is None else accel
-    _check_motion(speed, accel, profile, dt)
+    accel = _check_motion(speed, accel, profile, dt)
     step = np.diff(P, axis=0)
     lengths = np.linalg.norm(step[:, :3], axis=1)
     if np.any(lengths <= 1e-9):
@@ -586,8 +588,7 @@ def avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, *, prof
     R, D = float(finite_array(radius, "radius")), float(finite_array(safe_distance, "safe_distance"))
     if R <= 0 or D < 0:
         raise ValueError(f"radius must be > 0 and safe_distance >= 0 mm, got R = {R:g}, D = {D:g}")
-    accel = speed / 0.5 if accel is None else accel
-    _check_motion(speed, accel, profile, dt)
+    accel = _check_motion(speed, accel, profile, dt)
     A, B = A5[:3], B5[:3]
     if np.linalg.norm(B - A) <= 1e-9:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
