@@ -7,7 +7,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean
+.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean mutants
 
 ## setup: create .venv and install the pinned environment and kin (editable)
 setup: $(STAMP)
@@ -55,5 +55,9 @@ notebooks: setup
 bench: setup
 	$(BIN)/python -m tests.benchmarks
 
+## mutants: mutation testing of the maths modules with mutmut (hours; not part of make test). MODULE=kin.minsnap for one
+mutants: setup
+	$(BIN)/mutmut run --max-children 2 "$(or $(MODULE),kin)*"
+
 clean:
-	rm -rf build .pytest_cache .hypothesis .ruff_cache
+	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants

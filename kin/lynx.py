@@ -22,7 +22,8 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from ._check import choice, finite_array, wrap
+from ._check import choice, finite_array
+from .angles import wrap
 from .errors import Unreachable
 from .mdh import cumulative, mdh_transform
 

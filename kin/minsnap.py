@@ -36,7 +36,7 @@ import scipy.sparse as sps
 import scipy.sparse.linalg  # noqa: F401  (sps.linalg)
 
 from ._check import choice, finite_array
-from .trajectory import PiecewisePolynomial
+from .ppoly import PiecewisePolynomial, falling_factorial
 
 __all__ = ["min_snap", "MinSnapTrajectory", "snap_matrix", "allocate_times"]
 
@@ -67,8 +67,7 @@ def snap_matrix(order, T=1.0):
 def _derivative_rows(order, r, s):
     """Row vector that evaluates the r-th derivative (in s) of sum_j c_j s^j at s (0 or 1)."""
     j = np.arange(order + 1)
-    fall = np.array([factorial(k) / factorial(k - r) if k >= r else 0.0 for k in j])
-    return fall * (float(s) ** np.maximum(j - r, 0)) * (j >= r)
+    return falling_factorial(j, r) * (float(s) ** np.maximum(j - r, 0))
 
 
 class MinSnapTrajectory(PiecewisePolynomial):
@@ -456,8 +455,7 @@ def _evaluation_matrix(order, r, s, T, M):
     """Sparse matrix giving the physical r-th derivative at normalised sample times s of every segment."""
     m = order + 1
     j = np.arange(m)
-    fall = np.array([factorial(k) / factorial(k - r) if k >= r else 0.0 for k in j])
-    base = fall[None, :] * s[:, None] ** np.maximum(j - r, 0)[None, :] * (j >= r)[None, :]   # (samples, m)
+    base = falling_factorial(j, r)[None, :] * s[:, None] ** np.maximum(j - r, 0)[None, :]   # (samples, m)
     return sps.kron(sps.diags(T ** -float(r)), base, format="csr")
 
 

@@ -21,7 +21,8 @@ from itertools import product
 
 import numpy as np
 
-from ._check import choice, finite_array, wrap
+from ._check import choice, finite_array
+from .angles import wrap
 from .errors import Unreachable
 
 __all__ = ["Planar3RRR", "MODES", "PHI"]

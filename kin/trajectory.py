@@ -10,136 +10,33 @@ joint angles ``q`` (rad), velocities ``qd`` (rad/s) and accelerations ``qdd``
 * :func:`straight_line`: the end effector moves along the segments between
   keyframes at a given speed, arriving at each keyframe exactly at
   ``length / speed`` (constant profile) or with a trapezoidal speed profile.
-* :func:`avoid_sphere`: a path from A to B that keeps a required clearance from
-  a spherical obstacle along its whole length.
+* :func:`kin.obstacles.avoid_sphere` (in its own module): a path from A to B that
+  keeps a required clearance from a spherical obstacle along its whole length.
 
 Lengths in mm, angles in rad, times in s.
 """
 
-import warnings
-from dataclasses import dataclass, field
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ._check import choice, finite_array
+from ._check import durations as _durations
 from .errors import Unreachable
+from .ppoly import PiecewisePolynomial
 
-__all__ = ["PiecewisePolynomial", "Trajectory", "keyframe_joints", "free_motion", "straight_line",
-           "avoid_sphere", "sphere_clearance", "link_clearance", "TABLE2"]
+if TYPE_CHECKING:  # pragma: no cover
+    from .obstacles import ClearanceReport
 
-#: The keyframes of the report's Table 2 / Eq. 21: rows [x, y, z, psi, mu] (mm, rad).
-TABLE2 = np.array([[500.0, 250.0, 100.0, 0.0, 0.0],
-                   [350.0, 300.0, 250.0, 0.0, 0.0],
-                   [200.0, 400.0, 300.0, 0.0, 0.0],
-                   [150.0, 200.0, 150.0, 0.0, 0.0],
-                   [400.0, 0.0, 100.0, 0.0, 0.0]])
+__all__ = ["Trajectory", "SpeedProfile", "keyframe_joints", "free_motion", "straight_line", "speed_profile",
+           "sample_times", "joint_path", "check_motion"]
 
 
-def _durations(durations, m):
-    T = finite_array(durations, "durations")
-    T = np.broadcast_to(T, (m,)).astype(float) if T.ndim == 0 else T
-    if T.shape != (m,):
-        raise ValueError(f"durations must be a scalar or have shape ({m},) for {m} segments, got {T.shape}")
-    if np.any(T <= 0):
-        k = int(np.argmax(T <= 0))
-        raise ValueError(f"durations must be positive: segment {k} has duration {T[k]:g} s")
-    return T
-
-
-class PiecewisePolynomial:
-    r"""Polynomial segments in local time, evaluated at global times (vectorised).
-
-    Segment ``k`` is :math:`p_k(\tau) = \sum_j c_{k,j} \tau^j` for
-    :math:`0 \le \tau \le T_k`, starting at global time
-    :math:`t_0 + T_0 + \dots + T_{k-1}`. Local time keeps the powers small
-    (the report's global-time form grows as :math:`t^n`).
-
-    Parameters
-    ----------
-    coefficients : array_like, shape (M, n + 1, D)
-        Ascending powers of local time, per segment and dimension.
-    durations : array_like, shape (M,)
-        Segment durations (s), positive.
-    t0 : float
-        Start time (s).
-
-    Examples
-    --------
-    >>> pp = PiecewisePolynomial([[[0.0], [0.0], [3.0], [-2.0]]], [1.0])   # 3 t^2 - 2 t^3
-    >>> pp([0.0, 0.5, 1.0])[:, 0].tolist(), float(pp([0.5], nu=1)[0, 0])
-    ([0.0, 0.5, 1.0], 1.5)
-    """
-
-    def __init__(self, coefficients, durations, t0=0.0):
-        c = finite_array(coefficients, "coefficients", ndim=(3,))
-        self.coefficients = c
-        self.durations = _durations(durations, c.shape[0])
-        self.t0 = float(finite_array(t0, "t0"))
-        self.breaks = self.t0 + np.concatenate([[0.0], np.cumsum(self.durations)])
-
-    @property
-    def order(self):
-        """Polynomial order n (degree of the segments)."""
-        return self.coefficients.shape[1] - 1
-
-    @property
-    def duration(self):
-        """Total duration (s)."""
-        return float(self.breaks[-1] - self.t0)
-
-    def derivative_coefficients(self, nu):
-        """Coefficients of the ``nu``-th derivative, shape (M, n + 1 - nu, D)."""
-        c = self.coefficients
-        j = np.arange(c.shape[1])
-        factor = np.ones(c.shape[1])
-        for i in range(nu):  # falling factorial j (j-1) ... (j-nu+1), nu is small
-            factor = factor * (j - i)
-        return (c * factor[None, :, None])[:, nu:]
-
-    def __call__(self, t, nu=0):
-        """Values (``nu = 0``) or ``nu``-th derivatives at global times ``t``.
-
-        Parameters
-        ----------
-        t : array_like, shape (N,)
-            Times (s) within ``[t0, t0 + duration]`` (1e-9 s of slack).
-        nu : int
-            Derivative order.
-
-        Returns
-        -------
-        ndarray, shape (N, D)
-        """
-        t = np.atleast_1d(finite_array(t, "t"))
-        if isinstance(nu, bool) or not isinstance(nu, (int, np.integer)) or nu < 0:
-            raise ValueError(f"nu must be a non-negative integer, got {nu!r}")
-        lo, hi = self.breaks[0], self.breaks[-1]
-        if np.any(t < lo - 1e-9) or np.any(t > hi + 1e-9):
-            bad = t[(t < lo - 1e-9) | (t > hi + 1e-9)][0]
-            raise ValueError(f"time {bad:g} s is outside the trajectory [{lo:g}, {hi:g}] s")
-        k = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.durations) - 1)
-        tau = np.clip(t - self.breaks[k], 0.0, self.durations[k])
-        if nu > self.order:
-            return np.zeros((len(t), self.coefficients.shape[2]))
-        c = self.derivative_coefficients(nu)[k]              # (N, n + 1 - nu, D)
-        out = c[:, -1]
-        for j in range(c.shape[1] - 2, -1, -1):              # Horner over the powers, not over samples
-            out = out * tau[:, None] + c[:, j]
-        return out
-
-    def integral_of_squared(self, nu):
-        r"""Exact :math:`\sum_k \int_0^{T_k} \lVert p_k^{(\nu)}(\tau) \rVert^2 d\tau`, summed over dimensions."""
-        c = self.derivative_coefficients(nu)                   # (M, m, D)
-        m = c.shape[1]
-        if m == 0:
-            return 0.0
-        p = np.arange(m)
-        powers = p[:, None] + p[None, :] + 1                   # int_0^T tau^(i+j) = T^(i+j+1) / (i+j+1)
-        H = self.durations[:, None, None] ** powers / powers   # (M, m, m)
-        return float(np.einsum("kid,kij,kjd->", c, H, c))
-
-
-@dataclass
+@dataclass(eq=False)
 class Trajectory:
     """Joint and end-effector samples of a motion.
 
@@ -154,8 +51,16 @@ class Trajectory:
     keyframe_times : ndarray, shape (K,)
         Times at which the keyframes are reached (s).
     name : str
-    info : dict
-        Extra figures of a generator (clearances, the path, ...).
+    pd : ndarray, shape (N, 3), optional
+        End-effector velocity (mm/s), where the generator knows it.
+    spline : PiecewisePolynomial, optional
+        The joint-space piecewise polynomial, for motions that are one (free motion).
+    clearance : kin.obstacles.ClearanceReport, optional
+        Clearances from an obstacle, for motions planned around one.
+    continuity : int, optional
+        The motion's continuity class: the highest derivative order of ``q(t)`` that is continuous
+        everywhere on ``[t[0], t[-1]]`` (0: the velocity jumps somewhere; 1: the acceleration jumps;
+        ...). The generator records it; integrals of squared higher derivatives are infinite.
     """
 
     t: np.ndarray
@@ -165,7 +70,10 @@ class Trajectory:
     p: np.ndarray
     keyframe_times: np.ndarray
     name: str = ""
-    info: dict = field(default_factory=dict)
+    pd: np.ndarray | None = None
+    spline: PiecewisePolynomial | None = None
+    clearance: ClearanceReport | None = None
+    continuity: int | None = None
 
     @property
     def duration(self):
@@ -231,6 +139,7 @@ def keyframe_joints(arm, keyframes, *, limits=True, elbow="up", shoulder="front"
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
+    >>> from kin.report import TABLE2
     >>> keyframe_joints(Lynxmotion(L3=0.0), TABLE2).shape
     (5, 5)
     """
@@ -246,7 +155,7 @@ def keyframe_joints(arm, keyframes, *, limits=True, elbow="up", shoulder="front"
     return q
 
 
-def _sample_times(breaks, dt):
+def sample_times(breaks, dt):
     """Sample times with spacing <= dt that include every break exactly (vectorised)."""
     T = np.diff(breaks)
     n = np.maximum(1, np.ceil(T / dt - 1e-9).astype(int))
@@ -283,14 +192,15 @@ def free_motion(arm, q_keyframes, durations=2.0, *, kind="cubic", dt=0.01, t0=0.
     Returns
     -------
     Trajectory
-        With ``info["spline"]``, the :class:`PiecewisePolynomial` of the joints.
+        With ``spline``, the :class:`kin.ppoly.PiecewisePolynomial` of the joints.
 
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
+    >>> from kin.report import TABLE2
     >>> arm = Lynxmotion(L3=0.0)
     >>> traj = free_motion(arm, keyframe_joints(arm, TABLE2, limits=False, elbow="down"))
-    >>> traj.info["spline"].coefficients[0, ::-1, 1].round(5).tolist()   # p_{2,1}, highest power first
+    >>> traj.spline.coefficients[0, ::-1, 1].round(5).tolist()   # p_{2,1}, highest power first
     [-0.01405, 0.04215, 0.0, -0.37174]
     """
     choice(kind, "kind", ("cubic", "quintic"))
@@ -309,17 +219,40 @@ def free_motion(arm, q_keyframes, durations=2.0, *, kind="cubic", dt=0.01, t0=0.
     else:
         c[:, 3], c[:, 4], c[:, 5] = 10 * delta / Tc**3, -15 * delta / Tc**4, 6 * delta / Tc**5
     spline = PiecewisePolynomial(c, T, t0=t0)
-    t = _sample_times(spline.breaks, dt) if times is None else np.atleast_1d(finite_array(times, "times"))
+    t = sample_times(spline.breaks, dt) if times is None else np.atleast_1d(finite_array(times, "times"))
     q = spline(t)
     return Trajectory(t=t, q=q, qd=spline(t, 1), qdd=spline(t, 2), p=arm.fk(q)[:, :3],
-                      keyframe_times=spline.breaks, name=f"free motion ({kind})", info={"spline": spline})
+                      keyframe_times=spline.breaks, name=f"free motion ({kind})", spline=spline,
+                      continuity=1 if kind == "cubic" else 2)
 
 
-def _time_law(length, speed, profile, accel):
-    """Duration and arc-length functions s(tau), sdot(tau) of one path piece (mm, s)."""
+class SpeedProfile(NamedTuple):
+    """A time law along a path piece: its duration (s) and arc length s(tau) (mm), speed and acceleration."""
+
+    duration: float
+    s: Callable[[np.ndarray], np.ndarray]
+    sd: Callable[[np.ndarray], np.ndarray]
+    sdd: Callable[[np.ndarray], np.ndarray]
+
+
+def speed_profile(length, speed, profile="constant", accel=None):
+    """The time law of one path piece of ``length`` mm at ``speed`` mm/s.
+
+    ``"constant"``: ``s = speed * tau``. ``"trapezoid"``: accelerate at ``accel`` (mm/s^2, default
+    ``speed`` per 0.5 s) to ``speed``, cruise, decelerate to rest; a piece too short to reach
+    ``speed`` gets a triangle. The arguments are assumed checked (see :func:`check_motion`).
+
+    Examples
+    --------
+    >>> law = speed_profile(100.0, 50.0, "trapezoid", accel=100.0)   # 0.5 s ramps, 1.5 s cruise
+    >>> law.duration, float(law.sd(np.array([1.0]))[0])
+    (2.5, 50.0)
+    """
     if profile == "constant":
         T = length / speed
-        return T, (lambda tau: speed * tau), (lambda tau: np.full_like(tau, speed)), (lambda tau: 0 * tau)
+        return SpeedProfile(T, (lambda tau: speed * tau), (lambda tau: np.full_like(tau, speed)),
+                            (lambda tau: 0 * tau))
+    accel = speed / 0.5 if accel is None else accel
     ramp = speed / accel
     if length >= speed * ramp:                                    # accelerate, cruise, decelerate
         T, v, ta = length / speed + ramp, speed, ramp
@@ -338,11 +271,48 @@ def _time_law(length, speed, profile, accel):
     def sdd(tau):
         return np.where(tau < ta, accel, np.where(tau <= T - ta, 0.0, -accel))
 
-    return T, s, sd, sdd
+    return SpeedProfile(T, s, sd, sdd)
 
 
-def _follow(arm, poses, t, keyframe_times, name, q0, limits, *, pd=None, info=None):
-    """IK along sampled poses on one branch, with reachability and limit checks naming time and point."""
+def joint_path(arm, poses, t, *, q0=None, limits=True, name="path"):
+    """IK along sampled poses on one branch; refuse, naming time and point, where the arm cannot follow.
+
+    Parameters
+    ----------
+    arm : kin.lynx.Lynxmotion
+    poses : array_like, shape (N, 5)
+        Poses along the path (mm, rad).
+    t : array_like, shape (N,)
+        Their times (s), for the message.
+    q0 : array_like, shape (5,), optional
+        Joint vector the path starts from (its branch is kept).
+    limits : bool
+        Also require every sample within the joint ranges.
+    name : str
+        What the path is, for the message.
+
+    Returns
+    -------
+    q : ndarray, shape (N, 5)
+        Joint angles (rad), continuous along the path.
+
+    Raises
+    ------
+    kin.Unreachable
+        At the first sample that cannot be reached (or only outside the ranges).
+
+    Examples
+    --------
+    >>> from kin.lynx import Lynxmotion
+    >>> joint_path(Lynxmotion(), [[400, 0, 200, 0, 0], [900, 0, 200, 0, 0]], [0.0, 1.0])
+    Traceback (most recent call last):
+    ...
+    kin.errors.Unreachable: path: the point (900.0, 0.0, 200.0) mm at t = 1.000 s cannot be reached
+    """
+    poses = finite_array(poses, "poses", last=5, ndim=(2,))
+    t = finite_array(t, "t", ndim=(1,))
+    if len(t) != len(poses):
+        raise ValueError(f"t must have one time per pose: {len(t)} times for {len(poses)} poses")
     q = arm.ik_path(poses, q0=q0)
     bad = np.isnan(q[:, 0])
     if limits and not bad.all():
@@ -352,17 +322,20 @@ def _follow(arm, poses, t, keyframe_times, name, q0, limits, *, pd=None, info=No
         x, y, z = poses[i, :3]
         why = "cannot be reached" if np.isnan(q[i, 0]) else "is only reachable outside the joint ranges"
         raise Unreachable(f"{name}: the point ({x:.1f}, {y:.1f}, {z:.1f}) mm at t = {t[i]:.3f} s {why}")
+    return q
+
+
+def _from_poses(arm, poses, t, keyframe_times, name, q0, limits, *, pd=None, continuity=None):
+    """A Trajectory that follows sampled poses (joint velocities by finite differences)."""
+    q = joint_path(arm, poses, t, q0=q0, limits=limits, name=name)
     qd = np.gradient(q, t, axis=0)
     qdd = np.gradient(qd, t, axis=0)
-    info = dict(info or {})
-    if pd is not None:
-        info["end_effector_velocity"] = pd
-    return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3], keyframe_times=keyframe_times, name=name,
-                      info=info)
+    return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3], keyframe_times=keyframe_times, name=name, pd=pd,
+                      continuity=continuity)
 
 
-def _check_motion(speed, accel, profile, dt):
-    """Check the timing arguments; return the acceleration (default: reach ``speed`` in 0.5 s)."""
+def check_motion(speed, accel, profile, dt):
+    """Check the timing arguments of a Cartesian motion; return the acceleration (default: ``speed`` in 0.5 s)."""
     choice(profile, "profile", ("constant", "trapezoid"))
     accel = speed / 0.5 if accel is None else accel
     for value, name in ((speed, "speed"), (dt, "dt")) + (((accel, "accel"),) if profile == "trapezoid" else ()):
@@ -408,7 +381,7 @@ def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0
     Returns
     -------
     Trajectory
-        ``info["end_effector_velocity"]`` holds the commanded velocity (mm/s), shape (N, 3).
+        ``pd`` holds the commanded end-effector velocity (mm/s), shape (N, 3).
 
     Raises
     ------
@@ -420,6 +393,7 @@ def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
+    >>> from kin.report import TABLE2
     >>> traj = straight_line(Lynxmotion(L3=0.0), TABLE2, speed=50.0)
     >>> traj.keyframe_times.round(4).tolist()
     [0.0, 4.3589, 8.1006, 13.1996, 19.6803]
@@ -427,17 +401,17 @@ def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0
     P = finite_array(keyframes, "keyframes", last=5, ndim=(2,))
     if len(P) < 2:
         raise ValueError(f"straight_line needs at least 2 keyframes, got {len(P)}")
-    accel = _check_motion(speed, accel, profile, dt)
+    accel = check_motion(speed, accel, profile, dt)
     step = np.diff(P, axis=0)
     lengths = np.linalg.norm(step[:, :3], axis=1)
     if np.any(lengths <= 1e-9):
         k = int(np.argmax(lengths <= 1e-9))
         raise ValueError(f"keyframes K{k} and K{k + 1} are at the same position: a straight segment of zero "
                          f"length has no direction or duration (remove the repeat, or use free_motion to dwell)")
-    laws = [_time_law(length, float(speed), profile, float(accel)) for length in lengths]  # one per segment
+    laws = [speed_profile(length, float(speed), profile, float(accel)) for length in lengths]  # one per segment
     T = np.array([law[0] for law in laws])
     breaks = t0 + np.concatenate([[0.0], np.cumsum(T)])
-    t = _sample_times(breaks, dt)
+    t = sample_times(breaks, dt)
     k = np.clip(np.searchsorted(breaks, t, side="right") - 1, 0, len(T) - 1)
     tau = np.clip(t - breaks[k], 0.0, T[k])
     s, sd = np.empty_like(t), np.empty_like(t)
@@ -449,217 +423,8 @@ def straight_line(arm, keyframes, speed, *, profile="constant", accel=None, dt=0
     poses[-1] = P[-1]
     direction = step[k, :3] / lengths[k, None]
     q0 = keyframe_joints(arm, P[:1], limits=limits)[0] if q0 is None else q0
-    return _follow(arm, poses, t, breaks, f"straight line ({profile}, {speed:g} mm/s)", q0, limits,
-                   pd=direction * sd[:, None])
+    # constant speed: the velocity turns at every interior keyframe; trapezoid: the acceleration jumps
+    return _from_poses(arm, poses, t, breaks, f"straight line ({profile}, {speed:g} mm/s)", q0, limits,
+                       pd=direction * sd[:, None], continuity=0 if profile == "constant" else 1)
 
 
-def sphere_clearance(points, centre, radius):
-    """Distance from points to the surface of a sphere (mm); negative inside.
-
-    Parameters
-    ----------
-    points : array_like, shape (..., 3)
-    centre : array_like, shape (3,)
-    radius : float
-    """
-    return np.linalg.norm(np.asarray(points, float) - np.asarray(centre, float), axis=-1) - float(radius)
-
-
-def link_clearance(arm, q, centre, radius):
-    """Clearance of every link segment of the arm from a sphere (mm), shape (N, 4).
-
-    The segments are base column, upper arm, forearm and wrist offset, each
-    the straight line between consecutive joint origins; the clearance is the
-    distance from the sphere's centre to the segment, minus the radius.
-    """
-    T = arm.transforms(np.atleast_2d(q))
-    pts = np.concatenate([np.zeros(T.shape[:1] + (1, 3)), T[:, [0, 2, 3, 4]][..., :3, 3]], axis=1)  # (N, 5, 3)
-    a, b = pts[:, :-1], pts[:, 1:]
-    ab = b - a
-    c = np.asarray(centre, float)
-    u = np.clip(np.einsum("nki,nki->nk", c - a, ab) / np.maximum(np.einsum("nki,nki->nk", ab, ab), 1e-300), 0, 1)
-    closest = a + u[..., None] * ab
-    return np.linalg.norm(closest - c, axis=-1) - float(radius)
-
-
-def _detour(A, B, c, rho, normal):
-    """Shortest path from A to B around the ball (c, rho) in the half-plane through AB towards ``normal``.
-
-    In the plane through A and B spanned by ``u = (B - A)/|B - A|`` and ``normal``
-    (orthogonal to u) the ball is a disc (c', rho'); the path is a tangent from
-    A, a clockwise arc round the disc (seen with u right and normal up), and a
-    tangent to B. Returns the three pieces' function of arc length and their lengths.
-    """
-    u = (B - A) / np.linalg.norm(B - A)
-    n = normal - u * (normal @ u)
-    n /= np.linalg.norm(n)
-    h = (c - A) @ np.cross(u, n)                               # offset of the centre from the plane
-    if abs(h) >= rho:
-        return None
-    r2 = np.sqrt(rho**2 - h**2)
-    o = np.array([(c - A) @ u, (c - A) @ n])                  # disc centre in plane coordinates (A at origin)
-    a2, b2 = -o, np.array([(B - A) @ u, 0.0]) - o
-    dA, dB = np.hypot(*a2), np.hypot(*b2)
-    if dA < r2 - 1e-9 or dB < r2 - 1e-9:
-        return None
-    gA, gB = np.arccos(min(1.0, r2 / dA)), np.arccos(min(1.0, r2 / dB))
-    phiA, phiB = np.arctan2(a2[1], a2[0]) - gA, np.arctan2(b2[1], b2[0]) + gB
-    sweep = np.mod(phiA - phiB, 2 * np.pi)                    # clockwise from phiA to phiB
-    tA = o + r2 * np.array([np.cos(phiA), np.sin(phiA)])
-    tB = o + r2 * np.array([np.cos(phiB), np.sin(phiB)])
-    lengths = np.array([np.hypot(*tA), r2 * sweep, np.hypot(*(np.array([(B - A) @ u, 0.0]) - tB))])
-
-    def point(s):
-        """Points at arc lengths s (N,) along the detour, shape (N, 3)."""
-        s1, s2 = lengths[0], lengths[0] + lengths[1]
-        w1 = np.clip(s / max(lengths[0], 1e-300), 0, 1)[:, None] * tA
-        ang = phiA - np.clip((s - s1) / r2, 0, sweep)
-        w2 = o + r2 * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-        Bp = np.array([(B - A) @ u, 0.0])
-        w3 = tB + np.clip((s - s2) / max(lengths[2], 1e-300), 0, 1)[:, None] * (Bp - tB)
-        w = np.where((s <= s1)[:, None], w1, np.where((s <= s2)[:, None], w2, w3))
-        return A + w[:, :1] * u + w[:, 1:] * n
-
-    return point, lengths
-
-
-def avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, *, profile="constant", accel=None,
-                 dt=0.05, t0=0.0, q0=None, limits=True, directions=24):
-    """Move from ``start`` to ``goal`` keeping clear of a sphere along the whole path.
-
-    The required clearance (distance from the sphere's surface) is
-    ``min(D, clearance of start, clearance of goal)``: never below the safe
-    distance D, except where the path must leave or reach a keyframe that is
-    closer. If the straight segment keeps it, that segment is the plan;
-    otherwise the path is the shortest one round the inflated ball of radius
-    ``R + required`` in a plane through start and goal: tangent, arc,
-    tangent (the geodesic when the plane holds the centre). Planes through
-    the start-goal line are tried from the shortest path up (``directions``
-    of them) until the arm can follow one on a single IK branch, within the
-    ranges, with none of its links inside the sphere.
-
-    Parameters
-    ----------
-    arm : kin.lynx.Lynxmotion
-    start, goal : array_like, shape (5,)
-        Poses (mm, rad); the wrist angles are interpolated along the path.
-    centre : array_like, shape (3,)
-        Centre of the obstacle (mm).
-    radius, safe_distance : float
-        R and D (mm), R > 0, D >= 0.
-    speed : float
-        End-effector speed (mm/s).
-    profile, accel, dt, t0, q0, limits
-        As in :func:`straight_line`.
-    directions : int
-        Number of detour planes to try.
-
-    Returns
-    -------
-    Trajectory
-        With ``info`` holding ``required_clearance``, ``min_clearance`` (end
-        effector, every sample), ``min_link_clearance`` (every link, every
-        sample), ``clearance`` and ``link_clearance`` per sample, and
-        ``waypoints`` (start, tangent points, goal).
-
-    Warns
-    -----
-    UserWarning
-        When the start or goal itself lies inside the safe distance.
-
-    Raises
-    ------
-    ValueError
-        When the start or goal is inside the sphere, or no detour can be followed.
-
-    Examples
-    --------
-    >>> from kin.lynx import Lynxmotion
-    >>> import warnings
-    >>> with warnings.catch_warnings():
-    ...     warnings.simplefilter("ignore")
-    ...     plan = avoid_sphere(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0],
-    ...                         [500, 125, 100], 50.0, 100.0, speed=20.0)
-    >>> round(plan.info["required_clearance"], 6), bool(plan.info["min_clearance"] >= 75.0 - 1e-9)
-    (75.0, True)
-    """
-    A5, B5 = (finite_array(v, n, last=5, ndim=(1,)) for v, n in ((start, "start"), (goal, "goal")))
-    c = finite_array(centre, "centre", last=3, ndim=(1,))
-    R, D = float(finite_array(radius, "radius")), float(finite_array(safe_distance, "safe_distance"))
-    if R <= 0 or D < 0:
-        raise ValueError(f"radius must be > 0 and safe_distance >= 0 mm, got R = {R:g}, D = {D:g}")
-    accel = _check_motion(speed, accel, profile, dt)
-    A, B = A5[:3], B5[:3]
-    if np.linalg.norm(B - A) <= 1e-9:
-        raise ValueError("start and goal are at the same position: there is nothing to plan")
-    cA, cB = sphere_clearance(A, c, R), sphere_clearance(B, c, R)
-    for name, cl in (("start", cA), ("goal", cB)):
-        if cl < 0:
-            raise ValueError(f"no plan: the {name} is inside the obstacle ({-cl:.3f} mm below its surface)")
-        if cl < D:
-            warnings.warn(f"the {name} lies {cl:.1f} mm from the obstacle, inside the safe distance D = {D:g} mm; "
-                          f"the path keeps at least {min(D, cA, cB):.1f} mm", stacklevel=2)
-    need = min(D, cA, cB)
-    rho = R + need
-    u = (B - A) / np.linalg.norm(B - A)
-    s_line = np.clip((c - A) @ u, 0, np.linalg.norm(B - A))
-    candidates = []
-    if np.linalg.norm(A + s_line * u - c) >= rho - 1e-9:         # the straight segment already keeps clear
-        L = np.linalg.norm(B - A)
-        candidates.append(((lambda s: A + (s / L)[:, None] * (B - A)), np.array([L, 0.0, 0.0])))
-    else:
-        towards = (c - A) - u * ((c - A) @ u)
-        e1 = -towards if np.linalg.norm(towards) > 1e-9 else np.cross(u, [0.0, 0.0, 1.0])
-        if np.linalg.norm(e1) < 1e-9:
-            e1 = np.cross(u, [1.0, 0.0, 0.0])
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(u, e1)
-        for ang in 2 * np.pi * np.arange(directions) / directions:  # candidate planes, not samples
-            found = _detour(A, B, c, rho, np.cos(ang) * e1 + np.sin(ang) * e2)
-            if found is not None:
-                candidates.append(found)
-        candidates.sort(key=lambda cand: cand[1].sum())
-    failures = []
-    for point, lengths in candidates:
-        total = lengths.sum()
-        T, fs, fsd, _ = _time_law(total, float(speed), profile, float(accel))
-        t = _sample_times(np.array([t0, t0 + T]), dt)
-        # sample the pieces' joints exactly as well, so the clearance check sees every corner
-        s = np.clip(np.unique(np.concatenate([fs(t - t0), np.cumsum(lengths)[:2]])), 0, total)
-        s = s[np.concatenate([[True], np.diff(s) > 1e-9 * total])]  # drop repeats (a piece of zero length)
-        t = t0 + _invert(fs, s, T)
-        pos = point(s)
-        frac = (s / total)[:, None]
-        poses = np.column_stack([pos, A5[3:] + frac * (B5[3:] - A5[3:])])
-        poses[-1, :3], poses[0, :3] = B, A
-        try:
-            q_start = q0 if q0 is not None else keyframe_joints(arm, A5[None], limits=limits)[0]
-            traj = _follow(arm, poses, t, np.array([t0, t0 + T]), "sphere avoidance", q_start, limits)
-        except Unreachable as exc:
-            failures.append(str(exc))
-            continue
-        links = link_clearance(arm, traj.q, c, R)
-        if links.min() < 0:
-            failures.append(f"a link passes {-links.min():.1f} mm inside the sphere")
-            continue
-        clearance = sphere_clearance(traj.p, c, R)
-        dirn = np.gradient(pos, axis=0)
-        norm = np.linalg.norm(dirn, axis=1, keepdims=True)
-        traj.info.update(required_clearance=float(need), min_clearance=float(clearance.min()),
-                         min_link_clearance=float(links.min()), clearance=clearance, link_clearance=links,
-                         end_effector_velocity=dirn / np.where(norm > 0, norm, 1) * fsd(t - t0)[:, None],
-                         waypoints=np.vstack([A, point(np.cumsum(lengths)[:2]), B]), start_clearance=cA,
-                         goal_clearance=cB)
-        return traj
-    raise ValueError("no plan: none of the detours round the sphere can be followed by the arm ("
-                     + "; ".join(sorted(set(failures))[:3]) + ")")
-
-
-def _invert(fs, s, T):
-    """Times tau in [0, T] with fs(tau) = s for a non-decreasing fs (vectorised bisection, 60 halvings)."""
-    lo, hi = np.zeros_like(s), np.full_like(s, T)
-    for _ in range(60):  # fixed number of halvings of the whole array
-        mid = 0.5 * (lo + hi)
-        below = fs(mid) < s
-        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-    return 0.5 * (lo + hi)

@@ -22,6 +22,7 @@ from matplotlib.figure import Figure
 
 from .errors import Unreachable
 from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes, sphere_wireframe
+from .trajectory import joint_path
 
 __all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel", "MinSnapPanel"]
 
@@ -341,7 +342,8 @@ class TrajectoryPanel(Panel):
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
-    >>> from kin.trajectory import TABLE2, free_motion, keyframe_joints
+    >>> from kin.report import TABLE2
+    >>> from kin.trajectory import free_motion, keyframe_joints
     >>> arm = Lynxmotion(L3=0.0)
     >>> panel = TrajectoryPanel(arm, {"free": free_motion(arm, keyframe_joints(arm, TABLE2))})
     >>> panel.sliders["t"].value = 4.0                         # the keyframe K2, reached at 4 s
@@ -380,8 +382,8 @@ class TrajectoryPanel(Panel):
             self.path.set_data_3d(*traj.p.T)
             keys = traj.p[[traj.at(tk) for tk in traj.keyframe_times]]
             self.keys.set_data_3d(*keys.T)
-            sphere = traj.info.get("sphere")
-            wire = sphere_wireframe(*sphere) if sphere else np.empty((0, 3))
+            sphere = traj.clearance.sphere if traj.clearance is not None else None
+            wire = sphere_wireframe(*sphere) if sphere is not None else np.empty((0, 3))
             self.obstacle.set_data_3d(*wire.T)
             self._shown = traj
         i = traj.at(min(self.sliders["t"].value, traj.t[-1]))
@@ -431,7 +433,7 @@ class ObstaclePanel(Panel):
     def _update(self):
         import warnings
 
-        from .trajectory import avoid_sphere
+        from .obstacles import avoid_sphere
 
         s = self.sliders
         centre = np.array([s["cx"].value, s["cy"].value, s["cz"].value])
@@ -452,9 +454,9 @@ class ObstaclePanel(Panel):
         self.path.set_data_3d(*plan.p.T)
         self.drawing.update(plan.q[len(plan.q) // 2])
         note = "\n".join(str(w.message) for w in caught)
-        info = plan.info
-        self._say(f"required clearance {info['required_clearance']:.1f} mm\n"
-                  f"end effector keeps {info['min_clearance']:.1f} mm, links keep {info['min_link_clearance']:.1f} mm\n"
+        report = plan.clearance
+        self._say(f"required clearance {report.required:.1f} mm\n"
+                  f"end effector keeps {report.min_end:.1f} mm, links keep {report.min_link:.1f} mm\n"
                   f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
 
 
@@ -468,7 +470,7 @@ class MinSnapPanel(Panel):
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
-    >>> from kin.trajectory import TABLE2
+    >>> from kin.report import TABLE2
     >>> panel = MinSnapPanel(TABLE2[:, :3], arm=Lynxmotion(L3=0.0))
     >>> panel.sliders["x"].value = 750.0                  # K2 pulled out of reach
     >>> "leaves the workspace" in panel.error
@@ -527,12 +529,10 @@ class MinSnapPanel(Panel):
                 f"peak speed {np.linalg.norm(traj(t, 1), axis=1).max():.1f} mm/s")
         if self.arm is not None:
             poses = np.column_stack([traj(t), np.zeros((len(t), 2))])
-            q = self.arm.ik_path(poses)
-            bad = np.isnan(q[:, 0]) | ~np.where(np.isnan(q[:, 0]), True, self.arm.within_limits(np.nan_to_num(q)))
-            if bad.any():
-                i = int(np.argmax(bad))
-                self._say(text + f"\nthe path leaves the workspace at t = {t[i]:.2f} s, point "
-                          f"({poses[i, 0]:.0f}, {poses[i, 1]:.0f}, {poses[i, 2]:.0f}) mm", error=True)
+            try:
+                joint_path(self.arm, poses, t, name="minimum-snap path")
+            except Unreachable as exc:
+                self._say(text + f"\nthe path leaves the workspace: {exc}", error=True)
                 return
             text += "\nthe arm can follow it (IK at 400 samples, joint ranges kept)"
         self._say(text)

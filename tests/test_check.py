@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kin._check import choice, finite_array, wrap
+from kin import wrap
+from kin._check import choice, finite_array
 
 
 @given(st.floats(-1e6, 1e6))

@@ -8,24 +8,9 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from kin.lynx import THETA, Lynxmotion
+from kin.report import TABLE3, TABLE4
 
 from .conftest import ARMS
-
-# Table 3 of the report (its joint values, rounded to 4 decimals) and Table 4 (its FK of them, L3 = 0).
-TABLE3 = np.array([
-    [0.4636, -0.3717, 0.7435, -0.3717, 0],
-    [0.7086, -0.3155, 1.2603, -0.9447, 0],
-    [1.1071, -0.1949, 1.2310, -1.0360, 0],
-    [0.9273, -0.9345, 2.2638, -1.3293, 0],
-    [0.0, -0.8411, 1.6821, -0.8411, 0],
-])
-TABLE4 = np.array([
-    [500.0109, 249.9757, 100.0280, 0.0001, 0],
-    [349.9978, 299.9821, 250.0264, 0.0001, 0],
-    [200.0107, 399.9728, 300.0265, 0.0001, 0],
-    [150.0068, 200.0111, 150.0037, 0.0000, 0],
-    [400.0083, -0.0000, 99.9800, -0.0001, 0],
-])
 
 
 def closed_form(q, d1, L1, L2, L3):

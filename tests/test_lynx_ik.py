@@ -6,20 +6,11 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from kin import Unreachable
-from kin._check import wrap
+from kin import Unreachable, wrap
 from kin.lynx import BRANCHES, Lynxmotion
+from kin.report import TABLE2, TABLE3
 
 from .conftest import ARMS
-from .test_lynx_fk import TABLE3
-
-TABLE2 = np.array([
-    [500, 250, 100, 0, 0],
-    [350, 300, 250, 0, 0],
-    [200, 400, 300, 0, 0],
-    [150, 200, 150, 0, 0],
-    [400, 0, 100, 0, 0],
-], dtype=float)
 
 
 def pose_error(arm, q, pose):

@@ -7,16 +7,10 @@ import pytest
 
 from kin import Unreachable
 from kin.lynx import Lynxmotion
-from kin.trajectory import (
-    TABLE2,
-    PiecewisePolynomial,
-    avoid_sphere,
-    free_motion,
-    keyframe_joints,
-    link_clearance,
-    sphere_clearance,
-    straight_line,
-)
+from kin.obstacles import avoid_sphere, link_clearance, sphere_clearance
+from kin.ppoly import PiecewisePolynomial
+from kin.report import TABLE2
+from kin.trajectory import free_motion, keyframe_joints, straight_line
 
 
 @pytest.fixture
@@ -31,7 +25,7 @@ def test_free_motion_boundary_conditions(kind, rng):
         Q = rng.uniform(-3, 3, (rng.integers(2, 7), 5))
         T = rng.uniform(0.5, 5.0, len(Q) - 1)
         traj = free_motion(arm, Q, T, kind=kind, t0=rng.uniform(-5, 5))
-        spline = traj.info["spline"]
+        spline = traj.spline
         b = spline.breaks
         np.testing.assert_allclose(spline(b), Q, atol=1e-12)
         for end in (b[1:], b[:-1]):  # both sides of every keyframe
@@ -44,7 +38,7 @@ def test_free_motion_boundary_conditions(kind, rng):
 
 def test_report_first_segment_coefficients(arm):
     q = keyframe_joints(arm, TABLE2, limits=False, elbow="down")
-    c = free_motion(arm, q).info["spline"].coefficients[0, ::-1, 1]
+    c = free_motion(arm, q).spline.coefficients[0, ::-1, 1]
     np.testing.assert_allclose(c, [-0.01405, 0.04215, 0.0, -0.3717], atol=6e-5)   # the report's p_{2,1}
 
 
@@ -80,7 +74,7 @@ def test_straight_line_on_segments_and_on_time(arm, profile):
     u = (b - a) / np.linalg.norm(b - a, axis=1, keepdims=True)
     off = (traj.p - a) - np.sum((traj.p - a) * u, axis=1, keepdims=True) * u
     assert np.linalg.norm(off, axis=1).max() <= 1e-9
-    v = np.linalg.norm(traj.info["end_effector_velocity"], axis=1)
+    v = np.linalg.norm(traj.pd, axis=1)
     assert v.max() <= speed * (1 + 1e-12)
     if profile == "trapezoid":
         idx = [np.argmin(np.abs(traj.t - tk)) for tk in traj.keyframe_times]
@@ -107,9 +101,9 @@ def test_avoidance_keeps_the_clearance(seed):
         warnings.simplefilter("ignore", UserWarning)
         plan = avoid_sphere(arm, A, B, c, R, D, speed=60.0, dt=0.02)
     need = min(D, sphere_clearance(A[:3], c, R), sphere_clearance(B[:3], c, R))
-    assert np.isclose(plan.info["required_clearance"], need)
+    assert np.isclose(plan.clearance.required, need)
     assert sphere_clearance(plan.p, c, R).min() >= need - 1e-6
-    assert plan.info["min_clearance"] >= need - 1e-6
+    assert plan.clearance.min_end >= need - 1e-6
     assert link_clearance(arm, plan.q, c, R).min() >= 0
     np.testing.assert_allclose(plan.p[[0, -1]], [A[:3], B[:3]], atol=1e-9)
 
@@ -117,7 +111,7 @@ def test_avoidance_keeps_the_clearance(seed):
 def test_report_case_warns_and_holds_75_mm(arm):
     with pytest.warns(UserWarning, match="inside the safe distance"):
         plan = avoid_sphere(arm, [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], [500, 125, 100], 50.0, 100.0, 20.0)
-    assert plan.info["min_clearance"] >= 75.0 - 1e-9
+    assert plan.clearance.min_end >= 75.0 - 1e-9
 
 
 def test_avoidance_errors(arm):

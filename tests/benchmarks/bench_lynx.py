@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from kin._check import wrap
+from kin import wrap
 from kin.lynx import Lynxmotion
 
 from . import best_time

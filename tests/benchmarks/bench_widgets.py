@@ -2,7 +2,8 @@
 
 from kin.lynx import Lynxmotion
 from kin.parallel import Planar3RRR
-from kin.trajectory import TABLE2, free_motion, keyframe_joints
+from kin.report import TABLE2
+from kin.trajectory import free_motion, keyframe_joints
 from kin.widgets import ArmPanel, IKPanel, MinSnapPanel, ObstaclePanel, ParallelPanel, TrajectoryPanel
 
 
