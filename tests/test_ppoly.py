@@ -31,7 +31,7 @@ def test_values_and_derivatives_agree_with_scipy(curve, rng):
 def test_integral_of_squared_against_quadrature(curve):
     for nu in range(4):
         ref = curve.to_ppoly().derivative(nu) if nu else curve.to_ppoly()
-        total = sum(quad(lambda t, d=d: ref(t)[d] ** 2, a, b, epsabs=0, epsrel=1e-13)[0]
+        total = sum(quad(lambda t, d=d, f=ref: f(t)[d] ** 2, a, b, epsabs=0, epsrel=1e-13)[0]
                     for a, b in zip(curve.breaks[:-1], curve.breaks[1:]) for d in range(2))
         assert curve.integral_of_squared(nu) == pytest.approx(total, rel=1e-10)
     assert curve.integral_of_squared(6) == 0.0
