@@ -20,7 +20,7 @@ MAX_SAMPLES = 10**8
 
 
 def finite_array(value: Any, name: str, *, last: int | None = None,
-                 ndim: Sequence[int] | None = None) -> NDArray[np.float64]:
+                 ndim: Sequence[int] | None = None, allow_nan: bool = False) -> NDArray[np.float64]:
     """Return ``value`` as a float array after checking it.
 
     Parameters
@@ -34,6 +34,8 @@ def finite_array(value: Any, name: str, *, last: int | None = None,
         Required length of the last axis.
     ndim : sequence of int, optional
         Allowed numbers of dimensions.
+    allow_nan : bool
+        Let NaN entries through (infinities are still refused).
 
     Returns
     -------
@@ -57,7 +59,7 @@ def finite_array(value: Any, name: str, *, last: int | None = None,
     if value is None or isinstance(value, (str, bytes)):
         raise ValueError(f"{name} must be numeric, got {value!r}")
     raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
-    if raw.dtype == bool or raw.dtype.kind in "USOVMm":
+    if raw.dtype == bool or raw.dtype.kind in "cUSOVMm":
         if raw.dtype.kind == "O":
             try:
                 arr = raw.astype(float)
@@ -67,7 +69,7 @@ def finite_array(value: Any, name: str, *, last: int | None = None,
                 raise ValueError(f"{name} must be numeric, not boolean, got {_short(value)}")
             raw = arr
         else:
-            kind = "boolean" if raw.dtype == bool else str(raw.dtype)
+            kind = {"b": "boolean", "c": "complex"}.get(raw.dtype.kind, str(raw.dtype))
             raise ValueError(f"{name} must be numeric, got {kind} values {_short(value)}")
     try:
         arr = np.asarray(raw, dtype=float)
@@ -78,8 +80,9 @@ def finite_array(value: Any, name: str, *, last: int | None = None,
         raise ValueError(f"{name} must have {allowed} dimension(s), got shape {arr.shape}")
     if last is not None and (arr.ndim == 0 or arr.shape[-1] != last):
         raise ValueError(f"{name} must have {last} entries along its last axis, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        bad = np.argwhere(~np.isfinite(np.atleast_1d(arr)))[0]
+    bad_entries = ~np.isfinite(arr) & ~(np.isnan(arr) if allow_nan else False)
+    if np.any(bad_entries):
+        bad = np.argwhere(np.atleast_1d(bad_entries))[0]
         raise ValueError(f"{name} must be finite, got {np.atleast_1d(arr)[tuple(bad)]} at index {tuple(bad.tolist())}")
     return arr
 
@@ -111,7 +114,7 @@ def finite_scalar(value: Any, name: str, *, unit: str = "") -> float:
             arr = np.asarray(value)
         except Exception as exc:  # noqa: BLE001 - anything that is not array-like is refused the same way
             raise ValueError(f"{what}, got {_short(value)}") from exc
-        if arr.size != 1 or arr.dtype.kind not in "iuf":
+        if arr.size != 1 or arr.dtype.kind not in "iuf":  # complex, bool, str, object: not a real number
             raise ValueError(f"{what}, got {_short(value)}")
         out = float(arr.reshape(()))
     if not np.isfinite(out):

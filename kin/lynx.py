@@ -23,7 +23,7 @@ import numpy as np
 import sympy as sp
 
 from ._check import choice, finite_array
-from .angles import wrap
+from .angles import wrap_unchecked as wrap
 from .errors import Unreachable
 from .mdh import cumulative, mdh_transform
 

@@ -22,7 +22,7 @@ from itertools import product
 import numpy as np
 
 from ._check import choice, finite_array
-from .angles import wrap
+from .angles import wrap_unchecked as wrap
 from .errors import Unreachable
 
 __all__ = ["Planar3RRR", "MODES", "PHI"]
