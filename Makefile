@@ -35,7 +35,7 @@ doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q
 
 nbval: setup
-	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg notebooks -q
+	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg $(NOTEBOOKS) -q
 
 browser: setup
 	$(BIN)/python -m pytest tests/browser -q
@@ -61,3 +61,9 @@ mutants: setup
 
 clean:
 	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants
+
+## exercises: Otter Assign every exercise master (notebooks/exercises/) into build/exercises/<name>/: the student
+## notebook to hand out in student/, the solutions and the autograder zip in autograder/ (the solutions are graded)
+.PHONY: exercises
+exercises: setup
+	$(BIN)/python tools/exercises.py build
