@@ -1,33 +1,103 @@
 r"""Obstacles: clearance of the arm from a sphere, and paths that keep it (report section 1.5, Fig. 10).
 
-* :func:`sphere_clearance`, :func:`link_clearance`: distances from a sphere's surface (mm).
-* :func:`avoid_sphere`: a path from A to B that keeps a required clearance from a
-  spherical obstacle along its whole length, for the end effector and every link,
-  returned as a :class:`kin.trajectory.Trajectory` with a :class:`ClearanceReport`.
+* :class:`Sphere`: the obstacle; :func:`sphere_clearance`, :func:`link_clearance`: distances from
+  its surface (mm).
+* :func:`avoid_sphere`: a path from A to B that keeps a required clearance from a spherical obstacle
+  along its whole length, for the end effector and every link, returned as a
+  :class:`kin.trajectory.Trajectory` with a :class:`ClearanceReport` that holds its sphere. The
+  path is the shortest one round the inflated ball in a plane through A and B (tangent, arc, tangent:
+  tangent-continuous, so at constant speed the velocity never jumps, while the acceleration jumps where
+  a tangent meets the arc).
+
+The report's own plan (Appendix D) inserts one look-ahead point at :math:`(500 - R - D, 125, 100)`;
+its two straight segments pass 46 mm from the surface, inside the safe distance (see
+:func:`kin.report.look_ahead_point`).
 
 Lengths in mm, angles in rad, times in s.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
-from dataclasses import dataclass
-from typing import NamedTuple
+from collections.abc import Iterator
+from dataclasses import dataclass, replace
+from typing import Any, overload
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
-from ._check import finite_array
+from ._check import finite_array, finite_scalar, integer, positive_scalar
 from .errors import Unreachable
-from .trajectory import Trajectory, check_motion, joint_path, keyframe_joints, sample_times, speed_profile
+from .lynx import Lynxmotion
+from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path
 
-__all__ = ["Sphere", "ClearanceReport", "sphere_clearance", "link_clearance", "avoid_sphere"]
+__all__ = ["Sphere", "ClearanceReport", "sphere_clearance", "link_clearance", "required_clearance",
+           "detour_paths", "avoid_sphere", "DEFAULT_DIRECTIONS", "MAX_DIRECTIONS"]
+
+#: Detour planes tried round the start-goal line by default.
+DEFAULT_DIRECTIONS = 24
+#: Most detour planes one call may try (each may run the IK along a whole path).
+MAX_DIRECTIONS = 360
+#: Slack (mm) in the geometric tests: a segment this close to the inflated ball counts as touching it.
+GEOMETRY_TOL = 1e-9
 
 
-class Sphere(NamedTuple):
-    """A spherical obstacle: centre (mm), shape (3,), and radius (mm)."""
+def _distances(points: NDArray[np.float64], centre: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Euclidean distances from points (..., 3) to a centre (3,), without overflow (hypot)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = points - centre
+        out = np.hypot(np.hypot(d[..., 0], d[..., 1]), d[..., 2])
+    if not np.all(np.isfinite(out)):
+        raise ValueError("the points and the centre are too far apart for floating point")
+    return out
 
-    centre: np.ndarray
-    radius: float
+
+class Sphere:
+    """A spherical obstacle: ``centre`` (mm), shape (3,), and ``radius`` (mm), > 0.
+
+    Iterating gives ``(centre, radius)``, so ``Sphere`` unpacks like the pair it replaces.
+
+    Parameters
+    ----------
+    centre : array_like, shape (3,)
+        (mm)
+    radius : float
+        (mm), > 0.
+
+    Examples
+    --------
+    >>> ball = Sphere([500, 125, 100], 50.0)
+    >>> centre, radius = ball
+    >>> centre.tolist(), radius, float(ball.clearance([500, 250, 100]))
+    ([500.0, 125.0, 100.0], 50.0, 75.0)
+    """
+
+    __slots__ = ("centre", "radius")
+
+    def __init__(self, centre: ArrayLike, radius: float) -> None:
+        c = finite_array(centre, "centre", last=3, ndim=(1,)).copy()
+        c.flags.writeable = False
+        self.centre: NDArray[np.float64] = c
+        self.radius: float = positive_scalar(radius, "radius", unit="mm")
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter((self.centre, self.radius))
+
+    def __repr__(self) -> str:
+        return f"Sphere(centre={self.centre.tolist()}, radius={self.radius:g})"
+
+    def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
+        """Distance from points (..., 3) to the surface (mm); negative inside. See :func:`sphere_clearance`."""
+        return sphere_clearance(points, self.centre, self.radius)
+
+
+def _sphere(value: object) -> Sphere:
+    if isinstance(value, Sphere):
+        return value
+    if isinstance(value, (tuple, list)) and len(value) == 2:
+        return Sphere(*value)
+    raise ValueError(f"sphere must be a kin.obstacles.Sphere (or a (centre, radius) pair), got {value!r:.60}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,130 +116,345 @@ class ClearanceReport:
         End-effector clearance per sample.
     links : ndarray, shape (N, 4)
         Clearance of base column, upper arm, forearm and wrist per sample.
-    waypoints : ndarray, shape (4, 3)
-        Start, the two tangent points of the detour, goal.
+    waypoints : ndarray, shape (W, 3)
+        Start, the points where the path's pieces meet (the tangent points of a detour), goal.
     start, goal : float
         Clearance of the start and of the goal.
+
+    Examples
+    --------
+    >>> r = ClearanceReport(Sphere([0, 0, 0], 1.0), 2.0, 2.5, 3.0, [2.5, 3.0], [[3, 3, 3, 3]] * 2,
+    ...                     [[3, 0, 0], [4, 0, 0]], 2.0, 3.0)
+    >>> r.min_end, r.links.shape
+    (2.5, (2, 4))
     """
 
     sphere: Sphere
     required: float
     min_end: float
     min_link: float
-    end: np.ndarray
-    links: np.ndarray
-    waypoints: np.ndarray
+    end: NDArray[np.float64]
+    links: NDArray[np.float64]
+    waypoints: NDArray[np.float64]
     start: float
     goal: float
 
+    def __post_init__(self) -> None:
+        if not isinstance(self.sphere, Sphere):
+            raise ValueError(f"sphere must be a kin.obstacles.Sphere, got {self.sphere!r:.40}")
+        for name in ("required", "min_end", "min_link", "start", "goal"):
+            object.__setattr__(self, name, finite_scalar(getattr(self, name), name, unit="mm"))
+        end = finite_array(self.end, "end", ndim=(1,))
+        links = finite_array(self.links, "links", last=4, ndim=(2,))
+        if len(end) == 0 or len(links) != len(end):
+            raise ValueError(f"end and links must have the same number of samples (>= 1), got {len(end)} "
+                             f"and {len(links)}")
+        object.__setattr__(self, "end", end)
+        object.__setattr__(self, "links", links)
+        object.__setattr__(self, "waypoints", finite_array(self.waypoints, "waypoints", last=3, ndim=(2,)))
 
-def sphere_clearance(points, centre, radius):
+
+def sphere_clearance(points: ArrayLike, centre: ArrayLike, radius: float) -> NDArray[np.float64]:
     """Distance from points to the surface of a sphere (mm); negative inside.
 
     Parameters
     ----------
     points : array_like, shape (..., 3)
+        Positions (mm).
     centre : array_like, shape (3,)
+        Centre of the sphere (mm).
     radius : float
+        Its radius (mm), > 0.
+
+    Returns
+    -------
+    ndarray, shape (...)
+
+    Examples
+    --------
+    >>> sphere_clearance([[0, 0, 3], [0, 0, 0]], [0, 0, 0], 1.0).tolist()
+    [2.0, -1.0]
     """
-    return np.linalg.norm(np.asarray(points, float) - np.asarray(centre, float), axis=-1) - float(radius)
+    pts = finite_array(points, "points", last=3)
+    c = finite_array(centre, "centre", last=3, ndim=(1,))
+    return _distances(pts, c) - positive_scalar(radius, "radius", unit="mm")
 
 
-def link_clearance(arm, q, centre, radius):
+def link_clearance(arm: Lynxmotion, q: ArrayLike, centre: ArrayLike, radius: float) -> NDArray[np.float64]:
     """Clearance of every link segment of the arm from a sphere (mm), shape (N, 4).
 
-    The segments are base column, upper arm, forearm and wrist offset, each
-    the straight line between consecutive joint origins; the clearance is the
-    distance from the sphere's centre to the segment, minus the radius.
+    The segments are base column, upper arm, forearm and wrist offset, each the straight line between
+    consecutive joint origins; the clearance is the distance from the sphere's centre to the segment
+    (the nearest point, clamped to the segment), minus the radius.
+
+    Parameters
+    ----------
+    arm : kin.lynx.Lynxmotion
+    q : array_like, shape (5,) or (N, 5)
+        Joint angles (rad).
+    centre : array_like, shape (3,)
+        (mm)
+    radius : float
+        (mm), > 0.
+
+    Examples
+    --------
+    >>> link_clearance(Lynxmotion(L3=0.0), [0, 0, 0, 0, 0], [300, 0, 200], 50.0).round(3).tolist()
+    [[266.228, 50.0, 50.0, 266.228]]
     """
-    T = arm.transforms(np.atleast_2d(q))
+    if not isinstance(arm, Lynxmotion):
+        raise ValueError(f"arm must be a kin.lynx.Lynxmotion, got {arm!r:.40}")
+    qq = np.atleast_2d(finite_array(q, "q", last=5, ndim=(1, 2)))
+    c = finite_array(centre, "centre", last=3, ndim=(1,))
+    R = positive_scalar(radius, "radius", unit="mm")
+    T = np.asarray(arm.transforms(qq), dtype=float)
     pts = np.concatenate([np.zeros(T.shape[:1] + (1, 3)), T[:, [0, 2, 3, 4]][..., :3, 3]], axis=1)  # (N, 5, 3)
-    a, b = pts[:, :-1], pts[:, 1:]
-    ab = b - a
-    c = np.asarray(centre, float)
-    u = np.clip(np.einsum("nki,nki->nk", c - a, ab) / np.maximum(np.einsum("nki,nki->nk", ab, ab), 1e-300), 0, 1)
-    closest = a + u[..., None] * ab
-    return np.linalg.norm(closest - c, axis=-1) - float(radius)
+    a, ab = pts[:, :-1], np.diff(pts, axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        length2 = np.einsum("nki,nki->nk", ab, ab)
+        u = np.clip(np.einsum("nki,nki->nk", c - a, ab) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    if not np.all(np.isfinite(u)):
+        raise ValueError(f"centre {c.tolist()} mm is too far from the arm for floating point")
+    return _distances(a + u[..., None] * ab, c) - R
 
 
-def _detour(A, B, c, rho, normal):
-    """Shortest path from A to B around the ball (c, rho) in the half-plane through AB towards ``normal``.
+# ---------------------------------------------------------------------------------- the detour geometry
 
-    In the plane through A and B spanned by ``u = (B - A)/|B - A|`` and ``normal``
-    (orthogonal to u) the ball is a disc (c', rho'); the path is a tangent from
-    A, a clockwise arc round the disc (seen with u right and normal up), and a
-    tangent to B. Returns the three pieces' function of arc length and their lengths.
+class _Detour:
+    """The shortest path from A to B round a disc in one plane: tangent, clockwise arc, tangent.
+
+    In the plane through A spanned by ``u = (B - A)/|B - A|`` and ``n`` (orthogonal to u) the ball
+    (c, rho) is the disc (o, r); seen with u to the right and n up, the path leaves A along the tangent
+    to the disc at ``phiA``, follows the circle clockwise through ``sweep``, and leaves along the
+    tangent at ``phiB`` to B. Pieces of zero length (A or B on the circle) are dropped.
     """
+
+    def __init__(self, A5: NDArray[np.float64], B5: NDArray[np.float64], u: NDArray[np.float64],
+                 n: NDArray[np.float64], o: NDArray[np.float64], r: float, phiA: float, sweep: float) -> None:
+        self.A5, self.B5, self.u, self.n, self.o, self.r, self.phiA = A5, B5, u, n, o, r, phiA
+        Bp = np.array([(B5[:3] - A5[:3]) @ u, 0.0])
+        tA = o + r * np.array([math.cos(phiA), math.sin(phiA)])
+        tB = o + r * np.array([math.cos(phiA - sweep), math.sin(phiA - sweep)])
+        pieces = [("line", np.zeros(2), tA), ("arc", tA, tB), ("line", tB, Bp)]
+        lengths = [float(np.hypot(*tA)), r * sweep, float(np.hypot(*(Bp - tB)))]
+        kept = [(kind, a, b, ell) for (kind, a, b), ell in zip(pieces, lengths) if ell > MIN_LENGTH]
+        self.kinds = [k[0] for k in kept]
+        self.ends = [(k[1], k[2]) for k in kept]
+        self.lengths = np.array([k[3] for k in kept])
+        self.starts = np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]])
+        self.length = float(self.lengths.sum())
+        self.joints = np.cumsum(self.lengths)[:-1]
+        self.polynomial = "arc" not in self.kinds
+        # the arc starts after the tangent from A, if there is one
+        self.arc_start = float(self.starts[self.kinds.index("arc")]) if "arc" in self.kinds else 0.0
+        self.rates = (B5[3:] - A5[3:]) / self.length            # wrist angles per mm, linear along the path
+
+    def _plane(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
+        i = np.clip(np.searchsorted(self.joints, s, side="right"), 0, len(self.kinds) - 1)
+        out = np.empty((len(s), 2))
+        for j, kind in enumerate(self.kinds):  # three pieces at most, each evaluating its samples at once
+            mask = i == j
+            local = np.clip(s[mask] - self.starts[j], 0.0, self.lengths[j])
+            a, b = self.ends[j]
+            if kind == "line":
+                out[mask] = a + (local / self.lengths[j])[:, None] * (b - a)
+            else:
+                phi = self.phiA - local / self.r
+                out[mask] = self.o + self.r * np.column_stack([np.cos(phi), np.sin(phi)])
+        return out
+
+    def pose(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
+        s = np.clip(np.asarray(s, float), 0.0, self.length)
+        w = self._plane(s)
+        out = np.empty((len(s), 5))
+        out[:, :3] = self.A5[:3] + w[:, :1] * self.u + w[:, 1:] * self.n
+        out[:, 3:] = self.A5[3:] + s[:, None] * self.rates
+        out[s <= 0] = self.A5
+        out[s >= self.length] = self.B5
+        return out
+
+    def derivatives(self, s: NDArray[np.float64], piece: NDArray[np.intp]) -> NDArray[np.float64]:
+        r"""d^k pose / ds^k, k = 1..4: lines (b - a)/l, then zeros; arcs r (-1/r)^k (cos, sin)(phi + k pi/2)."""
+        s = np.atleast_1d(np.asarray(s, float))
+        out = np.zeros((len(s), 4, 5))
+        out[:, 0, 3:] = self.rates
+        for j, kind in enumerate(self.kinds):
+            mask = np.asarray(piece) == j
+            a, b = self.ends[j]
+            if kind == "line":
+                w = np.tile(((b - a) / self.lengths[j])[None, None, :], (int(mask.sum()), 1, 1))
+                w = np.concatenate([w, np.zeros((len(w), 3, 2))], axis=1)
+            else:
+                phi = self.phiA - np.clip(s[mask] - self.starts[j], 0.0, self.lengths[j]) / self.r
+                k = np.arange(1, 5)
+                angle = phi[:, None] + k[None, :] * np.pi / 2
+                scale = self.r * (-1.0 / self.r) ** k
+                w = scale[None, :, None] * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+            out[mask, :, :3] = w[..., :1] * self.u + w[..., 1:] * self.n
+        return out
+
+    def waypoints(self) -> NDArray[np.float64]:
+        """Start, the points where the pieces meet, goal (mm), shape (W, 3)."""
+        return np.vstack([self.A5[:3], self.pose(self.joints)[:, :3], self.B5[:3]])
+
+
+def _detours(A5: NDArray[np.float64], B5: NDArray[np.float64], c: NDArray[np.float64], rho: float,
+             normals: NDArray[np.float64]) -> list[_Detour]:
+    """The detours in the half-planes towards each of ``normals`` (K, 3), vectorised over the planes."""
+    A, B = A5[:3], B5[:3]
     u = (B - A) / np.linalg.norm(B - A)
-    n = normal - u * (normal @ u)
-    n /= np.linalg.norm(n)
-    h = (c - A) @ np.cross(u, n)                               # offset of the centre from the plane
-    if abs(h) >= rho:
-        return None
-    r2 = np.sqrt(rho**2 - h**2)
-    o = np.array([(c - A) @ u, (c - A) @ n])                  # disc centre in plane coordinates (A at origin)
-    a2, b2 = -o, np.array([(B - A) @ u, 0.0]) - o
-    dA, dB = np.hypot(*a2), np.hypot(*b2)
-    if dA < r2 - 1e-9 or dB < r2 - 1e-9:
-        return None
-    gA, gB = np.arccos(min(1.0, r2 / dA)), np.arccos(min(1.0, r2 / dB))
-    phiA, phiB = np.arctan2(a2[1], a2[0]) - gA, np.arctan2(b2[1], b2[0]) + gB
+    n = normals - np.outer(normals @ u, u)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    h = np.cross(u, n) @ (c - A)                              # offset of the centre from each plane
+    r = np.sqrt(np.maximum(rho**2 - h**2, 0.0))               # radius of the disc cut from the ball
+    o = np.column_stack([np.full(len(n), (c - A) @ u), n @ (c - A)])   # disc centre, A at the origin
+    a2 = -o
+    b2 = np.array([(B - A) @ u, 0.0]) - o
+    dA, dB = np.hypot(a2[:, 0], a2[:, 1]), np.hypot(b2[:, 0], b2[:, 1])
+    ok = (np.abs(h) < rho) & (dA >= r - GEOMETRY_TOL) & (dB >= r - GEOMETRY_TOL)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gA = np.arccos(np.minimum(1.0, r / np.where(ok, dA, 1.0)))
+        gB = np.arccos(np.minimum(1.0, r / np.where(ok, dB, 1.0)))
+    phiA = np.arctan2(a2[:, 1], a2[:, 0]) - gA
+    phiB = np.arctan2(b2[:, 1], b2[:, 0]) + gB
     sweep = np.mod(phiA - phiB, 2 * np.pi)                    # clockwise from phiA to phiB
-    tA = o + r2 * np.array([np.cos(phiA), np.sin(phiA)])
-    tB = o + r2 * np.array([np.cos(phiB), np.sin(phiB)])
-    lengths = np.array([np.hypot(*tA), r2 * sweep, np.hypot(*(np.array([(B - A) @ u, 0.0]) - tB))])
-
-    def point(s):
-        """Points at arc lengths s (N,) along the detour, shape (N, 3)."""
-        s1, s2 = lengths[0], lengths[0] + lengths[1]
-        w1 = np.clip(s / max(lengths[0], 1e-300), 0, 1)[:, None] * tA
-        ang = phiA - np.clip((s - s1) / r2, 0, sweep)
-        w2 = o + r2 * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-        Bp = np.array([(B - A) @ u, 0.0])
-        w3 = tB + np.clip((s - s2) / max(lengths[2], 1e-300), 0, 1)[:, None] * (Bp - tB)
-        w = np.where((s <= s1)[:, None], w1, np.where((s <= s2)[:, None], w2, w3))
-        return A + w[:, :1] * u + w[:, 1:] * n
-
-    return point, lengths
+    return [_Detour(A5, B5, u, n[i], o[i], float(r[i]), float(phiA[i]), float(sweep[i])) for i in np.flatnonzero(ok)]
 
 
-def avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, *, profile="constant", accel=None,
-                 dt=0.05, t0=0.0, q0=None, limits=True, directions=24):
-    """Move from ``start`` to ``goal`` keeping clear of a sphere along the whole path.
+def required_clearance(start: ArrayLike, goal: ArrayLike, sphere: Sphere, safe_distance: float) -> float:
+    """The clearance a plan from ``start`` to ``goal`` must keep: ``min(D, start's, goal's)`` (mm).
 
-    The required clearance (distance from the sphere's surface) is
-    ``min(D, clearance of start, clearance of goal)``: never below the safe
-    distance D, except where the path must leave or reach a keyframe that is
-    closer. If the straight segment keeps it, that segment is the plan;
-    otherwise the path is the shortest one round the inflated ball of radius
-    ``R + required`` in a plane through start and goal: tangent, arc,
-    tangent (the geodesic when the plane holds the centre). Planes through
-    the start-goal line are tried from the shortest path up (``directions``
-    of them) until the arm can follow one on a single IK branch, within the
-    ranges, with none of its links inside the sphere.
+    Warns (``UserWarning``) when the start or the goal itself lies inside the safe distance D.
+
+    Raises
+    ------
+    ValueError
+        When the start or the goal is inside the sphere.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     required_clearance([500, 250, 100], [500, 0, 100], Sphere([500, 125, 100], 50.0), 100.0)
+    75.0
+    """
+    A, B = (finite_array(v, name, ndim=(1,)) for v, name in ((start, "start"), (goal, "goal")))
+    for v, name in ((A, "start"), (B, "goal")):
+        if len(v) not in (3, 5):
+            raise ValueError(f"{name} must be a position (3,) or a pose (5,), got shape {v.shape}")
+    A, B = A[:3], B[:3]
+    ball = _sphere(sphere)
+    D = positive_scalar(safe_distance, "safe_distance", unit="mm", allow_zero=True)
+    cA, cB = float(ball.clearance(A)), float(ball.clearance(B))
+    for name, cl in (("start", cA), ("goal", cB)):
+        if cl < 0:
+            raise ValueError(f"no plan: the {name} is inside the obstacle ({-cl:.3f} mm below its surface)")
+        if cl < D:
+            warnings.warn(f"the {name} lies {cl:.1f} mm from the obstacle, inside the safe distance D = {D:g} mm; "
+                          f"the path keeps at least {min(D, cA, cB):.1f} mm", stacklevel=3)
+    return min(D, cA, cB)
+
+
+def detour_paths(start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: float, *,
+                 directions: int = DEFAULT_DIRECTIONS) -> list[PathGeometry]:
+    """Candidate paths from ``start`` to ``goal`` that keep ``clearance`` from the sphere, shortest first.
+
+    If the straight segment keeps it, that segment alone. Otherwise the shortest path round the
+    ball inflated to ``R + clearance`` in each of ``directions`` half-planes through the start-goal line
+    (tangent, arc, tangent; the geodesic when the plane holds the centre), sorted by length.
+
+    Parameters
+    ----------
+    start, goal : array_like, shape (5,)
+        Poses (mm, rad); the wrist angles are interpolated along the path.
+    sphere : Sphere
+    clearance : float
+        (mm), >= 0.
+    directions : int
+        Number of half-planes, 1 to :data:`MAX_DIRECTIONS`.
+
+    Examples
+    --------
+    >>> paths = detour_paths([500, 250, 100, 0, 0], [500, 0, 100, 0, 0], Sphere([500, 125, 100], 50.0), 75.0)
+    >>> round(paths[0].length, 3), round(125 * np.pi, 3)      # a half circle of radius R + 75 mm
+    (392.699, 392.699)
+    """
+    A5 = finite_array(start, "start", last=5, ndim=(1,))
+    B5 = finite_array(goal, "goal", last=5, ndim=(1,))
+    ball = _sphere(sphere)
+    need = positive_scalar(clearance, "clearance", unit="mm", allow_zero=True)
+    directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
+    A, B, c = A5[:3], B5[:3], ball.centre
+    L = float(np.linalg.norm(B - A))
+    if L <= MIN_LENGTH:
+        raise ValueError("start and goal are at the same position: there is nothing to plan")
+    rho = ball.radius + need
+    u = (B - A) / L
+    nearest = A + np.clip((c - A) @ u, 0.0, L) * u
+    if np.linalg.norm(nearest - c) >= rho - GEOMETRY_TOL:    # the straight segment already keeps clear
+        return [Line(A5, B5)]
+    towards = (c - A) - u * ((c - A) @ u)
+    e1 = -towards if np.linalg.norm(towards) > GEOMETRY_TOL else np.cross(u, [0.0, 0.0, 1.0])
+    if np.linalg.norm(e1) < GEOMETRY_TOL:                    # start-goal line along z and through the centre
+        e1 = np.cross(u, [1.0, 0.0, 0.0])
+    e1 = e1 / np.linalg.norm(e1)
+    e2 = np.cross(u, e1)
+    ang = 2 * np.pi * np.arange(directions) / directions
+    normals = np.cos(ang)[:, None] * e1 + np.sin(ang)[:, None] * e2
+    paths = _detours(A5, B5, c, rho, normals)
+    return sorted(paths, key=lambda path: path.length)
+
+
+@overload
+def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Sphere, safe_distance: float,
+                 timing: Timing | float, *, q0: ArrayLike | None = None, limits: bool = True,
+                 directions: int = DEFAULT_DIRECTIONS) -> Trajectory: ...
+
+
+@overload
+def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: ArrayLike, safe_distance: float,
+                 timing: float, speed: float, /, *, q0: ArrayLike | None = None, limits: bool = True,
+                 directions: int = DEFAULT_DIRECTIONS, **timing_keywords: Any) -> Trajectory: ...
+
+
+def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any, safe_distance: float,
+                 timing: Any = None, *legacy: Any, q0: ArrayLike | None = None, limits: bool = True,
+                 directions: int = DEFAULT_DIRECTIONS, **timing_keywords: Any) -> Trajectory:
+    """Move from ``start`` to ``goal`` keeping clear of a sphere along the whole path (Fig. 10, corrected).
+
+    The required clearance (distance from the sphere's surface) is ``min(D, clearance of start,
+    clearance of goal)`` (:func:`required_clearance`): never below the safe distance D, except where the
+    path must leave or reach a keyframe that is closer. If the straight segment keeps it, that segment
+    is the plan; otherwise the candidates of :func:`detour_paths` are tried from the shortest up until
+    the arm can follow one on a single IK branch, within the ranges, with none of its links inside the
+    sphere. The trajectory records its own :class:`ClearanceReport` (with the sphere).
 
     Parameters
     ----------
     arm : kin.lynx.Lynxmotion
     start, goal : array_like, shape (5,)
         Poses (mm, rad); the wrist angles are interpolated along the path.
-    centre : array_like, shape (3,)
-        Centre of the obstacle (mm).
-    radius, safe_distance : float
-        R and D (mm), R > 0, D >= 0.
-    speed : float
-        End-effector speed (mm/s).
-    profile, accel, dt, t0, q0, limits
-        As in :func:`straight_line`.
+    sphere : Sphere
+        The obstacle (centre and radius R, mm).
+    safe_distance : float
+        D (mm), >= 0.
+    timing : Timing or float
+        Speed profile and sampling (:class:`kin.trajectory.Timing`); a number is the speed (mm/s).
+    q0, limits
+        As in :func:`kin.trajectory.straight_line`.
     directions : int
-        Number of detour planes to try.
+        Number of detour planes to try, 1 to :data:`MAX_DIRECTIONS`.
+
+    The earlier form ``avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, profile=...,
+    accel=..., dt=..., t0=...)`` is still accepted.
 
     Returns
     -------
     Trajectory
-        With ``clearance``, a :class:`ClearanceReport` (the sphere, the required
-        clearance, the smallest clearance of the end effector and of the links
-        over every sample, the per-sample clearances and the waypoints).
+        With ``clearance``, a :class:`ClearanceReport`; ``continuity`` 1 for a detour with tangent lines
+        (the acceleration jumps where they meet the arc), ``math.inf`` for a single arc or line at
+        constant speed, 1 with the trapezoid.
 
     Warns
     -----
@@ -183,94 +468,61 @@ def avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, *, prof
 
     Examples
     --------
-    >>> from kin.lynx import Lynxmotion
     >>> with warnings.catch_warnings():
     ...     warnings.simplefilter("ignore")
     ...     plan = avoid_sphere(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0],
-    ...                         [500, 125, 100], 50.0, 100.0, speed=20.0)
-    >>> round(plan.clearance.required, 6), bool(plan.clearance.min_end >= 75.0 - 1e-9)
-    (75.0, True)
+    ...                         Sphere([500, 125, 100], 50.0), 100.0, Timing(20.0))
+    >>> round(plan.clearance.required, 6), bool(plan.clearance.min_end >= 75.0 - 1e-9), plan.continuity
+    (75.0, True, inf)
     """
-    A5, B5 = (finite_array(v, n, last=5, ndim=(1,)) for v, n in ((start, "start"), (goal, "goal")))
-    c = finite_array(centre, "centre", last=3, ndim=(1,))
-    R, D = float(finite_array(radius, "radius")), float(finite_array(safe_distance, "safe_distance"))
-    if R <= 0 or D < 0:
-        raise ValueError(f"radius must be > 0 and safe_distance >= 0 mm, got R = {R:g}, D = {D:g}")
-    accel = check_motion(speed, accel, profile, dt)
-    A, B = A5[:3], B5[:3]
-    if np.linalg.norm(B - A) <= 1e-9:
+    ball, D, timing = _arguments(sphere, safe_distance, timing, legacy, timing_keywords)
+    if not isinstance(arm, Lynxmotion):
+        raise ValueError(f"arm must be a kin.lynx.Lynxmotion, got {arm!r:.40}")
+    A5 = finite_array(start, "start", last=5, ndim=(1,))
+    B5 = finite_array(goal, "goal", last=5, ndim=(1,))
+    directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
+    if np.linalg.norm(B5[:3] - A5[:3]) <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
-    cA, cB = sphere_clearance(A, c, R), sphere_clearance(B, c, R)
-    for name, cl in (("start", cA), ("goal", cB)):
-        if cl < 0:
-            raise ValueError(f"no plan: the {name} is inside the obstacle ({-cl:.3f} mm below its surface)")
-        if cl < D:
-            warnings.warn(f"the {name} lies {cl:.1f} mm from the obstacle, inside the safe distance D = {D:g} mm; "
-                          f"the path keeps at least {min(D, cA, cB):.1f} mm", stacklevel=2)
-    need = min(D, cA, cB)
-    rho = R + need
-    u = (B - A) / np.linalg.norm(B - A)
-    s_line = np.clip((c - A) @ u, 0, np.linalg.norm(B - A))
-    candidates = []
-    if np.linalg.norm(A + s_line * u - c) >= rho - 1e-9:         # the straight segment already keeps clear
-        L = np.linalg.norm(B - A)
-        candidates.append(((lambda s: A + (s / L)[:, None] * (B - A)), np.array([L, 0.0, 0.0])))
-    else:
-        towards = (c - A) - u * ((c - A) @ u)
-        e1 = -towards if np.linalg.norm(towards) > 1e-9 else np.cross(u, [0.0, 0.0, 1.0])
-        if np.linalg.norm(e1) < 1e-9:
-            e1 = np.cross(u, [1.0, 0.0, 0.0])
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(u, e1)
-        for ang in 2 * np.pi * np.arange(directions) / directions:  # candidate planes, not samples
-            found = _detour(A, B, c, rho, np.cos(ang) * e1 + np.sin(ang) * e2)
-            if found is not None:
-                candidates.append(found)
-        candidates.sort(key=lambda cand: cand[1].sum())
+    need = required_clearance(A5, B5, ball, D)
     failures = []
-    for point, lengths in candidates:
-        total = lengths.sum()
-        T, fs, fsd, _ = speed_profile(total, float(speed), profile, float(accel))
-        t = sample_times(np.array([t0, t0 + T]), dt)
-        # sample the pieces' joints exactly as well, so the clearance check sees every corner
-        s = np.clip(np.unique(np.concatenate([fs(t - t0), np.cumsum(lengths)[:2]])), 0, total)
-        s = s[np.concatenate([[True], np.diff(s) > 1e-9 * total])]  # drop repeats (a piece of zero length)
-        t = t0 + _invert(fs, s, T)
-        pos = point(s)
-        frac = (s / total)[:, None]
-        poses = np.column_stack([pos, A5[3:] + frac * (B5[3:] - A5[3:])])
-        poses[-1, :3], poses[0, :3] = B, A
+    for path in detour_paths(A5, B5, ball, need, directions=directions):
         try:
-            q_start = q0 if q0 is not None else keyframe_joints(arm, A5[None], limits=limits)[0]
-            q = joint_path(arm, poses, t, q0=q_start, limits=limits, name="sphere avoidance")
+            traj = follow_path(arm, [path], timing, q0=q0, limits=limits, name="sphere avoidance")
         except Unreachable as exc:
             failures.append(str(exc))
             continue
-        links = link_clearance(arm, q, c, R)
+        links = link_clearance(arm, traj.q, ball.centre, ball.radius)
         if links.min() < 0:
             failures.append(f"a link passes {-links.min():.1f} mm inside the sphere")
             continue
-        p = arm.fk(q)[:, :3]
-        clearance = sphere_clearance(p, c, R)
-        dirn = np.gradient(pos, axis=0)
-        norm = np.linalg.norm(dirn, axis=1, keepdims=True)
-        report = ClearanceReport(sphere=Sphere(c.copy(), R), required=float(need), min_end=float(clearance.min()),
-                                 min_link=float(links.min()), end=clearance, links=links,
-                                 waypoints=np.vstack([A, point(np.cumsum(lengths)[:2]), B]), start=float(cA),
-                                 goal=float(cB))
-        qd = np.gradient(q, t, axis=0)
-        return Trajectory(t=t, q=q, qd=qd, qdd=np.gradient(qd, t, axis=0), p=p, keyframe_times=np.array([t0, t0 + T]),
-                          name="sphere avoidance", pd=dirn / np.where(norm > 0, norm, 1) * fsd(t - t0)[:, None],
-                          clearance=report, continuity=0 if profile == "constant" else 1)
+        end = ball.clearance(traj.p)
+        waypoints = path.waypoints() if isinstance(path, _Detour) else np.vstack([A5[:3], B5[:3]])
+        report = ClearanceReport(sphere=ball, required=need, min_end=float(end.min()), min_link=float(links.min()),
+                                 end=end, links=links, waypoints=waypoints, start=float(ball.clearance(A5[:3])),
+                                 goal=float(ball.clearance(B5[:3])))
+        return replace(traj, clearance=report)
     raise ValueError("no plan: none of the detours round the sphere can be followed by the arm ("
                      + "; ".join(sorted(set(failures))[:3]) + ")")
 
 
-def _invert(fs, s, T):
-    """Times tau in [0, T] with fs(tau) = s for a non-decreasing fs (vectorised bisection, 60 halvings)."""
-    lo, hi = np.zeros_like(s), np.full_like(s, T)
-    for _ in range(60):  # fixed number of halvings of the whole array
-        mid = 0.5 * (lo + hi)
-        below = fs(mid) < s
-        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-    return 0.5 * (lo + hi)
+def _arguments(sphere: Any, safe_distance: Any, timing: Any, legacy: tuple[Any, ...],
+               keywords: dict[str, Any]) -> tuple[Sphere, float, Timing]:
+    """The obstacle, D and the timing, from the call's arguments (either form)."""
+    if isinstance(sphere, Sphere) or (isinstance(sphere, (tuple, list)) and len(sphere) == 2 and not legacy):
+        if keywords:
+            raise ValueError(f"timing keywords {sorted(keywords)} are only for the earlier form; "
+                             f"give them in a Timing")
+        if timing is None:
+            raise ValueError("timing must be a kin.trajectory.Timing or a speed in mm/s, got None")
+        ball = _sphere(sphere)
+        return ball, positive_scalar(safe_distance, "safe_distance", unit="mm", allow_zero=True), (
+            timing if isinstance(timing, Timing) else Timing(timing))
+    # the earlier form: centre, radius, safe_distance, speed (positional or keyword), timing keywords
+    speed = legacy[0] if legacy else keywords.pop("speed", None)
+    unknown = set(keywords) - {"profile", "accel", "dt", "t0"}
+    if len(legacy) > 1 or unknown:
+        raise ValueError(f"avoid_sphere takes (arm, start, goal, sphere, safe_distance, timing); got extra "
+                         f"arguments {legacy[1:] if len(legacy) > 1 else sorted(unknown)}")
+    ball = Sphere(sphere, safe_distance)
+    D = positive_scalar(timing, "safe_distance", unit="mm", allow_zero=True)
+    return ball, D, Timing(speed, **keywords)

@@ -1,30 +1,63 @@
 r"""Piecewise polynomials in local time, the common currency of the trajectory generators.
 
-Segment ``k`` is :math:`p_k(\tau) = \sum_j c_{k,j} \tau^j` for :math:`0 \le \tau \le T_k`, starting at
-global time :math:`t_0 + T_0 + \dots + T_{k-1}`. Local time keeps the powers small (the report's
-global-time form, Eq. 49, grows as :math:`t^n`). :meth:`PiecewisePolynomial.to_ppoly` hands the
-same curve to :class:`scipy.interpolate.PPoly`, whose evaluation, derivatives and integrals agree.
+Two representations of a curve made of pieces:
+
+* :class:`PiecewisePolynomial`: segment ``k`` is :math:`p_k(\tau) = \sum_j c_{k,j} \tau^j` for
+  :math:`0 \le \tau \le T_k`, starting at global time :math:`t_0 + T_0 + \dots + T_{k-1}`. Local time
+  keeps the powers small (the report's global-time form, Eq. 49, grows as :math:`t^n`). It is exact:
+  values, derivatives, the jumps of derivatives at the boundaries, the integral of a squared derivative
+  (Eq. 48) and the largest absolute derivative all come from the coefficients.
+  :meth:`PiecewisePolynomial.to_ppoly` hands the same curve to :class:`scipy.interpolate.PPoly`.
+* :class:`PiecewiseChebyshev`: piece ``i`` is a Chebyshev series in :math:`x \in [-1, 1]` mapped onto
+  :math:`[b_i, b_{i+1}]`. :meth:`PiecewiseChebyshev.fit` builds it from any function that is smooth
+  (analytic) inside each piece, such as the joint angles that the inverse kinematics gives along a
+  straight line, to a stated tolerance; the series is then differentiated and integrated exactly, and a
+  second, independent fit checks every figure computed from it.
 
 Units: time in seconds; the values in whatever the coefficients carry (rad for joints, mm for positions).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.polynomial import chebyshev as cheb
 from numpy.typing import ArrayLike, NDArray
 
 from ._check import durations as _check_durations
-from ._check import finite_array, finite_scalar, integer
+from ._check import finite_array, finite_scalar, integer, positive_scalar
 
 if TYPE_CHECKING:  # pragma: no cover
     from scipy.interpolate import PPoly
 
-__all__ = ["PiecewisePolynomial", "falling_factorial"]
+__all__ = ["PiecewisePolynomial", "PiecewiseChebyshev", "falling_factorial", "TIME_SLACK", "JUMP_RTOL",
+           "FIT_TOL", "QUAD_RTOL", "MAX_NODES"]
 
 #: Slack on the time range (s): a time this far outside ``[t0, t0 + duration]`` is clamped, not refused.
 TIME_SLACK = 1e-9
+#: A derivative "jumps" at a boundary when its two one-sided values differ by more than this fraction of
+#: their size (rounding in the coefficients leaves about 1e-15; a real jump is far larger).
+JUMP_RTOL = 1e-10
+#: :meth:`PiecewiseChebyshev.fit` stops doubling the nodes when the last Chebyshev coefficients are below
+#: this fraction of the function's variation on the piece (or at the rounding level of its values).
+FIT_TOL = 1e-13
+#: Coefficients below this fraction of the variation are rounding noise and are dropped (chopped), so
+#: that differentiating the series does not amplify them.
+CHOP_TOL = 1e-14
+#: Relative tolerance of the figures computed from a Chebyshev fit (integrals of squared derivatives,
+#: largest derivatives), checked against a second fit on other nodes before returning.
+QUAD_RTOL = 1e-6
+#: Most Chebyshev nodes per piece; a function that needs more is not smooth enough there.
+MAX_NODES = 1024
+#: A piece whose series needs more terms than this is halved: differentiating a series of m terms
+#: amplifies its rounding by about m^2 per derivative, so short series keep the derivatives accurate.
+SPLIT_TERMS = 24
+#: Most halvings of one piece (so at most 2^6 = 64 sub-pieces).
+MAX_SPLITS = 6
+_FIRST_NODES = 16
 
 
 def falling_factorial(j: ArrayLike, r: int) -> NDArray[np.float64]:
@@ -49,11 +82,26 @@ def falling_factorial(j: ArrayLike, r: int) -> NDArray[np.float64]:
     >>> falling_factorial(np.arange(7), 4).tolist()
     [0.0, 0.0, 0.0, 0.0, 24.0, 120.0, 360.0]
     """
-    j = np.asarray(j)
-    out = np.ones(j.shape)
-    for i in range(r):  # r factors (r is a derivative order, a handful at most)
-        out = out * (j - i)
-    return np.where(j >= r, out, 0.0)
+    r = integer(r, "r", minimum=0)
+    jj = finite_array(j, "j")
+    if np.any(jj < 0) or np.any(jj != np.round(jj)):
+        raise ValueError(f"j must hold non-negative integer powers, got {jj.ravel()[:5].tolist()}")
+    out = np.ones(jj.shape)
+    for i in range(min(r, int(jj.max(initial=0)) + 1)):  # r factors; beyond max(j) every entry is 0 anyway
+        out = out * (jj - i)
+    return np.where(jj >= r, out, 0.0)
+
+
+def _scaled_by_duration(c: NDArray[np.float64], T: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``c[k, j, d] * T[k] ** j``: the coefficients in the unit variable ``s = tau / T`` (overflow-safe)."""
+    j = np.arange(c.shape[1])
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        b = c * (T[:, None] ** j[None, :])[:, :, None]
+    if np.all(np.isfinite(b)):
+        return b
+    with np.errstate(divide="ignore", over="ignore", under="ignore", invalid="ignore"):  # through logarithms
+        logs = np.log(np.abs(c)) + (j[None, :] * np.log(T)[:, None])[:, :, None]
+        return np.where(c == 0, 0.0, np.sign(c) * np.exp(logs))
 
 
 class PiecewisePolynomial:
@@ -91,7 +139,8 @@ class PiecewisePolynomial:
         self.coefficients = c
         self.durations = _check_durations(durations, c.shape[0])
         self.t0 = finite_scalar(t0, "t0", unit="s")
-        self.breaks = self.t0 + np.concatenate([[0.0], np.cumsum(self.durations)])
+        with np.errstate(over="ignore", invalid="ignore"):
+            self.breaks = self.t0 + np.concatenate([[0.0], np.cumsum(self.durations)])
         if not np.all(np.isfinite(self.breaks)) or np.any(np.diff(self.breaks) <= 0):
             raise ValueError(f"the segment boundaries t0 + cumulative durations are not increasing in floating point "
                              f"(t0 = {self.t0:g} s, durations from {self.durations.min():g} to "
@@ -113,25 +162,90 @@ class PiecewisePolynomial:
         return float(self.breaks[-1] - self.t0)
 
     def derivative_coefficients(self, nu: int) -> NDArray[np.float64]:
-        """Coefficients of the ``nu``-th derivative in local time, shape (M, max(n + 1 - nu, 0), D)."""
+        """Coefficients of the ``nu``-th derivative in local time, shape (M, max(n + 1 - nu, 0), D).
+
+        Examples
+        --------
+        >>> PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [1.0]).derivative_coefficients(1)[0, :, 0].tolist()
+        [2.0, 6.0]
+        """
         nu = integer(nu, "nu", minimum=0)
         c = self.coefficients
+        if nu > self.order:
+            return np.zeros((c.shape[0], 0, c.shape[2]))
         factor = falling_factorial(np.arange(c.shape[1]), nu)
-        return (c * factor[None, :, None])[:, nu:]
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = (c * factor[None, :, None])[:, nu:]
+        if not np.all(np.isfinite(out)):
+            raise ValueError(f"the coefficients of derivative nu = {nu} overflow floating point "
+                             f"(largest coefficient {np.abs(c).max():.3g}): rescale time or values")
+        return out
 
-    def segment_of(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    def segment_of(self, t: ArrayLike, *, name: str = "t") -> tuple[NDArray[np.intp], NDArray[np.float64]]:
         """Segment index and local time of global times ``t`` (s), each shape (N,).
 
         A time on a boundary belongs to the later segment, except the final time.
+
+        Examples
+        --------
+        >>> pp = PiecewisePolynomial([[[0.0]], [[1.0]]], [1.0, 2.0])
+        >>> k, tau = pp.segment_of([0.5, 1.0, 3.0])
+        >>> k.tolist(), tau.tolist()
+        ([0, 1, 1], [0.5, 0.0, 2.0])
         """
-        t = np.atleast_1d(finite_array(t, "t"))
+        t = np.atleast_1d(finite_array(t, name, ndim=(0, 1)))
         lo, hi = self.breaks[0], self.breaks[-1]
         outside = (t < lo - TIME_SLACK) | (t > hi + TIME_SLACK)
         if np.any(outside):
-            raise ValueError(f"time {t[outside][0]:g} s is outside the trajectory [{lo:g}, {hi:g}] s")
+            raise ValueError(f"{name} must lie within the trajectory [{lo:g}, {hi:g}] s, got {t[outside][0]:g} s")
         k = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.durations) - 1)
         tau = np.clip(t - self.breaks[k], 0.0, self.durations[k])
         return k, tau
+
+    def segment_values(self, k: ArrayLike, tau: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
+        """The ``nu``-th derivative of segment ``k`` at its local time ``tau``, shape (N, D).
+
+        Unlike :meth:`__call__`, this chooses the segment, so it gives the one-sided values at a
+        boundary: the end of segment ``k`` is ``segment_values(k, durations[k])``.
+
+        Parameters
+        ----------
+        k : array_like of int, shape (N,)
+            Segment indices.
+        tau : array_like, shape (N,)
+            Local times (s), within ``[0, durations[k]]``.
+        nu : int
+            Derivative order.
+
+        Examples
+        --------
+        >>> pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])   # up, then down
+        >>> pp.segment_values([0, 1], [1.0, 0.0], nu=1)[:, 0].tolist()             # slope either side of t = 1
+        [1.0, -1.0]
+        """
+        nu = integer(nu, "nu", minimum=0)
+        kk = np.atleast_1d(finite_array(k, "k", ndim=(0, 1)))
+        tt = np.atleast_1d(finite_array(tau, "tau", ndim=(0, 1)))
+        if kk.shape != tt.shape:
+            raise ValueError(f"k and tau must have the same shape, got {kk.shape} and {tt.shape}")
+        if np.any(kk != np.round(kk)) or np.any(kk < 0) or np.any(kk >= len(self.durations)):
+            raise ValueError(f"k must hold segment indices 0..{len(self.durations) - 1}, got {kk.tolist()[:5]}")
+        ki = kk.astype(np.intp)
+        if np.any(tt < -TIME_SLACK) or np.any(tt > self.durations[ki] + TIME_SLACK):
+            raise ValueError(f"tau must lie within each segment's duration, got {tt.tolist()[:5]} s")
+        return self._horner(self.derivative_coefficients(nu)[ki], np.clip(tt, 0.0, self.durations[ki]))
+
+    def _horner(self, c: NDArray[np.float64], tau: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Evaluate per-sample coefficients ``c`` (N, m, D) at ``tau`` (N,), refusing an overflow."""
+        if c.shape[1] == 0:
+            return np.zeros((len(tau), self.dimensions))
+        out = c[:, -1]
+        with np.errstate(over="ignore", invalid="ignore"):
+            for j in range(c.shape[1] - 2, -1, -1):              # Horner over the powers, not over samples
+                out = out * tau[:, None] + c[:, j]
+        if not np.all(np.isfinite(out)):
+            raise ValueError("the polynomial's values overflow floating point at these times: rescale time or values")
+        return out
 
     def __call__(self, t: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
         """Values (``nu = 0``) or ``nu``-th derivatives at global times ``t``.
@@ -146,22 +260,38 @@ class PiecewisePolynomial:
         Returns
         -------
         ndarray, shape (N, D)
+
+        Examples
+        --------
+        >>> PiecewisePolynomial([[[0.0], [2.0]]], [1.0])([0.25, 1.0])[:, 0].tolist()
+        [0.5, 2.0]
         """
         nu = integer(nu, "nu", minimum=0)
         k, tau = self.segment_of(t)
-        if nu > self.order:
-            return np.zeros((len(k), self.dimensions))
-        c = self.derivative_coefficients(nu)[k]              # (N, n + 1 - nu, D)
-        out = c[:, -1]
-        for j in range(c.shape[1] - 2, -1, -1):              # Horner over the powers, not over samples
-            out = out * tau[:, None] + c[:, j]
-        return out
+        return self._horner(self.derivative_coefficients(nu)[k], tau)
 
     def integral_of_squared(self, nu: int) -> float:
         r"""Exact :math:`\sum_k \int_0^{T_k} \lVert p_k^{(\nu)}(\tau) \rVert^2 d\tau`, summed over dimensions.
 
-        Only the segments' interiors count: a jump of a lower derivative at a boundary (which would
-        make the true integral infinite) is not seen here; see :meth:`jumps`.
+        Only the segments' interiors count: a jump of a lower derivative at a boundary (which makes
+        the true integral over the whole curve infinite) is not seen here; see :meth:`jumps` and
+        :meth:`continuity`. Each segment is integrated in its unit time :math:`s = \tau / T_k`, so
+        durations of 1e-50 or 1e50 s do not overflow on the way.
+
+        Parameters
+        ----------
+        nu : int
+            Derivative order (>= 0): 3 for the squared jerk, 4 for the snap of Eq. 48.
+
+        Returns
+        -------
+        float
+            In (units of the values)^2 / s^(2 nu - 1).
+
+        Raises
+        ------
+        ValueError
+            If the integral itself exceeds the floating-point range.
 
         Examples
         --------
@@ -173,19 +303,99 @@ class PiecewisePolynomial:
         m = c.shape[1]
         if m == 0:
             return 0.0
+        T = self.durations
+        b = _scaled_by_duration(c, T)                          # p^(nu)(s T) = sum_j b_j s^j
         p = np.arange(m)
-        powers = p[:, None] + p[None, :] + 1                   # int_0^T tau^(i+j) = T^(i+j+1) / (i+j+1)
-        H = self.durations[:, None, None] ** powers / powers   # (M, m, m)
-        return float(np.einsum("kid,kij,kjd->", c, H, c))
+        hilbert = 1.0 / (p[:, None] + p[None, :] + 1)          # int_0^1 s^(i+j) ds
+        with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+            per_segment = np.einsum("kid,ij,kjd->k", b, hilbert, b)
+            total = float(np.sum(per_segment * T))
+        if not math.isfinite(total):
+            raise ValueError(f"the integral of the squared derivative nu = {nu} exceeds the floating-point range "
+                             f"(durations up to {T.max():g} s): rescale time or values")
+        return total
 
     def jumps(self, nu: int) -> NDArray[np.float64]:
-        """Jump ``p_{k+1}^(nu)(0) - p_k^(nu)(T_k)`` of the nu-th derivative at each interior boundary, (M - 1, D)."""
+        """Jump ``p_{k+1}^(nu)(0) - p_k^(nu)(T_k)`` of the nu-th derivative at each interior boundary, (M - 1, D).
+
+        Examples
+        --------
+        >>> pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
+        >>> pp.jumps(0).tolist(), pp.jumps(1).tolist()
+        ([[0.0]], [[-2.0]])
+        """
+        left, right = self._one_sided(nu)
+        return right - left
+
+    def _one_sided(self, nu: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Left and right values of derivative ``nu`` at the interior boundaries, each (M - 1, D)."""
+        M = len(self.durations)
+        k = np.arange(M - 1)
+        left = self.segment_values(k, self.durations[:-1], nu) if M > 1 else np.zeros((0, self.dimensions))
+        right = self.derivative_coefficients(nu)[1:, 0] if self.order >= nu else np.zeros((M - 1, self.dimensions))
+        return left, right
+
+    def continuity(self, rtol: float = JUMP_RTOL) -> float:
+        r"""The highest derivative order that is continuous at every interior boundary.
+
+        0 means the first derivative (the velocity) jumps somewhere, 1 the second, and so on;
+        ``math.inf`` for a curve with no jump at all (a single segment, or segments that join
+        smoothly to every order). ``-1`` if the values themselves jump. A derivative jumps where
+        its two one-sided values differ by more than ``rtol`` times its largest size on the curve
+        (so that the rounding left in a derivative that is zero on both sides is not a jump).
+
+        The integral of the squared derivative :math:`\nu` over the whole curve is finite exactly
+        when the continuity is at least :math:`\nu - 1`.
+
+        Parameters
+        ----------
+        rtol : float
+            Relative size of a jump that counts (default :data:`JUMP_RTOL`).
+
+        Returns
+        -------
+        int or math.inf
+
+        Examples
+        --------
+        >>> PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0]).continuity()   # a corner
+        0
+        >>> PiecewisePolynomial([[[0.0], [1.0]]], [1.0]).continuity()
+        inf
+        """
+        rtol = positive_scalar(rtol, "rtol")
+        for nu in range(self.order + 1):   # derivatives above the order are zero on both sides
+            left, right = self._one_sided(nu)
+            bound = np.abs(_scaled_by_duration(self.derivative_coefficients(nu), self.durations)).sum(axis=1)
+            if np.any(np.abs(right - left) > rtol * float(bound.max())):   # |p^(nu)| <= sum_j |b_j| per segment
+                return nu - 1
+        return math.inf
+
+    def max_abs(self, nu: int = 1) -> NDArray[np.float64]:
+        """The largest absolute value of the ``nu``-th derivative over the whole curve, per dimension, (D,).
+
+        Exact: each segment's extremes are at its ends or at the real roots of the next derivative
+        (a loop over segments and dimensions, each a small polynomial, not over samples).
+
+        Examples
+        --------
+        >>> pp = PiecewisePolynomial([[[0.0], [0.0], [3.0], [-2.0]]], [1.0])   # 3 t^2 - 2 t^3
+        >>> pp.max_abs(1).tolist()                                            # 6 t - 6 t^2 peaks at t = 1/2
+        [1.5]
+        """
         c = self.derivative_coefficients(nu)
         if c.shape[1] == 0:
-            return np.zeros((len(self.durations) - 1, self.dimensions))
-        powers = self.durations[:-1, None] ** np.arange(c.shape[1])[None, :]   # (M - 1, m)
-        end = np.einsum("km,kmd->kd", powers, c[:-1])
-        return c[1:, 0] - end
+            return np.zeros(self.dimensions)
+        b = _scaled_by_duration(c, self.durations)            # in s = tau / T on [0, 1]
+        best = np.zeros(self.dimensions)
+        for k in range(b.shape[0]):
+            for d in range(b.shape[2]):
+                poly = np.polynomial.Polynomial(b[k, :, d])
+                crit = poly.deriv().roots() if b.shape[1] > 2 else np.array([])
+                re, im = np.real(crit), np.imag(crit)
+                real = re[(np.abs(im) <= 1e-9) & (re > 0) & (re < 1)]
+                best[d] = max(best[d], float(np.max(np.abs(poly(np.concatenate([[0.0, 1.0], real]))))))
+        return best
 
     def to_ppoly(self) -> PPoly:
         """The same curve as a :class:`scipy.interpolate.PPoly` (breakpoints ``breaks``, local powers).
@@ -204,4 +414,317 @@ class PiecewisePolynomial:
 
     def __repr__(self) -> str:
         return (f"PiecewisePolynomial({len(self.durations)} segments of order {self.order}, "
+                f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)")
+
+
+# --------------------------------------------------------------------------------------- Chebyshev pieces
+
+def _nodes(n: int) -> NDArray[np.float64]:
+    """Chebyshev points of the first kind in [-1, 1], ascending."""
+    return -np.cos(np.pi * (np.arange(n) + 0.5) / n)
+
+
+def _coefficients(values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Chebyshev coefficients (n, D) of the interpolant through values (n, D) at :func:`_nodes` (n)."""
+    n = len(values)
+    c = cheb.chebvander(_nodes(n), n - 1).T @ values * (2.0 / n)
+    c[0] /= 2
+    return c
+
+
+def _levels(c: NDArray[np.float64]) -> tuple[float, float]:
+    """The variation scale of a series (its largest non-constant coefficient) and its rounding floor."""
+    variation = float(np.abs(c[1:]).max(initial=0.0))
+    floor = 32 * np.finfo(float).eps * float(np.abs(c).max(initial=0.0))
+    return variation, floor
+
+
+def _chop(c: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drop the trailing coefficients that are rounding noise (below CHOP_TOL of the variation)."""
+    variation, floor = _levels(c)
+    keep = np.nonzero(np.abs(c).max(axis=1) > max(CHOP_TOL * variation, floor))[0]
+    return c[: (keep[-1] + 1 if len(keep) else 1)]
+
+
+class PiecewiseChebyshev:
+    r"""A curve made of Chebyshev series, one per piece, evaluated at global times.
+
+    On piece :math:`i`, :math:`f(t) = \sum_j c_{i,j} T_j(x)` with
+    :math:`x = 2 (t - b_i) / (b_{i+1} - b_i) - 1`. Build one with :meth:`fit`.
+
+    Parameters
+    ----------
+    coefficients : sequence of array_like, each shape (n_i, D)
+        The Chebyshev coefficients of each piece (any number of terms per piece).
+    breaks : array_like, shape (P + 1,)
+        Piece boundaries (s), increasing.
+
+    Attributes
+    ----------
+    coefficients : list of ndarray
+    breaks : ndarray, shape (P + 1,)
+    check : PiecewiseChebyshev or None
+        An independent fit of the same function (other nodes), set by :meth:`fit`: every figure
+        computed from this one is compared with it and refused beyond :data:`QUAD_RTOL`.
+
+    Examples
+    --------
+    >>> f = PiecewiseChebyshev([[[0.5], [0.5]]], [0.0, 2.0])     # (1 + x) / 2 = t / 2 on [0, 2]
+    >>> f([1.0, 2.0])[:, 0].tolist(), f([1.0], nu=1)[0, 0].item()
+    ([0.5, 1.0], 0.5)
+    """
+
+    def __init__(self, coefficients: Sequence[ArrayLike], breaks: ArrayLike) -> None:
+        b = finite_array(breaks, "breaks", ndim=(1,))
+        if len(b) < 2 or np.any(np.diff(b) <= 0):
+            raise ValueError(f"breaks must hold at least 2 increasing times, got {b.tolist()[:6]}")
+        if isinstance(coefficients, (str, bytes)) or not isinstance(coefficients, Sequence):
+            raise ValueError(f"coefficients must be a sequence of (n, D) arrays, one per piece, "
+                             f"got {type(coefficients).__name__}")
+        if len(coefficients) != len(b) - 1:
+            raise ValueError(f"coefficients must hold one array per piece: {len(coefficients)} for {len(b) - 1} pieces")
+        cs = [finite_array(c, f"coefficients[{i}]", ndim=(2,)) for i, c in enumerate(coefficients)]
+        if any(c.shape[0] == 0 for c in cs) or len({c.shape[1] for c in cs}) != 1 or cs[0].shape[1] == 0:
+            raise ValueError(f"coefficients must be non-empty arrays with the same number of dimensions, "
+                             f"got shapes {[c.shape for c in cs][:6]}")
+        self.coefficients = cs
+        self.breaks = b
+        self.check: PiecewiseChebyshev | None = None
+
+    @property
+    def dimensions(self) -> int:
+        """Number of dimensions D."""
+        return self.coefficients[0].shape[1]
+
+    @classmethod
+    def fit(cls, f: Callable[[NDArray[np.float64], int], ArrayLike], breaks: ArrayLike, *,
+            max_nodes: int = MAX_NODES) -> PiecewiseChebyshev:
+        """Fit ``f`` on each piece to rounding accuracy; attach an independent check fit.
+
+        On each piece the number of Chebyshev nodes doubles from 16 until the last coefficients
+        fall below :data:`FIT_TOL` of the function's variation there (or its rounding level); the
+        coefficients below :data:`CHOP_TOL` are then dropped, and a piece that still needs more than
+        :data:`SPLIT_TERMS` terms is halved (so the fit's breaks may be finer than ``breaks``). ``f``
+        must be smooth (analytic) inside every piece; it need not be at the breaks.
+
+        Parameters
+        ----------
+        f : callable
+            ``f(t, i)`` gives the values at times ``t`` (s, shape (N,), ascending, inside piece ``i``)
+            as an array of shape (N, D).
+        breaks : array_like, shape (P + 1,)
+            Piece boundaries (s).
+        max_nodes : int
+            Most nodes per piece (default :data:`MAX_NODES`).
+
+        Raises
+        ------
+        ValueError
+            If ``f`` returns non-finite values or the wrong shape, or a piece needs more than
+            ``max_nodes`` nodes (the function is not smooth there).
+
+        Examples
+        --------
+        >>> fit = PiecewiseChebyshev.fit(lambda t, i: np.sin(t)[:, None], [0.0, np.pi])
+        >>> round(fit.integral_of_squared(1), 12)                 # int_0^pi cos^2 = pi / 2
+        1.570796326795
+        """
+        if not callable(f):
+            raise ValueError(f"f must be a function f(t, piece) -> values of shape (N, D), got {f!r}")
+        b = finite_array(breaks, "breaks", ndim=(1,))
+        if len(b) < 2 or np.any(np.diff(b) <= 0):
+            raise ValueError(f"breaks must hold at least 2 increasing times, got {b.tolist()[:6]}")
+        max_nodes = integer(max_nodes, "max_nodes", minimum=_FIRST_NODES, maximum=MAX_NODES)
+        todo = [(float(b[i]), float(b[i + 1]), i, 0) for i in range(len(b) - 1)]
+        done: list[tuple[float, float, int, NDArray[np.float64]]] = []
+        while todo:   # the pieces (a handful), each halved while its series is long, each fitted at once
+            a, e, i, depth = todo.pop(0)
+            c = _chop(cls._fit_piece(f, a, e, i, max_nodes))
+            if len(c) > SPLIT_TERMS and depth < MAX_SPLITS:
+                mid = 0.5 * (a + e)
+                todo[:0] = [(a, mid, i, depth + 1), (mid, e, i, depth + 1)]
+            else:
+                done.append((a, e, i, c))
+        breaks_out = np.array([d[0] for d in done] + [done[-1][1]])
+        # the check: other nodes (about 1.5 times as many), so independent rounding
+        check = [_chop(_coefficients(cls._sample(f, a, e, i, len(c) + len(c) // 2 + 4))) for a, e, i, c in done]
+        out = cls([d[3] for d in done], breaks_out)
+        out.check = cls(check, breaks_out)
+        return out
+
+    @staticmethod
+    def _sample(f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int,
+                n: int) -> NDArray[np.float64]:
+        t = a + (b - a) * (_nodes(n) + 1) / 2
+        y = np.asarray(f(t, i), dtype=float)
+        if y.ndim != 2 or len(y) != n:
+            raise ValueError(f"f must return an array of shape (N, D) for N times, got shape {y.shape}")
+        if not np.all(np.isfinite(y)):
+            raise ValueError(f"f returned non-finite values on the piece [{a:g}, {b:g}] s")
+        return y
+
+    @classmethod
+    def _fit_piece(cls, f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int,
+                   max_nodes: int) -> NDArray[np.float64]:
+        n = _FIRST_NODES
+        while True:
+            c = _coefficients(cls._sample(f, a, b, i, n))
+            variation, floor = _levels(c)
+            tail = float(np.abs(c[-3:]).max())
+            if tail <= max(FIT_TOL * variation, floor):
+                return c
+            if 2 * n > max_nodes:
+                raise ValueError(f"the function is not resolved on the piece [{a:g}, {b:g}] s with {n} Chebyshev "
+                                 f"nodes (last coefficients {tail:.1e} of a variation of {variation:.1e}): it is not "
+                                 f"smooth there, e.g. it passes close to a singularity")
+            n *= 2
+
+    def _piece_of(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        t = np.atleast_1d(finite_array(t, "t", ndim=(0, 1)))
+        lo, hi = self.breaks[0], self.breaks[-1]
+        outside = (t < lo - TIME_SLACK) | (t > hi + TIME_SLACK)
+        if np.any(outside):
+            raise ValueError(f"t must lie within [{lo:g}, {hi:g}] s, got {t[outside][0]:g} s")
+        i = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.coefficients) - 1)
+        h = np.diff(self.breaks)[i]
+        x = np.clip(2 * (t - self.breaks[i]) / h - 1, -1.0, 1.0)
+        return i, x
+
+    def __call__(self, t: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
+        """Values or ``nu``-th derivatives (per s^nu) at times ``t`` (s), shape (N, D).
+
+        A time on a break belongs to the later piece, except the final time.
+
+        Examples
+        --------
+        >>> PiecewiseChebyshev([[[0.0], [1.0]]], [0.0, 2.0])([0.5], nu=1).tolist()    # x = t - 1
+        [[1.0]]
+        """
+        nu = integer(nu, "nu", minimum=0)
+        i, x = self._piece_of(t)
+        out = np.zeros((len(x), self.dimensions))
+        for p in np.unique(i):    # a loop over the pieces, each evaluating all of its times at once
+            h = self.breaks[p + 1] - self.breaks[p]
+            d = cheb.chebder(self.coefficients[p], nu, scl=2.0 / h, axis=0) if nu else self.coefficients[p]
+            if len(d):
+                out[i == p] = cheb.chebval(x[i == p], d).T
+        return out
+
+    def _integral(self, nu: int) -> tuple[float, float]:
+        """The integral of the squared ``nu``-th derivative, and its natural scale (for an absolute floor)."""
+        total, scale = 0.0, 0.0
+        for p, c in enumerate(self.coefficients):
+            h = self.breaks[p + 1] - self.breaks[p]
+            variation, _ = _levels(c)
+            with np.errstate(over="ignore", invalid="ignore"):
+                scale += h * (variation * (2.0 / h) ** nu) ** 2
+                d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
+                if len(d) == 0 or not np.any(d):
+                    continue
+                x, w = np.polynomial.legendre.leggauss(len(d) + 1)   # exact for the squared series
+                total += h / 2 * float(np.sum(w * np.sum(cheb.chebval(x, d) ** 2, axis=0)))
+        if not (math.isfinite(total) and math.isfinite(scale)):
+            raise ValueError(f"the integral of the squared derivative nu = {nu} exceeds the floating-point range")
+        return total, scale
+
+    def integral_of_squared(self, nu: int) -> float:
+        r""":math:`\int \lVert f^{(\nu)}(t) \rVert^2 dt` over the pieces' interiors, summed over dimensions.
+
+        Exact for the series; checked against :attr:`check` to :data:`QUAD_RTOL` relative (or
+        :data:`QUAD_RTOL` of its natural scale :math:`\sum_i h_i (S_i (2/h_i)^\nu)^2`, :math:`S_i`
+        the size of the variation on piece :math:`i`, when the integral is much smaller than that).
+
+        Raises
+        ------
+        ValueError
+            If the check fit disagrees beyond the tolerance.
+
+        Examples
+        --------
+        >>> fit = PiecewiseChebyshev.fit(lambda t, i: np.exp(t)[:, None], [0.0, 1.0])
+        >>> bool(abs(fit.integral_of_squared(2) / ((np.e**2 - 1) / 2) - 1) < 1e-10)
+        True
+        """
+        nu = integer(nu, "nu", minimum=0)
+        value, scale = self._integral(nu)
+        if self.check is not None:
+            other, _ = self.check._integral(nu)
+            if abs(value - other) > QUAD_RTOL * max(abs(value), scale):
+                raise ValueError(f"the integral of the squared derivative nu = {nu} did not reach the tolerance "
+                                 f"{QUAD_RTOL:g}: two fits give {value:.10g} and {other:.10g}")
+        return float(value)
+
+    def _max_abs(self, nu: int) -> tuple[NDArray[np.float64], float]:
+        best = np.zeros(self.dimensions)
+        scale = 0.0
+        for p, c in enumerate(self.coefficients):   # pieces x dimensions, each a small series
+            h = self.breaks[p + 1] - self.breaks[p]
+            scale = max(scale, _levels(c)[0] * (2.0 / h) ** nu)
+            d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
+            if len(d) == 0:
+                continue
+            for k in range(self.dimensions):
+                crit = cheb.chebroots(cheb.chebder(d[:, k])) if len(d) > 2 else np.array([])
+                re, im = np.real(crit), np.imag(crit)
+                x = np.concatenate([[-1.0, 1.0], re[(np.abs(im) <= 1e-9) & (np.abs(re) < 1)]])
+                best[k] = max(best[k], float(np.max(np.abs(cheb.chebval(x, d[:, k])))))
+        return best, scale
+
+    def max_abs(self, nu: int = 1) -> NDArray[np.float64]:
+        """The largest absolute ``nu``-th derivative over all pieces, per dimension, shape (D,).
+
+        At the ends of the pieces or at the real roots of the next derivative of each series;
+        checked against :attr:`check` to :data:`QUAD_RTOL` of the largest.
+
+        Examples
+        --------
+        >>> fit = PiecewiseChebyshev.fit(lambda t, i: np.sin(t)[:, None], [0.0, 3.0])
+        >>> round(float(fit.max_abs(0)[0]), 12)                    # sin peaks at pi / 2
+        1.0
+        """
+        nu = integer(nu, "nu", minimum=0)
+        value, scale = self._max_abs(nu)
+        if self.check is not None:
+            other, _ = self.check._max_abs(nu)
+            if np.max(np.abs(value - other)) > QUAD_RTOL * max(float(np.max(value)), scale):
+                raise ValueError(f"the largest derivative nu = {nu} did not reach the tolerance {QUAD_RTOL:g}: "
+                                 f"two fits give {value.max():.10g} and {other.max():.10g}")
+        return value
+
+    def integral_of_norm(self, nu: int = 1) -> float:
+        r""":math:`\int \lVert f^{(\nu)}(t) \rVert dt` (the arc length for ``nu = 1``), to :data:`QUAD_RTOL`.
+
+        Gauss-Legendre quadrature of the differentiated series on each piece, with the number of
+        points doubled until two rounds agree (the norm is smooth where the derivative is not zero,
+        and where it vanishes at a piece's end, as at a keyframe of a rest-to-rest motion).
+
+        Examples
+        --------
+        >>> circle = PiecewiseChebyshev.fit(lambda t, i: np.column_stack([np.cos(t), np.sin(t)]), [0.0, np.pi])
+        >>> bool(abs(circle.integral_of_norm(1) - np.pi) < 1e-9)
+        True
+        """
+        nu = integer(nu, "nu", minimum=0)
+        total = 0.0
+        for p, c in enumerate(self.coefficients):
+            h = self.breaks[p + 1] - self.breaks[p]
+            d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
+            if len(d) == 0:
+                continue
+            n, previous = 2 * len(d) + 8, None
+            while True:
+                x, w = np.polynomial.legendre.leggauss(n)
+                value = h / 2 * float(np.sum(w * np.linalg.norm(cheb.chebval(x, d), axis=0)))
+                if previous is not None and abs(value - previous) <= QUAD_RTOL * 1e-3 * max(abs(value), 1e-300):
+                    break
+                if n > MAX_NODES:
+                    raise ValueError(f"the integral of the norm did not reach the tolerance {QUAD_RTOL:g} on "
+                                     f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s")
+                previous, n = value, 2 * n
+            total += value
+        return float(total)
+
+    def __repr__(self) -> str:
+        terms = [len(c) for c in self.coefficients]
+        return (f"PiecewiseChebyshev({len(terms)} pieces of {min(terms)}..{max(terms)} terms, "
                 f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)")
