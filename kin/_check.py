@@ -245,3 +245,22 @@ def durations(value: Any, m: int, *, name: str = "durations") -> NDArray[np.floa
         k = int(np.argmax(T <= 0))
         raise ValueError(f"{name} must be positive: segment {k} has duration {T[k]:g} s")
     return T
+
+
+def option(value: Any, name: str, options: Sequence[str]) -> str:
+    """A string option: ``value`` must be one of the strings ``options`` (anything else is refused the same way).
+
+    Unlike :func:`choice`, an array or another non-string value is refused with the sentence, not compared.
+
+    Examples
+    --------
+    >>> option("cubic", "kind", ("cubic", "quintic"))
+    'cubic'
+    >>> option(np.zeros(3), "kind", ("cubic", "quintic"))
+    Traceback (most recent call last):
+    ...
+    ValueError: kind must be one of 'cubic', 'quintic'; got array([0., 0., 0.])
+    """
+    if not isinstance(value, str) or value not in options:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {_short(value)}")
+    return value

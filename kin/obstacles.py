@@ -389,6 +389,11 @@ def detour_paths(start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: f
     L = float(np.linalg.norm(B - A))
     if L <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
+    for name, point in (("start", A), ("goal", B)):
+        kept = float(ball.clearance(point))
+        if kept < need - GEOMETRY_TOL:
+            raise ValueError(f"clearance {need:g} mm is more than the {name} keeps ({kept:g} mm from the sphere): "
+                             f"no path from it can keep it (see required_clearance)")
     rho = ball.radius + need
     u = (B - A) / L
     nearest = A + np.clip((c - A) @ u, 0.0, L) * u
@@ -501,7 +506,8 @@ def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any
                                  end=end, links=links, waypoints=waypoints, start=float(ball.clearance(A5[:3])),
                                  goal=float(ball.clearance(B5[:3])))
         return replace(traj, clearance=report)
-    raise ValueError("no plan: none of the detours round the sphere can be followed by the arm ("
+    raise ValueError(f"no plan: none of the detours round the sphere (R = {ball.radius:g} mm, keeping {need:g} mm "
+                     f"with safe_distance D = {D:g} mm) can be followed by the arm ("
                      + "; ".join(sorted(set(failures))[:3]) + ")")
 
 

@@ -87,8 +87,11 @@ def falling_factorial(j: ArrayLike, r: int) -> NDArray[np.float64]:
     if np.any(jj < 0) or np.any(jj != np.round(jj)):
         raise ValueError(f"j must hold non-negative integer powers, got {jj.ravel()[:5].tolist()}")
     out = np.ones(jj.shape)
-    for i in range(min(r, int(jj.max(initial=0)) + 1)):  # r factors; beyond max(j) every entry is 0 anyway
-        out = out * (jj - i)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for i in range(min(r, int(jj.max(initial=0)) + 1)):  # r factors; beyond max(j) every entry is 0 anyway
+            out = out * (jj - i)
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"the falling factorial of j up to {jj.max():g} over r = {r} factors overflows floating point")
     return np.where(jj >= r, out, 0.0)
 
 
@@ -181,7 +184,7 @@ class PiecewisePolynomial:
                              f"(largest coefficient {np.abs(c).max():.3g}): rescale time or values")
         return out
 
-    def segment_of(self, t: ArrayLike, *, name: str = "t") -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+    def segment_of(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
         """Segment index and local time of global times ``t`` (s), each shape (N,).
 
         A time on a boundary belongs to the later segment, except the final time.
@@ -193,11 +196,11 @@ class PiecewisePolynomial:
         >>> k.tolist(), tau.tolist()
         ([0, 1, 1], [0.5, 0.0, 2.0])
         """
-        t = np.atleast_1d(finite_array(t, name, ndim=(0, 1)))
+        t = np.atleast_1d(finite_array(t, "t", ndim=(0, 1)))
         lo, hi = self.breaks[0], self.breaks[-1]
         outside = (t < lo - TIME_SLACK) | (t > hi + TIME_SLACK)
         if np.any(outside):
-            raise ValueError(f"{name} must lie within the trajectory [{lo:g}, {hi:g}] s, got {t[outside][0]:g} s")
+            raise ValueError(f"t must lie within the curve's time range [{lo:g}, {hi:g}] s, got {t[outside][0]:g} s")
         k = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.durations) - 1)
         tau = np.clip(t - self.breaks[k], 0.0, self.durations[k])
         return k, tau
@@ -454,7 +457,7 @@ class PiecewiseChebyshev:
 
     Parameters
     ----------
-    coefficients : sequence of array_like, each shape (n_i, D)
+    coefficients : sequence of array_like, each shape (n_i, D), or ndarray (P, n, D)
         The Chebyshev coefficients of each piece (any number of terms per piece).
     breaks : array_like, shape (P + 1,)
         Piece boundaries (s), increasing.
@@ -478,6 +481,8 @@ class PiecewiseChebyshev:
         b = finite_array(breaks, "breaks", ndim=(1,))
         if len(b) < 2 or np.any(np.diff(b) <= 0):
             raise ValueError(f"breaks must hold at least 2 increasing times, got {b.tolist()[:6]}")
+        if isinstance(coefficients, np.ndarray) and coefficients.ndim == 3:
+            coefficients = list(coefficients)
         if isinstance(coefficients, (str, bytes)) or not isinstance(coefficients, Sequence):
             raise ValueError(f"coefficients must be a sequence of (n, D) arrays, one per piece, "
                              f"got {type(coefficients).__name__}")

@@ -36,8 +36,8 @@ from typing import Literal, NamedTuple, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._check import choice, finite_array, finite_scalar, positive_scalar
 from ._check import durations as _durations
+from ._check import finite_array, finite_scalar, integer, option, positive_scalar
 from .errors import Unreachable
 from .lynx import Lynxmotion
 from .ppoly import JUMP_RTOL, PiecewiseChebyshev, PiecewisePolynomial
@@ -143,7 +143,7 @@ class Timing:
 
     def __post_init__(self) -> None:
         speed = positive_scalar(self.speed, "speed", unit="mm/s")
-        choice(self.profile, "profile", ("constant", "trapezoid"))
+        option(self.profile, "profile", ("constant", "trapezoid"))
         accel = speed / DEFAULT_RAMP_TIME if self.accel is None else positive_scalar(self.accel, "accel",
                                                                                        unit="mm/s^2")
         object.__setattr__(self, "speed", speed)
@@ -209,7 +209,7 @@ class SpeedProfile:
     def __post_init__(self) -> None:
         length = positive_scalar(self.length, "length", unit="mm")
         v = positive_scalar(self.speed, "speed", unit="mm/s")
-        choice(self.profile, "profile", ("constant", "trapezoid"))
+        option(self.profile, "profile", ("constant", "trapezoid"))
         a = v / DEFAULT_RAMP_TIME if self.accel is None else positive_scalar(self.accel, "accel", unit="mm/s^2")
         with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
             if self.profile == "constant":
@@ -233,22 +233,33 @@ class SpeedProfile:
         if not (all(math.isfinite(x) and x > 0 for x in T) and np.all(np.isfinite(coefficients))):
             raise ValueError(f"the speed profile is out of floating-point range: length {length:g} mm at "
                              f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives durations {T}")
-        for name, value in (("length", length), ("speed", v), ("accel", a), ("duration", float(sum(T))),
+        try:
+            law = PiecewisePolynomial(coefficients, T)
+        except ValueError:   # e.g. ramps of 1e-300 s beside a cruise of seconds: the corners coincide
+            raise ValueError(f"the speed profile cannot be represented in floating point: length {length:g} mm at "
+                             f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives pieces of {T} s") from None
+        for name, value in (("length", length), ("speed", v), ("accel", a), ("duration", float(law.duration)),
                             ("peak_speed", peak), ("ramp_time", ramp)):
             object.__setattr__(self, name, value)
-        object.__setattr__(self, "law", PiecewisePolynomial(coefficients, T))
+        object.__setattr__(self, "law", law)
+
+    def _tau(self, tau: ArrayLike) -> NDArray[np.float64]:
+        t = np.atleast_1d(finite_array(tau, "tau", ndim=(0, 1)))
+        if np.any(t < 0) or np.any(t > self.duration):
+            raise ValueError(f"tau must lie within the leg's duration [0, {self.duration:g}] s, got {t.tolist()[:5]}")
+        return t
 
     def s(self, tau: ArrayLike) -> NDArray[np.float64]:
         """Arc length (mm) at local times ``tau`` (s), shape (N,)."""
-        return self.law(tau)[:, 0]
+        return self.law(self._tau(tau))[:, 0]
 
     def sd(self, tau: ArrayLike) -> NDArray[np.float64]:
         """Speed (mm/s) at local times ``tau`` (s), shape (N,)."""
-        return self.law(tau, 1)[:, 0]
+        return self.law(self._tau(tau), 1)[:, 0]
 
     def sdd(self, tau: ArrayLike) -> NDArray[np.float64]:
         """Tangential acceleration (mm/s^2) at local times ``tau`` (s), shape (N,)."""
-        return self.law(tau, 2)[:, 0]
+        return self.law(self._tau(tau), 2)[:, 0]
 
     def time_at(self, s: ArrayLike) -> NDArray[np.float64]:
         r"""The inverse of :meth:`s`: local times (s) at which arc lengths ``s`` (mm) are reached, shape (N,).
@@ -358,15 +369,18 @@ class Line:
         self.joints = np.empty(0)
 
     def pose(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Poses at arc lengths ``s`` (mm), shape (N, 5)."""
-        s = np.clip(np.asarray(s, float), 0.0, self.length)
+        """Poses at arc lengths ``s`` (mm, clamped to the segment), shape (N, 5)."""
+        s = np.clip(np.atleast_1d(finite_array(s, "s", ndim=(0, 1))), 0.0, self.length)
         out = self.start + s[:, None] * self.direction
         out[s >= self.length] = self.end
         return out
 
     def derivatives(self, s: NDArray[np.float64], piece: NDArray[np.intp]) -> NDArray[np.float64]:
-        """``d^k pose / ds^k``, k = 1..4: the direction, then zeros, shape (N, 4, 5)."""
-        out = np.zeros((len(np.atleast_1d(s)), 4, 5))
+        """``d^k pose / ds^k``, k = 1..4: the direction, then zeros, shape (N, 4, 5) (a line has one piece, 0)."""
+        s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
+        if np.any(np.asarray(piece) != 0) or np.shape(piece) not in ((), s.shape):
+            raise ValueError(f"piece must be 0 (a line has one piece) for each s, got {piece!r:.40}")
+        out = np.zeros((len(s), 4, 5))
         out[:, 0] = self.direction
         return out
 
@@ -583,7 +597,8 @@ class _PathMotion:
 
 # ------------------------------------------------------------------------------------------ the container
 
-class TrajectorySummary(NamedTuple):
+@dataclass(frozen=True)
+class TrajectorySummary:
     """The comparison figures of one trajectory (:meth:`Trajectory.summary`), all exact or to tolerance.
 
     Attributes
@@ -598,8 +613,13 @@ class TrajectorySummary(NamedTuple):
     squared_jerk : float
         Integral of the squared joint jerk, summed over the joints (rad^2/s^5); ``math.inf`` when a
         lower derivative jumps.
-    continuity : float
+    continuity : int or math.inf
         The continuity class (see :attr:`Trajectory.continuity`).
+
+    Examples
+    --------
+    >>> TrajectorySummary("line", 2.0, 100.0, 0.3, math.inf, 0).why_infinite.split(",")[0]
+    'the velocity jumps (continuity C^0)'
     """
 
     name: str
@@ -609,6 +629,17 @@ class TrajectorySummary(NamedTuple):
     squared_jerk: float
     continuity: float
 
+    def __post_init__(self) -> None:
+        _text(self.name, "name")
+        for field_name in ("duration", "path_length", "peak_joint_speed"):
+            object.__setattr__(self, field_name, positive_scalar(getattr(self, field_name), field_name,
+                                                                 allow_zero=True))
+        jerk = self.squared_jerk
+        if not (isinstance(jerk, (int, float, np.floating)) and jerk == math.inf):
+            jerk = positive_scalar(jerk, "squared_jerk", allow_zero=True)
+        object.__setattr__(self, "squared_jerk", float(jerk))
+        object.__setattr__(self, "continuity", _continuity_class(self.continuity))
+
     @property
     def why_infinite(self) -> str:
         """Why the squared jerk is infinite (empty when it is finite)."""
@@ -616,6 +647,16 @@ class TrajectorySummary(NamedTuple):
 
 
 _DERIVATIVES = ("position", "velocity", "acceleration", "jerk", "snap")
+
+
+def _continuity_class(value: object) -> float:
+    """An integer >= -1, or math.inf (the continuity class)."""
+    if isinstance(value, (float, np.floating)) and value == math.inf:
+        return math.inf
+    c = finite_scalar(value, "continuity")
+    if c < -1 or c != int(c):
+        raise ValueError(f"continuity must be an integer >= -1 or math.inf, got {value!r:.40}")
+    return int(c)
 
 
 def _why_infinite(continuity: float, nu: int) -> str:
@@ -644,7 +685,7 @@ class Trajectory:
     p : ndarray, shape (N, 3)
         End-effector positions from the FK of ``q`` (mm).
     keyframe_times : ndarray, shape (K,)
-        Times at which the keyframes are reached (s), within ``[t[0], t[-1]]``.
+        Times at which the keyframes are reached (s), non-decreasing (samples, unless ``times`` chose others).
     name : str
     pd : ndarray, shape (N, 3), optional
         End-effector velocity (mm/s).
@@ -696,8 +737,8 @@ class Trajectory:
             if len(self.pd) != n:
                 raise ValueError(f"pd must have one row per time: {len(self.pd)} rows for {n} times")
         self.keyframe_times = finite_array(self.keyframe_times, "keyframe_times", ndim=(1,))
-        if np.any(self.keyframe_times < self.t[0]) or np.any(self.keyframe_times > self.t[-1]):
-            raise ValueError(f"keyframe_times must lie within [{self.t[0]:g}, {self.t[-1]:g}] s")
+        if np.any(np.diff(self.keyframe_times) < 0):
+            raise ValueError(f"keyframe_times must be non-decreasing, got {self.keyframe_times.tolist()[:6]}")
         _text(self.name, "name")
         if self.spline is not None and not isinstance(self.spline, PiecewisePolynomial):
             raise ValueError(f"spline must be a kin.ppoly.PiecewisePolynomial or None, got {self.spline!r:.40}")
@@ -708,11 +749,7 @@ class Trajectory:
         if self.continuity is None and self.motion is not None:
             self.continuity = self.motion.continuity
         if self.continuity is not None:
-            c = finite_scalar(self.continuity, "continuity") if not (
-                isinstance(self.continuity, (int, float)) and self.continuity == math.inf) else math.inf
-            if c != math.inf and (c < -1 or c != int(c)):
-                raise ValueError(f"continuity must be an integer >= -1 or math.inf, got {self.continuity!r}")
-            self.continuity = int(c) if c != math.inf else math.inf
+            self.continuity = _continuity_class(self.continuity)
 
     @property
     def duration(self) -> float:
@@ -798,10 +835,8 @@ class Trajectory:
         >>> round(quintic.integral_of_squared(3), 6), quintic.integral_of_squared(4)
         (90.421138, inf)
         """
-        from ._check import integer
-
         nu = integer(nu, "nu", minimum=0)
-        choice(space, "space", ("joint", "task"))
+        option(space, "space", ("joint", "task"))
         if self.motion is None:
             raise ValueError("this Trajectory was built from samples only (motion is None): its integrals need "
                              "the exact motion its generator records")
@@ -835,8 +870,10 @@ class Trajectory:
         >>> round(s.duration, 4), s.squared_jerk, s.why_infinite.split(",")[0]
         (19.6803, inf, 'the velocity jumps (continuity C^0)')
         """
+        if self.continuity is None:
+            raise ValueError("this Trajectory has no continuity class (built from samples only): no summary")
         return TrajectorySummary(self.name, self.duration, self.path_length(), self.peak_joint_speed(),
-                                 self.squared_jerk(), math.nan if self.continuity is None else self.continuity)
+                                 self.squared_jerk(), self.continuity)
 
     def at(self, time: float) -> int:
         """Index of the sample nearest to ``time`` (s), for scrubbing; a time outside gives the nearest end.
@@ -938,8 +975,8 @@ def keyframe_joints(arm: Lynxmotion, keyframes: ArrayLike, *, limits: bool = Tru
     arm = _arm(arm)
     P = _keyframe_array(keyframes, "keyframes")
     limits = _flag(limits, "limits")
-    choice(elbow, "elbow", ("up", "down"))
-    choice(shoulder, "shoulder", ("front", "back"))
+    option(elbow, "elbow", ("up", "down"))
+    option(shoulder, "shoulder", ("front", "back"))
     far = _beyond_reach(arm, P)
     if far < len(P):
         x, y, z = P[far, :3]
@@ -1065,7 +1102,7 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
     [-0.01405, 0.04215, 0.0, -0.37174]
     """
     arm = _arm(arm)
-    choice(kind, "kind", ("cubic", "quintic"))
+    option(kind, "kind", ("cubic", "quintic"))
     Q = _keyframe_array(q_keyframes, "q_keyframes", at_least=2)
     if np.abs(Q).max() > MAX_JOINT_ANGLE:
         raise ValueError(f"q_keyframes must hold angles below {MAX_JOINT_ANGLE:g} rad in size, got "
@@ -1221,11 +1258,12 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     legs, t_start = [], timing.t0
     for g in geometries:
         law = timing.law(g.length)
+        if not (math.isfinite(t_start + law.duration) and t_start + law.duration > t_start):
+            raise ValueError(f"at speed {timing.speed:g} mm/s a leg of {g.length:g} mm lasts {law.duration:.3g} s, "
+                             f"which does not advance the clock from t0 = {timing.t0:g} s in floating point")
         legs.append(_Leg(g, law, t_start))
         t_start = t_start + law.duration
     motion = _PathMotion(arm, legs)
-    if not math.isfinite(t_start) or t_start <= timing.t0:
-        raise ValueError(f"the motion's end time overflows or does not advance from t0 = {timing.t0:g} s")
     try:
         t = sample_times(motion.breaks, timing.dt)
     except ValueError as exc:

@@ -1,9 +1,8 @@
-"""Bad-input entries for the shared pieces: the angle wrap and the piecewise polynomial."""
+"""Bad-input entries for the shared pieces: the angle wrap (the piecewise polynomial is in bad_inputs_trajectory)."""
 
 import numpy as np
 
 from kin import wrap
-from kin.ppoly import PiecewisePolynomial
 
 from .badinput import Entry
 
@@ -12,7 +11,4 @@ ENTRIES = [
     Entry("wrap", lambda angle: wrap(angle), {"angle": [0.1, 4.0]},
           allowed={"angle": {"wrong shape", "3-D", "nan", "nan array"}},
           check=lambda r: bool(np.all(np.isnan(r) | ((r > -np.pi) & (r <= np.pi))))),
-    Entry("PiecewisePolynomial", lambda coefficients, durations, t0: PiecewisePolynomial(coefficients, durations, t0),
-          {"coefficients": [[[0.0], [1.0]]], "durations": [1.0], "t0": 0.0},
-          names={"coefficients": ("durations",)}),
 ]
