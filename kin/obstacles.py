@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._check import finite_array, finite_scalar, integer, positive_scalar
 from .errors import Unreachable
 from .lynx import Lynxmotion
-from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path
+from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path, keyframe_joints
 
 __all__ = ["Sphere", "ClearanceReport", "sphere_clearance", "link_clearance", "required_clearance",
            "detour_paths", "avoid_sphere", "DEFAULT_DIRECTIONS", "MAX_DIRECTIONS"]
@@ -90,6 +90,12 @@ class Sphere:
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Distance from points (..., 3) to the surface (mm); negative inside. See :func:`sphere_clearance`."""
         return sphere_clearance(points, self.centre, self.radius)
+
+
+def _flag(value: object, name: str) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r:.40}")
+    return bool(value)
 
 
 def _sphere(value: object) -> Sphere:
@@ -488,6 +494,7 @@ def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any
     directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
     if np.linalg.norm(B5[:3] - A5[:3]) <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
+    keyframe_joints(arm, np.vstack([A5, B5]), limits=_flag(limits, "limits"))   # name an end out of reach first
     need = required_clearance(A5, B5, ball, D)
     failures = []
     for path in detour_paths(A5, B5, ball, need, directions=directions):

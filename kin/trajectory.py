@@ -1187,9 +1187,9 @@ def joint_path(arm: Lynxmotion, poses: ArrayLike, t: ArrayLike, *, q0: ArrayLike
         bad |= ~np.where(bad, True, arm.within_limits(np.nan_to_num(q)))
     if bad.any():
         i = int(np.argmax(bad))
-        x, y, z = poses[i, :3]
+        point = ", ".join(f"{v:.1f}" if abs(v) < 1e6 else f"{v:.6g}" for v in poses[i, :3])
         why = "cannot be reached" if np.isnan(q[i, 0]) else "is only reachable outside the joint ranges"
-        raise Unreachable(f"{name}: the point ({x:.1f}, {y:.1f}, {z:.1f}) mm at t = {t[i]:.3f} s {why}")
+        raise Unreachable(f"{name}: the point ({point}) mm at t = {t[i]:.3f} s {why}")
     return q
 
 

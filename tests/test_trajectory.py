@@ -1,22 +1,69 @@
-"""Trajectories between keyframes (section 1.5): free motion, straight line, sphere avoidance."""
+"""Trajectories between keyframes (section 1.5): free motion, straight lines, speed profiles, exact figures."""
 
-import warnings
+import copy
+import math
+import time
 
 import numpy as np
 import pytest
+import sympy as sp
+from scipy.integrate import quad
 
+import kin.trajectory as trajectory
 from kin import Unreachable
 from kin.lynx import Lynxmotion
-from kin.obstacles import avoid_sphere, link_clearance, sphere_clearance
-from kin.ppoly import PiecewisePolynomial
 from kin.report import TABLE2
-from kin.trajectory import free_motion, keyframe_joints, straight_line
+from kin.trajectory import (
+    Line,
+    SpeedProfile,
+    Timing,
+    Trajectory,
+    TrajectorySummary,
+    comparison_table,
+    follow_path,
+    free_motion,
+    joint_path,
+    keyframe_joints,
+    sample_times,
+    speed_profile,
+    straight_line,
+)
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def arm():
     return Lynxmotion(L3=0.0)
 
+
+@pytest.fixture(scope="module")
+def q_keys(arm):
+    return keyframe_joints(arm, TABLE2)
+
+
+def lengths_of(P):
+    return np.linalg.norm(np.diff(np.asarray(P)[:, :3], axis=0), axis=1)
+
+
+# ----------------------------------------------------------------------------------- an independent reference
+
+def reference_ik(A, B, T, d1=100.0, L1=300.0, L2=300.0):
+    """theta1..4(t) along the line A -> B in T seconds, in closed form with sympy (L3 = 0, psi = 0, elbow up)."""
+    t = sp.Symbol("t", real=True)
+    x, y, z = (sp.Float(A[i]) + sp.Float(B[i] - A[i]) * t / sp.Float(T) for i in range(3))
+    r, h = sp.sqrt(x**2 + y**2), z - d1
+    c3 = (r**2 + h**2 - L1**2 - L2**2) / (2 * L1 * L2)
+    th3 = -sp.acos(c3)
+    th2 = sp.atan2(h, r) + sp.atan2(L2 * sp.sqrt(1 - c3**2), L1 + L2 * c3)
+    return t, [sp.atan2(y, x), th2, th3, -th2 - th3]
+
+
+def reference_integral(A, B, T, nu):
+    t, thetas = reference_ik(A, B, T)
+    return sum(quad(sp.lambdify(t, sp.diff(e, t, nu) ** 2, "math"), 0, T, epsabs=0, epsrel=1e-13, limit=200)[0]
+               for e in thetas)
+
+
+# ----------------------------------------------------------------------------------- free motion
 
 @pytest.mark.parametrize("kind", ["cubic", "quintic"])
 def test_free_motion_boundary_conditions(kind, rng):
@@ -34,6 +81,7 @@ def test_free_motion_boundary_conditions(kind, rng):
                 np.testing.assert_allclose(spline(end, 2), 0.0, atol=1e-12)
         np.testing.assert_allclose(traj.t[[0, -1]], b[[0, -1]], atol=0)
         assert set(np.round(b, 12)) <= set(np.round(traj.t, 12))
+        assert traj.continuity == (1 if kind == "cubic" else 2) if len(Q) > 2 else traj.continuity == math.inf
 
 
 def test_report_first_segment_coefficients(arm):
@@ -48,26 +96,179 @@ def test_free_motion_start_equal_to_goal_and_offset_times(arm):
     np.testing.assert_allclose(traj.q, np.repeat(q, 7, axis=0))
     np.testing.assert_array_equal(traj.qd, 0.0)
     assert traj.t[0] == 10.0 and traj.duration == 3.0
+    assert traj.squared_jerk() == 0.0 and traj.continuity == math.inf
 
 
-def test_piecewise_polynomial_outside_and_integral():
-    pp = PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [2.0])   # 1 + 2 t + 3 t^2 on [0, 2]
-    with pytest.raises(ValueError, match="outside the trajectory"):
-        pp([2.5])
-    # int_0^2 (2 + 6t)^2 dt = 4*2 + 24*2 + 36*8/3 = 152
-    assert np.isclose(pp.integral_of_squared(1), 152.0)
+def test_free_motion_samples_the_spline(arm, q_keys):
+    traj = free_motion(arm, q_keys, [1.0, 2.0, 1.5, 3.0], kind="quintic", dt=0.05)
+    for nu, field in enumerate(("q", "qd", "qdd")):
+        np.testing.assert_array_equal(getattr(traj, field), traj.spline(traj.t, nu))
+    np.testing.assert_allclose(traj.p, arm.fk(traj.q)[:, :3], atol=1e-9)
+    # the end-effector velocity against central differences of the FK of the spline
+    h = 1e-6
+    inner = traj.t[1:-1]
+    fd = (arm.fk(traj.spline(inner + h))[:, :3] - arm.fk(traj.spline(inner - h))[:, :3]) / (2 * h)
+    np.testing.assert_allclose(traj.pd[1:-1], fd, atol=1e-5)
+    np.testing.assert_allclose(traj.pd[[0, -1]], 0.0, atol=1e-8)          # at rest at the ends (to 1e-11 of 300 mm/s)
 
+
+def test_free_motion_exact_squared_jerk(arm, q_keys):
+    Q, T = q_keys[:2], 2.5
+    delta2 = float(np.sum(np.diff(Q, axis=0) ** 2))
+    cubic = free_motion(arm, Q, T)
+    quintic = free_motion(arm, Q, T, kind="quintic")
+    assert cubic.squared_jerk() == pytest.approx(144 * delta2 / T**5, rel=1e-13)     # jerk -12 delta / T^3
+    assert quintic.squared_jerk() == pytest.approx(720 * delta2 / T**5, rel=1e-13)   # the minimum-jerk 720
+    assert quintic.integral_of_squared(4) == pytest.approx(43200 * delta2 / T**7, rel=1e-12)
+    assert quintic.integral_of_squared(2) == pytest.approx(120 / 7 * delta2 / T**3, rel=1e-13)
+    # through the interior keyframes the cubic's acceleration jumps: its jerk has impulses
+    assert free_motion(arm, q_keys).squared_jerk() == math.inf
+    assert free_motion(arm, q_keys).integral_of_squared(2) < math.inf
+    assert free_motion(arm, q_keys, kind="quintic").integral_of_squared(4) == math.inf
+
+
+def test_free_motion_figures_do_not_depend_on_dt(arm, q_keys):
+    figures = []
+    for dt in (0.1, 0.01, 0.001):
+        quintic, cubic = free_motion(arm, q_keys, kind="quintic", dt=dt), free_motion(arm, q_keys, dt=dt)
+        figures.append((quintic.squared_jerk(), quintic.integral_of_squared(3, "task"), cubic.integral_of_squared(2),
+                        cubic.peak_joint_speed(), cubic.path_length()))
+    np.testing.assert_allclose(figures[1:], [figures[0]] * 2, rtol=1e-9)
+    # the samples' finite differences grow without bound instead (the report's kind of figure)
+    cubic = [free_motion(arm, q_keys, dt=dt) for dt in (0.01, 0.001)]
+    fd = [np.trapezoid(np.sum(np.gradient(c.qdd, c.t, axis=0) ** 2, axis=1), c.t) for c in cubic]
+    assert fd[1] > 5 * fd[0]
+
+
+def test_free_motion_task_space_is_checked_against_the_exact_joint_space(arm, q_keys):
+    # in task space the FK of the spline: fitted; through one joint only theta1 moves, and p is a circle arc
+    Q = np.array([q_keys[0], q_keys[0] + [1.0, 0, 0, 0, 0]])
+    traj = free_motion(arm, Q, 2.0, kind="quintic")
+    radius = np.hypot(*traj.p[0, :2])
+    # |p'| = r theta1', |p''|^2 = r^2 (theta1''^2 + theta1'^4)
+    joint = traj.spline
+    expected = quad(lambda s: radius**2 * joint([s], 1)[0, 0] ** 2, 0, 2, epsabs=0, epsrel=1e-13)[0]
+    assert traj.integral_of_squared(1, "task") == pytest.approx(expected, rel=1e-9)
+    assert traj.path_length() == pytest.approx(radius * 1.0, rel=1e-9)
+
+
+# ----------------------------------------------------------------------------------- speed profiles
+
+def test_constant_profile():
+    law = SpeedProfile(120.0, 40.0)
+    assert (law.duration, law.peak_speed, law.ramp_time) == (3.0, 40.0, 0.0)
+    np.testing.assert_allclose(law.s([0.0, 1.5, 3.0]), [0.0, 60.0, 120.0])
+    np.testing.assert_array_equal(law.sd([0.0, 3.0]), [40.0, 40.0])
+    assert law.law.continuity() == math.inf
+
+
+def test_trapezoid_peak_speed_and_arrival():
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)     # ramps of 0.5 s, 12.5 mm each
+    assert law.duration == pytest.approx(2.5, rel=1e-15)           # length / v + v / a
+    assert (law.peak_speed, law.ramp_time) == (50.0, 0.5)
+    np.testing.assert_allclose(law.s([0.5, 2.0, 2.5]), [12.5, 87.5, 100.0], rtol=1e-15)
+    np.testing.assert_allclose(law.sd([0.0, 0.25, 0.5, 1.0, 2.25, 2.5]), [0, 25, 50, 50, 25, 0], atol=1e-12)
+    np.testing.assert_allclose(law.sdd([0.1, 1.0, 2.4]), [100.0, 0.0, -100.0])
+    assert law.law.continuity() == 1                               # the acceleration jumps at the corners
+    assert Timing(50.0, "trapezoid").law(100.0).ramp_time == trajectory.DEFAULT_RAMP_TIME
+
+
+def test_triangle_peak_speed_and_arrival():
+    law = SpeedProfile(10.0, 50.0, "trapezoid", accel=100.0)      # 10 mm < v^2 / a = 25 mm: a triangle
+    assert law.ramp_time == pytest.approx(np.sqrt(0.1), rel=1e-15)   # sqrt(length / accel)
+    assert law.peak_speed == pytest.approx(np.sqrt(1000.0), rel=1e-15)   # sqrt(accel * length) < 50
+    assert law.duration == pytest.approx(2 * np.sqrt(0.1), rel=1e-15)
+    np.testing.assert_allclose(law.s([law.ramp_time, law.duration]), [5.0, 10.0], rtol=1e-14)
+    np.testing.assert_allclose(law.sd([law.ramp_time, law.duration]), [np.sqrt(1000.0), 0.0], atol=1e-12)
+    assert len(law.law.durations) == 2
+
+
+def test_trapezoid_exactly_without_cruise():
+    law = SpeedProfile(25.0, 50.0, "trapezoid", accel=100.0)      # exactly v^2 / a
+    assert len(law.law.durations) == 2 and law.duration == 1.0 and law.peak_speed == 50.0
+
+
+def test_time_at_inverts_the_profile(rng):
+    for law in (SpeedProfile(100.0, 50.0, "trapezoid", 100.0), SpeedProfile(10.0, 50.0, "trapezoid", 100.0),
+                SpeedProfile(7.0, 3.0), speed_profile(1e-3, 1e3, "trapezoid", 1e9)):
+        tau = np.sort(np.concatenate([rng.uniform(0, law.duration, 200), law.law.breaks]))
+        np.testing.assert_allclose(law.time_at(law.s(tau)), tau, rtol=0, atol=1e-12 * law.duration)
+    with pytest.raises(ValueError, match=r"s must lie within the leg \[0, 7\] mm"):
+        SpeedProfile(7.0, 3.0).time_at([8.0])
+    with pytest.raises(ValueError, match="tau must lie within the leg's duration"):
+        SpeedProfile(7.0, 3.0).s([-1.0])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(length=0.0, speed=1.0), "length must be positive"), (dict(length=1.0, speed=-1.0), "speed must be positive"),
+    (dict(length=1.0, speed=1.0, profile="ramp"), "profile must be one of 'constant', 'trapezoid'"),
+    (dict(length=1.0, speed=1.0, profile="trapezoid", accel=0.0), "accel must be positive"),
+    (dict(length=100.0, speed=1.0, profile="trapezoid", accel=1e300), "cannot be represented in floating point"),
+])
+def test_speed_profile_refuses(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        SpeedProfile(**kwargs)
+
+
+def test_timing():
+    timing = Timing(40.0, "trapezoid", dt=0.02, t0=-1.0)
+    assert (timing.speed, timing.accel, timing.dt, timing.t0) == (40.0, 80.0, 0.02, -1.0)
+    assert Timing(40.0, accel=10).accel == 10.0
+    for kwargs, match in ((dict(speed=None), r"speed must be a finite number \(mm/s\), got None"),
+                          (dict(speed=1.0, dt="abc"), r"dt must be a finite number \(s\), got 'abc'"),
+                          (dict(speed=1.0, t0=math.nan), r"t0 must be a finite number \(s\)"),
+                          (dict(speed=1.0, t0=None), "t0 must be a finite number"),
+                          (dict(speed=1.0, accel=-2.0), "accel must be positive")):
+        with pytest.raises(ValueError, match=match):
+            Timing(**kwargs)
+
+
+# ----------------------------------------------------------------------------------- sample times
+
+def test_sample_times_include_the_breaks_and_keep_the_spacing(rng):
+    for _ in range(20):
+        b = np.cumsum(np.concatenate([[rng.uniform(-5, 5)], rng.uniform(0.01, 3.0, rng.integers(1, 6))]))
+        dt = rng.uniform(0.005, 0.5)
+        t = sample_times(b, dt)
+        assert np.all(np.isin(b, t)) and np.all(np.diff(t) <= dt * (1 + 1e-12)) and np.all(np.diff(t) > 0)
+        # as a plain loop over the segments would make them
+        loop = np.concatenate([np.linspace(a, c, max(1, math.ceil((c - a) / dt - trajectory.DT_SLACK)) + 1)[:-1]
+                               for a, c in zip(b[:-1], b[1:])] + [b[-1:]])
+        np.testing.assert_allclose(t, loop, rtol=0, atol=1e-12)
+
+
+def test_sample_times_whole_steps_get_no_extra_interval():
+    assert len(sample_times([0.0, 1.0000000000000002], 0.1)) == 11   # 10 intervals, not 11 (DT_SLACK)
+    assert len(sample_times([0.0, 1.0 + 1e-6], 0.1)) == 12            # a real remainder gets one more
+
+
+def test_work_is_bounded_before_memory_is_touched(arm, q_keys):
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"would need 2e\+13 samples \(duration 20 s / dt 1e-12 s\)"):
+        sample_times([0.0, 20.0], 1e-12)
+    with pytest.raises(ValueError, match="samples per trajectory"):
+        straight_line(arm, TABLE2, 50.0, dt=1e-12)
+    with pytest.raises(ValueError, match="at speed 50 mm/s"):
+        straight_line(arm, TABLE2, 50.0, dt=1e-9)
+    with pytest.raises(ValueError, match=r"would need 4e\+52 samples \(duration 4e\+50 s"):
+        free_motion(arm, q_keys, 1e50)
+    assert time.perf_counter() - start < 2.0
+
+
+# ----------------------------------------------------------------------------------- straight lines
 
 @pytest.mark.parametrize("profile", ["constant", "trapezoid"])
 def test_straight_line_on_segments_and_on_time(arm, profile):
     speed = 40.0
     traj = straight_line(arm, TABLE2, speed, profile=profile, dt=0.02)
-    lengths = np.linalg.norm(np.diff(TABLE2[:, :3], axis=0), axis=1)
+    lengths = lengths_of(TABLE2)
     if profile == "constant":
         np.testing.assert_allclose(np.diff(traj.keyframe_times), lengths / speed, rtol=1e-14)
+    else:   # each segment length / v + v / a, a = v / 0.5 s
+        np.testing.assert_allclose(np.diff(traj.keyframe_times), lengths / speed + 0.5, rtol=1e-14)
     for k, tk in enumerate(traj.keyframe_times):
-        i = np.argmin(np.abs(traj.t - tk))
-        assert abs(traj.t[i] - tk) < 1e-12
+        i = traj.at(tk)
+        assert traj.t[i] == tk
         assert np.linalg.norm(traj.p[i] - TABLE2[k, :3]) < 1e-9
     seg = np.clip(np.searchsorted(traj.keyframe_times, traj.t, side="right") - 1, 0, len(lengths) - 1)
     a, b = TABLE2[seg, :3], TABLE2[seg + 1, :3]
@@ -75,12 +276,103 @@ def test_straight_line_on_segments_and_on_time(arm, profile):
     off = (traj.p - a) - np.sum((traj.p - a) * u, axis=1, keepdims=True) * u
     assert np.linalg.norm(off, axis=1).max() <= 1e-9
     v = np.linalg.norm(traj.pd, axis=1)
-    assert v.max() <= speed * (1 + 1e-12)
+    assert v.max() == pytest.approx(speed, rel=1e-12)
+    np.testing.assert_allclose(traj.pd / np.maximum(v, 1e-300)[:, None], np.where(v[:, None] > 0, u, traj.pd),
+                               atol=1e-12)
     if profile == "trapezoid":
-        idx = [np.argmin(np.abs(traj.t - tk)) for tk in traj.keyframe_times]
-        np.testing.assert_allclose(v[idx], 0.0, atol=1e-9)
+        np.testing.assert_allclose(v[[traj.at(tk) for tk in traj.keyframe_times]], 0.0, atol=1e-9)
+        assert traj.continuity == 1
+    else:
+        np.testing.assert_allclose(v, speed, rtol=1e-12)
+        assert traj.continuity == 0
     assert arm.within_limits(traj.q).all()
     assert np.abs(np.diff(traj.q, axis=0)).max() < 0.1   # one branch, no jumps
+
+
+def test_straight_line_corners_of_the_profile_are_samples(arm):
+    traj = straight_line(arm, TABLE2[:2], 40.0, profile="trapezoid", accel=30.0, dt=0.3)
+    ramp = 40.0 / 30.0
+    for corner in (ramp, traj.duration - ramp):
+        assert np.min(np.abs(traj.t - corner)) < 1e-12
+    assert traj.motion.breaks.tolist() == pytest.approx([0.0, ramp, traj.duration - ramp, traj.duration])
+
+
+def test_straight_line_joint_rates_are_exact(arm):
+    """qd and qdd at the samples against the closed-form IK differentiated by sympy."""
+    A, B, speed = TABLE2[0], TABLE2[1], 50.0
+    T = np.linalg.norm(B[:3] - A[:3]) / speed
+    traj = straight_line(arm, TABLE2[:2], speed, dt=0.1)
+    t, thetas = reference_ik(A, B, T)
+    for nu, field, tol in ((0, "q", 1e-12), (1, "qd", 1e-10), (2, "qdd", 1e-8)):
+        exact = np.column_stack([sp.lambdify(t, sp.diff(e, t, nu), "numpy")(traj.t) * np.ones_like(traj.t)
+                                 for e in thetas])
+        np.testing.assert_allclose(getattr(traj, field)[:, :4], exact, rtol=0, atol=tol)
+    # and they agree with finite differences of the samples to the order of dt^2
+    fine = straight_line(arm, TABLE2[:2], speed, dt=0.001)
+    np.testing.assert_allclose(np.gradient(fine.q, fine.t, axis=0)[1:-1], fine.qd[1:-1], atol=1e-5)
+
+
+@pytest.mark.parametrize("nu", [1, 2, 3])
+def test_joint_space_integrals_against_an_independent_reference(arm, nu):
+    # one straight segment at constant speed is smooth: every integral is finite, and not a polynomial
+    A, B, speed = TABLE2[3], TABLE2[4], 50.0
+    traj = straight_line(arm, np.vstack([A, B]), speed, dt=0.5)
+    assert traj.continuity == math.inf
+    T = np.linalg.norm(B[:3] - A[:3]) / speed
+    assert traj.integral_of_squared(nu) == pytest.approx(reference_integral(A, B, T, nu), rel=1e-7)
+
+
+def test_straight_line_task_space_is_exact(arm):
+    lengths = lengths_of(TABLE2)
+    line = straight_line(arm, TABLE2, 50.0)
+    assert line.motion.task_spline is not None
+    assert line.integral_of_squared(1, "task") == pytest.approx(50.0 * lengths.sum(), rel=1e-13)   # v^2 T
+    assert line.integral_of_squared(2, "task") == math.inf
+    trap = straight_line(arm, TABLE2, 50.0, profile="trapezoid", accel=100.0)
+    ta = 0.5
+    per_leg = 2 * 100.0**2 * ta**3 / 3 + 50.0**2 * (lengths / 50.0 + ta - 2 * ta)   # ramps, then cruise
+    assert trap.integral_of_squared(1, "task") == pytest.approx(per_leg.sum(), rel=1e-13)
+    assert trap.integral_of_squared(2, "task") == pytest.approx(2 * 100.0**2 * ta * len(lengths), rel=1e-13)
+    assert trap.path_length() == pytest.approx(lengths.sum(), rel=1e-15)
+
+
+def test_straight_line_figures_do_not_depend_on_dt(arm):
+    figures = []
+    for dt in (0.05, 0.01, 0.002):
+        line = straight_line(arm, TABLE2, 50.0, dt=dt)
+        trap = straight_line(arm, TABLE2, 50.0, profile="trapezoid", dt=dt)
+        figures.append((line.integral_of_squared(1), trap.integral_of_squared(2), line.peak_joint_speed(),
+                        trap.peak_joint_speed(), line.path_length(), line.squared_jerk(), trap.squared_jerk()))
+    np.testing.assert_allclose(np.array(figures[1:], dtype=float), np.array([figures[0]] * 2, dtype=float),
+                               rtol=1e-9)
+    assert figures[0][-2:] == (math.inf, math.inf)
+
+
+def test_peak_joint_speed_is_the_supremum(arm):
+    traj = straight_line(arm, TABLE2, 50.0, profile="trapezoid", dt=0.002)
+    fit = traj.motion.joint_fit()
+    dense = np.linspace(traj.t[0], traj.t[-1], 200001)
+    assert traj.peak_joint_speed() >= np.abs(fit(dense, 1)).max() * (1 - 1e-12)
+    assert traj.peak_joint_speed() == pytest.approx(np.abs(traj.qd).max(), rel=1e-4)
+
+
+def test_collinear_keyframes_at_constant_speed_do_not_turn(arm):
+    A, B = TABLE2[0], TABLE2[1]
+    three = np.vstack([A, 0.5 * (A + B), B])
+    assert straight_line(arm, three, 50.0).continuity == math.inf     # same velocity either side
+    assert straight_line(arm, three, 50.0, profile="trapezoid").continuity == 1
+    back = np.vstack([A, B, A])                                       # a reversal at constant speed
+    assert straight_line(arm, back, 50.0).continuity == 0
+
+
+def test_straight_line_through_the_poses_exactly(arm):
+    traj = straight_line(arm, TABLE2, 50.0, dt=0.07)
+    poses = traj.motion.poses(traj.t)
+    seg = np.clip(np.searchsorted(traj.keyframe_times, traj.t, side="right") - 1, 0, 3)
+    frac = (traj.t - traj.keyframe_times[seg]) / np.diff(traj.keyframe_times)[seg]
+    np.testing.assert_allclose(poses, TABLE2[seg] + frac[:, None] * (TABLE2[seg + 1] - TABLE2[seg]), atol=1e-9)
+    rates = traj.motion.pose_rates(traj.t)
+    np.testing.assert_allclose(rates[:, :3], traj.pd, rtol=0, atol=1e-12)
 
 
 def test_straight_line_leaving_the_workspace_names_time_and_point():
@@ -90,37 +382,126 @@ def test_straight_line_leaving_the_workspace_names_time_and_point():
         straight_line(arm, poses, 50.0, limits=False)
 
 
-@pytest.mark.parametrize("seed", range(8))
-def test_avoidance_keeps_the_clearance(seed):
-    rng = np.random.default_rng(seed)
-    arm = Lynxmotion()
-    A, B = np.array([450.0, -150, 150, 0, 0]), np.array([300.0, 300, 250, 0, 0])
-    c = A[:3] + rng.uniform(0.3, 0.7) * (B[:3] - A[:3]) + rng.normal(0, 15, 3)
-    R, D = rng.uniform(20, 60), rng.uniform(10, 80)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        plan = avoid_sphere(arm, A, B, c, R, D, speed=60.0, dt=0.02)
-    need = min(D, sphere_clearance(A[:3], c, R), sphere_clearance(B[:3], c, R))
-    assert np.isclose(plan.clearance.required, need)
-    assert sphere_clearance(plan.p, c, R).min() >= need - 1e-6
-    assert plan.clearance.min_end >= need - 1e-6
-    assert link_clearance(arm, plan.q, c, R).min() >= 0
-    np.testing.assert_allclose(plan.p[[0, -1]], [A[:3], B[:3]], atol=1e-9)
+def test_straight_line_with_a_timing_object(arm):
+    timing = Timing(50.0, "trapezoid", accel=60.0, dt=0.1, t0=2.0)
+    a = straight_line(arm, TABLE2, timing)
+    b = straight_line(arm, TABLE2, 50.0, profile="trapezoid", accel=60.0, dt=0.1, t0=2.0)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert a.t[0] == 2.0 and a.name == "straight line (trapezoid, 50 mm/s)"
+    with pytest.raises(ValueError, match="give profile, accel, dt and t0 in it"):
+        straight_line(arm, TABLE2, timing, dt=0.2)
 
 
-def test_report_case_warns_and_holds_75_mm(arm):
-    with pytest.warns(UserWarning, match="inside the safe distance"):
-        plan = avoid_sphere(arm, [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], [500, 125, 100], 50.0, 100.0, 20.0)
-    assert plan.clearance.min_end >= 75.0 - 1e-9
+def test_follow_path_checks_its_legs(arm):
+    with pytest.raises(ValueError, match=r"geometries\[1\] must start where geometries\[0\] ends"):
+        follow_path(arm, [Line(TABLE2[0], TABLE2[1]), Line(TABLE2[2], TABLE2[3])], 50.0)
+    with pytest.raises(ValueError, match="non-empty sequence of path geometries"):
+        follow_path(arm, [], 50.0)
+    with pytest.raises(ValueError, match=r"geometries\[0\] must be a PathGeometry"):
+        follow_path(arm, [TABLE2[0]], 50.0)
+    with pytest.raises(ValueError, match="does not advance the clock from t0"):
+        follow_path(arm, [Line(TABLE2[0], TABLE2[1])], Timing(50.0, t0=1e20))
 
 
-def test_avoidance_errors(arm):
-    with pytest.raises(ValueError, match="goal is inside the obstacle"):
-        avoid_sphere(arm, [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], [500, 10, 100], 50.0, 10.0, 20.0)
-    with pytest.raises(ValueError, match="no plan: none of the detours"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        # a sphere round the shoulder: the end effector keeps clear, the upper arm cannot
-        avoid_sphere(arm, [300, 300, 100, 0, 0], [300, -300, 100, 0, 0], [0, 0, 100], 50.0, 100.0, 20.0)
+def test_line():
+    line = Line([0, 0, 0, 0, 0], [30, 40, 0, 1, 0])
+    assert line.length == 50.0 and line.polynomial and line.joints.size == 0
+    np.testing.assert_array_equal(line.pose(np.array([0.0, 50.0, 80.0])),
+                                  [[0, 0, 0, 0, 0], [30, 40, 0, 1, 0], [30, 40, 0, 1, 0]])
+    d = line.derivatives(np.array([10.0]), np.array([0]))
+    np.testing.assert_allclose(d[0, 0], [0.6, 0.8, 0, 0.02, 0])
+    np.testing.assert_array_equal(d[0, 1:], 0.0)
+    assert repr(line) == "Line([0.0, 0.0, 0.0, 0.0, 0.0] -> [30.0, 40.0, 0.0, 1.0, 0.0], 50 mm)"
+    with pytest.raises(ValueError, match="same position"):
+        Line([1, 2, 3, 0, 0], [1, 2, 3, 1, 0])
+    with pytest.raises(ValueError, match="piece must be 0"):
+        line.derivatives(np.array([1.0]), np.array([1]))
+    with pytest.raises(ValueError, match="too far apart for floating point"):
+        Line([-1e308, 0, 0, 0, 0], [1e308, 0, 0, 0, 0])
+
+
+# ----------------------------------------------------------------------------------- the container
+
+def test_trajectory_equality_is_identity(arm, q_keys):
+    traj = free_motion(arm, q_keys)
+    other = copy.copy(traj)
+    assert traj == traj and not (traj == other) and traj != other     # no elementwise comparison, no error
+    assert traj in [traj] and other not in [traj]
+
+
+def test_at_is_the_nearest_sample(arm, q_keys, rng):
+    traj = free_motion(arm, q_keys, dt=0.37)
+    for time_ in np.concatenate([rng.uniform(-1, 9, 300), traj.t, 0.5 * (traj.t[1:] + traj.t[:-1])]):
+        i = traj.at(time_)
+        assert abs(traj.t[i] - time_) == np.min(np.abs(traj.t - time_))
+    assert traj.at(-1e9) == 0 and traj.at(1e9) == len(traj.t) - 1
+    with pytest.raises(ValueError, match=r"time must be a finite number \(s\), got nan"):
+        traj.at(math.nan)
+
+
+def test_summary_is_typed(arm, q_keys):
+    s = free_motion(arm, q_keys, kind="quintic").summary()
+    assert isinstance(s, TrajectorySummary)
+    assert s.duration == 8.0 and s.continuity == 2 and s.why_infinite == ""
+    assert s.path_length > lengths_of(TABLE2).sum()
+    assert s.squared_jerk == pytest.approx(720 * float(np.sum(np.diff(q_keys, axis=0) ** 2)) / 2**5, rel=1e-12)
+    cubic = free_motion(arm, q_keys).summary()
+    assert cubic.squared_jerk == math.inf and cubic.why_infinite.startswith("the acceleration jumps (continuity C^1)")
+    line = straight_line(arm, TABLE2, 50.0).summary()
+    assert line.why_infinite.startswith("the velocity jumps (continuity C^0), so the acceleration contains impulses")
+
+
+def test_comparison_table_prints_infinity_and_why(arm, q_keys):
+    table = comparison_table({"cubic": free_motion(arm, q_keys), "quintic": free_motion(arm, q_keys, kind="quintic"),
+                              "line": straight_line(arm, TABLE2, 50.0), "trapezoid": straight_line(
+                                  arm, TABLE2, 50.0, profile="trapezoid")}).splitlines()
+    assert table[0].split()[:3] == ["plan", "duration", "[s]"]
+    assert table[1].split()[-2:] == ["∞*", "C^1"] and table[3].split()[-2:] == ["∞**", "C^0"]
+    assert table[2].split()[-2:] == ["90.42", "C^2"]
+    assert table[4].split()[-2:] == ["∞*", "C^1"]                          # the same reason, the same mark
+    assert table[5].startswith("* the acceleration jumps") and table[6].startswith("** the velocity jumps")
+    with pytest.raises(ValueError, match="non-empty mapping"):
+        comparison_table({})
+    with pytest.raises(ValueError, match=r"trajectories\['x'\] must be a Trajectory"):
+        comparison_table({"x": 1.0})
+
+
+def test_trajectory_from_samples_only(arm, q_keys):
+    full = free_motion(arm, q_keys, dt=0.1)
+    bare = Trajectory(full.t, full.q, full.qd, full.qdd, full.p, full.keyframe_times)
+    assert bare.path_length() == pytest.approx(np.sum(np.linalg.norm(np.diff(full.p, axis=0), axis=1)))
+    assert bare.peak_joint_speed() == np.abs(full.qd).max()
+    with pytest.raises(ValueError, match="built from samples only"):
+        bare.squared_jerk()
+    with pytest.raises(ValueError, match="no continuity class"):
+        bare.summary()
+    assert Trajectory(full.t, full.q, full.qd, full.qdd, full.p, full.keyframe_times, motion=full.motion).continuity == 1
+
+
+@pytest.mark.parametrize("change, match", [
+    (dict(t=[]), "at least one time"), (dict(t=np.zeros(81)), "strictly increasing"),
+    (dict(q=np.zeros((3, 5))), "q must have one row per time"), (dict(p=np.zeros((81, 5))), "3 entries"),
+    (dict(pd=np.zeros((3, 3))), "pd must have one row per time"), (dict(name=3), "name must be a string"),
+    (dict(keyframe_times=[2.0, 1.0]), "non-decreasing"), (dict(spline=1.0), "spline must be a kin.ppoly"),
+    (dict(clearance=1.0), "clearance must be a kin.obstacles.ClearanceReport"),
+    (dict(motion=1.0), "motion must be a kin.trajectory.Motion"), (dict(continuity=0.5), "integer >= -1"),
+    (dict(continuity=-2), "integer >= -1"), (dict(continuity=True), "continuity must be a finite number"),
+])
+def test_trajectory_checks_its_fields(arm, q_keys, change, match):
+    full = free_motion(arm, q_keys, dt=0.1)
+    fields = dict(t=full.t, q=full.q, qd=full.qd, qdd=full.qdd, p=full.p, keyframe_times=full.keyframe_times)
+    with pytest.raises(ValueError, match=match):
+        Trajectory(**(fields | change))
+
+
+def test_integral_options(arm, q_keys):
+    traj = free_motion(arm, q_keys)
+    with pytest.raises(ValueError, match="space must be one of 'joint', 'task'"):
+        traj.integral_of_squared(2, "cartesian")
+    with pytest.raises(ValueError, match="nu must be an integer"):
+        traj.integral_of_squared(2.0)
+    assert traj.integral_of_squared(0) == pytest.approx(traj.spline.integral_of_squared(0), rel=0)
+    assert traj.integral_of_squared(1) == pytest.approx(traj.spline.integral_of_squared(1), rel=0)
 
 
 def test_csv_export(arm, tmp_path):
@@ -130,30 +511,75 @@ def test_csv_export(arm, tmp_path):
     data = np.loadtxt(path, delimiter=",", skiprows=1)
     assert open(path).readline().startswith("t_s,theta1_rad")
     np.testing.assert_allclose(data, np.column_stack([traj.t, traj.q, traj.p]), rtol=1e-9, atol=1e-9)
+    with pytest.raises(ValueError, match="path must be a file name or path"):
+        traj.to_csv(None)
 
 
-def test_summary_figures(arm):
-    traj = free_motion(arm, keyframe_joints(arm, TABLE2))
-    s = traj.summary()
-    assert s["duration [s]"] == 8.0
-    assert s["path length [mm]"] > np.linalg.norm(np.diff(TABLE2[:, :3], axis=0), axis=1).sum() - 1e-6
-    assert s["peak joint speed [rad/s]"] > 0 and s["integral of squared jerk [rad^2/s^5]"] > 0
-
+# ----------------------------------------------------------------------------------- options and extremes
 
 @pytest.mark.parametrize("call, exc, match", [
-    (lambda a: straight_line(a, np.vstack([TABLE2[:2], TABLE2[1:2]]), 50.0), ValueError, "same position"),
+    (lambda a: straight_line(a, np.vstack([TABLE2[:2], TABLE2[1:2]]), 50.0), ValueError, "K1 and K2 are at the same"),
     (lambda a: straight_line(a, TABLE2, 0.0), ValueError, "speed must be positive"),
     (lambda a: straight_line(a, TABLE2, -5.0), ValueError, "speed must be positive"),
+    (lambda a: straight_line(a, TABLE2, None), ValueError, r"speed must be a finite number \(mm/s\), got None"),
     (lambda a: straight_line(a, TABLE2, 5.0, profile="trapezoid", accel=0.0), ValueError, "accel must be positive"),
+    (lambda a: straight_line(a, TABLE2, 5.0, dt="abc"), ValueError, "dt must be a finite number"),
     (lambda a: straight_line(a, TABLE2[:1], 5.0), ValueError, "at least 2 keyframes"),
+    (lambda a: straight_line(a, TABLE2, 5.0, q0=[0, 1, 2]), ValueError, "q0 must have 5 entries"),
+    (lambda a: straight_line(a, TABLE2, 5.0, q0=np.zeros((2, 5))), ValueError, "q0 must have 1 dimension"),
+    (lambda a: straight_line(a, TABLE2, 5.0, limits="yes"), ValueError, "limits must be True or False"),
+    (lambda a: straight_line(a, np.vstack([TABLE2[:1], [1e150, 0, 0, 0, 0]]), 5.0), Unreachable,
+     r"keyframe K1 cannot be reached: the point \(1e\+150, 0, 0\) mm is beyond the arm's reach of 700 mm"),
+    (lambda a: straight_line(a, TABLE2[:2], 1e300), ValueError, "too fast for floating point: speed 1e\\+300"),
+    (lambda a: straight_line(a, TABLE2[:2], 1e-300), ValueError, "at speed 1e-300 mm/s"),
+    (lambda a: straight_line(1.0, TABLE2, 5.0), ValueError, "arm must be a kin.lynx.Lynxmotion"),
     (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 0.0]), ValueError, "segment 1 has duration 0"),
     (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, -2.0]), ValueError, "must be positive"),
     (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 2.0, 3.0]), ValueError, "shape \\(2,\\)"),
     (lambda a: free_motion(a, np.zeros((3, 5)), kind="linear"), ValueError, "kind must be one of"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), t0=math.nan), ValueError, r"t0 must be a finite number \(s\)"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), t0=None), ValueError, "t0 must be a finite number"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), times=[]), ValueError, "times must hold at least one time"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), times=[1.0, 0.5]), ValueError, "strictly increasing"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), times=[5.0]), ValueError, r"times must lie within the trajectory"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), 1e-300), ValueError, "durations down to 1e-300 s are too short"),
+    (lambda a: free_motion(a, np.zeros((1, 5))), ValueError, "at least 2 keyframes"),
+    (lambda a: free_motion(a, np.full((2, 5), 1e7)), ValueError, "angles below 1e\\+06 rad"),
+    (lambda a: free_motion(a, np.zeros((3, 5)), dt=0.0), ValueError, "dt must be positive"),
     (lambda a: keyframe_joints(a, np.vstack([TABLE2, [900, 0, 100, 0, 0]])), Unreachable, "keyframe K5"),
+    (lambda a: keyframe_joints(a, TABLE2, elbow=np.zeros(3)), ValueError, "elbow must be one of 'up', 'down'"),
+    (lambda a: keyframe_joints(a, np.zeros((0, 5))), ValueError, "at least 1 keyframes"),
     (lambda a: straight_line(a, np.vstack([TABLE2[:1], [np.nan, 0, 0, 0, 0]]), 5.0), ValueError, "finite"),
-    (lambda a: avoid_sphere(a, TABLE2[0], TABLE2[0], [0, 0, 0], 10.0, 5.0, 5.0), ValueError, "same position"),
+    (lambda a: joint_path(a, TABLE2, [0.0, 1.0]), ValueError, "one time per pose: 2 times for 5 poses"),
+    (lambda a: joint_path(a, TABLE2, np.arange(5.0), name=3), ValueError, "name must be a string"),
+    (lambda a: joint_path(a, np.array([[0.0, 0.0, -600.0, 0, 0]]), [0.0], name="dip"), Unreachable,
+     r"dip: the point \(0.0, 0.0, -600.0\) mm at t = 0.000 s cannot be reached"),
 ])
 def test_bad_input(arm, call, exc, match):
     with pytest.raises(exc, match=match):
         call(arm)
+
+
+def test_joint_path_outside_the_ranges(arm):
+    q = keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0]        # theta2 < 0: out of range
+    with pytest.raises(Unreachable, match="is only reachable outside the joint ranges"):
+        joint_path(arm, TABLE2[:1], [0.0], q0=q)
+    np.testing.assert_allclose(joint_path(arm, TABLE2[:1], [0.0], q0=q, limits=False)[0], q, atol=1e-12)
+
+
+def test_far_points_are_refused_without_the_ik(arm, recwarn):
+    poses = np.vstack([TABLE2[:2], [[1e300, 0.0, 0.0, 0.0, 0.0]]])
+    with pytest.raises(Unreachable, match=r"path: the point \(1e\+300, 0.0, 0.0\) mm at t = 2.000 s cannot be"):
+        joint_path(arm, poses, [0.0, 1.0, 2.0])
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+def test_extreme_durations(arm, q_keys):
+    tiny = free_motion(arm, q_keys[:2], 1e-50, kind="quintic")
+    np.testing.assert_allclose(tiny.q[[0, -1]], q_keys[:2], atol=1e-12)
+    assert tiny.squared_jerk() == pytest.approx(720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e-250,
+                                                rel=1e-12)
+    huge = free_motion(arm, q_keys[:2], 1e50, times=[0.0, 5e49, 1e50])
+    np.testing.assert_allclose(huge.q[1], q_keys[:2].mean(axis=0), atol=1e-12)
+    assert huge.squared_jerk() == pytest.approx(720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e250,
+                                                rel=1e-12)

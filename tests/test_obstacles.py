@@ -1,0 +1,288 @@
+"""Obstacles: clearances from a sphere, the detour geometry, and plans that keep the required clearance."""
+
+import math
+import time
+import warnings
+
+import numpy as np
+import pytest
+
+from kin.lynx import Lynxmotion
+from kin.obstacles import (
+    MAX_DIRECTIONS,
+    ClearanceReport,
+    Sphere,
+    avoid_sphere,
+    detour_paths,
+    link_clearance,
+    required_clearance,
+    sphere_clearance,
+)
+from kin.trajectory import Line, Timing
+
+START, GOAL = np.array([500.0, 250.0, 100.0, 0, 0]), np.array([500.0, 0.0, 100.0, 0, 0])
+BALL = Sphere([500.0, 125.0, 100.0], 50.0)
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return Lynxmotion(L3=0.0)
+
+
+def quiet(call, *args, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        return call(*args, **kwargs)
+
+
+# ----------------------------------------------------------------------------------- the sphere and clearances
+
+def test_sphere():
+    centre, radius = BALL
+    assert centre.tolist() == [500.0, 125.0, 100.0] and radius == 50.0
+    assert not BALL.centre.flags.writeable
+    assert repr(BALL) == "Sphere(centre=[500.0, 125.0, 100.0], radius=50)"
+    np.testing.assert_allclose(BALL.clearance([[500, 250, 100], [500, 125, 100]]), [75.0, -50.0])
+    for args, match in ((([0, 0], 1.0), "centre must have 3 entries"), (([0, 0, 0], 0.0), "radius must be positive"),
+                        (([0, 0, np.nan], 1.0), "centre must be finite")):
+        with pytest.raises(ValueError, match=match):
+            Sphere(*args)
+
+
+def test_sphere_clearance_far_away_does_not_overflow():
+    assert float(sphere_clearance([1e200, 1e200, 0.0], [0, 0, 0], 1.0)) == pytest.approx(np.sqrt(2) * 1e200)
+
+
+def test_link_clearance_against_dense_points(arm, rng):
+    q = rng.uniform(-np.pi, np.pi, (50, 5))
+    centre, radius = np.array([200.0, -100.0, 250.0]), 40.0
+    got = link_clearance(arm, q, centre, radius)
+    T = arm.transforms(q)
+    joints = np.concatenate([np.zeros((50, 1, 3)), T[:, [0, 2, 3, 4]][..., :3, 3]], axis=1)
+    u = np.linspace(0, 1, 20001)[None, None, :, None]
+    dense = joints[:, :-1, None] + u * (joints[:, 1:, None] - joints[:, :-1, None])      # (N, 4, 20001, 3)
+    expected = np.linalg.norm(dense - centre, axis=-1).min(axis=-1) - radius
+    np.testing.assert_allclose(got, expected, atol=1e-3)
+    assert np.all(got <= expected + 1e-9)                                              # the exact minimum
+    with pytest.raises(ValueError, match="arm must be a kin.lynx.Lynxmotion"):
+        link_clearance(None, q, centre, radius)
+
+
+def test_required_clearance_warns_and_refuses():
+    with pytest.warns(UserWarning) as caught:
+        assert required_clearance(START, GOAL, BALL, 100.0) == 75.0
+    assert str(caught[0].message) == ("the start lies 75.0 mm from the obstacle, inside the safe distance D = 100 mm; "
+                                      "the path keeps at least 75.0 mm")
+    assert required_clearance(START[:3], GOAL[:3], BALL, 20.0) == 20.0
+    with pytest.raises(ValueError, match=r"the goal is inside the obstacle \(30.000 mm below its surface\)"):
+        required_clearance(START, GOAL, Sphere([500, 20, 100], 50.0), 10.0)
+    with pytest.raises(ValueError, match=r"start must be a position \(3,\) or a pose \(5,\)"):
+        required_clearance(START[:2], GOAL, BALL, 10.0)
+    with pytest.raises(ValueError, match="safe_distance must be non-negative"):
+        required_clearance(START, GOAL, BALL, -1.0)
+    with pytest.raises(ValueError, match="sphere must be a kin.obstacles.Sphere"):
+        required_clearance(START, GOAL, "ball", 1.0)
+
+
+# ----------------------------------------------------------------------------------- the detour geometry
+
+def test_report_case_is_a_half_circle():
+    (best, *others) = detour_paths(START, GOAL, BALL, 75.0)
+    assert best.length == pytest.approx(125 * np.pi, rel=1e-12)            # start and goal on the inflated ball
+    assert best.joints.size == 0 and not best.polynomial                 # one arc, no tangent lines
+    s = np.linspace(0, best.length, 2001)
+    np.testing.assert_allclose(BALL.clearance(best.pose(s)[:, :3]), 75.0, atol=1e-9)
+    np.testing.assert_array_equal(best.pose(np.array([0.0, best.length])), [START, GOAL])
+    assert all(p.length >= best.length for p in others)
+
+
+def test_detour_is_shortest_and_tangent(rng):
+    for _ in range(30):
+        A = np.concatenate([rng.uniform(-300, 300, 3), rng.uniform(-1, 1, 2)])
+        B = np.concatenate([rng.uniform(-300, 300, 3), rng.uniform(-1, 1, 2)])
+        c = A[:3] + rng.uniform(0.3, 0.7) * (B[:3] - A[:3]) + rng.normal(0, 10, 3)
+        R = rng.uniform(10, 0.3 * min(np.linalg.norm(c - A[:3]), np.linalg.norm(c - B[:3])))
+        need = rng.uniform(0, 0.5) * min(np.linalg.norm(c - A[:3]), np.linalg.norm(c - B[:3])) - 0.5 * R
+        need = max(need, 0.0)
+        ball = Sphere(c, R)
+        paths = detour_paths(A, B, ball, need, directions=36)
+        best = paths[0]
+        if isinstance(best, Line):
+            continue
+        rho = R + need
+        # in the plane through the centre (the geodesic): tangent, arc, tangent, computed independently
+        dA, dB, dAB = np.linalg.norm(c - A[:3]), np.linalg.norm(c - B[:3]), np.linalg.norm(B[:3] - A[:3])
+        angle = np.arccos(np.clip((dA**2 + dB**2 - dAB**2) / (2 * dA * dB), -1, 1))
+        geodesic = (np.sqrt(dA**2 - rho**2) + np.sqrt(dB**2 - rho**2)
+                    + rho * (angle - np.arccos(rho / dA) - np.arccos(rho / dB)))
+        assert best.length >= geodesic * (1 - 1e-9)
+        assert best.length <= geodesic * (1 + 0.02)               # 36 planes: within 2% of the geodesic
+        s = np.linspace(0, best.length, 4001)
+        pose = best.pose(s)
+        assert BALL is not ball and ball.clearance(pose[:, :3]).min() >= need - 1e-9
+        np.testing.assert_allclose(pose[[0, -1]], [A, B], atol=1e-9)
+        np.testing.assert_allclose(np.linalg.norm(np.diff(pose[:, :3], axis=0), axis=1).sum(), best.length, rtol=1e-6)
+        # tangent-continuous: the unit tangent is the same either side of every joint, the curvature is not
+        for j, sj in enumerate(best.joints):
+            left = best.derivatives(np.array([sj]), np.array([j]))[0]
+            right = best.derivatives(np.array([sj]), np.array([j + 1]))[0]
+            np.testing.assert_allclose(left[0], right[0], atol=1e-9)
+            assert abs(np.linalg.norm(left[1, :3]) - np.linalg.norm(right[1, :3])) == pytest.approx(1 / rho, rel=1e-9)
+
+
+def test_detour_derivatives_against_finite_differences(rng):
+    path = detour_paths([450.0, -150, 150, 0.2, 0], [300.0, 300, 250, -0.1, 0.3], Sphere([380, 70, 210], 40.0),
+                        30.0)[0]
+    h, h2 = 1e-4, 1e-3
+    for piece, (a, length) in enumerate(zip(np.concatenate([[0.0], path.joints]), path.lengths)):
+        s = a + rng.uniform(0.1, 0.9, 5) * length
+        on = np.full(5, piece)
+        d = path.derivatives(s, on)
+        np.testing.assert_allclose(d[:, 0], (path.pose(s + h) - path.pose(s - h)) / (2 * h), atol=1e-7)
+        np.testing.assert_allclose(d[:, 1], (path.pose(s + h2) - 2 * path.pose(s) + path.pose(s - h2)) / h2**2,
+                                   atol=1e-4)
+        for k in (2, 3):   # each derivative the derivative of the one before
+            fd = (path.derivatives(s + h, on)[:, k - 1] - path.derivatives(s - h, on)[:, k - 1]) / (2 * h)
+            np.testing.assert_allclose(d[:, k], fd, atol=1e-9)
+
+
+def test_detour_paths_clear_segment_and_errors():
+    far = Sphere([0.0, 0.0, 900.0], 10.0)
+    (only,) = detour_paths(START, GOAL, far, 5.0)
+    assert isinstance(only, Line) and only.length == 250.0
+    with pytest.raises(ValueError, match="clearance 80 mm is more than the start keeps"):
+        detour_paths(START, GOAL, BALL, 80.0)
+    with pytest.raises(ValueError, match="same position"):
+        detour_paths(START, START, BALL, 10.0)
+    with pytest.raises(ValueError, match=f"directions must be <= {MAX_DIRECTIONS}"):
+        detour_paths(START, GOAL, BALL, 10.0, directions=10**7)
+    with pytest.raises(ValueError, match="directions must be >= 1"):
+        detour_paths(START, GOAL, BALL, 10.0, directions=0)
+
+
+def test_detour_round_a_centre_on_the_vertical_line():
+    A, B = np.array([400.0, 0, -100, 0, 0]), np.array([400.0, 0, 400, 0, 0])
+    paths = detour_paths(A, B, Sphere([400.0, 0, 150], 50.0), 20.0, directions=4)
+    assert len(paths) == 4
+    np.testing.assert_allclose([p.length for p in paths], paths[0].length, rtol=1e-12)   # symmetric
+
+
+# ----------------------------------------------------------------------------------- avoid_sphere
+
+@pytest.mark.parametrize("seed", range(8))
+def test_avoidance_keeps_the_clearance(seed):
+    rng = np.random.default_rng(seed)
+    arm = Lynxmotion()
+    A, B = np.array([450.0, -150, 150, 0, 0]), np.array([300.0, 300, 250, 0, 0])
+    c = A[:3] + rng.uniform(0.3, 0.7) * (B[:3] - A[:3]) + rng.normal(0, 15, 3)
+    R, D = rng.uniform(20, 60), rng.uniform(10, 80)
+    plan = quiet(avoid_sphere, arm, A, B, Sphere(c, R), D, Timing(60.0, dt=0.02))
+    need = min(D, sphere_clearance(A[:3], c, R), sphere_clearance(B[:3], c, R))
+    assert np.isclose(plan.clearance.required, need)
+    assert sphere_clearance(plan.p, c, R).min() >= need - 1e-6
+    assert plan.clearance.min_end >= need - 1e-6
+    assert link_clearance(arm, plan.q, c, R).min() >= 0
+    np.testing.assert_allclose(plan.p[[0, -1]], [A[:3], B[:3]], atol=1e-9)
+    # the tangent points are samples, exactly on the inflated ball
+    for point in plan.clearance.waypoints[1:-1]:
+        i = np.argmin(np.linalg.norm(plan.p - point, axis=1))
+        assert np.linalg.norm(plan.p[i] - point) < 1e-9
+        assert sphere_clearance(point, c, R) == pytest.approx(need, abs=1e-9)
+
+
+def test_report_case(arm):
+    with pytest.warns(UserWarning) as caught:
+        plan = avoid_sphere(arm, START, GOAL, BALL, 100.0, Timing(20.0))
+    assert [str(w.message).split(",")[0] for w in caught] == [
+        "the start lies 75.0 mm from the obstacle", "the goal lies 75.0 mm from the obstacle"]
+    report = plan.clearance
+    assert isinstance(report, ClearanceReport) and report.sphere is BALL
+    assert report.required == 75.0 and report.min_end >= 75.0 - 1e-9 and report.min_link > 60
+    assert (report.start, report.goal) == pytest.approx((75.0, 75.0))
+    assert plan.path_length() == pytest.approx(125 * np.pi, rel=1e-12)
+    assert plan.duration == pytest.approx(125 * np.pi / 20.0, rel=1e-12)
+    assert plan.continuity == math.inf                          # one arc at constant speed: smooth
+    assert plan.squared_jerk() < math.inf
+    np.testing.assert_allclose(np.linalg.norm(plan.pd, axis=1), 20.0, rtol=1e-12)
+
+
+def test_report_case_figures_do_not_depend_on_dt(arm):
+    values = []
+    for dt in (0.2, 0.05, 0.01):
+        plan = quiet(avoid_sphere, arm, START, GOAL, BALL, 100.0, Timing(20.0, dt=dt))
+        values.append([plan.squared_jerk(), plan.integral_of_squared(2), plan.integral_of_squared(4, "task"),
+                       plan.peak_joint_speed()])
+    np.testing.assert_allclose(values[1:], [values[0]] * 2, rtol=1e-7)
+    # uniform circular motion of radius 125 mm at 20 mm/s: |p''''|^2 = r^2 (v / r)^8, constant
+    assert values[0][2] == pytest.approx(125.0**2 * (20.0 / 125.0) ** 8 * 125 * np.pi / 20.0, rel=1e-7)
+
+
+def test_detour_with_tangents_is_C1(arm):
+    # the start and goal farther out than the required clearance: tangent lines, an arc, tangent lines
+    A, B = np.array([500.0, 290.0, 100.0, 0, 0]), np.array([480.0, -60.0, 100.0, 0, 0])
+    plan = quiet(avoid_sphere, arm, A, B, BALL, 30.0, Timing(25.0, dt=0.1))
+    assert len(plan.clearance.waypoints) == 4
+    assert plan.continuity == 1                                 # the acceleration jumps where a line meets the arc
+    assert plan.squared_jerk() == math.inf and plan.integral_of_squared(2) < math.inf
+    # the velocity does not jump at the tangent points (the breaks inside the motion); the acceleration does
+    inner = plan.motion.breaks[1:-1]
+    assert len(inner) == 2
+    for tb in inner:
+        before, after = plan.motion.pose_rates(np.array([tb - 1e-9, tb]))
+        np.testing.assert_allclose(after, before, atol=1e-6)
+        i = plan.at(tb)
+        assert plan.t[i] == tb and np.linalg.norm(plan.qdd[i] - plan.qdd[i - 1]) > 1e-4
+    trap = quiet(avoid_sphere, arm, A, B, BALL, 30.0, Timing(25.0, "trapezoid", dt=0.1))
+    assert trap.continuity == 1
+
+
+def test_clear_path_is_a_straight_line(arm):
+    plan = avoid_sphere(arm, START, GOAL, Sphere([0.0, 0.0, 900.0], 10.0), 5.0, 50.0)
+    assert plan.continuity == math.inf and plan.path_length() == 250.0
+    assert plan.clearance.waypoints.shape == (2, 3)
+
+
+def test_earlier_form_is_still_accepted(arm):
+    new = quiet(avoid_sphere, arm, START, GOAL, BALL, 100.0, Timing(20.0, dt=0.1))
+    old = quiet(avoid_sphere, arm, START, GOAL, [500, 125, 100], 50.0, 100.0, 20.0, dt=0.1)
+    pair = quiet(avoid_sphere, arm, START, GOAL, ([500, 125, 100], 50.0), 100.0, 20.0)
+    np.testing.assert_array_equal(new.q, old.q)
+    assert pair.clearance.sphere.radius == 50.0
+    with pytest.raises(ValueError, match="only for the earlier form"):
+        avoid_sphere(arm, START, GOAL, BALL, 100.0, 20.0, dt=0.1)
+    with pytest.raises(ValueError, match="got extra arguments"):
+        avoid_sphere(arm, START, GOAL, [500, 125, 100], 50.0, 100.0, 20.0, 3.0)
+    with pytest.raises(ValueError, match="got extra arguments"):
+        avoid_sphere(arm, START, GOAL, [500, 125, 100], 50.0, 100.0, 20.0, colour="red")
+    with pytest.raises(ValueError, match="timing must be a kin.trajectory.Timing"):
+        avoid_sphere(arm, START, GOAL, BALL, 100.0)
+
+
+def test_avoidance_errors(arm):
+    with pytest.raises(ValueError, match="goal is inside the obstacle"):
+        avoid_sphere(arm, START, GOAL, Sphere([500, 10, 100], 50.0), 10.0, 20.0)
+    with pytest.raises(ValueError, match=r"no plan: none of the detours round the sphere \(R = 50 mm, keeping "
+                                         r"100 mm with safe_distance D = 100 mm\)"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        # a sphere round the shoulder: the end effector keeps clear, the upper arm cannot
+        avoid_sphere(arm, [300, 300, 100, 0, 0], [300, -300, 100, 0, 0], Sphere([0, 0, 100], 50.0), 100.0, 20.0)
+    with pytest.raises(ValueError, match="same position"):
+        avoid_sphere(arm, START, START, Sphere([0, 0, 0], 10.0), 5.0, 5.0)
+    with pytest.raises(ValueError, match="arm must be a kin.lynx.Lynxmotion"):
+        avoid_sphere("arm", START, GOAL, BALL, 5.0, 5.0)
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match="directions must be <= 360"):
+        avoid_sphere(arm, START, GOAL, BALL, 5.0, 5.0, directions=10**7)
+    assert time.perf_counter() - start < 1.0
+
+
+@pytest.mark.parametrize("change, match", [
+    (dict(sphere=(1, 2)), "sphere must be a kin.obstacles.Sphere"), (dict(required=math.nan), "required must be"),
+    (dict(end=[]), "same number of samples"), (dict(links=[[1, 2, 3]]), "4 entries"),
+    (dict(waypoints=[[1, 2]]), "3 entries"),
+])
+def test_clearance_report_checks(change, match):
+    fields = dict(sphere=BALL, required=1.0, min_end=1.0, min_link=1.0, end=[1.0], links=[[1, 1, 1, 1]],
+                  waypoints=[[0, 0, 0]], start=1.0, goal=1.0)
+    with pytest.raises(ValueError, match=match):
+        ClearanceReport(**(fields | change))
