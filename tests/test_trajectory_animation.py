@@ -3,7 +3,6 @@
 import re
 
 import matplotlib
-import numpy as np
 import pytest
 
 matplotlib.use("Agg")

@@ -5,8 +5,20 @@ import pytest
 
 from kin.lynx import Lynxmotion
 from kin.obstacles import Sphere
-from kin.report import (APPENDIX_B, APPENDIX_C, APPENDIX_D, FIGURE_CAPTIONS, TABLE2, TABLE3, appendix_b_velocity,
-                        appendix_c_path, appendix_c_ticks, eq32_segment_time, get_coeff, look_ahead_point)
+from kin.report import (
+    APPENDIX_B,
+    APPENDIX_C,
+    APPENDIX_D,
+    FIGURE_CAPTIONS,
+    TABLE2,
+    TABLE3,
+    appendix_b_velocity,
+    appendix_c_path,
+    appendix_c_ticks,
+    eq32_segment_time,
+    get_coeff,
+    look_ahead_point,
+)
 from kin.trajectory import free_motion
 
 
