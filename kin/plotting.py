@@ -221,8 +221,13 @@ def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=100, *, inte
 
     if not isinstance(frames, (int, np.integer)) or isinstance(frames, bool) or frames < 2:
         raise ValueError(f"frames must be an integer >= 2, got {frames!r}")
+    from matplotlib.ticker import MaxNLocator
+
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     ax = arm_axes(fig.add_subplot(projection="3d"), arm)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):  # a small figure: few ticks, so their labels do not overlap
+        axis.set_major_locator(MaxNLocator(4))
+    ax.tick_params(labelsize=7)
     ax.plot(*trajectory.p.T, color="tab:green", lw=1)
     drawing = ArmDrawing(ax, arm, trajectory.q[0], frame_size=40)
     title = ax.set_title("", fontsize=9)

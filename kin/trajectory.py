@@ -31,7 +31,7 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,6 +41,9 @@ from ._check import finite_array, finite_scalar, integer, option, positive_scala
 from .errors import Unreachable
 from .lynx import Lynxmotion
 from .ppoly import JUMP_RTOL, PiecewiseChebyshev, PiecewisePolynomial
+
+if TYPE_CHECKING:  # pragma: no cover - obstacles imports this module
+    from .obstacles import ClearanceReport
 
 __all__ = ["Trajectory", "TrajectorySummary", "Motion", "Timing", "SpeedProfile", "PathGeometry", "Line",
            "keyframe_joints", "free_motion", "straight_line", "follow_path", "speed_profile", "sample_times",
@@ -718,7 +721,7 @@ class Trajectory:
     name: str = ""
     pd: NDArray[np.float64] | None = None
     spline: PiecewisePolynomial | None = None
-    clearance: object | None = None
+    clearance: ClearanceReport | None = None
     continuity: float | None = None
     motion: Motion | None = field(default=None, repr=False)
 
@@ -742,7 +745,9 @@ class Trajectory:
         _text(self.name, "name")
         if self.spline is not None and not isinstance(self.spline, PiecewisePolynomial):
             raise ValueError(f"spline must be a kin.ppoly.PiecewisePolynomial or None, got {self.spline!r:.40}")
-        if self.clearance is not None and not hasattr(self.clearance, "sphere"):
+        from .obstacles import ClearanceReport  # here: obstacles imports this module
+
+        if self.clearance is not None and not isinstance(self.clearance, ClearanceReport):
             raise ValueError(f"clearance must be a kin.obstacles.ClearanceReport or None, got {self.clearance!r:.40}")
         if self.motion is not None and not isinstance(self.motion, Motion):
             raise ValueError(f"motion must be a kin.trajectory.Motion or None, got {self.motion!r:.40}")
