@@ -216,11 +216,10 @@ def link_clearance(arm: Lynxmotion, q: ArrayLike, centre: ArrayLike, radius: flo
     T = np.asarray(arm.transforms(qq), dtype=float)
     pts = np.concatenate([np.zeros(T.shape[:1] + (1, 3)), T[:, [0, 2, 3, 4]][..., :3, 3]], axis=1)  # (N, 5, 3)
     a, ab = pts[:, :-1], np.diff(pts, axis=1)
+    length2 = np.sum(ab * ab, axis=-1)
     with np.errstate(over="ignore", invalid="ignore"):
-        length2 = np.einsum("nki,nki->nk", ab, ab)
-        u = np.clip(np.einsum("nki,nki->nk", c - a, ab) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
-    if not np.all(np.isfinite(u)):
-        raise ValueError(f"centre {c.tolist()} mm is too far from the arm for floating point")
+        along = np.sum((c - a) * ab, axis=-1) / np.where(length2 > 0, length2, 1.0)   # +-inf clips to an end
+    u = np.clip(np.nan_to_num(along), 0.0, 1.0)
     return _distances(a + u[..., None] * ab, c) - R
 
 

@@ -311,7 +311,7 @@ class PiecewisePolynomial:
         p = np.arange(m)
         hilbert = 1.0 / (p[:, None] + p[None, :] + 1)          # int_0^1 s^(i+j) ds
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
-            per_segment = np.einsum("kid,ij,kjd->k", b, hilbert, b)
+            per_segment = np.sum(b * np.matmul(hilbert, b), axis=(1, 2))   # b_k^T H b_k, summed over dimensions
             total = float(np.sum(per_segment * T))
         if not math.isfinite(total):
             raise ValueError(f"the integral of the squared derivative nu = {nu} exceeds the floating-point range "

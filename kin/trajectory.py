@@ -100,7 +100,7 @@ def _joint_vector(value: object, name: str) -> NDArray[np.float64]:
 def _keyframe_array(value: object, name: str, *, at_least: int = 1) -> NDArray[np.float64]:
     P = finite_array(value, name, last=5, ndim=(2,))
     if len(P) < at_least:
-        raise ValueError(f"{name} must hold at least {at_least} keyframes (rows), got {len(P)}")
+        raise ValueError(f"{name} must hold at least {at_least} pose(s) (rows of 5), got {len(P)}")
     return P
 
 
@@ -466,7 +466,8 @@ class _SplineMotion:
         self._task: PiecewiseChebyshev | None = None
 
     def joint_fit(self) -> PiecewiseChebyshev:
-        raise NotImplementedError("free motion is a piecewise polynomial: use joint_spline")  # pragma: no cover
+        """The spline as Chebyshev series (exact: a polynomial is its own interpolant)."""
+        return PiecewiseChebyshev.fit(lambda t, i: self.joint_spline(t), self.breaks)
 
     def task_fit(self) -> PiecewiseChebyshev:
         if self._task is None:
@@ -1125,7 +1126,7 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
         else:
             c[:, 3], c[:, 4], c[:, 5] = 10 * delta / Tc**3, -15 * delta / Tc**4, 6 * delta / Tc**5
     too_fast = (f"durations down to {T.min():g} s are too short for floating point: the joint "
-                f"accelerations overflow (use durations above about 1e-30 s)")
+                f"accelerations overflow (use longer durations)")
     _finite_or_refuse([c], too_fast)
     spline = PiecewisePolynomial(c, T, t0=t0)
     t = sample_times(spline.breaks, dt) if times is None else _times(times, spline.breaks)

@@ -286,3 +286,27 @@ def test_clearance_report_checks(change, match):
                   waypoints=[[0, 0, 0]], start=1.0, goal=1.0)
     with pytest.raises(ValueError, match=match):
         ClearanceReport(**(fields | change))
+
+
+def test_detours_out_of_reach_are_skipped(arm):
+    # the shortest detours go round the far side of the sphere, beyond the arm's reach of 600 mm
+    A, B, ball = np.array([560.0, -100, 100, 0, 0]), np.array([560.0, 100, 100, 0, 0]), Sphere([545.0, 0, 100], 60.0)
+    paths = detour_paths(A, B, ball, 10.0, directions=8)
+    far = [p for p in paths if np.hypot(*p.pose(np.array([p.length / 2]))[0, :2]) > 600]
+    assert len(far) == 3 and all(p is q for p, q in zip(far, paths))
+    plan = quiet(avoid_sphere, arm, A, B, ball, 10.0, Timing(50.0, dt=0.1), directions=8)
+    assert plan.path_length() == pytest.approx(paths[3].length, rel=1e-12)
+    assert plan.p[:, 2].max() > 160                                  # over the top instead
+
+
+def test_default_directions_and_the_largest(arm):
+    assert len(detour_paths(START, GOAL, BALL, 75.0)) == 24             # every plane cuts the inflated ball
+    assert len(detour_paths(START, GOAL, BALL, 75.0, directions=MAX_DIRECTIONS)) == 360
+
+
+def test_a_segment_just_inside_the_inflated_ball_is_detoured():
+    A, B = np.array([0.0, -100, 0, 0, 0]), np.array([0.0, 100, 0, 0, 0])
+    inside = detour_paths(A, B, Sphere([29.5, 0, 0], 20.0), 10.0)       # passes 0.5 mm inside R + 10 mm
+    assert not isinstance(inside[0], Line) and inside[0].length > 200.0
+    touching = detour_paths(A, B, Sphere([30.0, 0, 0], 20.0), 10.0)     # exactly tangent: clear
+    assert isinstance(touching[0], Line)

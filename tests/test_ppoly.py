@@ -323,3 +323,27 @@ def test_chebyshev_of_a_polynomial_is_the_polynomial(durations, nu):
     pp = PiecewisePolynomial(rng.normal(size=(len(durations), 6, 2)), durations)
     fit = PiecewiseChebyshev.fit(lambda t, i: pp(t), pp.breaks)
     assert fit.integral_of_squared(nu) == pytest.approx(pp.integral_of_squared(nu), rel=1e-9, abs=1e-12)
+
+
+def test_scaled_coefficients_without_overflow():
+    # c t^10 with c = 1e-160 on [0, 1e31]: T^10 = 1e310 overflows, c T^10 = 1e150 does not
+    c = np.zeros((1, 11, 1))
+    c[0, 10, 0] = 1e-160
+    pp = PiecewisePolynomial(c, [1e31])
+    assert pp.max_abs(0)[0] == pytest.approx(1e150, rel=1e-12)
+    assert pp.continuity() == math.inf
+
+
+def test_jump_tolerance_sees_a_small_real_jump():
+    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0 + 1e-6]]], [1.0, 1.0])
+    assert pp.continuity() == 0                                  # 1e-6 of the slope is a jump, not rounding
+
+
+def test_chebyshev_derivatives_above_the_degree():
+    line = PiecewiseChebyshev.fit(lambda t, i: np.column_stack([2 * t, 1 - t]), [0.0, 1.0, 3.0])
+    assert line.integral_of_squared(2) == 0.0
+    np.testing.assert_array_equal(line.max_abs(2), [0.0, 0.0])
+    assert line.integral_of_norm(2) == 0.0
+    assert line.integral_of_squared(1) == pytest.approx(3 * 5.0, rel=1e-13)   # |(2, -1)|^2 over 3 s
+    np.testing.assert_allclose(line.max_abs(1), [2.0, 1.0], rtol=1e-13)
+    assert line.integral_of_norm(1) == pytest.approx(3 * np.sqrt(5.0), rel=1e-13)

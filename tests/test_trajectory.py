@@ -524,7 +524,7 @@ def test_csv_export(arm, tmp_path):
     (lambda a: straight_line(a, TABLE2, None), ValueError, r"speed must be a finite number \(mm/s\), got None"),
     (lambda a: straight_line(a, TABLE2, 5.0, profile="trapezoid", accel=0.0), ValueError, "accel must be positive"),
     (lambda a: straight_line(a, TABLE2, 5.0, dt="abc"), ValueError, "dt must be a finite number"),
-    (lambda a: straight_line(a, TABLE2[:1], 5.0), ValueError, "at least 2 keyframes"),
+    (lambda a: straight_line(a, TABLE2[:1], 5.0), ValueError, "at least 2 pose"),
     (lambda a: straight_line(a, TABLE2, 5.0, q0=[0, 1, 2]), ValueError, "q0 must have 5 entries"),
     (lambda a: straight_line(a, TABLE2, 5.0, q0=np.zeros((2, 5))), ValueError, "q0 must have 1 dimension"),
     (lambda a: straight_line(a, TABLE2, 5.0, limits="yes"), ValueError, "limits must be True or False"),
@@ -543,12 +543,12 @@ def test_csv_export(arm, tmp_path):
     (lambda a: free_motion(a, np.zeros((3, 5)), times=[1.0, 0.5]), ValueError, "strictly increasing"),
     (lambda a: free_motion(a, np.zeros((3, 5)), times=[5.0]), ValueError, r"times must lie within the trajectory"),
     (lambda a: free_motion(a, np.zeros((3, 5)), 1e-300), ValueError, "durations down to 1e-300 s are too short"),
-    (lambda a: free_motion(a, np.zeros((1, 5))), ValueError, "at least 2 keyframes"),
+    (lambda a: free_motion(a, np.zeros((1, 5))), ValueError, "at least 2 pose"),
     (lambda a: free_motion(a, np.full((2, 5), 1e7)), ValueError, "angles below 1e\\+06 rad"),
     (lambda a: free_motion(a, np.zeros((3, 5)), dt=0.0), ValueError, "dt must be positive"),
     (lambda a: keyframe_joints(a, np.vstack([TABLE2, [900, 0, 100, 0, 0]])), Unreachable, "keyframe K5"),
     (lambda a: keyframe_joints(a, TABLE2, elbow=np.zeros(3)), ValueError, "elbow must be one of 'up', 'down'"),
-    (lambda a: keyframe_joints(a, np.zeros((0, 5))), ValueError, "at least 1 keyframes"),
+    (lambda a: keyframe_joints(a, np.zeros((0, 5))), ValueError, "at least 1 pose"),
     (lambda a: straight_line(a, np.vstack([TABLE2[:1], [np.nan, 0, 0, 0, 0]]), 5.0), ValueError, "finite"),
     (lambda a: joint_path(a, TABLE2, [0.0, 1.0]), ValueError, "one time per pose: 2 times for 5 poses"),
     (lambda a: joint_path(a, TABLE2, np.arange(5.0), name=3), ValueError, "name must be a string"),
@@ -583,3 +583,30 @@ def test_extreme_durations(arm, q_keys):
     np.testing.assert_allclose(huge.q[1], q_keys[:2].mean(axis=0), atol=1e-12)
     assert huge.squared_jerk() == pytest.approx(720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e250,
                                                 rel=1e-12)
+
+
+def test_limits_at_their_edges(arm, q_keys):
+    step = 0.5e-3 * (TABLE2[1] - TABLE2[0]) / np.linalg.norm(TABLE2[1, :3] - TABLE2[0, :3])   # 0.5 um apart
+    short = straight_line(arm, np.vstack([TABLE2[0], TABLE2[0] + 1000 * step]), 5.0, dt=0.01)  # a 0.5 mm segment
+    assert short.path_length() == pytest.approx(0.5, rel=1e-12)
+    with pytest.raises(ValueError, match="same position"):
+        straight_line(arm, np.vstack([TABLE2[0], TABLE2[0] + 1e-7 * step]), 5.0)
+    assert len(sample_times([0.0, 1.0], 1 / 9e5)) == 900001
+    with pytest.raises(ValueError, match="would need 1.5e\\+06 samples"):
+        sample_times([0.0, 1.0], 1 / 1.5e6)
+    joint_path(arm, TABLE2[:1], [0.0], q0=q_keys[0] + [0, 0, 0, 0, 1e6 - 1])        # theta5 is free
+    with pytest.raises(ValueError, match="q0 must hold angles below 1e\\+06 rad"):
+        joint_path(arm, TABLE2[:1], [0.0], q0=q_keys[0] + [0, 0, 0, 0, 1e6 + 0.5])
+
+
+def test_a_single_sample(arm, q_keys):
+    traj = free_motion(arm, q_keys, times=[2.0])
+    assert traj.at(-5.0) == traj.at(100.0) == 0 and traj.duration == 0.0
+    np.testing.assert_allclose(traj.q[0], q_keys[1], atol=1e-12)
+
+
+def test_free_motion_joint_fit_is_the_spline(arm, q_keys):
+    traj = free_motion(arm, q_keys, kind="quintic")
+    fit = traj.motion.joint_fit()
+    t = np.linspace(0, 8, 801)
+    np.testing.assert_allclose(fit(t, 1), traj.spline(t, 1), atol=1e-12)
