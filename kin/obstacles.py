@@ -33,7 +33,7 @@ from .lynx import Lynxmotion
 from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path, keyframe_joints
 
 __all__ = ["Sphere", "ClearanceReport", "sphere_clearance", "link_clearance", "required_clearance",
-           "detour_paths", "avoid_sphere", "DEFAULT_DIRECTIONS", "MAX_DIRECTIONS"]
+           "detour_paths", "avoid_sphere", "DEFAULT_DIRECTIONS", "MAX_DIRECTIONS", "GEOMETRY_TOL"]
 
 #: Detour planes tried round the start-goal line by default.
 DEFAULT_DIRECTIONS = 24
@@ -88,7 +88,13 @@ class Sphere:
         return f"Sphere(centre={self.centre.tolist()}, radius={self.radius:g})"
 
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Distance from points (..., 3) to the surface (mm); negative inside. See :func:`sphere_clearance`."""
+        """Distance from points (..., 3) to the surface (mm); negative inside. See :func:`sphere_clearance`.
+
+        Examples
+        --------
+        >>> Sphere([0, 0, 0], 2.0).clearance([[0, 3, 4], [1, 0, 0]]).tolist()
+        [3.0, -1.0]
+        """
         return sphere_clearance(points, self.centre, self.radius)
 
 

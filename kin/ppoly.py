@@ -34,7 +34,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from scipy.interpolate import PPoly
 
 __all__ = ["PiecewisePolynomial", "PiecewiseChebyshev", "falling_factorial", "TIME_SLACK", "JUMP_RTOL",
-           "FIT_TOL", "QUAD_RTOL", "MAX_NODES"]
+           "FIT_TOL", "CHOP_TOL", "QUAD_RTOL", "NORM_RTOL", "MAX_NODES", "SPLIT_TERMS", "MAX_SPLITS", "ROOT_IMAG_TOL"]
 
 #: Slack on the time range (s): a time this far outside ``[t0, t0 + duration]`` is clamped, not refused.
 TIME_SLACK = 1e-9
@@ -50,6 +50,8 @@ CHOP_TOL = 1e-14
 #: Relative tolerance of the figures computed from a Chebyshev fit (integrals of squared derivatives,
 #: largest derivatives), checked against a second fit on other nodes before returning.
 QUAD_RTOL = 1e-6
+#: :meth:`PiecewiseChebyshev.integral_of_norm` doubles its quadrature points until two rounds agree to this.
+NORM_RTOL = 1e-9
 #: Most Chebyshev nodes per piece; a function that needs more is not smooth enough there.
 MAX_NODES = 1024
 #: A piece whose series needs more terms than this is halved: differentiating a series of m terms
@@ -58,6 +60,11 @@ SPLIT_TERMS = 24
 #: Most halvings of one piece (so at most 2^6 = 64 sub-pieces).
 MAX_SPLITS = 6
 _FIRST_NODES = 16
+#: A root of a derivative counts as real (a candidate extreme) when its imaginary part is below this (in
+#: units of the segment, s = tau / T, or of the Chebyshev variable x).
+ROOT_IMAG_TOL = 1e-9
+#: The rounding level of a series: this many machine epsilons of its largest coefficient.
+ROUNDING_EPS = 32 * np.finfo(float).eps
 
 
 def falling_factorial(j: ArrayLike, r: int) -> NDArray[np.float64]:
@@ -151,7 +158,14 @@ class PiecewisePolynomial:
 
     @property
     def order(self) -> int:
-        """Polynomial order n (degree of the segments)."""
+        """Polynomial order n (degree of the segments).
+
+        Examples
+        --------
+        >>> pp = PiecewisePolynomial(np.zeros((3, 4, 2)), [1.0, 2.0, 0.5])
+        >>> pp.order, pp.dimensions, pp.duration
+        (3, 2, 3.5)
+        """
         return self.coefficients.shape[1] - 1
 
     @property
@@ -396,7 +410,7 @@ class PiecewisePolynomial:
                 poly = np.polynomial.Polynomial(b[k, :, d])
                 crit = poly.deriv().roots() if b.shape[1] > 2 else np.array([])
                 re, im = np.real(crit), np.imag(crit)
-                real = re[(np.abs(im) <= 1e-9) & (re > 0) & (re < 1)]
+                real = re[(np.abs(im) <= ROOT_IMAG_TOL) & (re > 0) & (re < 1)]
                 best[d] = max(best[d], float(np.max(np.abs(poly(np.concatenate([[0.0, 1.0], real]))))))
         return best
 
@@ -438,7 +452,7 @@ def _coefficients(values: NDArray[np.float64]) -> NDArray[np.float64]:
 def _levels(c: NDArray[np.float64]) -> tuple[float, float]:
     """The variation scale of a series (its largest non-constant coefficient) and its rounding floor."""
     variation = float(np.abs(c[1:]).max(initial=0.0))
-    floor = 32 * np.finfo(float).eps * float(np.abs(c).max(initial=0.0))
+    floor = ROUNDING_EPS * float(np.abs(c).max(initial=0.0))
     return variation, floor
 
 
@@ -498,7 +512,13 @@ class PiecewiseChebyshev:
 
     @property
     def dimensions(self) -> int:
-        """Number of dimensions D."""
+        """Number of dimensions D.
+
+        Examples
+        --------
+        >>> PiecewiseChebyshev([np.zeros((3, 2))], [0.0, 1.0]).dimensions
+        2
+        """
         return self.coefficients[0].shape[1]
 
     @classmethod
@@ -671,7 +691,7 @@ class PiecewiseChebyshev:
             for k in range(self.dimensions):
                 crit = cheb.chebroots(cheb.chebder(d[:, k])) if len(d) > 2 else np.array([])
                 re, im = np.real(crit), np.imag(crit)
-                x = np.concatenate([[-1.0, 1.0], re[(np.abs(im) <= 1e-9) & (np.abs(re) < 1)]])
+                x = np.concatenate([[-1.0, 1.0], re[(np.abs(im) <= ROOT_IMAG_TOL) & (np.abs(re) < 1)]])
                 best[k] = max(best[k], float(np.max(np.abs(cheb.chebval(x, d[:, k])))))
         return best, scale
 
@@ -697,7 +717,7 @@ class PiecewiseChebyshev:
         return value
 
     def integral_of_norm(self, nu: int = 1) -> float:
-        r""":math:`\int \lVert f^{(\nu)}(t) \rVert dt` (the arc length for ``nu = 1``), to :data:`QUAD_RTOL`.
+        r""":math:`\int \lVert f^{(\nu)}(t) \rVert dt` (the arc length for ``nu = 1``), to :data:`NORM_RTOL`.
 
         Gauss-Legendre quadrature of the differentiated series on each piece, with the number of
         points doubled until two rounds agree (the norm is smooth where the derivative is not zero,
@@ -720,10 +740,10 @@ class PiecewiseChebyshev:
             while True:
                 x, w = np.polynomial.legendre.leggauss(n)
                 value = h / 2 * float(np.sum(w * np.linalg.norm(cheb.chebval(x, d), axis=0)))
-                if previous is not None and abs(value - previous) <= QUAD_RTOL * 1e-3 * max(abs(value), 1e-300):
+                if previous is not None and abs(value - previous) <= NORM_RTOL * abs(value):
                     break
                 if n > MAX_NODES:
-                    raise ValueError(f"the integral of the norm did not reach the tolerance {QUAD_RTOL:g} on "
+                    raise ValueError(f"the integral of the norm did not reach the tolerance {NORM_RTOL:g} on "
                                      f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s")
                 previous, n = value, 2 * n
             total += value

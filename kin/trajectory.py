@@ -47,7 +47,8 @@ if TYPE_CHECKING:  # pragma: no cover - obstacles imports this module
 
 __all__ = ["Trajectory", "TrajectorySummary", "Motion", "Timing", "SpeedProfile", "PathGeometry", "Line",
            "keyframe_joints", "free_motion", "straight_line", "follow_path", "speed_profile", "sample_times",
-           "joint_path", "comparison_table", "MAX_SAMPLES", "DEFAULT_RAMP_TIME", "MIN_LENGTH", "MAX_JOINT_ANGLE"]
+           "joint_path", "comparison_table", "MAX_SAMPLES", "DEFAULT_RAMP_TIME", "MIN_LENGTH", "MAX_JOINT_ANGLE",
+           "DT_SLACK", "BREAK_RTOL", "JOIN_RTOL"]
 
 Kind = Literal["cubic", "quintic"]
 Profile = Literal["constant", "trapezoid"]
@@ -66,8 +67,12 @@ MAX_JOINT_ANGLE = 1e6
 #: Sample times: a segment of ``T`` s gets ``ceil(T / dt - DT_SLACK)`` intervals, so that a duration that
 #: is a whole number of steps up to rounding does not get one interval more.
 DT_SLACK = 1e-9
-#: Breaks of a motion closer than this fraction of its duration are one break.
+#: Breaks of a motion closer than this fraction of its duration are one break; arc lengths this fraction
+#: beyond a leg's length still count as on it.
 BREAK_RTOL = 1e-12
+#: Consecutive path geometries join when the end of one and the start of the next differ by less than this
+#: fraction of their size (poses in mm and rad, at least 1).
+JOIN_RTOL = 1e-9
 
 
 # ------------------------------------------------------------------------------------------ checks
@@ -155,7 +160,13 @@ class Timing:
         object.__setattr__(self, "t0", finite_scalar(self.t0, "t0", unit="s"))
 
     def law(self, length: float) -> SpeedProfile:
-        """The :class:`SpeedProfile` of a leg of ``length`` mm under this timing."""
+        """The :class:`SpeedProfile` of a leg of ``length`` mm under this timing.
+
+        Examples
+        --------
+        >>> Timing(50.0, "trapezoid").law(100.0).duration     # 2 s at 50 mm/s, plus a 0.5 s ramp
+        2.5
+        """
         return SpeedProfile(length, self.speed, self.profile, self.accel)
 
 
@@ -253,15 +264,33 @@ class SpeedProfile:
         return t
 
     def s(self, tau: ArrayLike) -> NDArray[np.float64]:
-        """Arc length (mm) at local times ``tau`` (s), shape (N,)."""
+        """Arc length (mm) at local times ``tau`` (s), shape (N,).
+
+        Examples
+        --------
+        >>> SpeedProfile(100.0, 50.0, "trapezoid", 100.0).s([0.5, 2.5]).tolist()
+        [12.5, 100.0]
+        """
         return self.law(self._tau(tau))[:, 0]
 
     def sd(self, tau: ArrayLike) -> NDArray[np.float64]:
-        """Speed (mm/s) at local times ``tau`` (s), shape (N,)."""
+        """Speed (mm/s) at local times ``tau`` (s), shape (N,).
+
+        Examples
+        --------
+        >>> SpeedProfile(100.0, 50.0, "trapezoid", 100.0).sd([0.25, 1.0]).tolist()
+        [25.0, 50.0]
+        """
         return self.law(self._tau(tau), 1)[:, 0]
 
     def sdd(self, tau: ArrayLike) -> NDArray[np.float64]:
-        """Tangential acceleration (mm/s^2) at local times ``tau`` (s), shape (N,)."""
+        """Tangential acceleration (mm/s^2) at local times ``tau`` (s), shape (N,).
+
+        Examples
+        --------
+        >>> SpeedProfile(100.0, 50.0, "trapezoid", 100.0).sdd([0.25, 1.0, 2.4]).tolist()
+        [100.0, 0.0, -100.0]
+        """
         return self.law(self._tau(tau), 2)[:, 0]
 
     def time_at(self, s: ArrayLike) -> NDArray[np.float64]:
@@ -278,7 +307,7 @@ class SpeedProfile:
         [0.0, 0.5, 1.25, 2.5]
         """
         s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
-        if np.any(s < -MIN_LENGTH) or np.any(s > self.length * (1 + 1e-12) + MIN_LENGTH):
+        if np.any(s < -MIN_LENGTH) or np.any(s > self.length * (1 + BREAK_RTOL) + MIN_LENGTH):
             raise ValueError(f"s must lie within the leg [0, {self.length:g}] mm, got {s.tolist()[:5]}")
         c = self.law.coefficients[:, :, 0]                      # (pieces, <= 3)
         c = np.pad(c, ((0, 0), (0, 3 - c.shape[1])))
@@ -372,14 +401,26 @@ class Line:
         self.joints = np.empty(0)
 
     def pose(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Poses at arc lengths ``s`` (mm, clamped to the segment), shape (N, 5)."""
+        """Poses at arc lengths ``s`` (mm, clamped to the segment), shape (N, 5).
+
+        Examples
+        --------
+        >>> Line([0, 0, 0, 0, 0], [0, 0, 10, 0, 0]).pose(np.array([2.5, 99.0]))[:, 2].tolist()
+        [2.5, 10.0]
+        """
         s = np.clip(np.atleast_1d(finite_array(s, "s", ndim=(0, 1))), 0.0, self.length)
         out = self.start + s[:, None] * self.direction
         out[s >= self.length] = self.end
         return out
 
     def derivatives(self, s: NDArray[np.float64], piece: NDArray[np.intp]) -> NDArray[np.float64]:
-        """``d^k pose / ds^k``, k = 1..4: the direction, then zeros, shape (N, 4, 5) (a line has one piece, 0)."""
+        """``d^k pose / ds^k``, k = 1..4: the direction, then zeros, shape (N, 4, 5) (a line has one piece, 0).
+
+        Examples
+        --------
+        >>> Line([0, 0, 0, 0, 0], [3, 4, 0, 0, 0]).derivatives(np.array([1.0]), np.array([0]))[0, :2].tolist()
+        [[0.6, 0.8, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0]]
+        """
         s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
         if np.any(np.asarray(piece) != 0) or np.shape(piece) not in ((), s.shape):
             raise ValueError(f"piece must be 0 (a line has one piece) for each s, got {piece!r:.40}")
@@ -646,7 +687,13 @@ class TrajectorySummary:
 
     @property
     def why_infinite(self) -> str:
-        """Why the squared jerk is infinite (empty when it is finite)."""
+        """Why the squared jerk is infinite (empty when it is finite).
+
+        Examples
+        --------
+        >>> TrajectorySummary("quintic", 8.0, 1000.0, 1.0, 90.4, 2).why_infinite
+        ''
+        """
         return _why_infinite(self.continuity, 3) if math.isinf(self.squared_jerk) else ""
 
 
@@ -1258,7 +1305,7 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
             raise ValueError(f"geometries[{i}] must be a PathGeometry (e.g. a Line), got {g!r:.40}")
     ends = [(g.pose(np.array([g.length]))[0], h.pose(np.array([0.0]))[0]) for g, h in zip(geometries, geometries[1:])]
     for i, (end, start) in enumerate(ends):
-        if np.abs(end - start).max() > 1e-9 * max(1.0, float(np.abs(end).max())):
+        if np.abs(end - start).max() > JOIN_RTOL * max(1.0, float(np.abs(end).max())):
             raise ValueError(f"geometries[{i + 1}] must start where geometries[{i}] ends: {start} != {end}")
     name = _text(name, "name")
     legs, t_start = [], timing.t0
