@@ -541,7 +541,8 @@ class _PathMotion:
         self.leg_of, self.law_of, self.geo_of = (np.concatenate(a).astype(np.intp) for a in (leg_of, law_of, geo_of))
         self.continuity = self._continuity()
         self.task_spline = self._task_spline()
-        self.q_breaks: NDArray[np.float64] | None = None
+        self.sample_t: NDArray[np.float64] | None = None   # the samples and their branch, set by follow_path
+        self.sample_q: NDArray[np.float64] | None = None
         self._joints: PiecewiseChebyshev | None = None
         self._task: PiecewiseChebyshev | None = None
 
@@ -620,13 +621,18 @@ class _PathMotion:
         return out
 
     def joints_on(self, t: NDArray[np.float64], piece: int) -> NDArray[np.float64]:
-        """The IK at times ``t`` inside one piece, on the branch the samples took at its start (rad)."""
-        if self.q_breaks is None:  # pragma: no cover - set by follow_path before any fit
-            raise RuntimeError("the branch at the breaks is not known yet")
-        poses = self.poses(np.concatenate([[self.breaks[piece]], t]))
-        q = self.arm.ik_path(poses, q0=self.q_breaks[piece])[1:]
+        """The IK at times ``t`` (ascending, inside one piece), on the branch the samples took (rad).
+
+        The IK path starts from the last sample at or before ``t[0]`` (a break is a sample, so that
+        sample is in the same piece) and follows the nearest solution from node to node.
+        """
+        if self.sample_t is None or self.sample_q is None:  # pragma: no cover - set by follow_path before any fit
+            raise RuntimeError("the samples' branch is not known yet")
+        i = max(int(np.searchsorted(self.sample_t, t[0], side="right")) - 1, 0)
+        poses = self.poses(np.concatenate([[self.sample_t[i]], t]))
+        q = self.arm.ik_path(poses, q0=self.sample_q[i])[1:]
         if np.isnan(q).any():
-            raise ValueError(f"the path cannot be followed between the samples near t = {t[0]:.3f} s")
+            raise ValueError(f"the path cannot be followed between the samples near t = {t[0]:.3f} s (piece {piece})")
         return q
 
     def joint_fit(self) -> PiecewiseChebyshev:
@@ -1326,8 +1332,7 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     first = poses[0]
     start = keyframe_joints(arm, first[None], limits=limits)[0] if q0 is None else _joint_vector(q0, "q0")
     q = joint_path(arm, poses, t, q0=start, limits=limits, name=name)
-    at_breaks = np.searchsorted(t, motion.breaks)
-    motion.q_breaks = q[at_breaks]
+    motion.sample_t, motion.sample_q = t, q
     with np.errstate(over="ignore", invalid="ignore"):
         qd, qdd = _joint_rates(motion, t)
         pd = motion.pose_rates(t)[:, :3]

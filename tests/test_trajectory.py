@@ -610,3 +610,14 @@ def test_free_motion_joint_fit_is_the_spline(arm, q_keys):
     fit = traj.motion.joint_fit()
     t = np.linspace(0, 8, 801)
     np.testing.assert_allclose(fit(t, 1), traj.spline(t, 1), atol=1e-12)
+
+
+def test_one_sample_per_leg_is_enough(arm):
+    # with dt larger than every leg only the breaks are samples; the fit still follows the samples' branch
+    coarse = straight_line(arm, TABLE2, 50.0, profile="trapezoid", dt=100.0)
+    fine = straight_line(arm, TABLE2, 50.0, profile="trapezoid", dt=0.01)
+    assert len(coarse.t) == len(coarse.motion.breaks)
+    common = [fine.at(tb) for tb in coarse.t]
+    np.testing.assert_allclose(coarse.q, fine.q[common], atol=1e-12)
+    np.testing.assert_allclose(coarse.qd, fine.qd[common], atol=1e-9)
+    assert coarse.integral_of_squared(2) == pytest.approx(fine.integral_of_squared(2), rel=1e-9)
