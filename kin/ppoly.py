@@ -50,8 +50,10 @@ CHOP_TOL = 1e-14
 #: Relative tolerance of the figures computed from a Chebyshev fit (integrals of squared derivatives,
 #: largest derivatives), checked against a second fit on other nodes before returning.
 QUAD_RTOL = 1e-6
-#: :meth:`PiecewiseChebyshev.integral_of_norm` doubles its quadrature points until two rounds agree to this.
+#: Relative tolerance of :meth:`PiecewiseChebyshev.integral_of_norm` (adaptive quadrature), and its most
+#: subintervals per piece.
 NORM_RTOL = 1e-9
+QUAD_LIMIT = 200
 #: Most Chebyshev nodes per piece; a function that needs more is not smooth enough there.
 MAX_NODES = 1024
 #: A piece whose series needs more terms than this is halved: differentiating a series of m terms
@@ -719,9 +721,10 @@ class PiecewiseChebyshev:
     def integral_of_norm(self, nu: int = 1) -> float:
         r""":math:`\int \lVert f^{(\nu)}(t) \rVert dt` (the arc length for ``nu = 1``), to :data:`NORM_RTOL`.
 
-        Gauss-Legendre quadrature of the differentiated series on each piece, with the number of
-        points doubled until two rounds agree (the norm is smooth where the derivative is not zero,
-        and where it vanishes at a piece's end, as at a keyframe of a rest-to-rest motion).
+        Adaptive Gauss-Kronrod quadrature (:func:`scipy.integrate.quad`) of the norm of the
+        differentiated series on each piece: the norm is smooth except where the derivative vanishes
+        (at a keyframe of a rest-to-rest motion, or where a one-dimensional curve turns), and the
+        adaptive subdivision isolates those points. The error estimate is checked.
 
         Examples
         --------
@@ -729,6 +732,8 @@ class PiecewiseChebyshev:
         >>> bool(abs(circle.integral_of_norm(1) - np.pi) < 1e-9)
         True
         """
+        from scipy.integrate import quad
+
         nu = integer(nu, "nu", minimum=0)
         total = 0.0
         for p, c in enumerate(self.coefficients):
@@ -736,17 +741,12 @@ class PiecewiseChebyshev:
             d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
             if len(d) == 0:
                 continue
-            n, previous = 2 * len(d) + 8, None
-            while True:
-                x, w = np.polynomial.legendre.leggauss(n)
-                value = h / 2 * float(np.sum(w * np.linalg.norm(cheb.chebval(x, d), axis=0)))
-                if previous is not None and abs(value - previous) <= NORM_RTOL * abs(value):
-                    break
-                if n > MAX_NODES:
-                    raise ValueError(f"the integral of the norm did not reach the tolerance {NORM_RTOL:g} on "
-                                     f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s")
-                previous, n = value, 2 * n
-            total += value
+            value, error = quad(lambda x, d=d: float(np.linalg.norm(cheb.chebval(x, d))), -1.0, 1.0, epsabs=0.0,
+                                epsrel=NORM_RTOL, limit=QUAD_LIMIT)
+            if not error <= 10 * NORM_RTOL * abs(value):  # pragma: no cover - the norm of a polynomial is tame
+                raise ValueError(f"the integral of the norm did not reach the tolerance {NORM_RTOL:g} on "
+                                 f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s")
+            total += h / 2 * value
         return float(total)
 
     def __repr__(self) -> str:

@@ -275,6 +275,9 @@ def test_chebyshev_integral_of_norm():
     # a rest-to-rest motion: the speed vanishes at both ends
     cubic = PiecewiseChebyshev.fit(lambda t, i: np.column_stack([3 * t**2 - 2 * t**3, 0 * t]), [0.0, 1.0])
     assert cubic.integral_of_norm(1) == pytest.approx(1.0, rel=1e-12)
+    # there and back in one piece: the speed |2t| vanishes inside, where the norm has a corner
+    parabola = PiecewiseChebyshev.fit(lambda t, i: (t**2)[:, None], [-1.0, 1.0])
+    assert parabola.integral_of_norm(1) == pytest.approx(2.0, rel=1e-9)
 
 
 def test_chebyshev_check_refuses_a_disagreement():
@@ -347,3 +350,59 @@ def test_chebyshev_derivatives_above_the_degree():
     assert line.integral_of_squared(1) == pytest.approx(3 * 5.0, rel=1e-13)   # |(2, -1)|^2 over 3 s
     np.testing.assert_allclose(line.max_abs(1), [2.0, 1.0], rtol=1e-13)
     assert line.integral_of_norm(1) == pytest.approx(3 * np.sqrt(5.0), rel=1e-13)
+
+
+def test_max_abs_default_order_and_an_extreme_at_the_start():
+    falling = PiecewisePolynomial([[[1.0], [-1.0]], [[0.0], [0.5]]], [1.0, 1.0])   # 1 - t, then t/2 - 1/2... at 0
+    np.testing.assert_allclose(falling.max_abs(0), [1.0])           # at t = 0, the start of the first segment
+    np.testing.assert_allclose(falling.max_abs(), [1.0])             # the default: the first derivative
+    hill = PiecewisePolynomial([[[0.0], [4.0], [-4.0]]], [1.0])      # 4 t (1 - t): 1 at t = 1/2, slope 4 at t = 0
+    np.testing.assert_allclose(hill.max_abs(0), [1.0])
+    np.testing.assert_allclose(hill.max_abs(), [4.0])
+
+
+def test_to_ppoly_does_not_extrapolate(curve):
+    assert np.all(np.isnan(curve.to_ppoly()([curve.breaks[0] - 1.0, curve.breaks[-1] + 1.0])))
+
+
+def test_max_abs_ignores_extremes_outside_the_segment():
+    # 10 - (t - 1.5)^2 on [0, 1]: its top (10, at t = 1.5) lies beyond the segment; the largest value is 9.75
+    pp = PiecewisePolynomial([[[7.75], [3.0], [-1.0]]], [1.0])
+    np.testing.assert_allclose(pp.max_abs(0), [9.75], rtol=1e-15)
+    fit = PiecewiseChebyshev.fit(lambda t, i: pp(t), pp.breaks)
+    np.testing.assert_allclose(fit.max_abs(0), [9.75], rtol=1e-13)
+
+
+def test_reprs_name_the_whole_range():
+    pp = PiecewisePolynomial(np.zeros((3, 2, 1)), [1.0, 2.0, 3.0], t0=-1.0)
+    assert repr(pp) == "PiecewisePolynomial(3 segments of order 1, 1 dimension(s), t in [-1, 5] s)"
+    pc = PiecewiseChebyshev([np.zeros((2, 3)), np.zeros((5, 3))], [0.0, 1.0, 4.0])
+    assert repr(pc) == "PiecewiseChebyshev(2 pieces of 2..5 terms, 3 dimension(s), t in [0, 4] s)"
+
+
+def test_chebyshev_pieces_without_a_derivative_do_not_stop_the_sum():
+    # piece 0 constant (no first derivative at all), piece 1 moving: both integrals count piece 1
+    fit = PiecewiseChebyshev.fit(lambda t, i: (np.sin(t) if i else np.ones_like(t))[:, None], [0.0, 1.0, 2.0])
+    assert fit.integral_of_squared(1) == pytest.approx(0.5 + (np.sin(4) - np.sin(2)) / 4, rel=1e-12)   # cos^2 on [1, 2]
+    assert fit.integral_of_norm(1) == pytest.approx(2 - np.sin(1) - np.sin(2), rel=1e-9)   # |cos| turns at pi/2
+    assert fit.integral_of_norm() == fit.integral_of_norm(1) and fit.integral_of_norm(0) == pytest.approx(
+        1.0 + np.cos(1) - np.cos(2), rel=1e-12)
+    np.testing.assert_allclose(fit.max_abs(), [np.cos(1.0)], rtol=1e-12)            # the default: nu = 1
+    for method in (fit.integral_of_squared, fit.max_abs, fit.integral_of_norm):
+        with pytest.raises(ValueError, match="nu must be >= 0"):
+            method(-1)
+
+
+def test_chebyshev_check_has_an_absolute_floor():
+    # a slope of 1 and a tiny T_4 term: the check (without it) disagrees about the jerk, far beyond 1e-6
+    # relatively, but within 1e-6 of the natural scale h (S (2/h)^3)^2 = 64 of a series of size S = 1
+    def pair(eps):
+        main = PiecewiseChebyshev([[[0.0], [1.0], [0.0], [0.0], [eps]]], [0.0, 1.0])
+        main.check = PiecewiseChebyshev([[[0.0], [1.0], [0.0], [0.0], [0.0]]], [0.0, 1.0])
+        return main
+    floor = ppoly.QUAD_RTOL * 64.0
+    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3                     # int of (eps T4''' (2/h)^3)^2 over [0, 1]
+    inside = pair(np.sqrt(0.8 * floor / per_eps2))
+    assert inside.integral_of_squared(3) == pytest.approx(0.8 * floor, rel=1e-9)
+    with pytest.raises(ValueError, match="nu = 3 did not reach the tolerance"):
+        pair(np.sqrt(1.2 * floor / per_eps2)).integral_of_squared(3)

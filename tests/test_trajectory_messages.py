@@ -317,8 +317,6 @@ CASES = [
      ValueError, 't must lie within [0, 1] s, got 2 s'),
     ('pc ios', lambda: PiecewiseChebyshev([[[1e200]]], [0.0, 1.0]).integral_of_squared(0),
      ValueError, 'the integral of the squared derivative nu = 0 exceeds the floating-point range'),
-    ('pc norm', lambda: PiecewiseChebyshev.fit(lambda t, i: (t**2)[:, None], [-1.0, 1.0]).integral_of_norm(1),
-     ValueError, 'the integral of the norm did not reach the tolerance 1e-09 on [-1, 1] s'),
 ]
 
 
