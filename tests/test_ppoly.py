@@ -406,3 +406,8 @@ def test_chebyshev_check_has_an_absolute_floor():
     assert inside.integral_of_squared(3) == pytest.approx(0.8 * floor, rel=1e-9)
     with pytest.raises(ValueError, match="nu = 3 did not reach the tolerance"):
         pair(np.sqrt(1.2 * floor / per_eps2)).integral_of_squared(3)
+
+
+def test_chebyshev_max_abs_at_the_start_of_a_piece():
+    fit = PiecewiseChebyshev.fit(lambda t, i: (3.0 - t)[:, None], [0.0, 1.0, 2.0])   # largest at t = 0
+    np.testing.assert_allclose(fit.max_abs(0), [3.0], rtol=1e-14)
