@@ -717,13 +717,11 @@ def _continuity_class(value: object) -> float:
 
 
 def _why_infinite(continuity: float, nu: int) -> str:
-    jumps = int(continuity) + 1
-    name = _DERIVATIVES[jumps] if jumps < len(_DERIVATIVES) else f"derivative {jumps}"
-    after = _DERIVATIVES[jumps + 1] if jumps + 1 < len(_DERIVATIVES) else f"derivative {jumps + 1}"
-    what = _DERIVATIVES[nu] if nu < len(_DERIVATIVES) else f"derivative {nu}"
-    via = "" if jumps + 1 == nu else f" (and the {what} is a derivative of those)"
-    return (f"the {name} jumps (continuity C^{int(continuity)}), so the {after} contains impulses{via}: "
-            f"the integral of the squared {what} is infinite")
+    """Why the integral of the squared ``nu``-th derivative is infinite, for continuity < nu - 1 (nu <= 4)."""
+    jumps = int(continuity) + 1                                # the derivative that jumps: 0 .. nu - 1
+    via = "" if jumps + 1 == nu else f" (and the {_DERIVATIVES[nu]} is a derivative of those)"
+    return (f"the {_DERIVATIVES[jumps]} jumps (continuity C^{int(continuity)}), so the {_DERIVATIVES[jumps + 1]} "
+            f"contains impulses{via}: the integral of the squared {_DERIVATIVES[nu]} is infinite")
 
 
 @dataclass(eq=False)

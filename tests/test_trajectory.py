@@ -621,3 +621,39 @@ def test_one_sample_per_leg_is_enough(arm):
     np.testing.assert_allclose(coarse.q, fine.q[common], atol=1e-12)
     np.testing.assert_allclose(coarse.qd, fine.qd[common], atol=1e-9)
     assert coarse.integral_of_squared(2) == pytest.approx(fine.integral_of_squared(2), rel=1e-9)
+
+
+def test_why_infinite_in_full():
+    def why(c):
+        return TrajectorySummary("x", 1.0, 1.0, 1.0, math.inf, c).why_infinite
+    assert why(1) == ("the acceleration jumps (continuity C^1), so the jerk contains impulses: "
+                      "the integral of the squared jerk is infinite")
+    assert why(0) == ("the velocity jumps (continuity C^0), so the acceleration contains impulses (and the jerk is a "
+                      "derivative of those): the integral of the squared jerk is infinite")
+    assert why(-1) == ("the position jumps (continuity C^-1), so the velocity contains impulses (and the jerk is a "
+                       "derivative of those): the integral of the squared jerk is infinite")
+    assert TrajectorySummary("x", 1.0, 1.0, 1.0, 2.5, 2).why_infinite == ""
+
+
+def test_defaults(arm, q_keys):
+    free = free_motion(arm, q_keys)                              # 2 s per segment, cubic, dt = 0.01 s, from t = 0
+    assert len(free.t) == 801 and free.t[0] == 0.0 and free.duration == 8.0 and free.continuity == 1
+    assert free.name == "free motion (cubic)"
+    line = straight_line(arm, TABLE2, 50.0)                      # constant speed, dt = 0.05 s, from t = 0
+    steps = np.ceil(lengths_of(TABLE2) / 50.0 / 0.05)
+    assert len(line.t) == steps.sum() + 1 and line.t[0] == 0.0 and line.continuity == 0
+    assert line.name == "straight line (constant, 50 mm/s)"
+    timing = Timing(50.0)
+    assert (timing.profile, timing.dt, timing.t0, timing.accel) == ("constant", 0.05, 0.0, 100.0)
+    assert speed_profile(100.0, 50.0).duration == 2.0
+    path = follow_path(arm, [Line(TABLE2[0], TABLE2[1])], 50.0)
+    assert path.name == "path" and path.integral_of_squared(2) == path.integral_of_squared(2, "joint")
+    assert path.integral_of_squared(2) != path.integral_of_squared(2, "task")
+    bare = Trajectory(free.t, free.q, free.qd, free.qdd, free.p, free.keyframe_times)
+    assert (bare.name, bare.pd, bare.spline, bare.clearance, bare.continuity, bare.motion) == ("", None, None, None,
+                                                                                                None, None)
+    with pytest.raises(Unreachable, match=r"^path: the point \(650.0, 0.0, 100.0\) mm at t = 0.000 s cannot be reached$"):
+        joint_path(arm, [[650.0, 0, 100, 0, 0]], [0.0])
+    with pytest.raises(Unreachable, match=r"^path: the point \(500.0, 250.0, 100.0\) mm at t = 0.000 s is only "
+                                          r"reachable outside the joint ranges$"):
+        joint_path(arm, TABLE2[:1], [0.0], q0=keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0])
