@@ -13,3 +13,26 @@ class Unreachable(ValueError):
     Raised for a *single* target; batch calls return NaN rows instead, so one
     unreachable sample does not abort a whole trajectory.
     """
+
+
+class SelfMotion(ValueError):
+    """The actuated joints are locked, yet the mechanism can still move: a continuum of solutions.
+
+    Raised by :meth:`kin.parallel.Planar3RRR.fk` for actuated angles at which the platform has
+    infinitely many poses (a *self-motion*), so that no finite list of poses is the answer.
+
+    Attributes
+    ----------
+    poses : ndarray, shape (k, 3)
+        A sample of the continuum, rows ``(x, y, alpha)`` (mm, mm, rad), each closing every leg.
+    isolated : ndarray, shape (m, 3)
+        The assembly modes outside the continuum, if any (same units).
+    """
+
+    def __init__(self, message: str, poses: object = None, isolated: object = None) -> None:
+        super().__init__(message)
+        self.poses = poses
+        self.isolated = isolated
+
+
+__all__ += ["SelfMotion"]

@@ -153,7 +153,7 @@ def test_type2_changes_sign_across_its_locus():
     (lambda r: r.reachable(np.zeros(2), np.zeros(3), 0.0), "must broadcast together"),
     (lambda r: r.fk([0.0, 1.0]), "3 entries"),
     (lambda r: r.workspace_area(np.inf), "alpha must be finite"),
-    (lambda r: Planar3RRR(SA=-1.0), "SA must be a positive"),
+    (lambda r: Planar3RRR(SA=-1.0), "SA must be positive"),
 ])
 def test_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
