@@ -618,7 +618,7 @@ class Planar3RRR:
 
     def _self_motion(self, theta: Float, continuum: _Continuum, isolated: Float) -> SelfMotion:
         """The SelfMotion error: what moves, a sample of the continuum and the isolated poses (mm, rad)."""
-        poses = self._to_poses(continuum.poses)
+        poses, isolated = self._to_poses(continuum.poses), self._to_poses(isolated)
         angles = ", ".join(f"{t:.6g}" for t in theta)
         if continuum.kind == "translation":
             centre = continuum.centre * self._scale
@@ -631,7 +631,7 @@ class Planar3RRR:
         extra = f"; besides it, {len(isolated)} isolated pose(s)" if len(isolated) else ""
         return SelfMotion(f"theta = [{angles}] rad gives a continuum of platform poses, not a finite list: {how} "
                           f"(a self-motion, a type II singularity{extra}; SelfMotion.poses holds a sample)",
-                          poses, self._to_poses(isolated))
+                          poses, isolated)
 
     # ------------------------------------------------------------------------------------------ workspace
     def _annuli(self, alpha: Float) -> tuple[Float, Float, Float]:
