@@ -151,7 +151,7 @@ def test_unreachable_says_which_leg_and_by_how_much():
     folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)         # |S_A - L| = 70 mm: a hole at the centre
     with pytest.raises(Unreachable, match=r"leg 1: \|P1 - B1\| = 10 mm is 60 mm short of \|S_A - L\| = 70 mm"):
         folded.ik(0.0, -10.0, 0.0)
-    with pytest.raises(Unreachable, match="leg 2"):
+    with pytest.raises(Unreachable, match=r"leg 1: .* by 68\.9173 mm; leg 3: .* by 45\.7248 mm$"):
         robot.ik(np.array(-200.0), np.array(-150.0), np.array(0.0))   # 0-d arrays are one pose too
     with pytest.raises(Unreachable, match="out of reach"):
         robot.ik_all(np.array(400.0), 0.0, 0.0)
