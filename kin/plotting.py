@@ -215,3 +215,84 @@ def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=60):
         return drawing.update(trajectory.q[i]) + [title]
 
     return FuncAnimation(fig, step, frames=idx, interval=120, blit=False)
+
+
+def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
+    r"""One leg of the 3-RRR robot with its angles, drawn from actual numbers (the report's Fig. 13).
+
+    The base joint :math:`B_i`, the actuated link :math:`S_A` at the angle :math:`\theta_i` to the x axis,
+    the elbow :math:`E_i`, the passive link :math:`L` at the angle :math:`\psi_i` (Eq. 41), the platform joint
+    :math:`P_i`, and the leg vector :math:`P_i - B_i` (dashed), with the platform drawn faintly.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    robot : kin.parallel.Planar3RRR
+    pose : (x, y, alpha)
+        Platform pose (mm, mm, rad).
+    theta : array_like, shape (3,)
+        Actuated angles of a working mode of that pose (rad).
+    leg : {1, 2, 3}
+        Which leg to draw.
+    radius : float, optional
+        Radius of the angle arcs (mm); default a third of the shorter link.
+
+    Returns
+    -------
+    list of matplotlib artists
+    """
+    i = int(leg) - 1
+    x, y, alpha = pose
+    B = robot.base_joints[i]
+    E = robot.elbows(theta)[i]
+    P_all = robot.platform_joints(x, y, alpha)
+    P = P_all[i]
+    t, psi = float(np.asarray(theta)[i]), float(robot.passive_angles(x, y, alpha, theta)[i])
+    rho = radius if radius is not None else min(robot.SA, robot.L) / 3
+    artists = [ax.fill(*P_all.T, color="tab:blue", alpha=0.08, zorder=0)[0],
+               ax.plot(*np.vstack([P_all, P_all[:1]]).T, color="tab:blue", lw=1, alpha=0.4)[0],
+               ax.plot([B[0], P[0]], [B[1], P[1]], ls="--", color="tab:green", lw=1.2,
+                       label=f"$P_{leg} - B_{leg}$")[0],
+               ax.plot([B[0], E[0]], [B[1], E[1]], color="k", lw=3, solid_capstyle="round", label="$S_A$")[0],
+               ax.plot([E[0], P[0]], [E[1], P[1]], color="0.45", lw=2.5, solid_capstyle="round", label="$L$")[0],
+               ax.plot(*np.array([B, E, P]).T, "o", color="k", ms=5, zorder=3)[0]]
+    def placed(direction):
+        """Text alignment that puts a label on the side ``direction`` points to."""
+        hx = "left" if direction[0] > 0.3 else "right" if direction[0] < -0.3 else "center"
+        vy = "bottom" if direction[1] > 0.3 else "top" if direction[1] < -0.3 else "center"
+        return {"ha": hx, "va": vy}
+
+    anchors = [B, E, P]
+    for origin, angle, name, colour in ((B, t, rf"\theta_{leg}", "tab:red"), (E, psi, rf"\psi_{leg}", "tab:purple")):
+        artists.append(ax.plot([origin[0], origin[0] + 1.6 * rho], [origin[1]] * 2, ls=":", color=colour, lw=1)[0])
+        arc = np.linspace(0.0, angle, 60)
+        artists.append(ax.plot(origin[0] + rho * np.cos(arc), origin[1] + rho * np.sin(arc), color=colour, lw=1.5)[0])
+        # a narrow angle gets its label across the reference line, clear of the link
+        where = angle / 2 if abs(angle) >= np.radians(45) else -np.sign(angle) * np.radians(20)
+        direction = np.array([np.cos(where), np.sin(where)])
+        anchors.append(origin + 1.3 * rho * direction)
+        artists.append(ax.annotate(f"${name} = {np.degrees(angle):.1f}°$", anchors[-1], color=colour, fontsize=9,
+                                   **placed(direction)))
+    for a, b, other, name in ((B, E, P, "$S_A$"), (E, P, B, "$L$")):
+        d = (b - a) / np.hypot(*(b - a))
+        up = np.array([-d[1], d[0]]) * (1 if d[0] >= 0 else -1)    # the upward normal of text written along the link
+        side = up if np.dot(up, other - (a + b) / 2) < 0 else -up  # the side away from the other link
+        artists.append(ax.annotate(f"{name} = {np.hypot(*(b - a)):.0f} mm", a + 0.62 * (b - a), xytext=6 * side,
+                                   textcoords="offset points", fontsize=9, ha="center",
+                                   va="bottom" if side is up else "top", rotation_mode="anchor",
+                                   rotation=np.degrees(np.arctan2(d[1] * np.sign(d[0] or 1), abs(d[0])))))
+    away_e = -((B - E) / np.hypot(*(B - E)) + (P - E) / np.hypot(*(P - E)))
+    for point, away, name, colour in ((B, B - E, f"$B_{leg}$", "tab:red"), (E, away_e, f"$E_{leg}$", "k"),
+                                      (P, P - E, f"$P_{leg}$", "tab:blue")):
+        away = away / max(np.hypot(*away), 1e-300)
+        artists.append(ax.annotate(name, point, xytext=10 * away, textcoords="offset points", color=colour,
+                                   fontsize=11, fontweight="bold", **placed(away)))
+    corners = np.array(anchors)
+    span = np.ptp(corners, axis=0).max()
+    lo, hi = corners.min(axis=0) - 0.25 * span, corners.max(axis=0) + 0.25 * span
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    return artists
