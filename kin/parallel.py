@@ -149,11 +149,9 @@ class _Leg(NamedTuple):
     sy: Any
 
 
-def _leg_vector(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> tuple[Any, Any, Any]:
-    """``d_i = P_i - B_i`` and ``|d_i|`` (mm) for leg i (the corrected Eq. 39)."""
-    dx = x + (g.r * ops.cos(alpha + g.phi[i]) - g.bx[i])
-    dy = y + (g.r * ops.sin(alpha + g.phi[i]) - g.by[i])
-    return dx, dy, ops.hypot(dx, dy)
+def _leg_vector(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> tuple[Any, Any]:
+    """``d_i = P_i - B_i`` (mm) for leg i (the corrected Eq. 39)."""
+    return x + (g.r * ops.cos(alpha + g.phi[i]) - g.bx[i]), y + (g.r * ops.sin(alpha + g.phi[i]) - g.by[i])
 
 
 def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
@@ -164,7 +162,8 @@ def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
     at full stretch and fold); ``m`` is ``|d_i|`` clipped to the reachable range, so that
     unreachable legs (masked by the callers) neither overflow nor take a square root of a negative.
     """
-    dx, dy, n = _leg_vector(ops, g, i, x, y, alpha)
+    dx, dy = _leg_vector(ops, g, i, x, y, alpha)
+    n = ops.hypot(dx, dy)
     a, c = g.SA, g.L
     m = ops.clip(n, g.fold, g.reach)
     k = (a - c) * (a + c) + m * m
@@ -428,9 +427,13 @@ class Planar3RRR:
         """
         x, y, alpha = self._pose(x, y, alpha, broadcast=False)  # a scalar alpha stays scalar: 6 trig calls
         g = self._geometry
+        hi2, lo2 = (g.reach + g.tol) ** 2, max(g.fold - g.tol, 0.0) ** 2
         ok = np.ones(np.broadcast_shapes(x.shape, y.shape, alpha.shape), dtype=bool)
-        for i in range(3):  # three legs
-            ok &= _reaches(g, _leg_vector(_NUMPY, g, i, x, y, alpha)[2])
+        with np.errstate(over="ignore"):  # squared distances, no square roots; an overflow is inf: out of reach
+            for i in range(3):  # three legs
+                dx, dy = _leg_vector(_NUMPY, g, i, x, y, alpha)
+                n2 = dx * dx + dy * dy
+                ok &= (n2 <= hi2) & (n2 >= lo2)
         return ok
 
     def _unreachable(self, x: Any, y: Any, alpha: Any) -> Unreachable:
@@ -438,7 +441,7 @@ class Planar3RRR:
         g = self._geometry
         parts = []
         for i in range(3):
-            n = float(_leg_vector(_MATH, g, i, float(x), float(y), float(alpha))[2])
+            n = math.hypot(*_leg_vector(_MATH, g, i, float(x), float(y), float(alpha)))
             if n > g.reach + g.tol:
                 parts.append(f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm exceeds S_A + L = {g.reach:g} mm "
                              f"by {n - g.reach:.6g} mm")
