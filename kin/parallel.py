@@ -428,12 +428,15 @@ class Planar3RRR:
         x, y, alpha = self._pose(x, y, alpha, broadcast=False)  # a scalar alpha stays scalar: 6 trig calls
         g = self._geometry
         hi2, lo2 = (g.reach + g.tol) ** 2, max(g.fold - g.tol, 0.0) ** 2
+        mid, half = 0.5 * (hi2 + lo2), 0.5 * (hi2 - lo2)
         ok = np.ones(np.broadcast_shapes(x.shape, y.shape, alpha.shape), dtype=bool)
-        with np.errstate(over="ignore"):  # squared distances, no square roots; an overflow is inf: out of reach
-            for i in range(3):  # three legs
+        with np.errstate(over="ignore", invalid="ignore"):  # squared distances; an overflow is inf: out of reach
+            for i in range(3):  # three legs: lo2 <= |d_i|^2 <= hi2, in place
                 dx, dy = _leg_vector(_NUMPY, g, i, x, y, alpha)
-                n2 = dx * dx + dy * dy
-                ok &= (n2 <= hi2) & (n2 >= lo2)
+                dx = dx * dx
+                dx += dy * dy
+                dx -= mid
+                ok &= np.abs(dx) <= half
         return ok
 
     def _unreachable(self, x: Any, y: Any, alpha: Any) -> Unreachable:

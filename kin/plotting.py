@@ -272,7 +272,7 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
         direction = np.array([np.cos(where), np.sin(where)])
         anchors.append(origin + 1.3 * rho * direction)
         artists.append(ax.annotate(f"${name} = {np.degrees(angle):.1f}°$", anchors[-1], color=colour, fontsize=9,
-                                   **placed(direction)))
+                                   bbox={"fc": "white", "ec": "none", "alpha": 0.75, "pad": 1}, **placed(direction)))
     for a, b, other, name in ((B, E, P, "$S_A$"), (E, P, B, "$L$")):
         d = (b - a) / np.hypot(*(b - a))
         up = np.array([-d[1], d[0]]) * (1 if d[0] >= 0 else -1)    # the upward normal of text written along the link
