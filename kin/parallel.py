@@ -617,10 +617,8 @@ class Planar3RRR:
 
     def _to_poses(self, X: Float) -> Float:
         """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
-        X = X[np.argsort(wrap_unchecked(X[:, 2]), kind="stable")]
-        X = _distinct(X) * [self._scale, self._scale, 1.0]
-        X[:, 2] = wrap_unchecked(X[:, 2])
-        return X
+        X = np.column_stack([X[:, :2] * self._scale, wrap_unchecked(X[:, 2])])
+        return _distinct(X[np.argsort(X[:, 2], kind="stable")], self._scale)
 
     def _self_motion(self, theta: Float, continuum: _Continuum, isolated: Float) -> SelfMotion:
         """The SelfMotion error: what moves, a sample of the continuum and the isolated poses (mm, rad)."""
@@ -1006,10 +1004,11 @@ def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
     return best, best_res
 
 
-def _distinct(X: Float) -> Float:
-    """One row per pose: rows closer than FK_SAME_POSE_TOL (position, and chord of the angle) are one assembly mode."""
+def _distinct(X: Float, scale: float = 1.0) -> Float:
+    """One row per pose: rows closer than FK_SAME_POSE_TOL (position relative to ``scale``, and the chord of the
+    angle) are one assembly mode; the first of them is kept."""
     if len(X) < 2:
         return X
     C, z = X[:, 0] + 1j * X[:, 1], np.exp(1j * X[:, 2])
-    same = (np.abs(C[:, None] - C) <= FK_SAME_POSE_TOL) & (np.abs(z[:, None] - z) <= FK_SAME_POSE_TOL)
+    same = (np.abs(C[:, None] - C) <= FK_SAME_POSE_TOL * scale) & (np.abs(z[:, None] - z) <= FK_SAME_POSE_TOL)
     return X[~np.any(np.tril(same, k=-1), axis=1)]

@@ -60,6 +60,10 @@ def test_intersection_points_lie_on_both_circles(d, r2, turn):
         d, v = c2 - [0.3, -0.2], hit.points - [0.3, -0.2]
         cross = d[0] * v[:, 1] - d[1] * v[:, 0]
         assert cross[0] < 0 < cross[1]                                             # clockwise one first
+    elif int(hit.n_points) == 1:                                                   # tangent: one point, twice
+        assert min(abs(d - (1.5 + r2)), abs(d - abs(1.5 - r2))) <= 1e-9 * max(1.5, r2)
+        np.testing.assert_allclose(hit.points[0], hit.points[1])
+        np.testing.assert_allclose(np.hypot(*(hit.points[0] - c2)), r2, rtol=1e-9)
     else:
         assert int(hit.n_points) == 0 and (d >= 1.5 + r2 - 1e-8 or d <= abs(1.5 - r2) + 1e-8)
 
