@@ -299,7 +299,8 @@ def green_area(arcs: Arcs) -> Float:
     Returns
     -------
     ndarray, shape (...)
-        The area (square units), 0 where the region is empty.
+        The area (square units), 0 where the region is empty (never negative). The sum is taken about
+        the mean of the centres, so that a region far from the origin loses no accuracy.
 
     Examples
     --------
@@ -312,14 +313,16 @@ def green_area(arcs: Arcs) -> Float:
     True
     """
     rho = arcs.radii[..., None]
-    cx, cy = arcs.centres[..., 0][..., None], arcs.centres[..., 1][..., None]
+    # about the mean centre: the area of a closed boundary does not depend on the origin, its rounding does
+    centres = arcs.centres - np.mean(arcs.centres, axis=-2, keepdims=True)
+    cx, cy = centres[..., 0][..., None], centres[..., 1][..., None]
     span = arcs.end - arcs.start
     mid, half = 0.5 * (arcs.start + arcs.end), 0.5 * span
     dsin = 2.0 * np.cos(mid) * np.sin(half)                  # sin a1 - sin a0
     dcos = -2.0 * np.sin(mid) * np.sin(half)                 # cos a1 - cos a0
     piece = 0.5 * (rho * rho * span + rho * (cx * dsin - cy * dcos))
     area = np.sum(np.where(arcs.keep, arcs.sides[:, None] * piece, 0.0), axis=(-2, -1))
-    return np.maximum(area, 0.0)  # a region of no area may come out as -1e-17 from rounding
+    return np.maximum(area, 0.0)  # arcs that enclose nothing (or rounding of a region of no area) give 0, not < 0
 
 
 def total_angle(arcs: Arcs) -> Float:

@@ -25,6 +25,7 @@ scaled by any factor in the supported range behaves the same): :data:`REACH_TOL`
 
 from __future__ import annotations
 
+import cmath
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -917,7 +918,7 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
     c = np.fft.rfft(uni.F) / _FFT_SAMPLES                       # F = sum_{|k| <= 3} c_k z^k, c_{-k} = conj(c_k)
     e = E.tolist()
     q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]      # = e^{i alpha} where circles i and j coincide
-    z = np.array([v / abs(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL], dtype=complex)
+    alpha = np.array([cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL])
     continuum: _Continuum | None = None
     if np.max(np.abs(c)) <= FK_ZERO_TOL * np.max(uni.size):       # F vanishes identically
         if np.any(_regular(uni.D, uni.det, L, FK_ZERO_TOL)):
@@ -925,13 +926,12 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
         # else the linear step is singular for every alpha: solutions only where two circles coincide
     else:
         roots = _companion_roots(np.concatenate([c[3:0:-1].conj(), c[:4]]))  # z^3 F(z), lowest power first
-        on_circle = roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL]
-        z = np.concatenate([on_circle / np.abs(on_circle), z])
-    if z.size == 0:
+        alpha = np.concatenate([np.angle(roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL]), alpha])
+    if alpha.size == 0:
         return np.empty((0, 3)), continuum
+    z = np.exp(1j * alpha)
     at = _univariate(z, E, r, L)
     regular = _regular(at.D, at.det, L, FK_RANK_TOL)
-    alpha = np.angle(z)
     if regular.all():
         C = at.adj / at.det
         return np.column_stack([C.real, C.imag, alpha]), continuum
@@ -1000,8 +1000,7 @@ def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
             X = X - np.linalg.solve(J, half_g[..., None])[..., 0]
         except np.linalg.LinAlgError:  # an exactly singular Jacobian (rare): least squares, candidate by candidate
             X = X - np.stack([np.linalg.lstsq(Jk, gk, rcond=None)[0] for Jk, gk in zip(J, half_g)])
-        X = np.where(np.isfinite(X), X, best)
-    return best, best_res
+    return best, best_res  # a step to inf or NaN has a NaN residual, never better: the best iterate stays
 
 
 def _distinct(X: Float, scale: float = 1.0) -> Float:

@@ -179,6 +179,21 @@ def test_three_annuli_against_monte_carlo(seed):
     assert all(np.array_equal(lp[0], lp[-1]) for lp in loops)
 
 
+def test_lens_far_from_the_origin():
+    for offset in (1e3, 1e6, 1e7):
+        for d in (1.0, 2 - 1.5e-9):
+            arcs = A.region_boundary([[offset, -offset], [offset + d, -offset]], [1.0, 1.0], [1, 1], scale=1.0)
+            d_stored = (offset + d) - offset                      # the distance the rounded centres really have
+            assert float(A.green_area(arcs)) == pytest.approx(lens_area(d_stored, 1.0, 1.0), rel=1e-6, abs=1e-18)
+
+
+def test_green_area_is_never_negative():
+    hole = A.annuli_boundary([[0.0, 0.0]], [1.0], [2.0])
+    only_hole = hole._replace(keep=hole.keep & (hole.sides < 0)[:, None])   # a clockwise circle alone
+    assert float(A.green_area(only_hole)) == 0.0
+    assert float(A.green_area(hole._replace(keep=hole.keep & (hole.sides > 0)[:, None]))) == pytest.approx(4 * np.pi)
+
+
 def test_green_area_of_short_arcs_is_accurate():
     """Pieces of a few ulps: the sine and cosine differences in product form keep them exact."""
     arcs = A.annuli_boundary([[0.0, 0.0]], [0.0], [1.0])

@@ -97,7 +97,7 @@ def test_scalar_path_agrees_with_the_vector_path(rng):
         batch = robot.ik(poses[:, 0], poses[:, 1], poses[:, 2], mode)
         one = np.array([robot.ik(float(x), float(y), float(a), mode) for x, y, a in poses])
         np.testing.assert_allclose(one, batch, rtol=0, atol=1e-14)
-        zero_d = robot.ik(np.float64(poses[0, 0]), np.array(poses[0, 1]), int(0), mode)   # other scalar types
+        zero_d = robot.ik(np.float64(poses[0, 0]), np.array(poses[0, 1]), 0, mode)   # other scalar types
         np.testing.assert_allclose(zero_d, robot.ik(float(poses[0, 0]), float(poses[0, 1]), 0.0, mode), atol=1e-14)
 
 
