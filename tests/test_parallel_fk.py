@@ -295,7 +295,7 @@ def test_companion_roots_match_numpy_and_drop_vanishing_ends(rng):
     assert P._companion_roots(np.array([0.0, 3.0, 0.0], dtype=complex)).size == 0
 
 
-def near_type2_singularity(robot, alpha=math.radians(30), mode="+-+"):
+def near_type2_singularity(robot, alpha=0.5235987755982988, mode="+-+"):   # 30 deg
     """A pose 0.01 mm from the type II locus: two assembly modes nearly merge there (a near-double root)."""
     f = lambda x: float(robot.singularity(x, 0.0, alpha, mode)[1])   # noqa: E731
     x0 = brentq(f, 111.5, 112.0, xtol=1e-14)
