@@ -83,8 +83,9 @@ FK_UNIT_CIRCLE_TOL = 1e-3
 #: relative to the size of the terms that cancel in it.
 FK_ZERO_TOL = 1e-12
 #: Direct kinematics: the linear step is rank-deficient when ``|det|`` is below this relative to
-#: the product of its row norms, and a side of the elbow triangle matches the platform's when it
-#: agrees to this relative to the platform side; circle intersections then give the candidates.
+#: its largest squared row (at least ``(2 L)^2``), and a side of the elbow triangle matches the
+#: platform's when it agrees to this relative to the platform side; circle intersections then give
+#: the candidates. Also the tolerance (rad, and relative) for a pose to belong to a self-motion.
 FK_RANK_TOL = 1e-6
 #: Direct kinematics: poses closer than this (relative to the largest dimension, and in rad) are one.
 FK_SAME_POSE_TOL = 1e-9

@@ -77,6 +77,9 @@ def test_extreme_but_supported_dimensions_work():
         (loop,) = robot.workspace_boundary(0.5)
         assert np.isfinite(loop).all()
     Planar3RRR(1.0, 1.0, MAX_ASPECT, 1.0)          # the largest spread accepted
+    with pytest.raises(ValueError, match="differ by a factor of 1e\\+06"):
+        Planar3RRR(1.0, 1.0, MAX_ASPECT * (1 + 1e-12), 1.0)
+    assert Planar3RRR(lo, lo, lo, lo).workspace_area(0.0) > 0 and Planar3RRR(hi, hi, hi, hi).SA == hi
 
 
 # ------------------------------------------------------------------------------------------ inverse kinematics
