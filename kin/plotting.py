@@ -240,6 +240,15 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
     Returns
     -------
     list of matplotlib artists
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from kin.parallel import Planar3RRR
+    >>> robot = Planar3RRR()
+    >>> artists = leg_diagram(Figure().add_subplot(), robot, (0.0, 0.0, 0.0), robot.ik(0.0, 0.0, 0.0), leg=1)
+    >>> [a.get_text() for a in artists if hasattr(a, "get_text")][:2]
+    ['$\\theta_1 = -43.7°$', '$\\psi_1 = -160.9°$']
     """
     i = int(leg) - 1
     x, y, alpha = pose
