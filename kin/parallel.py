@@ -101,7 +101,6 @@ _MODE_COLUMNS = np.array([[0 if c == "+" else 1 for c in m] for m in MODES])
 _PAIRS = tuple((i, j, complex(_U[i] - _U[j])) for i, j in ((0, 1), (1, 2), (0, 2)))  # pairs of legs
 _FFT_SAMPLES = 8                            # > 2 * 3: the univariate is a trigonometric polynomial of degree 3
 _SAMPLES = np.exp(2j * np.pi * np.arange(_FFT_SAMPLES) / _FFT_SAMPLES)
-_COMPANION = np.eye(6, k=-1, dtype=complex)  # the shifts of the companion matrix of a degree-6 polynomial
 _CONVERGED = 4 * np.finfo(float).eps        # Newton stops when every leg closes to this (scaled units)
 _INT_LIMIT = 2**1000
 
@@ -387,12 +386,12 @@ class Planar3RRR:
         [-160.92, -40.92, 79.08]
         """
         w = self.platform_joints(x, y, alpha) - self.elbows(theta)
-        t = np.arctan2(w[..., 1] + 0.0, w[..., 0])
-        return np.where(t <= -np.pi, np.pi, t)
+        t = np.arctan2(w[..., 1], w[..., 0])
+        return np.where(t <= -np.pi, np.pi, t)  # atan2 gives -pi for a tiny negative y: (-pi, pi]
 
     @staticmethod
-    def _pose(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, broadcast: bool = True) -> tuple[Float, Float, Float]:
-        """Checked pose arrays, broadcast to one shape unless ``broadcast`` is False."""
+    def _checked(x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> tuple[Float, Float, Float]:
+        """Checked pose arrays that broadcast together (each keeps its own shape)."""
         x, y, alpha = finite_array(x, "x"), finite_array(y, "y"), finite_array(alpha, "alpha")
         try:
             shape = np.broadcast_shapes(x.shape, y.shape, alpha.shape)
@@ -400,9 +399,11 @@ class Planar3RRR:
             raise ValueError(f"x, y, alpha must broadcast together, got shapes {x.shape}, {y.shape}, "
                              f"{alpha.shape}") from exc
         sample_budget(math.prod(shape), f"poses (x, y, alpha broadcast to shape {shape})")
-        if not broadcast:
-            return x, y, alpha
-        bx, by, ba = np.broadcast_arrays(x, y, alpha)
+        return x, y, alpha
+
+    def _pose(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> tuple[Float, Float, Float]:
+        """Checked pose arrays broadcast to one shape."""
+        bx, by, ba = np.broadcast_arrays(*self._checked(x, y, alpha))
         return bx, by, ba
 
     # ------------------------------------------------------------------------------------------ inverse
@@ -427,12 +428,12 @@ class Planar3RRR:
         >>> robot.reachable([0.0, 50.0, 400.0], 0.0, 0.0)
         array([ True,  True, False])
         """
-        x, y, alpha = self._pose(x, y, alpha, broadcast=False)  # a scalar alpha stays scalar: 6 trig calls
+        x, y, alpha = self._checked(x, y, alpha)  # a scalar alpha stays scalar: 6 trig calls
         g = self._geometry
         hi2, lo2 = (g.reach + g.tol) ** 2, max(g.fold - g.tol, 0.0) ** 2
         mid, half = 0.5 * (hi2 + lo2), 0.5 * (hi2 - lo2)
         ok = np.ones(np.broadcast_shapes(x.shape, y.shape, alpha.shape), dtype=bool)
-        with np.errstate(over="ignore", invalid="ignore"):  # squared distances; an overflow is inf: out of reach
+        with np.errstate(over="ignore"):  # squared distances; an overflow is inf: out of reach
             for i in range(3):  # three legs: lo2 <= |d_i|^2 <= hi2, in place
                 dx, dy = _leg_vector(_NUMPY, g, i, x, y, alpha)
                 dx = dx * dx
@@ -551,13 +552,13 @@ class Planar3RRR:
                                  f"use ik for arrays of poses")
             fx, fy, fa = float(px), float(py), float(pa)
         g = self._geometry
-        both = np.empty((3, 2))
+        both = []
         for i in range(3):
             leg = _leg(_MATH, g, i, fx, fy, fa)
             if not _reaches(g, leg.n):
                 raise self._unreachable(fx, fy, fa)
-            both[i] = _theta(_MATH, leg, 1.0), _theta(_MATH, leg, -1.0)
-        return both[np.arange(3), _MODE_COLUMNS]
+            both.append((_theta(_MATH, leg, 1.0), _theta(_MATH, leg, -1.0)))
+        return np.array(both)[np.arange(3), _MODE_COLUMNS]
 
     # ------------------------------------------------------------------------------------------ direct
     def fk(self, theta: ArrayLike) -> Float:
@@ -611,7 +612,7 @@ class Planar3RRR:
         E = (self._base_z + self.SA * np.exp(1j * theta)) / s
         r, L = self.r / s, self.L / s
         start, continuum = _starting_poses(E, r, L)
-        X, residual = _polish(start, E, r, L)
+        X, residual, _ = _polish(start, E, r, L)
         X = X[residual <= FK_RESIDUAL_TOL * (self.SA + self.L) / s]
         if continuum is not None:
             raise self._self_motion(theta, continuum, X[~_on_continuum(continuum, X, E, r, L)])
@@ -619,19 +620,21 @@ class Planar3RRR:
 
     def _to_poses(self, X: Float) -> Float:
         """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
-        X = np.column_stack([X[:, :2] * self._scale, wrap_unchecked(X[:, 2])])
-        return _distinct(X[np.argsort(X[:, 2], kind="stable")], self._scale)
+        X = np.column_stack([X[:, :2], wrap_unchecked(X[:, 2])])
+        X = _distinct(X[np.argsort(X[:, 2])])
+        X[:, :2] *= self._scale
+        return X
 
     def _self_motion(self, theta: Float, continuum: _Continuum, isolated: Float) -> SelfMotion:
         """The SelfMotion error: what moves, a sample of the continuum and the isolated poses (mm, rad)."""
         poses, isolated = self._to_poses(continuum.poses), self._to_poses(isolated)
         angles = ", ".join(f"{t:.6g}" for t in theta)
-        if continuum.kind == "translation":
-            centre = continuum.centre * self._scale
-            beta = round(poses[0, 2], 12) + 0.0  # no -0.0 or 1e-17 in the message
+        if continuum.translation:
+            tidy = lambda v, unit: 0.0 if abs(v) <= 1e-12 * unit else v  # noqa: E731 - no 1e-17 in the message
+            centre, beta = continuum.centre * self._scale, tidy(poses[0, 2], 1.0)
             how = (f"the elbows E_1, E_2, E_3 form a copy of the platform triangle, so at alpha = {beta:.6g} rad "
                    f"the platform translates on a circle of radius L = {self.L:g} mm about "
-                   f"({centre.real:.6g}, {centre.imag:.6g}) mm")
+                   f"({tidy(centre.real, self._scale):.6g}, {tidy(centre.imag, self._scale):.6g}) mm")
         else:
             how = "for every orientation alpha there is a pose: the platform moves with the actuators locked"
         extra = f"; besides it, {len(isolated)} isolated pose(s)" if len(isolated) else ""
@@ -681,12 +684,9 @@ class Planar3RRR:
         a = finite_array(alpha, "alpha")
         sample_budget(a.size, "orientations (the size of alpha)")
         flat = a.ravel()
-        area = np.empty(flat.size)
         chunk = 4096  # orientations per block: bounded memory for any size
-        for lo in range(0, flat.size, chunk):
-            arcs = _annulus.annuli_boundary(*self._annuli(flat[lo:lo + chunk]), scale=1.0)
-            area[lo:lo + chunk] = _annulus.green_area(arcs)
-        area *= (self.SA + self.L) ** 2
+        area = np.concatenate([_annulus.green_area(_annulus.annuli_boundary(*self._annuli(flat[lo:lo + chunk])))
+                               for lo in range(0, max(flat.size, 1), chunk)]) * (self.SA + self.L) ** 2
         return float(area[0]) if a.ndim == 0 else area.reshape(a.shape)
 
     def workspace_boundary(self, alpha: float, points_per_radian: float = 40.0) -> list[Float]:
@@ -716,7 +716,7 @@ class Planar3RRR:
         """
         a = finite_scalar(alpha, "alpha", unit="rad")
         density = positive_scalar(points_per_radian, "points_per_radian", unit="points per rad")
-        arcs = _annulus.annuli_boundary(*self._annuli(np.array([a])), scale=1.0)
+        arcs = _annulus.annuli_boundary(*self._annuli(np.array([a])))
         span = float(_annulus.total_angle(arcs)[0])
         sample_budget(span * density + 2 * int(arcs.keep.sum()),
                       f"boundary points (points_per_radian = {density:g} over {span:.3g} rad of arcs)")
@@ -820,25 +820,24 @@ class Planar3RRR:
         """
         theta = self.ik(x, y, alpha, mode)
         x, y, alpha = self._pose(x, y, alpha)
-        bad = np.isnan(theta).any(axis=-1)
-        A, B, _ = self._jacobians(x, y, alpha, np.where(np.isnan(theta), 0.0, theta))
+        bad = np.isnan(theta).any(axis=-1)               # out of reach: NaN, and no NaN through det
+        A, B, _ = self._jacobians(x, y, alpha, np.nan_to_num(theta))
         type1 = np.min(np.abs(np.diagonal(B, axis1=-2, axis2=-1)), axis=-1) / (self.SA * self.L)
         A = A / self.L
         A[..., 2] /= self.r
-        type2 = np.linalg.det(A)
-        return np.where(bad, np.nan, type1), np.where(bad, np.nan, type2)
+        return np.where(bad, np.nan, type1), np.where(bad, np.nan, np.linalg.det(A))
 
 
 # ------------------------------------------------------------------------------------------ direct kinematics steps
 class _Continuum(NamedTuple):
     """A continuum of direct-kinematics solutions (scaled units).
 
-    ``kind`` is ``"translation"`` (all three leg circles coincide at one orientation: the
-    platform slides along the circle about ``centre``) or ``"rotation"`` (the univariate vanishes
-    identically: a pose for every orientation); ``poses`` is a sample of it.
+    ``translation``: all three leg circles coincide at one orientation and the platform slides along
+    the circle about ``centre``; otherwise the univariate vanishes identically: a pose for every
+    orientation. ``poses`` is a sample of it: eight poses evenly spaced along it.
     """
 
-    kind: Literal["translation", "rotation"]
+    translation: bool
     poses: Float
     centre: complex
 
@@ -846,7 +845,6 @@ class _Continuum(NamedTuple):
 class _Univariate(NamedTuple):
     """The pieces of F(alpha) at orientations alpha (arrays over alpha; lengths scaled)."""
 
-    a: NDArray[np.complex128]       # (n, 3): a_i = r z u_i - E_i, the leg circles are |C + a_i| = L
     D: NDArray[np.complex128]       # (n, 2): rows D_i = 2 (a_i - a_1), i = 2, 3, of the linear step
     det: Float                      # (n,): its determinant, Im(conj(D_2) D_3)
     adj: NDArray[np.complex128]     # (n,): det * C
@@ -857,7 +855,8 @@ class _Univariate(NamedTuple):
 def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, L: float) -> _Univariate:
     """F(alpha) = det^2 (|C(alpha) + a_1|^2 - L^2) at ``z = e^{i alpha}``, with C from the two linear equations.
 
-    Points of the plane are complex numbers (scaled units). Subtracting the circle of leg 1 from
+    Points of the plane are complex numbers (scaled units); the leg circles are ``|C + a_i| = L`` with
+    ``a_i = r z u_i - E_i``. Subtracting the circle of leg 1 from
     those of legs 2 and 3 gives ``Re(conj(D_i) C) = b_i`` with ``D_i = 2 (a_i - a_1)``; by
     Cramer's rule ``C = i (b_3 D_2 - b_2 D_3) / det`` with ``det = Im(conj(D_2) D_3)``.
     """
@@ -869,7 +868,7 @@ def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, 
     adj = 1j * (b[:, 1] * D[:, 0] - b[:, 0] * D[:, 1])
     w = adj + a[:, 0] * det
     ww, dd = (w * w.conj()).real, (L * det) ** 2
-    return _Univariate(a, D, det, adj, ww - dd, ww + dd)
+    return _Univariate(D, det, adj, ww - dd, ww + dd)
 
 
 def _regular(D: NDArray[np.complex128], det: Float, L: float, tol: float) -> NDArray[np.bool_]:
@@ -897,7 +896,7 @@ def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex
     degree = len(c) - 1
     if degree < 1:
         return np.empty(0, dtype=complex)
-    M = _COMPANION.copy() if degree == 6 else np.eye(degree, k=-1, dtype=complex)
+    M = np.eye(degree, k=-1, dtype=complex)
     M[:, -1] = -c[:-1] / c[-1]
     return cast(NDArray[np.complex128], np.linalg.eigvals(M))
 
@@ -923,13 +922,11 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
     continuum: _Continuum | None = None
     if np.max(np.abs(c)) <= FK_ZERO_TOL * np.max(uni.size):       # F vanishes identically
         if np.any(_regular(uni.D, uni.det, L, FK_ZERO_TOL)):
-            continuum = _Continuum("rotation", _rotation_sample(E, r, L), 0j)
+            continuum = _Continuum(False, _rotation_sample(E, r, L), 0j)
         # else the linear step is singular for every alpha: solutions only where two circles coincide
     else:
         roots = _companion_roots(np.concatenate([c[3:0:-1].conj(), c[:4]]))  # z^3 F(z), lowest power first
         alpha = np.concatenate([np.angle(roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL]), alpha])
-    if alpha.size == 0:
-        return np.empty((0, 3)), continuum
     z = np.exp(1j * alpha)
     at = _univariate(z, E, r, L)
     regular = _regular(at.D, at.det, L, FK_RANK_TOL)
@@ -944,7 +941,7 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
         i, j = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
         if gaps[i, j] <= _annulus.COINCIDENT_TOL * L:
             C = centres[0] + L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False))
-            continuum = _Continuum("translation", np.column_stack([C.real, C.imag, np.full(8, alpha[k])]),
+            continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, alpha[k])]),
                                    complex(centres[0]))
             continue
         hit = _annulus.intersect_circles([centres[i].real, centres[i].imag], L, [centres[j].real, centres[j].imag], L)
@@ -965,7 +962,7 @@ def _rotation_sample(E: NDArray[np.complex128], r: float, L: float) -> Float:
 def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r: float,
                   L: float) -> NDArray[np.bool_]:
     """Which poses X (scaled units) belong to the continuum (rather than being isolated assembly modes)."""
-    if continuum.kind == "translation":
+    if continuum.translation:
         gap = np.abs(np.angle(np.exp(1j * (X[:, 2] - continuum.poses[0, 2]))))
         return gap <= FK_RANK_TOL
     uni = _univariate(np.exp(1j * X[:, 2]), E, r, L)
@@ -975,40 +972,44 @@ def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r:
 
 
 def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
-            steps: int = FK_NEWTON_STEPS) -> tuple[Float, Float]:
+            steps: int = FK_NEWTON_STEPS) -> tuple[Float, Float, int]:
     """Newton's method on ``g_i = |C + r Rot(alpha) u_i - E_i|^2 - L^2 = 0`` for all candidates at once.
 
-    Returns the best iterate of each candidate (scaled units) and its largest leg-length error
-    ``max_i | |w_i| - L |`` there (``w_i = P_i - E_i``). Stops once every candidate closes its
-    legs to rounding.
+    Returns the best iterate of each candidate (scaled units), its largest leg-length error
+    ``max_i | |w_i| - L |`` there (``w_i = P_i - E_i``), and the number of steps taken: at most
+    ``steps``, fewer once every candidate closes its legs to rounding.
     """
-    X = np.array(X, dtype=float)
-    best, best_res = X, np.full(len(X), np.inf)
     J = np.empty((len(X), 3, 3))
     rU = r * _U
-    for step in range(steps + 1):
+
+    def evaluate(X: Float) -> tuple[Any, Any, Float, Float]:  # p, w (complex), |w|, largest error
         p = np.exp(1j * X[:, 2])[:, None] * rU                    # P_i - C
         w = (X[:, 0] + 1j * X[:, 1])[:, None] + (p - E)           # P_i - E_i
         m = np.abs(w)
-        res = np.max(np.abs(m - L), axis=1)
-        better = res < best_res
-        best, best_res = np.where(better[:, None], X, best), np.where(better, res, best_res)
-        if step == steps or np.all(best_res <= _CONVERGED * (1.0 + L)):
-            break
+        return p, w, m, np.max(np.abs(m - L), axis=1)
+
+    p, w, m, best_res = evaluate(X)
+    best, taken = X, 0
+    while taken < steps and not np.all(best_res <= _CONVERGED * (1.0 + L)):
         J[..., 0], J[..., 1], J[..., 2] = w.real, w.imag, -(w.conj() * p).imag   # half of dg_i / d(x, y, alpha)
         half_g = 0.5 * (m - L) * (m + L)
         try:
             X = X - np.linalg.solve(J, half_g[..., None])[..., 0]
         except np.linalg.LinAlgError:  # an exactly singular Jacobian (rare): least squares, candidate by candidate
             X = X - np.stack([np.linalg.lstsq(Jk, gk, rcond=None)[0] for Jk, gk in zip(J, half_g)])
-    return best, best_res  # a step to inf or NaN has a NaN residual, never better: the best iterate stays
+        taken += 1
+        p, w, m, res = evaluate(X)
+        better = res < best_res  # a step to inf or NaN has a NaN residual, never better: the best iterate stays
+        best, best_res = np.where(better[:, None], X, best), np.where(better, res, best_res)
+    return best, best_res, taken
 
 
-def _distinct(X: Float, scale: float = 1.0) -> Float:
-    """One row per pose: rows closer than FK_SAME_POSE_TOL (position relative to ``scale``, and the chord of the
-    angle) are one assembly mode; the first of them is kept."""
+def _distinct(X: Float) -> Float:
+    """One row per pose (scaled units): rows closer than FK_SAME_POSE_TOL (position, and the chord of the angle)
+    are one assembly mode; the first of them is kept."""
     if len(X) < 2:
         return X
-    C, z = X[:, 0] + 1j * X[:, 1], np.exp(1j * X[:, 2])
-    same = (np.abs(C[:, None] - C) <= FK_SAME_POSE_TOL * scale) & (np.abs(z[:, None] - z) <= FK_SAME_POSE_TOL)
+    position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])
+    chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))      # |e^{i a} - e^{i b}|
+    same = (position <= FK_SAME_POSE_TOL) & (chord <= FK_SAME_POSE_TOL)
     return X[~np.any(np.tril(same, k=-1), axis=1)]

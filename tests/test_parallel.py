@@ -382,3 +382,95 @@ def test_type1_poses_are_the_circles_only_inside_the_workspace():
             assert np.all(t1[ok] < 1e-6)                          # where reachable, leg i is stretched or folded
             inside, total = inside + ok.sum(), total + len(t)
     assert 0 < inside < 0.25 * total                               # most of the circles is not a pose at all
+
+
+def test_passive_angle_of_minus_pi_is_pi():
+    """A passive link pointing along -x with a y component of minus one ulp: atan2 rounds to -pi."""
+    robot = Planar3RRR()
+    theta = np.array([-1.0, 0.4, 2.5])
+    E1 = robot.elbows(theta)[0]
+    found = False
+    for k in range(1, 40):                     # nudge P1 below E1 by k ulps until P1_y - E1_y is a tiny negative
+        y1 = E1[1] - k * np.spacing(E1[1])
+        C = np.array([E1[0] - robot.L, y1]) - [0.0, robot.r]         # alpha = 0 puts P1 straight above C
+        w = robot.platform_joints(C[0], C[1], 0.0)[0] - E1
+        if w[1] < 0 and np.arctan2(w[1], w[0]) == -np.pi:
+            found = True
+            break
+    assert found
+    assert robot.passive_angles(C[0], C[1], 0.0, theta)[0] == np.pi
+
+
+def test_jacobians_name_the_worst_leg():
+    robot = Planar3RRR()
+    theta = robot.ik(0.0, 0.0, 0.0)
+    # moving C up by 1 mm: leg 3 opens most (from the geometry: |P_i - E_i| for each leg, written out)
+    gaps = []
+    for i in range(3):
+        phi = math.radians(90 + 120 * i)
+        px, py = robot.r * math.cos(phi), 1.0 + robot.r * math.sin(phi)
+        ex = robot.R * math.cos(phi) + robot.SA * math.cos(theta[i])
+        ey = robot.R * math.sin(phi) + robot.SA * math.sin(theta[i])
+        gaps.append(math.hypot(px - ex, py - ey))
+    worst = int(np.argmax(np.abs(np.array(gaps) - robot.L)))
+    assert worst == 2
+    with pytest.raises(ValueError, match=rf"leg 3 has \|P3 - E3\| = {gaps[2]:.6g} mm where L = 130 mm"):
+        robot.jacobians(0.0, 1.0, 0.0, theta)
+
+
+def test_workspace_area_refuses_too_many_orientations():
+    huge = np.broadcast_to(0.0, (10001, 10001))      # 1.0002e8 orientations, no memory behind them
+    with pytest.raises(ValueError, match=r"1e\+08 orientations \(the size of alpha\), above the limit of 1e\+08"):
+        Planar3RRR().workspace_area(huge)
+
+
+def test_unreachable_names_only_the_legs_that_fail():
+    """A leg exactly at full stretch (or fold) reaches: the message names only the other legs."""
+    for robot, rho in ((Planar3RRR(), 300.0), (Planar3RRR(SA=170.0, L=100.0, R=290.0, r=130.0), 70.0)):
+        checked = 0
+        for alpha in np.linspace(-1.0, 1.0, 9):
+            centre1 = robot.base_joints[0] - robot.r * np.array([np.cos(alpha + PHI[0]), np.sin(alpha + PHI[0])])
+            for psi in np.linspace(0, 2 * np.pi, 24, endpoint=False):
+                C = centre1 + rho * np.array([np.cos(psi), np.sin(psi)])   # leg 1 at full stretch or fold
+                try:
+                    robot.ik(C[0], C[1], alpha)
+                except Unreachable as exc:
+                    assert "leg 1" not in str(exc) and ("leg 2" in str(exc) or "leg 3" in str(exc))
+                    checked += 1
+        assert checked >= 5
+
+
+def test_reachable_at_the_tolerance_edges():
+    robot = Planar3RRR()
+    tol = REACH_TOL * (robot.SA + robot.L)
+    centre1 = robot.base_joints[0] - robot.r * np.array([0.0, 1.0])
+    down = np.array([0.0, -1.0])
+    just_in = centre1 + (robot.SA + robot.L + 0.5 * tol) * down
+    just_out = centre1 + (robot.SA + robot.L + 3 * tol + 1e-9) * down
+    assert robot.reachable(*just_in, 0.0) and not robot.reachable(*just_out, 0.0)
+    thin = Planar3RRR(SA=150.0, L=150.0, R=290.0, r=290.0)     # |S_A - L| = 0: every leg reaches its own base
+    assert thin.reachable(0.0, 0.5, 0.0) and thin.reachable(0.0, 0.0, 0.0)
+    folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)   # fold at 70 mm
+    ftol = REACH_TOL * 270.0
+    assert folded.reachable(0.0, -70.0 + 0.5 * ftol, 0.0) and not folded.reachable(0.0, -70.0 + 3 * ftol + 1e-9, 0.0)
+
+
+def test_singularity_of_a_batch_with_unreachable_rows_raises_no_warning():
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        t1, t2 = Planar3RRR().singularity(np.array([0.0, 300.0]), 0.0, 0.0)
+    assert np.isfinite([t1[0], t2[0]]).all() and np.isnan([t1[1], t2[1]]).all()
+
+
+def test_messages_state_units_and_truncate_long_values():
+    robot = Planar3RRR()
+    with pytest.raises(ValueError, match=r"^alpha must be a finite number \(rad\), got array"):
+        robot.workspace_boundary(np.zeros(2))
+    with pytest.raises(ValueError, match=r"^points_per_radian must be positive, got -1 points per rad$"):
+        robot.workspace_boundary(0.0, -1.0)
+    sixty = "x" * 58                                           # its repr has 60 characters: shown whole
+    with pytest.raises(ValueError, match=rf"; got '{sixty}'$"):
+        robot.ik(0.0, 0.0, 0.0, sixty)
+    with pytest.raises(ValueError, match=rf"; got '{'x' * 56}\.\.\.$"):
+        robot.ik(0.0, 0.0, 0.0, "x" * 59)

@@ -284,6 +284,19 @@ def test_univariate_is_a_trigonometric_polynomial_of_degree_3():
         assert np.abs(c64[4:]).max() < 1e-13 * np.abs(c64).max() < np.abs(c64[3])
 
 
+def test_companion_roots_trim_each_end_alone():
+    lead = np.array([2.0, -3.0, 1.0, 0.0], dtype=complex)                 # (z - 1)(z - 2), a zero leading term
+    np.testing.assert_allclose(np.sort_complex(P._companion_roots(lead)), [1.0, 2.0], atol=1e-12)
+    trail = np.array([0.0, 2.0, -3.0, 1.0], dtype=complex)                # z (z - 1)(z - 2): the root 0 dropped
+    np.testing.assert_allclose(np.sort_complex(P._companion_roots(trail)), [1.0, 2.0], atol=1e-12)
+    inner = np.array([1.0, 0.0, -1.0], dtype=complex)                     # a zero inside stays
+    np.testing.assert_allclose(np.sort_complex(P._companion_roots(inner)), [-1.0, 1.0], atol=1e-12)
+    # negligible means relative to the largest coefficient: 1e-14 against 1e4 is dropped, against 1 it is not
+    tiny = np.array([2e4, -3e4, 1e4, 1e-14], dtype=complex)
+    assert P._companion_roots(tiny).size == 2
+    assert P._companion_roots(np.array([2.0, -3.0, 1.0, 1e-14], dtype=complex)).size == 3
+
+
 def test_companion_roots_match_numpy_and_drop_vanishing_ends(rng):
     for degree in (1, 2, 4, 6):
         c = rng.normal(size=degree + 1) + 1j * rng.normal(size=degree + 1)
@@ -320,12 +333,44 @@ def test_polish_converges_quadratically_from_a_perturbed_start():
     s = robot._scale
     E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
     start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
-    X, res = P._polish(start, E, robot.r / s, robot.L / s)
+    r, L = robot.r / s, robot.L / s
+    X, res, taken = P._polish(start, E, r, L)
     assert res[0] < 1e-15 and same_pose(X[0] * [s, s, 1], pose) < 1e-11
-    X1, res1 = P._polish(start, E, robot.r / s, robot.L / s, steps=1)
-    X0, res0 = P._polish(start, E, robot.r / s, robot.L / s, steps=0)
-    assert res0[0] > 1e-4 > res1[0] > 1e-12   # one step is not enough: the loop really iterates
-    assert FK_NEWTON_STEPS >= 4
+    assert 3 <= taken <= 5 < FK_NEWTON_STEPS                  # stops once converged, well before the limit
+    X1, res1, taken1 = P._polish(start, E, r, L, steps=1)
+    X0, res0, taken0 = P._polish(start, E, r, L, steps=0)
+    assert (taken0, taken1) == (0, 1)
+    assert res0[0] > 1e-4 > res1[0] > 1e-12                   # one step is not enough: the loop really iterates
+    np.testing.assert_array_equal(X0, start)
+    Xc, resc, takenc = P._polish(X, E, r, L)                  # already converged: no step at all
+    assert takenc == 0 and resc[0] == res[0]
+
+
+def test_polish_falls_back_to_least_squares(monkeypatch):
+    robot = Planar3RRR()
+    pose = np.array([30.0, -20.0, 0.3])
+    theta = robot.ik(*pose, "-+-")
+    s = robot._scale
+    E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
+    start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
+    want = P._polish(start, E, robot.r / s, robot.L / s)
+
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("Singular matrix")
+
+    monkeypatch.setattr(np.linalg, "solve", singular)
+    got = P._polish(start, E, robot.r / s, robot.L / s)
+    np.testing.assert_allclose(got[0], want[0], atol=1e-14)
+    assert got[2] == want[2] and got[1][0] < 1e-15
+
+
+def test_distinct_of_two_rows_and_of_positions():
+    X = np.array([[0.1, 0.2, 0.5], [0.1, 0.2 + 0.7e-9, 0.5]])          # 0.7e-9 apart in y only: one pose
+    assert len(P._distinct(X)) == 1
+    assert len(P._distinct(X + [[0, 0, 0], [0, 0.5e-9, 0]])) == 2       # 1.2e-9 apart: two
+    assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1 + 2e-9, 0.2, 0.5]]))) == 2
+    assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1, 0.2, 0.5 + 2e-9]]))) == 2
+    assert len(P._distinct(X[:1])) == 1 and len(P._distinct(X[:0])) == 0
 
 
 def test_distinct_merges_only_the_same_pose():
@@ -343,3 +388,100 @@ def test_fk_rejects_bad_theta():
         robot.fk(np.zeros((2, 3)))
     with pytest.raises(ValueError, match="theta must be finite"):
         robot.fk(np.array([0.0, np.nan, 1.0]))
+
+
+# ------------------------------------------------------------------------------------------ self-motions in detail
+def table5_self_motion(sign=1.0):
+    """Table 5's own robot has a translational self-motion: elbows on the circle of radius r about the origin,
+    turned by beta with cos(beta) = (R^2 + r^2 - S_A^2) / (2 R r), so that every |E_i - B_i| = S_A."""
+    robot = Planar3RRR()
+    beta = sign * math.acos((robot.R**2 + robot.r**2 - robot.SA**2) / (2 * robot.R * robot.r))
+    E = robot.r * np.stack([np.cos(beta + P.PHI), np.sin(beta + P.PHI)], -1)
+    d = E - robot.base_joints
+    np.testing.assert_allclose(np.hypot(d[:, 0], d[:, 1]), robot.SA, rtol=1e-14)
+    return robot, beta, np.arctan2(d[:, 1], d[:, 0])
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_table5_robot_has_a_self_motion(sign):
+    robot, beta, theta = table5_self_motion(sign)
+    with pytest.raises(SelfMotion, match=rf"^theta = \[{theta[0]:.6g}, {theta[1]:.6g}, {theta[2]:.6g}\] rad gives a "
+                                         rf"continuum .* so at alpha = {beta:.6g} rad the platform translates on a "
+                                         r"circle of radius L = 130 mm about \(0, 0\) mm \(a self-motion, a type II "
+                                         r"singularity; besides it, 2 isolated pose\(s\); SelfMotion\.poses holds a "
+                                         r"sample\)$") as info:
+        robot.fk(theta)
+    poses = info.value.poses
+    # eight poses evenly spaced around the circle |C| = L, starting at psi = 0, all at alpha = beta
+    np.testing.assert_allclose(poses[:, 0] + 1j * poses[:, 1],
+                               robot.L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False)), atol=1e-9)
+    np.testing.assert_allclose(poses[:, 2], beta, atol=1e-12)
+    for pose in np.vstack([poses, info.value.isolated]):
+        assert max(leg_errors(robot, theta, pose)) < 1e-9
+    isolated = info.value.isolated
+    assert np.all(np.abs(isolated[:, 2] - beta) > 0.5) and np.all(np.diff(isolated[:, 2]) > 0)
+    for ref in scan_solutions(robot, theta):
+        if abs(math.remainder(ref[2] - beta, 2 * math.pi)) > 1e-3:
+            assert min(same_pose(s, ref) for s in isolated) < 1e-8
+
+
+def scaled_elbows(robot, theta):
+    s = robot._scale
+    return ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * np.asarray(theta))) / s
+
+
+def test_rotation_sample_solves_the_linear_step_at_eight_orientations(rng):
+    """C(alpha) of the sample satisfies legs 2 and 3 minus leg 1 (the linear step) at each listed alpha."""
+    robot = Planar3RRR()
+    E = scaled_elbows(robot, rng.uniform(-np.pi, np.pi, 3))
+    r, L = robot.r / robot._scale, robot.L / robot._scale
+    X = P._rotation_sample(E, r, L)
+    np.testing.assert_allclose(X[:, 2], np.pi * np.arange(-3, 5) / 4, atol=1e-15)
+    a = r * np.exp(1j * X[:, 2])[:, None] * np.exp(1j * P.PHI) - E
+    C = X[:, 0] + 1j * X[:, 1]
+    sq = np.abs(C[:, None] + a) ** 2
+    np.testing.assert_allclose(sq[:, 1:] - sq[:, :1], 0.0, atol=1e-12)
+
+
+def test_on_continuum_tells_members_from_isolated_poses(rng):
+    robot = Planar3RRR()
+    E = scaled_elbows(robot, rng.uniform(-np.pi, np.pi, 3))
+    r, L = robot.r / robot._scale, robot.L / robot._scale
+    sample = P._rotation_sample(E, r, L)
+    rotation = P._Continuum(False, sample, 0j)
+    off = sample + [1e-3, -1e-3, 0.0]
+    members = P._on_continuum(rotation, np.vstack([sample, off]), E, r, L)
+    assert members.tolist() == [True] * len(sample) + [False] * len(sample)
+    translation = P._Continuum(True, np.array([[0.1, 0.2, 0.5], [0.3, 0.1, 0.5]]), 0j)
+    X = np.array([[5.0, 5.0, 0.5 + 2 * np.pi], [0.0, 0.0, 0.5 + 1e-3], [0.0, 0.0, -0.5], [1.0, 1.0, 0.5 - 1e-9]])
+    assert P._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True]
+
+
+def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
+    """Issue 15: plain numbers skip the array checks (the same formulas on floats); anything else is checked."""
+    robot = Planar3RRR()
+    want = robot.ik(50.0, 50.0, 0.5, "+-+"), robot.ik_all(50.0, 50.0, 0.5)
+
+    def no_arrays(*args, **kwargs):
+        raise AssertionError("the array path was taken")
+
+    theta = robot.ik(50.0, 50.0, 0.5, "+-+")
+    poses = robot.fk(theta)
+    monkeypatch.setattr(P, "finite_array", no_arrays)
+    np.testing.assert_array_equal(robot.fk(theta), poses)                 # a finite float64 array of 3
+    for bad in (list(theta), theta.astype(np.float32), np.append(theta, 0.0), np.array([0.0, np.nan, 1.0])):
+        with pytest.raises(AssertionError, match="array path"):
+            robot.fk(bad)
+    np.testing.assert_array_equal(robot.ik(50.0, 50, np.float64(0.5), "+-+"), want[0])
+    np.testing.assert_array_equal(robot.ik_all(50, 50.0, 0.5), want[1])
+    for x in (np.array(50.0), [50.0], True, 2**1001):
+        with pytest.raises(AssertionError, match="array path"):
+            robot.ik(x, 50.0, 0.5)
+        with pytest.raises(AssertionError, match="array path"):
+            robot.ik_all(50.0, x, 0.5)
+        with pytest.raises(AssertionError, match="array path"):
+            robot.ik_all(50.0, 50.0, x)
+    with pytest.raises(AssertionError, match="array path"):
+        robot.ik_all(x, 50.0, 0.5)
+    with pytest.raises(AssertionError, match="array path"):
+        robot.ik(50.0, float("nan"), 0.5)
