@@ -139,10 +139,8 @@ class _Geometry(NamedTuple):
 
 
 class _Leg(NamedTuple):
-    """Leg vector ``d = P_i - B_i``, its length, and the two parts of the elbow direction."""
+    """The length of the leg vector ``d = P_i - B_i`` and the two parts of the elbow direction."""
 
-    dx: Any
-    dy: Any
     n: Any
     kx: Any  # d/|d| scaled by 2 S_A m cos(beta)
     ky: Any
@@ -170,15 +168,15 @@ def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
     k = (a - c) * (a + c) + m * m
     s = ops.sqrt(ops.clip((c - a + m) * (c + a - m), 0.0, math.inf)) * \
         ops.sqrt(ops.clip((a + m - c) * (a + m + c), 0.0, math.inf))
-    safe = ops.select(n > 0.0, n, 1.0)
-    ux, uy = dx / safe, dy / safe  # (0, 0) when P_i = B_i: then every theta_i closes the leg, 0 is returned
-    return _Leg(dx, dy, n, ux * k, uy * k, ux * s, uy * s)
+    safe = ops.select(n > 0.0, n, 1.0)  # unit direction (no overflow far out); (0, 0) when P_i = B_i: then
+    ux, uy = dx / safe, dy / safe      # every theta_i closes the leg, and 0 is returned
+    return _Leg(n, ux * k, uy * k, ux * s, uy * s)
 
 
 def _theta(ops: _Ops, leg: _Leg, sign: float) -> Any:
     """The actuated angle of one elbow sign, in (-pi, pi]: the leg direction turned by sign * beta."""
-    t = ops.atan2(leg.ky + sign * leg.sx + 0.0, leg.kx - sign * leg.sy)  # + 0.0 turns -0.0 into +0.0
-    return ops.select(t <= -math.pi, t + 2.0 * math.pi, t)
+    t = ops.atan2(leg.ky + sign * leg.sx, leg.kx - sign * leg.sy)
+    return ops.select(t <= -math.pi, t + 2.0 * math.pi, t)  # -pi (from -0.0 or a tiny negative y) is pi
 
 
 def _reaches(g: _Geometry, n: Any) -> Any:

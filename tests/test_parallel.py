@@ -158,7 +158,7 @@ def test_unreachable_says_which_leg_and_by_how_much():
         robot.ik(np.array(-200.0), np.array(-150.0), np.array(0.0))   # 0-d arrays are one pose too
     with pytest.raises(Unreachable, match="out of reach"):
         robot.ik_all(np.array(400.0), 0.0, 0.0)
-    batch = robot.ik([0.0, 300.0, 1e300], 0.0, 0.0)                   # arrays: NaN rows, no error, no overflow
+    batch = robot.ik([0.0, 300.0, 1e307, -1e307], 0.0, 0.0)          # arrays: NaN rows, no error, no overflow
     assert np.isfinite(batch[0]).all() and np.isnan(batch[1:]).all()
     assert not robot.reachable(1e300, -1e300, 0.0)
 
@@ -187,11 +187,12 @@ def test_leg_on_its_base_joint_when_SA_equals_L():
 
 
 def test_theta_is_in_minus_pi_pi():
-    leg = P._Leg(0.0, 0.0, 1.0, -1.0, -1e-300, 0.0, 0.0)                # atan2 rounds to -pi here
+    leg = P._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)                          # atan2 rounds to -pi here
     assert P._theta(P._MATH, leg, 1.0) == math.pi
     assert float(P._theta(P._NUMPY, leg, 1.0)) == math.pi
-    leg = P._Leg(0.0, 0.0, 1.0, -1.0, -0.0, 0.0, 0.0)
+    leg = P._Leg(1.0, -1.0, -0.0, 0.0, 0.0)
     assert P._theta(P._MATH, leg, 1.0) == math.pi
+    assert P._theta(P._MATH, P._Leg(1.0, -1.0, 1e-300, 0.0, 0.0), 1.0) == math.pi
 
 
 def test_alpha_is_periodic():
@@ -220,6 +221,7 @@ def test_passive_angles_close_eq41(rng):
     (lambda r: r.ik(0.0, 0.0, 0.0, mode="x" * 100), r"got 'xxxxxxxx.*\.\.\.$"),
     (lambda r: r.ik_all(np.zeros(2), 0.0, 0.0), "ik_all takes one pose: x, y, alpha must be numbers, got shape"),
     (lambda r: r.reachable(np.zeros(2), np.zeros(3), 0.0), r"x, y, alpha must broadcast together, got shapes \(2,\)"),
+    (lambda r: r.ik(np.zeros(2), 0.0, np.zeros(3)), r"got shapes \(2,\), \(\), \(3,\)"),
     (lambda r: r.ik(np.zeros((20000, 1)), np.zeros((1, 20000)), 0.0),
      r"4e\+08 poses \(x, y, alpha broadcast to shape \(20000, 20000\)\)"),
     (lambda r: r.fk([0.0, 1.0]), "3 entries"),
@@ -474,3 +476,25 @@ def test_messages_state_units_and_truncate_long_values():
         robot.ik(0.0, 0.0, 0.0, sixty)
     with pytest.raises(ValueError, match=rf"; got '{'x' * 56}\.\.\.$"):
         robot.ik(0.0, 0.0, 0.0, "x" * 59)
+
+
+def test_batch_ik_marks_each_leg_that_fails():
+    """A batch where exactly one leg fails per row, for each leg in turn: only those rows are NaN."""
+    robot = Planar3RRR()
+    alpha = 0.2
+    rows, fails = [], []
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(-250, 250, (4000, 2))
+    for x, y in pts:
+        n = [math.hypot(*((np.array([x, y]) + robot.r * np.array([np.cos(alpha + PHI[i]), np.sin(alpha + PHI[i])]))
+                          - robot.base_joints[i])) for i in range(3)]
+        bad = [not (abs(robot.SA - robot.L) <= v <= robot.SA + robot.L) for v in n]
+        if sum(bad) == 1:
+            rows.append((x, y))
+            fails.append(bad.index(True))
+    rows = np.array(rows)
+    assert set(fails) == {0, 1, 2}
+    theta = robot.ik(rows[:, 0], rows[:, 1], alpha, "+-+")
+    assert np.isnan(theta).all()
+    ok = robot.ik(np.array([0.0, 10.0]), np.array([0.0, -10.0]), alpha)
+    assert np.isfinite(ok).all()
