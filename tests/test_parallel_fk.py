@@ -453,8 +453,9 @@ def test_on_continuum_tells_members_from_isolated_poses(rng):
     members = P._on_continuum(rotation, np.vstack([sample, off]), E, r, L)
     assert members.tolist() == [True] * len(sample) + [False] * len(sample)
     translation = P._Continuum(True, np.array([[0.1, 0.2, 0.5], [0.3, 0.1, 0.5]]), 0j)
-    X = np.array([[5.0, 5.0, 0.5 + 2 * np.pi], [0.0, 0.0, 0.5 + 1e-3], [0.0, 0.0, -0.5], [1.0, 1.0, 0.5 - 1e-9]])
-    assert P._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True]
+    X = np.array([[5.0, 5.0, 0.5 + 2 * np.pi], [0.0, 0.0, 0.5 + 1e-3], [0.0, 0.0, -0.5], [1.0, 1.0, 0.5 - 1e-9],
+                  [0.1, 0.2, 0.5 + np.pi]])
+    assert P._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True, False]
 
 
 def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
