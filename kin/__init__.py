@@ -19,7 +19,7 @@ Units: millimetres and radians everywhere.
 from importlib.metadata import PackageNotFoundError, version
 
 from .angles import wrap
-from .errors import Unreachable
+from .errors import SelfMotion, Unreachable
 from .lynx import Lynxmotion
 from .minsnap import MinSnapTrajectory, allocate_times, min_snap
 from .obstacles import ClearanceReport, Sphere, avoid_sphere
@@ -33,6 +33,7 @@ __all__ = [
     "MinSnapTrajectory",
     "PiecewisePolynomial",
     "Planar3RRR",
+    "SelfMotion",
     "Sphere",
     "Trajectory",
     "Unreachable",

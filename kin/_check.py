@@ -200,8 +200,8 @@ def choice(value: Any, name: str, options: Sequence[Any]) -> Any:
     'up'
     """
     try:
-        ok = value in options
-    except TypeError:  # unhashable or incomparable values are simply not among the options
+        ok = bool(value in options)
+    except (TypeError, ValueError):  # unhashable, incomparable or array values are simply not among the options
         ok = False
     if not ok or isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {_short(value)}")

@@ -18,7 +18,10 @@ Sections
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["TABLE2", "TABLE3", "TABLE4", "TABLE5", "TABLE7", "SECTION_1_3",
            "APPENDIX_B", "APPENDIX_C", "APPENDIX_D", "FIGURE_CAPTIONS", "get_coeff", "eq32_segment_time",
@@ -222,9 +225,7 @@ def look_ahead_point(obstacle, R, D):
 #: Table 5: the parallel robot's dimensions (mm).
 TABLE5 = {"SA": 170.0, "L": 130.0, "R": 290.0, "r": 130.0}
 
-from typing import Any  # noqa: E402 - this section's imports stay with it
 
-from numpy.typing import ArrayLike, NDArray  # noqa: E402
 
 # The printed formulas take numbers (numpy, elementwise) or sympy expressions alike, so that a notebook can show
 # an erratum both symbolically and with the Table 5 values. Angles in rad (the report's MATLAB works in degrees).
