@@ -245,3 +245,37 @@ def durations(value: Any, m: int, *, name: str = "durations") -> NDArray[np.floa
         k = int(np.argmax(T <= 0))
         raise ValueError(f"{name} must be positive: segment {k} has duration {T[k]:g} s")
     return T
+
+
+def flag(value: Any, name: str) -> bool:
+    """A yes/no option: ``True`` or ``False`` (a numpy bool too), nothing else.
+
+    Examples
+    --------
+    >>> flag(False, "strict")
+    False
+    >>> flag("yes", "strict")
+    Traceback (most recent call last):
+    ...
+    ValueError: strict must be True or False, got 'yes'
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{name} must be True or False, got {_short(value)}")
+
+
+def option(value: Any, name: str, options: Sequence[str]) -> str:
+    """One of a few named string options; anything that is not a string (an array too) is refused.
+
+    Examples
+    --------
+    >>> option("up", "elbow", ("up", "down"))
+    'up'
+    >>> option(["up"], "elbow", ("up", "down"))
+    Traceback (most recent call last):
+    ...
+    ValueError: elbow must be one of 'up', 'down'; got ['up']
+    """
+    if not isinstance(value, str) or value not in options:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {_short(value)}")
+    return value

@@ -1,157 +1,695 @@
-r"""The 5-DOF Lynxmotion-style arm of Part I: forward and inverse kinematics.
+r"""The 5-DOF Lynxmotion-style arm of Part I: forward kinematics, workspace, inverse kinematics.
 
 Conventions (stated once, kept everywhere)
 ------------------------------------------
 * Lengths in millimetres, angles in radians.
-* Joint vector ``q = [theta1, theta2, theta3, theta4, theta5]``: base yaw,
-  shoulder, elbow, wrist pitch, wrist roll (report section 1.1).
-* Frames follow Craig's modified DH convention with the parameters of
-  Table 1; the *end of the chain* is the origin of frame {5}.
-* Pose ``[x, y, z, psi, mu]``: the position of the end of the chain in frame
-  {0} (Eqs. 4-5), the pitch ``psi = theta2 + theta3 + theta4`` and the roll
-  ``mu = theta5`` (Eq. 6).
+* Joint vector ``q = [theta1, theta2, theta3, theta4, theta5]``: base yaw, shoulder, elbow,
+  wrist pitch, wrist roll (report section 1.1). Shapes ``(5,)`` for one configuration,
+  ``(N, 5)`` for a batch.
+* Frames follow Craig's modified DH convention with the parameters of Table 1; the *end of
+  the chain* is the origin of frame {5}, and its z axis is the *tool axis*.
+* Pose ``[x, y, z, psi, mu]``: the position of the end of the chain in frame {0} (Eqs. 4-5),
+  the pitch ``psi = theta2 + theta3 + theta4`` and the roll ``mu = theta5`` (Eq. 6). The pose
+  vector is **joint-defined**: the same ``psi`` with the back shoulder (theta1 + pi) points
+  the tool another way. The back shoulder reaches the frame of the front-shoulder pose
+  ``[x, y, z, psi, mu]`` with the pose ``[x, y, z, -psi, mu + pi]``. To ask for a physical
+  end frame use :meth:`Lynxmotion.ik_frame`.
+* IK branches (:data:`BRANCHES`): shoulder ``"front"`` (theta1 = atan2(y, x)) or ``"back"``
+  (theta1 + pi); elbow ``"up"`` (theta3 <= 0 with the front shoulder, >= 0 with the back one)
+  or ``"down"`` (the report's Table 3 is front/down). Solutions are wrapped to (-pi, pi].
 
-The numeric forward kinematics is generated from the symbolic chain product
-with :func:`sympy.lambdify`, so the equation shown in the notebook and the
-numbers computed from it cannot drift apart.
+Derive once, compute from the derivation: the chain product of Table 1 is formed with sympy
+(:func:`kin.mdh.mdh_transform`, Eqs. 2-3), simplified with the sum-of-angles identities, and
+every numeric FK (batch and single configuration, position and all five frames) is
+:func:`sympy.lambdify`-generated from it. The closed-form IK is one kernel written once for
+numpy arrays and for Python floats (the single-pose fast path).
+
+Tolerances (module constants)
+-----------------------------
+:data:`REACH_RTOL` (reach limits, relative to the arm's size), :data:`ANGLE_TOL` (joint-range
+boundaries), :data:`RIGID_TOL` (a frame's rotation and last row), :data:`PLANE_TOL` (how far a
+tool axis may leave the arm's plane), :data:`MAX_LENGTH`, :data:`MIN_LENGTH` and
+:data:`MIN_LINK_RATIO` (the dimensions the arithmetic is accurate for).
 """
 
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
+from typing import Any, Generic, Literal, NamedTuple, TypeVar, overload
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike, NDArray
+from sympy.simplify.fu import TR10i
 
-from ._check import choice, finite_array
-from .angles import wrap_unchecked as wrap
+from ._check import finite_array, finite_scalar, flag, integer, option, positive_scalar, sample_budget
+from ._check import rng as make_rng
+from .angles import wrap_unchecked
 from .errors import Unreachable
 from .mdh import cumulative, mdh_transform
 
-__all__ = ["Lynxmotion", "THETA", "DIMENSIONS", "BRANCHES"]
+__all__ = ["Lynxmotion", "MDHRow", "WorkspaceSamples", "BoundaryArc", "AxisSegment", "WorkspaceSection",
+           "THETA", "DIMENSIONS", "BRANCHES", "Elbow", "Shoulder",
+           "REACH_RTOL", "ANGLE_TOL", "RIGID_TOL", "PLANE_TOL", "MAX_LENGTH", "MIN_LENGTH", "MIN_LINK_RATIO"]
+
+Float = NDArray[np.float64]
+Elbow = Literal["up", "down"]
+Shoulder = Literal["front", "back"]
 
 #: Joint symbols theta1..theta5.
-THETA = sp.symbols("theta1:6", real=True)
+THETA: tuple[sp.Symbol, ...] = sp.symbols("theta1:6", real=True)
 #: Dimension symbols d1, L1, L2, L3 (mm).
-DIMENSIONS = sp.symbols("d1 L1 L2 L3", positive=True)
-#: Order of the inverse-kinematics branches returned by :meth:`Lynxmotion.ik_all`.
-BRANCHES = (("front", "up"), ("front", "down"), ("back", "up"), ("back", "down"))
+DIMENSIONS: tuple[sp.Symbol, ...] = sp.symbols("d1 L1 L2 L3", positive=True)
+#: Order of the inverse-kinematics branches (shoulder, elbow) in :meth:`Lynxmotion.ik_all` and ``ik_frame``.
+BRANCHES: tuple[tuple[Shoulder, Elbow], ...] = (("front", "up"), ("front", "down"), ("back", "up"), ("back", "down"))
 
-_TWO_PI = 2 * np.pi
-_ANGLE_TOL = 1e-9  # rad, slack on joint-range boundaries
+#: Slack on the reach limits |L1 - L2| <= D <= L1 + L2 of the wrist centre, relative to the arm's
+#: size d1 + L1 + L2 + L3: a pose computed by :meth:`Lynxmotion.fk` with the elbow stretched can land
+#: a rounding error past the limit and must still be solved (8.5e-10 mm for the report's arm).
+REACH_RTOL = 1e-12
+#: Slack on the joint-range boundaries (rad).
+ANGLE_TOL = 1e-9
+#: A frame passed to ``ik_frame`` or ``pose_of_frame`` is rigid if ``R^T R`` is the identity, ``det R``
+#: is 1 and its last row is ``[0, 0, 0, 1]``, each to this absolute tolerance.
+RIGID_TOL = 1e-9
+#: A frame whose tool axis leaves the arm's vertical plane by at most this angle (rad) is taken as
+#: lying in it; its solutions then reproduce its rotation to within that angle.
+PLANE_TOL = 1e-9
+#: Largest dimension accepted (mm): the workspace volume of a larger arm (mm^3) overflows double precision.
+MAX_LENGTH = 1e100
+#: Smallest upper-arm and forearm length accepted (mm): the volume of a smaller one underflows.
+MIN_LENGTH = 1e-100
+#: L1 and L2 must each be at least this fraction of d1 + L1 + L2 + L3, or the elbow angle is lost to rounding.
+MIN_LINK_RATIO = 1e-9
+
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = 0.5 * math.pi
+_INT_LIMIT = 2**53  # Python ints up to this size convert to float exactly (the single-call fast path)
+_BLOCK = 2048  # configurations per block in transforms: one block's output (1.3 MB) stays in the L2 cache
+
+T = TypeVar("T")
 
 
-def _mdh_rows(d1, L1, L2, L3, right_angle):
-    """Rows (alpha_{n-1}, a_{n-1}, d_n) of Table 1 for n = 1..5."""
-    return [(0, 0, d1), (right_angle, 0, 0), (0, L1, 0), (0, L2, 0), (right_angle, 0, L3)]
+class MDHRow(NamedTuple, Generic[T]):
+    """One row of Table 1 (Craig's modified DH): ``T = R_X(alpha) D_X(a) R_Z(theta) D_Z(d)`` (Eq. 2).
+
+    Attributes
+    ----------
+    n : int
+        Joint number, 1..5.
+    alpha : float or sympy expression
+        Twist :math:`\\alpha_{n-1}` (rad).
+    a : float or sympy expression
+        Length :math:`a_{n-1}` (mm).
+    d : float or sympy expression
+        Offset :math:`d_n` (mm).
+    theta : float or sympy expression
+        The joint variable :math:`\\theta_n` (a symbol) in a symbolic table; its constant offset
+        (rad, 0 for every joint of Table 1) in a numeric one.
+    """
+
+    n: int
+    alpha: T
+    a: T
+    d: T
+    theta: T
+
+
+class WorkspaceSamples(NamedTuple):
+    """Random configurations within the joint ranges and the positions they reach."""
+
+    points: Float  #: (n, 3) positions of the end of the chain in frame {0} (mm)
+    q: Float  #: (n, 5) the joint samples (rad)
+
+
+class BoundaryArc(NamedTuple):
+    """A circular arc of the workspace boundary in the arm's vertical half-plane ``(r, z)``.
+
+    Traversed from ``start`` to ``stop`` (rad, measured from the +r direction, counter-clockwise
+    positive), the reachable region lies on the left.
+    """
+
+    centre: tuple[float, float]  #: (r, z) of the circle's centre (mm)
+    radius: float  #: mm
+    start: float  #: rad
+    stop: float  #: rad
+
+    def points(self, max_step: float = 0.01) -> Float:
+        """Points along the arc, shape (k, 2) as ``(r, z)`` (mm), at most ``max_step`` rad apart.
+
+        Examples
+        --------
+        >>> BoundaryArc((0.0, 100.0), 750.0, np.pi / 2, 0.0).points(np.pi / 4).round(1)
+        array([[  0. , 850. ],
+               [530.3, 630.3],
+               [750. , 100. ]])
+        """
+        step = positive_scalar(max_step, "max_step", unit="rad")
+        count = sample_budget(abs(self.stop - self.start) / step, "points along one arc (sweep / max_step)")
+        t = np.linspace(self.start, self.stop, max(count, 1) + 1)
+        return np.column_stack([self.centre[0] + self.radius * np.cos(t), self.centre[1] + self.radius * np.sin(t)])
+
+
+class AxisSegment(NamedTuple):
+    """A piece of the base axis ``r = 0`` on the boundary, from ``start`` down to ``stop`` (z, mm)."""
+
+    start: float  #: z (mm)
+    stop: float  #: z (mm), below start: the region (r > 0) lies on the left
+
+
+@dataclass(frozen=True, eq=False)
+class WorkspaceSection:
+    """The exact boundary of the reachable region in the arm's vertical half-plane ``(r >= 0, z)``.
+
+    Revolved about the base axis it is the workspace of the end of the chain (report section 1.3).
+
+    Attributes
+    ----------
+    arcs : tuple of BoundaryArc
+        The circular pieces of the boundary.
+    axis : tuple of AxisSegment
+        The pieces on the base axis (where the region touches ``r = 0``).
+    loops : tuple of ndarray, each shape (k, 2)
+        The boundary as closed polylines of ``(r, z)`` points (mm), ready to draw.
+    area : float
+        Area of the section (mm^2), exact (Green's theorem over the arcs).
+    volume : float
+        Volume of the workspace (mm^3), exact: Pappus' theorem, ``2 pi`` times the first moment of
+        the section about the base axis.
+    """
+
+    arcs: tuple[BoundaryArc, ...]
+    axis: tuple[AxisSegment, ...]
+    loops: tuple[Float, ...]
+    area: float
+    volume: float
+
+    def polyline(self) -> Float:
+        """All loops in one array of shape (M, 2), separated by NaN rows (one ``plot`` call draws them)."""
+        gap = np.full((1, 2), np.nan)
+        return np.vstack([np.vstack([loop, gap]) for loop in self.loops])[:-1]
+
+
+class _Geometry(NamedTuple):
+    d1: float
+    L1: float
+    L2: float
+    L3: float
+    outer: float  # L1 + L2
+    inner: float  # |L1 - L2|
+    tol: float  # REACH_RTOL * (d1 + L1 + L2 + L3)
+
+
+class _Ops(NamedTuple):
+    """The elementary operations of the IK kernel, for numpy arrays or for Python floats."""
+
+    hypot: Callable[..., Any]
+    sin: Callable[..., Any]
+    cos: Callable[..., Any]
+    sqrt: Callable[..., Any]
+    atan2: Callable[..., Any]
+    where: Callable[..., Any]
+    maximum: Callable[..., Any]
+    minimum: Callable[..., Any]
+    abs: Callable[..., Any]
+
+
+def _pick(condition: Any, a: Any, b: Any) -> Any:
+    return a if condition else b
+
+
+_NUMPY = _Ops(np.hypot, np.sin, np.cos, np.sqrt, np.arctan2, np.where, np.maximum, np.minimum, np.abs)
+_MATH = _Ops(math.hypot, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, min, abs)
+
+
+# ------------------------------------------------------------------------------ the derivation (sympy)
+
+def _table1(dims: Sequence[Any], right_angle: Any, joints: Sequence[Any]) -> tuple[MDHRow[Any], ...]:
+    """Rows of Table 1 for the given dimension values (symbols or numbers) and joint entries."""
+    d1, L1, L2, L3 = dims
+    zero = joints[0] * 0  # 0 of the same kind: sympy Integer or float
+    rows = [(zero, zero, d1), (right_angle, zero, zero), (zero, L1, zero), (zero, L2, zero), (right_angle, zero, L3)]
+    return tuple(MDHRow(n, alpha, a, d, theta) for n, ((alpha, a, d), theta) in enumerate(zip(rows, joints), 1))
 
 
 @cache
-def _symbolic_chain():
-    """Frame-0 transforms of frames 1..5 in the joint and dimension symbols."""
-    rows = _mdh_rows(*DIMENSIONS, right_angle=sp.pi / 2)
-    links = [mdh_transform(alpha, a, theta, d) for (alpha, a, d), theta in zip(rows, THETA)]
-    return cumulative(links)
+def _symbolic_rows() -> tuple[MDHRow[sp.Expr], ...]:
+    return _table1(DIMENSIONS, sp.pi / 2, THETA)
 
 
 @cache
-def _symbolic_position():
-    """Position column of T05, trigonometrically simplified (Eq. 6 in general dimensions)."""
-    T05 = _symbolic_chain()[-1]
-    return sp.Matrix([sp.trigsimp(T05[i, 3]) for i in range(3)])
+def _symbolic_frames() -> tuple[sp.Matrix, ...]:
+    """Frame-0 transforms of frames {1}..{5} (Eq. 3), simplified with the sum-of-angles identities."""
+    links = [mdh_transform(r.alpha, r.a, r.theta, r.d) for r in _symbolic_rows()]
+    # joints 2, 3, 4 are parallel: TR10i folds c2 c3 - s2 s3 into cos(theta2 + theta3) (trigsimp is 60x slower)
+    return tuple(T.applyfunc(lambda e: TR10i(sp.factor_terms(e))) for T in cumulative(links))
+
+
+def _entries(frames: Sequence[sp.Matrix], rows: int = 4, column: int | None = None) -> list[Any]:
+    """Entries of matrices, row-major (or one column of their first ``rows`` rows)."""
+    cols = range(4) if column is None else [column]
+    return [T[i, j] for T in frames for i in range(rows) for j in cols]
 
 
 @cache
-def _position_function():
-    """Numeric position of the end of the chain, lambdified from the symbolic T05 (Eq. 5)."""
-    return sp.lambdify((*THETA, *DIMENSIONS), list(_symbolic_position()), modules="numpy", cse=True)
+def _fk_position(module: str) -> Callable[..., list[Any]]:
+    """Position of the end of the chain (Eqs. 5-6), lambdified from the symbolic T05."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:], 3, 3), modules=module, cse=True)
 
 
-def _fmt(values):
+@cache
+def _fk_frames(module: str) -> Callable[..., list[Any]]:
+    """All 80 entries of the five frames, row-major per frame, lambdified from the symbolic chain."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()), modules=module, cse=True)
+
+
+@cache
+def _fk_end_frame(module: str) -> Callable[..., list[Any]]:
+    """The 16 entries of T05, lambdified (the residual check of ik_frame)."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:]), modules=module, cse=True)
+
+
+# ------------------------------------------------------------------------------ input checks
+
+def _five(value: object) -> list[float] | None:
+    """Five finite floats from a list, tuple or float64 array of shape (5,), quickly; None for anything else.
+
+    The fast path of the single-configuration calls; whatever it declines goes through the full
+    check (:func:`kin._check.finite_array`), which accepts or refuses it with a message.
+    """
+    kind = type(value)
+    if kind is np.ndarray:
+        arr: NDArray[Any] = value  # type: ignore[assignment]
+        if arr.shape != (5,) or arr.dtype != np.float64:
+            return None
+        values = arr.tolist()
+    elif kind is list or kind is tuple:
+        values = value  # type: ignore[assignment]
+        if len(values) != 5:  # type: ignore[arg-type]
+            return None
+        for v in values:  # type: ignore[attr-defined]
+            k = type(v)
+            if not (k is float or k is np.float64 or (k is int and -_INT_LIMIT <= v <= _INT_LIMIT)):
+                return None
+    else:
+        return None
+    a, b, c, d, e = values  # type: ignore[misc]
+    if not math.isfinite(a + b + c + d + e):  # inf or NaN anywhere (or an overflowing sum: the full check decides)
+        return None
+    return values  # type: ignore[return-value]
+
+
+def _length(value: Any, name: str, *, positive: bool) -> float:
+    out = finite_scalar(value, name, unit="mm")
+    if out < 0 or (positive and out == 0):
+        raise ValueError(f"{name} must be {'> 0' if positive else '>= 0'} mm, got {out:g}")
+    if out > MAX_LENGTH:
+        raise ValueError(f"{name} = {out:g} mm is beyond the largest supported length {MAX_LENGTH:g} mm: "
+                         f"the workspace volume (mm^3) of a larger arm overflows double precision")
+    if positive and out < MIN_LENGTH:
+        raise ValueError(f"{name} = {out:g} mm is below the smallest supported link length {MIN_LENGTH:g} mm: "
+                         f"the workspace volume (mm^3) of a smaller arm underflows double precision")
+    return out
+
+
+def _limits(value: Any) -> tuple[tuple[float, float], ...]:
+    what = "limits must be 5 (low, high) pairs of joint angles in rad"
+    if value is None or isinstance(value, (str, bytes)):
+        raise ValueError(f"{what}, got {value!r}")
+    try:
+        raw = np.asarray(value)
+        if raw.dtype.kind not in "iuf":
+            raise TypeError(raw.dtype)
+        lim = raw.astype(float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what}, got {value!r:.80}") from exc
+    if lim.shape != (5, 2):
+        raise ValueError(f"{what}, got shape {lim.shape}")
+    if np.isnan(lim).any():
+        raise ValueError(f"{what}, not NaN: got {lim.tolist()}")
+    bad = np.flatnonzero((lim[:, 0] > lim[:, 1]) | (lim[:, 0] == np.inf) | (lim[:, 1] == -np.inf))
+    if len(bad):
+        k = int(bad[0])
+        raise ValueError(f"{what} with low <= high and finite ends where bounded: "
+                         f"theta{k + 1} has ({lim[k, 0]:g}, {lim[k, 1]:g})")
+    return tuple((float(lo), float(hi)) for lo, hi in lim)
+
+
+def _fmt(values: ArrayLike) -> str:
     """A short, readable rendering of a vector for error messages."""
     return "[" + ", ".join(f"{v:.6g}" for v in np.asarray(values, dtype=float).ravel()) + "]"
 
 
-def _default_limits():
-    inf = np.inf
-    return ((0.0, _TWO_PI), (0.0, np.pi), (0.0, _TWO_PI), (0.0, _TWO_PI), (-inf, inf))
+_DEFAULT_LIMITS = ((0.0, _TWO_PI), (0.0, math.pi), (0.0, _TWO_PI), (0.0, _TWO_PI), (-math.inf, math.inf))
 
+
+# ------------------------------------------------------------------------------ the IK kernel (one copy)
+
+def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float) -> tuple[Any, Any, Any, Any, Any]:
+    """Shoulder, elbow and wrist angles in the arm's plane (corrected Eqs. 9-15), arrays or floats.
+
+    ``u_end`` is the end of the chain along the plane direction theta1 (mm), ``z`` its height,
+    ``psi`` the pitch; ``sign`` is the sign of sin(theta3). Returns ``ok`` (within reach),
+    theta2, theta3, theta4, and ``single`` (elbow stretched or folded: both elbows coincide).
+    """
+    # wrist centre (joint 4): the last link points along (sin psi, -cos psi) in the plane (Eq. 6), not
+    # along (cos psi, sin psi) as Eq. 9 has it
+    u = u_end - g.L3 * ops.sin(psi)
+    v = z - g.d1 + g.L3 * ops.cos(psi)
+    D = ops.hypot(u, v)
+    Dc = ops.minimum(ops.maximum(D, g.inner), g.outer)  # a rounding past a reach limit is on the limit
+    # tan^2(theta3 / 2) = ((L1+L2)^2 - D^2) / (D^2 - (L1-L2)^2), each factored as a difference times a sum, so a
+    # stretched or folded elbow keeps its digits (the arccosine of the law of cosines, Eq. 11, loses half of them)
+    num = ops.where(g.outer - D <= g.tol, 0.0, (g.outer - Dc) * (g.outer + Dc))
+    den = ops.where(D - g.inner <= g.tol, 0.0, (Dc - g.inner) * (Dc + g.inner))
+    total = num + den  # 4 L1 L2 away from the clamps; > 0 always, as MIN_LINK_RATIO keeps both links long
+    c3 = (den - num) / total
+    s3 = sign * 2.0 * ops.sqrt(num) * ops.sqrt(den) / total
+    t3 = ops.atan2(s3, c3)
+    k1, k2 = g.L1 + g.L2 * c3, g.L2 * s3
+    # atan2(v, u) - atan2(k2, k1) as one atan2; a wrist centre on the shoulder (L1 = L2) leaves theta2 free: pi/2
+    t2 = ops.where(D <= g.tol, _HALF_PI, ops.atan2(k1 * v - k2 * u, k1 * u + k2 * v))
+    ok = (D <= g.outer + g.tol) & (D >= g.inner - g.tol)
+    return ok, t2, t3, psi - t2 - t3, (num == 0.0) | (den == 0.0)
+
+
+def _elbow_sign(shoulder: str, elbow: str) -> float:
+    front = shoulder == "front"
+    return (-1.0 if front else 1.0) if elbow == "up" else (1.0 if front else -1.0)
+
+
+_PLANE_SINE = math.sin(PLANE_TOL)
+_POSITION = [3, 7, 11]  # entries of a flattened 4 x 4 frame
+_ROTATION = [0, 1, 2, 4, 5, 6, 8, 9, 10]
+
+
+def _frame_plane(ops: _Ops, tol: float, px: Any, py: Any, zx: Any, zy: Any, zz: Any,
+                 r00: Any, r01: Any, r10: Any, r11: Any) -> tuple[Any, Any, Any, Any, Any]:
+    """The arm's plane for end frames (origin ``p``, tool axis ``z``, rotation entries ``r``), arrays or floats.
+
+    Returns, for the front shoulder, theta1, psi, mu and the end of the chain along the plane, and
+    the sine of the angle by which the tool axis leaves the plane.
+    """
+    on_axis = ops.hypot(px, py) <= tol
+    # off the base axis the frame's origin fixes the plane; on it the tool axis does (and a vertical one: theta1 = 0)
+    phi = ops.where(on_axis, ops.where(ops.hypot(zx, zy) > PLANE_TOL, ops.atan2(zy, zx), 0.0), ops.atan2(py, px))
+    c, s = ops.cos(phi), ops.sin(phi)
+    # Rz(-theta1) R = R05(0, psi, mu): its column 2 is (sin psi, 0, -cos psi), its row 1 is (-sin mu, -cos mu, 0)
+    psi = ops.atan2(c * zx + s * zy, -zz)
+    mu = ops.atan2(s * r00 - c * r10, s * r01 - c * r11)
+    return phi, psi, mu, c * px + s * py, ops.abs(c * zy - s * zx)
+
+
+def _frame_branch(ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: Any, z: Any, shoulder: str,
+                  elbow: str) -> tuple[Any, tuple[Any, Any, Any, Any, Any]]:
+    """One branch for end frames: whether it reaches (and is not a repeat of "up"), and the joint angles."""
+    front = shoulder == "front"
+    # the back shoulder turns the plane round: the same frame has the pose [x, y, z, -psi, mu + pi]
+    p_b, m_b, u_b = (psi, mu, u_end) if front else (-psi, mu + math.pi, -u_end)
+    ok, t2, t3, t4, single = _plane_ik(ops, g, u_b, z, p_b, _elbow_sign(shoulder, elbow))
+    if elbow == "down":
+        ok = ok & ~single if ops is _NUMPY else ok and not single
+    return ok, (phi + (0.0 if front else math.pi), t2, t3, t4, m_b)
+
+
+# ------------------------------------------------------------------------------ the workspace section
+
+def _in_intervals(phi: Float, intervals: Sequence[tuple[float, float]]) -> list[NDArray[np.bool_]]:
+    return [np.mod(phi - a, _TWO_PI) <= (b - a) for a, b in intervals]
+
+
+def _section_member(u: Float, v: Float, L1: float, rho_in: float, rho_out: float,
+                    intervals: Sequence[tuple[float, float]]) -> NDArray[np.bool_]:
+    """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals?
+
+    With theta3 and theta4 turning fully, the end of the chain sweeps the annulus of radii
+    |L2 - L3| .. L2 + L3 about the elbow; the point is reached iff its distance to the elbow, as
+    the elbow runs along its arc of radius L1, meets that range.
+    """
+    P = np.hypot(u, v)
+    phi = np.arctan2(v, u)
+    hit = np.zeros(np.shape(P), dtype=bool)
+    for (a, b), has_max, has_min in zip(intervals, _in_intervals(phi, intervals),
+                                        _in_intervals(phi + math.pi, intervals)):
+        ends = np.stack([np.cos(a - phi), np.cos(b - phi)])
+        cmax = np.where(has_max, 1.0, ends.max(axis=0))
+        cmin = np.where(has_min, -1.0, ends.min(axis=0))
+        dmin = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmax, 0.0))
+        dmax = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmin, 0.0))
+        hit |= (dmin <= rho_out) & (dmax >= rho_in)
+    return hit
+
+
+def _circle_crossings(c1: tuple[float, float], r1: float, c2: tuple[float, float], r2: float) -> list[float]:
+    """Angles on circle 1 where it meets circle 2 (none if they do not cross or coincide)."""
+    dx, dy = c2[0] - c1[0], c2[1] - c1[1]
+    d = math.hypot(dx, dy)
+    if d == 0.0 or d > r1 + r2 or d < abs(r1 - r2):
+        return []
+    base = math.atan2(dy, dx)
+    spread = math.acos(max(-1.0, min(1.0, (d * d + r1 * r1 - r2 * r2) / (2 * d * r1))))
+    return [base - spread, base + spread]
+
+
+def _arc_integrals(cu: float, cv: float, rho: float, t0: float, t1: float) -> tuple[float, float]:
+    """Along an arc: the area integral of u dv and the first-moment integral of u^2 / 2 dv (Green's theorem)."""
+    def area(t: float) -> float:
+        return cu * rho * math.sin(t) + rho * rho * (t / 2 + math.sin(2 * t) / 4)
+
+    def moment(t: float) -> float:
+        s = math.sin(t)
+        return 0.5 * rho * (cu * cu * s + 2 * cu * rho * (t / 2 + math.sin(2 * t) / 4) + rho * rho * (s - s**3 / 3))
+
+    return area(t1) - area(t0), moment(t1) - moment(t0)
+
+
+def _distinct(values: Float, tol: float) -> Float:
+    """Sorted values with those within ``tol`` of the one before dropped (crossings found twice, by rounding)."""
+    v = np.sort(values)
+    return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
+
+
+def _chain_loops(pieces: list[Float], tol: float) -> tuple[Float, ...]:
+    """Join boundary pieces (each (k, 2), oriented) end to start into closed loops."""
+    loops: list[Float] = []
+    left = list(pieces)
+    while left:
+        loop = [left.pop(0)]
+        while left and np.hypot(*(loop[-1][-1] - loop[0][0])) > tol:
+            gaps = [float(np.hypot(*(p[0] - loop[-1][-1]))) for p in left]
+            k = int(np.argmin(gaps))
+            if gaps[k] > tol:
+                break  # an open end (cannot happen for a closed boundary): keep what is joined
+            loop.append(left.pop(k)[1:])
+        loops.append(np.vstack(loop))
+    return tuple(loops)
+
+
+def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
+    L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
+    lo, hi = theta2
+    if hi - lo >= _TWO_PI - ANGLE_TOL:
+        intervals: list[tuple[float, float]] = [(0.0, _TWO_PI)]
+    else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
+        intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
+    scale = g.L1 + g.L2 + g.L3
+    eps = 1e-12 * scale
+    circles: list[tuple[tuple[float, float], float]] = []
+    for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
+        circles.append(((0.0, 0.0), r))  # envelopes of the annuli as the elbow runs along its arc
+    if intervals[0] != (0.0, _TWO_PI):
+        for end in {x for ab in intervals for x in ab}:
+            for r in (rho_out, rho_in):  # the annuli at the ends of the theta2 range
+                circles.append(((L1 * math.cos(end), L1 * math.sin(end)), r))
+    unique: list[tuple[tuple[float, float], float]] = []
+    for c, r in circles:
+        if r > eps and not any(math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps
+                               for c2, r2 in unique):
+            unique.append((c, r))
+
+    def member(u: float, v: float) -> bool:
+        return bool(_section_member(np.array(u), np.array(v), L1, rho_in, rho_out, intervals))
+
+    delta = 1e-7 * scale
+    pieces: list[Float] = []
+    arcs: list[BoundaryArc] = []
+    area = moment = 0.0
+    axis_cuts: list[float] = []
+    for i, (c, r) in enumerate(unique):
+        cuts = [t for j, (c2, r2) in enumerate(unique) if j != i for t in _circle_crossings(c, r, c2, r2)]
+        if abs(c[0]) <= r:  # crossings with the base axis u = 0
+            half = math.acos(max(-1.0, min(1.0, -c[0] / r)))
+            cuts += [half, -half]
+            axis_cuts += [c[1] + r * math.sin(half), c[1] - r * math.sin(half)]
+        ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), 1e-12)
+        ts = np.append(ts, ts[0] + _TWO_PI)
+        runs: list[list[float]] = []  # [t0, t1, +1 region inside / -1 outside] of boundary pieces, merged
+        for t0, t1 in zip(ts[:-1].tolist(), ts[1:].tolist()):
+            tm = 0.5 * (t0 + t1)
+            cm, sm = math.cos(tm), math.sin(tm)
+            if c[0] + r * cm <= delta:  # the half-plane r >= 0 only
+                continue
+            inside = member(c[0] + (r - delta) * cm, c[1] + (r - delta) * sm)
+            if inside == member(c[0] + (r + delta) * cm, c[1] + (r + delta) * sm):
+                continue
+            side = 1.0 if inside else -1.0
+            if runs and runs[-1][1] == t0 and runs[-1][2] == side:
+                runs[-1][1] = t1
+            else:
+                runs.append([t0, t1, side])
+        if len(runs) > 1 and runs[-1][1] == runs[0][0] + _TWO_PI and runs[-1][2] == runs[0][2]:
+            runs[0] = [runs[-1][0], runs[0][1] + _TWO_PI, runs[0][2]]  # across the cut at angle 0
+            runs.pop()
+        for t0, t1, side in runs:
+            start, stop = (t0, t1) if side > 0 else (t1, t0)  # the region on the left
+            arc = BoundaryArc((c[0], c[1] + g.d1), r, start, stop)
+            arcs.append(arc)
+            pieces.append(arc.points(max_step))
+            da, dm = _arc_integrals(c[0], c[1], r, start, stop)
+            area, moment = area + da, moment + dm
+    cuts_z = _distinct(np.array(axis_cuts), eps).tolist()
+    spans: list[list[float]] = []
+    for z0, z1 in zip(cuts_z[:-1], cuts_z[1:]):
+        if member(delta, 0.5 * (z0 + z1)):
+            if spans and spans[-1][1] == z0:
+                spans[-1][1] = z1
+            else:
+                spans.append([z0, z1])
+    axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
+    pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
+    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=_chain_loops(pieces, 1e-6 * scale),
+                            area=area, volume=_TWO_PI * moment)
+
+
+# ------------------------------------------------------------------------------ the arm
 
 @dataclass(frozen=True)
 class Lynxmotion:
     r"""The 5-DOF arm of Part I in Craig's modified DH convention (Table 1).
 
-    ==========  =================  ==============  ===========  ============
+    ==========  =================  ====================  ===========  ================
     joint n     :math:`a_{n-1}`    :math:`\alpha_{n-1}`  :math:`d_n`  :math:`\theta_n`
-    ==========  =================  ==============  ===========  ============
-    1           0                  0               d1           theta1
-    2           0                  90 deg          0            theta2
-    3           L1                 0               0            theta3
-    4           L2                 0               0            theta4
-    5           0                  90 deg          L3           theta5
-    ==========  =================  ==============  ===========  ============
+    ==========  =================  ====================  ===========  ================
+    1           0                  0                     d1           theta1
+    2           0                  90 deg                0            theta2
+    3           L1                 0                     0            theta3
+    4           L2                 0                     0            theta4
+    5           0                  90 deg                L3           theta5
+    ==========  =================  ====================  ===========  ================
 
-    :math:`{}^0_5T = {}^0_1T\,{}^1_2T\,{}^2_3T\,{}^3_4T\,{}^4_5T` (Eq. 3), each factor
-    from :func:`kin.mdh.mdh_transform` (Eq. 2).
+    :math:`{}^0_5T = {}^0_1T\,{}^1_2T\,{}^2_3T\,{}^3_4T\,{}^4_5T` (Eq. 3), each factor from
+    :func:`kin.mdh.mdh_transform` (Eq. 2).
 
     Parameters
     ----------
     d1, L1, L2, L3 : float
-        Base height, upper arm, forearm and wrist offset (mm). The defaults
-        are the values that Eq. 6 and Table 1 use. ``L1`` and ``L2`` must be
-        positive, ``d1`` and ``L3`` non-negative.
-    limits : tuple of 5 (low, high) pairs, optional
-        Joint ranges (rad), from section 1.3: theta1, theta3, theta4 in
-        [0, 2 pi], theta2 in [0, pi], theta5 unlimited. Angles are compared
-        modulo 2 pi (see :meth:`within_limits`).
+        Base height, upper arm, forearm and wrist offset (mm). The defaults are the values of
+        Eq. 6 and Table 1. ``L1`` and ``L2`` must be positive (at least :data:`MIN_LENGTH` and
+        :data:`MIN_LINK_RATIO` of the arm's size), ``d1`` and ``L3`` non-negative, all at most
+        :data:`MAX_LENGTH`.
+    limits : 5 (low, high) pairs, optional
+        Joint ranges (rad), from section 1.3: theta1, theta3, theta4 in [0, 2 pi], theta2 in
+        [0, pi], theta5 unlimited (``-inf, inf``). Stored as a tuple of float pairs. Angles are
+        compared modulo 2 pi (see :meth:`within_limits`).
+
+    Raises
+    ------
+    ValueError
+        For a dimension or limit that is not a finite number (inf is allowed as a limit), out of
+        its range, or limits that are not 5 pairs with low <= high.
 
     Examples
     --------
     >>> arm = Lynxmotion()
     >>> arm.fk([0, 0, 0, 0, 0])            # arm stretched along x, wrist offset down
     array([600.,   0., -50.,   0.,   0.])
+    >>> Lynxmotion(L1=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: L1 must be a finite number (mm), got True
     """
 
     d1: float = 100.0
     L1: float = 300.0
     L2: float = 300.0
     L3: float = 150.0
-    limits: tuple = field(default_factory=_default_limits)
+    limits: tuple[tuple[float, float], ...] = field(default=_DEFAULT_LIMITS)
 
-    def __post_init__(self):
-        for name in ("d1", "L1", "L2", "L3"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float, np.floating, np.integer)) or not np.isfinite(value):
-                raise ValueError(f"{name} must be a finite number of mm, got {value!r}")
-            positive = name in ("L1", "L2")
-            if value < 0 or (positive and value == 0):
-                bound = "> 0" if positive else ">= 0"
-                raise ValueError(f"{name} must be {bound} mm, got {value}")
-        lim = np.asarray(self.limits, dtype=float)
-        if lim.shape != (5, 2) or np.isnan(lim).any() or np.any(lim[:, 0] > lim[:, 1]):
-            raise ValueError(f"limits must be 5 (low, high) pairs with low <= high, got {self.limits!r}")
+    def __post_init__(self) -> None:
+        d1 = _length(self.d1, "d1", positive=False)
+        L1 = _length(self.L1, "L1", positive=True)
+        L2 = _length(self.L2, "L2", positive=True)
+        L3 = _length(self.L3, "L3", positive=False)
+        size = d1 + L1 + L2 + L3
+        for name, value in (("L1", L1), ("L2", L2)):
+            if value < MIN_LINK_RATIO * size:
+                raise ValueError(f"{name} = {value:g} mm is too short beside the arm's size d1 + L1 + L2 + L3 = "
+                                 f"{size:g} mm: L1 and L2 must each be at least {MIN_LINK_RATIO:g} of it, "
+                                 f"or the elbow angle is lost to rounding")
+        limits = _limits(self.limits)
+        for name, value in (("d1", d1), ("L1", L1), ("L2", L2), ("L3", L3), ("limits", limits)):
+            object.__setattr__(self, name, value)
+        lim = np.array(limits)
+        full = (lim[:, 1] - lim[:, 0]) >= _TWO_PI - ANGLE_TOL
+        object.__setattr__(self, "_g", _Geometry(d1, L1, L2, L3, L1 + L2, abs(L1 - L2), REACH_RTOL * size))
+        object.__setattr__(self, "_full", full)
+        object.__setattr__(self, "_lo", np.where(full, 0.0, lim[:, 0]))
+        object.__setattr__(self, "_hi", np.where(full, np.inf, lim[:, 1]))
 
-    # ------------------------------------------------------------------ helpers
+    # private caches set in __post_init__ (not dataclass fields: equality and hashing use the fields)
+    _g: _Geometry = field(init=False, repr=False, compare=False)
+    _full: NDArray[np.bool_] = field(init=False, repr=False, compare=False)
+    _lo: Float = field(init=False, repr=False, compare=False)
+    _hi: Float = field(init=False, repr=False, compare=False)
+
+    # ------------------------------------------------------------------ description
     @property
-    def dimensions(self):
-        """``(d1, L1, L2, L3)`` in mm."""
-        return (float(self.d1), float(self.L1), float(self.L2), float(self.L3))
+    def dimensions(self) -> tuple[float, float, float, float]:
+        """``(d1, L1, L2, L3)`` in mm.
 
-    def dh_table(self):
-        """Rows of Table 1 as dicts with keys ``n, a, alpha, d, theta_offset`` (mm, rad)."""
-        rows = _mdh_rows(*self.dimensions, right_angle=np.pi / 2)
-        return [{"n": n, "alpha": float(al), "a": float(a), "d": float(d)} for n, (al, a, d) in enumerate(rows, 1)]
+        Examples
+        --------
+        >>> Lynxmotion(L3=0).dimensions
+        (100.0, 300.0, 300.0, 0.0)
+        """
+        return (self.d1, self.L1, self.L2, self.L3)
 
-    @staticmethod
-    def _joints(q):
-        q = finite_array(q, "q", last=5, ndim=(1, 2))
-        return q
+    @overload
+    def dh_table(self, symbolic: Literal[False] = ...) -> tuple[MDHRow[float], ...]: ...
+    @overload
+    def dh_table(self, symbolic: Literal[True]) -> tuple[MDHRow[sp.Expr], ...]: ...
+    def dh_table(self, symbolic: bool = False) -> tuple[MDHRow[float], ...] | tuple[MDHRow[sp.Expr], ...]:
+        r"""The rows of Table 1 (modified DH), the source of the symbolic chain.
 
-    @staticmethod
-    def _poses(pose):
-        return finite_array(pose, "pose", last=5, ndim=(1, 2))
+        Parameters
+        ----------
+        symbolic : bool
+            Rows in the symbols :data:`DIMENSIONS` and :data:`THETA` (exact, e.g. ``a = L2`` for
+            joint 4), or this arm's numbers (mm, rad).
 
-    # ------------------------------------------------------------ forward
-    def fk(self, q):
+        Returns
+        -------
+        tuple of MDHRow
+            Five rows ``(n, alpha, a, d, theta)``: ``alpha`` is :math:`\alpha_{n-1}`, ``a`` is
+            :math:`a_{n-1}`, ``d`` is :math:`d_n`; ``theta`` is the joint variable
+            :math:`\theta_n` (symbolic) or its constant offset, 0 rad (numeric).
+
+        Examples
+        --------
+        >>> Lynxmotion().dh_table(symbolic=True)[3]
+        MDHRow(n=4, alpha=0, a=L2, d=0, theta=theta4)
+        >>> Lynxmotion().dh_table()[4]
+        MDHRow(n=5, alpha=1.5707963267948966, a=0.0, d=150.0, theta=0.0)
+        """
+        if flag(symbolic, "symbolic"):
+            return _symbolic_rows()
+        return _table1(self.dimensions, _HALF_PI, (0.0,) * 5)
+
+    # ------------------------------------------------------------------ forward
+    def fk(self, q: ArrayLike) -> Float:
         r"""Forward kinematics: pose of the end of the chain (Eqs. 4-6).
 
         Parameters
@@ -162,14 +700,18 @@ class Lynxmotion:
         Returns
         -------
         pose : ndarray, shape (5,) or (N, 5)
-            ``[x, y, z, psi, mu]``: position of the origin of frame {5} in
-            frame {0} (mm), ``psi = theta2 + theta3 + theta4`` and
-            ``mu = theta5`` (rad, not wrapped, exactly as Eq. 6).
+            ``[x, y, z, psi, mu]``: position of the origin of frame {5} in frame {0} (mm),
+            ``psi = theta2 + theta3 + theta4`` and ``mu = theta5`` (rad, not wrapped, as Eq. 6).
 
         Raises
         ------
         ValueError
             If ``q`` does not have 5 entries along its last axis or is not finite.
+
+        Notes
+        -----
+        The position is lambdified from the symbolic chain product, with ``modules="math"`` for
+        one configuration (a few microseconds) and ``"numpy"`` for a batch.
 
         Examples
         --------
@@ -177,17 +719,21 @@ class Lynxmotion:
         >>> arm.fk([0.4636, -0.3717, 0.7435, -0.3717, 0.0]).round(4).tolist()   # Table 3 -> Table 4, K0
         [500.0109, 249.9757, 100.028, 0.0001, 0.0]
         """
-        q = self._joints(q)
-        t = np.moveaxis(q, -1, 0)
-        out = np.empty(q.shape)
-        x, y, z = _position_function()(*t, *self.dimensions)
+        one = _five(q)
+        if one is not None:
+            x, y, z = _fk_position("math")(*one, *self.dimensions)
+            return np.array([x, y, z, one[1] + one[2] + one[3], one[4]], dtype=float)
+        Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        t = Q.T
+        out = np.empty(Q.shape)
+        x, y, z = _fk_position("numpy")(*t, *self.dimensions)
         out[..., 0], out[..., 1], out[..., 2] = x, y, z
         out[..., 3] = t[1] + t[2] + t[3]
         out[..., 4] = t[4]
         return out
 
-    def transforms(self, q):
-        """Frame-0 transforms of the joint frames {1}..{5}, for drawing.
+    def transforms(self, q: ArrayLike) -> Float:
+        """Frame-0 transforms of the joint frames {1}..{5} (Eq. 3), for drawing and for frames.
 
         Parameters
         ----------
@@ -197,7 +743,19 @@ class Lynxmotion:
         Returns
         -------
         T : ndarray, shape (5, 4, 4) or (N, 5, 4, 4)
-            ``T[..., i, :, :]`` is the pose of frame {i+1} in frame {0} (mm).
+            ``T[..., i, :, :]`` is the pose of frame {i+1} in frame {0} (mm); ``T[..., -1, :, :]``
+            is the end frame {5}.
+
+        Raises
+        ------
+        ValueError
+            If ``q`` does not have 5 entries along its last axis or is not finite.
+
+        Notes
+        -----
+        Every entry is lambdified from the symbolic chain and written straight into one
+        preallocated array, block by block (2048 configurations at a time, so that a block's
+        output stays in cache): no chain of (N, 4, 4) temporaries.
 
         Examples
         --------
@@ -209,24 +767,36 @@ class Lynxmotion:
                [600.,   0., 100.],
                [600.,   0., -50.]])
         """
-        q = self._joints(q)
-        rows = np.array(_mdh_rows(*self.dimensions, right_angle=np.pi / 2))
-        links = mdh_transform(rows[:, 0], rows[:, 1], q, rows[:, 2])
-        return cumulative(links)
+        one = _five(q)
+        if one is not None:
+            return np.array(_fk_frames("math")(*one, *self.dimensions), dtype=float).reshape(5, 4, 4)
+        Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        if Q.ndim == 1:
+            return self.transforms(Q[None])[0]
+        frames = _fk_frames("numpy")
+        n = len(Q)
+        out = np.empty((n, 5, 4, 4))
+        flat = out.reshape(n, 80)
+        for start in range(0, n, _BLOCK):  # blocks of configurations, each vectorised
+            block = flat[start:start + _BLOCK]
+            for k, entry in enumerate(frames(*Q[start:start + _BLOCK].T, *self.dimensions)):
+                block[:, k] = entry
+        return out
 
-    def symbolic_fk(self, symbolic_dimensions=False):
-        r"""The symbolic transform :math:`{}^0_5T` (Eq. 3) as a sympy matrix.
+    def symbolic_fk(self, symbolic_dimensions: bool = False) -> sp.Matrix:
+        r"""The symbolic end transform :math:`{}^0_5T` (Eq. 3) as a sympy matrix.
 
         Parameters
         ----------
         symbolic_dimensions : bool
-            Keep ``d1, L1, L2, L3`` as symbols; otherwise substitute this
-            arm's dimensions as exact numbers.
+            Keep ``d1, L1, L2, L3`` as symbols; otherwise substitute this arm's dimensions as
+            exact numbers.
 
         Returns
         -------
         sympy.Matrix, shape (4, 4)
-            In the symbols :data:`THETA` (and :data:`DIMENSIONS`).
+            In the symbols :data:`THETA` (and :data:`DIMENSIONS`), simplified with the
+            sum-of-angles identities.
 
         Examples
         --------
@@ -236,13 +806,10 @@ class Lynxmotion:
         >>> sp.simplify(T[0, 3] - x_eq6)
         0
         """
-        T = _symbolic_chain()[-1]
-        if symbolic_dimensions:
-            return T
-        return T.subs({s: sp.nsimplify(v) for s, v in zip(DIMENSIONS, self.dimensions)})
+        return self._numbers(_symbolic_frames()[-1], flag(symbolic_dimensions, "symbolic_dimensions"))
 
-    def symbolic_position(self, symbolic_dimensions=False):
-        r"""The position of the end of the chain, simplified: Eq. 6 for general dimensions.
+    def symbolic_position(self, symbolic_dimensions: bool = False) -> sp.Matrix:
+        r"""The position of the end of the chain: Eq. 6 for general dimensions.
 
         Parameters
         ----------
@@ -258,23 +825,47 @@ class Lynxmotion:
         >>> Lynxmotion().symbolic_position(symbolic_dimensions=True)[2]
         L1*sin(theta2) + L2*sin(theta2 + theta3) - L3*cos(theta2 + theta3 + theta4) + d1
         """
-        p = _symbolic_position()
+        position = sp.Matrix(_entries(_symbolic_frames()[-1:], 3, 3))
+        return self._numbers(position, flag(symbolic_dimensions, "symbolic_dimensions"))
+
+    def symbolic_transforms(self, symbolic_dimensions: bool = False) -> list[sp.Matrix]:
+        """Symbolic frame-0 transforms of frames {1}..{5} (Eq. 3).
+
+        Parameters
+        ----------
+        symbolic_dimensions : bool
+            Keep ``d1, L1, L2, L3`` as symbols.
+
+        Returns
+        -------
+        list of 5 sympy.Matrix, shape (4, 4)
+
+        Examples
+        --------
+        >>> Lynxmotion().symbolic_transforms(symbolic_dimensions=True)[2][:3, 3].T
+        Matrix([[L1*cos(theta1)*cos(theta2), L1*sin(theta1)*cos(theta2), L1*sin(theta2) + d1]])
+        """
+        keep = flag(symbolic_dimensions, "symbolic_dimensions")
+        return [self._numbers(T, keep) for T in _symbolic_frames()]
+
+    def _numbers(self, M: sp.Matrix, symbolic_dimensions: bool) -> sp.Matrix:
         if symbolic_dimensions:
-            return p
-        return p.subs({s: sp.nsimplify(v) for s, v in zip(DIMENSIONS, self.dimensions)})
+            return M
+        return M.subs({s: sp.nsimplify(v) for s, v in zip(DIMENSIONS, self.dimensions)})
 
-    def symbolic_transforms(self):
-        """Symbolic frame-0 transforms of frames {1}..{5} (list of sympy matrices, Eq. 3)."""
-        return list(_symbolic_chain())
-
-    # ----------------------------------------------------------- workspace
-    def sample_workspace(self, n, rng=None, return_q=False):
+    # ------------------------------------------------------------------ workspace
+    @overload
+    def sample_workspace(self, n: int, rng: Any = ..., return_q: Literal[False] = ...) -> Float: ...
+    @overload
+    def sample_workspace(self, n: int, rng: Any = ..., *, return_q: Literal[True]) -> WorkspaceSamples: ...
+    def sample_workspace(self, n: int, rng: Any = None, return_q: bool = False) -> Float | WorkspaceSamples:
         """Positions of the end of the chain for ``n`` random joint vectors within the ranges.
 
         Parameters
         ----------
         n : int
-            Number of samples (>= 0).
+            Number of samples, 0 <= n <= ``kin._check.MAX_SAMPLES`` (refused before any memory is
+            touched above it).
         rng : int or numpy.random.Generator, optional
             Seed or generator, for reproducible clouds.
         return_q : bool
@@ -284,32 +875,108 @@ class Lynxmotion:
         -------
         points : ndarray, shape (n, 3)
             Positions (mm) in frame {0}.
-        q : ndarray, shape (n, 5)
-            The joint samples (rad), uniform in each range (theta5 in
-            [-pi, pi] when unlimited), only if ``return_q``.
+        WorkspaceSamples
+            ``(points, q)`` if ``return_q``: ``q`` of shape (n, 5) uniform in each range
+            (theta5 in [-pi, pi] when unlimited).
 
         Examples
         --------
         >>> pts = Lynxmotion().sample_workspace(1000, rng=0)
         >>> pts.shape, bool(np.all(np.linalg.norm(pts - [0, 0, 100], axis=1) <= 750 + 1e-9))
         ((1000, 3), True)
+        >>> Lynxmotion().sample_workspace(10**12)
+        Traceback (most recent call last):
+        ...
+        ValueError: this call would need 1e+12 joint samples (n), above the limit of 1e+08 (kin._check.MAX_SAMPLES)
         """
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
-            raise ValueError(f"n must be a non-negative integer, got {n!r}")
-        rng = np.random.default_rng(rng)
-        lim = np.asarray(self.limits, dtype=float)
+        count = sample_budget(integer(n, "n", minimum=0), "joint samples (n)")
+        generator = make_rng(rng)
+        want_q = flag(return_q, "return_q")
+        lim = np.array(self.limits)
         lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], -np.pi)
         hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], np.pi)
-        q = lo + (hi - lo) * rng.random((int(n), 5))
+        q = lo + (hi - lo) * generator.random((count, 5))
         pts = self.fk(q)[:, :3]
-        return (pts, q) if return_q else pts
+        return WorkspaceSamples(pts, q) if want_q else pts
 
-    def within_limits(self, q):
+    def workspace_section(self, max_step: float = 0.01) -> WorkspaceSection:
+        r"""The exact boundary of the workspace in the arm's vertical half-plane ``(r >= 0, z)``.
+
+        With theta1, theta3 and theta4 turning fully, the end of the chain sweeps, for each
+        shoulder angle, the annulus of radii :math:`|L_2 - L_3|` and :math:`L_2 + L_3` about the
+        elbow; the elbow runs along an arc of radius :math:`L_1` about the shoulder as theta2
+        runs over its range, and a point at ``-r`` is the point at ``+r`` with theta1 + pi. The
+        boundary is therefore made of circular arcs: the envelopes (radii
+        :math:`L_1 \pm (L_2 \pm L_3)` about the shoulder) and the annuli at the ends of the
+        theta2 range. Only theta2 may be limited.
+
+        Parameters
+        ----------
+        max_step : float
+            Largest angle between the points drawn along an arc (rad).
+
+        Returns
+        -------
+        WorkspaceSection
+            Arcs, axis segments, closed loops of points, the exact area (mm^2) and volume (mm^3).
+
+        Raises
+        ------
+        ValueError
+            If theta1, theta3 or theta4 is limited to less than a full turn.
+
+        Examples
+        --------
+        >>> s = Lynxmotion().workspace_section()
+        >>> [(a.centre, a.radius) for a in s.arcs]   # 750 mm about the shoulder, L2 + L3 about the elbow at theta2 = 0
+        [((0.0, 100.0), 750.0), ((300.0, 100.0), 450.0)]
+        >>> s.axis                                   # the base axis, from the top of the ball down
+        (AxisSegment(start=850.0, stop=-235.41019662496842),)
+        >>> round(s.volume / (4 / 3 * np.pi * 750**3), 4)   # fraction of the ball of radius L1 + L2 + L3
+        0.8468
+        """
+        step = positive_scalar(max_step, "max_step", unit="rad")
+        restricted = [k for k in (0, 2, 3) if not self._full[k]]
+        if restricted:
+            k = restricted[0]
+            lo, hi = np.degrees(self.limits[k])
+            raise ValueError(f"workspace_section needs full turns of theta1, theta3 and theta4 (only theta2 may be "
+                             f"limited); theta{k + 1} is limited to [{lo:g}, {hi:g}] deg")
+        if step < 1e-6:
+            raise ValueError(f"max_step must be at least 1e-06 rad (a million points per radian), got {step:g}")
+        return _workspace_section(self._g, self.limits[1], step)
+
+    def workspace_volume(self) -> float:
+        """The exact volume of the workspace of the end of the chain (mm^3).
+
+        Pappus' theorem over :meth:`workspace_section`: :math:`2\\pi` times the first moment of
+        the section about the base axis, integrated in closed form along its arcs.
+
+        Returns
+        -------
+        float
+            mm^3.
+
+        Examples
+        --------
+        >>> f"{Lynxmotion().workspace_volume():.9e}"
+        '1.496496135e+09'
+        >>> a = Lynxmotion(L3=0.0)       # L1 = L2 = L: a quarter ball of radius 2L and half a torus-like cap
+        >>> bool(np.isclose(a.workspace_volume(), 2 * np.pi * (8 / 3 + np.pi / 2) * 300.0**3, rtol=1e-14))
+        True
+        """
+        return self._section.volume
+
+    @cached_property
+    def _section(self) -> WorkspaceSection:
+        return self.workspace_section()
+
+    def within_limits(self, q: ArrayLike) -> bool | NDArray[np.bool_]:
         """Whether joint vectors lie within the joint ranges.
 
-        Angles are compared modulo 2 pi with a slack of 1e-9 rad: a servo
-        angle of -30 deg is the same as 330 deg, so a range of 360 deg admits
-        every angle and only theta2 in [0, pi] actually restricts the arm.
+        Angles are compared modulo 2 pi with a slack of :data:`ANGLE_TOL`: a servo angle of
+        -30 deg is the same as 330 deg, so a range of 360 deg admits every angle and only
+        theta2 in [0, pi] actually restricts the arm.
 
         Parameters
         ----------
@@ -326,104 +993,76 @@ class Lynxmotion:
         >>> arm.within_limits([[0, 0.5, -1, 2, 0], [0, -0.3717, 0.7435, -0.3717, 0]])
         array([ True, False])
         """
-        return self._in_limits(self._joints(q))
+        inside = self._in_limits(finite_array(q, "q", last=5, ndim=(1, 2)))
+        return bool(inside) if inside.ndim == 0 else inside
 
-    def _in_limits(self, q):
+    def _in_limits(self, q: Float) -> NDArray[np.bool_]:
         """:meth:`within_limits` for a checked array of shape (..., 5)."""
-        lim = np.asarray(self.limits, dtype=float)
-        lo, hi = lim[:, 0], lim[:, 1]
-        full = (hi - lo) >= _TWO_PI - _ANGLE_TOL
-        lo_f = np.where(full, 0.0, lo)
-        a = lo_f + np.mod(q - lo_f, _TWO_PI)  # representative in [lo, lo + 2 pi)
-        ok = (a <= np.where(full, np.inf, hi) + _ANGLE_TOL) | (a >= lo_f + _TWO_PI - _ANGLE_TOL)
-        ok = ok | full
+        lo = self._lo
+        a = lo + np.mod(q - lo, _TWO_PI)  # representative in [lo, lo + 2 pi)
+        ok = (a <= self._hi + ANGLE_TOL) | (a >= lo + _TWO_PI - ANGLE_TOL) | self._full
         return np.all(ok, axis=-1)
 
-    # ------------------------------------------------------------ inverse
-    def _planar(self, P, sigma):
-        """Wrist-centre target in the arm plane for shoulder sign ``sigma`` (corrected Eq. 9).
-
-        The FK of Eq. 6 places the end of the chain at ``L3 (sin psi, -cos psi)``
-        from the wrist centre (joint 4) in the arm plane, so the wrist centre
-        is the end point minus that offset. ``u`` is measured along
-        ``(cos theta1, sin theta1)``, ``v`` upwards from the shoulder.
-        """
-        d1, L1, L2, L3 = self.dimensions
-        rho = np.hypot(P[..., 0], P[..., 1])
-        u = sigma * rho - L3 * np.sin(P[..., 3])
-        v = P[..., 2] - d1 + L3 * np.cos(P[..., 3])
-        return u, v
-
-    def _reach_tol(self):
-        # rounding slack on the reach limits: 1e-12 of the reach, far below the 1e-9 mm round-trip target
-        return 1e-12 * (self.L1 + self.L2)
-
-    def _solve(self, P, branch):
-        """One branch (index into :data:`BRANCHES`) for poses ``P`` of shape (N, 5).
-
-        Returns
-        -------
-        q : ndarray, shape (N, 5)
-            Joint angles wrapped to (-pi, pi]; NaN rows where out of reach.
-        single : ndarray of bool, shape (N,)
-            Elbow stretched or folded: both elbow branches coincide.
-        """
-        d1, L1, L2, L3 = self.dimensions
-        tol = self._reach_tol()
-        shoulder, elbow = BRANCHES[branch]
-        sigma = 1.0 if shoulder == "front" else -1.0
-        u, v = self._planar(P, sigma)
-        D = np.hypot(u, v)
-        outer, inner = L1 + L2, abs(L1 - L2)
-        ok = (D <= outer + tol) & (D >= inner - tol)
-        # Elbow from tan^2(theta3/2) = ((L1+L2)^2 - D^2) / (D^2 - (L1-L2)^2), both factored so that
-        # neither a stretched nor a folded elbow loses digits (acos of the law of cosines would).
-        num = np.where(outer - D <= tol, 0.0, (outer - D) * (outer + D))
-        den = np.where(D - inner <= tol, 0.0, (D - inner) * (D + inner))
-        num, den = np.maximum(num, 0.0), np.maximum(den, 0.0)
-        total = num + den  # = 4 L1 L2 away from the clamps
-        c3 = (den - num) / total
-        s3 = (-sigma if elbow == "up" else sigma) * 2.0 * np.sqrt(num * den) / total
-        t3 = np.arctan2(s3, c3)
-        k1, k2 = L1 + L2 * c3, L2 * s3
-        t2 = np.arctan2(k1 * v - k2 * u, k1 * u + k2 * v)  # atan2(v, u) - atan2(k2, k1)
-        t2 = np.where(D <= tol, np.pi / 2, t2)  # wrist on the shoulder (L1 = L2): theta2 free, upper arm up
+    # ------------------------------------------------------------------ inverse (poses)
+    def _solve(self, P: Float, shoulder: str, elbow: str) -> tuple[Float, NDArray[np.bool_]]:
+        """One branch for poses ``P`` of shape (N, 5): joint angles wrapped to (-pi, pi] (NaN rows where out
+        of reach), and whether the elbow is stretched or folded (both elbows coincide)."""
+        front = shoulder == "front"
+        x, y, z, psi, mu = P.T
+        rho = np.hypot(x, y)
+        ok, t2, t3, t4, single = _plane_ik(_NUMPY, self._g, rho if front else -rho, z, psi,
+                                           _elbow_sign(shoulder, elbow))
         # on the base axis atan2(0, 0) = 0: theta1 := 0 with the front shoulder, pi with the back one
-        t1 = np.arctan2(P[:, 1], P[:, 0]) + (0.0 if sigma > 0 else np.pi)
-        q = np.stack([t1, t2, t3, P[:, 3] - t2 - t3, P[:, 4]], axis=-1)
-        q = np.where(ok[:, None], wrap(q), np.nan)
-        return q, ok & ((num == 0.0) | (den == 0.0))
+        t1 = np.arctan2(y, x) + (0.0 if front else np.pi)
+        q = wrap_unchecked(np.stack([t1, t2, t3, t4, mu], axis=-1))
+        return np.where(ok[:, None], q, np.nan), ok & single
 
-    def _branches(self, P):
-        """All four branches for poses ``P`` of shape (N, 5).
+    def _solve_one(self, p: Sequence[float], shoulder: str, elbow: str) -> tuple[list[float], bool] | None:
+        """One branch for one pose of Python floats (the fast path); None if out of reach."""
+        front = shoulder == "front"
+        x, y, z, psi, mu = p
+        rho = math.hypot(x, y)
+        ok, t2, t3, t4, single = _plane_ik(_MATH, self._g, rho if front else -rho, z, psi,
+                                           _elbow_sign(shoulder, elbow))
+        if not ok:
+            return None
+        return [math.atan2(y, x) + (0.0 if front else math.pi), t2, t3, t4, mu], single
 
-        Returns
-        -------
-        S : ndarray, shape (N, 4, 5)
-            Solutions in the order of :data:`BRANCHES`, wrapped to (-pi, pi];
-            NaN rows where the branch cannot reach.
-        dup : ndarray of bool, shape (N, 4)
-            True where a branch repeats the one before it (elbow stretched or
-            folded: "down" repeats "up").
-        """
-        solved = [self._solve(P, b) for b in range(len(BRANCHES))]  # four branches, not a loop over poses
+    def _branches(self, P: Float) -> tuple[Float, NDArray[np.bool_]]:
+        """All four branches for poses ``P`` of shape (N, 5): solutions (N, 4, 5) in the order of
+        :data:`BRANCHES` (NaN rows where a branch cannot reach), and (N, 4) True where a branch repeats the one
+        before it (elbow stretched or folded: "down" repeats "up")."""
+        solved = [self._solve(P, s, e) for s, e in BRANCHES]  # four branches, not a loop over poses
         S = np.stack([q for q, _ in solved], axis=1)
         dup = np.stack([single & (b % 2 == 1) for b, (_, single) in enumerate(solved)], axis=1)
         return S, dup
 
-    def _reach_message(self, pose, shoulder="front"):
+    def _reach_message(self, pose: ArrayLike, shoulder: str = "front") -> str:
         """Why ``pose`` cannot be reached with the given shoulder (for Unreachable)."""
         d1, L1, L2, L3 = self.dimensions
-        u, v = self._planar(np.asarray(pose, float), 1.0 if shoulder == "front" else -1.0)
-        D = float(np.hypot(u, v))
-        where = f"pose {_fmt(pose)}"
-        if D > L1 + L2:
-            return (f"{where}: wrist centre is {D - (L1 + L2):.6g} mm beyond the reach L1 + L2 = {L1 + L2:g} mm "
-                    f"of the shoulder (distance {D:.6g} mm, {shoulder} shoulder)")
-        return (f"{where}: wrist centre is {abs(L1 - L2) - D:.6g} mm closer than |L1 - L2| = {abs(L1 - L2):g} mm "
-                f"to the shoulder (distance {D:.6g} mm, {shoulder} shoulder)")
+        x, y, z, psi, _ = np.asarray(pose, dtype=float)
+        rho = math.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)
+        D = math.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
+        return f"pose {_fmt(pose)}: {self._reach_words(D)} ({shoulder} shoulder)"
 
-    def ik_all(self, pose):
+    def _reach_words(self, D: float) -> str:
+        L1, L2 = self.L1, self.L2
+        if D > L1 + L2:
+            return (f"wrist centre is {D - (L1 + L2):.6g} mm beyond the reach L1 + L2 = {L1 + L2:g} mm "
+                    f"of the shoulder (distance {D:.6g} mm)")
+        return (f"wrist centre is {abs(L1 - L2) - D:.6g} mm closer than |L1 - L2| = {abs(L1 - L2):g} mm "
+                f"to the shoulder (distance {D:.6g} mm)")
+
+    def _one_pose(self, pose: ArrayLike, name: str = "pose") -> list[float]:
+        one = _five(pose)
+        if one is None:
+            P = finite_array(pose, name, last=5, ndim=(1, 2))
+            if P.ndim != 1:
+                raise ValueError(f"{name} must be one pose of shape (5,), got shape {P.shape}")
+            one = P.tolist()
+        return one
+
+    def ik_all(self, pose: ArrayLike) -> Float:
         """Every inverse-kinematics solution of one pose (corrected Eqs. 8-18).
 
         Parameters
@@ -434,15 +1073,19 @@ class Lynxmotion:
         Returns
         -------
         q : ndarray, shape (k, 5), 0 <= k <= 4
-            The distinct solutions in the order front/up, front/down,
-            back/up, back/down (:data:`BRANCHES`), angles wrapped to
-            (-pi, pi]. A stretched or folded elbow gives one solution per
-            shoulder, not two copies. An unreachable pose gives shape (0, 5).
-            Two degenerate cases have a continuum of solutions, of which one
-            representative is returned: when the end of the chain is on the
-            base axis theta1 is free (the front solution takes theta1 = 0,
-            the back one theta1 = pi); when L1 = L2 and the wrist centre sits
-            on the shoulder theta2 is free (theta2 = pi/2, upper arm up).
+            The distinct solutions in the order front/up, front/down, back/up, back/down
+            (:data:`BRANCHES`), angles wrapped to (-pi, pi]. A stretched or folded elbow gives one
+            solution per shoulder, not two copies. An unreachable pose gives shape (0, 5). Two
+            degenerate cases have a continuum of solutions, of which one representative is
+            returned: when the end of the chain is on the base axis theta1 is free (the front
+            solution takes theta1 = 0, the back one theta1 = pi); when L1 = L2 and the wrist
+            centre sits on the shoulder theta2 is free (theta2 = pi/2, upper arm up).
+
+        Notes
+        -----
+        The two shoulders give two different *tool orientations* for the same ``psi`` (the pose
+        vector is joint-defined); the four physical ways to reach one end frame come from
+        :meth:`ik_frame`.
 
         Examples
         --------
@@ -453,48 +1096,52 @@ class Lynxmotion:
                [-2.6779,  2.7698,  0.7435,  2.7698,  0.    ],
                [-2.6779, -2.7698, -0.7435, -2.7698,  0.    ]])
         """
-        P = self._poses(pose)
-        if P.ndim != 1:
-            raise ValueError(f"ik_all takes one pose of shape (5,), got shape {P.shape}; use ik for batches")
-        S, dup = self._branches(P[None])
-        keep = ~np.isnan(S[0, :, 0]) & ~dup[0]
-        return S[0, keep]
+        p = self._one_pose(pose)
+        rows: list[list[float]] = []
+        for shoulder in ("front", "back"):
+            up = self._solve_one(p, shoulder, "up")
+            if up is None:
+                continue
+            rows.append(up[0])
+            if not up[1]:  # elbow neither stretched nor folded: the other elbow is a second solution
+                down = self._solve_one(p, shoulder, "down")
+                if down is not None:
+                    rows.append(down[0])
+        return wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
 
-    def ik(self, pose, elbow="up", shoulder="front", *, near=None, limits=False):
-        """One inverse-kinematics solution per pose, vectorised over a batch.
+    def ik(self, pose: ArrayLike, elbow: Elbow = "up", shoulder: Shoulder = "front", *,
+           near: ArrayLike | None = None, limits: bool = False) -> Float:
+        """One inverse-kinematics solution per pose, vectorised over a batch (corrected Eqs. 8-18).
 
         Parameters
         ----------
         pose : array_like, shape (5,) or (N, 5)
             ``[x, y, z, psi, mu]`` (mm, rad).
         elbow : {"up", "down"}
-            "up": the elbow above the line from shoulder to wrist centre
-            (theta3 <= 0 with the front shoulder); "down": below it, the
-            branch of the report's Eq. 19 and Table 3.
+            "up": the elbow above the line from shoulder to wrist centre (theta3 <= 0 with the
+            front shoulder); "down": below it, the branch of the report's Eq. 19 and Table 3.
         shoulder : {"front", "back"}
-            "front": theta1 = atan2(y, x); "back": theta1 + pi, reaching
-            over the back.
+            "front": theta1 = atan2(y, x); "back": theta1 + pi, reaching over the back.
         near : array_like, shape (5,) or (N, 5), optional
-            Previous joint vector(s). If given, the solution nearest to it
-            (sum of squared wrapped angle differences) is returned instead of
-            the named branch, with each angle the representative nearest to
-            ``near`` so that a path has no 2 pi jumps.
+            Previous joint vector(s). If given, the solution nearest to it (sum of squared
+            wrapped angle differences) is returned instead of the named branch, with each angle
+            the representative nearest to ``near`` so that a path has no 2 pi jumps.
         limits : bool
-            Only accept solutions within the joint ranges: the named branch
-            if it is within them, otherwise the first of :data:`BRANCHES`
-            that is (with ``near``: the nearest one within them).
+            Only accept solutions within the joint ranges: the named branch if it is within
+            them, otherwise the first of :data:`BRANCHES` that is (with ``near``: the nearest
+            one within them).
 
         Returns
         -------
         q : ndarray, shape (5,) or (N, 5)
-            Joint angles (rad), wrapped to (-pi, pi] unless ``near`` is given.
-            For a batch, rows that cannot be solved are NaN.
+            Joint angles (rad), wrapped to (-pi, pi] unless ``near`` is given. For a batch, rows
+            that cannot be solved are NaN.
 
         Raises
         ------
         kin.Unreachable
-            For a single pose that cannot be reached (the message says by how
-            many mm), or has no solution within the joint ranges.
+            For a single pose that cannot be reached (the message says by how many mm), or has no
+            solution within the joint ranges.
         ValueError
             For NaN, inf, a wrong shape or an unknown branch name.
 
@@ -509,29 +1156,35 @@ class Lynxmotion:
         ...
         kin.errors.Unreachable: pose [900, 0, 100, 0, 0]: wrist centre is 312.414 mm beyond the reach ... 600 mm ...
         """
-        choice(elbow, "elbow", ("up", "down"))
-        choice(shoulder, "shoulder", ("front", "back"))
-        P = self._poses(pose)
+        elbow_ = option(elbow, "elbow", ("up", "down"))
+        shoulder_ = option(shoulder, "shoulder", ("front", "back"))
+        with_limits = flag(limits, "limits")
+        if near is None and not with_limits:
+            one = _five(pose)
+            if one is not None:  # one pose, one named branch: the scalar kernel
+                solved = self._solve_one(one, shoulder_, elbow_)
+                if solved is None:
+                    raise Unreachable(self._reach_message(one, shoulder_))
+                return wrap_unchecked(np.array(solved[0], dtype=float))
+        P = finite_array(pose, "pose", last=5, ndim=(1, 2))
         single = P.ndim == 1
         P2 = P[None] if single else P
-        first = BRANCHES.index((shoulder, elbow))
-        if near is None and not limits:  # one named branch: solve only that one
-            q, _ = self._solve(P2, first)
-            if single:
-                if np.isnan(q[0, 0]):
-                    raise Unreachable(self._reach_message(P, shoulder))
-                return q[0]
-            return q
+        if near is None and not with_limits:  # one named branch: solve only that one
+            q, _ = self._solve(P2, shoulder_, elbow_)
+            if single and np.isnan(q[0, 0]):
+                raise Unreachable(self._reach_message(P, shoulder_))
+            return q[0] if single else q
         S, _ = self._branches(P2)
         valid = ~np.isnan(S[..., 0])
-        if limits:
+        if with_limits:
             valid &= self._in_limits(np.nan_to_num(S))
+        first = BRANCHES.index((shoulder_, elbow_))
         if near is not None:
-            q0 = self._joints(near)
+            q0 = finite_array(near, "near", last=5, ndim=(1, 2))
             q0 = np.broadcast_to(q0, P2.shape) if q0.ndim == 1 else q0
             if q0.shape != P2.shape:
                 raise ValueError(f"near must have shape (5,) or {P2.shape}, got {q0.shape}")
-            diff = wrap(S - q0[:, None, :])
+            diff = wrap_unchecked(S - q0[:, None, :])
             pick = np.argmin(np.where(valid, np.sum(diff**2, axis=-1), np.inf), axis=1)
             q = q0 + np.take_along_axis(diff, pick[:, None, None], axis=1)[:, 0]
         else:
@@ -542,27 +1195,31 @@ class Lynxmotion:
         q = np.where(found[:, None], q, np.nan)
         if single:
             if not found[0]:
-                raise Unreachable(self._why_not(P, shoulder, limits, S[0]))
+                raise Unreachable(self._why_not(P, shoulder_, with_limits, S[0]))
             return q[0]
         return q
 
-    def _why_not(self, pose, shoulder, limits, solutions):
-        if limits and not np.all(np.isnan(solutions[:, 0])):
+    def _why_not(self, pose: Float, shoulder: str, limits: bool, solutions: Float) -> str:
+        reachable = ~np.isnan(solutions[:, 0])
+        if limits and reachable.any():
             deg = np.degrees(self.limits[1])
-            t2 = ", ".join(f"{a:.4f}" for a in solutions[~np.isnan(solutions[:, 0]), 1])
-            return (f"pose {_fmt(pose)} is reachable but no solution lies within "
-                    f"the joint ranges (theta2 in [{deg[0]:g}, {deg[1]:g}] deg; the solutions have theta2 = {t2} rad)")
+            t2 = ", ".join(f"{a:.4f}" for a in solutions[reachable, 1])
+            return (f"pose {_fmt(pose)} is reachable but no solution lies within the joint ranges "
+                    f"(theta2 in [{deg[0]:g}, {deg[1]:g}] deg; the solutions have theta2 = {t2} rad)")
         return self._reach_message(pose, shoulder)
 
-    def ik_path(self, poses, q0=None, *, elbow="up", shoulder="front"):
+    def ik_path(self, poses: ArrayLike, q0: ArrayLike | None = None, *, elbow: Elbow = "up",
+                shoulder: Shoulder = "front") -> Float:
         """Inverse kinematics along a path, keeping one branch without jumps.
 
-        Each sample takes the solution nearest to the one chosen at the
-        sample before (the same rule as ``ik(..., near=...)``), starting from
-        the solution nearest to ``q0`` or, without ``q0``, from the named
-        branch. The sequential choice is computed without a loop over the
-        samples: the per-step "nearest successor" maps on the four branches
-        are composed with a parallel prefix scan (log2 N numpy steps).
+        Each reachable sample takes the solution nearest to the one chosen at the reachable
+        sample before it (the rule of ``ik(..., near=...)``), starting from the solution nearest
+        to ``q0`` or, without ``q0``, from the named branch (or, if it does not reach the first
+        reachable sample, the first of :data:`BRANCHES` that does). Samples that no branch
+        reaches are NaN rows and are stepped over: the branch is carried across the gap. The
+        sequential choice is computed without a loop over the samples: the per-step "nearest
+        successor" maps on the four branches are composed with a parallel prefix scan
+        (Hillis-Steele, log2 N numpy steps).
 
         Parameters
         ----------
@@ -576,47 +1233,250 @@ class Lynxmotion:
         Returns
         -------
         q : ndarray, shape (N, 5)
-            Joint angles (rad), unwrapped along the path (continuous), with
-            NaN rows where a sample cannot be reached.
+            Joint angles (rad), continuous along the path: between reachable neighbours every
+            joint moves by its wrapped difference (at most pi), never by a 2 pi jump. With
+            ``q0`` the first reachable row is the representative nearest to ``q0``.
 
         Examples
         --------
         >>> arm = Lynxmotion()
-        >>> line = np.linspace([450, -100, 150, 0, 0], [450, 100, 150, 0, 0], 5)
+        >>> line = np.linspace([-300, 0, 300, 0, 0], [300, 0, 300, 0, 0], 7)   # over the base axis
         >>> q = arm.ik_path(line)
-        >>> bool(np.allclose(arm.fk(q)[:, :3], line[:, :3], atol=1e-9))
-        True
+        >>> bool(np.allclose(arm.fk(q)[:, :3], line[:, :3], atol=1e-9)), float(np.ptp(q[:, 0]))   # theta1 stays
+        (True, 0.0)
+        >>> arm.ik(line)[:, 0].round(4)          # sample by sample, the front shoulder swings round by pi
+        array([3.1416, 3.1416, 3.1416, 0.    , 0.    , 0.    , 0.    ])
         """
-        choice(elbow, "elbow", ("up", "down"))
-        choice(shoulder, "shoulder", ("front", "back"))
-        P = self._poses(poses)
-        if P.ndim != 2:
-            raise ValueError(f"poses must have shape (N, 5), got {P.shape}")
-        n = len(P)
-        if n == 0:
-            return np.empty((0, 5))
+        elbow_ = option(elbow, "elbow", ("up", "down"))
+        shoulder_ = option(shoulder, "shoulder", ("front", "back"))
+        P = finite_array(poses, "poses", last=5, ndim=(2,))
+        start_q = None if q0 is None else finite_array(q0, "q0", last=5, ndim=(1,))
+        out = np.full(P.shape, np.nan)
         S, _ = self._branches(P)
         valid = ~np.isnan(S[..., 0])
-        if q0 is None:
-            start = BRANCHES.index((shoulder, elbow))
-            start = start if valid[0, start] else int(np.argmax(valid[0]))
+        reach = np.flatnonzero(valid.any(axis=1))  # samples that some branch reaches
+        if len(reach) == 0:
+            return out
+        S, valid = S[reach], valid[reach]
+        if start_q is None:
+            named = BRANCHES.index((shoulder_, elbow_))
+            start = named if valid[0, named] else int(np.argmax(valid[0]))
         else:
-            q0 = self._joints(q0)
-            cost0 = np.where(valid[0], np.sum(wrap(S[0] - q0) ** 2, axis=-1), np.inf)
-            start = int(np.argmin(cost0))
-        # nxt[i, a]: branch at sample i+1 nearest to branch a at sample i
-        step = np.sum(wrap(S[:-1, :, None, :] - S[1:, None, :, :]) ** 2, axis=-1)
+            start = int(np.argmin(np.where(valid[0], np.sum(wrap_unchecked(S[0] - start_q) ** 2, axis=-1), np.inf)))
+        # maps[i, a]: the branch at reachable sample i+1 nearest to branch a at sample i (only valid branches;
+        # from an invalid a the entry is never used, as the scan only ever visits valid branches)
+        step = np.sum(wrap_unchecked(S[:-1, :, None, :] - S[1:, None, :, :]) ** 2, axis=-1)
         step = np.where(valid[1:, None, :], np.nan_to_num(step, nan=np.inf), np.inf)
         maps = np.argmin(step, axis=2)
         offset = 1
         while offset < len(maps):  # Hillis-Steele scan: maps[i] <- maps[i] o maps[i - offset]
-            composed = np.take_along_axis(maps[offset:], maps[:-offset], axis=1)
-            maps = np.concatenate([maps[:offset], composed])
+            maps = np.concatenate([maps[:offset], np.take_along_axis(maps[offset:], maps[:-offset], axis=1)])
             offset *= 2
-        branch = np.concatenate([[start], maps[:, start]]) if n > 1 else np.array([start])
-        q = S[np.arange(n), branch]
-        if not np.isnan(q).any():
-            q = np.unwrap(q, axis=0)
-            if q0 is not None:  # start from the representative nearest to q0
-                q += q0 + wrap(q[0] - q0) - q[0]
-        return q
+        branch = np.concatenate([[start], maps[:, start]])
+        q = np.unwrap(S[np.arange(len(reach)), branch], axis=0)
+        if start_q is not None:  # the representative nearest to q0
+            q += start_q + wrap_unchecked(q[0] - start_q) - q[0]
+        out[reach] = q
+        return out
+
+    # ------------------------------------------------------------------ inverse (frames)
+    def _frames_in(self, T: ArrayLike) -> Float:
+        """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
+        F = finite_array(T, "T", ndim=(2, 3))
+        if F.shape[-2:] != (4, 4):
+            raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), "
+                             f"got shape {F.shape}")
+        F3 = F[None] if F.ndim == 2 else F
+        R = F3[:, :3, :3]
+
+        def where(k: int) -> str:
+            return "T" if F.ndim == 2 else f"T[{k}]"
+
+        orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2)) if len(F3) else np.zeros(0)
+        det = np.linalg.det(R) if len(F3) else np.zeros(0)
+        row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1) if len(F3) else np.zeros(0)
+        for bad, say in ((orth > RIGID_TOL, lambda k: f"its rotation is not orthonormal: R R^T differs from the "
+                                                      f"identity by {orth[k]:.3g}"),
+                         (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
+                         (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
+                         (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]")):
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise ValueError(f"{where(k)} is not a rigid transform: {say(k)} "
+                                 f"(tolerance kin.lynx.RIGID_TOL = {RIGID_TOL:g})")
+        return F
+
+    def _frame_solutions(self, F: Float) -> tuple[Float, Float, Float]:
+        """Solutions (N, 4, 5) of checked frames in :data:`BRANCHES` order (NaN where a branch does not reach the
+        frame or repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,)."""
+        g = self._g
+        phi, psi, mu, u_end, out = _frame_plane(_NUMPY, g.tol, F[:, 0, 3], F[:, 1, 3], F[:, 0, 2], F[:, 1, 2],
+                                                F[:, 2, 2], F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])
+        in_plane = out <= _PLANE_SINE
+        S = np.full((len(F), 4, 5), np.nan)
+        for b, (shoulder, elbow) in enumerate(BRANCHES):
+            ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
+            S[:, b] = np.where((in_plane & ok)[:, None], wrap_unchecked(np.stack(q, axis=-1)), np.nan)
+        # residual check before returning: every solution must reproduce its frame
+        flat = S.reshape(-1, 5)
+        has = np.flatnonzero(~np.isnan(flat[:, 0]))
+        if len(has):
+            end = np.stack(np.broadcast_arrays(*_fk_end_frame("numpy")(*flat[has].T, *self.dimensions)), axis=-1)
+            flat[has[self._misses(end, np.repeat(F.reshape(-1, 16), 4, axis=0)[has])]] = np.nan
+        wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
+        return S, np.arcsin(np.minimum(out, 1.0)), np.linalg.norm(wrist, axis=1)
+
+    def _frame_solutions_one(self, F: Float) -> tuple[Float, float, float]:
+        """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""
+        g = self._g
+        (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+        phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+        rows: list[list[float]] = []
+        if out <= _PLANE_SINE:
+            for shoulder, elbow in BRANCHES:
+                ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
+                if ok:
+                    rows.append(list(q))
+        S = wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
+        if len(S):
+            end = np.array([_fk_end_frame("math")(*q, *self.dimensions) for q in S.tolist()], dtype=float)
+            S = S[~self._misses(end, np.broadcast_to(F.reshape(16), end.shape))]
+        wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
+        return S, math.asin(min(out, 1.0)), wrist
+
+    def _misses(self, end: Float, target: Float) -> NDArray[np.bool_]:
+        """Rows of end frames (m, 16) that do not reproduce their target frames: 4 x the reach tolerance in
+        position, 4 x (PLANE_TOL + RIGID_TOL) in the rotation entries."""
+        err = np.abs(end - target)
+        return (err[:, _POSITION].max(axis=1) > 4 * self._g.tol) | (err[:, _ROTATION].max(axis=1)
+                                                                     > 4 * (PLANE_TOL + RIGID_TOL))
+
+    def ik_frame(self, T: ArrayLike, *, strict: bool = False) -> Float:
+        """Every joint solution that puts frame {5} at the homogeneous transform ``T``.
+
+        A 5-DOF arm keeps its tool axis (z of frame {5}) in the vertical plane through the base
+        axis and the end of the chain; within it a generic frame is reached four ways (shoulder
+        front/back x elbow up/down). With the back shoulder the same frame has the pose vector
+        ``[x, y, z, -psi, mu + pi]``, which is why :meth:`ik_all` of one pose vector finds only
+        two of them.
+
+        Parameters
+        ----------
+        T : array_like, shape (4, 4) or (N, 4, 4)
+            Pose of frame {5} in frame {0} (mm). It must be a rigid transform: orthonormal
+            rotation, det +1, last row ``[0, 0, 0, 1]``, each to :data:`RIGID_TOL`.
+        strict : bool
+            Raise :class:`kin.Unreachable` instead of returning no solution.
+
+        Returns
+        -------
+        q : ndarray, shape (k, 5) with 0 <= k <= 4, or (N, 4, 5)
+            For one frame: the distinct solutions in :data:`BRANCHES` order, wrapped to
+            (-pi, pi]; shape (0, 5) if the orientation or the position is out of reach. For a
+            stack: every branch of every frame, NaN rows where a branch does not reach or repeats
+            the one before it (a stretched or folded elbow). Each solution reproduces ``T`` to
+            4 x :data:`REACH_RTOL` of the arm's size in position (3.4e-9 mm for the report's arm;
+            about 1e-13 mm in practice) and to the tool axis' out-of-plane angle (at most
+            :data:`PLANE_TOL`) in rotation: both are checked before returning. Degenerate
+            frames, as in :meth:`ik_all`: on the base axis with a vertical tool axis theta1 is
+            free (theta1 = 0 front, pi back).
+
+        Raises
+        ------
+        ValueError
+            If ``T`` is not a rigid transform (the message says how far off it is).
+        kin.Unreachable
+            With ``strict``, for a frame no solution reaches: by how many degrees its tool axis
+            leaves the arm's plane, or by how many mm its wrist centre is out of reach.
+
+        Examples
+        --------
+        >>> arm = Lynxmotion()
+        >>> T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+        >>> arm.ik_frame(T).round(4)          # front up, front down, back up, back down
+        array([[ 0.3   ,  0.8   , -0.7   ,  0.2   ,  0.1   ],
+               [ 0.3   ,  0.1   ,  0.7   , -0.5   ,  0.1   ],
+               [-2.8416,  2.3416,  0.7   ,  2.9416, -3.0416],
+               [-2.8416,  3.0416, -0.7   , -2.6416, -3.0416]])
+        >>> tilted = T @ np.array([[1, 0, 0, 0], [0, 0.6, -0.8, 0], [0, 0.8, 0.6, 0], [0, 0, 0, 1]])
+        >>> arm.ik_frame(tilted).shape
+        (0, 5)
+        >>> arm.ik_frame(tilted, strict=True)
+        Traceback (most recent call last):
+        ...
+        kin.errors.Unreachable: frame T: its tool axis (z of frame {5}) leaves the arm's vertical plane by 52.7501 deg...
+        """
+        F = self._frames_in(T)
+        want_strict = flag(strict, "strict")
+        if F.ndim == 2:
+            S1, angle1, D1 = self._frame_solutions_one(F)
+            if want_strict and len(S1) == 0:
+                raise Unreachable(self._frame_message("frame T", angle1, D1))
+            return S1
+        S, angle, D = self._frame_solutions(F)
+        found = (~np.isnan(S[..., 0])).any(axis=1)
+        if want_strict and not found.all():
+            k = int(np.argmin(found))
+            raise Unreachable(self._frame_message(f"frame T[{k}]", float(angle[k]), float(D[k])))
+        return S
+
+    def _frame_message(self, where: str, angle: float, D: float) -> str:
+        if angle > PLANE_TOL:
+            return (f"{where}: its tool axis (z of frame {{5}}) leaves the arm's vertical plane by "
+                    f"{math.degrees(angle):.6g} deg; a 5-DOF arm keeps the tool axis in the plane through the base "
+                    f"axis and the end of the chain (tolerance {PLANE_TOL:g} rad), so no joint vector takes this "
+                    f"orientation")
+        return f"{where}: its {self._reach_words(D)}"
+
+    def pose_of_frame(self, T: ArrayLike) -> Float:
+        """The report's pose vector ``[x, y, z, psi, mu]`` of an end frame, with the front shoulder.
+
+        With the back shoulder (theta1 + pi) the same frame has the pose
+        ``[x, y, z, -psi, mu + pi]`` (wrapped): the pose vector is joint-defined, so the two
+        shoulders need two pose vectors for one frame. ``ik(pose_of_frame(T))`` and
+        ``ik(pose_back, shoulder="back")`` both reach ``T`` (where it is within reach).
+
+        Parameters
+        ----------
+        T : array_like, shape (4, 4) or (N, 4, 4)
+            Pose of frame {5} in frame {0} (mm), a rigid transform to :data:`RIGID_TOL`.
+
+        Returns
+        -------
+        pose : ndarray, shape (5,) or (N, 5)
+            ``[x, y, z, psi, mu]`` (mm, rad; psi and mu wrapped to (-pi, pi]). For a stack, NaN
+            rows where the tool axis leaves the arm's plane. On the base axis the plane is the
+            one of the tool axis (theta1 = 0 if that is vertical too).
+
+        Raises
+        ------
+        ValueError
+            If ``T`` is not a rigid transform.
+        kin.Unreachable
+            For one frame whose tool axis leaves the arm's plane by more than :data:`PLANE_TOL`
+            (the message gives the angle in degrees): no pose vector describes it.
+
+        Examples
+        --------
+        >>> arm = Lynxmotion()
+        >>> q_back = [0.3, 2.4, 0.5, 0.2, 0.1]          # upper arm leaning back: the end is behind the base
+        >>> arm.fk(q_back).round(4).tolist()            # its pose vector
+        [-483.6567, -149.6126, 524.284, 3.1, 0.1]
+        >>> arm.pose_of_frame(arm.transforms(q_back)[-1]).round(4).tolist()   # its frame, as a front-shoulder pose
+        [-483.6567, -149.6126, 524.284, -3.1, -3.0416]
+        """
+        F = self._frames_in(T)
+        tol = self._g.tol
+        if F.ndim == 2:
+            (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+            _, psi1, mu1, _, out1 = _frame_plane(_MATH, tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+            if out1 > _PLANE_SINE:
+                raise Unreachable(self._frame_message("frame T", math.asin(min(out1, 1.0)), 0.0)
+                                  + "; no pose vector describes it")
+            return np.array([px, py, pz, *wrap_unchecked(np.array([psi1, mu1]))])
+        _, psi, mu, _, out = _frame_plane(_NUMPY, tol, F[:, 0, 3], F[:, 1, 3], F[:, 0, 2], F[:, 1, 2], F[:, 2, 2],
+                                          F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])
+        pose = np.column_stack([F[:, :3, 3], wrap_unchecked(psi), wrap_unchecked(mu)])
+        pose[out > _PLANE_SINE] = np.nan
+        return pose[0]
+        return pose
