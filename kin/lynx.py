@@ -1273,10 +1273,12 @@ class Lynxmotion:
             maps = np.concatenate([maps[:offset], np.take_along_axis(maps[offset:], maps[:-offset], axis=1)])
             offset *= 2
         branch = np.concatenate([[start], maps[:, start]])
-        q = np.unwrap(S[np.arange(len(reach)), branch], axis=0)
-        if start_q is not None:  # the representative nearest to q0
-            q += start_q + wrap_unchecked(q[0] - start_q) - q[0]
-        out[reach] = q
+        Q = S[np.arange(len(reach)), branch]
+        # unwrap: each joint moves by its wrapped difference (the rule of ik(near=...), -pi counted as +pi), from
+        # the representative nearest to q0; then each row is its own solution plus whole turns (no drift)
+        first = Q[0] if start_q is None else start_q + wrap_unchecked(Q[0] - start_q)
+        moved = first + np.concatenate([np.zeros((1, 5)), np.cumsum(wrap_unchecked(np.diff(Q, axis=0)), axis=0)])
+        out[reach] = Q + _TWO_PI * np.round((moved - Q) / _TWO_PI)
         return out
 
     # ------------------------------------------------------------------ inverse (frames)
@@ -1404,7 +1406,7 @@ class Lynxmotion:
         >>> arm.ik_frame(tilted, strict=True)
         Traceback (most recent call last):
         ...
-        kin.errors.Unreachable: frame T: its tool axis (z of frame {5}) leaves the arm's vertical plane by 52.7501 deg...
+        kin.errors.Unreachable: frame T: its tool axis (z of frame {5}) leaves the arm's vertical plane by 52.7501...
         """
         F = self._frames_in(T)
         want_strict = flag(strict, "strict")

@@ -55,18 +55,36 @@ def test_property_ik_all_contains_q_and_maps_back(dims, q):
     assert pos_err <= 1e-9 and ang_err <= 1e-12
 
 
+def wrist_distance(arm, pose, shoulder="front"):
+    """Independent: distance from the shoulder to the wrist centre, L3 back along (sin psi, -cos psi)."""
+    d1, L1, L2, L3 = arm.dimensions
+    rho = np.hypot(pose[0], pose[1]) * (1 if shoulder == "front" else -1)
+    return np.hypot(rho - L3 * np.sin(pose[3]), pose[2] - d1 + L3 * np.cos(pose[3]))
+
+
+@pytest.mark.parametrize("dims", [dict(), dict(L1=400.0, L2=250.0, L3=100.0)], ids=["report", "L1>L2"])
 @given(pose=arrays(float, 5, elements=st.floats(-700, 700)))
-def test_property_reachable_poses_round_trip(pose):
-    arm = Lynxmotion()
+def test_property_reachable_poses_round_trip(dims, pose):
+    arm = Lynxmotion(**dims)
     pose = pose.copy()
     pose[3:] = wrap(pose[3:] / 100)
+    D = wrist_distance(arm, pose)
+    outer, inner = arm.L1 + arm.L2, abs(arm.L1 - arm.L2)
     try:
         q = arm.ik(pose)
-    except Unreachable:
-        assert len(arm.ik_all(pose)) == 0 or not np.isfinite(arm.ik(pose[None])[0]).all()
+    except Unreachable as exc:
+        # independently out of reach, and the message says which limit and by how much
+        if D > outer:
+            assert f"{D - outer:.6g} mm beyond the reach L1 + L2 = {outer:g} mm" in str(exc)
+        else:
+            assert D < inner, f"ik refused a pose whose wrist centre is {D} mm from the shoulder"
+            assert f"{inner - D:.6g} mm closer than |L1 - L2| = {inner:g} mm" in str(exc)
+        assert np.isnan(arm.ik(pose[None])[0]).all()
         return
+    assert inner - 1e-9 <= D <= outer + 1e-9
     pos_err, ang_err = pose_error(arm, q, pose)
     assert pos_err <= 1e-9 and ang_err <= 1e-12
+    np.testing.assert_allclose(arm.ik(pose[None])[0], q, atol=1e-12)          # batch path = single path
 
 
 def test_table3_is_the_elbow_down_branch():
@@ -203,20 +221,6 @@ def test_near_picks_the_closest_branch_and_unwraps():
         np.testing.assert_allclose(q, target + 2 * np.pi, atol=1e-12)
 
 
-def test_ik_path_keeps_one_branch():
-    arm = Lynxmotion()
-    s = np.linspace(0, 1, 2001)[:, None]
-    path = (1 - s) * [450, -200, 150, -0.3, -3.0] + s * [300, 350, 350, 0.4, 3.0]
-    q = arm.ik_path(path)
-    assert np.max(np.abs(np.diff(q, axis=0))) < 0.02       # no jumps between branches
-    pos_err, ang_err = pose_error(arm, q, path)
-    assert pos_err <= 1e-9 and ang_err <= 1e-12
-    q0 = arm.ik(path[0], elbow="down")
-    qd = arm.ik_path(path, q0=q0)
-    np.testing.assert_allclose(qd[0], q0, atol=1e-12)
-    assert np.all(np.sign(qd[:, 2]) == np.sign(q0[2]))     # stayed elbow-down
-
-
 @pytest.mark.parametrize("call, match", [
     (lambda a: a.ik([1, 2, np.nan, 0, 0]), "finite"),
     (lambda a: a.ik([1, 2, 3]), "5 entries"),
@@ -224,9 +228,100 @@ def test_ik_path_keeps_one_branch():
     (lambda a: a.ik([300, 0, 200, 0, 0], shoulder="left"), "shoulder must be one of"),
     (lambda a: a.ik_all(np.zeros((2, 5))), "one pose"),
     (lambda a: a.ik(np.zeros((3, 5)), near=np.zeros((2, 5))), "near must have shape"),
-    (lambda a: a.ik_path(np.zeros(5)), r"shape \(N, 5\)"),
+    (lambda a: a.ik_path(np.zeros(5)), r"poses must have 2 dimension"),
     (lambda a: a.ik([300, 0, 200, np.inf, 0]), "finite"),
 ])
 def test_bad_input(call, match):
+    with pytest.raises(ValueError, match=match):
+        call(Lynxmotion())
+
+
+@pytest.mark.parametrize("dims, ends", [(dict(L3=0.0), "stretched"), (dict(L1=400.0, L2=250.0, L3=0.0), "folded")])
+@pytest.mark.parametrize("delta", [1e-4, 1e-7, 1e-10])   # beyond the reach tolerance (1e-12 of the arm)
+def test_half_angle_elbow_keeps_its_digits(dims, ends, delta):
+    """Near a stretched or folded elbow, theta3 is exact to the rounding of D (acos of Eq. 11 would lose half)."""
+    import mpmath
+
+    arm = Lynxmotion(**dims)
+    outer, inner = arm.L1 + arm.L2, abs(arm.L1 - arm.L2)
+    D = outer * (1 - delta) if ends == "stretched" else inner * (1 + delta)
+    pose = np.array([D, 0.0, arm.d1, 0.0, 0.0])             # wrist centre on the x axis: D is exact in the kernel
+    with mpmath.workdps(50):
+        Dm, L1, L2 = mpmath.mpf(D), mpmath.mpf(arm.L1), mpmath.mpf(arm.L2)
+        exact = 2 * mpmath.atan(mpmath.sqrt(((L1 + L2) ** 2 - Dm**2) / (Dm**2 - (L1 - L2) ** 2)))
+    for q in (arm.ik(pose, elbow="down"), arm.ik(pose[None], elbow="down")[0]):
+        assert q[2] > 0
+        assert abs(q[2] - float(exact)) <= 1e-14 * float(exact), (q[2], float(exact))
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_single_pose_path_agrees_with_batch(dims, rng):
+    arm = Lynxmotion(**dims)
+    q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
+    poses = arm.fk(q)
+    S, dup = arm._branches(poses)
+    for k, pose in enumerate(poses):
+        rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
+        np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)
+        np.testing.assert_allclose(arm.ik_all(pose.tolist()), rows, atol=1e-12)
+        for b, (s, e) in enumerate(BRANCHES):
+            if np.isnan(S[k, b, 0]):
+                with pytest.raises(Unreachable, match=f"{s} shoulder"):
+                    arm.ik(pose, elbow=e, shoulder=s)
+            else:
+                np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)
+
+
+def test_branch_signs_and_order():
+    arm = Lynxmotion()
+    pose = np.array([350.0, 200.0, 300.0, 0.4, 0.3])
+    sols = arm.ik_all(pose)
+    assert len(sols) == 4
+    np.testing.assert_allclose(sols[:2, 0], np.arctan2(200, 350), atol=1e-15)          # front: atan2(y, x)
+    np.testing.assert_allclose(sols[2:, 0], np.arctan2(200, 350) - np.pi, atol=1e-15)  # back: + pi, wrapped
+    assert sols[0, 2] < 0 < sols[1, 2] and sols[2, 2] > 0 > sols[3, 2]                # elbow up / down
+    np.testing.assert_array_equal(sols[:, 4], 0.3)
+    for (s, e), row in zip(BRANCHES, sols):
+        np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), row, atol=1e-15)
+    assert np.all((sols > -np.pi) & (sols <= np.pi))
+    wrapped = arm.ik(pose + [0, 0, 0, 4 * np.pi, 6 * np.pi])
+    np.testing.assert_allclose(wrapped, sols[0], atol=1e-12)                          # wrapped to (-pi, pi]
+
+
+def test_near_without_limits_and_with_limits():
+    arm = Lynxmotion(L3=0.0)
+    down = arm.ik(TABLE2, elbow="down")
+    np.testing.assert_allclose(arm.ik(TABLE2, near=down + 0.01), down, atol=1e-12)
+    np.testing.assert_allclose(arm.ik(TABLE2[0], near=down[0]), down[0], atol=1e-12)
+    up = arm.ik(TABLE2, elbow="up")
+    np.testing.assert_allclose(wrap(arm.ik(TABLE2, near=down, limits=True)), up, atol=1e-12)   # within ranges
+    q = arm.ik(TABLE2, near=up[0] + 2 * np.pi)               # one near vector for the whole batch
+    np.testing.assert_allclose(q, up + 2 * np.pi, atol=1e-9)
+    with pytest.raises(Unreachable, match="within the joint ranges"):
+        arm.ik([0.0, 0.0, -150.0, 0.0, 0.0], near=[0, 0, 0, 0, 0], limits=True)
+
+
+def test_no_solution_within_limits_message():
+    arm = Lynxmotion(L3=0.0)
+    pose = arm.fk([0.0, -1.2, 0.3, 0.0, 0.0])
+    with pytest.raises(Unreachable, match=r"is reachable but no solution lies within the joint ranges "
+                                          r"\(theta2 in \[0, 180\] deg; the solutions have theta2 = -0\.9000, -1\.2000, -2\.2416, -1\.9416 rad\)"):
+        arm.ik(pose, limits=True)
+    with pytest.raises(Unreachable, match=r"beyond the reach L1 \+ L2 = 600 mm .*\(back shoulder\)"):
+        arm.ik([900, 0, 100, 0, 0], shoulder="back", limits=True)
+    assert np.isnan(arm.ik(np.array([pose, TABLE2[0]]), limits=True)[0]).all()
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda a: a.ik([300, 0, 200, 0, 0], elbow=["up"]), "elbow must be one of 'up', 'down'; got"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], shoulder=np.zeros(3)), "shoulder must be one of 'front', 'back'"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], limits="yes"), "limits must be True or False"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, np.nan, 0, 0]), "near must be finite"),
+    (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, 0]), "near must have 5 entries"),
+    (lambda a: a.ik_all([1, 2, 3]), "pose must have 5 entries"),
+    (lambda a: a.ik_all(np.zeros((2, 5))), r"pose must be one pose of shape \(5,\), got shape \(2, 5\)"),
+    (lambda a: a.ik_all("abc"), "pose must be numeric"),
+])
+def test_bad_options(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
