@@ -1480,5 +1480,4 @@ class Lynxmotion:
                                           F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])
         pose = np.column_stack([F[:, :3, 3], wrap_unchecked(psi), wrap_unchecked(mu)])
         pose[out > _PLANE_SINE] = np.nan
-        return pose[0]
         return pose
