@@ -24,14 +24,262 @@ __all__ = ["TABLE2", "TABLE3", "TABLE4", "TABLE5", "TABLE7", "SECTION_1_3"]
 
 # ----------------------------------------------------------------------------- Part I, forward kinematics
 
-#: Section 1.3: the link lengths (mm) and joint ranges (deg) as listed there. Note L2 = 400 mm, where
-#: Eq. 6, Table 1 and the IK code use 300 mm.
-SECTION_1_3 = {
-    "d1": 100.0, "L1": 300.0, "L2": 400.0, "L3": 150.0,
-    "theta1_deg": (0.0, 360.0), "theta2_deg": (0.0, 180.0), "theta3_deg": (0.0, 360.0), "theta4_deg": (0.0, 360.0),
-}
+from typing import NamedTuple  # noqa: E402 - imported in its own section (the module is edited by section)
+
+import sympy as sp  # noqa: E402
+
+__all__ += ["Section13", "Table1Row", "TABLE1", "APPENDIX_A_T", "APPENDIX_A_ROWS", "T45_printed", "eq6", "distal_val",
+            "appendix_a_links", "appendix_a_ef_pitch", "appendix_a_workspace"]
+
+_t1, _t2, _t3, _t4, _t5 = sp.symbols("theta1:6", real=True)
+_d1, _L1, _L2, _L3 = sp.symbols("d1 L1 L2 L3", positive=True)
+
+
+class Section13(NamedTuple):
+    """Section 1.3: the link lengths (mm) and joint ranges (deg) as listed there."""
+
+    d1: float
+    L1: float
+    L2: float
+    L3: float
+    theta1_deg: tuple[float, float]
+    theta2_deg: tuple[float, float]
+    theta3_deg: tuple[float, float]
+    theta4_deg: tuple[float, float]
+
+
+#: Section 1.3 as printed. Note L2 = 400 mm, where Eq. 6, Table 1 and the IK code use 300 mm.
+SECTION_1_3 = Section13(100.0, 300.0, 400.0, 150.0, (0.0, 360.0), (0.0, 180.0), (0.0, 360.0), (0.0, 360.0))
+
+
+class Table1Row(NamedTuple):
+    """One row of Table 1 as printed: ``a_{n-1}``, ``alpha_{n-1}`` (degrees), ``d_n``, ``theta_n``."""
+
+    joint: int
+    a: sp.Expr
+    alpha_deg: int
+    d: sp.Expr
+    theta: sp.Symbol
+
+
+#: Table 1 (modified DH, "proximal"), in the symbols d1, L1, L2, L3 and theta1..theta5 (the same symbols as
+#: :data:`kin.lynx.DIMENSIONS` and :data:`kin.lynx.THETA`). It is right: joint 4 has a_3 = L2.
+TABLE1 = (Table1Row(1, sp.Integer(0), 0, _d1, _t1), Table1Row(2, sp.Integer(0), 90, sp.Integer(0), _t2),
+          Table1Row(3, _L1, 0, sp.Integer(0), _t3), Table1Row(4, _L2, 0, sp.Integer(0), _t4),
+          Table1Row(5, sp.Integer(0), 90, _L3, _t5))
+
+
+def T45_printed() -> sp.Matrix:
+    r"""The link transform :math:`{}^4_5T` as printed after Eq. 3.
+
+    Where it goes wrong: row 2, column 4 reads :math:`+L_3`; Eq. 2 with :math:`\alpha_4 = 90°` and
+    :math:`d_5 = L_3` gives :math:`-\sin(90°)\,L_3 = -L_3`. Only :math:`-L_3` reproduces Eq. 6.
+    """
+    c5, s5 = sp.cos(_t5), sp.sin(_t5)
+    return sp.Matrix([[c5, -s5, 0, 0], [0, 0, -1, _L3], [s5, c5, 0, 0], [0, 0, 0, 1]])
+
+
+def eq6() -> sp.Matrix:
+    r"""Eq. 6 as printed: :math:`[P_x, P_y, P_z, O_\psi, O_\phi]` for d1 = 100, L1 = L2 = 300, L3 = 150 mm.
+
+    It is right (the end of the chain of Table 1, see :meth:`kin.lynx.Lynxmotion.symbolic_position`);
+    the roll is called :math:`O_\phi` here and :math:`O_\mu` in the text around it (kin says mu).
+    """
+    bracket = sp.sin(_t2 + _t3 + _t4) + 2 * sp.cos(_t2 + _t3) + 2 * sp.cos(_t2)
+    return sp.Matrix([150 * sp.cos(_t1) * bracket, 150 * sp.sin(_t1) * bracket,
+                      300 * sp.sin(_t2 + _t3) - 150 * sp.cos(_t2 + _t3 + _t4) + 300 * sp.sin(_t2) + 100,
+                      _t2 + _t3 + _t4, _t5])
+
+
+#: The symbols ``t_1 .. t_5`` of Appendix A: joint angles in **degrees** (its ``Distal_val`` uses sind/cosd).
+APPENDIX_A_T = sp.symbols("t_1:6", real=True)
+
+#: Appendix A's chain: ``Distal_val(a, alpha, d, t)`` for T_01 .. T_45, as printed (mm, deg). These are
+#: standard (distal) DH parameters, not those of Table 1.
+APPENDIX_A_ROWS = ((sp.Integer(0), 90, _d1, APPENDIX_A_T[0]), (_L1, 0, sp.Integer(0), APPENDIX_A_T[1]),
+                   (_L2, 0, sp.Integer(0), APPENDIX_A_T[2]), (sp.Integer(0), 90, sp.Integer(0), APPENDIX_A_T[3]),
+                   (sp.Integer(0), 0, _L3, APPENDIX_A_T[4]))
+
+
+def distal_val(a: sp.Expr | float, alpha: float, d: sp.Expr | float, t: sp.Expr | float) -> sp.Matrix:
+    r"""Appendix A's ``Distal_val(a, alpha, d, t)`` as printed: the **standard** DH link transform, angles in degrees.
+
+    :math:`R_Z(t)\,D_Z(d)\,D_X(a)\,R_X(\alpha)` with ``sind``/``cosd``: the same matrix as
+    :func:`kin.mdh.dh_transform` (radians, arguments ``alpha, a, theta, d``). Where the report goes
+    wrong: it labels Eq. 2, the *modified* (proximal) matrix, "for Distal", and lists Table 1 as
+    proximal while its Appendix A computes with this distal matrix and other parameters.
+    """
+    deg = sp.pi / 180
+    ca, sa, ct, st = sp.cos(alpha * deg), sp.sin(alpha * deg), sp.cos(t * deg), sp.sin(t * deg)
+    return sp.Matrix([[ct, -ca * st, sa * st, a * ct], [st, ca * ct, -sa * ct, a * st], [0, sa, ca, d],
+                      [0, 0, 0, 1]])
+
+
+def appendix_a_links() -> list[sp.Matrix]:
+    """Appendix A's five link transforms T_01 .. T_45, built with :func:`distal_val` from :data:`APPENDIX_A_ROWS`."""
+    return [distal_val(*row) for row in APPENDIX_A_ROWS]
+
+
+def appendix_a_ef_pitch() -> sp.Expr:
+    """Appendix A's ``ef_pitch = t_3 + t_4 + t_5`` as printed (degrees).
+
+    Where it goes wrong: the pitch is theta2 + theta3 + theta4 (Eq. 6's :math:`O_\\psi`); ``t_5`` is the roll.
+    """
+    return APPENDIX_A_T[2] + APPENDIX_A_T[3] + APPENDIX_A_T[4]
+
+
+def appendix_a_workspace(L: Section13 = SECTION_1_3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What Appendix A's workspace loops leave in ``x_work, y_work, z_work`` (360 x 360 each, mm).
+
+    The four nested loops over theta1..theta4 store every result in ``x_work(i, j)``, indexed by theta1
+    and theta2 only, so each cell is overwritten by every pass of the two inner loops and keeps the
+    last one: theta3 = theta4 = 359 deg. Its grids as printed: theta1 = 0:1:359, theta2 = 0:0.5:179.5 deg;
+    its lengths those of section 1.3 (L2 = 400 mm). Computed here without the loops (same result).
+    """
+    t1, t2 = np.meshgrid(np.radians(np.arange(0, 360, 1.0)), np.radians(np.arange(0, 180, 0.5)), indexing="ij")
+    t3 = t4 = np.radians(359.0)
+    radial = L.L2 * np.cos(t2 + t3) + L.L1 * np.cos(t2) + L.L3 * np.sin(t2 + t3 + t4)
+    z = L.d1 + L.L2 * np.sin(t2 + t3) + L.L1 * np.sin(t2) - L.L3 * np.cos(t2 + t3 + t4)
+    return np.cos(t1) * radial, np.sin(t1) * radial, z
+
 
 # ----------------------------------------------------------------------------- Part I, inverse kinematics
+
+__all__ += ["eq9_wrist", "eq10_cos_theta_c", "eq12_theta3", "eq14_theta2", "eq15_theta4", "eq17_theta1",
+            "eq18", "eq19", "get_ik"]
+
+
+def _split(pose: np.typing.ArrayLike) -> tuple[np.ndarray, ...]:
+    P = np.asarray(pose, dtype=float)
+    return tuple(P[..., k] for k in range(5))
+
+
+def _arccos(c: np.ndarray) -> np.ndarray:
+    """arccos where the printed argument lies in [-1, 1]; NaN where the printed formula has no real answer."""
+    c = np.asarray(c, dtype=float)
+    return np.where(np.abs(c) <= 1.0, np.arccos(np.clip(c, -1.0, 1.0)), np.nan)
+
+
+def eq9_wrist(pose: np.typing.ArrayLike, *, L3: float = 150.0) -> tuple[np.ndarray, np.ndarray]:
+    r"""Eq. 9 as printed: the wrist centre :math:`X_4 = \sqrt{P_x^2 + P_y^2} - L_3 c O_\psi`,
+    :math:`Z_4 = P_z - L_3 s O_\psi` (mm).
+
+    Where it goes wrong: the FK of Eq. 6 puts the last link along :math:`(\sin\psi, -\cos\psi)` in the
+    arm's plane, so the wrist centre is :math:`(X_e - L_3 \sin\psi,\ Z_e + L_3 \cos\psi)`. The two agree
+    only for :math:`L_3 = 0`, which the report then assumes.
+    """
+    x, y, z, psi, _ = _split(pose)
+    return np.hypot(x, y) - L3 * np.cos(psi), z - L3 * np.sin(psi)
+
+
+def eq10_cos_theta_c(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
+                     L3: float = 150.0) -> np.ndarray:
+    r"""Eq. 10 (last line) as printed: :math:`c\theta_C = (L_1^2 + L_2^2 - X_4^2 + (Z_4 - d_1)^2) / (2 L_1 L_2)`.
+
+    Where it goes wrong: the bracket closes too early, so :math:`(Z_4 - d_1)^2` is added instead of
+    subtracted; the first line of Eq. 10 has it right,
+    :math:`(L_1^2 + L_2^2 - (X_4^2 + (Z_4 - d_1)^2)) / (2 L_1 L_2)`. Eqs. 11, 12, 15 and 18 repeat the
+    misprint. It also inherits Eq. 9's wrist centre.
+    """
+    X4, Z4 = eq9_wrist(pose, L3=L3)
+    return (L1**2 + L2**2 - X4**2 + (Z4 - d1) ** 2) / (2 * L1 * L2)
+
+
+def eq12_theta3(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
+                L3: float = 150.0) -> np.ndarray:
+    r"""Eqs. 11-12 as printed: :math:`\theta_3 = \pi - \arccos(c\theta_C)` with the misprinted Eq. 10.
+
+    NaN where the printed argument of the arccosine leaves [-1, 1] (the printed formula has no answer).
+    """
+    return np.pi - _arccos(eq10_cos_theta_c(pose, d1=d1, L1=L1, L2=L2, L3=L3))
+
+
+def eq14_theta2(pose: np.typing.ArrayLike, theta3: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0,
+                L2: float = 300.0, L3: float = 150.0) -> np.ndarray:
+    r"""Eq. 14 as printed (rad):
+    :math:`\theta_2 = \arctan\frac{Z_4 - d_1}{X_4} + \arctan\frac{L_2 s\theta_3}{L_1 + L_2 c\theta_3}`.
+
+    Each arctangent evaluated with atan2, as the report says its code does. Where it goes wrong: with
+    :math:`\theta_3 > 0` from Eq. 12 (the elbow below the line from shoulder to wrist), the second angle
+    must be *subtracted*: Eq. 19 and the MATLAB code have the minus. Eq. 18 repeats the plus.
+    """
+    X4, Z4 = eq9_wrist(pose, L3=L3)
+    t3 = np.asarray(theta3, dtype=float)
+    return np.arctan2(Z4 - d1, X4) + np.arctan2(L2 * np.sin(t3), L1 + L2 * np.cos(t3))
+
+
+def eq15_theta4(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
+                L3: float = 150.0) -> np.ndarray:
+    r"""Eq. 15 as printed: :math:`\theta_4 = O_\psi - \theta_3 - \theta_2`, with theta3 and theta2 written out.
+
+    Where it goes wrong: it writes out Eq. 12 and Eq. 14 in full, so it repeats both the bracket
+    misprint of Eq. 10 and the plus sign of Eq. 14 (and Eq. 9's wrist centre).
+    """
+    t3 = eq12_theta3(pose, d1=d1, L1=L1, L2=L2, L3=L3)
+    return _split(pose)[3] - t3 - eq14_theta2(pose, t3, d1=d1, L1=L1, L2=L2, L3=L3)
+
+
+def eq17_theta1(pose: np.typing.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    r"""Eq. 17 as printed: :math:`\theta_1 = \arctan(P_y / \sqrt{P_x^2 + P_y^2})`, or that plus :math:`\pi`.
+
+    Where it goes wrong: that is the elevation of the target above the x axis in the plane of
+    :math:`P_y` and :math:`\rho`, not its direction; the base angle is :math:`\operatorname{atan2}(P_y, P_x)`
+    (the MATLAB code of Appendix E does use ``atan2(y, x)``).
+    """
+    x, y, *_ = _split(pose)
+    with np.errstate(divide="ignore", invalid="ignore"):  # on the base axis the printed quotient is 0 / 0
+        t1 = np.arctan(y / np.hypot(x, y))
+    return t1, t1 + np.pi
+
+
+def eq18(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
+         L3: float = 150.0) -> np.ndarray:
+    r"""Eq. 18 as printed: the report's IK model, ``[theta1, theta2, theta3, theta4, theta5]`` (rad).
+
+    theta1 from Eq. 17 (its first choice), theta3 from Eq. 12, theta2 from Eq. 14, theta4 = psi - theta3
+    - theta2 and theta5 = mu. It carries every misprint above: Eq. 9's wrist centre, Eq. 10's bracket,
+    Eq. 14's sign and Eq. 17's base angle.
+    """
+    t3 = eq12_theta3(pose, d1=d1, L1=L1, L2=L2, L3=L3)
+    t2 = eq14_theta2(pose, t3, d1=d1, L1=L1, L2=L2, L3=L3)
+    _, _, _, psi, mu = _split(pose)
+    return np.stack(np.broadcast_arrays(eq17_theta1(pose)[0], t2, t3, psi - t3 - t2, mu), axis=-1)
+
+
+def eq19(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0) -> np.ndarray:
+    r"""Eq. 19 as printed: the IK model for :math:`L_3 = 0` (rad).
+
+    :math:`\theta_1 = \arctan(P_y / P_x)`,
+    :math:`\theta_2 = \arctan\frac{P_z - d_1}{\sqrt{P_x^2 + P_y^2}}
+    - \arccos\frac{L_1^2 + P_x^2 + P_y^2 + (P_z - d_1)^2 - L_2^2}{2 L_1 \sqrt{P_x^2 + P_y^2 + (P_z - d_1)^2}}`,
+    :math:`\theta_3 = \arccos\frac{P_x^2 + P_y^2 + (P_z - d_1)^2 - L_1^2 - L_2^2}{2 L_1 L_2}`,
+    :math:`\theta_4 = O_\psi - \theta_2 - \theta_3`, :math:`\theta_5 = O_\mu`.
+
+    This one is right for :math:`L_3 = 0`, but only on one branch and one side: it is the elbow-down
+    branch (theta2 < 0 for every keyframe of Table 2, outside the range [0, 180°] of section 1.3), and
+    :math:`\arctan(P_y / P_x)` points the arm the wrong way for :math:`P_x < 0` (atan2 does not).
+    """
+    x, y, z, psi, mu = _split(pose)
+    rho2 = x * x + y * y
+    s2 = rho2 + (z - d1) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):  # Px = 0: the printed quotient is +-inf (or 0 / 0)
+        t1 = np.arctan(y / x)
+        t2 = np.arctan((z - d1) / np.sqrt(rho2)) - _arccos((L1**2 + s2 - L2**2) / (2 * L1 * np.sqrt(s2)))
+    t3 = _arccos((s2 - L1**2 - L2**2) / (2 * L1 * L2))
+    return np.stack([t1, t2, t3, psi - t2 - t3, mu], axis=-1)
+
+
+def get_ik(x: float, y: float, z: float, psi: float, phi: float) -> np.ndarray:
+    """Appendix E's ``getIK`` as printed (L1 = L2 = 300, L3 = 0, d1 = 100 mm): the code behind Table 3.
+
+    Eq. 19 with ``atan2`` for theta1 and theta2's first angle. Right for L3 = 0 on the elbow-down branch.
+    """
+    L1, L2, d1 = 300.0, 300.0, 100.0
+    s = np.sqrt(x**2 + y**2 + (z - d1) ** 2)
+    theta2 = np.arctan2(z - d1, np.sqrt(x**2 + y**2)) - _arccos((L1**2 + s**2 - L2**2) / (2 * L1 * s))
+    theta3 = _arccos((s**2 - L1**2 - L2**2) / (2 * L1 * L2))
+    return np.array([np.arctan2(y, x), theta2, theta3, psi - theta2 - theta3, phi], dtype=float)
+
 
 #: Table 2 / Eq. 21: the keyframes, rows ``[x, y, z, psi, mu]`` (mm, rad).
 TABLE2 = np.array([[500.0, 250.0, 100.0, 0.0, 0.0],
