@@ -113,7 +113,7 @@ def test_eq10_bracket_misprint():
     assert printed == pytest.approx((300**2 + 300**2 - X4**2 + (Z4 - 100) ** 2) / (2 * 300 * 300))
     assert abs(printed - repaired) == pytest.approx(2 * 150.0**2 / (2 * 300 * 300))   # 2 (Z4 - d1)^2 / (2 L1 L2)
     assert abs(R.eq12_theta3(pose, L3=0.0) - (np.pi - np.arccos(repaired))) > 0.1
-    far = R.eq12_theta3([600.0, 0.0, 600.0, 0.0, 0.0], L3=0.0)      # the printed argument leaves [-1, 1]
+    far = R.eq12_theta3([10.0, 0.0, 700.0, 0.0, 0.0], L3=0.0)       # reachable, but the printed argument is 3
     assert np.isnan(far)
 
 
