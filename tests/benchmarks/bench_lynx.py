@@ -1,16 +1,24 @@
-"""Batch FK, workspace sampling and batch IK of the Lynxmotion arm (issues: foundation, IK)."""
+"""The Lynxmotion arm: batch FK/IK, transforms, single-call fast paths, ik_frame, ik_path (issues 10, 14, 15).
+
+Single calls are compared with a plain-Python ``math`` closed form of the same computation, timed in the
+same run; batches with a hand-written numpy closed form. Figures, not assertions: the machine is shared.
+"""
+
+import math
+import timeit
 
 import numpy as np
 
 from kin import wrap
-from kin.lynx import Lynxmotion
+from kin.lynx import BRANCHES, Lynxmotion
 
 from . import best_time
 
 N = 10**6
+D1, L1, L2, L3 = 100.0, 300.0, 300.0, 150.0
 
 
-def closed_form_fk(q, d1=100.0, L1=300.0, L2=300.0, L3=150.0):
+def closed_form_fk(q, d1=D1, L1=L1, L2=L2, L3=L3):
     """Hand-written numpy closed form of the position (Eq. 6 in general dimensions)."""
     t1, t2, t3, t4 = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
     t23 = t2 + t3
@@ -20,13 +28,7 @@ def closed_form_fk(q, d1=100.0, L1=300.0, L2=300.0, L3=150.0):
                      d1 + L1 * np.sin(t2) + L2 * np.sin(t23) - L3 * np.cos(t234)], axis=-1)
 
 
-def naive_matrix_fk(arm, q):
-    """Five stacked (N, 4, 4) matrix products: what a straightforward port of the report does."""
-    T = arm.transforms(q)
-    return T[:, -1, :3, 3]
-
-
-def closed_form_ik(P, d1=100.0, L1=300.0, L2=300.0, L3=150.0):
+def closed_form_ik(P, d1=D1, L1=L1, L2=L2, L3=L3):
     """Hand-written numpy closed form of the front / elbow-up branch, no checks."""
     x, y, z, psi, mu = P.T
     u = np.hypot(x, y) - L3 * np.sin(psi)
@@ -37,19 +39,86 @@ def closed_form_ik(P, d1=100.0, L1=300.0, L2=300.0, L3=150.0):
     return np.stack([np.arctan2(y, x), t2, t3, psi - t2 - t3, mu], axis=-1)
 
 
+def math_fk(q):
+    """Plain-Python closed form of one pose (the baseline of fk's single call)."""
+    t1, t2, t3, t4, t5 = q
+    t23 = t2 + t3
+    t234 = t23 + t4
+    r = L1 * math.cos(t2) + L2 * math.cos(t23) + L3 * math.sin(t234)
+    return [math.cos(t1) * r, math.sin(t1) * r, D1 + L1 * math.sin(t2) + L2 * math.sin(t23) - L3 * math.cos(t234),
+            t234, t5]
+
+
+def math_ik(p, sigma=1.0, up=True):
+    """Plain-Python closed form of one branch of one pose (the same half-angle elbow), no checks."""
+    x, y, z, psi, mu = p
+    u = sigma * math.hypot(x, y) - L3 * math.sin(psi)
+    v = z - D1 + L3 * math.cos(psi)
+    D = math.hypot(u, v)
+    if D > L1 + L2 or D < abs(L1 - L2):
+        return None
+    num, den = (L1 + L2 - D) * (L1 + L2 + D), (D - abs(L1 - L2)) * (D + abs(L1 - L2))
+    c3 = (den - num) / (num + den)
+    s3 = (-sigma if up else sigma) * 2 * math.sqrt(num * den) / (num + den)
+    t3 = math.atan2(s3, c3)
+    k1, k2 = L1 + L2 * c3, L2 * s3
+    t2 = math.atan2(k1 * v - k2 * u, k1 * u + k2 * v)
+    return [math.atan2(y, x) + (0.0 if sigma > 0 else math.pi), t2, t3, psi - t2 - t3, mu]
+
+
+def math_ik_all(p):
+    return [math_ik(p, s, u) for s in (1.0, -1.0) for u in (True, False)]
+
+
+def per_call(fn, *args, number=2000, repeat=7):
+    """Best time of one call (s)."""
+    return min(timeit.repeat(lambda: fn(*args), number=number, repeat=repeat)) / number
+
+
+def paired(fn, ref, arg, number=2000, repeat=15):
+    """Best time of one call of ``fn`` and of ``ref`` (s), timed in alternation so that load hits both alike."""
+    best_fn = best_ref = math.inf
+    for _ in range(repeat):
+        best_fn = min(best_fn, timeit.timeit(lambda: fn(arg), number=number) / number)
+        best_ref = min(best_ref, timeit.timeit(lambda: ref(arg), number=number) / number)
+    return best_fn, best_ref
+
+
 def run():
     arm = Lynxmotion()
     rng = np.random.default_rng(0)
-    q = rng.uniform(-np.pi, np.pi, (N, 5))
     rows = []
 
+    # ---------------------------------------------------------------- single calls (issue 15)
+    q1 = [0.3, 0.8, -0.7, 0.2, 0.1]
+    pose1 = arm.fk(q1).tolist()
+    frame1 = arm.transforms(q1)[-1]
+    for label, fn, ref, arg, target in [("fk(q), one configuration", arm.fk, math_fk, q1, "<= 10x"),
+                                        ("ik(pose), one pose", arm.ik, math_ik, pose1, "<= 20x"),
+                                        ("ik_all(pose), one pose", arm.ik_all, math_ik_all, pose1, "<= 25x")]:
+        t_kin, t_ref = paired(fn, ref, arg)
+        rows.append((label, f"{t_kin * 1e6:.2f} us", f"{t_kin / t_ref:.1f}x plain math ({t_ref * 1e6:.2f} us)",
+                     target))
+    t_tf1 = per_call(arm.transforms, q1)
+    rows.append(("transforms(q), one configuration", f"{t_tf1 * 1e6:.2f} us", "", ""))
+    t_frame = per_call(arm.ik_frame, frame1, number=500)
+    rows.append(("ik_frame(T), one frame (4 solutions, checked)", f"{t_frame * 1e6:.0f} us", "per slider move",
+                 "<< 100 ms"))
+    t_pof = per_call(arm.pose_of_frame, frame1, number=500)
+    rows.append(("pose_of_frame(T), one frame", f"{t_pof * 1e6:.0f} us", "", ""))
+
+    # ---------------------------------------------------------------- batches
+    q = rng.uniform(-np.pi, np.pi, (N, 5))
     t_kin, pose = best_time(arm.fk, q)
     t_ref, ref = best_time(closed_form_fk, q)
     assert np.abs(pose[:, :3] - ref).max() < 1e-9
     rows.append(("fk, 1e6 configurations", f"{t_kin * 1e3:.0f} ms", f"{t_kin / t_ref:.2f}x numpy closed form",
                  "<= 3x"))
-    t_naive, _ = best_time(naive_matrix_fk, arm, q, repeats=2)
-    rows.append(("  naive (N,4,4) products (context)", f"{t_naive * 1e3:.0f} ms", f"{t_naive / t_ref:.1f}x", ""))
+    t_tf, T = best_time(arm.transforms, q, repeats=3)
+    assert np.abs(T[:, -1, :3, 3] - pose[:, :3]).max() < 1e-9
+    rows.append(("transforms, 1e6 configurations (N, 5, 4, 4)", f"{t_tf / N * 1e6:.2f} us/config",
+                 f"{t_tf / t_kin:.1f}x fk in this run", "<= 1.0 us, <= 8x"))
+    del T
 
     t_ws, _ = best_time(arm.sample_workspace, N, rng=1)
     rows.append(("sample_workspace, 1e6 samples", f"{t_ws * 1e3:.0f} ms", "", "< 1 s"))
@@ -57,14 +126,13 @@ def run():
     q_in = wrap(rng.uniform(-np.pi, np.pi, (N, 5)))
     q_in[:, 1] = rng.uniform(0.05, np.pi - 0.05, N)
     poses = arm.fk(q_in)
-    t_ik, q_ik = best_time(arm.ik, poses)
+    t_ik, _ = best_time(arm.ik, poses)
     t_ik_ref, _ = best_time(closed_form_ik, poses)
     rows.append(("ik (one branch), 1e6 poses", f"{t_ik * 1e3:.0f} ms", f"{t_ik / t_ik_ref:.2f}x numpy closed form",
                  "<= 3x"))
     rows.append(("  ik throughput", f"{N / t_ik / 1e6:.1f} M poses/s", "", ""))
 
-    sols = np.stack([arm.ik(poses, elbow=e, shoulder=s) for s, e in
-                     (("front", "up"), ("front", "down"), ("back", "up"), ("back", "down"))], axis=1)
+    sols = np.stack([arm.ik(poses, elbow=e, shoulder=s) for s, e in BRANCHES], axis=1)
     match = np.nanmin(np.abs(wrap(sols - q_in[:, None])).max(axis=2), axis=1)
     ok = ~np.isnan(sols[..., 0])
     back = arm.fk(sols[ok])
@@ -74,4 +142,16 @@ def run():
     rows.append(("round trip fk(ik(fk(q))), 1e6 q x 4 branches", f"{pos_err:.1e} mm", f"{ang_err:.1e} rad",
                  "<= 1e-9 mm"))
     rows.append(("  q recovered among the branches", f"{match.max():.1e} rad worst", "", ""))
+
+    frames = arm.transforms(q_in[:10**5])[:, -1]
+    t_fb, S = best_time(arm.ik_frame, frames, repeats=3)
+    rows.append(("ik_frame, 1e5 frames (N, 4, 5)", f"{t_fb * 1e3:.0f} ms",
+                 f"{t_fb / 1e5 * 1e6:.2f} us/frame, {np.mean(~np.isnan(S[..., 0])) * 4:.2f} solutions each", ""))
+    s = np.linspace(0, 1, 10**5)[:, None]
+    path = (1 - s) * [450, -200, 150, -0.3, -3.0] + s * [300, 350, 350, 0.4, 3.0]
+    t_path, _ = best_time(arm.ik_path, path, repeats=3)
+    rows.append(("ik_path, 1e5 samples (prefix scan)", f"{t_path * 1e3:.0f} ms", "", ""))
+    t_vol = per_call(Lynxmotion(L2=301.0).workspace_section, number=5, repeat=3)
+    rows.append(("workspace_section (exact arcs, volume)", f"{t_vol * 1e3:.1f} ms",
+                 f"volume {arm.workspace_volume():.6e} mm^3", ""))
     return rows
