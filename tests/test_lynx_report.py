@@ -12,6 +12,11 @@ ARM = Lynxmotion()
 ARM0 = Lynxmotion(L3=0.0)
 
 
+def vanishes(M):
+    """An identically zero matrix of trigonometric polynomials (sums of angles expanded)."""
+    return M.applyfunc(lambda e: sp.expand(sp.expand_trig(e))) == sp.zeros(*M.shape)
+
+
 def miss(arm, q, pose):
     """Distance (mm) from where q puts the end of the chain to the pose's position."""
     return float(np.linalg.norm(arm.fk(q)[:3] - np.asarray(pose)[:3]))
@@ -56,16 +61,15 @@ def test_eq6_is_right():
 def test_appendix_a_distal_chain_gives_the_same_end_frame_as_table1():
     deg = {t: th * 180 / sp.pi for t, th in zip(R.APPENDIX_A_T, THETA)}       # Appendix A works in degrees
     distal = [L.subs(deg) for L in R.appendix_a_links()]
-    end = sp.simplify(cumulative(distal)[-1] - ARM.symbolic_fk(symbolic_dimensions=True))
-    assert end == sp.zeros(4, 4)                                               # the same T05, rotation and position
+    assert vanishes(cumulative(distal)[-1] - ARM.symbolic_fk(symbolic_dimensions=True))   # the same T05
     # built with kin.mdh.dh_transform (radians) it is the same chain
     for (a, alpha, d, _), theta, link in zip(R.APPENDIX_A_ROWS, THETA, distal):
-        assert sp.simplify(dh_transform(sp.pi * alpha / 180, a, theta, d) - link) == sp.zeros(4, 4)
+        assert vanishes(dh_transform(sp.pi * alpha / 180, a, theta, d) - link)
     # but other intermediate frames: distal {2} is at the elbow, modified {2} at the shoulder
     distal_frames = cumulative(distal)
     modified = ARM.symbolic_transforms(symbolic_dimensions=True)
-    assert sp.simplify(distal_frames[1][:3, 3] - modified[2][:3, 3]) == sp.zeros(3, 1)
-    assert sp.simplify(distal_frames[1][:3, 3] - modified[1][:3, 3]) != sp.zeros(3, 1)
+    assert vanishes(distal_frames[1][:3, 3] - modified[2][:3, 3])
+    assert not vanishes(distal_frames[1][:3, 3] - modified[1][:3, 3])
 
 
 def test_distal_val_is_dh_transform_in_degrees(rng):
