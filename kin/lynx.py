@@ -53,7 +53,8 @@ from .mdh import cumulative, mdh_transform
 
 __all__ = ["Lynxmotion", "MDHRow", "WorkspaceSamples", "BoundaryArc", "AxisSegment", "WorkspaceSection",
            "THETA", "DIMENSIONS", "BRANCHES", "Elbow", "Shoulder",
-           "REACH_RTOL", "ANGLE_TOL", "RIGID_TOL", "PLANE_TOL", "MAX_LENGTH", "MIN_LENGTH", "MIN_LINK_RATIO"]
+           "REACH_RTOL", "ANGLE_TOL", "RIGID_TOL", "PLANE_TOL", "RESIDUAL_FACTOR", "MAX_LENGTH", "MIN_LENGTH",
+           "MIN_LINK_RATIO"]
 
 Float = NDArray[np.float64]
 Elbow = Literal["up", "down"]
@@ -84,6 +85,13 @@ MAX_LENGTH = 1e100
 MIN_LENGTH = 1e-100
 #: L1 and L2 must each be at least this fraction of d1 + L1 + L2 + L3, or the elbow angle is lost to rounding.
 MIN_LINK_RATIO = 1e-9
+
+#: The residual check of ik_frame accepts a solution whose end frame is within this many times the reach
+#: tolerance (position) and PLANE_TOL + RIGID_TOL (rotation entries) of the requested frame.
+RESIDUAL_FACTOR = 4.0
+_SECTION_PROBE = 1e-7  # workspace section: an arc bounds it if points this far (x the arm's size) either side differ
+_SECTION_MERGE = 1e-12  # crossings closer than this (rad, or x the arm's size on the axis) are one
+_SECTION_JOIN = 1e-6  # loop ends closer than this (x the arm's size) are joined
 
 _TWO_PI = 2.0 * math.pi
 _HALF_PI = 0.5 * math.pi
@@ -188,7 +196,14 @@ class WorkspaceSection:
     volume: float
 
     def polyline(self) -> Float:
-        """All loops in one array of shape (M, 2), separated by NaN rows (one ``plot`` call draws them)."""
+        """All loops in one array of shape (M, 2) as ``(r, z)`` (mm), separated by NaN rows (one ``plot`` draws them).
+
+        Examples
+        --------
+        >>> line = Lynxmotion().workspace_section(max_step=0.1).polyline()
+        >>> line.shape, bool(np.isnan(line).any())        # one loop: no separators
+        ((42, 2), False)
+        """
         gap = np.full((1, 2), np.nan)
         return np.vstack([np.vstack([loop, gap]) for loop in self.loops])[:-1]
 
@@ -496,7 +511,7 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
     else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
         intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
     scale = g.L1 + g.L2 + g.L3
-    eps = 1e-12 * scale
+    eps = _SECTION_MERGE * scale
     circles: list[tuple[tuple[float, float], float]] = []
     for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
         circles.append(((0.0, 0.0), r))  # envelopes of the annuli as the elbow runs along its arc
@@ -513,7 +528,7 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
     def member(u: float, v: float) -> bool:
         return bool(_section_member(np.array(u), np.array(v), L1, rho_in, rho_out, intervals))
 
-    delta = 1e-7 * scale
+    delta = _SECTION_PROBE * scale
     pieces: list[Float] = []
     arcs: list[BoundaryArc] = []
     area = moment = 0.0
@@ -524,7 +539,7 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
             half = math.acos(max(-1.0, min(1.0, -c[0] / r)))
             cuts += [half, -half]
             axis_cuts += [c[1] + r * math.sin(half), c[1] - r * math.sin(half)]
-        ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), 1e-12)
+        ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), _SECTION_MERGE)
         ts = np.append(ts, ts[0] + _TWO_PI)
         runs: list[list[float]] = []  # [t0, t1, +1 region inside / -1 outside] of boundary pieces, merged
         for t0, t1 in zip(ts[:-1].tolist(), ts[1:].tolist()):
@@ -560,7 +575,7 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
                 spans.append([z0, z1])
     axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
     pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
-    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=_chain_loops(pieces, 1e-6 * scale),
+    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=_chain_loops(pieces, _SECTION_JOIN * scale),
                             area=area, volume=_TWO_PI * moment)
 
 
@@ -1347,11 +1362,10 @@ class Lynxmotion:
         return S, math.asin(min(out, 1.0)), wrist
 
     def _misses(self, end: Float, target: Float) -> NDArray[np.bool_]:
-        """Rows of end frames (m, 16) that do not reproduce their target frames: 4 x the reach tolerance in
-        position, 4 x (PLANE_TOL + RIGID_TOL) in the rotation entries."""
+        """Rows of end frames (m, 16) that do not reproduce their target frames (see RESIDUAL_FACTOR)."""
         err = np.abs(end - target)
-        return (err[:, _POSITION].max(axis=1) > 4 * self._g.tol) | (err[:, _ROTATION].max(axis=1)
-                                                                     > 4 * (PLANE_TOL + RIGID_TOL))
+        return ((err[:, _POSITION].max(axis=1) > RESIDUAL_FACTOR * self._g.tol)
+                | (err[:, _ROTATION].max(axis=1) > RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)))
 
     def ik_frame(self, T: ArrayLike, *, strict: bool = False) -> Float:
         """Every joint solution that puts frame {5} at the homogeneous transform ``T``.
