@@ -63,7 +63,7 @@ def _symbolic_args(values: Sequence[object], convention: str) -> list[sp.Expr]:
             out.append(value)
         else:  # a number beside symbols (e.g. alpha = pi/2 as a float): checked, kept exact where it is an int
             number = finite_scalar(value, name, unit="rad" if name in ("alpha", "theta") else "mm")
-            out.append(sp.Integer(int(number)) if number.is_integer() and abs(number) < 2**53 else sp.Float(number))
+            out.append(sp.Integer(int(number)) if number.is_integer() else sp.Float(number))  # a whole float is exact
     return out
 
 
@@ -227,8 +227,6 @@ def _symbolic_links(transforms: Sequence[Any]) -> list[sp.Matrix] | None:
             shape = T.shape if isinstance(T, sp.MatrixBase) else type(T).__name__
             raise ValueError(f"transforms must all be 4 x 4 sympy matrices when one is; link {k} is {shape}")
         links.append(sp.Matrix(T))
-    if not links:
-        raise ValueError("transforms must hold at least one link transform")
     return links
 
 
@@ -276,7 +274,7 @@ def cumulative(transforms: Any) -> list[sp.Matrix] | NDArray[np.float64]:
         for T in symbolic[1:]:
             out.append(out[-1] * T)
         return out
-    frames = np.array(_numeric_links(transforms), dtype=float, copy=True)
+    frames = _numeric_links(transforms).copy()  # finite_array may hand back the caller's array
     for i in range(1, frames.shape[-3]):  # over the links (a handful), not over the batch
         frames[..., i, :, :] = frames[..., i - 1, :, :] @ frames[..., i, :, :]
     return frames

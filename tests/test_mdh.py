@@ -114,6 +114,25 @@ def test_standard_dh_symbolic_equals_numeric():
     assert dh_transform(sp.pi / 2, 2, th, 3.0)[0, 3] == 2 * sp.cos(th)        # integral floats stay exact
 
 
+@pytest.mark.parametrize("transform", [mdh_transform, dh_transform])
+@pytest.mark.parametrize("k", range(4))
+def test_one_symbolic_argument_gives_a_sympy_matrix(transform, k):
+    args = [0.5, 2.0, 0.25, 3.0]
+    x = sp.Symbol("x")
+    args[k] = x
+    T = transform(*args)
+    assert isinstance(T, sp.MatrixBase) and x in T.free_symbols
+    numeric = transform(*[0.7 if i == k else v for i, v in enumerate(args)])
+    np.testing.assert_allclose(np.array(T.subs(x, 0.7), dtype=float), numeric, atol=1e-14)
+
+
+def test_numbers_beside_symbols_stay_exact():
+    t = sp.Symbol("t")
+    assert mdh_transform(t, 2.0**60, 0, 0)[0, 3] == sp.Integer(2**60)           # a whole float: an exact integer
+    assert dh_transform(0, 1e300, t, 0)[0, 3] == sp.Integer(int(1e300)) * sp.cos(t)
+    assert mdh_transform(t, 0.5, 0, 0)[0, 3] == sp.Float(0.5)
+
+
 def test_broadcast_shapes_of_both():
     assert dh_transform(np.zeros((3, 1)), 1.0, np.zeros(4), 0.0).shape == (3, 4, 4, 4)
     assert mdh_transform([], 1.0, 0.0, 0.0).shape == (0, 4, 4)
@@ -129,6 +148,11 @@ def test_broadcast_shapes_of_both():
     ((sp.Symbol("x"), "abc", 0.0, 0.0), r"a must be a finite number \(mm\), got 'abc'"),
     ((sp.Symbol("x"), 0.0, float("nan"), 0.0), r"theta must be a finite number \(rad\)"),
     ((sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
+    ((-sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
+    ((sp.Symbol("t"), sp.zoo, 0.0, 0.0), "a of the .* transform must be a finite real expression"),
+    ((sp.Symbol("t"), 0.0, 1 + sp.zoo, 0.0), "theta of the .* transform must be a finite real expression"),
+    ((np.nan, 0.0, sp.Symbol("t"), 0.0), r"alpha must be a finite number \(rad\), got nan"),
+    ((sp.Symbol("t"), 0.0, 0.0, "1"), r"d must be a finite number \(mm\), got '1'"),
     ((sp.Symbol("x"), 0.0, 0.0, sp.nan), "d of the .* transform must be a finite real expression"),
     ((sp.Symbol("x"), sp.Matrix([1]), 0.0, 0.0), r"a must be a finite number \(mm\), got Matrix"),
     ((sp.Symbol("x"), sp.Eq(sp.Symbol("y"), 1), 0.0, 0.0), "a of the .* transform must be a finite real expression"),
