@@ -170,6 +170,8 @@ def test_symbolic_message_names_the_convention():
         mdh_transform(sp.oo, 0, sp.Symbol("t"), 0)
     with pytest.raises(ValueError, match="the standard DH parameters do not broadcast"):
         dh_transform(np.zeros(2), np.zeros(3), 0.0, 0.0)
+    with pytest.raises(ValueError, match="the modified DH parameters do not broadcast"):
+        mdh_transform(np.zeros(2), np.zeros(3), 0.0, 0.0)
 
 
 @pytest.mark.parametrize("bad, match", [
