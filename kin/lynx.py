@@ -1280,8 +1280,11 @@ class Lynxmotion:
             start = int(np.argmin(np.where(valid[0], np.sum(wrap_unchecked(S[0] - start_q) ** 2, axis=-1), np.inf)))
         # maps[i, a]: the branch at reachable sample i+1 nearest to branch a at sample i (only valid branches;
         # from an invalid a the entry is never used, as the scan only ever visits valid branches)
-        step = np.sum(wrap_unchecked(S[:-1, :, None, :] - S[1:, None, :, :]) ** 2, axis=-1)
-        step = np.where(valid[1:, None, :], np.nan_to_num(step, nan=np.inf), np.inf)
+        step = np.full((len(S) - 1, 4, 4), np.inf)
+        for a in range(4):  # the 16 pairs of branches, each over all samples: (M, 5) temporaries, not (M, 4, 4, 5)
+            for b in range(4):
+                cost = np.sum(wrap_unchecked(S[:-1, a] - S[1:, b]) ** 2, axis=-1)
+                step[:, a, b] = np.where(valid[1:, b], np.nan_to_num(cost, nan=np.inf), np.inf)
         maps = np.argmin(step, axis=2)
         offset = 1
         while offset < len(maps):  # Hillis-Steele scan: maps[i] <- maps[i] o maps[i - offset]
