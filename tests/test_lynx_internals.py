@@ -1,0 +1,118 @@
+"""The arm's machinery: the derivation rebuilt from scratch, the residual check of ik_frame, message details."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import kin.lynx as lynx
+from kin import Unreachable
+from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
+from kin.mdh import mdh_transform
+
+CACHES = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
+
+
+def closed_form(q, d1, L1, L2, L3):
+    t1, t2, t3, t4 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    radial = L1 * np.cos(t2) + L2 * np.cos(t2 + t3) + L3 * np.sin(t2 + t3 + t4)
+    height = d1 + L1 * np.sin(t2) + L2 * np.sin(t2 + t3) - L3 * np.cos(t2 + t3 + t4)
+    return np.stack([np.cos(t1) * radial, np.sin(t1) * radial, height], axis=-1)
+
+
+def test_the_derivation_rebuilt_from_scratch(rng):
+    """Clear every cached derivation and check what it builds (the caches would hide a broken rebuild)."""
+    for c in CACHES:
+        c.cache_clear()
+    try:
+        d1, L1, L2, L3 = DIMENSIONS
+        rows = lynx._symbolic_rows()
+        assert [r.n for r in rows] == [1, 2, 3, 4, 5] and [r.theta for r in rows] == list(THETA)
+        assert [r.a for r in rows] == [0, 0, L1, L2, 0] and [r.d for r in rows] == [d1, 0, 0, 0, L3]
+        assert [r.alpha for r in rows] == [0, sp.pi / 2, 0, 0, sp.pi / 2]
+        frames = lynx._symbolic_frames()
+        assert len(frames) == 5 and all(T.shape == (4, 4) for T in frames)
+        assert frames[2][2, 3] == L1 * sp.sin(THETA[1]) + d1                 # simplified with the sum of angles
+        arm = Lynxmotion(d1=90.0, L1=310.0, L2=280.0, L3=120.0)
+        Q = rng.uniform(-4, 4, (40, 5))
+        expected = closed_form(Q, *arm.dimensions)
+        np.testing.assert_allclose(arm.fk(Q)[:, :3], expected, atol=1e-9)
+        np.testing.assert_allclose([arm.fk(q.tolist())[:3] for q in Q], expected, atol=1e-9)
+        rows_num = [(0, 0, 90.0), (np.pi / 2, 0, 0), (0, 310.0, 0), (0, 280.0, 0), (np.pi / 2, 0, 120.0)]
+        for q in Q[:5]:
+            T, want = np.eye(4), []
+            for (alpha, a, d), theta in zip(rows_num, q):
+                T = T @ mdh_transform(alpha, a, theta, d)
+                want.append(T)
+            np.testing.assert_allclose(arm.transforms(q.tolist()), want, atol=1e-10)
+            np.testing.assert_allclose(arm.transforms(q[None])[0], want, atol=1e-10)
+            S = arm.ik_frame(want[-1])
+            assert len(S) == 4 and np.min(np.abs(lynx.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
+        P = arm.symbolic_position(symbolic_dimensions=True)
+        assert P.shape == (3, 1) and P[2] == L1 * sp.sin(THETA[1]) + L2 * sp.sin(THETA[1] + THETA[2]) \
+            - L3 * sp.cos(THETA[1] + THETA[2] + THETA[3]) + d1
+        assert arm.symbolic_fk(symbolic_dimensions=True).shape == (4, 4)
+    finally:
+        for c in CACHES:
+            c.cache_clear()
+
+
+@pytest.mark.parametrize("error, kept", [(1e-6, 0), (1e-14, 4)])
+def test_the_residual_check_drops_solutions_that_miss_the_frame(monkeypatch, error, kept):
+    arm = Lynxmotion()
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+    original = lynx._frame_branch
+
+    def off(ops, g, phi, psi, mu, u_end, z, shoulder, elbow):
+        ok, (t1, t2, t3, t4, t5) = original(ops, g, phi, psi, mu, u_end, z, shoulder, elbow)
+        return ok, (t1, t2 + error, t3, t4, t5)                        # a kernel that misses by `error` rad
+
+    monkeypatch.setattr(lynx, "_frame_branch", off)
+    assert len(arm.ik_frame(T)) == kept
+    S = arm.ik_frame(np.stack([T, T]))
+    assert (~np.isnan(S[..., 0])).sum() == 2 * kept
+    if kept == 0:
+        with pytest.raises(Unreachable):
+            arm.ik_frame(T, strict=True)
+
+
+def test_batch_strict_message_names_the_frame_and_the_distance():
+    arm = Lynxmotion()
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+    far = T.copy()
+    far[:3, 3] = [900.0, 0.0, 400.0]
+    far[:3, :3] = np.diag([1.0, -1.0, -1.0])               # tool axis straight down: wrist centre 150 mm above
+    wrist = np.linalg.norm(np.array([900.0, 0.0, 550.0]) - [0.0, 0.0, 100.0])
+    with pytest.raises(Unreachable, match=rf"^frame T\[1\]: its wrist centre is {wrist - 600:.6g} mm beyond the "
+                                          rf"reach L1 \+ L2 = 600 mm of the shoulder \(distance {wrist:.6g} mm\)$"):
+        arm.ik_frame(np.stack([T, far]), strict=True)
+    with pytest.raises(Unreachable, match=rf"^frame T: its wrist centre is {wrist - 600:.6g} mm beyond"):
+        arm.ik_frame(far, strict=True)
+
+
+def test_messages_carry_the_pose():
+    arm = Lynxmotion(L3=0.0)
+    pose = arm.fk([0.0, -1.2, 0.3, 0.0, 0.0])
+    with pytest.raises(Unreachable, match=r"^pose \[295.19, 0, -414.61, -0.9, 0\] is reachable but no solution"):
+        arm.ik(pose, limits=True)
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1] @ np.array([[1, 0, 0, 0], [0, 0.6, -0.8, 0],
+                                                                    [0, 0.8, 0.6, 0], [0, 0, 0, 1.0]])
+    with pytest.raises(Unreachable, match=r"^frame T: its tool axis .* no pose vector describes it$"):
+        arm.pose_of_frame(T)
+
+
+def test_numeric_table_rows_are_numbered():
+    assert [r.n for r in Lynxmotion().dh_table()] == [1, 2, 3, 4, 5]
+    assert len(Lynxmotion().dh_table()) == 5
+
+
+def test_polyline_joins_loops_with_nan_rows():
+    a = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
+    b = a + 5.0
+    s = WorkspaceSection(arcs=(), axis=(), loops=(a, b), area=0.0, volume=0.0)
+    line = s.polyline()
+    assert line.shape == (9, 2)
+    np.testing.assert_array_equal(line[:4], a)
+    assert np.isnan(line[4]).all()
+    np.testing.assert_array_equal(line[5:], b)
+    one = WorkspaceSection(arcs=(), axis=(), loops=(a,), area=0.0, volume=0.0).polyline()
+    np.testing.assert_array_equal(one, a)
