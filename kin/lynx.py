@@ -317,6 +317,14 @@ def _five(value: object) -> list[float] | None:
     return values  # type: ignore[return-value]
 
 
+def _wrapped(rows: list[list[float]]) -> Float:
+    """Rows of angles as an array, wrapped to (-pi, pi]: already there, they are left as they are (as wrap leaves
+    them, bit for bit), which spares a single call the numpy work of wrapping five numbers."""
+    if all(-math.pi < v <= math.pi for row in rows for v in row):
+        return np.array(rows, dtype=float).reshape(len(rows), 5)
+    return wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
+
+
 def _length(value: Any, name: str, *, positive: bool) -> float:
     out = finite_scalar(value, name, unit="mm")
     if out < 0 or (positive and out == 0):
@@ -1122,7 +1130,7 @@ class Lynxmotion:
                 down = self._solve_one(p, shoulder, "down")
                 if down is not None:
                     rows.append(down[0])
-        return wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
+        return _wrapped(rows)
 
     def ik(self, pose: ArrayLike, elbow: Elbow = "up", shoulder: Shoulder = "front", *,
            near: ArrayLike | None = None, limits: bool = False) -> Float:
@@ -1180,7 +1188,7 @@ class Lynxmotion:
                 solved = self._solve_one(one, shoulder_, elbow_)
                 if solved is None:
                     raise Unreachable(self._reach_message(one, shoulder_))
-                return wrap_unchecked(np.array(solved[0], dtype=float))
+                return _wrapped([solved[0]])[0]
         P = finite_array(pose, "pose", last=5, ndim=(1, 2))
         single = P.ndim == 1
         P2 = P[None] if single else P
@@ -1357,7 +1365,7 @@ class Lynxmotion:
                 ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
                 if ok:
                     rows.append(list(q))
-        S = wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
+        S = _wrapped(rows)
         if len(S):
             end = np.array([_fk_end_frame("math")(*q, *self.dimensions) for q in S.tolist()], dtype=float)
             S = S[~self._misses(end, np.broadcast_to(F.reshape(16), end.shape))]
