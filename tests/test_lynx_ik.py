@@ -325,3 +325,14 @@ def test_no_solution_within_limits_message():
 def test_bad_options(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
+
+
+def test_single_calls_wrap_minus_pi_to_pi():
+    arm = Lynxmotion()
+    pose = [400.0, 0.0, 200.0, 0.0, -np.pi]
+    assert arm.ik(pose)[4] == np.pi and arm.ik(np.array(pose)[None])[0, 4] == np.pi
+    assert np.all(arm.ik_all(pose)[:, 4] == np.pi)
+    q = arm.ik([400.0, 0.0, 200.0, 0.0, 3 * np.pi / 2])            # out of range: wrapped
+    assert q[4] == pytest.approx(-np.pi / 2)
+    inside = [400.0, 0.0, 200.0, 0.0, 0.1]
+    assert arm.ik(inside)[4] == 0.1                                   # in range: bit for bit
