@@ -1060,7 +1060,7 @@ class Lynxmotion:
         dup = np.stack([single & (b % 2 == 1) for b, (_, single) in enumerate(solved)], axis=1)
         return S, dup
 
-    def _reach_message(self, pose: ArrayLike, shoulder: str = "front") -> str:
+    def _reach_message(self, pose: ArrayLike, shoulder: str) -> str:
         """Why ``pose`` cannot be reached with the given shoulder (for Unreachable)."""
         d1, L1, L2, L3 = self.dimensions
         x, y, z, psi, _ = np.asarray(pose, dtype=float)
@@ -1315,14 +1315,16 @@ class Lynxmotion:
             raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), "
                              f"got shape {F.shape}")
         F3 = F[None] if F.ndim == 2 else F
+        if len(F3) == 0:
+            return F
         R = F3[:, :3, :3]
 
         def where(k: int) -> str:
             return "T" if F.ndim == 2 else f"T[{k}]"
 
-        orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2)) if len(F3) else np.zeros(0)
-        det = np.linalg.det(R) if len(F3) else np.zeros(0)
-        row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1) if len(F3) else np.zeros(0)
+        orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
+        det = np.linalg.det(R)
+        row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1)
         for bad, say in ((orth > RIGID_TOL, lambda k: f"its rotation is not orthonormal: R R^T differs from the "
                                                       f"identity by {orth[k]:.3g}"),
                          (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),

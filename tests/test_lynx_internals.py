@@ -116,3 +116,65 @@ def test_polyline_joins_loops_with_nan_rows():
     np.testing.assert_array_equal(line[5:], b)
     one = WorkspaceSection(arcs=(), axis=(), loops=(a,), area=0.0, volume=0.0).polyline()
     np.testing.assert_array_equal(one, a)
+
+
+@pytest.mark.parametrize("entry, what", [(3, "position"), (0, "rotation")])
+def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry, what):
+    """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
+    arm = Lynxmotion()
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+    original = lynx._fk_end_frame
+
+    def shifted(module):
+        f = original(module)
+
+        def g(*args):
+            out = list(f(*args))
+            t3 = args[2]
+            out[entry] = out[entry] + (np.where(t3 < 0, 1e-6, 0.0) if module == "numpy" else (1e-6 if t3 < 0 else 0.0))
+            return out
+        return g
+
+    monkeypatch.setattr(lynx, "_fk_end_frame", shifted)
+    sols = arm.ik_frame(T)
+    assert len(sols) == 2 and np.all(sols[:, 2] > 0), what
+    S = arm.ik_frame(np.stack([T, T, T]))
+    np.testing.assert_array_equal(np.isnan(S[..., 0]), np.broadcast_to([True, False, False, True], (3, 4)))
+
+
+def test_single_frame_messages_say_T():
+    arm = Lynxmotion()
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+    with pytest.raises(ValueError, match=r"^T is not a rigid transform: its rotation is a reflection"):
+        arm.ik_frame(T @ np.diag([1.0, 1.0, -1.0, 1.0]))
+    scaled = T.copy()
+    scaled[:3, :3] *= 1 + 0.45e-9                   # R R^T within 1e-9 of I, but det R = 1 + 1.35e-9
+    with pytest.raises(ValueError, match=r"^T is not a rigid transform: det R = 1.0000000013\d*, not 1 \(tolerance"):
+        arm.ik_frame(scaled)
+    with pytest.raises(ValueError, match=r"^T\[0\] is not a rigid transform: det R"):
+        arm.pose_of_frame(scaled[None])
+    assert arm.pose_of_frame(np.zeros((0, 4, 4))).shape == (0, 5)
+
+
+def test_reach_messages_with_numbers():
+    arm = Lynxmotion()
+    pose = [900.0, 0.0, 100.0, 0.5, 0.0]
+    for shoulder, sign in (("front", 1.0), ("back", -1.0)):
+        D = np.hypot(sign * 900.0 - 150.0 * np.sin(0.5), 0.0 + 150.0 * np.cos(0.5))
+        with pytest.raises(Unreachable, match=rf"^pose \[900, 0, 100, 0.5, 0\]: wrist centre is {D - 600:.6g} mm "
+                                              rf"beyond the reach L1 \+ L2 = 600 mm of the shoulder "
+                                              rf"\(distance {D:.6g} mm\) \({shoulder} shoulder\)$"):
+            arm.ik(pose, shoulder=shoulder)
+    short = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)                 # the forearm longer than the upper arm
+    with pytest.raises(Unreachable, match=r"wrist centre is 100 mm closer than \|L1 - L2\| = 150 mm to the shoulder "
+                                          r"\(distance 50 mm\)"):
+        short.ik([50.0, 0.0, 100.0, 0.0, 0.0])
+
+
+def test_sampling_a_half_open_range():
+    arm = Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (-np.inf, 1.0)))
+    q = arm.sample_workspace(2000, rng=4, return_q=True).q
+    assert np.isfinite(q).all() and q[:, 4].min() >= -np.pi and q[:, 4].max() <= 1.0 and q[:, 4].min() < -3.0
+    arm = Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (-1.0, np.inf)))
+    q = arm.sample_workspace(2000, rng=4, return_q=True).q
+    assert q[:, 4].min() >= -1.0 and q[:, 4].max() <= np.pi and q[:, 4].max() > 3.0
