@@ -399,9 +399,13 @@ def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float
     return ok, t2, t3, psi - t2 - t3, (num == 0.0) | (den == 0.0)
 
 
+#: The sign of sin(theta3) on each branch: "up" puts the elbow above the line from the shoulder to the wrist
+#: centre, which the back shoulder (its arm plane turned round) reaches with the opposite sign.
+_ELBOW_SIGN = {("front", "up"): -1.0, ("front", "down"): 1.0, ("back", "up"): 1.0, ("back", "down"): -1.0}
+
+
 def _elbow_sign(shoulder: str, elbow: str) -> float:
-    front = shoulder == "front"
-    return (-1.0 if front else 1.0) if elbow == "up" else (1.0 if front else -1.0)
+    return _ELBOW_SIGN[shoulder, elbow]
 
 
 _PLANE_SINE = math.sin(PLANE_TOL)
@@ -1288,7 +1292,7 @@ class Lynxmotion:
             start = int(np.argmin(np.where(valid[0], np.sum(wrap_unchecked(S[0] - start_q) ** 2, axis=-1), np.inf)))
         # maps[i, a]: the branch at reachable sample i+1 nearest to branch a at sample i (only valid branches;
         # from an invalid a the entry is never used, as the scan only ever visits valid branches)
-        step = np.full((len(S) - 1, 4, 4), np.inf)
+        step = np.empty((len(S) - 1, 4, 4))
         for a in range(4):  # the 16 pairs of branches, each over all samples: (M, 5) temporaries, not (M, 4, 4, 5)
             for b in range(4):
                 cost = np.sum(wrap_unchecked(S[:-1, a] - S[1:, b]) ** 2, axis=-1)

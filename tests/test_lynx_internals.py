@@ -178,3 +178,23 @@ def test_sampling_a_half_open_range():
     arm = Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (-1.0, np.inf)))
     q = arm.sample_workspace(2000, rng=4, return_q=True).q
     assert q[:, 4].min() >= -1.0 and q[:, 4].max() <= np.pi and q[:, 4].max() > 3.0
+
+
+def test_inputs_off_the_fast_path_give_the_same_answers():
+    arm = Lynxmotion()
+    pose = [350, 200, 300, 0, 0]                                   # ints: a list the fast path takes
+    want = arm.ik_all([350.0, 200.0, 300.0, 0.0, 0.0])
+    for form in (np.array(pose), np.array(pose, dtype=np.float32), np.array(pose, dtype=np.int64), pose):
+        np.testing.assert_allclose(arm.ik_all(form), want, atol=1e-12)
+        np.testing.assert_allclose(arm.ik(form), want[0], atol=1e-12)
+        np.testing.assert_allclose(arm.fk(arm.ik(form)), arm.fk(want[0]), atol=1e-9)
+
+
+def test_path_starts_on_the_first_branch_that_reaches_its_first_sample():
+    arm = Lynxmotion(L1=400.0, L2=250.0, L3=100.0)
+    only_back = [60.0, 0.0, arm.d1, np.pi / 2, 0.0]               # the front shoulder cannot reach it
+    everyone = [400.0, 0.0, 300.0, 0.0, 0.0]
+    assert len(arm.ik_all(only_back)) == 2 and len(arm.ik_all(everyone)) == 4
+    q = arm.ik_path([only_back, everyone])
+    np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)   # back / up: the first valid
+    assert np.isfinite(q).all()
