@@ -247,6 +247,23 @@ def durations(value: Any, m: int, *, name: str = "durations") -> NDArray[np.floa
     return T
 
 
+def flag(value: Any, name: str) -> bool:
+    """A yes/no option: ``True`` or ``False`` (a numpy bool too), nothing else.
+
+    Examples
+    --------
+    >>> flag(False, "strict")
+    False
+    >>> flag("yes", "strict")
+    Traceback (most recent call last):
+    ...
+    ValueError: strict must be True or False, got 'yes'
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{name} must be True or False, got {_short(value)}")
+
+
 def option(value: Any, name: str, options: Sequence[str]) -> str:
     """A string option: ``value`` must be one of the strings ``options`` (anything else is refused the same way).
 
