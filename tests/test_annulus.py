@@ -5,7 +5,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from kin import _annulus as A
@@ -77,11 +77,16 @@ def test_intersect_circles_is_vectorised():
 
 # ------------------------------------------------------------------------------------------ areas
 @given(d=st.floats(0.0, 5.0), r1=st.floats(0.2, 2.0), r2=st.floats(0.2, 3.0))
+@example(d=1e-10, r1=1.0, r2=1.0)          # found by CI: one disc within the coincidence tolerance
 def test_area_of_two_discs_is_the_lens(d, r1, r2):
     area = float(discs([[0.0, 0.0], [d, 0.0]], [r1, r2]))
     tangent = min(abs(d - (r1 + r2)), abs(d - abs(r1 - r2)))
-    # within the tangency tolerance the sliver it ignores is tiny
-    assert area == pytest.approx(lens_area(d, r1, r2), rel=1e-12, abs=1e-12 + 10 * tangent**1.5)
+    # within the tangency tolerance the sliver it ignores is tiny; within the coincidence
+    # tolerance two discs are one, and the crescent it ignores is about 2 r d
+    big = max(r1, r2)
+    coincident = d <= A.COINCIDENT_TOL * big and abs(r1 - r2) <= A.COINCIDENT_TOL * big
+    slack = 1e-12 + 10 * tangent**1.5 + (4 * big * (d + abs(r1 - r2)) if coincident else 0.0)
+    assert area == pytest.approx(lens_area(d, r1, r2), rel=1e-12, abs=slack)
 
 
 @pytest.mark.parametrize("d, r1, r2", [(1.0, 1.0, 1.0), (3.0, 2.0, 2.5), (0.5, 1.0, 0.7), (4.4, 2.0, 2.5),
