@@ -63,7 +63,7 @@ import numpy as np
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg.lapack import dgbtrf, dgbtrs
+from scipy.linalg import get_lapack_funcs
 
 from ._check import choice, finite_array, finite_scalar, integer
 from ._check import durations as _positive_durations
@@ -99,7 +99,7 @@ MAX_QP_UNKNOWNS = 2 * 10**5
 MAX_QP_ROWS = 2 * 10**5
 #: Every quantity a trajectory holds must stay within 10^(+-FLOAT_EXPONENT_LIMIT): with S the waypoint
 #: scale (mm) and T a duration (s), 2 |log10 S| + (2n - 1) |log10 T| may not exceed it.
-FLOAT_EXPONENT_LIMIT = 300.0
+FLOAT_EXPONENT_LIMIT = 250.0
 #: Waypoints are hit to this fraction of the waypoint scale (by construction: exactly, in practice).
 WAYPOINT_TOL = 1e-12
 #: Continuity, end conditions and degree constraints: largest violation relative to the natural scale
@@ -128,6 +128,9 @@ ALLOCATION_GTOL = 1e-6
 ALLOCATION_SPREAD = 1e3
 
 _EPS = float(np.finfo(float).eps)
+#: Internal sparse matrices (scipy's own annotations are unions of formats that pyright cannot narrow).
+_Sparse = Any
+_GBTRF, _GBTRS = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=np.float64)
 
 
 def _short(value: Any) -> str:
@@ -411,7 +414,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
     """
 
     def __init__(self, normalised: ArrayLike, normalised_end: ArrayLike, durations: ArrayLike,
-                 derivative: Derivative, report: SolveReport, segment_costs: ArrayLike | None = None) -> None:
+                 derivative: Derivative | int, report: SolveReport, segment_costs: ArrayLike | None = None) -> None:
         c = finite_array(normalised, "normalised", ndim=(3,))
         e = finite_array(normalised_end, "normalised_end", ndim=(3,))
         if c.shape != e.shape or 0 in c.shape:
@@ -516,8 +519,8 @@ class MinSnapTrajectory(PiecewisePolynomial):
         Examples
         --------
         >>> traj = min_snap([0.0, 1.0], [1.0])
-        >>> round(traj.integral_of_squared(4), 6)      # the rest-to-rest septic: 100800 / 7
-        14400.0
+        >>> round(traj.integral_of_squared(4), 6)      # the rest-to-rest septic 35 s^4 - 84 s^5 + 70 s^6 - 20 s^7
+        100800.0
         """
         nu = integer(nu, "nu", minimum=0)
         if nu > self.order:
@@ -556,7 +559,9 @@ class MinSnapTrajectory(PiecewisePolynomial):
         Examples
         --------
         >>> round(min_snap([0.0, 1.0], [1.0]).snap_cost(), 6)
-        14400.0
+        100800.0
+        >>> round(min_snap([0.0, 1.0], [1.0], derivative="jerk").snap_cost(), 6)  # the quintic: jerk free at the ends
+        43200.0
         """
         return self.cost() if self.derivative == 4 else self.integral_of_squared(4)
 
@@ -600,7 +605,7 @@ def _ends(value: ArrayLike | None, name: str, D: int, r: int) -> NDArray[np.floa
 
 
 def _inputs(waypoints: ArrayLike, durations: ArrayLike, order: int | None, start: ArrayLike | None,
-            end: ArrayLike | None, derivative: Derivative) -> _Inputs:
+            end: ArrayLike | None, derivative: Derivative, prefix: str = "") -> _Inputs:
     r = _derivative_order(derivative)
     W = _waypoints(waypoints)
     M, D = len(W) - 1, W.shape[1]
@@ -620,7 +625,7 @@ def _inputs(waypoints: ArrayLike, durations: ArrayLike, order: int | None, start
                              f"order and monomials above it lose their precision; got {n}")
     v0, v1 = _ends(start, "start", D, r), _ends(end, "end", D, r)
     inp = _Inputs(W, T, r, n, v0, v1)
-    _check_range(inp)
+    _check_range(inp, prefix)
     free = (M + 1) * (r - 1) - len(v0) - len(v1) + M * (n + 1 - 2 * r)
     if free < 0:
         raise ValueError(f"order {n} is too low for these constraints: {M} segment(s) of {n + 1} coefficients "
@@ -746,7 +751,7 @@ def _taylor(S: _Scaled, U: NDArray[np.float64], bubbles: NDArray[np.float64] | N
 def _natural(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64]) -> NDArray[np.float64]:
     """Each segment's size (nondimensional): its step and its largest Taylor coefficient, shape (M,)."""
     size = np.maximum(np.abs(c[:, 1:]).max(axis=(1, 2)), np.abs(e[:, 1:]).max(axis=(1, 2)))
-    return np.maximum(size, np.abs(S.dP).max(axis=1))
+    return np.maximum(np.maximum(size, np.abs(S.dP).max(axis=1)), 1e-300)
 
 
 def _knot_mismatch(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], orders: range,
@@ -785,7 +790,7 @@ def _residuals(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optim
 
 
 def _verified(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optimality: bool, t_start: float,
-              costs: NDArray[np.float64] | None, **report: Any) -> MinSnapTrajectory:
+              costs: NDArray[np.float64] | None, **report: Any) -> MinSnapTrajectory:  # report: SolveReport fields
     """Check an answer and build the trajectory, or refuse it."""
     inp = S.inp
     residual, opt = _residuals(S, c, e, optimality)
@@ -803,7 +808,7 @@ def _verified(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optima
     if not (np.all(np.isfinite(normalised)) and np.all(np.isfinite(normalised_end))):
         raise ValueError(f"the trajectory's coefficients overflow floating point {what}: its segments swing far "
                          f"beyond the waypoints; even out the durations")
-    fields = dict(optimality=opt, derivative=inp.r, order=n, spread=S.spread, **report)
+    fields: dict[str, Any] = dict(optimality=opt, derivative=inp.r, order=n, spread=S.spread, **report)
     if costs is not None:  # nondimensional -> (waypoint units)^2 / s^(2r - 1)
         costs = costs * (S.L ** 2 * S.Tref ** (1.0 - 2 * inp.r))
     traj = MinSnapTrajectory(normalised, normalised_end, inp.T, inp.r,
@@ -894,7 +899,7 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     """
     M, r, q = B.AL.shape
     kl = 2 * r - 2
-    lu, piv, info = dgbtrf(_band(B, kl), kl, kl, overwrite_ab=1)
+    lu, piv, info = _GBTRF(_band(B, kl), kl, kl, overwrite_ab=1)
     if info != 0:
         raise ValueError("the optimality system is singular: the waypoints and end conditions do not determine "
                          "the trajectory")
@@ -902,7 +907,7 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     absAL, absAR, absALT, absART = np.abs(B.AL), np.abs(B.AR), np.abs(ALT), np.abs(ART)
     free = ~B.fixed[:, :, None]
     x_rhs = np.where(free, 0.0, B.value)
-    z, _ = dgbtrs(lu, kl, kl, _join_blocks(x_rhs, B.b), piv)
+    z, _ = _GBTRS(lu, kl, kl, _join_blocks(x_rhs, B.b), piv)
     steps, berr = 0, np.inf
     for steps in range(MAX_REFINEMENT_STEPS + 1):  # noqa: B007 - the count is reported
         x, lam = _split(z, M, q)
@@ -920,7 +925,7 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
         berr = _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
         if berr <= 2 * _EPS or steps == MAX_REFINEMENT_STEPS:
             break
-        dz, _ = dgbtrs(lu, kl, kl, _join_blocks(res_knots, res_rows), piv)
+        dz, _ = _GBTRS(lu, kl, kl, _join_blocks(res_knots, res_rows), piv)
         z = z + dz
     x, lam = _split(z, M, q)
     return x, lam, steps, berr, kl
@@ -958,11 +963,11 @@ class _QP:
     S: _Scaled
     free: NDArray[np.intp]                 # positions of the free unknowns in the flattened (M + 1) q knots
     nb: int                                # bubbles per segment
-    hermite: tuple[sps.csr_matrix, NDArray[np.float64]]
-    start: tuple[sps.csr_matrix, NDArray[np.float64]]
-    end: tuple[sps.csr_matrix, NDArray[np.float64]]
-    cost: tuple[sps.csr_matrix, NDArray[np.float64]]
-    equality: tuple[sps.csr_matrix, NDArray[np.float64]]
+    hermite: tuple[_Sparse, NDArray[np.float64]]
+    start: tuple[_Sparse, NDArray[np.float64]]
+    end: tuple[_Sparse, NDArray[np.float64]]
+    cost: tuple[_Sparse, NDArray[np.float64]]
+    equality: tuple[_Sparse, NDArray[np.float64]]
 
     @property
     def size(self) -> int:
@@ -1004,7 +1009,7 @@ def _qp_structure(S: _Scaled) -> _QP:
     bubble_cols = sps.hstack([sps.csr_matrix((M * nb, len(free))), sps.diags(np.repeat(1.0, M * nb))], format="csr")
     inv_alpha = sps.diags(np.repeat(1.0 / S.alpha, nb)) if nb else sps.csr_matrix((0, 0))
 
-    def taylor(B: NDArray[np.float64], Bb: NDArray[np.float64]) -> tuple[sps.csr_matrix, NDArray[np.float64]]:
+    def taylor(B: NDArray[np.float64], Bb: NDArray[np.float64]) -> tuple[_Sparse, NDArray[np.float64]]:
         mat = sps.kron(eye, sps.csr_matrix(B), format="csr") @ Hm
         if nb:
             mat = mat + sps.kron(eye, sps.csr_matrix(Bb), format="csr") @ inv_alpha @ bubble_cols
@@ -1012,8 +1017,11 @@ def _qp_structure(S: _Scaled) -> _QP:
 
     start, end = taylor(tab.B0, tab.Bb0), taylor(tab.B1, tab.Bb1)
     AF = sps.kron(sps.diags(S.alpha), sps.csr_matrix(tab.F), format="csr")
-    cost = sps.vstack([AF @ Hm, bubble_cols], format="csr") if nb else sps.csr_matrix(AF @ Hm)
-    cost_const = np.concatenate([-(AF @ const), np.zeros((M * nb, D))])
+    # each segment's rows together: its r Hermite rows, then its nb bubble rows
+    order = np.concatenate([np.arange(M)[:, None] * r + np.arange(r), M * r + np.arange(M)[:, None] * nb
+                            + np.arange(nb)], axis=1).ravel()
+    cost = sps.csr_matrix(sps.vstack([AF @ Hm, bubble_cols], format="csr")[order])
+    cost_const = np.concatenate([-(AF @ const), np.zeros((M * nb, D))])[order]
     if n < 2 * r - 1:  # degree constraints: the Taylor coefficients above n vanish
         sel = (np.arange(M)[:, None] * top + np.arange(n + 1, top)[None, :]).ravel()
         E, e0 = start[0][sel], start[1][sel]
@@ -1027,7 +1035,7 @@ def _qp_structure(S: _Scaled) -> _QP:
 class _Inequalities(NamedTuple):
     """Linear inequalities ``A vec(z) <= b`` in the column-stacked unknowns (dimension-major), scaled rows."""
 
-    A: sps.csr_matrix
+    A: _Sparse
     b: NDArray[np.float64]
     names: tuple[str, ...]          # which constraint each group of rows comes from (for messages)
     scale: NDArray[np.float64]      # each row's bound magnitude, for the relative violation
@@ -1038,7 +1046,7 @@ def _samples(samples: int) -> NDArray[np.float64]:
     return (np.arange(samples) + 0.5) / samples
 
 
-def _evaluation(qp: _QP, nu: int, s: NDArray[np.float64]) -> tuple[sps.csr_matrix, NDArray[np.float64]]:
+def _evaluation(qp: _QP, nu: int, s: NDArray[np.float64]) -> tuple[_Sparse, NDArray[np.float64]]:
     """Rows giving the nondimensional nu-th derivative at normalised times s of every segment (M S rows)."""
     S = qp.S
     M = len(S.Tn)
@@ -1094,7 +1102,7 @@ def _check_feasibility(inp: _Inputs, speed: NDArray[np.float64] | None,
                              f"radius {sphere[1]:g} mm")
 
 
-def _stack_dims(mat: sps.csr_matrix, D: int) -> sps.csr_matrix:
+def _stack_dims(mat: _Sparse, D: int) -> _Sparse:
     """Rows acting on every dimension separately, on the column-stacked vec(z)."""
     return sps.kron(sps.eye(D), mat, format="csr")
 
@@ -1161,6 +1169,7 @@ def _join(a: _Inequalities, b: _Inequalities) -> _Inequalities:
 def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArray[np.float64], str]:
     """One Clarabel solve: (z (nz, D), inequality multipliers, status); infeasible or failed solves are refused."""
     import cvxpy as cp
+    from cvxpy.error import SolverError
 
     D = qp.S.inp.W.shape[1]
     z = cp.Variable((qp.size, D))
@@ -1176,7 +1185,7 @@ def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArra
         with warnings.catch_warnings():  # the status is checked below; cvxpy's warning would only repeat it
             warnings.simplefilter("ignore", UserWarning)
             problem.solve(solver=cp.CLARABEL, tol_gap_abs=tol, tol_gap_rel=tol, tol_feas=tol, max_iter=400)
-    except cp.error.SolverError as exc:
+    except SolverError as exc:
         raise ValueError(f"the QP solver failed: {exc}") from exc
     status = str(problem.status)
     if status in ("infeasible", "infeasible_inaccurate"):
@@ -1191,7 +1200,7 @@ def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArra
     return np.asarray(z.value, dtype=float), duals, status
 
 
-def _kkt_solve(qp: _QP, rows: sps.csr_matrix, rhs: NDArray[np.float64]
+def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
                ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int, float]:
     """Least squares on the cost rows subject to ``rows vec(z) = rhs``, by the augmented system (sparse LU).
 
@@ -1201,7 +1210,7 @@ def _kkt_solve(qp: _QP, rows: sps.csr_matrix, rhs: NDArray[np.float64]
     D = qp.S.inp.W.shape[1]
     G = _stack_dims(qp.cost[0], D)
     g = qp.cost[1].T.ravel()
-    C = sps.vstack([_stack_dims(qp.equality[0], D), rows], format="csr")
+    C: _Sparse = sps.vstack([_stack_dims(qp.equality[0], D), rows], format="csr")
     d = np.concatenate([qp.equality[1].T.ravel(), rhs])
     nr, nz, ne = G.shape[0], G.shape[1], C.shape[0]
     K = sps.bmat([[-sps.eye(nr), G, None], [G.T, None, C.T], [None, C, sps.csr_matrix((ne, ne))]], format="csc")
@@ -1270,6 +1279,8 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
     S = _scale(inp)
     qp = _qp_structure(S)
     s = _samples(samples)
+    if qp.size == 0:  # the conditions leave nothing free: one trajectory, feasible or not
+        return _determined(qp, bounds, sphere, s, t_start)
     ineq = _bound_rows(qp, bounds, s)
     rounds = 0
     if sphere is None:
@@ -1289,8 +1300,7 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
         zp, costs, steps, berr = polished
         U, bub = qp.unpack(zp)
         vec = zp.T.ravel()
-        c0, e0 = _taylor(S, U0, b0)
-        size = _natural(S, c0, e0)[:, None, None]
+        size = _natural(S, *_taylor(S, U, bub))[:, None, None]
         solver_error = float(np.max(np.abs(U - U0) / size))
     if ineq.A.shape[0]:
         violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, 1e-300)))
@@ -1302,6 +1312,33 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
     return _verified(S, c, e, unconstrained, t_start, costs, method="cvxpy", status=status, backward_error=berr,
                      refinement_steps=steps, bandwidth=None, polished=polished is not None,
                      solver_error=solver_error, rounds=rounds)
+
+
+def _determined(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]],
+                sphere: tuple[NDArray[np.float64], float] | None, s: NDArray[np.float64],
+                t_start: float) -> MinSnapTrajectory:
+    """The case without unknowns: the conditions fix the trajectory; check it against the inequalities."""
+    S = qp.S
+    D = S.inp.W.shape[1]
+    z = np.zeros((0, D))
+    U, b = qp.unpack(z)
+    names = []
+    for nu, bound, name in bounds:
+        values = _evaluation(qp, nu, s)[1] * S.L / S.Tref ** nu
+        if np.any(np.abs(values) > bound * (1 + INEQUALITY_TOL)):
+            names.append(name)
+    if sphere is not None:
+        origin = np.repeat(S.inp.W[:-1], len(s), axis=0)
+        p = _evaluation(qp, 0, s)[1] * S.L + origin
+        if np.any(np.linalg.norm(p - sphere[0], axis=1) < sphere[1] * (1 - INEQUALITY_TOL)):
+            names.append("keep-out sphere")
+    if names:
+        raise ValueError("the minimum-snap QP is infeasible: no trajectory meets the " + ", ".join(names)
+                         + " constraints together with the waypoints (the end conditions leave nothing free)")
+    c, e = _taylor(S, U, b)
+    costs = np.sum((qp.cost[0] @ z - qp.cost[1]).reshape(len(S.Tn), -1, D) ** 2, axis=(1, 2))
+    return _verified(S, c, e, False, t_start, costs, method="cvxpy", status="optimal", backward_error=None,
+                     refinement_steps=0, bandwidth=None, polished=False, solver_error=None, rounds=0)
 
 
 def _sequential_convex(qp: _QP, bounds: _Inequalities, sphere: tuple[NDArray[np.float64], float],
@@ -1572,13 +1609,23 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
     from scipy.optimize import minimize
 
     M = len(lengths)
-    first = total * lengths / lengths.sum() if np.all(lengths > 0) else np.full(M, total / M)
-    inp = _inputs(W, first, order, start, end, derivative)
-    if inp.n < 2 * inp.r - 1:
-        raise ValueError(f"optimal time allocation uses the fast solver: order must be >= {2 * inp.r - 1} for "
-                         f"minimum {_NAMES[inp.r]}, got {inp.n}")
-    extremes = np.array([total / M * ALLOCATION_SPREAD, total / M / ALLOCATION_SPREAD])
-    _check_range(inp._replace(T=extremes), f"total = {total:g} s allows ")
+    r = _derivative_order(derivative)
+    if order is not None and integer(order, "order") < 2 * r - 1:
+        raise ValueError(f"optimal time allocation uses the fast solver: order must be >= {2 * r - 1} for "
+                         f"minimum {_NAMES[r]}, got {order}")
+    equal = np.full(M, total / M)
+    prefix = f"total = {total:g} s allows "
+    inp = _inputs(W, equal * np.concatenate([[ALLOCATION_SPREAD], np.full(M - 1, 1 / ALLOCATION_SPREAD)]),
+                  order, start, end, derivative, prefix)._replace(T=equal)   # range checked at the extremes
+    if np.any(lengths <= 0):
+        if _cost_and_gradient(_scale(inp))[0] <= 0:
+            return equal                                                  # no motion: every allocation is optimal
+        k = int(np.argmax(lengths <= 0))
+        raise ValueError(f"segment {k} has zero length (waypoints {k} and {k + 1} coincide): the optimal allocation "
+                         f"would give it no time (the cost keeps falling as its duration shrinks); move the "
+                         f"waypoints apart or use 'equal'")
+    first = total * lengths / lengths.sum()
+    inp = inp._replace(T=first)
 
     def durations(z: NDArray[np.float64]) -> NDArray[np.float64]:
         e = np.exp(z - z.max())
@@ -1594,11 +1641,9 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
         return float(log_cost), T * (g - np.dot(T, g) / total)
 
     z0 = np.log(first / first.mean())
-    if _cost_and_gradient(_scale(inp))[0] <= 0:
-        return first                                                       # zero cost: every allocation is optimal
     bound = float(np.log(ALLOCATION_SPREAD))
     result = minimize(objective, z0, jac=True, method="L-BFGS-B", bounds=[(-bound, bound)] * M,
-                      options={"maxiter": 200, "gtol": ALLOCATION_GTOL * 1e-2, "ftol": 1e-15})
+                      options={"maxiter": 200, "gtol": ALLOCATION_GTOL * 1e-2, "ftol": 0.0})
     gradient = objective(result.x)[1]
     free = (np.abs(result.x) < bound - 1e-9)
     norm = float(np.linalg.norm(gradient[free])) if np.any(free) else 0.0

@@ -1,0 +1,276 @@
+"""Minimum snap against an exact rational reference (python-flint), for durations spread up to MAX_SPREAD.
+
+The reference is written here, independently of kin: the KKT system of Eq. 50 in the local-time
+monomial coefficients of every segment (positions at both ends, continuity of derivatives 1..r-1,
+end derivatives; cost matrix 2 Q), with the float inputs converted exactly to rationals and solved
+exactly. What is compared, each relative to the segment's own size ``S_k`` (its step, or the largest
+excursion of the exact trajectory from its start waypoint):
+
+* the trajectory at 11 times per segment (evaluated from the nearer break, as ``traj`` does);
+* derivatives 1..2r-2 at both ends of every segment (the continuous ones), relative to
+  ``S_k nu! / T_k^nu``, and the jumps of those derivatives at the waypoints;
+* the cost (relative), and the waypoints (exactly, by construction).
+"""
+
+from fractions import Fraction
+from math import factorial
+
+import flint
+import numpy as np
+import pytest
+
+import kin.minsnap as ms
+from kin.minsnap import MAX_SPREAD, min_snap
+from kin.ppoly import PiecewisePolynomial
+
+#: The accuracy promised for durations spread up to MAX_SPREAD (measured: about 1e-12).
+ACCURACY = 1e-9
+
+
+def q(x):
+    return flint.fmpq(*Fraction(float(x)).as_integer_ratio())
+
+
+def ff(j, r):
+    return factorial(j) // factorial(j - r) if j >= r else 0
+
+
+def exact(W, T, r, v0, v1):
+    """Exact minimiser: per segment a list of n + 1 coefficient columns (ascending, local time), fmpq."""
+    W, T = np.asarray(W, float), np.asarray(T, float)
+    M, D, n = len(T), W.shape[1], 2 * r - 1
+    m, N = n + 1, len(T) * (2 * r)
+    Tq = [q(t) for t in T]
+    rows = []
+
+    def deriv(k, nu, end):
+        return {k * m + j: (flint.fmpq(ff(j, nu)) * Tq[k] ** (j - nu) if end else flint.fmpq(ff(j, nu)))
+                for j in range(nu, m) if end or j == nu}
+
+    zero = [flint.fmpq(0)] * D
+    for k in range(M):
+        rows.append((deriv(k, 0, False), [q(x) for x in W[k]]))
+        rows.append((deriv(k, 0, True), [q(x) for x in W[k + 1]]))
+    for k in range(M - 1):
+        for nu in range(1, r):
+            row = deriv(k, nu, True)
+            for key, val in deriv(k + 1, nu, False).items():
+                row[key] = row.get(key, flint.fmpq(0)) - val
+            rows.append((row, zero))
+    for nu, v in enumerate(v0, start=1):
+        rows.append((deriv(0, nu, False), [q(x) for x in v]))
+    for nu, v in enumerate(v1, start=1):
+        rows.append((deriv(M - 1, nu, True), [q(x) for x in v]))
+    K = flint.fmpq_mat(N + len(rows), N + len(rows))
+    rhs = flint.fmpq_mat(N + len(rows), D)
+    for k in range(M):
+        for i in range(r, m):
+            for j in range(r, m):
+                p = i + j - 2 * r + 1
+                K[k * m + i, k * m + j] = 2 * flint.fmpq(ff(i, r) * ff(j, r), p) * Tq[k] ** p
+    for c, (row, b) in enumerate(rows):
+        for col, val in row.items():
+            K[N + c, col] = val
+            K[col, N + c] = val
+        for d in range(D):
+            rhs[N + c, d] = b[d]
+    sol = K.solve(rhs)
+    coeffs = [[[sol[k * m + j, d] for d in range(D)] for j in range(m)] for k in range(M)]
+    return coeffs, Tq
+
+
+def evaluate(C, k, tau, nu):
+    return np.array([float(sum((ff(j, nu) * C[k][j][d] * tau ** (j - nu) for j in range(nu, len(C[k]))),
+                               flint.fmpq(0))) for d in range(len(C[k][0]))])
+
+
+def cost(C, Tq, r):
+    total = flint.fmpq(0)
+    for k, ck in enumerate(C):
+        for d in range(len(ck[0])):
+            for i in range(r, len(ck)):
+                for j in range(r, len(ck)):
+                    p = i + j - 2 * r + 1
+                    total += ck[i][d] * ck[j][d] * flint.fmpq(ff(i, r) * ff(j, r), p) * Tq[k] ** p
+    return float(total)
+
+
+def errors(traj, W, T, r, v0, v1):
+    """(trajectory, derivatives, jumps, cost) relative errors against the exact minimiser."""
+    C, Tq = exact(W, T, r, v0, v1)
+    M = len(T)
+    s = np.linspace(0.0, 1.0, 11)
+    worst_p = worst_d = worst_j = 0.0
+    sizes = []
+    for k in range(M):
+        near = s <= 0.5
+        t = np.where(near, traj.breaks[k] + s * T[k], traj.breaks[k + 1] - (1 - s) * T[k])
+        tau = [q(ti) - q(traj.breaks[k]) if nr else Tq[k] + q(ti) - q(traj.breaks[k + 1]) for ti, nr in zip(t, near)]
+        ref = np.array([evaluate(C, k, x, 0) for x in tau])
+        size = max(np.abs(ref - W[k]).max(), np.abs(W[k + 1] - W[k]).max())
+        sizes.append(size)
+        worst_p = max(worst_p, np.abs(traj(t) - ref).max() / size)
+        for nu in range(1, 2 * r - 1):
+            natural = size * factorial(nu) / T[k] ** nu
+            start = factorial(nu) * traj.normalised[k, nu] / T[k] ** nu
+            end = factorial(nu) * traj.normalised_end[k, nu] / T[k] ** nu
+            worst_d = max(worst_d, np.abs(start - evaluate(C, k, flint.fmpq(0), nu)).max() / natural,
+                          np.abs(end - evaluate(C, k, Tq[k], nu)).max() / natural)
+    for nu in range(1, 2 * r - 1):
+        natural = np.maximum(np.array(sizes[:-1]) / T[:-1] ** nu, np.array(sizes[1:]) / T[1:] ** nu) * factorial(nu)
+        if M > 1:
+            worst_j = max(worst_j, float(np.max(np.abs(traj.jumps(nu)) / natural[:, None])))
+    J = cost(C, Tq, r)
+    return worst_p, worst_d, worst_j, abs(traj.cost() - J) / J
+
+
+def durations(pattern, spread, M, rng):
+    if pattern == "long-short":
+        logs = np.where(np.arange(M) % 2 == 0, np.log10(spread), 0.0)
+    elif pattern == "short-long":
+        logs = np.where(np.arange(M) % 2 == 0, 0.0, np.log10(spread))
+    else:
+        logs = rng.uniform(0.0, np.log10(spread), M)
+        logs[0], logs[-1] = 0.0, np.log10(spread)
+    return 10.0 ** logs
+
+
+CASES = [(r, spread, pattern, method) for r in (2, 3, 4, 5) for spread in (1.0, 1e2, 1e4, MAX_SPREAD)
+         for pattern in ("long-short", "short-long", "random") for method in ("fast", "cvxpy")
+         if not (spread == 1.0 and pattern != "random")]
+
+
+@pytest.mark.parametrize("r, spread, pattern, method", CASES)
+def test_agrees_with_exact_reference(r, spread, pattern, method):
+    rng = np.random.default_rng([r, int(np.log10(spread)), len(pattern), len(method)])
+    M, D = int(rng.integers(3, 7)), int(rng.integers(1, 3))
+    W = rng.normal(0.0, 100.0, (M + 1, D))
+    T = durations(pattern, spread, M, rng)
+    k0, k1 = int(rng.integers(0, r)), int(rng.integers(0, r))
+    if M + 1 + k0 + k1 <= r:  # else a global polynomial of degree < r fits: zero cost, nothing to compare
+        k0 = r - 1
+    v0, v1 = rng.normal(0.0, 30.0, (k0, D)), rng.normal(0.0, 30.0, (k1, D))
+    traj = min_snap(W, T, start=v0, end=v1, derivative=r, method=method)
+    assert np.array_equal(traj(traj.breaks), W)                      # the waypoints, exactly
+    p, d, j, c = errors(traj, W, T, r, v0, v1)
+    assert p <= ACCURACY and d <= ACCURACY and j <= ACCURACY and c <= ACCURACY, (p, d, j, c)
+    assert traj.report.method == method and traj.report.spread == pytest.approx(T.max() / T.min())
+
+
+@pytest.mark.parametrize("method", ["fast", "cvxpy"])
+def test_issue_example_hits_its_waypoints(method):
+    W = np.array([[0, 0, 0], [100, 50, 20], [200, -30, 60], [150, 80, 0]], float)
+    T = np.array([1 / 300, 1.0, 300.0])
+    traj = min_snap(W, T, method=method)
+    assert np.array_equal(traj(traj.breaks), W)                      # was off by 16.7 mm (cvxpy 26.3 mm)
+    zero = np.zeros((3, 3))
+    p, d, j, c = errors(traj, W, T, 4, zero, zero)
+    assert max(p, d, j, c) <= ACCURACY
+
+
+@pytest.mark.parametrize("method", ["fast", "cvxpy"])
+def test_spread_beyond_the_verified_range_is_refused(method):
+    W = [[0, 0, 0], [100, 50, 20], [200, -30, 60], [150, 80, 0]]
+    with pytest.raises(ValueError, match=r"spread over a ratio of 1e\+12 .* above 1e\+06, .* accuracy of 1e-9"):
+        min_snap(W, [1e-6, 1.0, 1e6], method=method)                   # was off by 6e17 mm
+    min_snap(W, [1.0, 1.0, MAX_SPREAD], method=method)                # the limit itself is accepted
+
+
+STIFF = (np.array([[0.0, 10.0], [80.0, -40.0], [120.0, 30.0], [60.0, 90.0]]), np.array([1e4, 1.0, 1e4]))
+
+
+def test_refinement_is_what_brings_the_backward_error_down(monkeypatch):
+    W, T = STIFF
+    traj = min_snap(W, T)
+    assert traj.report.backward_error <= 2.5e-16 and traj.report.refinement_steps >= 1
+    monkeypatch.setattr(ms, "MAX_REFINEMENT_STEPS", 0)
+    with pytest.raises(ValueError, match=r"solved only to a backward error of .* \(limit 1e-13\) .* ratio of 1e\+04"):
+        min_snap(W, T)
+
+
+def test_backward_error_check_catches_a_broken_solve(monkeypatch):
+    W, T = STIFF
+    real = ms._GBTRS
+
+    def sloppy(*args, **kwargs):  # every solve off by 1e-9 of its largest entry: refinement cannot converge
+        x, info = real(*args, **kwargs)
+        return x + 1e-9 * np.abs(x).max(), info
+
+    monkeypatch.setattr(ms, "_GBTRS", sloppy)
+    with pytest.raises(ValueError, match="optimality system was solved only to a backward error"):
+        min_snap(W, T)
+
+
+def test_optimality_check_refuses_a_wrong_answer(monkeypatch):
+    W, T = STIFF
+    real = ms._solve_blocks
+
+    def wrong(B):
+        x, lam, steps, berr, kl = real(B)
+        return x * (1 + 1e-6), lam, steps, berr, kl                   # reports a good backward error regardless
+
+    monkeypatch.setattr(ms, "_solve_blocks", wrong)
+    with pytest.raises(ValueError, match=r"optimality conditions \(continuity of derivatives 4\.\.6\) are violated"):
+        min_snap(W, T)
+    monkeypatch.setattr(ms, "OPTIMALITY_TOL", np.inf)               # without the check the wrong answer comes out
+    zero = np.zeros((3, 2))
+    assert errors(min_snap(W, T), W, T, 4, zero, zero)[1] > ACCURACY
+
+
+def test_constraint_check_refuses_broken_tables(monkeypatch):
+    tables = ms._tables(4, 7)
+    broken = tables._replace(B1=tables.B1 * (1 + 1e-8))
+    monkeypatch.setattr(ms, "_tables", lambda r, n: broken if (r, n) == (4, 7) else tables)
+    with pytest.raises(ValueError, match=r"continuity, end or degree conditions are violated by .* above 1e-10"):
+        min_snap(*STIFF)
+
+
+def test_waypoints_need_the_evaluation_from_the_nearer_end(monkeypatch):
+    W = np.array([[0.0], [100.0], [250.0]])
+    T = np.array([1.0, 1e6])                  # the long segment swings ~1e20 mm away: Horner from tau = 0 loses it
+    traj = min_snap(W, T)
+    assert np.array_equal(traj(traj.breaks), W)
+    assert np.abs(PiecewisePolynomial.__call__(traj, traj.breaks) - W).max() > 1.0
+    monkeypatch.setattr(ms.MinSnapTrajectory, "__call__", PiecewisePolynomial.__call__)
+    with pytest.raises(ValueError, match=r"misses a waypoint by .* of the waypoint scale, above 1e-12"):
+        min_snap(W, T)
+
+
+def test_cost_comes_from_the_solver_rows():
+    # a short segment between long ones is nearly a cubic: its snap is far below its size, and integrating
+    # the coefficients loses it, where the solver's own residual rows keep it
+    W, T = STIFF[0], np.array([1e6, 1.0, 1e6])
+    zero = np.zeros((3, 2))
+    C, Tq = exact(W, T, 4, zero, zero)
+    J = cost(C, Tq, 4)
+    traj = min_snap(W, T)
+    assert abs(traj.cost() - J) <= 1e-12 * J
+    assert abs(traj.integral_of_squared(4) - J) > 1e-3 * J
+    assert traj.snap_cost() == traj.cost() and len(traj.segment_costs) == 3
+
+
+def test_many_segments_need_the_band():
+    # a dense KKT matrix for 20 000 segments would need 150 GB; the band needs 20 MB
+    rng = np.random.default_rng(4)
+    M = 20_000
+    W = rng.normal(0.0, 100.0, (M + 1, 3))
+    T = np.exp(rng.uniform(np.log(0.1), np.log(10.0), M))
+    traj = min_snap(W, T)
+    assert traj.report.bandwidth == 6 and traj.report.backward_error <= 1e-15
+    assert np.array_equal(traj(traj.breaks), W)
+    scale = np.maximum(np.abs(traj.normalised).max(axis=(1, 2))[:-1] / T[:-1] ** 6,
+                       np.abs(traj.normalised).max(axis=(1, 2))[1:] / T[1:] ** 6)
+    assert np.max(np.abs(traj.jumps(6)).max(axis=1) / scale) <= 1e-9 * factorial(6)
+
+
+def test_polishing_is_what_makes_cvxpy_accurate(monkeypatch):
+    W, T = STIFF
+    traj = min_snap(W, T, method="cvxpy")
+    assert traj.report.polished and traj.report.solver_error is not None
+    zero = np.zeros((3, 2))
+    assert max(errors(traj, W, T, 4, zero, zero)) <= ACCURACY
+    monkeypatch.setattr(ms, "_polish", lambda *args: None)
+    with pytest.raises(ValueError, match=r"could not be polished and verified, .* \(above 1e\+02\)"):
+        min_snap(W, T, method="cvxpy")
+    mild = min_snap(W, [1.0, 2.0, 3.0], method="cvxpy")               # within MAX_UNPOLISHED_SPREAD: Clarabel's own
+    assert not mild.report.polished and mild.report.solver_error is None and mild.segment_costs is None
