@@ -138,6 +138,13 @@ def _short(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _option(value: Any, name: str, options: tuple[str, ...]) -> str:
+    """``_check.choice`` for string options, refusing arrays first (whose ``in`` test raises numpy's error)."""
+    if not isinstance(value, str):
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {_short(value)}")
+    return choice(value, name, options)
+
+
 def _derivative_order(value: Any) -> int:
     """``r`` from a name or a number, refused otherwise."""
     if isinstance(value, str) and value in DERIVATIVES:
@@ -360,7 +367,7 @@ class SolveReport:
     rounds: int
 
     def __post_init__(self) -> None:
-        choice(self.method, "method", ("fast", "cvxpy"))
+        _option(self.method, "method", ("fast", "cvxpy"))
         if not isinstance(self.status, str):
             raise ValueError(f"status must be a string, got {_short(self.status)}")
         _derivative_order(self.derivative)
@@ -1426,7 +1433,7 @@ def min_snap(waypoints: ArrayLike, durations: ArrayLike, order: int | None = Non
     5
     """
     t_start = time.perf_counter()
-    choice(method, "method", ("auto", "fast", "cvxpy"))
+    _option(method, "method", ("auto", "fast", "cvxpy"))
     inp = _inputs(waypoints, durations, order, start, end, derivative)
     samples = integer(samples_per_segment, "samples_per_segment", minimum=1)
     inequalities = max_speed is not None or max_accel is not None or keep_out is not None
@@ -1583,7 +1590,7 @@ def allocate_times(waypoints: ArrayLike, total: float, method: Allocation = "equ
     >>> allocate_times([[0.0], [1.0], [2.0]], 2.0, "optimal").round(6).tolist()      # symmetric: equal halves
     [1.0, 1.0]
     """
-    choice(method, "method", ("equal", "distance", "optimal"))
+    _option(method, "method", ("equal", "distance", "optimal"))
     W = _waypoints(waypoints)
     total = finite_scalar(total, "total", unit="s")
     if total <= 0:
