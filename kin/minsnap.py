@@ -124,7 +124,7 @@ ACTIVE_DUAL = 1e-6
 SCP_ROUNDS = 3
 #: Optimal time allocation: gradient norm of log(cost) over log(durations) at which it has converged.
 ALLOCATION_GTOL = 1e-6
-#: Optimal time allocation keeps every duration within this factor of the mean (log-space bounds).
+#: Optimal time allocation keeps every duration within this factor of the others' geometric mean.
 ALLOCATION_SPREAD = 1e3
 
 _EPS = float(np.finfo(float).eps)
@@ -910,25 +910,25 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     if info != 0:
         raise ValueError("the optimality system is singular: the waypoints and end conditions do not determine "
                          "the trajectory")
-    ALT, ART = np.ascontiguousarray(np.swapaxes(B.AL, 1, 2)), np.ascontiguousarray(np.swapaxes(B.AR, 1, 2))
-    absAL, absAR, absALT, absART = np.abs(B.AL), np.abs(B.AR), np.abs(ALT), np.abs(ART)
+    A = np.concatenate([B.AL, B.AR], axis=2)                           # (M, r, 2q): both knots of a segment
+    AT = np.ascontiguousarray(np.swapaxes(A, 1, 2))
+    absA, absAT = np.abs(A), np.abs(AT)
     free = ~B.fixed[:, :, None]
     x_rhs = np.where(free, 0.0, B.value)
     z, _ = _GBTRS(lu, kl, kl, _join_blocks(x_rhs, B.b), piv)
     steps, berr = 0, np.inf
     for steps in range(MAX_REFINEMENT_STEPS + 1):  # noqa: B007 - the count is reported
         x, lam = _split(z, M, q)
-        ax, alam = np.abs(x), np.abs(lam)
-        res_rows = B.b - (B.AL @ x[:-1] + B.AR @ x[1:] - lam)
-        scale_rows = absAL @ ax[:-1] + absAR @ ax[1:] + alam + np.abs(B.b)
-        knots = np.zeros_like(x)
-        knots[:-1] += ALT @ lam
-        knots[1:] += ART @ lam
-        scale_knots = np.zeros_like(x)
-        scale_knots[:-1] += absALT @ alam
-        scale_knots[1:] += absART @ alam
+        pair = np.concatenate([x[:-1], x[1:]], axis=1)                  # (M, 2q, D)
+        res_rows = B.b - (A @ pair - lam)
+        scale_rows = absA @ np.abs(pair) + np.abs(lam) + np.abs(B.b)
+        into, scale_into = AT @ lam, absAT @ np.abs(lam)                 # (M, 2q, D), to the two knots
+        knots = np.concatenate([into[:, :q], np.zeros_like(x[-1:])])
+        knots[1:] += into[:, q:]
+        scale_knots = np.concatenate([scale_into[:, :q], np.zeros_like(x[-1:])])
+        scale_knots[1:] += scale_into[:, q:]
         res_knots = np.where(free, -knots, B.value - x)
-        scale_knots = np.where(free, scale_knots, ax + np.abs(B.value))
+        scale_knots = np.where(free, scale_knots, np.abs(x) + np.abs(B.value))
         berr = _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
         if berr <= 2 * _EPS or steps == MAX_REFINEMENT_STEPS:
             break
@@ -1647,14 +1647,19 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
         log_cost = np.log(J) + 2 * np.log(S.L) + (1 - 2 * inp.r) * np.log(S.Tref)
         return float(log_cost), T * (g - np.dot(T, g) / total)
 
-    z0 = np.log(first / first.mean())
     bound = float(np.log(ALLOCATION_SPREAD))
-    result = minimize(objective, z0, jac=True, method="L-BFGS-B", bounds=[(-bound, bound)] * M,
-                      options={"maxiter": 200, "gtol": ALLOCATION_GTOL * 1e-2, "ftol": 0.0})
-    gradient = objective(result.x)[1]
-    free = (np.abs(result.x) < bound - 1e-9)
-    norm = float(np.linalg.norm(gradient[free])) if np.any(free) else 0.0
+
+    def bounded(u: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+        # z = bound tanh(u / bound): every duration within ALLOCATION_SPREAD of the others' geometric mean
+        z = bound * np.tanh(u / bound)
+        f, g = objective(z)
+        return f, g * (1.0 - (z / bound) ** 2)
+
+    z0 = np.log(first / first.mean())
+    result = minimize(bounded, bound * np.arctanh(np.clip(z0 / bound, -0.999, 0.999)), jac=True, method="BFGS",
+                      options={"maxiter": 200, "gtol": ALLOCATION_GTOL * 1e-2})
+    norm = float(np.linalg.norm(bounded(result.x)[1]))
     if not norm <= ALLOCATION_GTOL:
         raise ValueError(f"the optimal time allocation did not converge: the gradient of log(cost) is {norm:.1e} "
                          f"after {result.nit} iterations (limit {ALLOCATION_GTOL:.0e}); use 'distance'")
-    return durations(result.x)
+    return durations(bound * np.tanh(result.x / bound))
