@@ -1027,7 +1027,8 @@ def _qp_structure(S: _Scaled) -> _QP:
     # each segment's rows together: its r Hermite rows, then its nb bubble rows
     order = np.concatenate([np.arange(M)[:, None] * r + np.arange(r), M * r + np.arange(M)[:, None] * nb
                             + np.arange(nb)], axis=1).ravel()
-    cost = sps.csr_matrix(sps.vstack([AF @ Hm, bubble_cols], format="csr")[order])
+    stacked: _Sparse = sps.vstack([AF @ Hm, bubble_cols], format="csr")
+    cost = sps.csr_matrix(stacked[order])
     cost_const = np.concatenate([-(AF @ const), np.zeros((M * nb, D))])[order]
     if n < 2 * r - 1:  # degree constraints: the Taylor coefficients above n vanish
         sel = (np.arange(M)[:, None] * top + np.arange(n + 1, top)[None, :]).ravel()

@@ -15,8 +15,7 @@ import sympy as sp
 from scipy.interpolate import CubicSpline, make_interp_spline
 
 import kin.minsnap as ms
-from kin.minsnap import (DERIVATIVES, MinSnapTrajectory, SolveReport, allocate_times, min_snap, qp_matrices,
-                         snap_matrix)
+from kin.minsnap import DERIVATIVES, MinSnapTrajectory, SolveReport, allocate_times, min_snap, qp_matrices, snap_matrix
 from kin.report import TABLE2, TABLE7
 
 W4 = np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 1.0], [4.0, 4.0]])

@@ -5,9 +5,20 @@ import pytest
 import sympy as sp
 
 from kin.minsnap import min_snap, qp_matrices, snap_matrix
-from kin.report import (APPENDIX_H_A, APPENDIX_H_CALL, APPENDIX_H_D, APPENDIX_H_H, EQ48_DESCRIBED_AS, EQ48_LABELS,
-                        TABLE7, eq49_snap_matrix_as_printed, snap_cost_as_printed, snap_integral_as_printed,
-                        snap_squared_as_printed, table6_a_eq)
+from kin.report import (
+    APPENDIX_H_A,
+    APPENDIX_H_CALL,
+    APPENDIX_H_D,
+    APPENDIX_H_H,
+    EQ48_DESCRIBED_AS,
+    EQ48_LABELS,
+    TABLE7,
+    eq49_snap_matrix_as_printed,
+    snap_cost_as_printed,
+    snap_integral_as_printed,
+    snap_squared_as_printed,
+    table6_a_eq,
+)
 
 T, t, p4, p5 = sp.symbols("T t p4 p5", positive=True)
 
@@ -66,7 +77,8 @@ def test_the_printed_cost_and_q():
 
 def test_the_first_line_of_j_lacks_its_square():
     for q4, q5, dur in [(1.0, 0.0, 1.0), (1.0, -1.0, 1.0), (-2.0, 0.5, 3.0), (0.5, 0.5, 2.0)]:
-        f = lambda s, q4=q4, q5=q5: abs(120 * q5 * s + 24 * q4)
+        def f(s, q4=q4, q5=q5):
+            return abs(120 * q5 * s + 24 * q4)
         grid = np.linspace(0.0, dur, 200_001)
         assert snap_integral_as_printed(q4, q5, dur) == pytest.approx(np.trapezoid(f(grid), grid), rel=1e-8)
         squared = float(sp.integrate((120 * q5 * t + 24 * q4) ** 2, (t, 0, dur)))
