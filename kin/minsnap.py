@@ -448,6 +448,21 @@ class MinSnapTrajectory(PiecewisePolynomial):
                                  f"got shape {costs.shape}")
             self.segment_costs = costs
 
+    @property
+    def continuity(self) -> int:
+        """The highest derivative continuous everywhere, as :attr:`kin.trajectory.Trajectory.continuity` states it.
+
+        ``2r - 2`` where the optimality conditions were checked (no inequalities, order >= 2r - 1),
+        else ``r - 1``, the continuity imposed.
+
+        Examples
+        --------
+        >>> min_snap([0.0, 1.0, 3.0], [1.0, 2.0]).continuity
+        6
+        """
+        r = self.derivative
+        return 2 * r - 2 if self.report.optimality is not None else r - 1
+
     def _times(self, t: ArrayLike) -> NDArray[np.float64]:
         times = np.atleast_1d(finite_array(t, "t", ndim=(0, 1)))
         lo, hi = self.breaks[0], self.breaks[-1]

@@ -639,3 +639,8 @@ def test_falling_factorial_comes_from_ppoly():
     assert ms.falling_factorial is ppoly.falling_factorial
     assert "jumps" not in vars(ms.MinSnapTrajectory) or ms.MinSnapTrajectory.jumps.__doc__.startswith("Jump")
     assert factorial(7) == ms._ff(7, 7)
+
+
+def test_continuity_class():
+    assert min_snap(W4, T4).continuity == 6 and min_snap(W4, T4, derivative="jerk").continuity == 4
+    assert min_snap(W4, T4, max_speed=10.0).continuity == 3 and min_snap(W4, T4, order=5).continuity == 3
