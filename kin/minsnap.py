@@ -72,7 +72,7 @@ from .ppoly import TIME_SLACK, PiecewisePolynomial, falling_factorial
 if TYPE_CHECKING:  # pragma: no cover
     import sympy
 
-__all__ = ["DERIVATIVES", "MinSnapTrajectory", "QPMatrices", "SolveReport", "allocate_times", "min_snap",
+__all__ = ["ACCURACY", "DERIVATIVES", "MinSnapTrajectory", "QPMatrices", "SolveReport", "allocate_times", "min_snap",
            "qp_matrices", "snap_matrix"]
 
 Method = Literal["auto", "fast", "cvxpy"]
@@ -91,6 +91,8 @@ MAX_SPREAD = 1e6
 #: Largest duration ratio for which an answer of the QP solver that cannot be polished is returned
 #: (Clarabel alone: ~5e-9 relative at a ratio of 100, 5e-2 at 1000).
 MAX_UNPOLISHED_SPREAD = 1e2
+#: The relative accuracy promised up to MAX_SPREAD (trajectory, derivatives, cost; tested against exact rationals).
+ACCURACY = 1e-9
 #: Largest number of segments: the fast solver's band needs about 8 (2r - 1) (6r - 5) bytes per segment.
 MAX_SEGMENTS = 10**6
 #: Largest number of unknowns (segments x unknowns per segment x dimensions) given to the QP solver.
@@ -109,11 +111,16 @@ CONSTRAINT_TOL = 1e-10
 OPTIMALITY_TOL = 1e-9
 #: Largest componentwise backward error of the refined linear system that is accepted.
 BACKWARD_ERROR_TOL = 1e-13
-#: Iterative refinement stops after this many steps (it usually needs two or three).
+#: Iterative refinement stops after this many steps (it usually needs one or two) ...
 MAX_REFINEMENT_STEPS = 6
-#: Clarabel's tolerances (gap and feasibility) without and with inequality constraints.
+#: ... or once the componentwise backward error is at this level (two units of rounding).
+REFINEMENT_TARGET = 2 * float(np.finfo(float).eps)
+#: Clarabel's tolerances (gap and feasibility) without and with inequality constraints, and its iteration limit.
 QP_TOL = 1e-10
 QP_TOL_INEQUALITY = 1e-8
+QP_MAX_ITER = 400
+#: Rounding slack of the feasibility pre-checks (an average speed equal to the bound is feasible).
+FEASIBILITY_SLACK = 1e-12
 #: An inequality is satisfied if its violation is at most this, relative to its bound.
 INEQUALITY_TOL = 1e-7
 #: An inequality is taken as active for polishing when its slack is below this (relative) ...
@@ -122,12 +129,21 @@ ACTIVE_SLACK = 1e-6
 ACTIVE_DUAL = 1e-6
 #: Linearisation rounds of the keep-out sphere (sequential convex programming).
 SCP_ROUNDS = 3
-#: Optimal time allocation: gradient norm of log(cost) over log(durations) at which it has converged.
+#: A sample this close (relative to the radius) to the line through the centre along its path is pushed over the
+#: top of the sphere rather than sideways; a path this close to vertical is pushed along x.
+KEEP_OUT_ON_AXIS = 1e-6
+KEEP_OUT_VERTICAL = 1e-9
+#: Optimal time allocation: gradient norm of log(cost) over log(durations) at which it has converged, the
+#: optimiser's own (tighter) target, and its iteration limit.
 ALLOCATION_GTOL = 1e-6
+ALLOCATION_TARGET = 1e-8
+ALLOCATION_MAX_ITER = 200
 #: Optimal time allocation keeps every duration within this factor of the others' geometric mean.
 ALLOCATION_SPREAD = 1e3
 
 _EPS = float(np.finfo(float).eps)
+#: Floor of denominators that may be zero (a motionless segment, an empty row): far below any real scale.
+_TINY = 1e-300
 #: Internal sparse matrices (scipy's own annotations are unions of formats that pyright cannot narrow).
 _Sparse = Any
 _GBTRF, _GBTRS = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=np.float64)
@@ -688,7 +704,7 @@ def _spread(T: NDArray[np.float64], limit: float, method: str) -> float:
     if spread > limit:
         raise ValueError(f"durations spread over a ratio of {spread:.3g} between the longest and the shortest "
                          f"segment, above {limit:.0e}, the ratio up to which the {method} solver is verified to a "
-                         f"relative accuracy of 1e-9 (about 1e-12 measured); the answer cannot be guaranteed "
+                         f"relative accuracy of {ACCURACY:.0e} (about 1e-12 measured); the answer cannot be guaranteed "
                          f"beyond it: even out the durations or split the motion")
     return spread
 
@@ -773,7 +789,7 @@ def _taylor(S: _Scaled, U: NDArray[np.float64], bubbles: NDArray[np.float64] | N
 def _natural(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64]) -> NDArray[np.float64]:
     """Each segment's size (nondimensional): its step and its largest Taylor coefficient, shape (M,)."""
     size = np.maximum(np.abs(c[:, 1:]).max(axis=(1, 2)), np.abs(e[:, 1:]).max(axis=(1, 2)))
-    return np.maximum(np.maximum(size, np.abs(S.dP).max(axis=1)), 1e-300)
+    return np.maximum(np.maximum(size, np.abs(S.dP).max(axis=1)), _TINY)
 
 
 def _knot_mismatch(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], orders: range,
@@ -835,7 +851,7 @@ def _verified(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optima
         costs = costs * (S.L ** 2 * S.Tref ** (1.0 - 2 * inp.r))
     traj = MinSnapTrajectory(normalised, normalised_end, inp.T, inp.r,
                              SolveReport(residual=residual, solve_time=0.0, **fields), costs)
-    scale = max(float(np.abs(inp.W).max()), 1e-300)
+    scale = max(float(np.abs(inp.W).max()), _TINY)
     miss = float(np.max(np.abs(traj(traj.breaks) - inp.W))) / scale
     if not miss <= WAYPOINT_TOL:
         raise ValueError(f"min_snap refused its own answer: it misses a waypoint by {miss:.1e} of the waypoint "
@@ -909,7 +925,7 @@ def _backward_error(parts: list[tuple[NDArray[np.float64], NDArray[np.float64]]]
     The denominators are floored at rounding level of the largest one, so that a row whose every
     term is negligible beside the rest of the system does not count.
     """
-    floor = _EPS * max(float(scale.max()) for _, scale in parts) + 1e-300
+    floor = _EPS * max(float(scale.max()) for _, scale in parts) + _TINY
     return max(float(np.max(np.abs(res) / (scale + floor))) for res, scale in parts)
 
 
@@ -945,7 +961,7 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
         res_knots = np.where(free, -knots, B.value - x)
         scale_knots = np.where(free, scale_knots, np.abs(x) + np.abs(B.value))
         berr = _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
-        if berr <= 2 * _EPS or steps == MAX_REFINEMENT_STEPS:
+        if berr <= REFINEMENT_TARGET or steps == MAX_REFINEMENT_STEPS:
             break
         dz, _ = _GBTRS(lu, kl, kl, _join_blocks(res_knots, res_rows), piv)
         z = z + dz
@@ -960,7 +976,7 @@ def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], i
     if not berr <= BACKWARD_ERROR_TOL:
         raise ValueError(f"the minimum-{_NAMES[S.inp.r]} optimality system was solved only to a backward error of "
                          f"{berr:.1e} (limit {BACKWARD_ERROR_TOL:.0e}) for durations spread over a ratio of "
-                         f"{S.spread:.3g}: the answer would not reach the promised accuracy of 1e-9")
+                         f"{S.spread:.3g}: the answer would not reach the promised accuracy of {ACCURACY:.0e}")
     return x, np.sum(lam ** 2, axis=(1, 2)), steps, berr, kl
 
 
@@ -1048,7 +1064,7 @@ def _qp_structure(S: _Scaled) -> _QP:
     if n < 2 * r - 1:  # degree constraints: the Taylor coefficients above n vanish
         sel = (np.arange(M)[:, None] * top + np.arange(n + 1, top)[None, :]).ravel()
         E, e0 = start[0][sel], start[1][sel]
-        big = np.maximum(abs(E).max(axis=1).toarray().ravel(), 1e-300)
+        big = np.maximum(abs(E).max(axis=1).toarray().ravel(), _TINY)
         equality = (sps.csr_matrix(sps.diags(1.0 / big) @ E), -e0 / big[:, None])
     else:
         equality = (sps.csr_matrix((0, nz)), np.zeros((0, D)))
@@ -1113,7 +1129,7 @@ def _check_feasibility(inp: _Inputs, speed: NDArray[np.float64] | None,
     """Refuse, with the reason, problems that are infeasible whatever the solver."""
     if speed is not None:
         need = np.abs(np.diff(inp.W, axis=0)) / inp.T[:, None]
-        if np.any(need > speed * (1 + 1e-12)):
+        if np.any(need > speed * (1 + FEASIBILITY_SLACK)):
             k, dim = np.argwhere(need > speed)[0]
             raise ValueError(f"max_speed is infeasible: segment {k} needs an average speed of {need[k, dim]:.4g} "
                              f"along axis {dim}, above the bound {speed[dim]:.4g}")
@@ -1139,7 +1155,7 @@ def _bound_rows(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]], s: 
     for nu, b, name in bounds:
         E, e0 = _evaluation(qp, nu, s)
         bn = b * S.Tref ** nu / S.L                                      # the bound in nondimensional units
-        big = np.maximum(abs(E).max(axis=1).toarray().ravel(), 1e-300)
+        big = np.maximum(abs(E).max(axis=1).toarray().ravel(), _TINY)
         Es = sps.diags(1.0 / big) @ E
         for sign in (1.0, -1.0):
             mats.append(_stack_dims(sign * Es, D))
@@ -1164,7 +1180,7 @@ def _keep_out_rows(qp: _QP, sphere: tuple[NDArray[np.float64], float], s: NDArra
     bound = (np.sum(normal * (sphere[0] - origin), axis=1) + sphere[1]) / S.L
     A = sps.hstack([sps.diags(-normal[:, d]) @ E0 for d in range(D)], format="csr")
     b = -bound + np.sum(normal * e0, axis=1)
-    big = np.maximum(abs(A).max(axis=1).toarray().ravel(), 1e-300)
+    big = np.maximum(abs(A).max(axis=1).toarray().ravel(), _TINY)
     del M
     return _Inequalities(sps.csr_matrix(sps.diags(1.0 / big) @ A), b / big, ("keep-out sphere",),
                          np.full(len(b), sphere[1] / S.L) / big)
@@ -1175,11 +1191,11 @@ def _keep_out_normals(offset: NDArray[np.float64], velocity: NDArray[np.float64]
     """Unit normals of the tangent half-spaces for samples at ``offset`` from a sphere's centre, shape (K, D)."""
     D = offset.shape[1]
     length = np.linalg.norm(offset, axis=1, keepdims=True)
-    tangent = velocity / np.maximum(np.linalg.norm(velocity, axis=1, keepdims=True), 1e-300)
+    tangent = velocity / np.maximum(np.linalg.norm(velocity, axis=1, keepdims=True), _TINY)
     side = offset - np.sum(offset * tangent, axis=1, keepdims=True) * tangent
     up = np.eye(D)[-1] - tangent * tangent[:, -1:]                     # "over the top": +z made perpendicular
-    up = np.where(np.linalg.norm(up, axis=1, keepdims=True) > 1e-9, up, np.eye(D)[0])
-    side = np.where(np.linalg.norm(side, axis=1, keepdims=True) > 1e-6 * radius, side, up)
+    up = np.where(np.linalg.norm(up, axis=1, keepdims=True) > KEEP_OUT_VERTICAL, up, np.eye(D)[0])
+    side = np.where(np.linalg.norm(side, axis=1, keepdims=True) > KEEP_OUT_ON_AXIS * radius, side, up)
     n = np.where(length >= radius, offset, side)                       # outside: radial; inside: sideways
     return n / np.linalg.norm(n, axis=1, keepdims=True)
 
@@ -1207,7 +1223,7 @@ def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArra
     try:
         with warnings.catch_warnings():  # the status is checked below; cvxpy's warning would only repeat it
             warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=cp.CLARABEL, tol_gap_abs=tol, tol_gap_rel=tol, tol_feas=tol, max_iter=400)
+            problem.solve(solver=cp.CLARABEL, tol_gap_abs=tol, tol_gap_rel=tol, tol_feas=tol, max_iter=QP_MAX_ITER)
     except SolverError as exc:
         raise ValueError(f"the QP solver failed: {exc}") from exc
     status = str(problem.status)
@@ -1249,7 +1265,7 @@ def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
     for steps in range(MAX_REFINEMENT_STEPS + 1):  # noqa: B007 - the count is reported
         res = b - K @ y
         berr = _backward_error([(res, absK @ np.abs(y) + np.abs(b))])
-        if berr <= 2 * _EPS or steps == MAX_REFINEMENT_STEPS:
+        if berr <= REFINEMENT_TARGET or steps == MAX_REFINEMENT_STEPS:
             break
         y = y + lu.solve(res)
     if not np.all(np.isfinite(y)) or not berr <= BACKWARD_ERROR_TOL:
@@ -1266,8 +1282,8 @@ def _polish(qp: _QP, ineq: _Inequalities, z: NDArray[np.float64], duals: NDArray
     D = qp.S.inp.W.shape[1]
     vec = z.T.ravel()
     if ineq.A.shape[0]:
-        slack = (ineq.b - ineq.A @ vec) / np.maximum(ineq.scale, 1e-300)
-        active = (slack <= ACTIVE_SLACK) | (duals > ACTIVE_DUAL * max(float(duals.max()), 1e-300))
+        slack = (ineq.b - ineq.A @ vec) / np.maximum(ineq.scale, _TINY)
+        active = (slack <= ACTIVE_SLACK) | (duals > ACTIVE_DUAL * max(float(duals.max()), _TINY))
     else:
         active = np.zeros(0, dtype=bool)
     try:
@@ -1277,8 +1293,8 @@ def _polish(qp: _QP, ineq: _Inequalities, z: NDArray[np.float64], duals: NDArray
             raise
         return None
     if ineq.A.shape[0]:
-        violation = (ineq.A @ v - ineq.b) / np.maximum(ineq.scale, 1e-300)
-        if np.any(violation > INEQUALITY_TOL) or np.any(mult < -ACTIVE_DUAL * max(float(np.abs(mult).max()), 1e-300)):
+        violation = (ineq.A @ v - ineq.b) / np.maximum(ineq.scale, _TINY)
+        if np.any(violation > INEQUALITY_TOL) or np.any(mult < -ACTIVE_DUAL * max(float(np.abs(mult).max()), _TINY)):
             return None
     return v.reshape(D, -1).T, costs, steps, berr
 
@@ -1326,7 +1342,7 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
         size = _natural(S, *_taylor(S, U, bub))[:, None, None]
         solver_error = float(np.max(np.abs(U - U0) / size))
     if ineq.A.shape[0]:
-        violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, 1e-300)))
+        violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, _TINY)))
         if violation > INEQUALITY_TOL:
             raise ValueError(f"min_snap refused the QP's answer: it violates the {', '.join(sorted(set(ineq.names)))} "
                              f"constraints by {violation:.1e} of their bound, above {INEQUALITY_TOL:.0e}")
@@ -1673,7 +1689,7 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
 
     z0 = np.log(first / first.mean())
     result = minimize(bounded, bound * np.arctanh(np.clip(z0 / bound, -0.999, 0.999)), jac=True, method="BFGS",
-                      options={"maxiter": 200, "gtol": ALLOCATION_GTOL * 1e-2})
+                      options={"maxiter": ALLOCATION_MAX_ITER, "gtol": ALLOCATION_TARGET})
     norm = float(np.linalg.norm(bounded(result.x)[1]))
     if not norm <= ALLOCATION_GTOL:
         raise ValueError(f"the optimal time allocation did not converge: the gradient of log(cost) is {norm:.1e} "
