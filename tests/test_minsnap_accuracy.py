@@ -171,7 +171,7 @@ def test_issue_example_hits_its_waypoints(method):
 @pytest.mark.parametrize("method", ["fast", "cvxpy"])
 def test_spread_beyond_the_verified_range_is_refused(method):
     W = [[0, 0, 0], [100, 50, 20], [200, -30, 60], [150, 80, 0]]
-    with pytest.raises(ValueError, match=r"spread over a ratio of 1e\+12 .* above 1e\+06, .* accuracy of 1e-9"):
+    with pytest.raises(ValueError, match=r"spread over a ratio of 1e\+12 .* above 1e\+06, .* accuracy of 1e-09"):
         min_snap(W, [1e-6, 1.0, 1e6], method=method)                   # was off by 6e17 mm
     min_snap(W, [1.0, 1.0, MAX_SPREAD], method=method)                # the limit itself is accepted
 
