@@ -15,17 +15,21 @@ normalised time ``s = tau / T_k`` and ``F`` a fixed ``r x 2r`` factor of the cos
 
 Two solvers share these reduced unknowns:
 
-* ``method="fast"`` (order ``2r - 1``, no inequality constraints). The optimum solves the
-  least-squares problem :math:`\min \sum_k |\alpha_k (F u_k)|^2`. Its normal equations are
-  block-tridiagonal and SPD, but forming them adds the heavy weights of short segments to the light
-  ones of long segments, and loses the long segments entirely once durations differ ~100-fold (a
-  short segment is then nearly of degree ``< r``, a direction its rounded cost matrix cannot see).
+* ``method="fast"`` (no inequality constraints; order ``2r - 1``, or higher with zero
+  coefficients, which is the same optimum). The optimum solves the least-squares problem
+  :math:`\min \sum_k |\alpha_k (F u_k)|^2`, :math:`\alpha_k = T_k^{(1-2r)/2}`. Its normal equations
+  are block-tridiagonal and SPD, but forming them adds the heavy weights of short segments to the
+  light ones of long segments: errors reach 1e-9 when durations differ 100-fold and 1e-2 at
+  10^4-fold (a short segment is then nearly of degree ``< r``, a direction its rounded cost matrix
+  cannot see).
   So the solver keeps the weighted rows apart, in the augmented (KKT) form
   ``[-I, G; G^T, 0] [lambda; x] = [b; 0]``, ordered knot by knot into a band of half-width
   ``2r - 2``, scaled analytically (each segment's rows by ``T_k^((1-2r)/2)``, each knot's unknowns
   by its shorter neighbour's time scale), factored once by banded LU (LAPACK ``gbtrf``) and refined
   by a few steps of iterative refinement until the componentwise backward error is at rounding
-  level. Time and memory are linear in ``M``; there is no Python loop over segments.
+  level. Time and memory are linear in ``M``; there is no Python loop over segments. The rows
+  ``lambda_k`` are each segment's cost factor, so the cost itself comes out accurate even where it
+  is far below the segments' size.
 * ``method="cvxpy"`` hands the same reduced problem to cvxpy and the Clarabel interior-point solver,
   with speed and acceleration bounds at sample times and a spherical keep-out zone (sequential
   convex programming) as linear inequalities in the same unknowns, so that waypoints are still hit
