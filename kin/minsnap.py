@@ -117,8 +117,8 @@ OPTIMALITY_TOL = 1e-9
 BACKWARD_ERROR_TOL = 1e-13
 #: Iterative refinement stops after this many steps (it usually needs one or two) ...
 MAX_REFINEMENT_STEPS = 6
-#: ... or once the componentwise backward error is at this level (two units of rounding).
-REFINEMENT_TARGET = 2 * float(np.finfo(float).eps)
+#: ... or once the componentwise backward error is at this level (a few units of rounding).
+REFINEMENT_TARGET = 8 * float(np.finfo(float).eps)
 #: Clarabel's tolerances (gap and feasibility) without and with inequality constraints, and its iteration limit.
 QP_TOL = 1e-10
 QP_TOL_INEQUALITY = 1e-8
@@ -459,6 +459,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
         super().__init__(c / T[:, None, None] ** j[None, :, None], T)
         self.normalised = c
         self.normalised_end = e
+        self._ends = np.stack([c, e])                                    # one gather per evaluation
         self.report = report
         self.segment_costs = None
         if segment_costs is not None:
@@ -519,7 +520,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
         at_end = tau > 0.5 * T
         # measured from the nearer break, so that both breaks map to s = 0 or s - 1 = 0 exactly
         before_end = np.clip(times - self.breaks[k + 1], -T, 0.0)
-        C = np.where(at_end[:, None, None], self.normalised_end[k], self.normalised[k])[:, nu:]
+        C = self._ends[at_end.astype(np.intp), k, nu:]
         C = C * falling_factorial(np.arange(nu, self.order + 1), nu)[None, :, None]
         x = (np.where(at_end, before_end, tau) / T)[:, None]
         out = C[:, -1]
