@@ -1501,6 +1501,13 @@ class QPMatrices(NamedTuple):
         Positions at both ends of each segment, continuity of derivatives ``1..r-1`` at the interior
         waypoints, the given start and end derivatives (in that order).
     d_eq : ndarray, shape (rows, D)
+        Waypoints (mm), zeros for the continuity rows, the given end derivatives.
+
+    Examples
+    --------
+    >>> qp = qp_matrices([[0.0], [1.0], [3.0]], [1.0, 2.0])
+    >>> qp.Q.shape, qp.A_eq.shape, qp.d_eq.shape       # 2 x 8 coefficients; 4 + 3 + 6 conditions
+    ((16, 16), (13, 16), (13, 1))
     """
 
     Q: sps.csr_matrix

@@ -644,3 +644,32 @@ def test_falling_factorial_comes_from_ppoly():
 def test_continuity_class():
     assert min_snap(W4, T4).continuity == 6 and min_snap(W4, T4, derivative="jerk").continuity == 4
     assert min_snap(W4, T4, max_speed=10.0).continuity == 3 and min_snap(W4, T4, order=5).continuity == 3
+
+
+def test_a_determined_trajectory_is_checked_in_physical_units():
+    # one segment at rest at both ends: nothing is free, the septic d (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7)
+    d, T, samples = 10.0, 2.0, 200
+    s = (np.arange(samples) + 0.5) / samples
+    peak = np.abs(420 * s**2 - 1680 * s**3 + 2100 * s**4 - 840 * s**5).max() * d / T**2    # at the samples
+    W = [[0.0, 0.0], [d, 0.0]]
+    ok = min_snap(W, [T], max_accel=peak * (1 + 1e-6), max_speed=100.0, samples_per_segment=samples)
+    assert ok.report.optimality is None and ok.report.backward_error is None and ok.report.refinement_steps == 0
+    assert ok.report.status == "optimal" and ok.report.method == "cvxpy"
+    assert ok.cost() == pytest.approx(ok.integral_of_squared(4), rel=1e-12)
+    with pytest.raises(ValueError, match=r"no trajectory meets the max_accel constraints together with the "
+                                         r"waypoints \(the end conditions leave nothing free\)"):
+        min_snap(W, [T], max_accel=peak * (1 - 1e-6), samples_per_segment=samples)
+    with pytest.raises(ValueError, match="no trajectory meets the max_speed, max_accel constraints"):
+        min_snap(W, [T], max_accel=1.0, max_speed=6.0, samples_per_segment=samples)   # average 5, peak 10.9
+    assert min_snap(W, [T], keep_out=([15.0, 0.0], 2.0)).report.rounds == 0   # beyond the path's end: clear
+
+
+def test_long_values_are_shortened_in_messages():
+    with pytest.raises(ValueError) as info:
+        min_snap([0.0, 1.0], [1.0], method="x" * 100)
+    assert str(info.value).endswith("got " + repr("x" * 100)[:57] + "...")
+    with pytest.raises(ValueError) as info:
+        min_snap([0.0, 1.0], [1.0], method="x" * 58)
+    assert str(info.value).endswith("got " + repr("x" * 58))                      # 60 characters: kept whole
+    with pytest.raises(ValueError, match=r"got 'abc'$"):
+        min_snap([0.0, 1.0], [1.0], derivative="abc")
