@@ -1555,20 +1555,20 @@ def qp_matrices(waypoints: ArrayLike, durations: ArrayLike, order: int | None = 
         return falling_factorial(i, nu)[None, :] * np.where(i >= nu, tau[:, None] ** np.maximum(i - nu, 0), 0.0)
 
     seg = np.arange(M)
-    parts: list[tuple[NDArray[Any], NDArray[Any], NDArray[np.float64], NDArray[np.float64]]] = []
-    parts.append((seg, seg, at(0, np.zeros(M)), W[:-1]))
-    parts.append((seg, seg, at(0, T), W[1:]))
+    # (first segment of each row, its coefficients, right-hand side); a continuity row spans two segments
+    parts: list[tuple[NDArray[Any], NDArray[np.float64], NDArray[np.float64]]] = []
+    parts.append((seg, at(0, np.zeros(M)), W[:-1]))
+    parts.append((seg, at(0, T), W[1:]))
     for nu in range(1, r):
-        if M > 1:
-            left, right = at(nu, T[:-1]), -at(nu, np.zeros(M - 1))
-            parts.append((np.arange(M - 1), np.arange(M - 1), np.hstack([left, right]), np.zeros((M - 1, D))))
+        left, right = at(nu, T[:-1]), -at(nu, np.zeros(M - 1))
+        parts.append((seg[:-1], np.hstack([left, right]), np.zeros((M - 1, D))))
     for v, k, tau in ((inp.v0, 0, 0.0), (inp.v1, M - 1, float(T[-1]))):
         for nu, row in enumerate(v, start=1):
-            parts.append((np.array([k]), np.array([k]), at(nu, np.array([tau])), row[None, :]))
+            parts.append((np.array([k]), at(nu, np.array([tau])), row[None, :]))
     rows, cols, vals, rhs, offset = [], [], [], [], 0
-    for block, _, coeff, value in parts:  # the few kinds of rows, each vectorised over segments
+    for block, coeff, value in parts:  # the few kinds of rows, each vectorised over segments
         width = coeff.shape[1]
-        rr = offset + np.arange(len(block))[:, None] + np.zeros((1, width), dtype=int)
+        rr = np.repeat(offset + np.arange(len(block)), width)
         cc = block[:, None] * m + np.arange(width)[None, :]
         rows.append(rr.ravel())
         cols.append(cc.ravel())

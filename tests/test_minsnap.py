@@ -7,6 +7,7 @@ reference for spread durations is in ``test_minsnap_accuracy.py``.
 """
 
 import dataclasses
+import re
 from math import factorial
 
 import numpy as np
@@ -673,3 +674,86 @@ def test_long_values_are_shortened_in_messages():
     assert str(info.value).endswith("got " + repr("x" * 58))                      # 60 characters: kept whole
     with pytest.raises(ValueError, match=r"got 'abc'$"):
         min_snap([0.0, 1.0], [1.0], derivative="abc")
+
+
+@pytest.mark.parametrize("r, n", [(2, 3), (3, 5), (4, 7), (4, 10), (5, 9), (3, 7)])
+def test_hermite_tables_against_sympy(r, n):
+    # built afresh (not from the cache) and checked against sympy's own Hermite interpolation and integrals
+    tab = ms._tables.__wrapped__(r, n)
+    s = sp.Symbol("s")
+    top = max(n, 2 * r - 1) + 1
+    coeffs = sp.symbols(f"c0:{2 * r}")
+    poly = sum(c * s**j for j, c in enumerate(coeffs))
+    data = [sp.diff(poly, s, i).subs(s, 0) for i in range(r)] + [sp.diff(poly, s, i).subs(s, 1) for i in range(r)]
+    V = sp.Matrix([[sp.expand(d).coeff(c) for c in coeffs] for d in data])
+    B0 = V.inv()                                                       # Hermite data -> monomials
+    np.testing.assert_allclose(tab.B0[:2 * r], np.array(B0, dtype=float), rtol=0, atol=1e-12)
+    assert not np.any(tab.B0[2 * r:])
+    shift = sp.Matrix(top, top, lambda j, i: sp.binomial(i, j))        # Taylor about 0 -> Taylor about 1
+    B0top = B0.col_join(sp.zeros(top - 2 * r, 2 * r))
+    B1 = np.array(shift * B0top, dtype=float)
+    np.testing.assert_allclose(tab.B1, B1, rtol=0, atol=1e-9 * np.abs(B1).max())
+    gram = sp.Matrix(top, top, lambda i, j: sp.Rational(ms._ff(i, r) * ms._ff(j, r), i + j - 2 * r + 1)
+                     if i >= r and j >= r else 0)                       # int_0^1 of s^i s^j differentiated r times
+    H = np.array(B0top.T * gram * B0top, dtype=float)
+    np.testing.assert_allclose(tab.H, H, rtol=1e-14, atol=1e-12)
+    np.testing.assert_allclose(tab.F.T @ tab.F, H, rtol=1e-12, atol=1e-10 * np.abs(H).max())
+    assert tab.F.shape == (r, 2 * r) and tab.Bb0.shape == tab.Bb1.shape == (top, top - 2 * r)
+    G = np.array(gram, dtype=float)
+    np.testing.assert_allclose(tab.Bb0.T @ G @ tab.Bb0, np.eye(top - 2 * r), atol=1e-7)
+    np.testing.assert_allclose(tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max(1.0, *np.abs(tab.Bb1).ravel()))
+
+
+def test_exact_helpers():
+    from fractions import Fraction as Fr
+    A = [[Fr(2), Fr(1)], [Fr(1), Fr(3)]]
+    assert ms._inverse(A) == [[Fr(3, 5), Fr(-1, 5)], [Fr(-1, 5), Fr(2, 5)]]
+    assert ms._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]            # needs the pivot swap
+    L, d = ms._ldl([[Fr(4), Fr(2)], [Fr(2), Fr(3)]])
+    assert L == [[1, 0], [Fr(1, 2), 1]] and d == [4, 2]
+    assert ms._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4            # int_0^1 2 * 2 ds
+    assert ms._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6   # int 6s * 2 ds
+    assert ms._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]                   # s^2 = 1 + 2(s-1) + (s-1)^2
+    assert ms._floats([[Fr(1, 4), Fr(3)]]).tolist() == [[0.25, 3.0]] and ms._floats([[]]).shape == (1, 0)
+    assert [ms._ff(j, 3) for j in range(6)] == [0, 0, 0, 6, 24, 60]
+
+
+def test_allocation_order_and_range_boundaries():
+    W = TABLE2[:, :3]
+    np.testing.assert_allclose(allocate_times(W, 8.0, "optimal", order=7), allocate_times(W, 8.0, "optimal"))
+    np.testing.assert_allclose(allocate_times(W, 8.0, "optimal", order=9), allocate_times(W, 8.0, "optimal"))
+    with pytest.raises(ValueError, match="order must be >= 7 for minimum snap, got 6"):
+        allocate_times(W, 8.0, "optimal", order=6)
+    np.testing.assert_allclose(allocate_times(W, 8.0, "optimal", order=5, derivative="jerk"),
+                               allocate_times(W, 8.0, "optimal", derivative=3))
+    with pytest.raises(ValueError, match=r"order must be <= 15 \(kin.minsnap.MAX_ORDER\)"):
+        allocate_times(W, 8.0, "optimal", order=16)
+    with pytest.raises(ValueError, match="order must be an integer"):
+        allocate_times(W, 8.0, "optimal", order=7.0)
+    # the allocation scales with the total (the cost is homogeneous in time), up to the range where every
+    # allowed allocation still fits in floating point
+    base = allocate_times(W, 8.0, "optimal")
+    np.testing.assert_allclose(allocate_times(W, 8e12, "optimal"), base * 1e12, rtol=1e-5)
+    np.testing.assert_allclose(allocate_times(W, 8e-12, "optimal"), base * 1e-12, rtol=1e-5)
+    for total in (4e16, 4e-16):
+        with pytest.raises(ValueError, match=re.escape(f"total = {total:g} s allows durations from") + ".* outside the "
+                                             r"floating-point range"):
+            allocate_times(W, total, "optimal")
+    start = [[50.0, 0.0, 0.0]]                                         # a given start velocity moves the optimum
+    moved = allocate_times(W, 8.0, "optimal", start=start)
+    assert np.abs(moved - base).max() > 1e-3 and moved.sum() == pytest.approx(8.0)
+    J = min_snap(W, moved, start=start).cost()
+    for i, j in ((0, 1), (1, 0), (2, 3)):
+        shifted = moved.copy()
+        shifted[i] += 1e-3
+        shifted[j] -= 1e-3
+        assert min_snap(W, shifted, start=start).cost() > J
+
+
+def test_snap_matrix_small_orders_and_messages():
+    assert not np.any(snap_matrix(2, 1e200))                             # no entry reaches the snap: zeros
+    assert snap_matrix(4, 1e40)[4, 4] == pytest.approx(576e40)          # T^1 only
+    with pytest.raises(ValueError, match=r"T must be a finite number \(s\), got nan"):
+        snap_matrix(5, np.nan)
+    with pytest.raises(ValueError, match=r"T must be a positive number or a sympy expression, got Matrix\("):
+        snap_matrix(5, sp.Matrix([1]))
