@@ -701,7 +701,7 @@ def test_hermite_tables_against_sympy(r, n):
     assert tab.F.shape == (r, 2 * r) and tab.Bb0.shape == tab.Bb1.shape == (top, top - 2 * r)
     G = np.array(gram, dtype=float)
     np.testing.assert_allclose(tab.Bb0.T @ G @ tab.Bb0, np.eye(top - 2 * r), atol=1e-7)
-    np.testing.assert_allclose(tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max(1.0, *np.abs(tab.Bb1).ravel()))
+    np.testing.assert_allclose(tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max([1.0, *np.abs(tab.Bb1).ravel()]))
 
 
 def test_exact_helpers():
