@@ -757,3 +757,115 @@ def test_snap_matrix_small_orders_and_messages():
         snap_matrix(5, np.nan)
     with pytest.raises(ValueError, match=r"T must be a positive number or a sympy expression, got Matrix\("):
         snap_matrix(5, sp.Matrix([1]))
+
+
+def test_singular_kkt_is_reported(monkeypatch):
+    def singular(*args, **kwargs):
+        raise RuntimeError("Factor is exactly singular")
+
+    monkeypatch.setattr(ms.spla, "splu", singular)
+    with pytest.raises(ValueError, match=r"the constraints do not determine the trajectory \(the KKT system is "
+                                         r"singular\): the order is too low for them, or active bounds conflict"):
+        min_snap(W4, T4, method="cvxpy")
+
+
+def test_kkt_backward_error_is_checked(monkeypatch):
+    monkeypatch.setattr(ms, "BACKWARD_ERROR_TOL", 1e-30)
+    with pytest.raises(ValueError, match=r"the KKT system of the QP was solved only to a backward error of .* "
+                                         r"\(limit 1e-30\) for durations spread over a ratio of 2"):
+        min_snap(W4, T4, method="cvxpy")
+
+
+@pytest.mark.parametrize("status, match", [
+    ("infeasible_inaccurate", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
+    ("infeasible", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
+    ("user_limit", r"did not report an optimal solution \(status: user_limit\)"),
+])
+def test_solver_statuses(monkeypatch, status, match):
+    import cvxpy as cp
+
+    def answers(self, *args, **kwargs):  # a value, but the status the test asks for
+        for v in self.variables():
+            v.value = np.zeros(v.shape)
+        self._status = status
+
+    monkeypatch.setattr(cp.Problem, "solve", answers)
+    with pytest.raises(ValueError, match=match):
+        min_snap(TABLE2[:, :3], [2.0, 2.0, 2.0, 2.0], order=5)
+
+
+def test_polishing_with_degree_constraints_and_an_active_bound():
+    W = TABLE2[:, :3]
+    T = np.array([2.0, 1.0, 2.5, 2.5])
+    t = np.linspace(0, 8, 2001)
+    peak = np.abs(min_snap(W, T, order=6)(t, 1)).max()
+    bounded = min_snap(W, T, order=6, max_speed=0.9 * peak, samples_per_segment=30)
+    assert bounded.report.polished and bounded.order == 6
+    s = (np.arange(30) + 0.5) / 30
+    samples = np.concatenate([b + s * d for b, d in zip(bounded.breaks[:-1], T)])
+    assert np.abs(bounded(samples, 1)).max() <= 0.9 * peak * (1 + 1e-7)
+    assert np.abs(bounded(samples, 1)).max() >= 0.9 * peak * (1 - 1e-7)             # active: on the bound
+
+
+def test_bounds_with_unequal_durations_are_in_physical_units():
+    W = np.array([[0.0, 0.0], [100.0, 10.0], [100.0, 100.0]])
+    T = np.array([3.0, 4.0])                                             # the shortest is not 1 s
+    t = np.linspace(0, 7, 1401)
+    free = min_snap(W, T)
+    peak_v, peak_a = np.abs(free(t, 1)).max(), np.abs(free(t, 2)).max()
+    bounded = min_snap(W, T, max_speed=0.95 * peak_v, max_accel=0.97 * peak_a, samples_per_segment=40)
+    s = (np.arange(40) + 0.5) / 40
+    samples = np.concatenate([s * 3.0, 3.0 + s * 4.0])
+    assert np.abs(bounded(samples, 1)).max() <= 0.95 * peak_v * (1 + 1e-7)
+    assert np.abs(bounded(samples, 2)).max() <= 0.97 * peak_a * (1 + 1e-7)
+    assert max(np.abs(bounded(samples, 1)).max() / (0.95 * peak_v),
+               np.abs(bounded(samples, 2)).max() / (0.97 * peak_a)) > 1 - 1e-6   # and some bound is active
+    with pytest.raises(ValueError, match="max_speed must be positive, got"):
+        min_snap(W, T, max_speed=0.0)
+
+
+def test_keep_out_rows_are_the_tangent_half_spaces():
+    # (A vec(z) - b) / scale of each row is 1 - n . (p - c) / R at its sample, n the normal of _keep_out_normals
+    W = np.array([[0.0, 0.0, 0.0], [60.0, 20.0, 0.0], [200.0, 0.0, 10.0]])
+    T = np.array([1.0, 3.0])
+    centre, R = np.array([100.0, 15.0, 5.0]), 30.0
+    S = ms._scale(ms._inputs(W, T, None, None, None, 4))
+    qp = ms._qp_structure(S)
+    s = ms._samples(7)
+    vec = ms._kkt_solve(qp, ms.sps.csr_matrix((0, qp.size * 3)), np.zeros(0))[0]
+    z = vec.reshape(3, -1).T
+    rows = ms._keep_out_rows(qp, (centre, R), s, z)
+    traj = min_snap(W, T)
+    times = np.concatenate([b + s * d for b, d in zip(traj.breaks[:-1], T)])
+    p, v = traj(times), traj(times, 1)
+    n = ms._keep_out_normals(p - centre, v, R)
+    np.testing.assert_allclose((rows.A @ vec - rows.b) / rows.scale, 1 - np.sum(n * (p - centre), axis=1) / R,
+                               atol=1e-9)
+    assert rows.names == ("keep-out sphere",) and rows.A.shape == (len(times), qp.size * 3)
+
+
+def test_keep_out_normals_in_every_case():
+    offsets = np.array([[20.0, 0.0, 0.0],       # outside: radial
+                        [10.0, 0.0, 0.0],       # on the surface: radial
+                        [2.0, 3.0, 0.0],        # inside, off the path: sideways, perpendicular to the path
+                        [1e-6, 0.0, 0.0],       # inside, on the path's line: over the top
+                        [0.0, 0.0, 0.0],        # at the centre, path along +z: along x
+                        [1.0, 0.0, 1.0]])       # inside, path tilted up: over the top, perpendicular to it
+    velocity = np.array([[0, 3.0, 0], [0, 3.0, 0], [3.0, 0, 0], [1e-3, 0, 0], [0, 0, 2.0], [3.0, 0, 3.0]])
+    n = ms._keep_out_normals(offsets, velocity, 10.0)
+    up = np.array([-1.0, 0.0, 1.0]) / np.sqrt(2)
+    np.testing.assert_allclose(n, [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 0], up], atol=1e-12)
+    off_axis = np.array([[0.0, 5e-5, 0.0]])                              # 5e-5 from the line through the centre
+    np.testing.assert_allclose(ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]],
+                               atol=1e-12)                              # below 1e-6 R = 1e-4: on the axis
+    np.testing.assert_allclose(ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]],
+                               atol=1e-12)                              # above 1e-6 R = 1e-5: sideways
+
+
+def test_more_messages():
+    with pytest.raises(ValueError, match=r"keep_out radius must be a finite number \(mm\)"):
+        min_snap(W4, T4, keep_out=([0.0, 0.0], np.nan))
+    traj = min_snap(W4, T4)
+    with pytest.raises(ValueError, match="nu must be >= 0"):
+        traj.jumps(-1)
+    assert traj.jumps(9).shape == (2, 2) and traj.jumps(7).shape == (2, 2)
