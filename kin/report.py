@@ -69,8 +69,8 @@ TABLE5 = {"SA": 170.0, "L": 130.0, "R": 290.0, "r": 130.0}
 #: Table 7: the 1-D minimum-snap example, ``(position, velocity, acceleration)`` at t = 0 and t = T = 1 s.
 TABLE7 = {"start": (0.0, 1.0, 0.0), "end": (1.0, 0.0, 0.0), "T": 1.0}
 
-#: Table 6 / Appendix H: the constraint rows as printed, ``A_eq a = d_eq`` with ``a = [p5, p4, p3, p2, p1, p0]``
-#: (highest power first) and rows ``x(0), x(T), v(0), v(T), a(0), a(T)``; Appendix H's ``A`` is this at T = 1.
+# Table 6 / Appendix H: the constraint rows as printed, ``A_eq a = d_eq`` with ``a = [p5, p4, p3, p2, p1, p0]``
+# (highest power first) and rows ``x(0), x(T), v(0), v(T), a(0), a(T)``; Appendix H's ``A`` is this at T = 1.
 def table6_a_eq(T):
     r"""Table 6's :math:`\mathbf{A}_{eq}` as printed, for a number or a sympy symbol ``T`` (s).
 
