@@ -140,7 +140,7 @@ KEEP_OUT_VERTICAL = 1e-9
 #: Optimal time allocation: gradient norm of log(cost) over log(durations) at which it has converged, the
 #: optimiser's own (tighter) target, and its iteration limit.
 ALLOCATION_GTOL = 1e-6
-ALLOCATION_TARGET = 1e-8
+ALLOCATION_TARGET = 1e-7
 ALLOCATION_MAX_ITER = 200
 #: Optimal time allocation keeps every duration within this factor of the others' geometric mean.
 ALLOCATION_SPREAD = 1e3
