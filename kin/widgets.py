@@ -1,132 +1,530 @@
-"""Slider panels for the notebooks: one line to build, redrawn in place.
+"""Slider panels for the notebooks: one line to build, redrawn in place, and they never raise.
 
-A panel owns a matplotlib figure, a dict of ``sliders`` (ipywidgets) and a
-``message`` area. Moving a slider calls :meth:`Panel.redraw`, which moves the
-existing artists (``set_data``) and asks the canvas to ``draw_idle``: no new
-figure, no new PNG cell, no flicker. In JupyterLab the canvas is an ipympl
-widget; without a front end (nbval, nbconvert) the same code runs on an Agg
-canvas, so a notebook can set ``panel.sliders[name].value`` and assert on the
-drawn data. Angles are in degrees on the slider labels only; everything
-passed to :mod:`kin` is in radians and millimetres.
+A panel owns a matplotlib figure, a dict of ``sliders`` (:class:`Slider`), a
+``message`` area and a reset button. Moving a slider calls the panel's
+update, which moves the existing artists and repaints only them over a cached
+picture of the axes (:class:`kin.plotting.Blitter`); in JupyterLab the canvas
+is an ipympl widget, which sends the changed pixels to the browser. Without
+a front end (nbval, nbconvert, tests) the same code runs and nothing is
+painted until a picture is asked for, so a notebook can set
+``panel.sliders[name].value`` and assert on the drawn data. Angles are in
+degrees on the slider labels only; everything passed to :mod:`kin` is in
+radians and millimetres.
+
+Three rules keep the browser and the kernel in step:
+
+* A value set from code is final. ipywidgets' ``FloatSlider`` view moves its
+  noUiSlider handle to every value the kernel sends, reads the handle back
+  (rounded to the step, and through a percentage of the range:
+  ``20.0`` comes back as ``20.000000000000114`` on [-600, 600]) and, as the
+  two differ, sends the read-back value to the kernel as if the student had
+  moved it. While the kernel is busy (Run All) ipywidgets holds that message
+  and delivers it when the kernel goes idle, after the later sets of the
+  same cell: the kernel ends on the stale value. A :class:`Slider` therefore
+  keeps its value in the kernel and shows it on an integer track (an
+  ``IntSlider`` of step indices, whose read-back is exact) beside a box to
+  type into, so a set from code is never echoed back.
+* A move from the browser gets a fast frame (the moving artists only, the
+  expensive checks skipped) and, once the slider rests for
+  :attr:`Panel.settle_delay`, the full update. ipywidgets sends the next
+  value only when the kernel has finished with the last one, so a drag never
+  queues stale values.
+* A callback never raises: a bad value (NaN, an unreachable target, two
+  waypoints on top of each other) is explained in the message area.
 """
 
+from __future__ import annotations
+
+import asyncio
 import base64
 import html
-import io
+import math
 import time
+import warnings
+import weakref
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any, ClassVar
 
 import ipywidgets as W
 import numpy as np
+import traitlets
+from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from .errors import Unreachable
-from .plotting import ArmDrawing, Planar3RRRDrawing, arm_axes, sphere_wireframe
-from .trajectory import joint_path
+from .lynx import Lynxmotion
+from .minsnap import MinSnapTrajectory, allocate_times, min_snap
+from .obstacles import avoid_sphere
+from .parallel import MODES, Planar3RRR
+from .plotting import (
+    BOX_3D,
+    LEGEND_PT,
+    ArmDrawing,
+    Blitter,
+    MinSnapDrawing,
+    Planar3RRRDrawing,
+    WristReach,
+    arm_axes,
+    figure_png,
+    legend_of_visible,
+    line3d,
+    sphere_wireframe,
+)
+from .trajectory import Trajectory, joint_path
 
-__all__ = ["Panel", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel", "MinSnapPanel"]
+__all__ = ["Panel", "Slider", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel",
+           "MinSnapPanel", "live_panels", "STATIC_HINT"]
+
+STATIC_HINT = "run this cell (or Run All) to use the sliders"
+
+# Sizes for a 1440 x 900 laptop screen: JupyterLab's output area is about 1000 px wide with the file
+# browser open; the controls take 455 px (label, a track of >= 250 px, a box to type into), the figure the rest.
+LABEL_WIDTH = "7.5em"
+TRACK_WIDTH = "270px"
+BOX_WIDTH = "5.5em"
+CONTROLS_WIDTH = "455px"
+FONT_PX = 12
+LEGEND_3D = {"loc": "upper left", "bbox_to_anchor": (0.05, 0.99)}  # inside the figure: the 3D axes overhang it
+
+# Shown only where ipywidgets marks a view disconnected: a panel restored from the widget state saved with
+# the notebook, or after the kernel died. ipywidgets' broken-chain icon on every control is hidden.
+_OFFLINE_HTML = (
+    "<style>.kin-offline{display:none}"
+    ".jupyter-widgets-disconnected .kin-offline{display:block;color:#7a4d00;background:#fff4d6;"
+    "border:1px solid #f0c36d;padding:3px 8px;font-size:13px;white-space:normal}"
+    ".kin-panel .jupyter-widgets-disconnected::before,.kin-panel.jupyter-widgets-disconnected::before"
+    "{display:none}</style>"
+    f"<div class='kin-offline'>A saved picture of the panel: {STATIC_HINT}.</div>")
+
+_PANELS: weakref.WeakValueDictionary[str, Panel] = weakref.WeakValueDictionary()
+_COUNTER = iter(range(1, 1 << 62))
 
 
-def _canvas(fig):
+def live_panels() -> dict[str, Panel]:
+    """Every panel of this kernel that still exists, by its id (the ``kin-id-...`` CSS class of its root widget).
+
+    The browser tests use it to find the panel behind a view on the page.
+    """
+    return dict(_PANELS)
+
+
+def _canvas(fig: Figure) -> Any:
     """An ipympl canvas widget for ``fig`` if ipympl is available, else an Agg canvas."""
     try:
         from ipympl.backend_nbagg import Canvas, FigureManager
     except ImportError:  # pragma: no cover - ipympl is pinned in environment.txt
         return FigureCanvasAgg(fig)
     canvas = Canvas(fig)
-    FigureManager(canvas, 0)  # gives draw_idle somewhere to send its refresh
+    FigureManager(canvas, 0)  # gives the canvas a manager to send its pictures through
     canvas.header_visible = False
     canvas.footer_visible = False
     canvas.resizable = False
     canvas.toolbar_visible = False
+    canvas.capture_scroll = False  # the page scrolls over the figure as anywhere else
     return canvas
 
 
-def _slider(description, value, lo, hi, step, unit):
-    return W.FloatSlider(value=value, min=lo, max=hi, step=step, description=f"{description} [{unit}]",
-                         continuous_update=True, readout_format=".1f",
-                         style={"description_width": "6em"}, layout=W.Layout(width="22em"))
+def _running_loop() -> asyncio.AbstractEventLoop | None:
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
+
+
+def _digits(step: float) -> int:
+    """Decimals that represent every multiple of ``step`` (plus two for floating-point slack)."""
+    return max(0, -math.floor(math.log10(step))) + 2
+
+
+class Slider(W.HBox):
+    """A labelled slider for one number in physical units: a track to drag, a box to type into.
+
+    The value lives in the kernel (``value``, ``min``, ``max``, ``step``, as
+    ipywidgets' ``FloatSlider`` has them); the track is an ``IntSlider`` over
+    the step indices and the box a ``BoundedFloatText``. A value set from code
+    is kept exactly (``22.918`` stays ``22.918``, the track shows the nearest
+    step) and never sent back by the browser; out-of-range values are clamped
+    and NaN is kept, for the panel to explain.
+
+    Parameters
+    ----------
+    label, unit : str
+        Shown as ``"label [unit]"``.
+    value, lo, hi, step : float
+        Initial value, range and step of the track, in ``unit``.
+
+    Attributes
+    ----------
+    user : bool
+        True while a change that came from the browser (track or box) is being handled.
+    track : ipywidgets.IntSlider
+    box : ipywidgets.BoundedFloatText
+
+    Examples
+    --------
+    >>> s = Slider("x", 20.0, -600.0, 600.0, 5.0, "mm")
+    >>> s.value = 22.918
+    >>> s.value, s.track.value              # exact in the kernel; the track shows the nearest step
+    (22.918, 125)
+    >>> s.track.value = 130                 # what a drag in the browser does
+    >>> s.value
+    50.0
+    >>> s.value = 1e9                       # clamped, as a FloatSlider is
+    >>> s.value
+    600.0
+    """
+
+    value = traitlets.CFloat(0.0)
+    min = traitlets.CFloat(0.0)
+    max = traitlets.CFloat(1.0)
+    step = traitlets.CFloat(1.0)
+
+    def __init__(self, label: str, value: float, lo: float, hi: float, step: float, unit: str) -> None:
+        if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo and step > 0 and math.isfinite(step)):
+            raise ValueError(f"a slider needs a finite range lo < hi and a step > 0, got [{lo}, {hi}] step {step}")
+        self.label, self.unit = label, unit
+        self.user = False
+        self._syncing = True
+        self._digits = _digits(step)
+        self.track = W.IntSlider(value=0, min=0, max=self._steps(lo, hi, step), step=1, readout=False,
+                                 continuous_update=True, layout=W.Layout(width=TRACK_WIDTH))
+        self.box = W.BoundedFloatText(value=lo, min=lo, max=hi, step=step, layout=W.Layout(width=BOX_WIDTH))
+        self.name = W.Label(f"{label} [{unit}]", layout=W.Layout(width=LABEL_WIDTH))
+        super().__init__(children=[self.name, self.track, self.box], layout=W.Layout(align_items="center"))
+        self.add_class("kin-slider")
+        self.set_trait("step", step)
+        self.set_trait("min", lo)
+        self.set_trait("max", hi)
+        self._syncing = False
+        self.value = value
+        self._show(self.value)
+        self.track.observe(self._from_track, names="value")
+        self.box.observe(self._from_box, names="value")
+
+    @staticmethod
+    def _steps(lo: float, hi: float, step: float) -> int:
+        return max(1, round((hi - lo) / step))
+
+    def _index(self, value: float) -> int:
+        return int(min(max(round((value - self.min) / self.step), 0), self.track.max))
+
+    @traitlets.validate("value")
+    def _clamp(self, proposal: Any) -> float:
+        v = float(proposal["value"])
+        return v if math.isnan(v) else min(max(v, self.min), self.max)
+
+    @traitlets.observe("value")
+    def _on_value(self, change: Any) -> None:
+        if not self._syncing:
+            self._show(change["new"])
+
+    @traitlets.observe("min", "max", "step")
+    def _on_limits(self, change: Any) -> None:
+        if self._syncing:
+            return
+        self._syncing = True
+        try:
+            self._digits = _digits(self.step)
+            with self.box.hold_trait_notifications():
+                self.box.max, self.box.min, self.box.step = self.max, self.min, self.step
+            self.track.max = self._steps(self.min, self.max, self.step)
+        finally:
+            self._syncing = False
+        clamped = self._clamp({"value": self.value})
+        if clamped != self.value:
+            self.value = clamped
+        else:
+            self._show(self.value)
+
+    def _show(self, value: float) -> None:
+        """Put ``value`` on the track and in the box (NaN leaves both where they are: JSON has no NaN)."""
+        if not math.isfinite(value):
+            return
+        self._syncing = True
+        try:
+            self.track.value = self._index(value)
+            self.box.value = round(value, self._digits)
+        finally:
+            self._syncing = False
+
+    def _from_track(self, change: Any) -> None:
+        if not self._syncing:
+            self._set_from_browser(round(self.min + change["new"] * self.step, self._digits))
+
+    def _from_box(self, change: Any) -> None:
+        if not self._syncing:
+            self._set_from_browser(float(change["new"]))
+
+    def _set_from_browser(self, value: float) -> None:
+        self.user = True
+        try:
+            self.value = value
+        finally:
+            self.user = False
+
+
+def _row(label: str, widget: W.Widget) -> W.HBox:
+    """A control with a label in the sliders' label column."""
+    return W.HBox([W.Label(label, layout=W.Layout(width=LABEL_WIDTH)), widget], layout=W.Layout(align_items="center"))
+
+
+def _toggles(options: Sequence[Any], value: Any = None, width: str = "5.5em") -> W.ToggleButtons:
+    widget = W.ToggleButtons(options=list(options), value=value if value is not None else options[0])
+    widget.style.button_width = width
+    return widget
+
+
+def _static_html(png: bytes, name: str) -> str:
+    """What a notebook shows where the panel cannot run: the picture and how to bring it to life."""
+    data = base64.b64encode(png).decode("ascii")
+    return (f"<div class='kin-static'><p class='kin-hint' style='margin:0 0 4px 0;padding:3px 8px;color:#7a4d00;"
+            f"background:#fff4d6;border:1px solid #f0c36d;display:inline-block'>{html.escape(name)}: a picture "
+            f"only - {STATIC_HINT}.</p><br><img src='data:image/png;base64,{data}' alt='{html.escape(name)}'></div>")
 
 
 class Panel:
-    """Base class: a figure, its sliders and a message line, shown side by side.
+    """Base class: a figure, its sliders, choice controls, a reset button and a message line.
 
-    Subclasses create ``self.sliders`` (name -> widget) and the artists, then
-    call :meth:`_finish`; they implement :meth:`redraw`.
+    Subclasses create ``self.sliders`` (name -> :class:`Slider`), register
+    their other controls in ``self.choices`` (name -> widget with a
+    ``value``), create the artists, then call :meth:`_finish` with the
+    artists that move; they implement :meth:`_update`.
+
+    Attributes
+    ----------
+    error : str or None
+        The text of the friendly error the panel shows, or None.
+    last_redraw_ms : float
+        Wall time of the last update and repaint in the kernel (ms).
+    frames, full_draws : int
+        Pictures sent to the browser, and how many of them were full draws (not blits).
     """
 
-    figsize = (5.0, 4.5)
-    dpi = 80
+    figsize: ClassVar[tuple[float, float]] = (5.3, 5.1)
+    dpi: ClassVar[float] = 100.0
+    settle_delay: ClassVar[float] = 0.06  # s of rest after a move from the browser before the full update
+    deferred: ClassVar[bool] = False      # True if the fast update skips work that the full one does
+    constrained: ClassVar[bool] = True    # matplotlib's constrained layout, once (3D panels place their axes)
 
-    def __init__(self):
-        self.fig = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained")
-        self.canvas = _canvas(self.fig)
-        self.sliders = {}
-        self.message = W.HTML(layout=W.Layout(width="24em"))
-        self.error = None  # text of the last friendly error shown, or None
+    def __init__(self) -> None:
+        self.fig = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained" if self.constrained else None)
+        self.canvas: Any = _canvas(self.fig)
+        self.sliders: dict[str, Slider] = {}
+        self.choices: dict[str, Any] = {}
+        self.message = W.HTML(layout=W.Layout(width="100%"))
+        self.error: str | None = None
         self.last_redraw_ms = float("nan")
+        self.frames = 0
+        self.full_draws = 0
+        self.reset_button = W.Button(description="reset", icon="undo", tooltip="the first values and view again",
+                                     layout=W.Layout(width="7em"))
+        self.buttons: list[W.Widget] = [self.reset_button]
+        self.id = f"p{next(_COUNTER)}"
+        self._blitter: Blitter | None = None
+        self._holding = 0
+        self._dirty = False
+        self._force_full = False
+        self._settle_handle: asyncio.TimerHandle | None = None
+        self._first: dict[str, Any] = {}
+        self._views: list[tuple[Axes3D, tuple[float, float, float], list[tuple[float, ...]]]] = []
 
-    def _finish(self, extra=()):
-        controls = W.VBox([*self.sliders.values(), *extra, self.message])
+    # ------------------------------------------------------------------ building
+    def _finish(self, moving: Sequence[Artist], *, rows: Sequence[W.Widget] = (), caption: str = "") -> None:
+        """Lay out the panel, hook the controls, draw the first state."""
+        offline = W.HTML(_OFFLINE_HTML, layout=W.Layout(margin="0"))
+        controls = W.VBox([offline, *self.sliders.values(), *rows, W.HBox(self.buttons), self.message],
+                          layout=W.Layout(width=CONTROLS_WIDTH, min_width=CONTROLS_WIDTH))
         view = self.canvas if isinstance(self.canvas, W.DOMWidget) else W.HTML("")
-        self.widget = W.HBox([controls, view])
+        figure = W.VBox([view] + ([W.HTML(f"<span style='font-size:{FONT_PX}px;color:#555'>{caption}</span>")]
+                                  if caption else []))
+        self.widget = W.HBox([controls, figure], layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
+        for cls in ("kin-panel", f"kin-{type(self).__name__}", f"kin-id-{self.id}"):
+            self.widget.add_class(cls)
+        _PANELS[self.id] = self
         for s in self.sliders.values():
-            s.observe(self._on_change, names="value")
-        self._update()
-        self.fig.canvas.draw()
-        self.fig.set_layout_engine("none")  # layout fixed after the first draw: later redraws skip it
-        self.redraw()
+            s.observe(self._on_slider, names="value")
+        for c in self.choices.values():
+            c.observe(self._on_choice, names="value")
+        self.reset_button.on_click(lambda _button: self.reset())
+        self._first = self.state()
+        self._views = [(ax, (float(ax.elev), float(ax.azim), float(ax.roll)), [ax.get_xlim(), ax.get_ylim(),
+                        ax.get_zlim()]) for ax in self.fig.axes if isinstance(ax, Axes3D)]
+        self._blitter = Blitter(self.fig, moving)
+        self._run(settle=True, draw=False)
+        self._legends()
+        self.fig.canvas.draw()  # the constrained layout, once
+        self.fig.set_layout_engine("none")  # later redraws keep it
 
-    def _on_change(self, _change):
-        self.redraw()
+    # ------------------------------------------------------------------ state
+    def state(self) -> dict[str, Any]:
+        """The value of every slider and choice control, by name."""
+        return {**{k: s.value for k, s in self.sliders.items()}, **{k: c.value for k, c in self.choices.items()}}
 
-    def redraw(self):
-        """Recompute from the slider values and move the artists."""
+    def reset(self) -> None:
+        """Every control back to its first value, the 3D views back to their first angles and zoom."""
+        for ax, (elev, azim, roll), (xl, yl, zl) in self._views:
+            ax.view_init(elev, azim, roll)
+            ax.set_xlim(xl)
+            ax.set_ylim(yl)
+            ax.set_zlim(zl)
+        self._force_full = True  # the view may have changed: draw the axes again
+        with self.hold():
+            for name, value in self._first.items():
+                (self.sliders[name] if name in self.sliders else self.choices[name]).value = value
+            self._dirty = True
+
+    @contextmanager
+    def hold(self) -> Iterator[None]:
+        """Change several controls and update once, at the end."""
+        self._holding += 1
+        try:
+            yield
+        finally:
+            self._holding -= 1
+            if not self._holding and self._dirty:
+                self._dirty = False
+                self._run(settle=True)
+
+    # ------------------------------------------------------------------ events
+    def _on_slider(self, change: Any) -> None:
+        if self._holding:
+            self._dirty = True
+        elif change["owner"].user:
+            self._run(settle=not self.deferred)
+            self._settle_later()
+        else:
+            self._run(settle=True)
+
+    def _on_choice(self, _change: Any) -> None:
+        if self._holding:
+            self._dirty = True
+        else:
+            self._run(settle=True)
+
+    def _settle_later(self) -> None:
+        """Run the full update once the browser's changes have rested for ``settle_delay``."""
+        if not self.deferred:
+            return
+        if self._settle_handle is not None:
+            self._settle_handle.cancel()
+        loop = _running_loop()
+        if loop is None:  # no event loop (a test driving the track directly): settle at once
+            self._settle()
+        else:
+            self._settle_handle = loop.call_later(self.settle_delay, self._settle)
+
+    def _settle(self) -> None:
+        self._settle_handle = None
+        self._run(settle=True)
+
+    def redraw(self) -> None:
+        """Recompute everything from the controls (the full update) and repaint."""
+        self._run(settle=True)
+
+    # ------------------------------------------------------------------ the update
+    def _run(self, *, settle: bool, draw: bool = True) -> None:
         start = time.perf_counter()
-        self._update()
-        self.canvas.draw_idle()
+        full = False
+        try:
+            bad = next((s for s in self.sliders.values() if not math.isfinite(s.value)), None)
+            if bad is not None:
+                self._show_invalid()
+                self._say(f"{bad.label} = {bad.value} is not a number: type a value between {bad.min:g} and "
+                          f"{bad.max:g} {bad.unit}.", error=True)
+            else:
+                full = self._update(settle=settle)
+        except Exception as exc:  # a callback never raises: the panel says what went wrong
+            self._say(f"The panel could not update: {type(exc).__name__}: {exc}", error=True)
+            full = True
+        if draw:
+            full, self._force_full = full or self._force_full, False
+            try:
+                self._draw(full)
+            except Exception as exc:
+                self._say(f"The panel could not draw: {type(exc).__name__}: {exc}", error=True)
         self.last_redraw_ms = 1e3 * (time.perf_counter() - start)
 
-    def _update(self):  # pragma: no cover - abstract
+    def _update(self, settle: bool) -> bool:  # pragma: no cover - abstract
+        """Move the artists to the controls' values; return True if the axes themselves changed."""
         raise NotImplementedError
 
-    def _say(self, text, *, error=False):
+    def _show_invalid(self) -> None:
+        """Fade what is drawn: it no longer shows the controls' values."""
+
+    def _legends(self) -> None:
+        """Make the legends that name what the first update drew."""
+
+    def _axes3d(self, arm: Lynxmotion) -> Axes3D:
+        """The figure's 3D axes, holding every pose of ``arm``, placed to fill the figure."""
+        ax = self.fig.add_subplot(projection="3d")
+        assert isinstance(ax, Axes3D)
+        arm_axes(ax, arm)
+        ax.set_position(BOX_3D)
+        return ax
+
+    def _front_end(self) -> bool:
+        """Whether a browser view has told the canvas it is there (ipympl's ``initialized``)."""
+        return isinstance(self.canvas, W.DOMWidget) and not getattr(self.canvas, "syncing_data_url", True)
+
+    def _draw(self, full: bool) -> None:
+        """Send the new picture: the moving artists over the cached axes, or a full draw."""
+        if not self._front_end():
+            return  # no browser: the picture is drawn when one is asked for (png(), display)
+        self.frames += 1
+        if full or self._blitter is None or not self._blitter.blit():
+            self.full_draws += 1
+            self.canvas.draw()
+
+    def _say(self, text: str, *, error: bool = False) -> None:
         self.error = text if error else None
         colour = "#b00020" if error else "#333"
-        style = f"color:{colour}; white-space:pre-wrap; font-size:11px"
+        style = f"color:{colour}; white-space:pre-wrap; font-size:{FONT_PX}px; margin:2px 0"
         self.message.value = f"<pre class='kin-message' style='{style}'>{html.escape(text)}</pre>"
 
-    def time_redraw(self, repeats=10):
-        """Median wall time (ms) of a full redraw including rendering the figure."""
+    # ------------------------------------------------------------------ pictures and timing
+    def time_redraw(self, repeats: int = 10, *, full: bool = False) -> float:
+        """Median wall time (ms) of what one slider move costs in the kernel.
+
+        The update and the repaint: the moving artists over the cached axes
+        (what a drag gets), or with ``full`` the full update and a full draw.
+        """
         times = []
         for _ in range(repeats):
             start = time.perf_counter()
-            self._update()
-            self.fig.canvas.draw()
+            changed = self._update(settle=full)
+            canvas = self.fig.canvas
+            if full or changed or self._blitter is None or not self._blitter.blit(push=False):
+                assert isinstance(canvas, FigureCanvasAgg)
+                FigureCanvasAgg.draw(canvas)  # the render alone, without ipympl's send
             times.append(time.perf_counter() - start)
         return 1e3 * float(np.median(times))
 
-    def png(self):
+    def png(self) -> bytes:
         """The figure as PNG bytes (what a static page shows)."""
-        buf = io.BytesIO()
-        self.fig.savefig(buf, format="png", dpi=self.dpi)
-        return buf.getvalue()
+        return figure_png(self.fig, self.dpi)
 
-    def _repr_mimebundle_(self, **kwargs):
-        if isinstance(self.canvas, W.DOMWidget):
+    def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
+        canvas: Any = self.canvas
+        if isinstance(canvas, W.DOMWidget):
             # ipympl's own display sets the canvas size and first image that its front-end view starts from
-            # (without them the view draws a broken image at 0 x 0 px); its PNG is also the static fallback
-            png = self.canvas._repr_mimebundle_(**kwargs)["image/png"]
+            # (without them the view draws a broken image at 0 x 0 px)
+            first: Any = canvas._repr_mimebundle_(**kwargs)
+            png = base64.b64decode(first["image/png"])
         else:
-            png = base64.b64encode(self.png()).decode("ascii")
-        data = self.widget._repr_mimebundle_(**kwargs)
-        if isinstance(data, tuple):
-            data = data[0]
-        data["image/png"] = png
-        data["text/plain"] = f"{type(self).__name__}: open the notebook in JupyterLab to use the sliders"
+            png = self.png()
+        bundle: Any = self.widget._repr_mimebundle_(**kwargs)
+        data: dict[str, Any] = dict(bundle[0] if isinstance(bundle, tuple) else bundle)
+        name = type(self).__name__
+        # JupyterLab shows the widget when it can, else the first safe type: text/html, a picture and the hint
+        data["text/html"] = _static_html(png, name)
+        data["text/plain"] = f"{name}: {STATIC_HINT}"
         return data
 
 
+# ============================================================================ the arm
 class ArmPanel(Panel):
     """One slider per joint of the arm; draws links and joint frames, prints the pose and T05.
 
@@ -149,30 +547,33 @@ class ArmPanel(Panel):
     True
     """
 
-    def __init__(self, arm, q=(0.0, np.pi / 4, -np.pi / 2, 0.0, 0.0)):
+    constrained: ClassVar[bool] = False
+
+    def __init__(self, arm: Lynxmotion, q: Sequence[float] = (0.0, np.pi / 4, -np.pi / 2, 0.0, 0.0)) -> None:
         super().__init__()
         self.arm = arm
-        ax = self.fig.add_subplot(projection="3d")
-        arm_axes(ax, arm)
-        self.ax = ax
+        self.ax = ax = self._axes3d(arm)
         self.drawing = ArmDrawing(ax, arm, q)
         deg = np.degrees(np.asarray(q, float))
         # theta2 reaches past its range [0, 180] deg so that a student sees what the real arm cannot do
         ranges = [(0, 360), (-90, 270), (-180, 180), (-180, 180), (-180, 180)]
         for i, ((lo, hi), v) in enumerate(zip(ranges, deg), start=1):
-            self.sliders[f"theta{i}"] = _slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
-        self._finish()
+            self.sliders[f"theta{i}"] = Slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
+        # room for issue 12's velocity ellipse and issue 15's workspace-boundary toggle: a row in `rows`
+        self._finish(self.drawing.artists, caption="drag the figure to turn the view, right-drag to zoom")
 
-    def q(self):
+    def q(self) -> np.ndarray:
         """Joint angles from the sliders (rad), shape (5,)."""
         return np.radians([self.sliders[f"theta{i}"].value for i in range(1, 6)])
 
-    def _update(self):
+    def _show_invalid(self) -> None:
+        self.drawing.set_alpha(0.25)
+
+    def _update(self, settle: bool) -> bool:
         q = self.q()
         self.drawing.update(q)
         pose = self.arm.fk(q)
-        T = self.arm.transforms(q)[-1]
-        rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in T)
+        rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in self.drawing.transforms[-1])
         text = (f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
                 f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n\nT05 =\n{rows}")
         inside = bool(self.arm.within_limits(q))
@@ -181,16 +582,18 @@ class ArmPanel(Panel):
             lo, hi = np.degrees(self.arm.limits[1])
             self._say(f"Outside the joint ranges: theta2 = {np.degrees(q[1]):.0f} deg, the shoulder turns only "
                       f"within [{lo:g}, {hi:g}] deg, so a real arm cannot take this pose.\n\n" + text, error=True)
-            return
-        self._say(text)
+        else:
+            self._say(text)
+        return False
 
 
 class IKPanel(Panel):
     """Target sliders (x, y, z, psi, mu) and branch selectors; the arm follows the chosen solution.
 
-    The reach limits of the wrist centre (circles of radius L1 + L2 and
-    |L1 - L2| about the shoulder, in the arm's vertical plane) are drawn; an
-    unreachable target leaves the arm where it was and shows why.
+    The reach of the wrist centre (circles of radius L1 + L2 and, when it is
+    not zero, |L1 - L2| about the shoulder, in the arm's vertical plane) is
+    drawn; an unreachable target leaves the arm where it was, faded, and says
+    why.
 
     Examples
     --------
@@ -201,60 +604,61 @@ class IKPanel(Panel):
     True
     """
 
-    def __init__(self, arm, pose=(350.0, 300.0, 250.0, 0.0, 0.0)):
+    constrained: ClassVar[bool] = False
+
+    def __init__(self, arm: Lynxmotion, pose: Sequence[float] = (350.0, 300.0, 250.0, 0.0, 0.0)) -> None:
         super().__init__()
         self.arm = arm
-        ax = self.fig.add_subplot(projection="3d")
-        arm_axes(ax, arm)
-        self.ax = ax
+        self.ax = ax = self._axes3d(arm)
         self.drawing = ArmDrawing(ax, arm)
-        (self.outer,) = ax.plot([], [], [], ls="--", lw=1, color="tab:orange", label="wrist reach L1 + L2")
-        (self.inner,) = ax.plot([], [], [], ls=":", lw=1, color="tab:purple", label="wrist reach |L1 - L2|")
-        (self.target,) = ax.plot([], [], [], "x", color="tab:red", ms=8, mew=2, label="target")
-        ax.legend(loc="upper left", fontsize=7)
+        self.reach = WristReach(ax, arm)
+        self.target = line3d(ax, [], [], [], "x", color="tab:red", ms=8, mew=2, label="target")
         reach = arm.L1 + arm.L2 + arm.L3
         x, y, z, psi, mu = pose
-        self.sliders["x"] = _slider("x", x, -reach, reach, 5.0, "mm")
-        self.sliders["y"] = _slider("y", y, -reach, reach, 5.0, "mm")
-        self.sliders["z"] = _slider("z", z, arm.d1 - reach, arm.d1 + reach, 5.0, "mm")
-        self.sliders["psi"] = _slider("ψ", np.degrees(psi), -180, 180, 1.0, "deg")
-        self.sliders["mu"] = _slider("μ", np.degrees(mu), -180, 180, 1.0, "deg")
-        self.shoulder = W.ToggleButtons(options=["front", "back"], description="shoulder")
-        self.elbow = W.ToggleButtons(options=["up", "down"], description="elbow")
-        for w in (self.shoulder, self.elbow):
-            w.style.button_width = "5em"
-            w.observe(self._on_change, names="value")
-        self._finish(extra=[self.shoulder, self.elbow])
+        self.sliders["x"] = Slider("x", x, -reach, reach, 5.0, "mm")
+        self.sliders["y"] = Slider("y", y, -reach, reach, 5.0, "mm")
+        self.sliders["z"] = Slider("z", z, arm.d1 - reach, arm.d1 + reach, 5.0, "mm")
+        self.sliders["psi"] = Slider("ψ", float(np.degrees(psi)), -180, 180, 1.0, "deg")
+        self.sliders["mu"] = Slider("μ", float(np.degrees(mu)), -180, 180, 1.0, "deg")
+        self.shoulder = self.choices["shoulder"] = _toggles(["front", "back"])
+        self.elbow = self.choices["elbow"] = _toggles(["up", "down"])
+        # room for issue 14's "same frame" mode: one more choice here, shown as a row
+        rows = [_row("shoulder", self.shoulder), _row("elbow", self.elbow)]
+        self._finish([*self.drawing.artists, *self.reach.lines, self.target], rows=rows,
+                     caption="drag the figure to turn the view, right-drag to zoom")
 
-    def pose(self):
+    def _legends(self) -> None:
+        legend_of_visible(self.ax, [*self.reach.lines, self.target], **LEGEND_3D)
+
+    def pose(self) -> np.ndarray:
         """Target pose from the sliders, ``[x, y, z, psi, mu]`` (mm, rad)."""
         s = self.sliders
         return np.array([s["x"].value, s["y"].value, s["z"].value,
                          np.radians(s["psi"].value), np.radians(s["mu"].value)])
 
-    def _update(self):
+    def _show_invalid(self) -> None:
+        self.drawing.set_alpha(0.25)
+
+    def _update(self, settle: bool) -> bool:
         pose = self.pose()
         self.target.set_data_3d([pose[0]], [pose[1]], [pose[2]])
-        shoulder = self.shoulder.value
-        yaw = np.arctan2(pose[1], pose[0]) + (np.pi if shoulder == "back" else 0.0)
-        a = np.linspace(0, 2 * np.pi, 121)
-        for line, radius in ((self.outer, self.arm.L1 + self.arm.L2), (self.inner, abs(self.arm.L1 - self.arm.L2))):
-            u, v = radius * np.cos(a), radius * np.sin(a)
-            line.set_data_3d(u * np.cos(yaw), u * np.sin(yaw), self.arm.d1 + v)
+        self.reach.update(pose[0], pose[1], str(self.shoulder.value))
         try:
-            q = self.arm.ik(pose, elbow=self.elbow.value, shoulder=shoulder)
+            q = self.arm.ik(pose, elbow=str(self.elbow.value), shoulder=str(self.shoulder.value))
         except Unreachable as exc:
             self.drawing.set_alpha(0.25)
             self._say(f"Unreachable: {exc}", error=True)
-            return
+            return False
         self.drawing.set_alpha(1.0)
         self.drawing.update(q)
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(q))
         inside = bool(self.arm.within_limits(q))
         self._say(f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
                   + ("" if inside else "  (theta2 outside [0, 180] deg)"))
+        return False
 
 
+# ============================================================================ the parallel robot
 class ParallelPanel(Panel):
     """Pose sliders (alpha, X_c, Y_c) and the working mode of the planar 3-RRR robot.
 
@@ -272,56 +676,50 @@ class ParallelPanel(Panel):
     True
     """
 
-    figsize = (5.0, 4.6)
-    near_singular = 0.05
+    near_singular: ClassVar[float] = 0.05
 
-    def __init__(self, robot, pose=(50.0, 50.0, np.pi / 6), mode="+++"):
+    def __init__(self, robot: Planar3RRR, pose: Sequence[float] = (50.0, 50.0, np.pi / 6), mode: str = "+++") -> None:
         super().__init__()
-        from .parallel import MODES
-
         self.robot = robot
         ax = self.fig.add_subplot()
         self.ax = ax
         reach = robot.R + robot.SA + 10
         ax.set_xlim(-reach, reach)
         ax.set_ylim(-reach, reach)
-        (self.boundary,) = ax.plot([], [], color="tab:green", lw=1, label="workspace for this alpha")
-        self.drawing = Planar3RRRDrawing(ax, robot)
-        ax.legend(loc="upper right", fontsize=7)
-        ax.set_title("planar 3-RRR robot", fontsize=9)
+        self.drawing = Planar3RRRDrawing(ax, robot, boundary=True)
+        ax.legend(loc="lower center", ncol=3, fontsize=LEGEND_PT)
+        ax.tick_params(labelsize=LEGEND_PT - 1)
+        ax.set_title("planar 3-RRR robot", fontsize=LEGEND_PT + 1)
         x, y, alpha = pose
-        self.sliders["alpha"] = _slider("α", float(np.degrees(alpha)), -90, 90, 1.0, "deg")
-        self.sliders["x"] = _slider("X_c", x, -200, 200, 2.0, "mm")
-        self.sliders["y"] = _slider("Y_c", y, -200, 200, 2.0, "mm")
-        self.mode = W.Dropdown(options=list(MODES), value=mode, description="mode",
-                               style={"description_width": "6em"}, layout=W.Layout(width="14em"))
-        self.mode.observe(self._on_change, names="value")
-        self._alpha_drawn = None
-        self._finish(extra=[self.mode])
+        self.sliders["alpha"] = Slider("α", float(np.degrees(alpha)), -90, 90, 1.0, "deg")
+        self.sliders["x"] = Slider("X_c", x, -200, 200, 2.0, "mm")
+        self.sliders["y"] = Slider("Y_c", y, -200, 200, 2.0, "mm")
+        self.mode = self.choices["mode"] = W.Dropdown(options=list(MODES), value=mode, layout=W.Layout(width="7em"))
+        self._alpha_drawn: float | None = None
+        self._finish(self.drawing.artists, rows=[_row("working mode", self.mode)])
 
-    def pose(self):
+    def pose(self) -> tuple[float, float, float]:
         """``(x, y, alpha)`` from the sliders (mm, mm, rad)."""
         s = self.sliders
         return s["x"].value, s["y"].value, float(np.radians(s["alpha"].value))
 
-    def _update(self):
+    def _show_invalid(self) -> None:
+        self.drawing.set_alpha(0.25)
+
+    def _update(self, settle: bool) -> bool:
         x, y, alpha = self.pose()
         if alpha != self._alpha_drawn:  # the boundary only depends on alpha
-            loops = self.robot.workspace_boundary(alpha)
-            pts = np.vstack([np.vstack([lp, [np.nan, np.nan]]) for lp in loops]) if loops else np.empty((0, 2))
-            self.boundary.set_data(pts[:, 0], pts[:, 1])
+            self.drawing.set_boundary(self.robot.workspace_boundary(alpha))
             self._alpha_drawn = alpha
         try:
-            theta = self.robot.ik(x, y, alpha, self.mode.value)
+            theta = self.robot.ik(x, y, alpha, str(self.mode.value))
         except Unreachable as exc:
-            for artist in (self.drawing.outline, self.drawing.actuated, self.drawing.passive):
-                artist.set_alpha(0.25)
+            self.drawing.set_alpha(0.25)
             self._say(f"Unreachable: {exc}", error=True)
-            return
-        for artist in (self.drawing.outline, self.drawing.actuated, self.drawing.passive):
-            artist.set_alpha(1.0)
+            return False
+        self.drawing.set_alpha(1.0)
         self.drawing.update(x, y, alpha, theta)
-        t1, t2 = (float(v) for v in self.robot.singularity(x, y, alpha, self.mode.value))
+        t1, t2 = (float(v) for v in self.robot.singularity(x, y, alpha, str(self.mode.value)))
         flag = ""
         if t1 < self.near_singular:
             flag += "\nNEAR A TYPE I SINGULARITY (a leg stretched or folded)"
@@ -329,10 +727,12 @@ class ParallelPanel(Panel):
             flag += "\nNEAR A TYPE II SINGULARITY (the platform gains a freedom)"
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(theta))
         self._say(f"theta1..3 = [{deg}] deg\ntype I measure {t1:.3f}, type II measure {t2:+.3f}{flag}")
+        return False
 
 
+# ============================================================================ trajectories
 class TrajectoryPanel(Panel):
-    """Scrub time along one of several trajectories and see the arm at that instant.
+    """Scrub (or play) time along one of several trajectories and see the arm at that instant.
 
     Parameters
     ----------
@@ -351,33 +751,42 @@ class TrajectoryPanel(Panel):
     [200.0, 400.0, 300.0]
     """
 
-    def __init__(self, arm, trajectories):
+    constrained: ClassVar[bool] = False
+
+    def __init__(self, arm: Lynxmotion, trajectories: dict[str, Trajectory]) -> None:
         super().__init__()
         self.arm = arm
         self.trajectories = dict(trajectories)
-        ax = self.fig.add_subplot(projection="3d")
-        arm_axes(ax, arm)
-        self.ax = ax
-        (self.path,) = ax.plot([], [], [], color="tab:green", lw=1.2, label="end-effector path")
-        (self.keys,) = ax.plot([], [], [], "s", color="k", ms=4, label="keyframes")
-        (self.obstacle,) = ax.plot([], [], [], color="tab:red", lw=0.5, alpha=0.6)
+        if not self.trajectories:
+            raise ValueError("TrajectoryPanel needs at least one trajectory, got none")
+        self.ax = ax = self._axes3d(arm)
+        self.path = line3d(ax, [], [], [], color="tab:green", lw=1.2, label="end-effector path")
+        self.keys = line3d(ax, [], [], [], "s", color="k", ms=4, label="keyframes")
+        self.obstacle = line3d(ax, [], [], [], color="tab:red", lw=0.5, alpha=0.6, label="obstacle")
         self.drawing = ArmDrawing(ax, arm, frame_size=40)
-        ax.legend(loc="upper left", fontsize=7)
-        longest = max(tr.t[-1] for tr in self.trajectories.values())
-        self.choice = W.Dropdown(options=list(self.trajectories), description="trajectory",
-                                 style={"description_width": "6em"}, layout=W.Layout(width="22em"))
-        self.choice.observe(self._on_choice, names="value")
-        self.sliders["t"] = _slider("t", 0.0, 0.0, float(longest), 0.05, "s")
-        self._shown = None
-        self._finish(extra=[self.choice])
+        first = next(iter(self.trajectories.values()))
+        self.choice = self.choices["choice"] = W.Dropdown(options=list(self.trajectories),
+                                                          layout=W.Layout(width="16em"))
+        self.sliders["t"] = Slider("t", 0.0, 0.0, float(first.t[-1]), 0.05, "s")
+        track = self.sliders["t"].track
+        # animates in place: the Play widget steps the track in the browser, the kernel draws what it can keep up with
+        self.play = W.Play(value=0, min=0, max=track.max, step=1, interval=50, show_repeat=False,
+                           description="play", layout=W.Layout(width="7em"))
+        W.jslink((self.play, "value"), (track, "value"))
+        traitlets.dlink((track, "max"), (self.play, "max"))
+        self.buttons.append(self.play)
+        self._shown: Trajectory | None = None
+        self._finish(self.drawing.artists, rows=[_row("trajectory", self.choice)],
+                     caption="drag the figure to turn the view, right-drag to zoom")
 
-    def _on_choice(self, _change):
-        traj = self.trajectories[self.choice.value]
-        self.sliders["t"].max = float(traj.t[-1])
-        self.redraw()
+    def _on_choice(self, change: Any) -> None:
+        with self.hold():  # the new duration and the new trajectory: one update
+            self.sliders["t"].max = float(self.trajectories[str(self.choice.value)].t[-1])
+            super()._on_choice(change)
 
-    def _update(self):
-        traj = self.trajectories[self.choice.value]
+    def _update(self, settle: bool) -> bool:
+        traj = self.trajectories[str(self.choice.value)]
+        full = False
         if self._shown is not traj:  # the static layers only change with the choice
             self.path.set_data_3d(*traj.p.T)
             keys = traj.p[[traj.at(tk) for tk in traj.keyframe_times]]
@@ -385,13 +794,20 @@ class TrajectoryPanel(Panel):
             sphere = traj.clearance.sphere if traj.clearance is not None else None
             wire = sphere_wireframe(*sphere) if sphere is not None else np.empty((0, 3))
             self.obstacle.set_data_3d(*wire.T)
+            legend_of_visible(self.ax, [self.path, self.keys, self.obstacle], **LEGEND_3D)
             self._shown = traj
+            full = True
         i = traj.at(min(self.sliders["t"].value, traj.t[-1]))
         self.drawing.update(traj.q[i])
+        self.drawing.set_alpha(1.0)
         x, y, z = traj.p[i]
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(traj.q[i]))
         self._say(f"t = {traj.t[i]:.2f} s of {traj.t[-1]:.2f} s\nend effector ({x:.1f}, {y:.1f}, {z:.1f}) mm\n"
                   f"theta1..5 = [{deg}] deg")
+        return full
+
+    def _show_invalid(self) -> None:
+        self.drawing.set_alpha(0.25)
 
 
 class ObstaclePanel(Panel):
@@ -411,30 +827,45 @@ class ObstaclePanel(Panel):
     True
     """
 
-    def __init__(self, arm, start, goal, centre=(500.0, 125.0, 100.0), radius=50.0, safe=100.0, speed=20.0):
+    constrained: ClassVar[bool] = False
+
+    def __init__(self, arm: Lynxmotion, start: Sequence[float], goal: Sequence[float],
+                 centre: Sequence[float] = (500.0, 125.0, 100.0), radius: float = 50.0, safe: float = 100.0,
+                 speed: float = 20.0) -> None:
         super().__init__()
         self.arm = arm
         self.start, self.goal, self.speed = np.asarray(start, float), np.asarray(goal, float), speed
-        ax = self.fig.add_subplot(projection="3d")
-        arm_axes(ax, arm)
-        self.ax = ax
-        (self.path,) = ax.plot([], [], [], color="tab:green", lw=1.5, label="planned path")
-        (self.sphere,) = ax.plot([], [], [], color="tab:red", lw=0.5, alpha=0.7, label="obstacle")
-        ax.plot(*np.vstack([self.start[:3], self.goal[:3]]).T, "s", color="k", ms=4, label="start, goal")
+        self.ax = ax = self._axes3d(arm)
+        self.path = line3d(ax, [], [], [], color="tab:green", lw=1.5, label="planned path")
+        self.sphere = line3d(ax, [], [], [], color="tab:red", lw=0.5, alpha=0.7, label="obstacle")
+        self.ends = line3d(ax, *np.vstack([self.start[:3], self.goal[:3]]).T, "s", color="k", ms=4,
+                               label="start, goal")
         self.drawing = ArmDrawing(ax, arm, frame_size=40)
-        ax.legend(loc="upper left", fontsize=7)
         for key, value in zip(("cx", "cy", "cz"), centre):
-            self.sliders[key] = _slider(f"centre {key[1]}", float(value), -600, 600, 5.0, "mm")
-        self.sliders["R"] = _slider("R", radius, 5, 200, 5.0, "mm")
-        self.sliders["D"] = _slider("D", safe, 0, 200, 5.0, "mm")
+            self.sliders[key] = Slider(f"centre {key[1]}", float(value), -600, 600, 5.0, "mm")
+        self.sliders["R"] = Slider("radius R", radius, 5, 200, 5.0, "mm")
+        self.sliders["D"] = Slider("safe dist. D", safe, 0, 200, 5.0, "mm")
+        self.plan: Trajectory | None = None
+        self._legend: tuple[str, ...] = ()
+        self._finish([self.path, self.sphere, *self.drawing.artists],
+                     caption="drag the figure to turn the view, right-drag to zoom")
+
+    def _show_invalid(self) -> None:
         self.plan = None
-        self._finish()
+        self.path.set_data_3d([], [], [])
+        self.drawing.set_alpha(0.2)
 
-    def _update(self):
-        import warnings
+    def _relegend(self) -> bool:
+        """Name only what is drawn; True if the legend changed (the axes must be drawn again)."""
+        drawn = [self.sphere, self.ends] if self.plan is None else [self.path, self.sphere, self.ends]
+        shown = tuple(str(a.get_label()) for a in drawn)
+        if shown == self._legend:
+            return False
+        self._legend = shown
+        legend_of_visible(self.ax, [self.path, self.sphere, self.ends], **LEGEND_3D)
+        return True
 
-        from .obstacles import avoid_sphere
-
+    def _update(self, settle: bool) -> bool:
         s = self.sliders
         centre = np.array([s["cx"].value, s["cy"].value, s["cz"].value])
         R, D = s["R"].value, s["D"].value
@@ -444,28 +875,39 @@ class ObstaclePanel(Panel):
                 warnings.simplefilter("always", UserWarning)
                 plan = avoid_sphere(self.arm, self.start, self.goal, centre, R, D, self.speed, dt=0.1)
         except ValueError as exc:
-            self.plan = None
-            self.path.set_data_3d([], [], [])
-            self.drawing.set_alpha(0.2)
+            self._show_invalid()
             self._say(f"No plan: {exc}".replace("No plan: no plan: ", "No plan: "), error=True)
-            return
+            return self._relegend()
         self.plan = plan
         self.drawing.set_alpha(1.0)
         self.path.set_data_3d(*plan.p.T)
         self.drawing.update(plan.q[len(plan.q) // 2])
         note = "\n".join(str(w.message) for w in caught)
         report = plan.clearance
+        assert report is not None  # avoid_sphere always reports its clearances
         self._say(f"required clearance {report.required:.1f} mm\n"
                   f"end effector keeps {report.min_end:.1f} mm, links keep {report.min_link:.1f} mm\n"
                   f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
+        return self._relegend()
+
+
+# ============================================================================ minimum snap
+ORDER_NOTE = ("order 9 draws the order-7 curve: the polynomial that minimises the snap cost has degree 7 on "
+              "every segment, whatever degree the basis allows (the extra coefficients come out zero).")
 
 
 class MinSnapPanel(Panel):
     """Minimum-snap trajectory through waypoints: order, time allocation, total time and one waypoint.
 
     The position, velocity and acceleration of every axis redraw on each
-    change. With an ``arm``, the path is also followed by the IK; a path that
-    leaves the workspace (or a waypoint out of reach) is reported in the panel.
+    change. With an ``arm``, the path is also followed by the IK (on release
+    of a dragged slider; at once for a value set from code); a path that
+    leaves the workspace (or a waypoint out of reach) is reported in the
+    panel.
+
+    While a slider is dragged, the "optimal" time allocation keeps the last
+    optimal proportions (the optimisation takes longer than a frame) and the
+    axes only grow; both are redone when the slider rests.
 
     Examples
     --------
@@ -475,64 +917,95 @@ class MinSnapPanel(Panel):
     >>> panel.sliders["x"].value = 750.0                  # K2 pulled out of reach
     >>> "leaves the workspace" in panel.error
     True
+    >>> with panel.hold():                                 # K2 onto K1: a segment of zero length
+    ...     for key, value in zip("xyz", TABLE2[1, :3]):
+    ...         panel.sliders[key].value = value
+    >>> panel.allocation.value = "distance"
+    >>> panel.error.startswith("No trajectory")
+    True
     """
 
-    figsize = (6.0, 5.0)
+    figsize: ClassVar[tuple[float, float]] = (5.3, 5.6)
+    deferred: ClassVar[bool] = True
+    samples: ClassVar[int] = 400
 
-    def __init__(self, waypoints, arm=None, moving=2, total=8.0):
+    def __init__(self, waypoints: Any, arm: Lynxmotion | None = None, moving: int = 2, total: float = 8.0) -> None:
         super().__init__()
         self.waypoints = np.array(waypoints, dtype=float)
+        if self.waypoints.ndim != 2 or len(self.waypoints) < 2 or not 0 <= moving < len(self.waypoints):
+            raise ValueError(f"MinSnapPanel needs waypoints of shape (M + 1, D) with M >= 1 and a moving index in "
+                             f"range, got shape {self.waypoints.shape} and moving={moving}")
         self.arm, self.moving = arm, moving
-        self.axes = [self.fig.add_subplot(3, 1, i + 1) for i in range(3)]
-        colours = ("tab:red", "tab:green", "tab:cyan")
-        self.lines = [[ax.plot([], [], color=c, label=f"{n}")[0] for c, n in zip(colours, "xyz")] for ax in self.axes]
-        (self.marks,) = self.axes[0].plot([], [], "ks", ms=3)
-        for ax, label in zip(self.axes, ("position [mm]", "velocity [mm/s]", "acceleration [mm/s^2]")):
-            ax.set_ylabel(label, fontsize=8)
-            ax.grid(True)
-        self.axes[0].legend(fontsize=7, ncol=3, loc="upper right")
-        self.axes[-1].set_xlabel("t [s]")
-        self.order = W.Dropdown(options=[5, 7, 9], value=7, description="order",
-                                style={"description_width": "6em"}, layout=W.Layout(width="14em"))
-        self.allocation = W.ToggleButtons(options=["equal", "distance", "optimal"], description="times")
-        self.allocation.style.button_width = "6.5em"
-        self.sliders["total"] = _slider("T total", total, 2.0, 20.0, 0.5, "s")
+        self.drawing = MinSnapDrawing(self.fig, "xyz"[: self.waypoints.shape[1]])
+        self.lines = self.drawing.lines
+        # The control a student should see change the curve is the minimised derivative (jerk, snap,
+        # crackle); kin.minsnap.min_snap is gaining a keyword for it. Until it lands, the order is the
+        # control and the panel says why order 9 draws the order-7 curve. To switch: options
+        # ["jerk", "snap", "crackle"] here, and pass the choice to min_snap in _solve.
+        self.order = self.choices["order"] = _toggles([5, 7, 9], 7, width="3.5em")
+        self.allocation = self.choices["allocation"] = _toggles(["equal", "distance", "optimal"], width="6em")
+        self.sliders["total"] = Slider("T total", total, 2.0, 20.0, 0.5, "s")
         for key, v in zip("xyz", self.waypoints[moving]):
-            self.sliders[key] = _slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
-        for w in (self.order, self.allocation):
-            w.observe(self._on_change, names="value")
+            self.sliders[key] = Slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
+        self.trajectory: MinSnapTrajectory | None = None
+        self._optimal: dict[tuple[bytes, float], np.ndarray] = {}
+        self._proportions: np.ndarray | None = None
+        self._finish(self.drawing.artists, rows=[_row("order", self.order), _row("segment times", self.allocation)])
+
+    def _show_invalid(self) -> None:
         self.trajectory = None
-        self._finish(extra=[self.order, self.allocation])
+        self.drawing.set_alpha(0.25)
 
-    def _update(self):
-        from .minsnap import allocate_times, min_snap
+    def _durations(self, W: np.ndarray, total: float, settle: bool) -> tuple[np.ndarray, bool]:
+        """Segment durations (s) and whether they are provisional (kept from the last optimum while dragging)."""
+        method = self.allocation.value
+        if method != "optimal":
+            return allocate_times(W, total, str(method)), False
+        key = (W.tobytes(), total)
+        if key not in self._optimal and not settle and self._proportions is not None:
+            return total * self._proportions, True
+        if key not in self._optimal:
+            self._optimal = {key: allocate_times(W, total, "optimal")}  # one entry: a drag never grows it
+        T = self._optimal[key]
+        self._proportions = T / T.sum()
+        return T, False
 
+    def _solve(self, W: np.ndarray, T: np.ndarray) -> MinSnapTrajectory:
+        order = int(self.order.value or 7)
+        return min_snap(W, T, order=order, method="fast" if order == 7 else "cvxpy")
+
+    def _update(self, settle: bool) -> bool:
         W = self.waypoints.copy()
-        W[self.moving] = [self.sliders[k].value for k in "xyz"]
+        W[self.moving] = [self.sliders[k].value for k in "xyz"[: W.shape[1]]]
         total = self.sliders["total"].value
-        T = allocate_times(W, total, self.allocation.value)
         try:
-            traj = min_snap(W, T, order=self.order.value, method="fast" if self.order.value == 7 else "cvxpy")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # solver chatter; the residual is checked by min_snap
+                T, provisional = self._durations(W, total, settle)
+                traj = self._solve(W, T)
         except ValueError as exc:
+            self._show_invalid()
             self._say(f"No trajectory: {exc}", error=True)
-            return
+            return False
         self.trajectory = traj
-        t = np.linspace(0.0, total, 400)
-        for ax, lines, nu in zip(self.axes, self.lines, range(3)):
-            values = traj(t, nu)
-            for i, line in enumerate(lines):
-                line.set_data(t, values[:, i])
-            ax.relim()
-            ax.autoscale_view()
-        self.marks.set_data(traj.breaks, W[:, 0])
-        text = (f"durations {np.array2string(T, precision=2)} s\nsnap cost {traj.snap_cost():.4g} mm^2/s^7\n"
-                f"peak speed {np.linalg.norm(traj(t, 1), axis=1).max():.1f} mm/s")
+        self.drawing.set_alpha(1.0)
+        t = np.linspace(0.0, total, self.samples)
+        values = [traj(t, nu) for nu in range(3)]
+        changed = self.drawing.update(t, values, traj.breaks, W, tight=settle)
+        text = (f"durations {np.array2string(T, precision=2)} s" + (" (optimal on release)" if provisional else "")
+                + f"\nsnap cost {traj.snap_cost():.4g} mm^2/s^7\npeak speed {self.drawing.peak_speed:.1f} mm/s")
+        if self.order.value == 9:
+            text += "\n" + ORDER_NOTE
         if self.arm is not None:
+            if not settle:
+                self._say(text + "\nIK check on release")
+                return changed
             poses = np.column_stack([traj(t), np.zeros((len(t), 2))])
             try:
                 joint_path(self.arm, poses, t, name="minimum-snap path")
             except Unreachable as exc:
                 self._say(text + f"\nthe path leaves the workspace: {exc}", error=True)
-                return
-            text += "\nthe arm can follow it (IK at 400 samples, joint ranges kept)"
+                return changed
+            text += f"\nthe arm can follow it (IK at {self.samples} samples, joint ranges kept)"
         self._say(text)
+        return changed

@@ -1,48 +1,174 @@
-"""The slider panels, headless: they redraw in place, and bad slider values give messages, not tracebacks."""
+"""The slider panels, headless: they redraw in place, never raise, and bad values give messages, not tracebacks."""
+
+import asyncio
+import base64
+import io
+import math
 
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.legend import Legend
+from PIL import Image
 
 from kin.lynx import Lynxmotion
 from kin.parallel import Planar3RRR
+from kin.plotting import figure_png
 from kin.report import TABLE2
-from kin.trajectory import free_motion, keyframe_joints
-from kin.widgets import ArmPanel, IKPanel, MinSnapPanel, ObstaclePanel, ParallelPanel, TrajectoryPanel
+from kin.trajectory import free_motion, keyframe_joints, straight_line
+from kin.widgets import (
+    STATIC_HINT,
+    ArmPanel,
+    IKPanel,
+    MinSnapPanel,
+    ObstaclePanel,
+    ParallelPanel,
+    Slider,
+    TrajectoryPanel,
+    live_panels,
+)
+
+NAMES = ["arm", "ik", "parallel", "trajectory", "obstacle", "minsnap"]
 
 
-def all_panels():
+def make(name):
     arm0 = Lynxmotion(L3=0.0)
-    traj = free_motion(arm0, keyframe_joints(arm0, TABLE2))
-    return {
-        "arm": ArmPanel(Lynxmotion()),
-        "ik": IKPanel(Lynxmotion()),
-        "parallel": ParallelPanel(Planar3RRR()),
-        "trajectory": TrajectoryPanel(arm0, {"free": traj}),
-        "obstacle": ObstaclePanel(arm0, TABLE2[0], [500, 0, 100, 0, 0]),
-        "minsnap": MinSnapPanel(TABLE2[:, :3], arm=arm0),
-    }
+    if name == "arm":
+        return ArmPanel(Lynxmotion())
+    if name == "ik":
+        return IKPanel(Lynxmotion())
+    if name == "parallel":
+        return ParallelPanel(Planar3RRR())
+    if name == "trajectory":
+        free = free_motion(arm0, keyframe_joints(arm0, TABLE2))
+        line = straight_line(arm0, TABLE2, 50.0)
+        return TrajectoryPanel(arm0, {"free": free, "line": line})
+    if name == "obstacle":
+        return ObstaclePanel(arm0, TABLE2[0], [500, 0, 100, 0, 0])
+    return MinSnapPanel(TABLE2[:, :3], arm=arm0)
 
 
 @pytest.fixture(scope="module")
 def panels():
-    return all_panels()
+    return {name: make(name) for name in NAMES}
 
 
-@pytest.mark.parametrize("name", ["arm", "ik", "parallel", "trajectory", "obstacle", "minsnap"])
-def test_every_slider_redraws_without_error(panels, name):
+def pixels(panel):
+    return np.asarray(Image.open(io.BytesIO(panel.png())))
+
+
+# ----------------------------------------------------------------------------- the Slider
+def test_slider_keeps_a_value_set_from_code_exactly_and_shows_the_nearest_step():
+    s = Slider("centre y", 125.0, -600.0, 600.0, 5.0, "mm")
+    for value in (20.0, 22.918311805232928, -599.999, 125.0):
+        s.value = value
+        assert s.value == value                       # never rounded to the step
+        assert s.track.value == round((value + 600.0) / 5.0)
+        assert s.box.value == pytest.approx(value, abs=0.005)  # shown to two decimals more than the step
+    s.track.value = 0                                 # the browser's drag to the left end
+    assert s.value == -600.0
+    s.box.value = 33.3                                # typed into the box
+    assert s.value == 33.3 and s.track.value == round(633.3 / 5.0)
+
+
+def test_slider_clamps_like_a_float_slider_and_keeps_nan_for_the_panel_to_explain():
+    s = Slider("x", 0.0, -10.0, 10.0, 0.5, "mm")
+    s.value = 1e9
+    assert s.value == 10.0
+    s.value = -math.inf
+    assert s.value == -10.0
+    s.value = 2.5
+    s.value = math.nan
+    assert math.isnan(s.value)
+    assert s.track.value == 25 and s.box.value == 2.5  # JSON has no NaN: the views stay on the last number
+
+
+def test_slider_marks_changes_from_the_browser_and_only_those():
+    s = Slider("t", 0.0, 0.0, 8.0, 0.05, "s")
+    seen = []
+    s.observe(lambda change: seen.append((change["new"], change["owner"].user)), names="value")
+    s.value = 1.0
+    s.track.value = 37
+    s.box.value = 2.25
+    assert seen == [(1.0, False), (1.85, True), (2.25, True)]
+    assert s.user is False
+
+
+def test_slider_new_range_moves_track_and_box_and_clamps():
+    s = Slider("t", 6.0, 0.0, 8.0, 0.05, "s")
+    s.max = 4.0
+    assert s.value == 4.0 and s.track.max == 80 and s.track.value == 80 and s.box.max == 4.0
+    s.max = 12.0
+    assert s.value == 4.0 and s.track.max == 240 and s.box.max == 12.0
+
+
+def test_slider_refuses_a_range_it_cannot_show():
+    with pytest.raises(ValueError, match="finite range lo < hi and a step > 0"):
+        Slider("x", 0.0, 1.0, 1.0, 0.1, "mm")
+    with pytest.raises(ValueError, match="finite range"):
+        Slider("x", 0.0, 0.0, 1.0, 0.0, "mm")
+
+
+# ----------------------------------------------------------------------------- every panel
+@pytest.mark.parametrize("name", NAMES)
+def test_every_slider_redraws_in_place(panels, name):
     panel = panels[name]
     figure_artists = len(panel.fig.findobj())
     for key, slider in panel.sliders.items():
         old = slider.value
-        before, said = panel.png(), panel.message.value
+        before, said = pixels(panel), panel.message.value
         slider.value = min(slider.max, old + 10 * slider.step) if old < slider.max else old - 10 * slider.step
         # the figure or the message must follow (a larger safe distance D may leave the path as it is)
-        assert panel.png() != before or panel.message.value != said, f"{name}: moving {key} changed nothing"
+        assert not np.array_equal(pixels(panel), before) or panel.message.value != said, f"{name}: {key} changed nothing"
         slider.value = old
     assert len(panel.fig.findobj()) == figure_artists        # artists moved in place, none added
-    bundle = panel._repr_mimebundle_()
-    assert {"image/png", "text/plain", "application/vnd.jupyter.widget-view+json"} <= set(bundle)
-    assert "FloatSlider(" not in bundle["text/plain"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_no_slider_value_raises_out_of_a_callback(name):
+    """Every slider to its min, its max and NaN, from code and from the browser's track: a message, never a raise."""
+    panel = make(name)
+    for key, slider in panel.sliders.items():
+        first = slider.value
+        for value in (slider.min, slider.max, math.nan):
+            slider.value = value
+            if math.isnan(value):
+                assert panel.error is not None and "is not a number" in panel.error, (name, key)
+                assert slider.label in panel.error
+            assert "Traceback" not in panel.message.value
+            assert panel.error is None or "could not" not in panel.error, (name, key, value, panel.error)
+        for index in (0, slider.track.max):
+            slider.track.value = index
+            assert panel.error is None or "could not" not in panel.error, (name, key, index, panel.error)
+        slider.value = first
+        assert panel.error is None or "could not" not in panel.error
+
+
+@pytest.mark.parametrize("allocation", ["equal", "distance", "optimal"])
+def test_minsnap_waypoint_on_its_neighbour_gives_a_message(allocation):
+    panel = make("minsnap")
+    panel.allocation.value = allocation
+    with panel.hold():
+        for key, value in zip("xyz", TABLE2[1, :3]):          # K2 onto K1
+            panel.sliders[key].value = value
+    if allocation == "equal":
+        assert panel.error is None or "could not" not in panel.error
+    else:
+        assert panel.error is not None and panel.error.startswith("No trajectory"), panel.error
+        assert panel.trajectory is None                     # no stale curve claimed as current
+        assert all(line.get_alpha() < 1 for row in panel.lines for line in row)
+        assert "the arm can follow it" not in panel.message.value
+
+
+def test_an_unexpected_error_is_shown_not_raised(monkeypatch):
+    panel = make("ik")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(panel, "_update", lambda settle: broken())
+    panel.sliders["x"].value = 100.0
+    assert panel.error == "The panel could not update: RuntimeError: boom"
 
 
 @pytest.mark.parametrize("name, key, value, text", [
@@ -53,7 +179,7 @@ def test_every_slider_redraws_without_error(panels, name):
     ("minsnap", "x", 700.0, "leaves the workspace"),
 ])
 def test_unreachable_values_give_friendly_messages(name, key, value, text):
-    panel = all_panels()[name]
+    panel = make(name)
     assert panel.error is None
     panel.sliders[key].value = value
     assert panel.error is not None and text in panel.error
@@ -67,3 +193,170 @@ def test_ik_panel_follows_the_target():
         panel.sliders[key].value = value
     end = np.array([c[-1] for c in panel.drawing.links.get_data_3d()])
     np.testing.assert_allclose(end, [300.0, -200.0, 350.0], atol=1e-9)
+
+
+def test_scripted_sets_leave_the_state_the_script_chose():
+    """Notebook 03's check: y to 20 (no plan) and back to 125 (a plan) ends with the plan."""
+    panel = make("obstacle")
+    panel.sliders["cy"].value = 20.0
+    assert panel.error.startswith("No plan") and panel.plan is None
+    panel.sliders["cy"].value = 125.0
+    assert panel.error is None and panel.plan is not None and panel.sliders["cy"].value == 125.0
+
+
+# ----------------------------------------------------------------------------- reset and play
+@pytest.mark.parametrize("name", NAMES)
+def test_reset_brings_back_every_first_value_and_view(name):
+    panel = make(name)
+    first, message = panel.state(), panel.message.value
+    with panel.hold():
+        for slider in panel.sliders.values():
+            slider.value = slider.min + 0.37 * (slider.max - slider.min)
+    for widget in panel.choices.values():
+        widget.value = widget.options[-1]
+    for ax in panel.fig.axes:
+        if hasattr(ax, "view_init"):
+            ax.view_init(60, 10)
+            ax.set_xlim(-100, 100)
+    assert panel.state() != first
+    panel.reset()
+    assert panel.state() == first
+    assert panel.message.value == message
+    for ax, view, limits in panel._views:
+        assert (ax.elev, ax.azim) == view[:2] and ax.get_xlim() == limits[0]
+
+
+def test_play_follows_the_time_track_of_the_chosen_trajectory():
+    panel = make("trajectory")
+    assert panel.play in panel.buttons and panel.play.max == panel.sliders["t"].track.max
+    panel.choice.value = "line"
+    line_end = panel.trajectories["line"].t[-1]
+    assert panel.sliders["t"].max == pytest.approx(line_end)
+    assert panel.play.max == panel.sliders["t"].track.max == round(line_end / 0.05)
+
+
+# ----------------------------------------------------------------------------- drawing
+@pytest.mark.parametrize("name", NAMES)
+def test_a_blit_paints_what_a_full_draw_paints(name, monkeypatch):
+    """The fast path (moving artists over the cached axes) gives the same picture as drawing everything."""
+    panel = make(name)
+    monkeypatch.setattr(panel, "_front_end", lambda: True)   # paint as if a browser were watching
+    canvas = panel.fig.canvas
+    FigureCanvasAgg.draw(canvas)
+    for key, slider in panel.sliders.items():
+        before = np.asarray(canvas.buffer_rgba()).copy()
+        frames, full_draws = panel.frames, panel.full_draws
+        slider.track.value += -3 if slider.track.value >= 3 else 3   # what a drag does
+        assert panel.frames > frames
+        fast = np.asarray(canvas.buffer_rgba()).copy()
+        FigureCanvasAgg.draw(canvas)
+        full = np.asarray(canvas.buffer_rgba())
+        assert np.abs(fast.astype(int) - full.astype(int)).max() <= 1, key
+        assert not np.array_equal(fast, before) or panel.message.value, key
+    assert panel.frames - panel.full_draws > 0             # most moves were blits
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_figures_are_readable(name):
+    panel = make(name)
+    assert panel.fig.dpi >= 100
+    w, h = panel.fig.get_size_inches() * panel.fig.dpi
+    assert w >= 500 and h >= 480                       # was 400 x 360 px
+    for legend in panel.fig.findobj(Legend):
+        for text in legend.get_texts():
+            assert text.get_fontsize() >= 9
+    for ax in panel.fig.axes:
+        for tick in ax.get_xticklabels() + ax.get_yticklabels():
+            assert tick.get_fontsize() >= 8
+
+
+def test_no_legend_entry_for_what_cannot_be_seen():
+    equal = IKPanel(Lynxmotion(L1=300.0, L2=300.0))    # |L1 - L2| = 0: no inner circle
+    labels = [t.get_text() for t in equal.ax.get_legend().get_texts()]
+    assert "wrist reach |L1 - L2|" not in labels and "wrist reach L1 + L2" in labels
+    unequal = IKPanel(Lynxmotion(L1=300.0, L2=200.0))
+    assert "wrist reach |L1 - L2|" in [t.get_text() for t in unequal.ax.get_legend().get_texts()]
+    obstacle = make("obstacle")
+    assert "planned path" in [t.get_text() for t in obstacle.ax.get_legend().get_texts()]
+    obstacle.sliders["cy"].value = 0.0                  # no plan: nothing drawn as the path
+    assert "planned path" not in [t.get_text() for t in obstacle.ax.get_legend().get_texts()]
+
+
+def test_headless_panels_send_no_pictures(panels):
+    for panel in panels.values():
+        assert panel.frames == 0                       # no browser: nothing rendered per change
+
+
+# ----------------------------------------------------------------------------- deferred work
+def test_minsnap_checks_the_ik_when_the_dragged_slider_rests():
+    panel = make("minsnap")
+    slider = panel.sliders["x"]
+
+    async def drag():
+        slider.track.value = slider.track.max          # 700 mm: out of reach
+        assert "IK check on release" in panel.message.value and panel.error is None
+        await asyncio.sleep(4 * panel.settle_delay)
+        return panel.error
+
+    error = asyncio.run(drag())
+    assert error is not None and "leaves the workspace" in error
+    slider.track.value = slider._index(200.0)           # no event loop: the full update at once
+    assert panel.error is None and "the arm can follow it" in panel.message.value
+
+
+def test_minsnap_optimal_times_are_provisional_while_dragging():
+    panel = make("minsnap")
+    panel.allocation.value = "optimal"
+    optimal = panel.message.value
+    assert "(optimal on release)" not in optimal
+    panel._proportions = np.array([0.1, 0.2, 0.3, 0.4])
+    panel.sliders["total"].value = 10.0                # from code: optimised at once
+    assert "(optimal on release)" not in panel.message.value
+
+    async def drag():
+        panel.sliders["total"].track.value += 2
+        during = panel.message.value
+        await asyncio.sleep(4 * panel.settle_delay)
+        return during, panel.message.value
+
+    during, after = asyncio.run(drag())
+    assert "(optimal on release)" in during and "(optimal on release)" not in after
+
+
+def test_order_9_says_why_it_draws_the_order_7_curve():
+    panel = make("minsnap")
+    seven = panel.lines[0][0].get_ydata().copy()
+    panel.order.value = 9
+    assert "order 9 draws the order-7 curve" in panel.message.value
+    np.testing.assert_allclose(panel.lines[0][0].get_ydata(), seven, atol=1e-6 * np.abs(seven).max())
+    panel.order.value = 5
+    assert "order-7" not in panel.message.value
+
+
+# ----------------------------------------------------------------------------- outside a running kernel
+@pytest.mark.parametrize("name", NAMES)
+def test_static_picture_says_how_to_use_the_sliders(name):
+    panel = make(name)
+    bundle = panel._repr_mimebundle_()
+    assert {"text/html", "text/plain", "application/vnd.jupyter.widget-view+json"} <= set(bundle)
+    assert STATIC_HINT in bundle["text/plain"] and STATIC_HINT in bundle["text/html"]
+    assert "FloatSlider(" not in bundle["text/plain"]
+    png = base64.b64decode(bundle["text/html"].split("base64,")[1].split("'")[0])
+    assert Image.open(io.BytesIO(png)).size == tuple(round(v) for v in panel.fig.get_size_inches() * panel.dpi)
+    offline = panel.widget.children[0].children[0].value      # the line a restored (disconnected) panel shows
+    assert "kin-offline" in offline and STATIC_HINT in offline
+
+
+def test_panels_are_found_by_the_id_in_their_css_class():
+    panel = make("arm")
+    css = [c for c in panel.widget._dom_classes if c.startswith("kin-id-")]
+    assert css == [f"kin-id-{panel.id}"] and live_panels()[panel.id] is panel
+    assert {"kin-panel", "kin-ArmPanel"} <= set(panel.widget._dom_classes)
+
+
+def test_figure_png_includes_the_moving_artists():
+    panel = make("arm")
+    with_arm = np.asarray(Image.open(io.BytesIO(figure_png(panel.fig))))
+    panel.drawing.set_alpha(0.0)
+    without = np.asarray(Image.open(io.BytesIO(figure_png(panel.fig))))
+    assert not np.array_equal(with_arm, without)
