@@ -374,6 +374,7 @@ class MinSnapDrawing:
         self.axes[0].legend(fontsize=LEGEND_PT, ncol=len(names) + 1, loc="upper right")
         self.axes[-1].set_xlabel("t [s]", fontsize=LEGEND_PT)
         self.peak_speed = float("nan")
+        self._fitted = False
 
     @property
     def artists(self) -> list[Line2D]:
@@ -389,10 +390,10 @@ class MinSnapDrawing:
                tight: bool = True) -> bool:
         """Draw the curves ``values[nu]`` (shape (N, D)) at times ``t`` (s) and the waypoints at ``breaks``.
 
-        With ``tight``, each axes is fitted to its curves; otherwise a limit
-        only moves when a curve leaves the axes (with headroom), so that a
-        drag mostly repaints the curves alone. Returns whether any limit
-        changed, i.e. whether the axes themselves must be drawn again.
+        A vertical limit moves only when a curve leaves its axes (then with
+        headroom, so that a drag mostly repaints the curves alone) or, with
+        ``tight``, when the curves fill less than half of it. Returns whether
+        any limit changed, i.e. whether the axes themselves must be drawn again.
         """
         changed = False
         for ax, lines, data in zip(self.axes, self.lines, values):
@@ -401,20 +402,18 @@ class MinSnapDrawing:
             lo, hi = float(np.min(data)), float(np.max(data))
             if ax is self.axes[0]:
                 lo, hi = min(lo, float(np.min(waypoints))), max(hi, float(np.max(waypoints)))
-            pad = 0.08 * (hi - lo) if hi > lo else max(1.0, abs(hi))
+            spread = hi - lo if hi > lo else max(1.0, abs(hi))
             old = ax.get_ylim()
-            if tight:
-                new = (lo - pad, hi + pad)
-            elif lo < old[0] or hi > old[1]:
-                new = (min(old[0], lo - 2 * pad), max(old[1], hi + 2 * pad))
-            else:
-                new = old
-            if not np.allclose(new, old, rtol=1e-6, atol=0.0):
-                ax.set_ylim(new)
+            out = lo < old[0] or hi > old[1]
+            loose = tight and spread < 0.5 * (old[1] - old[0])
+            if out or loose or not self._fitted:
+                pad = (0.08 if tight or not self._fitted else 0.25) * spread
+                ax.set_ylim(lo - pad, hi + pad)
                 changed = True
             if not np.allclose(ax.get_xlim(), (t[0], t[-1]), rtol=1e-9, atol=1e-12):
                 ax.set_xlim(t[0], t[-1])
                 changed = True
+        self._fitted = True
         self.marks.set_data(breaks, waypoints[:, 0])
         self.peak_speed = float(np.max(np.linalg.norm(values[1], axis=1)))
         return changed

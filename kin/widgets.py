@@ -26,9 +26,10 @@ Three rules keep the browser and the kernel in step:
   type into, so a set from code is never echoed back.
 * A move from the browser gets a fast frame (the moving artists only, the
   expensive checks skipped) and, once the slider rests for
-  :attr:`Panel.settle_delay`, the full update. ipywidgets sends the next
-  value only when the kernel has finished with the last one, so a drag never
-  queues stale values.
+  :attr:`Panel.settle_delay`, the full update. ipywidgets sends a slider's
+  next value only when the kernel has handled the last one, so a drag never
+  queues stale values; the frame is drawn just after the kernel has said so,
+  so that the next value travels while this one is drawn.
 * A callback never raises: a bad value (NaN, an unreachable target, two
   waypoints on top of each other) is explained in the message area.
 """
@@ -308,6 +309,7 @@ class Panel:
     settle_delay: ClassVar[float] = 0.06  # s of rest after a move from the browser before the full update
     deferred: ClassVar[bool] = False      # True if the fast update skips work that the full one does
     constrained: ClassVar[bool] = True    # matplotlib's constrained layout, once (3D panels place their axes)
+    draw_after_reply: ClassVar[bool] = True  # draw a browser's move after the kernel's reply (see _frame_soon)
 
     def __init__(self) -> None:
         self.fig = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained" if self.constrained else None)
@@ -327,6 +329,8 @@ class Panel:
         self._holding = 0
         self._dirty = False
         self._force_full = False
+        self._frame_pending = False
+        self._browser = False  # True while a change from the browser is being drawn
         self._settle_handle: asyncio.TimerHandle | None = None
         self._first: dict[str, Any] = {}
         self._views: list[tuple[Axes3D, tuple[float, float, float], list[tuple[float, ...]]]] = []
@@ -359,6 +363,11 @@ class Panel:
         self.fig.set_layout_engine("none")  # later redraws keep it
 
     # ------------------------------------------------------------------ state
+    @property
+    def first(self) -> dict[str, Any]:
+        """The value of every slider and choice control when the panel was made: what :meth:`reset` restores."""
+        return dict(self._first)
+
     def state(self) -> dict[str, Any]:
         """The value of every slider and choice control, by name."""
         return {**{k: s.value for k, s in self.sliders.items()}, **{k: c.value for k, c in self.choices.items()}}
@@ -393,10 +402,32 @@ class Panel:
         if self._holding:
             self._dirty = True
         elif change["owner"].user:
-            self._run(settle=not self.deferred)
-            self._settle_later()
+            self._frame_soon()
         else:
             self._run(settle=True)
+
+    def _frame_soon(self) -> None:
+        """Draw a move from the browser just after the kernel has told the browser it is free.
+
+        ipywidgets sends a slider's next value only when the kernel reports it has handled the last one;
+        drawing after that report lets the next value travel while this frame is drawn, and moves that
+        arrive before the frame runs make one frame, of the latest value.
+        """
+        loop = _running_loop()
+        if loop is None or not self.draw_after_reply:  # no event loop (a test driving the track): at once
+            self._frame()
+        elif not self._frame_pending:
+            self._frame_pending = True
+            loop.call_soon(self._frame)
+
+    def _frame(self) -> None:
+        self._frame_pending = False
+        self._browser = True
+        try:
+            self._run(settle=not self.deferred)
+        finally:
+            self._browser = False
+        self._settle_later()
 
     def _on_choice(self, _change: Any) -> None:
         if self._holding:
@@ -418,7 +449,20 @@ class Panel:
 
     def _settle(self) -> None:
         self._settle_handle = None
-        self._run(settle=True)
+        self._browser = True
+        try:
+            self._run(settle=True)
+        finally:
+            self._browser = False
+
+    @property
+    def settled(self) -> bool:
+        """True when no frame, full update or background work is waiting (what a benchmark waits for)."""
+        return not self._frame_pending and self._settle_handle is None and not self._working()
+
+    def _working(self) -> bool:
+        """Whether work for the panel runs in the background (see :class:`MinSnapPanel`)."""
+        return False
 
     def redraw(self) -> None:
         """Recompute everything from the controls (the full update) and repaint."""
@@ -892,6 +936,14 @@ class ObstaclePanel(Panel):
 
 
 # ============================================================================ minimum snap
+def _optimal_times(W: np.ndarray, total: float) -> np.ndarray | Exception:
+    """``allocate_times(W, total, "optimal")``, or the error it raised (it may run in a worker thread: kin only)."""
+    try:
+        return allocate_times(W, total, "optimal")
+    except ValueError as exc:
+        return exc
+
+
 ORDER_NOTE = ("order 9 draws the order-7 curve: the polynomial that minimises the snap cost has degree 7 on "
               "every segment, whatever degree the basis allows (the extra coefficients come out zero).")
 
@@ -948,8 +1000,9 @@ class MinSnapPanel(Panel):
         for key, v in zip("xyz", self.waypoints[moving]):
             self.sliders[key] = Slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
         self.trajectory: MinSnapTrajectory | None = None
-        self._optimal: dict[tuple[bytes, float], np.ndarray] = {}
+        self._optimal: dict[tuple[bytes, float], np.ndarray | Exception] = {}
         self._proportions: np.ndarray | None = None
+        self._optimising: tuple[bytes, float] | None = None
         self._finish(self.drawing.artists, rows=[_row("order", self.order), _row("segment times", self.allocation)])
 
     def _show_invalid(self) -> None:
@@ -957,18 +1010,53 @@ class MinSnapPanel(Panel):
         self.drawing.set_alpha(0.25)
 
     def _durations(self, W: np.ndarray, total: float, settle: bool) -> tuple[np.ndarray, bool]:
-        """Segment durations (s) and whether they are provisional (kept from the last optimum while dragging)."""
-        method = self.allocation.value
+        """Segment durations (s) and whether they are provisional (kept from the last optimum while dragging).
+
+        The optimal allocation takes longer than a frame (about 0.4 s here): a
+        value set from code gets it at once; a move from the browser keeps the
+        last optimal proportions and, once the slider rests, the optimum is
+        computed in a worker thread and drawn when it is ready, so the panel
+        keeps answering meanwhile.
+        """
+        method = str(self.allocation.value)
         if method != "optimal":
-            return allocate_times(W, total, str(method)), False
-        key = (W.tobytes(), total)
-        if key not in self._optimal and not settle and self._proportions is not None:
+            return allocate_times(W, total, method), False
+        key = (W.tobytes(), float(total))
+        found = self._optimal.get(key)
+        if found is None and settle:
+            loop = _running_loop() if self._browser else None
+            if loop is None:
+                found = self._optimal[key] = _optimal_times(W, total)
+            else:
+                self._optimise_later(loop, W, total)
+        if isinstance(found, Exception):
+            raise found
+        if found is not None:
+            self._proportions = found / found.sum()
+            return found, False
+        if self._proportions is not None and len(self._proportions) == len(W) - 1:
             return total * self._proportions, True
-        if key not in self._optimal:
-            self._optimal = {key: allocate_times(W, total, "optimal")}  # one entry: a drag never grows it
-        T = self._optimal[key]
-        self._proportions = T / T.sum()
-        return T, False
+        return allocate_times(W, total, "distance"), True
+
+    def _working(self) -> bool:
+        return self._optimising is not None
+
+    def _optimise_later(self, loop: asyncio.AbstractEventLoop, W: np.ndarray, total: float) -> None:
+        if self._optimising is not None:  # one at a time: when it is done, the panel asks for the current one
+            return
+        key = (W.tobytes(), float(total))
+        self._optimising = key
+        future = loop.run_in_executor(None, _optimal_times, W.copy(), float(total))
+        future.add_done_callback(lambda done: self._optimised(key, done))
+
+    def _optimised(self, key: tuple[bytes, float], done: asyncio.Future[Any]) -> None:
+        """In the kernel's thread again: keep the optimum (one entry: a drag never grows the cache) and redraw."""
+        self._optimising = None
+        try:
+            self._optimal = {key: done.result()}
+        except Exception as exc:  # never raise out of a callback
+            self._optimal = {key: exc}
+        self._settle()
 
     def _solve(self, W: np.ndarray, T: np.ndarray) -> MinSnapTrajectory:
         order = int(self.order.value or 7)

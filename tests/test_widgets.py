@@ -245,7 +245,7 @@ def test_a_blit_paints_what_a_full_draw_paints(name, monkeypatch):
     FigureCanvasAgg.draw(canvas)
     for key, slider in panel.sliders.items():
         before = np.asarray(canvas.buffer_rgba()).copy()
-        frames, full_draws = panel.frames, panel.full_draws
+        frames = panel.frames
         slider.track.value += -3 if slider.track.value >= 3 else 3   # what a drag does
         assert panel.frames > frames
         fast = np.asarray(canvas.buffer_rgba()).copy()
@@ -294,6 +294,7 @@ def test_minsnap_checks_the_ik_when_the_dragged_slider_rests():
 
     async def drag():
         slider.track.value = slider.track.max          # 700 mm: out of reach
+        await asyncio.sleep(0)                         # the frame is drawn once the kernel has replied
         assert "IK check on release" in panel.message.value and panel.error is None
         await asyncio.sleep(4 * panel.settle_delay)
         return panel.error
@@ -315,12 +316,22 @@ def test_minsnap_optimal_times_are_provisional_while_dragging():
 
     async def drag():
         panel.sliders["total"].track.value += 2
+        await asyncio.sleep(0)
         during = panel.message.value
-        await asyncio.sleep(4 * panel.settle_delay)
-        return during, panel.message.value
+        await asyncio.sleep(2 * panel.settle_delay)
+        resting = panel.message.value, panel.settled      # the optimum is being computed in a worker thread
+        for _ in range(200):
+            if panel.settled:
+                break
+            await asyncio.sleep(0.05)
+        return during, resting, panel.message.value
 
-    during, after = asyncio.run(drag())
-    assert "(optimal on release)" in during and "(optimal on release)" not in after
+    during, (resting, settled), after = asyncio.run(drag())
+    assert "(optimal on release)" in during and "(optimal on release)" in resting and not settled
+    assert "(optimal on release)" not in after and panel.settled
+    optimum = panel.trajectory.breaks
+    panel.redraw()                                          # the same optimum, from the cache
+    np.testing.assert_allclose(panel.trajectory.breaks, optimum)
 
 
 def test_order_9_says_why_it_draws_the_order_7_curve():

@@ -1,118 +1,210 @@
-"""Every notebook in JupyterLab, as a student runs it: widgets render, sliders redraw, errors are friendly."""
+"""Every notebook in JupyterLab, as a student meets it: opened fresh, Run All, sliders, reset, play, save and reopen.
 
+Each notebook is first re-run headless in the server's copy (what ``make
+notebooks`` commits, with this checkout's panels), then:
+
+1. opened fresh (untrusted, as after a clone): each panel is a picture with the
+   line "run this cell (or Run All) to use the sliders", and no widget error;
+2. Run All: no error output, nothing in JupyterLab's log console, and every
+   panel in its intended first state, the browser showing the values the
+   kernel holds (no echo of a scripted set, issue 16);
+3. laid out for 1440 x 900: no horizontal scrolling, tracks of >= 250 px, no
+   clipped label; screenshots in ``build/screenshots/``;
+4. a slider moved with the keyboard changes the figure; a value typed into a
+   slider's box that cannot be reached shows the panel's message; reset brings
+   back the first values; play advances the time slider;
+5. saved and reopened: each panel comes back as it was, with the line saying
+   to run the cell, and no "model not found".
+
+After every interaction, JupyterLab's log console must hold no error.
+"""
+
+import io
 import re
-from pathlib import Path
+from dataclasses import dataclass
 
+import numpy as np
 import pytest
+from PIL import Image
 
-SCREENSHOTS = Path(__file__).resolve().parents[2] / "build" / "screenshots"
+from kin.widgets import STATIC_HINT
 
-# notebook -> (number of sliders it defines, one value typed into one panel's slider that makes the
-# target unreachable: (panel index, slider index, value), the friendly text the panel must then show)
+from . import lab
+
+
+@dataclass(frozen=True)
+class Expect:
+    kinds: tuple[str, ...]       # panels the notebook must have, in order (others may be between them)
+    bad: tuple[str, str, str, str]  # (panel kind, slider, value typed into its box, text of the message)
+
+
 NOTEBOOKS = {
-    "01_forward_kinematics": (5, (0, 1, "-45"), "Outside the joint ranges"),
-    "02_inverse_kinematics": (5, (0, 0, "750"), "Unreachable"),
-    "03_trajectories": (6, (1, 1, "0"), "No plan"),
-    "04_parallel_robot": (3, (0, 1, "200"), "Unreachable"),
-    "05_minimum_snap": (4, (0, 1, "700"), "leaves the workspace"),
+    "01_forward_kinematics": Expect(("ArmPanel",), ("ArmPanel", "theta2", "-45", "Outside the joint ranges")),
+    "02_inverse_kinematics": Expect(("IKPanel",), ("IKPanel", "x", "750", "Unreachable")),
+    "03_trajectories": Expect(("TrajectoryPanel", "ObstaclePanel"), ("ObstaclePanel", "cy", "0", "No plan")),
+    "04_parallel_robot": Expect(("ParallelPanel",), ("ParallelPanel", "x", "200", "Unreachable")),
+    "05_minimum_snap": Expect(("MinSnapPanel",), ("MinSnapPanel", "x", "700", "leaves the workspace")),
 }
 
 WIDGET_REPR = re.compile(r"(FloatSlider|IntSlider|Dropdown)\(value=|[VH]Box\(children=")
+WIDGET_ERRORS = ("Error displaying widget", "model not found", "Loading widget...")
 
-
-KERNEL_IDLE = """() => {
-    const panel = window.jupyterapp.shell.currentWidget;
-    const kernel = panel && panel.sessionContext && panel.sessionContext.session
-        && panel.sessionContext.session.kernel;
-    return kernel && kernel.connectionStatus === 'connected' && kernel.status === 'idle';
+# Layout facts of one panel's output, measured in the page.
+LAYOUT = """node => {
+  const area = node.closest('.jp-OutputArea-output') || node;
+  const clipped = [...node.querySelectorAll('.widget-label, .widget-toggle-button, .widget-dropdown select, button')]
+    .filter(e => e.offsetParent !== null && e.scrollWidth > e.clientWidth + 1).map(e => e.textContent.trim());
+  const tracks = [...node.querySelectorAll('.widget-slider .noUi-target')].map(e => e.getBoundingClientRect().width);
+  const canvas = node.querySelector('.jupyter-matplotlib-canvas-div canvas');
+  return {scroll: area.scrollWidth - area.clientWidth, right: node.getBoundingClientRect().right,
+          viewport: window.innerWidth, clipped, tracks, canvas: canvas ? [canvas.width, canvas.height] : null};
 }"""
 
 
-def run_all(page, url, name):
-    page.goto(f"{url}/lab/tree/notebooks/{name}.ipynb?reset")
-    page.wait_for_function("window.jupyterapp !== undefined && window.jupyterapp.shell.currentWidget !== null")
-    page.wait_for_selector(".jp-NotebookPanel .jp-Cell", state="attached")
-    page.wait_for_function(KERNEL_IDLE, timeout=120_000, polling=250)
-    # start from empty outputs, so that "every prompt shows a number" means this run has finished
-    page.evaluate("window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs')")
-    page.wait_for_function("""() => [...document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')]
-                                   .every(p => !/\\d/.test(p.textContent))""")
-    page.evaluate("window.jupyterapp.commands.execute('notebook:run-all-cells')")
-    page.wait_for_function(
-        """() => {
-            const prompts = [...document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')].map(p => p.textContent);
-            return prompts.length > 0 && prompts.every(t => /\\[\\d+\\]/.test(t));
-        }""", timeout=180_000, polling=500)
-    page.wait_for_function(KERNEL_IDLE, timeout=60_000, polling=250)
+def assert_no_log_errors(page, what):
+    errors = lab.log_errors(page) + [{"level": "page", "text": e} for e in page.kin_page_errors]
+    assert not errors, f"after {what}, errors in JupyterLab's log console or the page: {errors}"
 
 
-def panels(page):
-    """The output areas that hold a slider panel, in notebook order."""
-    return page.locator(".jp-OutputArea-output:has(.widget-slider)")
+def shows_the_kernel_values(panel):
+    """The browser's boxes and tracks show what the kernel holds, for every slider of the panel."""
+    kernel = lab.kernel(panel.page, f"{{k: [s.value, s.track.value] for k, s in {panel.ref}.sliders.items()}}")
+    for name, (value, index) in kernel.items():
+        box = float(panel.box(name).input_value())
+        aria = float(panel.handle(name).get_attribute("aria-valuenow"))
+        assert box == pytest.approx(value, abs=0.01), f"{panel.kind}.{name}: the box shows {box}, the kernel has {value}"
+        assert aria == index, f"{panel.kind}.{name}: the track shows step {aria}, the kernel has {index}"
 
 
-def canvas_png(panel):
-    return panel.locator(".jupyter-matplotlib-canvas-div").first.screenshot()
+def canvas_pixels(panel):
+    return np.asarray(Image.open(io.BytesIO(panel.canvas().screenshot())))
 
 
-def wait_for_change(panel, before, page, timeout_s=15):
-    for _ in range(int(timeout_s / 0.25)):
-        page.wait_for_timeout(250)
-        after = canvas_png(panel)
-        if after != before:
-            return after
-    raise AssertionError("the panel's figure did not change after the slider moved")
-
-
-def set_readout(page, panel, index, value):
-    """Type a value into a slider's readout, as a student would."""
-    readout = panel.locator(".widget-slider .widget-readout").nth(index)
-    readout.click()
-    page.keyboard.press("Control+A")
-    page.keyboard.type(value)
-    page.keyboard.press("Enter")
+def wait_for_frame(page, panel, before, timeout_ms=20_000):
+    page.wait_for_function("([c, n]) => (c.__kinFrames || []).length > n",
+                           arg=[panel.canvas().element_handle(), before], timeout=timeout_ms, polling=100)
+    lab.quiet(page, panel)
 
 
 @pytest.mark.browser
 @pytest.mark.parametrize("name", NOTEBOOKS)
-def test_notebook_widgets_work_in_jupyterlab(page, lab_server, name):
+def test_notebook_panels_in_jupyterlab(page, lab_server, name):
+    lab.SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     try:
-        check_notebook(page, lab_server, name)
+        check_notebook(page, lab_server, name, NOTEBOOKS[name])
     except Exception:
-        SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SCREENSHOTS / f"{name}-failure.png"))  # what the student would have seen
+        page.screenshot(path=str(lab.SCREENSHOTS / f"{name}-failure.png"))  # what the student would have seen
         raise
 
 
-def check_notebook(page, lab_server, name):
-    n_sliders, (panel_index, slider_index, bad_value), friendly = NOTEBOOKS[name]
-    run_all(page, lab_server, name)
+def check_notebook(page, server, name, expect):
+    server.execute(name)
 
+    # 1. opened fresh: pictures with the hint
+    lab.open_notebook(page, server.url, name)
     text = page.locator(".jp-NotebookPanel").inner_text()
-    assert "Error displaying widget" not in text
+    assert not any(e in text for e in WIDGET_ERRORS), "a widget error in a freshly opened notebook"
+    hints = page.locator(".kin-static .kin-hint")
+    assert hints.count() >= len(expect.kinds)
+    for k in range(hints.count()):
+        assert hints.nth(k).is_visible() and STATIC_HINT in hints.nth(k).inner_text()
+    hints.first.scroll_into_view_if_needed()
+    page.screenshot(path=str(lab.SCREENSHOTS / f"{name}-fresh.png"))
+
+    # 2. Run All: no errors, every panel in its first state, the browser showing the kernel's values
+    lab.run_all(page)
+    page.wait_for_timeout(1000)  # what the browser sends back after Run All would arrive by now
+    lab.wait_idle(page)
+    text = page.locator(".jp-NotebookPanel").inner_text()
+    assert not any(e in text for e in WIDGET_ERRORS) and "Traceback" not in text
     assert not WIDGET_REPR.search(text), f"widget repr text visible: {WIDGET_REPR.search(text).group(0)}"
-    assert page.locator(".jp-NotebookPanel .widget-slider").count() == n_sliders
     assert page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']").count() == 0
+    assert_no_log_errors(page, "Run All")
+    panels = lab.find_panels(page)
+    kinds = iter(p.kind for p in panels)
+    assert all(kind in kinds for kind in expect.kinds), f"panels {[p.kind for p in panels]}, expected {expect.kinds}"
+    for panel in panels:
+        assert lab.kernel(page, f"{panel.ref}.error") is None, f"{panel.kind} opens in an error state"
+        shows_the_kernel_values(panel)
+        assert not panel.node.locator(".kin-offline").is_visible()  # the saved-picture line only when not live
 
-    found = panels(page)
-    assert found.count() >= 1
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    for k in range(found.count()):  # move one slider of each panel with the keyboard, as a student would
-        panel = found.nth(k)
-        panel.scroll_into_view_if_needed()
-        before = canvas_png(panel)
-        handle = panel.locator(".widget-slider .noUi-handle").first
-        handle.focus()
-        for _ in range(5):
-            page.keyboard.press("ArrowRight")
-        wait_for_change(panel, before, page)
-        if k == 0:
-            panel.screenshot(path=str(SCREENSHOTS / f"{name}.png"))
-    assert "Traceback" not in page.locator(".jp-NotebookPanel").inner_text()
+    # 3. layout at 1440 x 900, and screenshots
+    for k, panel in enumerate(panels):
+        panel.node.scroll_into_view_if_needed()
+        facts = panel.node.evaluate(LAYOUT)
+        assert facts["scroll"] <= 0 and facts["right"] <= facts["viewport"], f"{panel.kind} scrolls sideways: {facts}"
+        assert min(facts["tracks"]) >= 250, f"{panel.kind}: slider tracks of {facts['tracks']} px"
+        assert not facts["clipped"], f"{panel.kind}: clipped labels {facts['clipped']}"
+        assert facts["canvas"][0] >= 500, f"{panel.kind}: a canvas of {facts['canvas']} px"
+        panel.node.screenshot(path=str(lab.SCREENSHOTS / f"{name}-{k}-{panel.kind}.png"))
+        page.screenshot(path=str(lab.SCREENSHOTS / f"{name}-{k}-{panel.kind}-page.png"))
 
-    panel = found.nth(panel_index)
-    panel.scroll_into_view_if_needed()
-    set_readout(page, panel, slider_index, bad_value)
-    message = panel.locator(".kin-message")
-    message.filter(has_text=friendly).wait_for(timeout=20_000)
+    # 4. keyboard, a bad value, reset, play
+    for panel in panels:
+        panel.node.scroll_into_view_if_needed()
+        slider = panel.names[0]
+        lab.quiet(page, panel)
+        before, frames = canvas_pixels(panel), len(panel.frames())
+        value = lab.kernel(page, f"{panel.ref}.sliders[{slider!r}].track.value")
+        panel.handle(slider).focus()
+        key = "ArrowLeft" if value > 0 else "ArrowRight"
+        for _ in range(3):
+            page.keyboard.press(key)
+        wait_for_frame(page, panel, frames)
+        after = lab.kernel(page, f"{panel.ref}.sliders[{slider!r}].track.value")
+        assert abs(after - value) == 3, f"{panel.kind}: three key presses moved {slider} from {value} to {after}"
+        assert not np.array_equal(canvas_pixels(panel), before), f"{panel.kind}: the figure did not change"
+        shows_the_kernel_values(panel)
+        assert_no_log_errors(page, f"keys on {panel.kind}.{slider}")
+
+    kind, slider, typed, friendly = expect.bad
+    panel = next(p for p in panels if p.kind == kind)
+    panel.node.scroll_into_view_if_needed()
+    box = panel.box(slider)
+    box.click()
+    box.fill(typed)
+    box.press("Enter")
+    panel.node.locator(".kin-message").filter(has_text=friendly).wait_for(timeout=20_000)
     assert "Traceback" not in page.locator(".jp-NotebookPanel").inner_text()
+    assert_no_log_errors(page, f"typing {typed} into {kind}.{slider}")
+
+    for panel in panels:
+        panel.node.scroll_into_view_if_needed()
+        frames = len(panel.frames())
+        panel.node.locator("button", has_text="reset").click()
+        wait_for_frame(page, panel, frames)
+        state, first = lab.kernel(page, f"[{panel.ref}.state(), {panel.ref}.first]")
+        assert state == first, f"{panel.kind}: reset left {state}, the first values are {first}"
+        shows_the_kernel_values(panel)
+        assert_no_log_errors(page, f"reset of {panel.kind}")
+
+    for panel in (p for p in panels if p.kind == "TrajectoryPanel"):
+        panel.node.scroll_into_view_if_needed()
+        play = panel.node.locator(".widget-play button").first
+        play.click()
+        page.wait_for_timeout(1500)
+        page.wait_for_function("h => Number(h.getAttribute('aria-valuenow')) > 5",
+                               arg=panel.handle("t").element_handle(), timeout=20_000)
+        panel.node.locator(".widget-play button").nth(1).click()  # pause
+        lab.quiet(page, panel)
+        t = lab.kernel(page, f"{panel.ref}.sliders['t'].value")
+        assert t > 0.25, f"play: the time slider is at {t} s after 1.5 s"
+        shows_the_kernel_values(panel)
+        assert_no_log_errors(page, "play")
+
+    # 5. save and reopen: the panels come back as they were, saying how to use them
+    page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
+    page.wait_for_function("() => !window.jupyterapp.shell.currentWidget.context.model.dirty", timeout=30_000)
+    lab.open_notebook(page, server.url, name)
+    offline = page.locator(".kin-panel .kin-offline")
+    offline.first.wait_for(state="visible", timeout=30_000)
+    text = page.locator(".jp-NotebookPanel").inner_text()
+    assert not any(e in text for e in WIDGET_ERRORS), "a widget error after save and reopen"
+    assert offline.count() == len(panels) and STATIC_HINT in offline.first.inner_text()
+    for k in range(len(panels)):
+        restored = page.locator(".kin-panel").nth(k)
+        restored.scroll_into_view_if_needed()
+        picture = np.asarray(Image.open(io.BytesIO(restored.locator(".jupyter-matplotlib-canvas-div").screenshot())))
+        assert (picture[..., :3] < 200).any(axis=-1).sum() > 1000, "a restored panel without its figure"
+    page.locator(".kin-panel").first.scroll_into_view_if_needed()
+    page.screenshot(path=str(lab.SCREENSHOTS / f"{name}-reopened.png"))
