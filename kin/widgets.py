@@ -39,6 +39,7 @@ from __future__ import annotations
 import asyncio
 import base64
 import html
+import io
 import math
 import time
 import warnings
@@ -53,6 +54,7 @@ import traitlets
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.image import imsave
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 
 from .errors import Unreachable
@@ -110,6 +112,22 @@ def live_panels() -> dict[str, Panel]:
     The browser tests use it to find the panel behind a view on the page.
     """
     return dict(_PANELS)
+
+
+def _sync_pictures() -> None:
+    """After every cell: store the current picture of each panel that changed (see :meth:`Panel.sync_picture`)."""
+    for panel in list(_PANELS.values()):
+        panel.sync_picture()
+
+
+def _hook_cells() -> None:
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return
+    shell = get_ipython()
+    if shell is not None and _sync_pictures not in shell.events.callbacks["post_execute"]:
+        shell.events.register("post_execute", _sync_pictures)
 
 
 def _canvas(fig: Figure) -> Any:
@@ -307,6 +325,7 @@ class Panel:
     figsize: ClassVar[tuple[float, float]] = (5.3, 5.1)
     dpi: ClassVar[float] = 100.0
     settle_delay: ClassVar[float] = 0.06  # s of rest after a move from the browser before the full update
+    picture_delay: ClassVar[float] = 0.3  # s of rest before the picture is stored (panels without a full update)
     deferred: ClassVar[bool] = False      # True if the fast update skips work that the full one does
     constrained: ClassVar[bool] = True    # matplotlib's constrained layout, once (3D panels place their axes)
     draw_after_reply: ClassVar[bool] = True  # draw a browser's move after the kernel's reply (see _frame_soon)
@@ -331,6 +350,7 @@ class Panel:
         self._force_full = False
         self._frame_pending = False
         self._browser = False  # True while a change from the browser is being drawn
+        self._picture_stale = True
         self._settle_handle: asyncio.TimerHandle | None = None
         self._first: dict[str, Any] = {}
         self._views: list[tuple[Axes3D, tuple[float, float, float], list[tuple[float, ...]]]] = []
@@ -348,6 +368,7 @@ class Panel:
         for cls in ("kin-panel", f"kin-{type(self).__name__}", f"kin-id-{self.id}"):
             self.widget.add_class(cls)
         _PANELS[self.id] = self
+        _hook_cells()
         for s in self.sliders.values():
             s.observe(self._on_slider, names="value")
         for c in self.choices.values():
@@ -436,24 +457,53 @@ class Panel:
             self._run(settle=True)
 
     def _settle_later(self) -> None:
-        """Run the full update once the browser's changes have rested for ``settle_delay``."""
-        if not self.deferred:
-            return
+        """Once the browser's changes have rested, run the full update (``settle_delay``) and store the picture."""
         if self._settle_handle is not None:
             self._settle_handle.cancel()
         loop = _running_loop()
         if loop is None:  # no event loop (a test driving the track directly): settle at once
             self._settle()
         else:
-            self._settle_handle = loop.call_later(self.settle_delay, self._settle)
+            delay = self.settle_delay if self.deferred else self.picture_delay
+            self._settle_handle = loop.call_later(delay, self._settle)
 
     def _settle(self) -> None:
         self._settle_handle = None
-        self._browser = True
+        if self.deferred:
+            self._browser = True
+            try:
+                self._run(settle=True)
+            finally:
+                self._browser = False
+        self.sync_picture()
+
+    def sync_picture(self) -> None:
+        """Keep the picture in the canvas widget's state (ipympl's ``_data_url``), which is saved with the notebook.
+
+        A notebook saved and opened again shows each panel as it was left.
+        ipympl's browser side only stores the picture *before* its last frame,
+        so the kernel stores the current one: when a change from the browser
+        has rested, and after every cell (an IPython ``post_execute`` hook),
+        for the panels that changed.
+        """
+        canvas: Any = self.canvas
+        if not self._picture_stale or not hasattr(canvas, "syncing_data_url"):  # not an ipympl canvas
+            return
+        self._picture_stale = False
         try:
-            self._run(settle=True)
-        finally:
-            self._browser = False
+            if not self._front_end():
+                FigureCanvasAgg.draw(canvas)  # nothing has been painted without a browser
+            buf = io.BytesIO()
+            imsave(buf, np.asarray(canvas.buffer_rgba()), format="png")
+            url = "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+            syncing = canvas.syncing_data_url
+            canvas.syncing_data_url = True  # ipympl sends its _data_url only while this is set
+            try:
+                canvas._data_url = url
+            finally:
+                canvas.syncing_data_url = syncing
+        except Exception as exc:  # never raise out of a callback or a hook
+            self._say(f"The panel could not store its picture: {type(exc).__name__}: {exc}", error=True)
 
     @property
     def settled(self) -> bool:
@@ -472,6 +522,7 @@ class Panel:
     def _run(self, *, settle: bool, draw: bool = True) -> None:
         start = time.perf_counter()
         full = False
+        self._picture_stale = True
         try:
             bad = next((s for s in self.sliders.values() if not math.isfinite(s.value)), None)
             if bad is not None:

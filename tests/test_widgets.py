@@ -371,3 +371,18 @@ def test_figure_png_includes_the_moving_artists():
     panel.drawing.set_alpha(0.0)
     without = np.asarray(Image.open(io.BytesIO(figure_png(panel.fig))))
     assert not np.array_equal(with_arm, without)
+
+
+def test_the_stored_picture_follows_the_panel():
+    """What a saved notebook shows when reopened: the panel's current picture, stored in the canvas's state."""
+    panel = make("arm")
+    panel.sync_picture()
+    first = panel.canvas._data_url
+    panel.sliders["theta1"].value = 90.0
+    panel.sync_picture()
+    second = panel.canvas._data_url
+    assert second != first and second.startswith("data:image/png;base64,")
+    stored = np.asarray(Image.open(io.BytesIO(base64.b64decode(second.split(",", 1)[1]))))
+    np.testing.assert_array_equal(stored, pixels(panel))
+    panel.sync_picture()                                   # nothing changed: nothing stored again
+    assert panel.canvas._data_url is second

@@ -261,6 +261,16 @@ def open_notebook(page: Any, url: str, name: str, *, reset: bool = True) -> None
     page.evaluate(LOG_ENTRIES, "debug")  # keep every message the kernel sends outside a cell
 
 
+def shutdown_kernels(server: LabServer) -> None:
+    """Stop every kernel session of the server, as closing the notebook (or coming back another day) does."""
+    with urllib.request.urlopen(f"{server.url}/api/sessions") as response:
+        sessions = json.loads(response.read())
+    for session in sessions:
+        request = urllib.request.Request(f"{server.url}/api/sessions/{session['id']}", method="DELETE")
+        with urllib.request.urlopen(request) as response:
+            response.read()
+
+
 def run_all(page: Any) -> None:
     """Clear the outputs, Run All, and wait for every cell to finish and the kernel to go idle."""
     page.evaluate("window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs')")

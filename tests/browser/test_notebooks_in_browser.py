@@ -13,8 +13,8 @@ notebooks`` commits, with this checkout's panels), then:
 4. a slider moved with the keyboard changes the figure; a value typed into a
    slider's box that cannot be reached shows the panel's message; reset brings
    back the first values; play advances the time slider;
-5. saved and reopened: each panel comes back as it was, with the line saying
-   to run the cell, and no "model not found".
+5. saved, closed (kernel stopped) and reopened: each panel comes back as it
+   was, with the line saying to run the cell, and no "model not found".
 
 After every interaction, JupyterLab's log console must hold no error.
 """
@@ -195,6 +195,8 @@ def check_notebook(page, server, name, expect):
     # 5. save and reopen: the panels come back as they were, saying how to use them
     page.evaluate("window.jupyterapp.commands.execute('docmanager:save')")
     page.wait_for_function("() => !window.jupyterapp.shell.currentWidget.context.model.dirty", timeout=30_000)
+    page.goto("about:blank")
+    lab.shutdown_kernels(server)  # another day: a new kernel, the saved widget state
     lab.open_notebook(page, server.url, name)
     offline = page.locator(".kin-panel .kin-offline")
     offline.first.wait_for(state="visible", timeout=30_000)
