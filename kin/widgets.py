@@ -97,10 +97,10 @@ LEGEND_3D = {"loc": "upper left", "bbox_to_anchor": (0.05, 0.99)}  # inside the 
 _OFFLINE_HTML = (
     "<style>.kin-offline{display:none}"
     ".jupyter-widgets-disconnected .kin-offline{display:block;color:#7a4d00;background:#fff4d6;"
-    "border:1px solid #f0c36d;padding:3px 8px;font-size:13px;white-space:normal}"
+    "border:1px solid #f0c36d;padding:2px 8px;font-size:13px;line-height:1.5;white-space:normal}"
     ".kin-panel .jupyter-widgets-disconnected::before,.kin-panel.jupyter-widgets-disconnected::before"
     "{display:none}</style>"
-    f"<div class='kin-offline'>A saved picture of the panel: {STATIC_HINT}.</div>")
+    f"<div class='kin-offline'>Saved picture: {STATIC_HINT}.</div>")
 
 _PANELS: weakref.WeakValueDictionary[str, Panel] = weakref.WeakValueDictionary()
 _COUNTER = iter(range(1, 1 << 62))
@@ -939,7 +939,7 @@ class ObstaclePanel(Panel):
         for key, value in zip(("cx", "cy", "cz"), centre):
             self.sliders[key] = Slider(f"centre {key[1]}", float(value), -600, 600, 5.0, "mm")
         self.sliders["R"] = Slider("radius R", radius, 5, 200, 5.0, "mm")
-        self.sliders["D"] = Slider("safe dist. D", safe, 0, 200, 5.0, "mm")
+        self.sliders["D"] = Slider("safe D", safe, 0, 200, 5.0, "mm")
         self.plan: Trajectory | None = None
         self._legend: tuple[str, ...] = ()
         self._finish([self.path, self.sphere, *self.drawing.artists],

@@ -10,9 +10,11 @@ notebooks`` commits, with this checkout's panels), then:
    kernel holds (no echo of a scripted set, issue 16);
 3. laid out for 1440 x 900: no horizontal scrolling, tracks of >= 250 px, no
    clipped label; screenshots in ``build/screenshots/``;
-4. a slider moved with the keyboard changes the figure; a value typed into a
-   slider's box that cannot be reached shows the panel's message; reset brings
-   back the first values; play advances the time slider;
+4. a slider moved with the keyboard changes the figure; the 3D views turn
+   (drag) and zoom (right-drag) with the mouse and the sliders still work; a
+   value typed into a slider's box that cannot be reached shows the panel's
+   message; reset brings back the first values and view; play advances the
+   time slider;
 5. saved, closed (kernel stopped) and reopened: each panel comes back as it
    was, with the line saying to run the cell, and no "model not found".
 
@@ -157,6 +159,33 @@ def check_notebook(page, server, name, expect):
         shows_the_kernel_values(panel)
         assert_no_log_errors(page, f"keys on {panel.kind}.{slider}")
 
+    for panel in panels:  # the 3D views turn and zoom with the mouse, and the sliders still work
+        if not lab.kernel(page, f"hasattr(getattr({panel.ref}, 'ax', None), 'azim')"):
+            continue
+        panel.node.scroll_into_view_if_needed()
+        view = lab.kernel(page, f"[{panel.ref}.ax.azim, {panel.ref}.ax.elev, list({panel.ref}.ax.get_xlim())]")
+        box = panel.canvas().bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        for button, dx, dy in (("left", 80, 20), ("right", 0, -60)):
+            page.mouse.move(x, y)
+            page.mouse.down(button=button)
+            for k in range(1, 9):
+                page.mouse.move(x + dx * k / 8, y + dy * k / 8)
+                page.wait_for_timeout(40)
+            page.mouse.up(button=button)
+        lab.quiet(page, panel)
+        turned = lab.kernel(page, f"[{panel.ref}.ax.azim, {panel.ref}.ax.elev, list({panel.ref}.ax.get_xlim())]")
+        assert turned[:2] != view[:2], f"{panel.kind}: dragging the figure did not turn the view"
+        assert turned[2] != view[2], f"{panel.kind}: a right-drag did not zoom"
+        frames = len(panel.frames())
+        value = lab.kernel(page, f"{panel.ref}.sliders[{panel.names[0]!r}].track.value")
+        panel.handle(panel.names[0]).focus()
+        page.keyboard.press("ArrowLeft" if value > 0 else "ArrowRight")
+        wait_for_frame(page, panel, frames)
+        assert lab.kernel(page, f"{panel.ref}.sliders[{panel.names[0]!r}].track.value") != value
+        assert lab.kernel(page, f"{panel.ref}.ax.azim") == turned[0], "a slider move reset the turned view"
+        assert_no_log_errors(page, f"turning and zooming {panel.kind}")
+
     kind, slider, typed, friendly = expect.bad
     panel = next(p for p in panels if p.kind == kind)
     panel.node.scroll_into_view_if_needed()
@@ -175,6 +204,8 @@ def check_notebook(page, server, name, expect):
         wait_for_frame(page, panel, frames)
         state, first = lab.kernel(page, f"[{panel.ref}.state(), {panel.ref}.first]")
         assert state == first, f"{panel.kind}: reset left {state}, the first values are {first}"
+        views = lab.kernel(page, f"[[a.azim, v[1]] for a, v, _ in {panel.ref}._views]")
+        assert all(azim == first_azim for azim, first_azim in views), f"{panel.kind}: reset kept a turned view"
         shows_the_kernel_values(panel)
         assert_no_log_errors(page, f"reset of {panel.kind}")
 
@@ -185,7 +216,7 @@ def check_notebook(page, server, name, expect):
         page.wait_for_timeout(1500)
         page.wait_for_function("h => Number(h.getAttribute('aria-valuenow')) > 5",
                                arg=panel.handle("t").element_handle(), timeout=20_000)
-        panel.node.locator(".widget-play button").nth(1).click()  # pause
+        play.click()  # the same button pauses
         lab.quiet(page, panel)
         t = lab.kernel(page, f"{panel.ref}.sliders['t'].value")
         assert t > 0.25, f"play: the time slider is at {t} s after 1.5 s"
