@@ -18,8 +18,9 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $@
 
-## lab: start JupyterLab on the notebooks (the main job)
+## lab: start JupyterLab on the notebooks (the main job), with the settings the panels need (tools/lab_settings.py)
 lab: setup
+	$(BIN)/python tools/lab_settings.py
 	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
 ## test: lint, unit and property tests, docstring examples, notebooks (nbval, strict), browser tests
@@ -51,7 +52,7 @@ html: setup
 notebooks: setup
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace $(NOTEBOOKS)
 
-## bench: the speed benchmarks (not part of make test); prints a table of figures and ratios
+## bench: the speed benchmarks (not part of make test); prints a table of figures and ratios (browser panels included)
 bench: setup
 	$(BIN)/python -m tests.benchmarks
 
@@ -61,3 +62,9 @@ mutants: setup
 
 clean:
 	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants
+
+## bench-browser: only the panels in JupyterLab and Chromium (key press to frame, frames per second while dragging,
+## release to final frame). KIN_BENCH_BASELINE=<checkout> measures another checkout; KIN_BENCH_NOTEBOOKS=01,05 limits
+.PHONY: bench-browser
+bench-browser: setup
+	$(BIN)/python -m tests.benchmarks bench_browser

@@ -51,11 +51,13 @@ from typing import Any, ClassVar
 import ipywidgets as W
 import numpy as np
 import traitlets
+from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.image import imsave
 from mpl_toolkits.mplot3d.axes3d import Axes3D
+from PIL import Image
 
 from .errors import Unreachable
 from .lynx import Lynxmotion
@@ -130,13 +132,41 @@ def _hook_cells() -> None:
         shell.events.register("post_execute", _sync_pictures)
 
 
-def _canvas(fig: Figure) -> Any:
-    """An ipympl canvas widget for ``fig`` if ipympl is available, else an Agg canvas."""
-    try:
-        from ipympl.backend_nbagg import Canvas, FigureManager
-    except ImportError:  # pragma: no cover - ipympl is pinned in environment.txt
-        return FigureCanvasAgg(fig)
-    canvas = Canvas(fig)
+class FastCanvas(Canvas):
+    """ipympl's canvas, sending its pictures as PNG compressed for speed (zlib level 1).
+
+    The pictures cross a local socket, not a network: zlib level 1 encodes a
+    frame in about half the time of the default (about 7 instead of 13 ms for
+    a 530 x 510 px panel, for 1.7x the bytes), and the encoding is most of what
+    a dragged slider costs the kernel (``make bench``).
+    """
+
+    def get_diff_image(self) -> bytes | None:
+        # matplotlib's FigureCanvasWebAggCore.get_diff_image (3.8-3.11), with compress_level=1
+        if not all(hasattr(self, a) for a in ("_png_is_old", "_force_full", "_last_buff")):
+            return super().get_diff_image()  # another matplotlib: its own encoding
+        if not self._png_is_old:
+            return None
+        pixels = np.asarray(self.get_renderer().buffer_rgba())
+        buff = pixels.view(np.uint32).squeeze(2)
+        if self._force_full or buff.shape != self._last_buff.shape or (pixels[:, :, 3] != 255).any():
+            self.set_image_mode("full")
+            output = buff
+        else:
+            self.set_image_mode("diff")
+            output = np.where(buff != self._last_buff, buff, 0)
+        self._last_buff = buff.copy()
+        self._force_full = False
+        self._png_is_old = False
+        data = output.view(dtype=np.uint8).reshape((*output.shape, 4))
+        with io.BytesIO() as png:
+            Image.fromarray(data).save(png, format="png", compress_level=1)
+            return png.getvalue()
+
+
+def _canvas(fig: Figure) -> FastCanvas:
+    """An ipympl canvas widget for ``fig``: no header, footer, toolbar or resize handle."""
+    canvas = FastCanvas(fig)
     FigureManager(canvas, 0)  # gives the canvas a manager to send its pictures through
     canvas.header_visible = False
     canvas.footer_visible = False
@@ -332,7 +362,7 @@ class Panel:
 
     def __init__(self) -> None:
         self.fig = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained" if self.constrained else None)
-        self.canvas: Any = _canvas(self.fig)
+        self.canvas = _canvas(self.fig)
         self.sliders: dict[str, Slider] = {}
         self.choices: dict[str, Any] = {}
         self.message = W.HTML(layout=W.Layout(width="100%"))
@@ -361,7 +391,7 @@ class Panel:
         offline = W.HTML(_OFFLINE_HTML, layout=W.Layout(margin="0"))
         controls = W.VBox([offline, *self.sliders.values(), *rows, W.HBox(self.buttons), self.message],
                           layout=W.Layout(width=CONTROLS_WIDTH, min_width=CONTROLS_WIDTH))
-        view = self.canvas if isinstance(self.canvas, W.DOMWidget) else W.HTML("")
+        view = self.canvas
         figure = W.VBox([view] + ([W.HTML(f"<span style='font-size:{FONT_PX}px;color:#555'>{caption}</span>")]
                                   if caption else []))
         self.widget = W.HBox([controls, figure], layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
@@ -487,7 +517,7 @@ class Panel:
         for the panels that changed.
         """
         canvas: Any = self.canvas
-        if not self._picture_stale or not hasattr(canvas, "syncing_data_url"):  # not an ipympl canvas
+        if not self._picture_stale:
             return
         self._picture_stale = False
         try:
@@ -562,7 +592,7 @@ class Panel:
 
     def _front_end(self) -> bool:
         """Whether a browser view has told the canvas it is there (ipympl's ``initialized``)."""
-        return isinstance(self.canvas, W.DOMWidget) and not getattr(self.canvas, "syncing_data_url", True)
+        return not self.canvas.syncing_data_url
 
     def _draw(self, full: bool) -> None:
         """Send the new picture: the moving artists over the cached axes, or a full draw."""
@@ -602,14 +632,10 @@ class Panel:
         return figure_png(self.fig, self.dpi)
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
-        canvas: Any = self.canvas
-        if isinstance(canvas, W.DOMWidget):
-            # ipympl's own display sets the canvas size and first image that its front-end view starts from
-            # (without them the view draws a broken image at 0 x 0 px)
-            first: Any = canvas._repr_mimebundle_(**kwargs)
-            png = base64.b64decode(first["image/png"])
-        else:
-            png = self.png()
+        # ipympl's own display sets the canvas size and first image that its front-end view starts from
+        # (without them the view draws a broken image at 0 x 0 px); its PNG is the static picture
+        first: Any = self.canvas._repr_mimebundle_(**kwargs)
+        png = base64.b64decode(first["image/png"])
         bundle: Any = self.widget._repr_mimebundle_(**kwargs)
         data: dict[str, Any] = dict(bundle[0] if isinstance(bundle, tuple) else bundle)
         name = type(self).__name__
