@@ -41,6 +41,7 @@ import base64
 import html
 import io
 import math
+import sys
 import time
 import warnings
 import weakref
@@ -49,9 +50,9 @@ from contextlib import contextmanager
 from typing import Any, ClassVar
 
 import ipywidgets as W
+import matplotlib
 import numpy as np
 import traitlets
-from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -79,6 +80,20 @@ from .plotting import (
     sphere_wireframe,
 )
 from .trajectory import Trajectory, joint_path
+
+# Importing ipympl makes it matplotlib's backend (its __init__ calls matplotlib.use), so every later figure of
+# the notebook would become a widget (and the notebook several times larger). The panels only need its canvas
+# class: the backend the notebook chose is put back.
+_BACKEND = dict.__getitem__(matplotlib.rcParams, "backend")  # as set, without resolving "auto"
+_FALLBACK = matplotlib.rcParams["backend_fallback"]
+from ipympl.backend_nbagg import Canvas, FigureManager  # noqa: E402
+
+if dict.__getitem__(matplotlib.rcParams, "backend") != _BACKEND:
+    if "matplotlib.pyplot" in sys.modules and isinstance(_BACKEND, str):
+        matplotlib.use(_BACKEND)
+    else:
+        dict.__setitem__(matplotlib.rcParams, "backend", _BACKEND)
+matplotlib.rcParams["backend_fallback"] = _FALLBACK
 
 __all__ = ["Panel", "Slider", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel",
            "MinSnapPanel", "live_panels", "STATIC_HINT"]
