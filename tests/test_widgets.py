@@ -387,3 +387,16 @@ def test_the_stored_picture_follows_the_panel():
     assert np.mean(np.any(stored != pixels(panel), axis=-1)) < 0.01   # the same picture (antialiasing aside)
     panel.sync_picture()                                   # nothing changed: nothing stored again
     assert panel.canvas._data_url is second
+
+
+@pytest.mark.parametrize("pyplot_first", [True, False])
+def test_importing_the_panels_keeps_the_notebooks_backend(pyplot_first):
+    """ipympl's import makes itself matplotlib's backend; kin.widgets puts the notebook's choice back."""
+    import subprocess
+    import sys
+
+    code = ("import matplotlib; matplotlib.use('svg'); " + ("import matplotlib.pyplot as plt; " if pyplot_first else "")
+            + "import kin.widgets; import matplotlib.pyplot as plt; "
+            "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend(); "
+            "assert type(plt.figure().canvas).__name__ == 'FigureCanvasSVG'")
+    subprocess.run([sys.executable, "-c", code], check=True, env={"MPLBACKEND": "", "PATH": ""})
