@@ -520,7 +520,11 @@ class Panel:
                 self._run(settle=True)
             finally:
                 self._browser = False
+        self._rested()
         self.sync_picture()
+
+    def _rested(self) -> None:
+        """After a change from code, or once the browser's changes have rested (see :class:`TrajectoryPanel`)."""
 
     def sync_picture(self) -> None:
         """Keep the picture in the canvas widget's state (ipympl's ``_data_url``), which is saved with the notebook.
@@ -579,6 +583,8 @@ class Panel:
         except Exception as exc:  # a callback never raises: the panel says what went wrong
             self._say(f"The panel could not update: {type(exc).__name__}: {exc}", error=True)
             full = True
+        if not self._browser:
+            self._rested()
         if draw:
             full, self._force_full = full or self._force_full, False
             try:
@@ -905,15 +911,21 @@ class TrajectoryPanel(Panel):
                                                           layout=W.Layout(width="16em"))
         self.sliders["t"] = Slider("t", 0.0, 0.0, float(first.t[-1]), 0.05, "s")
         track = self.sliders["t"].track
-        # animates in place: the Play widget steps the track in the browser, the kernel draws what it can keep up with
+        # animates in place: the Play widget steps the track in the browser (a link there, one way: a drag of the
+        # track then sends no Play messages), the kernel draws what it can keep up with and, when the time slider
+        # rests, puts the Play where the track is, so that play goes on from there
         self.play = W.Play(value=0, min=0, max=track.max, step=1, interval=50, show_repeat=False,
                            description="play", layout=W.Layout(width="7em"))
-        W.jslink((self.play, "value"), (track, "value"))
+        W.jsdlink((self.play, "value"), (track, "value"))
         traitlets.dlink((track, "max"), (self.play, "max"))
         self.buttons.append(self.play)
         self._shown: Trajectory | None = None
         self._finish(self.drawing.artists, rows=[_row("trajectory", self.choice)],
                      caption="drag the figure to turn the view, right-drag to zoom")
+
+    def _rested(self) -> None:
+        if not self.play.playing:
+            self.play.value = self.sliders["t"].track.value
 
     def _on_choice(self, change: Any) -> None:
         with self.hold():  # the new duration and the new trajectory: one update

@@ -229,6 +229,10 @@ def test_reset_brings_back_every_first_value_and_view(name):
 def test_play_follows_the_time_track_of_the_chosen_trajectory():
     panel = make("trajectory")
     assert panel.play in panel.buttons and panel.play.max == panel.sliders["t"].track.max
+    panel.sliders["t"].value = 2.0                      # from code: play goes on from there
+    assert panel.play.value == panel.sliders["t"].track.value == 40
+    panel.sliders["t"].track.value = 50                 # a drag: the Play follows once the track rests
+    assert panel.play.value == 50
     panel.choice.value = "line"
     line_end = panel.trajectories["line"].t[-1]
     assert panel.sliders["t"].max == pytest.approx(line_end)
