@@ -446,6 +446,14 @@ class Blitter:
         self._key: tuple[int, int, float] | None = None
         self.fig.canvas.mpl_connect("draw_event", self._on_draw)
 
+    def swap(self, old: Artist | None, new: Artist | None) -> None:
+        """Move ``new`` instead of ``old`` (either may be None): e.g. a legend made again for what is shown."""
+        if old is not None and old in self.artists:
+            self.artists.remove(old)
+        if new is not None:
+            new.set_animated(True)
+            self.artists.append(new)
+
     def _canvas_key(self) -> tuple[int, int, float]:
         w, h = self.fig.canvas.get_width_height(physical=True)
         return int(w), int(h), float(self.fig.dpi)

@@ -1004,14 +1004,16 @@ class ObstaclePanel(Panel):
         self.drawing.set_alpha(0.2)
 
     def _relegend(self) -> bool:
-        """Name only what is drawn; True if the legend changed (the axes must be drawn again)."""
+        """Name only what is drawn. The legend is one of the moving artists: a new one needs no full draw."""
         drawn = [self.sphere, self.ends] if self.plan is None else [self.path, self.sphere, self.ends]
         shown = tuple(str(a.get_label()) for a in drawn)
-        if shown == self._legend:
-            return False
-        self._legend = shown
-        legend_of_visible(self.ax, [self.path, self.sphere, self.ends], **LEGEND_3D)
-        return True
+        if shown != self._legend:
+            self._legend = shown
+            old = self.ax.get_legend()
+            new = legend_of_visible(self.ax, [self.path, self.sphere, self.ends], **LEGEND_3D)
+            if self._blitter is not None:
+                self._blitter.swap(old, new)
+        return False
 
     def _update(self, settle: bool) -> bool:
         s = self.sliders

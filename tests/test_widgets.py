@@ -404,3 +404,19 @@ def test_importing_the_panels_keeps_the_notebooks_backend(pyplot_first):
             "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend(); "
             "assert type(plt.figure().canvas).__name__ == 'FigureCanvasSVG'")
     subprocess.run([sys.executable, "-c", code], check=True, env={"MPLBACKEND": "", "PATH": ""})
+
+
+def test_a_new_legend_is_blitted_not_drawn_in_full(monkeypatch):
+    """The obstacle panel's legend drops "planned path" when no plan exists, without a full draw of the axes."""
+    panel = make("obstacle")
+    monkeypatch.setattr(panel, "_front_end", lambda: True)
+    canvas = panel.fig.canvas
+    FigureCanvasAgg.draw(canvas)
+    full_draws = panel.full_draws
+    slider = panel.sliders["cy"]
+    slider.track.value = slider._index(20.0)               # the goal inside the sphere: no plan
+    assert panel.error.startswith("No plan") and panel.full_draws == full_draws
+    assert "planned path" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    fast = np.asarray(canvas.buffer_rgba()).copy()
+    FigureCanvasAgg.draw(canvas)
+    assert np.abs(fast.astype(int) - np.asarray(canvas.buffer_rgba()).astype(int)).max() <= 1
