@@ -36,22 +36,28 @@ def measure(browser, server, name):
         lab.open_notebook(page, server.url, name)
         lab.run_all(page)
         for panel in lab.find_panels(page):
-            slider = SLIDER.get(panel.kind, panel.names[0])
-            keys = lab.measure_keys(page, panel, slider, PRESSES)
-            kernel_ms = lab.kernel(page, f"{panel.ref}.last_redraw_ms")
-            drag = lab.measure_drag(page, panel, slider)
-            label = f"{panel.kind} ({name[:2]}, {slider})"
-            missed = f", {keys.missed} missed" if keys.missed else ""
-            rows.append((f"{label} key -> frame", f"{keys.median:.0f} / {keys.p90:.0f} ms",
-                         f"med / p90; kernel {kernel_ms:.0f} ms{missed}", "<= 100 / 150 ms"))
-            rows.append((f"{label} drag", f"{drag.fps:.1f} fps", f"{drag.frames} frames in {drag.seconds:.1f} s",
-                         ">= 15 fps"))
-            rows.append((f"{label} release -> final frame", f"{drag.release_to_final:.0f} ms",
-                         f"{drag.after} frames after; {'ends on the handle' if drag.final_ok else 'STALE END'}",
-                         "<= 150 ms"))
+            rows += measure_panel(page, panel, f"{panel.kind} ({name[:2]}, {SLIDER.get(panel.kind, panel.names[0])})")
+            if panel.kind == "MinSnapPanel" and lab.kernel(page, f"{panel.ref}.allocation.value") != "equal":
+                lab.kernel_run(page, f"{panel.ref}.allocation.value = 'equal'")  # what the notebook left: optimal
+                rows += measure_panel(page, panel, f"{panel.kind} ({name[:2]}, x, equal times)")
     finally:
         context.close()
     return rows
+
+
+def measure_panel(page, panel, label):
+    """Key presses, a drag and its release, on the slider a student moves in this kind of panel."""
+    slider = SLIDER.get(panel.kind, panel.names[0])
+    keys = lab.measure_keys(page, panel, slider, PRESSES)
+    kernel_ms = lab.kernel(page, f"{panel.ref}.last_redraw_ms")
+    drag = lab.measure_drag(page, panel, slider)
+    missed = f", {keys.missed} missed" if keys.missed else ""
+    end = "ends on the handle" if drag.final_ok else "STALE END"
+    return [(f"{label} key -> frame", f"{keys.median:.0f} / {keys.p90:.0f} ms",
+             f"med / p90; kernel {kernel_ms:.0f} ms{missed}", "<= 100 / 150 ms"),
+            (f"{label} drag", f"{drag.fps:.1f} fps", f"{drag.frames} frames in {drag.seconds:.1f} s", ">= 15 fps"),
+            (f"{label} release -> final frame", f"{drag.release_to_final:.0f} ms", f"{drag.after} frames after; {end}",
+             "<= 150 ms")]
 
 
 def run():
@@ -62,7 +68,9 @@ def run():
     chosen = os.environ.get("KIN_BENCH_NOTEBOOKS")
     notebooks = [n for n in NOTEBOOKS if not chosen or n[:2] in chosen.split(",")]
     source = Path(baseline) / "notebooks" if baseline else None
-    rows = [("browser: " + (f"baseline {baseline}" if baseline else "this checkout"), "", "1440 x 900, headless", "")]
+    load = os.getloadavg()[0]
+    rows = [("browser: " + (f"baseline {baseline}" if baseline else "this checkout"), f"load {load:.1f}",
+             f"{os.cpu_count()} cores; 1440 x 900, headless", "")]
     with lab.LabServer(notebooks=source, python_path=baseline) as server, lab.chromium() as browser:
         for name in notebooks:
             rows += measure(browser, server, name)
