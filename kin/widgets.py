@@ -53,6 +53,7 @@ import ipywidgets as W
 import matplotlib
 import numpy as np
 import traitlets
+from IPython import get_ipython
 from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -138,10 +139,6 @@ def _sync_pictures() -> None:
 
 
 def _hook_cells() -> None:
-    try:
-        from IPython import get_ipython
-    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
-        return
     shell = get_ipython()
     if shell is not None and _sync_pictures not in shell.events.callbacks["post_execute"]:
         shell.events.register("post_execute", _sync_pictures)

@@ -420,3 +420,22 @@ def test_a_new_legend_is_blitted_not_drawn_in_full(monkeypatch):
     fast = np.asarray(canvas.buffer_rgba()).copy()
     FigureCanvasAgg.draw(canvas)
     assert np.abs(fast.astype(int) - np.asarray(canvas.buffer_rgba()).astype(int)).max() <= 1
+
+
+def test_the_canvas_sends_what_it_drew():
+    """FastCanvas's frames (zlib level 1) decode to the canvas's pixels: in full, then as a diff of changed pixels."""
+    panel = make("arm")
+    canvas = panel.canvas
+    FigureCanvasAgg.draw(canvas)
+    canvas._png_is_old, canvas._force_full = True, True
+    first = np.asarray(Image.open(io.BytesIO(canvas.get_diff_image())))
+    np.testing.assert_array_equal(first, np.asarray(canvas.buffer_rgba()))
+    assert canvas.get_diff_image() is None                  # nothing new drawn: nothing sent
+    panel.sliders["theta1"].value = 120.0
+    FigureCanvasAgg.draw(canvas)
+    canvas._png_is_old = True
+    diff = np.asarray(Image.open(io.BytesIO(canvas.get_diff_image()))).view(np.uint32).squeeze(-1)
+    now = np.asarray(canvas.buffer_rgba()).view(np.uint32).squeeze(-1)
+    changed = diff != 0
+    assert 0 < changed.mean() < 0.2 and np.array_equal(diff[changed], now[changed])
+    assert np.array_equal(np.where(changed, diff, first.view(np.uint32).squeeze(-1)), now)
