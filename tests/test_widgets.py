@@ -309,7 +309,18 @@ def test_minsnap_checks_the_ik_when_the_dragged_slider_rests():
     assert panel.error is None and "the arm can follow it" in panel.message.value
 
 
-def test_minsnap_optimal_times_are_provisional_while_dragging():
+def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
+    import time
+
+    import kin.widgets
+
+    fast = kin.widgets._optimal_times
+
+    def slow(W, total):                    # the worker outlasts the settle delay whatever the machine's speed
+        time.sleep(0.4)
+        return fast(W, total)
+
+    monkeypatch.setattr(kin.widgets, "_optimal_times", slow)
     panel = make("minsnap")
     panel.allocation.value = "optimal"
     optimal = panel.message.value
