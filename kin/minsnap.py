@@ -69,9 +69,9 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import get_lapack_funcs
 
-from ._check import choice, finite_array, finite_scalar, integer, positive_scalar
+from ._check import choice, finite_array, finite_scalar, integer
 from ._check import durations as _positive_durations
-from .ppoly import JUMP_RTOL, TIME_SLACK, PiecewisePolynomial, falling_factorial
+from .ppoly import TIME_SLACK, PiecewisePolynomial, falling_factorial
 
 if TYPE_CHECKING:  # pragma: no cover
     import sympy
@@ -469,20 +469,18 @@ class MinSnapTrajectory(PiecewisePolynomial):
                                  f"got shape {costs.shape}")
             self.segment_costs = costs
 
-    def continuity(self, rtol: float = JUMP_RTOL) -> float:
+    @property
+    def continuity(self) -> int:
         """The highest derivative continuous everywhere, as :attr:`kin.trajectory.Trajectory.continuity` states it.
 
         ``2r - 2`` where the optimality conditions were checked (no inequalities, order >= 2r - 1),
-        else ``r - 1``, the continuity imposed. Known from the construction, so unlike
-        :meth:`kin.ppoly.PiecewisePolynomial.continuity` (which it overrides with the same call) it
-        measures no jump: ``rtol`` is checked and otherwise unused.
+        else ``r - 1``, the continuity imposed.
 
         Examples
         --------
-        >>> min_snap([0.0, 1.0, 3.0], [1.0, 2.0]).continuity()
+        >>> min_snap([0.0, 1.0, 3.0], [1.0, 2.0]).continuity
         6
         """
-        positive_scalar(rtol, "rtol")
         r = self.derivative
         return 2 * r - 2 if self.report.optimality is not None else r - 1
 

@@ -294,7 +294,7 @@ class PiecewisePolynomial:
 
         Only the segments' interiors count: a jump of a lower derivative at a boundary (which makes
         the true integral over the whole curve infinite) is not seen here; see :meth:`jumps` and
-        :meth:`continuity`. Each segment is integrated in its unit time :math:`s = \tau / T_k`, so
+        :meth:`measured_continuity`. Each segment is integrated in its unit time :math:`s = \tau / T_k`, so
         durations of 1e-50 or 1e50 s do not overflow on the way.
 
         Parameters
@@ -354,7 +354,7 @@ class PiecewisePolynomial:
         right = self.derivative_coefficients(nu)[1:, 0] if self.order >= nu else np.zeros((M - 1, self.dimensions))
         return left, right
 
-    def continuity(self, rtol: float = JUMP_RTOL) -> float:
+    def measured_continuity(self, rtol: float = JUMP_RTOL) -> float:
         r"""The highest derivative order that is continuous at every interior boundary.
 
         0 means the first derivative (the velocity) jumps somewhere, 1 the second, and so on;
@@ -362,6 +362,9 @@ class PiecewisePolynomial:
         smoothly to every order). ``-1`` if the values themselves jump. A derivative jumps where
         its two one-sided values differ by more than ``rtol`` times its largest size on the curve
         (so that the rounding left in a derivative that is zero on both sides is not a jump).
+        Measured from the coefficients; a motion that knows its class by construction states it as
+        a ``continuity`` attribute instead (:attr:`kin.trajectory.Trajectory.continuity`,
+        :attr:`kin.minsnap.MinSnapTrajectory.continuity`).
 
         The integral of the squared derivative :math:`\nu` over the whole curve is finite exactly
         when the continuity is at least :math:`\nu - 1`.
@@ -377,9 +380,9 @@ class PiecewisePolynomial:
 
         Examples
         --------
-        >>> PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0]).continuity()   # a corner
+        >>> PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0]).measured_continuity()   # a corner
         0
-        >>> PiecewisePolynomial([[[0.0], [1.0]]], [1.0]).continuity()
+        >>> PiecewisePolynomial([[[0.0], [1.0]]], [1.0]).measured_continuity()
         inf
         """
         rtol = positive_scalar(rtol, "rtol")

@@ -501,7 +501,7 @@ class _SplineMotion:
     def __init__(self, arm: Lynxmotion, spline: PiecewisePolynomial) -> None:
         self.arm, self.joint_spline = arm, spline
         self.breaks = spline.breaks
-        self.continuity = spline.continuity()
+        self.continuity = spline.measured_continuity()
         self.task_spline: PiecewisePolynomial | None = None
         self.length: float | None = None
         self._task: PiecewiseChebyshev | None = None

@@ -91,7 +91,7 @@ ENTRIES = [
           allowed={"t": {"empty", "zero", "tiny"}}),
     Entry("PiecewisePolynomial.integral_of_squared", lambda nu: PP.integral_of_squared(nu), {"nu": 2}),
     Entry("PiecewisePolynomial.jumps", lambda nu: PP.jumps(nu), {"nu": 1}),
-    Entry("PiecewisePolynomial.continuity", lambda rtol: PP.continuity(rtol), {"rtol": 1e-10},
+    Entry("PiecewisePolynomial.measured_continuity", lambda rtol: PP.measured_continuity(rtol), {"rtol": 1e-10},
           allowed={"rtol": {"huge", "tiny"}}, check=lambda r: r == 1 or r == math.inf),   # the acceleration jumps
     Entry("PiecewisePolynomial.max_abs", lambda nu: PP.max_abs(nu), {"nu": 1}),
     Entry("PiecewiseChebyshev", lambda coefficients, breaks: PiecewiseChebyshev(coefficients, breaks),

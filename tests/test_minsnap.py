@@ -643,8 +643,8 @@ def test_falling_factorial_comes_from_ppoly():
 
 
 def test_continuity_class():
-    assert min_snap(W4, T4).continuity() == 6 and min_snap(W4, T4, derivative="jerk").continuity() == 4
-    assert min_snap(W4, T4, max_speed=10.0).continuity() == 3 and min_snap(W4, T4, order=5).continuity() == 3
+    assert min_snap(W4, T4).continuity == 6 and min_snap(W4, T4, derivative="jerk").continuity == 4
+    assert min_snap(W4, T4, max_speed=10.0).continuity == 3 and min_snap(W4, T4, order=5).continuity == 3
 
 
 def test_a_determined_trajectory_is_checked_in_physical_units():

@@ -162,30 +162,30 @@ def test_jumps_at_the_boundaries(curve):
     smooth = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0]]], [1.0, 1.0])   # t, then 1 + t: C^1
     np.testing.assert_array_equal(smooth.jumps(0), [[0.0]])
     np.testing.assert_array_equal(smooth.jumps(1), [[0.0]])
-    assert smooth.continuity() == math.inf
+    assert smooth.measured_continuity() == math.inf
     assert PiecewisePolynomial([[[0.0]]], [1.0]).jumps(0).shape == (0, 1)
 
 
 def test_continuity_classes(rng):
     Q = rng.uniform(-2, 2, (5, 3))
     T = rng.uniform(0.5, 3.0, 4)
-    assert cubic_rest_to_rest(Q, T).continuity() == 1            # the acceleration jumps at the keyframes
-    assert cubic_rest_to_rest(Q[:2], T[:1]).continuity() == math.inf
+    assert cubic_rest_to_rest(Q, T).measured_continuity() == 1            # the acceleration jumps at the keyframes
+    assert cubic_rest_to_rest(Q[:2], T[:1]).measured_continuity() == math.inf
     there_and_back = cubic_rest_to_rest(np.array([[0.0], [1.0], [0.0]]), np.array([2.0, 2.0]))
-    assert there_and_back.continuity() == 2                      # -6D/T^2 on both sides; the jerk flips
+    assert there_and_back.measured_continuity() == 2                      # -6D/T^2 on both sides; the jerk flips
     corner = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
-    assert corner.continuity() == 0
+    assert corner.measured_continuity() == 0
     gap = PiecewisePolynomial([[[0.0], [1.0]], [[1.5], [1.0]]], [1.0, 1.0])
-    assert gap.continuity() == -1
+    assert gap.measured_continuity() == -1
 
 
 def test_continuity_tolerance():
     # a jump of 1e-12 in the slope of a curve whose slope is about 1
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0 + 1e-12]]], [1.0, 1.0])
-    assert pp.continuity() == math.inf                          # below JUMP_RTOL = 1e-10: rounding
-    assert pp.continuity(rtol=1e-14) == 0
+    assert pp.measured_continuity() == math.inf                          # below JUMP_RTOL = 1e-10: rounding
+    assert pp.measured_continuity(rtol=1e-14) == 0
     with pytest.raises(ValueError, match="rtol must be positive"):
-        pp.continuity(0.0)
+        pp.measured_continuity(0.0)
 
 
 # ----------------------------------------------------------------------------------- largest derivative
@@ -334,12 +334,12 @@ def test_scaled_coefficients_without_overflow():
     c[0, 10, 0] = 1e-160
     pp = PiecewisePolynomial(c, [1e31])
     assert pp.max_abs(0)[0] == pytest.approx(1e150, rel=1e-12)
-    assert pp.continuity() == math.inf
+    assert pp.measured_continuity() == math.inf
 
 
 def test_jump_tolerance_sees_a_small_real_jump():
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0 + 1e-6]]], [1.0, 1.0])
-    assert pp.continuity() == 0                                  # 1e-6 of the slope is a jump, not rounding
+    assert pp.measured_continuity() == 0                                  # 1e-6 of the slope is a jump, not rounding
 
 
 def test_chebyshev_derivatives_above_the_degree():

@@ -159,7 +159,7 @@ def test_constant_profile():
     assert (law.duration, law.peak_speed, law.ramp_time) == (3.0, 40.0, 0.0)
     np.testing.assert_allclose(law.s([0.0, 1.5, 3.0]), [0.0, 60.0, 120.0])
     np.testing.assert_array_equal(law.sd([0.0, 3.0]), [40.0, 40.0])
-    assert law.law.continuity() == math.inf
+    assert law.law.measured_continuity() == math.inf
 
 
 def test_trapezoid_peak_speed_and_arrival():
@@ -169,7 +169,7 @@ def test_trapezoid_peak_speed_and_arrival():
     np.testing.assert_allclose(law.s([0.5, 2.0, 2.5]), [12.5, 87.5, 100.0], rtol=1e-15)
     np.testing.assert_allclose(law.sd([0.0, 0.25, 0.5, 1.0, 2.25, 2.5]), [0, 25, 50, 50, 25, 0], atol=1e-12)
     np.testing.assert_allclose(law.sdd([0.1, 1.0, 2.4]), [100.0, 0.0, -100.0])
-    assert law.law.continuity() == 1                               # the acceleration jumps at the corners
+    assert law.law.measured_continuity() == 1                               # the acceleration jumps at the corners
     assert Timing(50.0, "trapezoid").law(100.0).ramp_time == trajectory.DEFAULT_RAMP_TIME
 
 

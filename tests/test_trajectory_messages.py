@@ -291,7 +291,7 @@ CASES = [
      ValueError, "the polynomial's values overflow floating point at these times: rescale time or values"),
     ('pp ios', lambda: PiecewisePolynomial([[[1e200], [1e200]]], [1e10]).integral_of_squared(0),
      ValueError, 'the integral of the squared derivative nu = 0 exceeds the floating-point range (durations up to 1e+10 s): rescale time or values'),
-    ('pp rtol', lambda: pp.continuity(-1.0),
+    ('pp rtol', lambda: pp.measured_continuity(-1.0),
      ValueError, 'rtol must be positive, got -1'),
     ('pc breaks', lambda: PiecewiseChebyshev([[[1.0]]], [0.0]),
      ValueError, 'breaks must hold at least 2 increasing times, got [0.0]'),
