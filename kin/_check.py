@@ -112,7 +112,7 @@ def finite_scalar(value: Any, name: str, *, unit: str = "") -> float:
     else:
         try:
             arr = np.asarray(value)
-        except Exception as exc:  # noqa: BLE001 - anything that is not array-like is refused the same way
+        except Exception as exc:
             raise ValueError(f"{what}, got {_short(value)}") from exc
         if arr.size != 1 or arr.dtype.kind not in "iuf":  # complex, bool, str, object: not a real number
             raise ValueError(f"{what}, got {_short(value)}")

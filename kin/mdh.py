@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._check import finite_array, finite_scalar
 
-__all__ = ["mdh_transform", "dh_transform", "chain", "cumulative"]
+__all__ = ["chain", "cumulative", "dh_transform", "mdh_transform"]
 
 _NAMES = ("alpha", "a", "theta", "d")
 

@@ -867,8 +867,11 @@ def _verified(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optima
 
 # ----------------------------------------------------------------------------- fast: the banded KKT system
 class _Blocks(NamedTuple):
-    """The augmented system by blocks: rows ``lambda_k``: ``AL_k x_k + AR_k x_{k+1} - lambda_k = b_k``;
-    rows ``x_j``: ``AL_j^T lambda_j + AR_{j-1}^T lambda_{j-1} = 0``, or ``x = value`` where given."""
+    """The augmented system by blocks.
+
+    Rows ``lambda_k``: ``AL_k x_k + AR_k x_{k+1} - lambda_k = b_k``; rows ``x_j``:
+    ``AL_j^T lambda_j + AR_{j-1}^T lambda_{j-1} = 0``, or ``x = value`` where given.
+    """
 
     AL: NDArray[np.float64]        # (M, r, q)
     AR: NDArray[np.float64]        # (M, r, q)
@@ -953,7 +956,7 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     x_rhs = np.where(free, 0.0, B.value)
     z, _ = _GBTRS(lu, kl, kl, _join_blocks(x_rhs, B.b), piv)
     steps, berr = 0, np.inf
-    for steps in range(MAX_REFINEMENT_STEPS + 1):  # noqa: B007 - the count is reported
+    for steps in range(MAX_REFINEMENT_STEPS + 1):
         x, lam = _split(z, M, q)
         pair = np.concatenate([x[:-1], x[1:]], axis=1)                  # (M, 2q, D)
         res_rows = B.b - (A @ pair - lam)
@@ -975,8 +978,11 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
 
 
 def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float, int]:
-    """Solve for the scaled knot unknowns: (x (M + 1, q, D), each segment's nondimensional cost (M,),
-    refinement steps, backward error, half-width)."""
+    """Solve for the scaled knot unknowns.
+
+    Returns x (M + 1, q, D), each segment's nondimensional cost (M,), the refinement steps, the
+    backward error and the half-width.
+    """
     x, lam, steps, berr, kl = _solve_blocks(_blocks(S))
     if not berr <= BACKWARD_ERROR_TOL:
         raise ValueError(f"the minimum-{_NAMES[S.inp.r]} optimality system was solved only to a backward error of "
@@ -1017,7 +1023,7 @@ class _QP:
         return self.cost[0].shape[1]
 
     def unpack(self, z: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """z -> (Hermite data (M, 2r, D), bubble coefficients (M, nb, D)), nondimensional."""
+        """Z -> (Hermite data (M, 2r, D), bubble coefficients (M, nb, D)), nondimensional."""
         S = self.S
         M, D, r = len(S.Tn), z.shape[1], S.inp.r
         U = (self.hermite[0] @ z + self.hermite[1]).reshape(M, 2 * r, D)
@@ -1267,7 +1273,7 @@ def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
     y = lu.solve(b)
     absK = abs(K)
     steps, berr = 0, np.inf
-    for steps in range(MAX_REFINEMENT_STEPS + 1):  # noqa: B007 - the count is reported
+    for steps in range(MAX_REFINEMENT_STEPS + 1):
         res = b - K @ y
         berr = _backward_error([(res, absK @ np.abs(y) + np.abs(b))])
         if berr <= REFINEMENT_TARGET or steps == MAX_REFINEMENT_STEPS:

@@ -32,8 +32,18 @@ from .errors import Unreachable
 from .lynx import Lynxmotion
 from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path, keyframe_joints
 
-__all__ = ["Sphere", "ClearanceReport", "sphere_clearance", "link_clearance", "required_clearance",
-           "detour_paths", "avoid_sphere", "DEFAULT_DIRECTIONS", "MAX_DIRECTIONS", "GEOMETRY_TOL"]
+__all__ = [
+    "DEFAULT_DIRECTIONS",
+    "GEOMETRY_TOL",
+    "MAX_DIRECTIONS",
+    "ClearanceReport",
+    "Sphere",
+    "avoid_sphere",
+    "detour_paths",
+    "link_clearance",
+    "required_clearance",
+    "sphere_clearance",
+]
 
 #: Detour planes tried round the start-goal line by default.
 DEFAULT_DIRECTIONS = 24

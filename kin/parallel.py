@@ -1003,8 +1003,11 @@ def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
 
 
 def _distinct(X: Float) -> Float:
-    """One row per pose (scaled units): rows closer than FK_SAME_POSE_TOL (position, and the chord of the angle)
-    are one assembly mode; the first of them is kept."""
+    """One row per pose (scaled units).
+
+    Rows closer than FK_SAME_POSE_TOL (position, and the chord of the angle) are one assembly mode;
+    the first of them is kept.
+    """
     if len(X) < 2:
         return X
     position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])

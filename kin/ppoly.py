@@ -33,8 +33,21 @@ from ._check import finite_array, finite_scalar, integer, positive_scalar
 if TYPE_CHECKING:  # pragma: no cover
     from scipy.interpolate import PPoly
 
-__all__ = ["PiecewisePolynomial", "PiecewiseChebyshev", "falling_factorial", "TIME_SLACK", "JUMP_RTOL",
-           "FIT_TOL", "CHOP_TOL", "QUAD_RTOL", "NORM_RTOL", "MAX_NODES", "SPLIT_TERMS", "MAX_SPLITS", "ROOT_IMAG_TOL"]
+__all__ = [
+    "CHOP_TOL",
+    "FIT_TOL",
+    "JUMP_RTOL",
+    "MAX_NODES",
+    "MAX_SPLITS",
+    "NORM_RTOL",
+    "QUAD_RTOL",
+    "ROOT_IMAG_TOL",
+    "SPLIT_TERMS",
+    "TIME_SLACK",
+    "PiecewiseChebyshev",
+    "PiecewisePolynomial",
+    "falling_factorial",
+]
 
 #: Slack on the time range (s): a time this far outside ``[t0, t0 + duration]`` is clamped, not refused.
 TIME_SLACK = 1e-9
