@@ -29,8 +29,9 @@ if TYPE_CHECKING:  # the drawings only read attributes of these; the maths modul
     from .lynx import Lynxmotion
     from .parallel import Planar3RRR
 
-__all__ = ["ArmDrawing", "Blitter", "MinSnapDrawing", "Planar3RRRDrawing", "WristReach", "arm_axes", "arm_reach_box",
-           "figure_png", "legend_of_visible", "line3d", "sphere_wireframe", "workspace_views", "animate_arm"]
+__all__ = ["ArmDrawing", "Blitter", "MinSnapDrawing", "Planar3RRRDrawing", "WorkspaceOutline", "WristReach", "arm_axes",
+           "arm_reach_box", "can_be_seen", "figure_png", "legend_labels", "legend_of_visible", "line3d",
+           "sphere_wireframe", "workspace_views", "animate_arm"]
 
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # x, y, z of each joint frame
 LEGEND_PT = 9.0  # legends and axis labels are at least this size (pt); tick labels one point smaller
@@ -153,6 +154,11 @@ class ArmDrawing:
         for artist in self.artists:
             artist.set_alpha(alpha)
 
+    def set_visible(self, visible: bool) -> None:
+        """Show or hide the whole drawing (a hidden one is neither painted nor named in a legend)."""
+        for artist in self.artists:
+            artist.set_visible(visible)
+
     def update(self, q: Any) -> list[Line3D]:
         """Move the drawing to joint angles ``q`` (rad); returns the changed artists."""
         T = np.asarray(self.arm.transforms(q), float)
@@ -199,6 +205,52 @@ class WristReach:
             u, v = radius * np.cos(self._angles), radius * np.sin(self._angles)
             line.set_data_3d(u * np.cos(azimuth), u * np.sin(azimuth), self.arm.d1 + v)
         return self.lines
+
+
+class WorkspaceOutline:
+    """The exact workspace boundary of the end of the chain, drawn in one vertical plane through the base axis.
+
+    The workspace is a solid of revolution about the base axis; its true
+    shape shows in a plane through that axis. The arcs of
+    :meth:`kin.lynx.Lynxmotion.workspace_section` are drawn on both sides of
+    the axis (``+r`` and ``-r``) in the plane at a given azimuth; the pieces
+    on the base axis lie inside the solid and are left out.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.Axes3D
+    arm : kin.lynx.Lynxmotion
+        With full turns of theta1, theta3 and theta4 (else ``workspace_section`` raises ``ValueError``).
+    max_step : float
+        Largest angle between drawn points along an arc (rad).
+    **style
+        Passed to the line.
+
+    Examples
+    --------
+    >>> import matplotlib.figure
+    >>> from kin.lynx import Lynxmotion
+    >>> ax = matplotlib.figure.Figure().add_subplot(projection="3d")
+    >>> outline = WorkspaceOutline(ax, Lynxmotion())
+    >>> x, y, z = (np.asarray(c) for c in outline.update(np.pi / 2).get_data_3d())
+    >>> bool(np.nanmax(np.abs(x)) < 1e-9), float(np.nanmax(z)), float(np.nanmax(y))   # the plane x = 0
+    (True, 850.0, 750.0)
+    """
+
+    def __init__(self, ax: Axes3D, arm: Lynxmotion, *, max_step: float = 0.02, **style: Any) -> None:
+        section = arm.workspace_section(max_step)
+        gap = np.full((1, 2), np.nan)
+        half = np.vstack([np.vstack([arc.points(max_step), gap]) for arc in section.arcs])
+        self._rz = np.vstack([half, half * [-1.0, 1.0]])  # (r, z) on both sides of the axis
+        style = {"color": "k", "lw": 1.0, "alpha": 0.6, "label": "workspace boundary"} | style
+        self.line = line3d(ax, [], [], [], **style)
+        self.update(0.0)
+
+    def update(self, azimuth: float) -> Line3D:
+        """Put the outline in the vertical plane at ``azimuth`` (rad from the x axis); returns the line."""
+        r, z = self._rz[:, 0], self._rz[:, 1]
+        self.line.set_data_3d(r * np.cos(azimuth), r * np.sin(azimuth), z)
+        return self.line
 
 
 def workspace_views(fig: Figure, points: Any, *, row: int = 0, rows: int = 1, title: str = "",
@@ -488,23 +540,30 @@ class Blitter:
         return True
 
 
+def can_be_seen(artist: Artist) -> bool:
+    """Whether an artist shows anything: visible, not fully transparent, and (for a line) with a finite point."""
+    if not artist.get_visible() or (artist.get_alpha() == 0):
+        return False
+    if isinstance(artist, Line3D):
+        data = np.column_stack([np.asarray(c, float).ravel() for c in artist.get_data_3d()])
+    elif isinstance(artist, Line2D):
+        data = np.asarray(artist.get_xydata(), float)
+    else:
+        return True
+    return bool(data.size) and bool(np.isfinite(data).all(axis=1).any())
+
+
+def legend_labels(artists: Sequence[Artist]) -> tuple[str, ...]:
+    """The labels :func:`legend_of_visible` would list for ``artists``, in order."""
+    return tuple(str(a.get_label()) for a in artists if can_be_seen(a) and not str(a.get_label()).startswith("_"))
+
+
 def legend_of_visible(ax: Axes, artists: Sequence[Artist], **kwargs: Any) -> Legend | None:
     """A legend that names only the artists that can be seen (visible, with data, not fully transparent).
 
     Returns the legend, or None (and no legend) when none of ``artists`` can be seen.
     """
-    def seen(artist: Artist) -> bool:
-        if not artist.get_visible() or (artist.get_alpha() == 0):
-            return False
-        if isinstance(artist, Line3D):
-            data = np.column_stack([np.asarray(c, float).ravel() for c in artist.get_data_3d()])
-        elif isinstance(artist, Line2D):
-            data = np.asarray(artist.get_xydata(), float)
-        else:
-            return True
-        return bool(data.size) and bool(np.isfinite(data).all(axis=1).any())
-
-    handles = [a for a in artists if seen(a) and not str(a.get_label()).startswith("_")]
+    handles = [a for a in artists if can_be_seen(a) and not str(a.get_label()).startswith("_")]
     old = ax.get_legend()
     if old is not None:
         old.remove()

@@ -47,7 +47,7 @@ import warnings
 import weakref
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Literal
 
 import ipywidgets as W
 import matplotlib
@@ -61,6 +61,7 @@ from matplotlib.image import imsave
 from mpl_toolkits.mplot3d.axes3d import Axes3D
 from PIL import Image
 
+from .angles import wrap
 from .errors import Unreachable
 from .lynx import Lynxmotion
 from .minsnap import MinSnapTrajectory, allocate_times, min_snap
@@ -73,9 +74,11 @@ from .plotting import (
     Blitter,
     MinSnapDrawing,
     Planar3RRRDrawing,
+    WorkspaceOutline,
     WristReach,
     arm_axes,
     figure_png,
+    legend_labels,
     legend_of_visible,
     line3d,
     sphere_wireframe,
@@ -97,7 +100,7 @@ if dict.__getitem__(matplotlib.rcParams, "backend") != _BACKEND:
 matplotlib.rcParams["backend_fallback"] = _FALLBACK
 
 __all__ = ["Panel", "Slider", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel",
-           "MinSnapPanel", "live_panels", "STATIC_HINT"]
+           "MinSnapPanel", "live_panels", "STATIC_HINT", "MINIMISED"]
 
 STATIC_HINT = "run this cell (or Run All) to use the sliders"
 
@@ -395,6 +398,7 @@ class Panel:
         self._picture_stale = True
         self._settle_handle: asyncio.TimerHandle | None = None
         self._first: dict[str, Any] = {}
+        self._legend_shown: dict[int, tuple[str, ...]] = {}
         self._views: list[tuple[Axes3D, tuple[float, float, float], list[tuple[float, ...]]]] = []
 
     # ------------------------------------------------------------------ building
@@ -600,6 +604,20 @@ class Panel:
     def _legends(self) -> None:
         """Make the legends that name what the first update drew."""
 
+    def _relegend(self, ax: Any, artists: Sequence[Artist], **kwargs: Any) -> None:
+        """A legend naming only what is drawn, made again when that changes.
+
+        The legend is one of the moving artists (:meth:`kin.plotting.Blitter.swap`), so an artist appearing or
+        vanishing is repainted like a move, with no full draw.
+        """
+        shown = legend_labels(artists)
+        if shown != self._legend_shown.get(id(ax)):
+            self._legend_shown[id(ax)] = shown
+            old = ax.get_legend()
+            new = legend_of_visible(ax, artists, **kwargs)
+            if self._blitter is not None:
+                self._blitter.swap(old, new)
+
     def _axes3d(self, arm: Lynxmotion) -> Axes3D:
         """The figure's 3D axes, holding every pose of ``arm``, placed to fill the figure."""
         ax = self.fig.add_subplot(projection="3d")
@@ -624,7 +642,9 @@ class Panel:
     def _say(self, text: str, *, error: bool = False) -> None:
         self.error = text if error else None
         colour = "#b00020" if error else "#333"
-        style = f"color:{colour}; white-space:pre-wrap; font-size:{FONT_PX}px; margin:2px 0"
+        # JupyterLab breaks an output's <pre> anywhere (word-break: break-all): here only between words
+        style = (f"color:{colour}; white-space:pre-wrap; word-break:normal; overflow-wrap:break-word; "
+                 f"font-size:{FONT_PX}px; margin:2px 0")
         self.message.value = f"<pre class='kin-message' style='{style}'>{html.escape(text)}</pre>"
 
     # ------------------------------------------------------------------ pictures and timing
@@ -732,7 +752,17 @@ class IKPanel(Panel):
     The reach of the wrist centre (circles of radius L1 + L2 and, when it is
     not zero, |L1 - L2| about the shoulder, in the arm's vertical plane) is
     drawn; an unreachable target leaves the arm where it was, faded, and says
-    why.
+    why. Two toggles add to the view:
+
+    * "same frame": the frame {5} that the drawn solution reaches has up to
+      four joint solutions (:meth:`kin.lynx.Lynxmotion.ik_frame`: shoulder
+      front or back, elbow up or down); the others are drawn as ghost arms
+      and all are listed. With the back shoulder the same frame has the pose
+      vector ``[x, y, z, -psi, mu + pi]``, so :meth:`~kin.lynx.Lynxmotion.ik_all`
+      of one pose vector finds only two of them.
+    * "workspace": the exact boundary of the workspace
+      (:meth:`kin.lynx.Lynxmotion.workspace_section`) in the vertical plane
+      through the target.
 
     Examples
     --------
@@ -741,17 +771,34 @@ class IKPanel(Panel):
     >>> panel.sliders["x"].value = 900.0
     >>> "beyond the reach" in panel.error
     True
+    >>> panel.reset()
+    >>> panel.same_frame.value = True           # the other solutions of the frame the arm reaches
+    >>> len(panel.frame_solutions), sum(g.links.get_visible() for g in panel.ghosts)
+    (4, 3)
     """
 
     constrained: ClassVar[bool] = False
+    # the other elbow of the same shoulder; the other shoulder, whose links run along the drawn arm's (theta1
+    # turned by 180 deg, the upper arm leaning back): dashed, painted over the drawn arm so that it shows
+    ghost_styles: ClassVar[tuple[dict[str, Any], ...]] = (
+        {"color": "tab:blue", "lw": 2, "ms": 3, "alpha": 0.4, "label": "same frame: other elbow"},
+        {"color": "tab:purple", "lw": 2, "ls": (0, (3, 3)), "ms": 3, "alpha": 0.8,
+         "label": "same frame: other shoulder"},
+        {"color": "tab:purple", "lw": 2, "ls": (3, (3, 3)), "ms": 3, "alpha": 0.8, "label": "_other shoulder"})
 
     def __init__(self, arm: Lynxmotion, pose: Sequence[float] = (350.0, 300.0, 250.0, 0.0, 0.0)) -> None:
         super().__init__()
         self.arm = arm
         self.ax = ax = self._axes3d(arm)
         self.drawing = ArmDrawing(ax, arm)
+        self.ghosts = [ArmDrawing(ax, arm, frames=False, **style) for style in self.ghost_styles]
         self.reach = WristReach(ax, arm)
+        try:
+            self.outline: WorkspaceOutline | None = WorkspaceOutline(ax, arm)
+        except ValueError:  # a limited theta1, theta3 or theta4: no exact section to draw
+            self.outline = None
         self.target = line3d(ax, [], [], [], "x", color="tab:red", ms=8, mew=2, label="target")
+        self.frame_solutions = np.empty((0, 5))
         reach = arm.L1 + arm.L2 + arm.L3
         x, y, z, psi, mu = pose
         self.sliders["x"] = Slider("x", x, -reach, reach, 5.0, "mm")
@@ -761,13 +808,24 @@ class IKPanel(Panel):
         self.sliders["mu"] = Slider("μ", float(np.degrees(mu)), -180, 180, 1.0, "deg")
         self.shoulder = self.choices["shoulder"] = _toggles(["front", "back"])
         self.elbow = self.choices["elbow"] = _toggles(["up", "down"])
-        # room for issue 14's "same frame" mode: one more choice here, shown as a row
-        rows = [_row("shoulder", self.shoulder), _row("elbow", self.elbow)]
-        self._finish([*self.drawing.artists, *self.reach.lines, self.target], rows=rows,
+        self.same_frame = self.choices["same_frame"] = W.ToggleButton(
+            False, description="same frame", tooltip="the other joint solutions that reach the same frame {5}",
+            layout=W.Layout(width="8em"))
+        self.workspace = self.choices["workspace"] = W.ToggleButton(
+            False, description="workspace", disabled=self.outline is None,
+            tooltip="the exact workspace boundary in the vertical plane through the target"
+            if self.outline is not None else "needs full turns of theta1, theta3 and theta4",
+            layout=W.Layout(width="8em"))
+        rows = [_row("shoulder", self.shoulder), _row("elbow", self.elbow),
+                _row("show", W.HBox([self.same_frame, self.workspace]))]
+        moving = [*self.drawing.artists, *(g.links for g in self.ghosts), *self.reach.lines, self.target]
+        self._finish(moving + ([self.outline.line] if self.outline is not None else []), rows=rows,
                      caption="drag the figure to turn the view, right-drag to zoom")
 
-    def _legends(self) -> None:
-        legend_of_visible(self.ax, [*self.reach.lines, self.target], **LEGEND_3D)
+    def _named(self) -> list[Artist]:
+        """What the legend may name, in order."""
+        extra = [self.outline.line] if self.outline is not None else []
+        return [*self.reach.lines, self.target, *(g.links for g in self.ghosts), *extra]
 
     def pose(self) -> np.ndarray:
         """Target pose from the sliders, ``[x, y, z, psi, mu]`` (mm, rad)."""
@@ -777,23 +835,61 @@ class IKPanel(Panel):
 
     def _show_invalid(self) -> None:
         self.drawing.set_alpha(0.25)
+        self.frame_solutions = np.empty((0, 5))
+        self._show_ghosts([None] * len(self.ghosts))
+
+    def _show_ghosts(self, slots: Sequence[np.ndarray | None]) -> None:
+        """Draw ghost ``k`` at joint angles ``slots[k]`` (rad), or hide it where that is None."""
+        for ghost, q in zip(self.ghosts, slots):
+            ghost.set_visible(q is not None)
+            if q is not None:
+                ghost.update(q)
+
+    def _same_frame(self, q: np.ndarray) -> str:
+        """Draw the other solutions of the frame that ``q`` reaches; the lines of text that list them all."""
+        self.frame_solutions = sols = self.arm.ik_frame(self.drawing.transforms[-1])
+        drawn = np.abs(wrap(sols - q)).max(axis=1) < 1e-7
+        same_shoulder = np.abs(wrap(sols[:, 0] - q[0])) < 1e-7
+        elbow = [s for s, d, sh in zip(sols, drawn, same_shoulder) if sh and not d][:1]
+        shoulder = [s for s, sh in zip(sols, same_shoulder) if not sh][:2]
+        self._show_ghosts([*elbow, None][:1] + [*shoulder, None, None][:2])
+        inside = np.atleast_1d(self.arm.within_limits(sols)) if len(sols) else np.zeros(0, bool)
+        lines = [f"\nthe same frame {{5}}: {len(sols)} joint solution{'s' if len(sols) != 1 else ''} [deg]"]
+        for k, (sol, here, sh, ok) in enumerate(zip(sols, drawn, same_shoulder, inside), start=1):
+            tag = "drawn" if here else ("other elbow" if sh else "other shoulder")
+            lines.append(f" {k}: [" + ", ".join(f"{v:6.1f}" for v in np.degrees(sol)) + f"] {tag}"
+                         + ("" if ok else ", theta2 out of range"))
+        if not same_shoulder.all():
+            lines.append("the other shoulder's links run along these: theta1 + 180 deg, the upper arm leaning back")
+        return "\n".join(lines)
 
     def _update(self, settle: bool) -> bool:
         pose = self.pose()
         self.target.set_data_3d([pose[0]], [pose[1]], [pose[2]])
         self.reach.update(pose[0], pose[1], str(self.shoulder.value))
+        if self.outline is not None:
+            self.outline.line.set_visible(bool(self.workspace.value))
+            self.outline.update(float(np.arctan2(pose[1], pose[0])))
         try:
             q = self.arm.ik(pose, elbow=str(self.elbow.value), shoulder=str(self.shoulder.value))
         except Unreachable as exc:
-            self.drawing.set_alpha(0.25)
+            self._show_invalid()
             self._say(f"Unreachable: {exc}", error=True)
+            self._relegend(self.ax, self._named(), **LEGEND_3D)
             return False
         self.drawing.set_alpha(1.0)
         self.drawing.update(q)
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(q))
         inside = bool(self.arm.within_limits(q))
-        self._say(f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
-                  + ("" if inside else "  (theta2 outside [0, 180] deg)"))
+        text = (f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
+                + ("" if inside else "  (theta2 outside [0, 180] deg)"))
+        if self.same_frame.value:
+            text += self._same_frame(q)
+        else:
+            self.frame_solutions = np.empty((0, 5))
+            self._show_ghosts([None] * len(self.ghosts))
+        self._say(text)
+        self._relegend(self.ax, self._named(), **LEGEND_3D)
         return False
 
 
@@ -961,7 +1057,9 @@ class ObstaclePanel(Panel):
     Sliders: the sphere's centre (mm), its radius R and the safe distance D
     (mm). The panel shows the minimum clearance of the end effector and of
     the links, or, when no plan exists (for instance the goal inside the
-    sphere), says why.
+    sphere), says why. While a slider is dragged the sphere follows it and
+    the last plan is faded; the plan is made again once the slider rests
+    (:attr:`Panel.settle_delay`), so the sphere keeps up with the hand.
 
     Examples
     --------
@@ -973,6 +1071,7 @@ class ObstaclePanel(Panel):
     """
 
     constrained: ClassVar[bool] = False
+    deferred: ClassVar[bool] = True  # planning takes 50-200 ms: while a slider is dragged only the sphere moves
 
     def __init__(self, arm: Lynxmotion, start: Sequence[float], goal: Sequence[float],
                  centre: Sequence[float] = (500.0, 125.0, 100.0), radius: float = 50.0, safe: float = 100.0,
@@ -991,7 +1090,6 @@ class ObstaclePanel(Panel):
         self.sliders["R"] = Slider("radius R", radius, 5, 200, 5.0, "mm")
         self.sliders["D"] = Slider("safe D", safe, 0, 200, 5.0, "mm")
         self.plan: Trajectory | None = None
-        self._legend: tuple[str, ...] = ()
         self._finish([self.path, self.sphere, *self.drawing.artists],
                      caption="drag the figure to turn the view, right-drag to zoom")
 
@@ -1000,16 +1098,8 @@ class ObstaclePanel(Panel):
         self.path.set_data_3d([], [], [])
         self.drawing.set_alpha(0.2)
 
-    def _relegend(self) -> bool:
-        """Name only what is drawn. The legend is one of the moving artists: a new one needs no full draw."""
-        drawn = [self.sphere, self.ends] if self.plan is None else [self.path, self.sphere, self.ends]
-        shown = tuple(str(a.get_label()) for a in drawn)
-        if shown != self._legend:
-            self._legend = shown
-            old = self.ax.get_legend()
-            new = legend_of_visible(self.ax, [self.path, self.sphere, self.ends], **LEGEND_3D)
-            if self._blitter is not None:
-                self._blitter.swap(old, new)
+    def _relegend_obstacle(self) -> bool:
+        self._relegend(self.ax, [self.path, self.sphere, self.ends], **LEGEND_3D)
         return False
 
     def _update(self, settle: bool) -> bool:
@@ -1017,6 +1107,13 @@ class ObstaclePanel(Panel):
         centre = np.array([s["cx"].value, s["cy"].value, s["cz"].value])
         R, D = s["R"].value, s["D"].value
         self.sphere.set_data_3d(*sphere_wireframe(centre, R).T)
+        if not settle:  # a move from the browser: the sphere follows the hand, the last plan fades until the rest
+            self.path.set_alpha(0.35)
+            self.drawing.set_alpha(0.35)
+            self._say(f"sphere at ({centre[0]:.0f}, {centre[1]:.0f}, {centre[2]:.0f}) mm, R = {R:g} mm, "
+                      f"D = {D:g} mm\nplanning again when the slider rests")
+            return self._relegend_obstacle()
+        self.path.set_alpha(1.0)
         try:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", UserWarning)
@@ -1024,7 +1121,7 @@ class ObstaclePanel(Panel):
         except ValueError as exc:
             self._show_invalid()
             self._say(f"No plan: {exc}".replace("No plan: no plan: ", "No plan: "), error=True)
-            return self._relegend()
+            return self._relegend_obstacle()
         self.plan = plan
         self.drawing.set_alpha(1.0)
         self.path.set_data_3d(*plan.p.T)
@@ -1035,24 +1132,33 @@ class ObstaclePanel(Panel):
         self._say(f"required clearance {report.required:.1f} mm\n"
                   f"end effector keeps {report.min_end:.1f} mm, links keep {report.min_link:.1f} mm\n"
                   f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
-        return self._relegend()
+        return self._relegend_obstacle()
 
 
 # ============================================================================ minimum snap
-def _optimal_times(W: np.ndarray, total: float) -> np.ndarray | Exception:
-    """``allocate_times(W, total, "optimal")``, or the error it raised (it may run in a worker thread: kin only)."""
+Minimised = Literal["jerk", "snap", "crackle"]
+#: What the panel's "minimise" control offers (kin.minsnap.DERIVATIVES: 3, 4, 5), each with its own curve. The
+#: order of the polynomials is not a control: the optimum for derivative r has degree 2r - 1 whatever the basis.
+MINIMISED: tuple[Minimised, ...] = ("jerk", "snap", "crackle")
+
+
+def _optimal_times(W: np.ndarray, total: float, derivative: Minimised) -> np.ndarray | Exception:
+    """``allocate_times(W, total, "optimal", ...)``, or the error it raised (it may run in a worker thread)."""
     try:
-        return allocate_times(W, total, "optimal")
+        return allocate_times(W, total, "optimal", derivative=derivative)
     except ValueError as exc:
         return exc
 
 
-ORDER_NOTE = ("order 9 draws the order-7 curve: the polynomial that minimises the snap cost has degree 7 on "
-              "every segment, whatever degree the basis allows (the extra coefficients come out zero).")
-
-
 class MinSnapPanel(Panel):
-    """Minimum-snap trajectory through waypoints: order, time allocation, total time and one waypoint.
+    """Minimum-snap trajectory through waypoints: the minimised derivative, time allocation, total time, one waypoint.
+
+    The derivative whose squared integral is minimised is jerk, snap (the
+    report's Eq. 48, the default) or crackle; each gives its own curve, a
+    polynomial of degree 5, 7 or 9 on every segment, solved by the banded
+    solver of :func:`kin.minsnap.min_snap`. (Raising the polynomial order
+    for the same cost would draw the same curve, so the order is not a
+    control.)
 
     The position, velocity and acceleration of every axis redraw on each
     change. With an ``arm``, the path is also followed by the IK (on release
@@ -1093,20 +1199,17 @@ class MinSnapPanel(Panel):
         self.arm, self.moving = arm, moving
         self.drawing = MinSnapDrawing(self.fig, "xyz"[: self.waypoints.shape[1]])
         self.lines = self.drawing.lines
-        # The control a student should see change the curve is the minimised derivative (jerk, snap,
-        # crackle); kin.minsnap.min_snap is gaining a keyword for it. Until it lands, the order is the
-        # control and the panel says why order 9 draws the order-7 curve. To switch: options
-        # ["jerk", "snap", "crackle"] here, and pass the choice to min_snap in _solve.
-        self.order = self.choices["order"] = _toggles([5, 7, 9], 7, width="3.5em")
+        self.derivative = self.choices["derivative"] = _toggles(MINIMISED, "snap", width="5.5em")
         self.allocation = self.choices["allocation"] = _toggles(["equal", "distance", "optimal"], width="6em")
         self.sliders["total"] = Slider("T total", total, 2.0, 20.0, 0.5, "s")
         for key, v in zip("xyz", self.waypoints[moving]):
             self.sliders[key] = Slider(f"K{moving} {key}", float(v), -700.0, 700.0, 5.0, "mm")
         self.trajectory: MinSnapTrajectory | None = None
-        self._optimal: dict[tuple[bytes, float], np.ndarray | Exception] = {}
+        self._optimal: dict[tuple[bytes, float, str], np.ndarray | Exception] = {}
         self._proportions: np.ndarray | None = None
-        self._optimising: tuple[bytes, float] | None = None
-        self._finish(self.drawing.artists, rows=[_row("order", self.order), _row("segment times", self.allocation)])
+        self._optimising: tuple[bytes, float, str] | None = None
+        self._finish(self.drawing.artists, rows=[_row("minimise", self.derivative),
+                                                        _row("segment times", self.allocation)])
 
     def _show_invalid(self) -> None:
         self.trajectory = None
@@ -1124,12 +1227,12 @@ class MinSnapPanel(Panel):
         method = str(self.allocation.value)
         if method != "optimal":
             return allocate_times(W, total, method), False
-        key = (W.tobytes(), float(total))
+        key = (W.tobytes(), float(total), self.minimised())
         found = self._optimal.get(key)
         if found is None and settle:
             loop = _running_loop() if self._browser else None
             if loop is None:
-                found = self._optimal[key] = _optimal_times(W, total)
+                found = self._optimal[key] = _optimal_times(W, total, self.minimised())
             else:
                 self._optimise_later(loop, W, total)
         if isinstance(found, Exception):
@@ -1147,12 +1250,12 @@ class MinSnapPanel(Panel):
     def _optimise_later(self, loop: asyncio.AbstractEventLoop, W: np.ndarray, total: float) -> None:
         if self._optimising is not None:  # one at a time: when it is done, the panel asks for the current one
             return
-        key = (W.tobytes(), float(total))
+        key = (W.tobytes(), float(total), self.minimised())
         self._optimising = key
-        future = loop.run_in_executor(None, _optimal_times, W.copy(), float(total))
+        future = loop.run_in_executor(None, _optimal_times, W.copy(), float(total), self.minimised())
         future.add_done_callback(lambda done: self._optimised(key, done))
 
-    def _optimised(self, key: tuple[bytes, float], done: asyncio.Future[Any]) -> None:
+    def _optimised(self, key: tuple[bytes, float, str], done: asyncio.Future[Any]) -> None:
         """In the kernel's thread again: keep the optimum (one entry: a drag never grows the cache) and redraw."""
         self._optimising = None
         try:
@@ -1161,9 +1264,13 @@ class MinSnapPanel(Panel):
             self._optimal = {key: exc}
         self._settle()
 
+    def minimised(self) -> Minimised:
+        """The derivative the control says to minimise: ``"jerk"``, ``"snap"`` or ``"crackle"``."""
+        value = self.derivative.value
+        return value if value in MINIMISED else "snap"
+
     def _solve(self, W: np.ndarray, T: np.ndarray) -> MinSnapTrajectory:
-        order = int(self.order.value or 7)
-        return min_snap(W, T, order=order, method="fast" if order == 7 else "cvxpy")
+        return min_snap(W, T, method="fast", derivative=self.minimised())
 
     def _update(self, settle: bool) -> bool:
         W = self.waypoints.copy()
@@ -1184,9 +1291,8 @@ class MinSnapPanel(Panel):
         values = [traj(t, nu) for nu in range(3)]
         changed = self.drawing.update(t, values, traj.breaks, W, tight=settle)
         text = (f"durations {np.array2string(T, precision=2)} s" + (" (optimal on release)" if provisional else "")
-                + f"\nsnap cost {traj.snap_cost():.4g} mm^2/s^7\npeak speed {self.drawing.peak_speed:.1f} mm/s")
-        if self.order.value == 9:
-            text += "\n" + ORDER_NOTE
+                + f"\n{self.minimised()} cost {traj.cost():.4g} mm^2/s^{2 * traj.derivative - 1}"
+                + f"\npeak speed {self.drawing.peak_speed:.1f} mm/s")
         if self.arm is not None:
             if not settle:
                 self._say(text + "\nIK check on release")

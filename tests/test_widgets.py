@@ -12,6 +12,7 @@ from matplotlib.legend import Legend
 from PIL import Image
 
 from kin.lynx import Lynxmotion
+from kin.minsnap import min_snap
 from kin.parallel import Planar3RRR
 from kin.plotting import figure_png
 from kin.report import TABLE2
@@ -213,7 +214,7 @@ def test_reset_brings_back_every_first_value_and_view(name):
         for slider in panel.sliders.values():
             slider.value = slider.min + 0.37 * (slider.max - slider.min)
     for widget in panel.choices.values():
-        widget.value = widget.options[-1]
+        widget.value = widget.options[-1] if hasattr(widget, "options") else not widget.value  # a toggle button
     for ax in panel.fig.axes:
         if hasattr(ax, "view_init"):
             ax.view_init(60, 10)
@@ -316,9 +317,9 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
 
     fast = kin.widgets._optimal_times
 
-    def slow(W, total):                    # the worker outlasts the settle delay whatever the machine's speed
-        time.sleep(0.4)
-        return fast(W, total)
+    def slow(W, total, r):                   # the worker outlasts the settle delay whatever the machine's speed
+        time.sleep(1.0)
+        return fast(W, total, r)
 
     monkeypatch.setattr(kin.widgets, "_optimal_times", slow)
     panel = make("minsnap")
@@ -349,14 +350,22 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
     np.testing.assert_allclose(panel.trajectory.breaks, optimum)
 
 
-def test_order_9_says_why_it_draws_the_order_7_curve():
+def test_the_minimised_derivative_changes_the_curve_and_its_cost():
     panel = make("minsnap")
-    seven = panel.lines[0][0].get_ydata().copy()
-    panel.order.value = 9
-    assert "order 9 draws the order-7 curve" in panel.message.value
-    np.testing.assert_allclose(panel.lines[0][0].get_ydata(), seven, atol=1e-6 * np.abs(seven).max())
-    panel.order.value = 5
-    assert "order-7" not in panel.message.value
+    snap = panel.lines[0][0].get_ydata().copy()
+    assert "snap cost" in panel.message.value and "mm^2/s^7" in panel.message.value
+    for name, r in (("jerk", 3), ("crackle", 5)):
+        panel.derivative.value = name
+        assert panel.error is None and panel.trajectory.derivative == r and panel.trajectory.order == 2 * r - 1
+        assert f"{name} cost" in panel.message.value and f"mm^2/s^{2 * r - 1}" in panel.message.value
+        drawn = panel.lines[0][0].get_ydata()
+        assert np.abs(drawn - snap).max() > 1.0, f"minimising the {name} drew the minimum-snap curve"
+        # the drawn curve is the optimum of that derivative, for the durations shown
+        expected = min_snap(panel.waypoints, np.diff(panel.trajectory.breaks), derivative=name)
+        np.testing.assert_allclose(drawn, expected(np.linspace(0.0, 8.0, panel.samples))[:, 0], atol=1e-9)
+    panel.reset()
+    assert panel.derivative.value == "snap"
+    np.testing.assert_allclose(panel.lines[0][0].get_ydata(), snap, atol=1e-9)
 
 
 # ----------------------------------------------------------------------------- outside a running kernel
@@ -450,3 +459,62 @@ def test_the_canvas_sends_what_it_drew():
     changed = diff != 0
     assert 0 < changed.mean() < 0.2 and np.array_equal(diff[changed], now[changed])
     assert np.array_equal(np.where(changed, diff, first.view(np.uint32).squeeze(-1)), now)
+
+
+# ----------------------------------------------------------------------------- the IK panel's views
+def test_ik_same_frame_draws_the_other_solutions_of_the_frame_the_arm_reaches():
+    panel = make("ik")
+    arm = panel.arm
+    assert not any(g.links.get_visible() for g in panel.ghosts) and len(panel.frame_solutions) == 0
+    panel.same_frame.value = True
+    T = panel.drawing.transforms[-1]
+    assert len(panel.frame_solutions) == 4 and "4 joint solutions" in panel.message.value
+    shown = [g for g in panel.ghosts if g.links.get_visible()]
+    assert len(shown) == 3
+    for ghost in shown:  # each ghost reaches the drawn frame {5}, with other joint angles
+        np.testing.assert_allclose(ghost.transforms[-1], T, atol=1e-9)
+        assert not np.allclose(ghost.transforms[:, :3, :3], panel.drawing.transforms[:, :3, :3], atol=1e-6)
+    labels = [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    assert "same frame: other elbow" in labels and "same frame: other shoulder" in labels
+    panel.sliders["x"].value = 900.0                     # out of reach: no frame, no ghosts
+    assert panel.error is not None and not any(g.links.get_visible() for g in panel.ghosts)
+    assert "same frame: other elbow" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    panel.reset()
+    assert not panel.same_frame.value and not any(g.links.get_visible() for g in panel.ghosts)
+
+
+def test_ik_workspace_boundary_lies_in_the_targets_vertical_plane():
+    panel = make("ik")
+    assert not panel.outline.line.get_visible()
+    panel.workspace.value = True
+    x, y = panel.sliders["x"].value, panel.sliders["y"].value
+    px, py, pz = (np.asarray(c, float) for c in panel.outline.line.get_data_3d())
+    ok = np.isfinite(px)
+    np.testing.assert_allclose(px[ok] * y - py[ok] * x, 0.0, atol=1e-9 * 750**2)  # in the plane through the target
+    reach = panel.arm.L1 + panel.arm.L2 + panel.arm.L3
+    r = np.hypot(px[ok], py[ok])
+    assert np.isclose(np.max(np.hypot(r, pz[ok] - panel.arm.d1)), reach)            # the outer envelope
+    assert "workspace boundary" in [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    panel.workspace.value = False
+    assert "workspace boundary" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
+
+
+def test_obstacle_plans_again_only_when_the_slider_rests():
+    panel = make("obstacle")
+    plan = panel.plan
+    slider = panel.sliders["cy"]
+
+    async def drag():
+        slider.track.value -= 4                           # 20 mm towards the goal
+        await asyncio.sleep(0)
+        during = panel.plan, panel.message.value, panel.path.get_alpha()
+        for _ in range(100):
+            if panel.settled:
+                break
+            await asyncio.sleep(0.05)
+        return during
+
+    during_plan, during_text, during_alpha = asyncio.run(drag())
+    assert during_plan is plan and "planning again when the slider rests" in during_text and during_alpha < 1
+    assert panel.plan is not plan and panel.error is None and panel.path.get_alpha() == 1.0
+    assert panel.plan.clearance.sphere.centre[1] == slider.value
