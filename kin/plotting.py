@@ -10,10 +10,12 @@ lets a panel follow a dragged slider.
 from __future__ import annotations
 
 import io
+import re
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+from matplotlib.animation import FuncAnimation
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.backend_bases import DrawEvent, Event
@@ -21,6 +23,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
+from matplotlib.patches import Arc
 from matplotlib.ticker import FixedLocator, MaxNLocator
 from mpl_toolkits.mplot3d.art3d import Line3D
 from mpl_toolkits.mplot3d.axes3d import Axes3D
@@ -610,12 +613,9 @@ def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=100, *, inte
     >>> len(list(animation.new_frame_seq())), offline_jshtml(animation).count("<img id=")
     (3, 1)
     """
-    from matplotlib.animation import FuncAnimation
-    from matplotlib.figure import Figure
 
     if not isinstance(frames, (int, np.integer)) or isinstance(frames, bool) or frames < 2:
         raise ValueError(f"frames must be an integer >= 2, got {frames!r}")
-    from matplotlib.ticker import MaxNLocator
 
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     ax = arm_axes(fig.add_subplot(projection="3d"), arm)
@@ -669,7 +669,6 @@ def offline_jshtml(animation, **kwargs):
     >>> "http" in html, 'class="fa' in html, "\u25b6" in html
     (False, False, True)
     """
-    import re
 
     html = animation.to_jshtml(**kwargs)
     html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", html, flags=re.S)
@@ -816,7 +815,6 @@ def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:bl
 
 def _angle_arc(ax, centre, radius, start, stop, label, *, colour, text_radius=None, fontsize=9):
     """An arc from angle ``start`` to ``stop`` (rad) about ``centre``, labelled at its middle."""
-    from matplotlib.patches import Arc
 
     lo, hi = sorted((start, stop))
     ax.add_patch(Arc(centre, 2 * radius, 2 * radius, theta1=np.degrees(lo), theta2=np.degrees(hi), color=colour,
@@ -961,7 +959,6 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
     -------
     ndarray of Axes, shape (len(rows), K)
     """
-    from matplotlib.ticker import MaxNLocator
 
     labels = list(rows)
     K = len(np.asarray(rows[labels[0]]))

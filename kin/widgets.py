@@ -341,6 +341,11 @@ def _toggles(options: Sequence[Any], value: Any = None, width: str = "5.5em") ->
     return widget
 
 
+def _chosen(widget: W.ValueWidget) -> Any:
+    """The value of a choice control: one of the options the panel gave it (the Literal its kin call takes)."""
+    return widget.value
+
+
 def _static_html(png: bytes, name: str) -> str:
     """What a notebook shows where the panel cannot run: the picture and how to bring it to life."""
     data = base64.b64encode(png).decode("ascii")
@@ -871,7 +876,7 @@ class IKPanel(Panel):
             self.outline.line.set_visible(bool(self.workspace.value))
             self.outline.update(float(np.arctan2(pose[1], pose[0])))
         try:
-            q = self.arm.ik(pose, elbow=str(self.elbow.value), shoulder=str(self.shoulder.value))
+            q = self.arm.ik(pose, elbow=_chosen(self.elbow), shoulder=_chosen(self.shoulder))
         except Unreachable as exc:
             self._show_invalid()
             self._say(f"Unreachable: {exc}", error=True)
@@ -947,14 +952,14 @@ class ParallelPanel(Panel):
             self.drawing.set_boundary(self.robot.workspace_boundary(alpha))
             self._alpha_drawn = alpha
         try:
-            theta = self.robot.ik(x, y, alpha, str(self.mode.value))
+            theta = self.robot.ik(x, y, alpha, _chosen(self.mode))
         except Unreachable as exc:
             self.drawing.set_alpha(0.25)
             self._say(f"Unreachable: {exc}", error=True)
             return False
         self.drawing.set_alpha(1.0)
         self.drawing.update(x, y, alpha, theta)
-        t1, t2 = (float(v) for v in self.robot.singularity(x, y, alpha, str(self.mode.value)))
+        t1, t2 = (float(v) for v in self.robot.singularity(x, y, alpha, _chosen(self.mode)))
         flag = ""
         if t1 < self.near_singular:
             flag += "\nNEAR A TYPE I SINGULARITY (a leg stretched or folded)"
@@ -1224,7 +1229,7 @@ class MinSnapPanel(Panel):
         computed in a worker thread and drawn when it is ready, so the panel
         keeps answering meanwhile.
         """
-        method = str(self.allocation.value)
+        method = _chosen(self.allocation)
         if method != "optimal":
             return allocate_times(W, total, method), False
         key = (W.tobytes(), float(total), self.minimised())

@@ -464,7 +464,6 @@ def test_the_canvas_sends_what_it_drew():
 # ----------------------------------------------------------------------------- the IK panel's views
 def test_ik_same_frame_draws_the_other_solutions_of_the_frame_the_arm_reaches():
     panel = make("ik")
-    arm = panel.arm
     assert not any(g.links.get_visible() for g in panel.ghosts) and len(panel.frame_solutions) == 0
     panel.same_frame.value = True
     T = panel.drawing.transforms[-1]

@@ -14,7 +14,9 @@ notebooks`` commits, with this checkout's panels), then:
    (drag) and zoom (right-drag) with the mouse and the sliders still work; a
    value typed into a slider's box that cannot be reached shows the panel's
    message; reset brings back the first values and view; play advances the
-   time slider;
+   time slider; the IK panel's "same frame" and "workspace" buttons and the
+   min-snap panel's minimised derivative change the figure; waypoint K2 put
+   on K1 with distance-proportional times gives the panel's message;
 5. saved, closed (kernel stopped) and reopened: each panel comes back as it
    was, with the line saying to run the cell, and no "model not found".
 
@@ -46,6 +48,12 @@ NOTEBOOKS = {
     "03_trajectories": Expect(("TrajectoryPanel", "ObstaclePanel"), ("ObstaclePanel", "cy", "0", "No plan")),
     "04_parallel_robot": Expect(("ParallelPanel",), ("ParallelPanel", "x", "200", "Unreachable")),
     "05_minimum_snap": Expect(("MinSnapPanel",), ("MinSnapPanel", "x", "700", "leaves the workspace")),
+}
+
+# Buttons a student clicks, and what the panel's message then says (each must change the figure too).
+TOGGLES = {
+    "IKPanel": (("same frame", "joint solutions"), ("workspace", "joint solutions")),
+    "MinSnapPanel": (("crackle", "crackle cost"), ("jerk", "jerk cost")),
 }
 
 WIDGET_REPR = re.compile(r"(FloatSlider|IntSlider|Dropdown)\(value=|[VH]Box\(children=")
@@ -186,6 +194,17 @@ def check_notebook(page, server, name, expect):
         assert lab.kernel(page, f"{panel.ref}.ax.azim") == turned[0], "a slider move reset the turned view"
         assert_no_log_errors(page, f"turning and zooming {panel.kind}")
 
+    for panel in panels:  # the choice buttons of a panel change the figure and say what they show
+        for label, said in TOGGLES.get(panel.kind, ()):
+            panel.node.scroll_into_view_if_needed()
+            lab.quiet(page, panel)
+            before, frames = canvas_pixels(panel), len(panel.frames())
+            panel.node.locator("button", has_text=label).click()
+            wait_for_frame(page, panel, frames)
+            panel.node.locator(".kin-message").filter(has_text=said).wait_for(timeout=20_000)
+            assert not np.array_equal(canvas_pixels(panel), before), f"{panel.kind}: '{label}' left the figure"
+            assert_no_log_errors(page, f"clicking {label!r} on {panel.kind}")
+
     kind, slider, typed, friendly = expect.bad
     panel = next(p for p in panels if p.kind == kind)
     panel.node.scroll_into_view_if_needed()
@@ -196,6 +215,18 @@ def check_notebook(page, server, name, expect):
     panel.node.locator(".kin-message").filter(has_text=friendly).wait_for(timeout=20_000)
     assert "Traceback" not in page.locator(".jp-NotebookPanel").inner_text()
     assert_no_log_errors(page, f"typing {typed} into {kind}.{slider}")
+
+    for panel in (p for p in panels if p.kind == "MinSnapPanel"):  # K2 onto K1, then distance times: a message
+        panel.node.scroll_into_view_if_needed()
+        lab.kernel_run(page, f"""
+with {panel.ref}.hold():
+    for _k, _v in zip('xyz', {panel.ref}.waypoints[{panel.ref}.moving - 1]):
+        {panel.ref}.sliders[_k].value = float(_v)""")
+        panel.node.locator("button", has_text="distance").click()
+        panel.node.locator(".kin-message").filter(has_text="No trajectory").wait_for(timeout=20_000)
+        assert lab.kernel(page, f"{panel.ref}.error").startswith("No trajectory")
+        assert "Traceback" not in page.locator(".jp-NotebookPanel").inner_text()
+        assert_no_log_errors(page, "K2 onto K1 with distance times")
 
     for panel in panels:
         panel.node.scroll_into_view_if_needed()
