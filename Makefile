@@ -28,6 +28,7 @@ test: setup lint unit doctest nbval browser
 
 lint: setup
 	$(BIN)/ruff check .
+	$(BIN)/pyright kin
 
 unit: setup
 	$(BIN)/python -m pytest tests -q
