@@ -39,6 +39,26 @@ def closed_form_ik(P, d1=D1, L1=L1, L2=L2, L3=L3):
     return np.stack([np.arctan2(y, x), t2, t3, psi - t2 - t3, mu], axis=-1)
 
 
+def closed_form_jacobian(q, L1=L1, L2=L2, L3=L3):
+    """Hand-written numpy closed form of the analytic Jacobian d[x, y, z, psi, mu]/dq (Eq. 6 differentiated)."""
+    t1, t2, t3, t4 = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    c1, s1 = np.cos(t1), np.sin(t1)
+    t23 = t2 + t3
+    t234 = t23 + t4
+    c2, s2, c23, s23, c234, s234 = np.cos(t2), np.sin(t2), np.cos(t23), np.sin(t23), np.cos(t234), np.sin(t234)
+    r4, z4 = L3 * s234, L3 * c234                  # d r / d theta4 = L3 c234 ...
+    r3, z3 = L2 * c23 + r4, L2 * s23 - z4          # z here is the height minus d1
+    r2, z2 = L1 * c2 + r3, L1 * s2 + z3
+    J = np.zeros((len(q), 5, 5))
+    J[:, 0, 0], J[:, 1, 0] = -s1 * r2, c1 * r2
+    for k, dr in ((1, -z2), (2, -z3), (3, z4)):
+        J[:, 0, k], J[:, 1, k] = c1 * dr, s1 * dr
+    J[:, 2, 1], J[:, 2, 2], J[:, 2, 3] = r2, r3, r4
+    J[:, 3, 1:4] = 1.0
+    J[:, 4, 4] = 1.0
+    return J
+
+
 def math_fk(q):
     """Plain-Python closed form of one pose (the baseline of fk's single call)."""
     t1, t2, t3, t4, t5 = q
@@ -119,6 +139,13 @@ def run():
     rows.append(("transforms, 1e6 configurations (N, 5, 4, 4)", f"{t_tf / N * 1e6:.2f} us/config",
                  f"{t_tf / t_kin:.1f}x fk in this run", "<= 1.0 us, <= 8x"))
     del T
+
+    t_jac, J = best_time(arm.jacobian, q, repeats=3)
+    t_jac_ref, J_ref = best_time(closed_form_jacobian, q, repeats=3)
+    assert np.abs(J - J_ref).max() < 1e-9
+    rows.append(("jacobian, 1e6 configurations (N, 5, 5)", f"{t_jac * 1e3:.0f} ms",
+                 f"{t_jac / t_jac_ref:.2f}x numpy closed form", "<= 3x"))
+    del J, J_ref
 
     t_ws, _ = best_time(arm.sample_workspace, N, rng=1)
     rows.append(("sample_workspace, 1e6 samples", f"{t_ws * 1e3:.0f} ms", "", "< 1 s"))
