@@ -620,6 +620,22 @@ class _PathMotion:
             out[mask] = leg.geometry.derivatives(s, self.geo_of[p[mask]])[:, 0] * leg.law.sd(tau)[:, None]
         return out
 
+    def pose_accelerations(self, t: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Exact ``d^2 pose / dt^2`` at times ``t`` (s), shape (N, 5) (mm/s^2, rad/s^2): ``g2 s'^2 + g1 s''``.
+
+        A break takes the later piece, as in :meth:`pose_rates`.
+        """
+        p = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.leg_of) - 1)
+        out = np.empty((len(t), 5))
+        for j, leg in enumerate(self.legs):     # a loop over the legs, not samples
+            mask = self.leg_of[p] == j
+            tau = np.clip(t[mask] - leg.t0, 0.0, leg.law.duration)
+            s = np.clip(leg.law.s(tau), 0.0, leg.law.length)
+            g = leg.geometry.derivatives(s, self.geo_of[p[mask]])
+            sd, sdd = leg.law.sd(tau)[:, None], leg.law.sdd(tau)[:, None]
+            out[mask] = g[:, 1] * sd**2 + g[:, 0] * sdd
+        return out
+
     def joints_on(self, t: NDArray[np.float64], piece: int) -> NDArray[np.float64]:
         """The IK at times ``t`` (ascending, inside one piece), on the branch the samples took (rad).
 
@@ -743,7 +759,8 @@ class Trajectory:
         Times at which the keyframes are reached (s), non-decreasing (samples, unless ``times`` chose others).
     name : str
     pd : ndarray, shape (N, 3), optional
-        End-effector velocity (mm/s).
+        End-effector velocity (mm/s): ``J(q) qd`` (position rows of :meth:`kin.lynx.Lynxmotion.jacobian`)
+        for every generator.
     spline : PiecewisePolynomial, optional
         The joint-space piecewise polynomial, for motions that are one (free motion).
     clearance : kin.obstacles.ClearanceReport, optional
@@ -1147,7 +1164,7 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
     -------
     Trajectory
         With ``spline``, the :class:`kin.ppoly.PiecewisePolynomial` of the joints, ``pd`` the end-effector
-        velocity, and ``continuity`` from the spline's jumps (1 for the cubic and 2 for the quintic
+        velocity ``J(q) qd`` (mm/s), and ``continuity`` from the spline's jumps (1 for the cubic and 2 for the quintic
         through interior keyframes; ``math.inf`` for a single segment).
 
     Examples
@@ -1186,7 +1203,9 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
     except ValueError:
         raise ValueError(too_fast) from None
     motion = _SplineMotion(arm, spline)
-    pd = motion.task_fit()(t, 1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        pd = _task_velocity(arm, q, qd)
+    _finite_or_refuse([pd], too_fast)
     return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3], keyframe_times=spline.breaks,
                       name=f"free motion ({kind})", pd=pd, spline=spline, continuity=motion.continuity,
                       motion=motion)
@@ -1251,13 +1270,27 @@ def joint_path(arm: Lynxmotion, poses: ArrayLike, t: ArrayLike, *, q0: ArrayLike
 
 
 def _joint_rates(motion: _PathMotion, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Joint velocities and accelerations at the samples (rad/s, rad/s^2), exact to rounding.
+    """Joint velocities and accelerations at the samples (rad/s, rad/s^2), exact to rounding, from the Jacobian.
 
-    The derivatives of the Chebyshev fit of the IK along the exact path, piece by piece (issue 12 will
-    take them from the arm's Jacobian instead: ``qd = J^-1 xd``, ``qdd = J^-1 (xdd - Jd qd)``).
+    Resolved rate on the exact pose rates of the path: ``qd = J^-1 xd`` and ``qdd = J^-1 (xdd - Jdot qd)``
+    (:meth:`kin.lynx.Lynxmotion.joint_rates`, damped only where a singular value of the normalised Jacobian is
+    below :data:`kin.lynx.DAMPING`). Rates that overflow come back as inf, for the caller's message.
     """
-    fit = motion.joint_fit()
-    return fit(t, 1), fit(t, 2)
+    arm, q = motion.arm, motion.sample_q
+    if q is None or motion.sample_t is None or len(q) != len(t):  # pragma: no cover - follow_path sets them first
+        raise RuntimeError("the samples' joint angles are not known yet")
+    try:
+        qd = arm.joint_rates(q, motion.pose_rates(t))
+        bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
+        qdd = arm.joint_rates(q, motion.pose_accelerations(t) - bias)
+    except ValueError:
+        return np.full_like(q, np.inf), np.full_like(q, np.inf)
+    return qd, qdd
+
+
+def _task_velocity(arm: Lynxmotion, q: NDArray[np.float64], qd: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The end-effector velocity ``J(q) qd``, position rows (mm/s), shape (N, 3)."""
+    return np.einsum("nij,nj->ni", arm.jacobian(q)[:, :3], qd)
 
 
 def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Timing | float, *,
@@ -1285,7 +1318,9 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     Returns
     -------
     Trajectory
-        ``pd`` the exact end-effector velocity (mm/s), ``motion`` the exact path, ``continuity`` its class.
+        ``qd`` and ``qdd`` by resolved rate from the exact pose rates (``J qd = xd``,
+        ``J qdd = xdd - Jdot qd``), ``pd = J(q) qd`` the end-effector velocity (mm/s), ``motion`` the exact
+        path, ``continuity`` its class.
 
     Raises
     ------
@@ -1333,7 +1368,7 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     motion.sample_t, motion.sample_q = t, q
     with np.errstate(over="ignore", invalid="ignore"):
         qd, qdd = _joint_rates(motion, t)
-        pd = motion.pose_rates(t)[:, :3]
+        pd = _task_velocity(arm, q, qd)
     _finite_or_refuse([qd, qdd, pd], f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
                                      f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow")
     return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3],
@@ -1379,7 +1414,8 @@ def straight_line(arm: Lynxmotion, keyframes: ArrayLike, speed: float | Timing, 
     Returns
     -------
     Trajectory
-        ``pd`` the end-effector velocity (mm/s), shape (N, 3); ``continuity`` 0 (constant speed, the
+        ``qd``, ``qdd`` exact from the Jacobian and its time derivative (as :func:`follow_path`), ``pd`` the
+        end-effector velocity ``J(q) qd`` (mm/s), shape (N, 3); ``continuity`` 0 (constant speed, the
         velocity turns at the keyframes) or 1 (trapezoid).
 
     Raises
