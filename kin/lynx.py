@@ -322,15 +322,18 @@ def _symbolic_jacobian() -> sp.Matrix:
 @cache
 def _symbolic_jacobian_dot() -> sp.Matrix:
     """dJ/dt = sum_k (dJ / d theta_k) thetadot_k, 5 x 5 (mm/(rad s) in the position rows, 0 in the angle rows)."""
-    J = _symbolic_jacobian()
-    return sum((J.diff(t) * td for t, td in zip(THETA, THETA_DOT)), sp.zeros(5, 5)).applyfunc(_tidy)
+    J: Any = _symbolic_jacobian()
+    Jd: Any = sp.zeros(5, 5)
+    for t, td in zip(THETA, THETA_DOT):
+        Jd += J.diff(t) * td
+    return Jd.applyfunc(_tidy)
 
 
 @cache
 def _symbolic_geometric_jacobian() -> sp.Matrix:
     """Rows [v; omega] of the origin of {5} in {0}: column i is (z_i x (p - o_i), z_i) (modified DH: the axis of
     joint i is z of frame {i}, through its origin)."""
-    frames = _symbolic_frames()
+    frames: Any = _symbolic_frames()
     p = frames[-1][:3, 3]
     columns = []
     for T in frames:
@@ -342,7 +345,8 @@ def _symbolic_geometric_jacobian() -> sp.Matrix:
 @cache
 def _radial() -> sp.Expr:
     """The signed radial distance of the end of the chain from the base axis: x of the arm turned to theta1 = 0."""
-    return _symbolic_pose()[0].subs(THETA[0], 0)
+    x: Any = _symbolic_pose()[0]
+    return x.subs(THETA[0], 0)
 
 
 @cache
@@ -360,14 +364,16 @@ def _det_factored() -> sp.Expr:
     to_poly = {**{sp.cos(t): ci for t, ci in zip(THETA, c)}, **{sp.sin(t): si for t, si in zip(THETA, s)}}
     back = {v: k for k, v in to_poly.items()}
     J = _symbolic_pose().jacobian(THETA).applyfunc(lambda e: sp.expand(TR10(e)).xreplace(to_poly))
-    factors = sp.Mul.make_args(sp.factor(J.det(method="berkowitz")))
+    det: Any = sp.factor(J.det(method="berkowitz"))
+    factors: Any = sp.Mul.make_args(det)
     unit = {si**2 + ci**2 for ci, si in zip(c, s)}
     return sp.Mul(*[_tidy(f.xreplace(back)) for f in factors if f not in unit])
 
 
 def _lambdified(expr: sp.Matrix, module: str, rates: bool = False) -> Callable[..., list[Any]]:
     args = (*THETA, *THETA_DOT, *DIMENSIONS) if rates else (*THETA, *DIMENSIONS)
-    return sp.lambdify(args, list(expr), modules=module, cse=True)
+    entries: Any = expr
+    return sp.lambdify(args, list(entries), modules=module, cse=True)
 
 
 @cache
@@ -1250,8 +1256,9 @@ class Lynxmotion:
 
         Examples
         --------
-        >>> Lynxmotion().symbolic_jacobian(symbolic_dimensions=True)[2, :]
-        Matrix([[0, L1*cos(theta2) + L2*cos(theta2 + theta3) + L3*sin(theta2 + theta3 + theta4), L2*cos(theta2 + theta3) + L3*sin(theta2 + theta3 + theta4), L3*sin(theta2 + theta3 + theta4), 0]])
+        >>> J = Lynxmotion().symbolic_jacobian(symbolic_dimensions=True)
+        >>> J[2, 3], J[3, :]                          # dz / d theta4; the pitch row
+        (L3*sin(theta2 + theta3 + theta4), Matrix([[0, 1, 1, 1, 0]]))
         """
         return self._numbers(_symbolic_jacobian(), flag(symbolic_dimensions, "symbolic_dimensions"))
 
@@ -1280,7 +1287,8 @@ class Lynxmotion:
         >>> Lynxmotion().symbolic_jacobian_det(symbolic_dimensions=True)
         L1*L2*(-L1*cos(theta2) - L2*cos(theta2 + theta3) - L3*sin(theta2 + theta3 + theta4))*sin(theta3)
         """
-        return self._numbers(sp.Matrix([_det_factored()]), flag(symbolic_dimensions, "symbolic_dimensions"))[0]
+        det: Any = self._numbers(sp.Matrix([_det_factored()]), flag(symbolic_dimensions, "symbolic_dimensions"))
+        return det[0]
 
     # ------------------------------------------------------------------ workspace
     @overload

@@ -378,9 +378,12 @@ def eq32_segment_time(d_i, v):
 def appendix_b_velocity(arm, theta_dot):
     r"""Appendix B's end-effector "velocity" as printed: the FK evaluated at the joint *velocities* (mm).
 
-    ``[vel_x, vel_y, vel_z] = getFK(theta_dot_1, ..., theta_dot_5)``: a position of the arm at angles
-    equal to the rates, not a velocity. At rest (every rate zero) it gives the stretched arm's position,
-    ``(L1 + L2, 0, d1 - L3)``, where the velocity is zero; the velocity is :math:`J(q)\,\dot q`.
+    Appendix B (free-motion trajectory) computes ``[vel_x, vel_y, vel_z] = getFK(theta_dot_1, ...,
+    theta_dot_5)``: a position of the arm at angles equal to the rates, not a velocity. It does not
+    depend on where the arm is, and it is not linear in the rates. At rest (every rate zero) it gives
+    the stretched arm's position, ``(L1 + L2, 0, d1 - L3)``, where the velocity is zero. The velocity
+    is :math:`J(q)\,\dot q` (:meth:`kin.lynx.Lynxmotion.jacobian`, issue 12), which
+    :attr:`kin.trajectory.Trajectory.pd` holds.
 
     Parameters
     ----------
@@ -388,11 +391,20 @@ def appendix_b_velocity(arm, theta_dot):
     theta_dot : array_like, shape (5,) or (N, 5)
         Joint velocities (rad/s).
 
+    Returns
+    -------
+    ndarray, shape (3,) or (N, 3)
+        What Appendix B prints as the velocity (its unit is really mm).
+
     Examples
     --------
     >>> from kin.lynx import Lynxmotion
-    >>> appendix_b_velocity(Lynxmotion(L3=0.0), np.zeros(5)).tolist()    # at a keyframe, at rest
+    >>> arm = Lynxmotion(L3=0.0)
+    >>> appendix_b_velocity(arm, np.zeros(5)).tolist()    # at a keyframe, at rest
     [600.0, 0.0, 100.0]
+    >>> q, qd = np.array([0.4636, -0.3717, 0.7435, -0.3717, 0.0]), np.array([0.1, 0.0, 0.0, 0.0, 0.0])
+    >>> appendix_b_velocity(arm, qd).round(2).tolist(), (arm.jacobian(q) @ qd)[:3].round(2).tolist()  # vs J qd
+    ([597.0, 59.9, 100.0], [-25.0, 50.0, 0.0])
     """
     return arm.fk(theta_dot)[..., :3]
 

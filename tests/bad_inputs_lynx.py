@@ -16,6 +16,7 @@ from .badinput import Entry, finite_everywhere
 
 ARM = Lynxmotion()
 Q = [0.3, 0.8, -0.7, 0.2, 0.1]
+QD = [0.2, -0.1, 0.3, 0.05, 0.4]
 POSE = [350.0, 200.0, 300.0, 0.4, 0.3]
 FRAME = ARM.transforms(Q)[-1]
 LINKS = mdh_transform(0.3, [0.0, 300.0, 200.0], 0.2, 10.0)
@@ -65,6 +66,22 @@ ENTRIES = [
           allowed={"strict": FLAG}),
     Entry("Lynxmotion.ik_frame (batch)", lambda T: ARM.ik_frame(T), {"T": [FRAME, FRAME]}),
     Entry("Lynxmotion.pose_of_frame", lambda T: ARM.pose_of_frame(T), {"T": FRAME}),
+    # velocity kinematics (issue 12)
+    Entry("Lynxmotion.jacobian", lambda q: ARM.jacobian(q), {"q": Q}),
+    Entry("Lynxmotion.jacobian (batch)", lambda q: ARM.jacobian(q), {"q": [Q, Q]}),
+    Entry("Lynxmotion.jacobian_dot", lambda q, qd: ARM.jacobian_dot(q, qd), {"q": Q, "qd": QD}),
+    Entry("Lynxmotion.geometric_jacobian", lambda q: ARM.geometric_jacobian(q), {"q": Q}),
+    Entry("Lynxmotion.geometric_jacobian (batch)", lambda q: ARM.geometric_jacobian(q), {"q": [Q, Q]}),
+    Entry("Lynxmotion.manipulability", lambda q: ARM.manipulability(q), {"q": Q}),
+    Entry("Lynxmotion.singularity", lambda q, tol: ARM.singularity(q, tol), {"q": Q, "tol": 1e-9},
+          allowed={"tol": {"zero", "huge", "tiny"}}, check=lambda r: r is None or isinstance(r, str)),
+    Entry("Lynxmotion.joint_rates", lambda q, xd, damping: ARM.joint_rates(q, xd, damping),
+          {"q": Q, "xd": QD, "damping": 1e-6}, allowed={"damping": {"huge", "tiny"}}),
+    Entry("Lynxmotion.symbolic_jacobian", lambda symbolic_dimensions: ARM.symbolic_jacobian(symbolic_dimensions),
+          {"symbolic_dimensions": False}, allowed={"symbolic_dimensions": FLAG}),
+    Entry("Lynxmotion.symbolic_jacobian_det",
+          lambda symbolic_dimensions: ARM.symbolic_jacobian_det(symbolic_dimensions),
+          {"symbolic_dimensions": False}, allowed={"symbolic_dimensions": FLAG}),
     Entry("BoundaryArc.points", lambda max_step: BoundaryArc((0.0, 100.0), 750.0, 0.0, 1.5).points(max_step),
           {"max_step": 0.1}),
     # kin.mdh: numbers and arrays broadcast (any shape is a batch of links), sympy beside numbers

@@ -1,0 +1,88 @@
+"""Velocities of trajectories from the arm's Jacobian (issue 12): resolved-rate straight lines, pd = J(q) qd."""
+
+import numpy as np
+import pytest
+
+from kin.lynx import Lynxmotion
+from kin.obstacles import Sphere, avoid_sphere
+from kin.report import TABLE2
+from kin.trajectory import Timing, free_motion, keyframe_joints, straight_line
+
+ARM = Lynxmotion(L3=0.0)
+
+
+def distance_to_segments(p, keyframes, t, keyframe_times):
+    """Distance of each sample to the segment it should be on (mm)."""
+    seg = np.clip(np.searchsorted(keyframe_times, t, side="right") - 1, 0, len(keyframes) - 2)
+    a, b = keyframes[seg, :3], keyframes[seg + 1, :3]
+    u = np.clip(np.sum((p - a) * (b - a), axis=1) / np.sum((b - a) ** 2, axis=1), 0, 1)
+    return np.linalg.norm(p - (a + u[:, None] * (b - a)), axis=1)
+
+
+@pytest.mark.parametrize("profile", ["constant", "trapezoid"])
+def test_resolved_rate_line_follows_the_line_and_arrives_on_time(profile):
+    traj = straight_line(ARM, TABLE2, Timing(50.0, profile, dt=0.05))
+    assert distance_to_segments(traj.p, TABLE2, traj.t, traj.keyframe_times).max() <= 1e-9
+    lengths = np.linalg.norm(np.diff(TABLE2[:, :3], axis=0), axis=1)
+    if profile == "constant":
+        np.testing.assert_allclose(np.diff(traj.keyframe_times), lengths / 50.0, rtol=1e-14)
+    for k, time in enumerate(traj.keyframe_times):
+        i = traj.at(time)
+        assert traj.t[i] == pytest.approx(time, abs=1e-12)
+        np.testing.assert_allclose(traj.p[i], TABLE2[k, :3], rtol=0, atol=1e-9)
+
+
+def exact_rates(traj):
+    """The pose rate and acceleration of the straight line, from the keyframes and the speed law alone."""
+    motion = traj.motion
+    return motion.pose_rates(traj.t), motion.pose_accelerations(traj.t)
+
+
+@pytest.mark.parametrize("profile", ["constant", "trapezoid"])
+def test_joint_rates_are_exact_from_the_jacobian(profile):
+    # fails if straight_line goes back to finite differences of q: those are off by O(dt^2) ~ 1e-4 relative here
+    traj = straight_line(ARM, TABLE2, Timing(50.0, profile, dt=0.05))
+    xd, xdd = exact_rates(traj)
+    J = ARM.jacobian(traj.q)
+    scale = np.abs(xd).max()
+    assert np.abs(np.einsum("nij,nj->ni", J, traj.qd) - xd).max() <= 1e-12 * scale
+    Jd_qd = np.einsum("nij,nj->ni", ARM.jacobian_dot(traj.q, traj.qd), traj.qd)
+    lhs = np.einsum("nij,nj->ni", J, traj.qdd) + Jd_qd
+    assert np.abs(lhs - xdd).max() <= 1e-10 * max(np.abs(xdd).max(), np.abs(Jd_qd).max())
+    # the line's own velocity: speed times the unit direction of each segment (mm/s)
+    seg = np.clip(np.searchsorted(traj.keyframe_times, traj.t, side="right") - 1, 0, 3)
+    d = np.diff(TABLE2[:, :3], axis=0)
+    if profile == "constant":
+        np.testing.assert_allclose(traj.pd, 50.0 * (d / np.linalg.norm(d, axis=1)[:, None])[seg], rtol=0, atol=1e-10)
+
+
+def test_qd_agrees_with_finite_differences_of_q_to_order_dt_squared():
+    errors = []
+    for dt in (0.04, 0.02, 0.01):
+        traj = straight_line(ARM, TABLE2[:2], Timing(50.0, "constant", dt=dt))   # one smooth segment
+        fd = (traj.q[2:] - traj.q[:-2]) / (traj.t[2:] - traj.t[:-2])[:, None]
+        errors.append(np.abs(fd - traj.qd[1:-1]).max())
+    assert errors[0] < 1e-4
+    assert 3.5 < errors[0] / errors[1] < 4.5 and 3.5 < errors[1] / errors[2] < 4.5   # halving dt quarters it
+
+
+@pytest.mark.parametrize("which", ["free cubic", "free quintic", "straight", "trapezoid", "sphere"])
+def test_pd_is_J_qd_for_every_generator(which):
+    q_keys = keyframe_joints(ARM, TABLE2)
+    if which.startswith("free"):
+        traj = free_motion(ARM, q_keys, kind=which.split()[1])
+    elif which == "sphere":
+        traj = avoid_sphere(ARM, [500, 250, 100, 0, 0], [350, 300, 250, 0, 0], Sphere([425, 275, 175], 20), 50.0, 50.0)
+    else:
+        traj = straight_line(ARM, TABLE2, Timing(50.0, "constant" if which == "straight" else "trapezoid"))
+    expected = np.einsum("nij,nj->ni", ARM.jacobian(traj.q)[:, :3], traj.qd)
+    np.testing.assert_allclose(traj.pd, expected, rtol=0, atol=1e-9)
+    if which.startswith("free"):                      # at rest at every keyframe: the velocity is zero there
+        at_keys = [traj.at(t) for t in traj.keyframe_times]
+        np.testing.assert_allclose(traj.pd[at_keys], 0.0, atol=1e-12)
+    # and it is the velocity of the positions: central differences of p
+    fd = (traj.p[2:] - traj.p[:-2]) / (traj.t[2:] - traj.t[:-2])[:, None]
+    smooth = np.ones(len(fd), dtype=bool)
+    for tk in traj.keyframe_times:                   # not across a break where the velocity turns
+        smooth &= ~((traj.t[:-2] < tk) & (traj.t[2:] > tk))
+    assert np.abs(fd - traj.pd[1:-1])[smooth].max() <= 0.05 * np.abs(traj.pd).max()
