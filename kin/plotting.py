@@ -936,3 +936,83 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
             axes[i, k] = ax
         fig.text(0.005, 1 - (i + 0.5) / len(labels), label, rotation=90, va="center", fontsize=9)
     return axes
+
+
+# ============================================================================ velocity (issue 12)
+__all__ += ["velocity_ellipse_points", "manipulability_plane"]
+
+#: The velocity ellipse is drawn as the displacement (mm) in this time (s) at joint speeds of norm 1 rad/s.
+ELLIPSE_SECONDS = 0.25
+
+
+def velocity_ellipse_points(arm: Lynxmotion, q: Any, *, seconds: float = ELLIPSE_SECONDS, n: int = 73) -> np.ndarray:
+    """The velocity ellipse of the end of the chain in the arm's vertical plane, as points in frame {0} (mm).
+
+    The in-plane velocities ``(r_dot, z_dot)`` reachable with shoulder, elbow and wrist rates of unit
+    norm, ``|(theta2_dot, theta3_dot, theta4_dot)| = 1`` rad/s, fill an ellipse: the image of the unit
+    sphere under the (r, z) rows of :meth:`kin.lynx.Lynxmotion.jacobian` restricted to joints 2-4, whose
+    semi-axes are the singular values (mm/s per rad/s) along the left singular vectors. It is drawn
+    about the end of the chain, scaled by ``seconds`` (mm = mm/s x s). At a stretched or folded elbow it
+    flattens to a segment.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        A closed polyline (the last point is the first).
+    """
+    q = np.asarray(q, dtype=float)
+    J = arm.jacobian(q)
+    c, s = np.cos(q[0]), np.sin(q[0])
+    radial = c * J[0, 1:4] + s * J[1, 1:4]           # d r / d theta2..4, r along the arm's plane direction
+    U, S, _ = np.linalg.svd(np.array([radial, J[2, 1:4]]))
+    t = np.linspace(0.0, 2 * np.pi, n)
+    rz = (U * S) @ np.array([np.cos(t), np.sin(t)]) * seconds          # (2, n): r and z offsets (mm)
+    end = arm.fk(q)[:3]
+    return end + np.column_stack([c * rz[0], s * rz[0], rz[1]])
+
+
+def manipulability_plane(ax: Axes, arm: Lynxmotion, psi: float, *, n: int = 301) -> Any:
+    """Manipulability |det J| over the arm's vertical plane (r, z) for the pitch ``psi``, with the singular loci.
+
+    Each point is solved by :meth:`kin.lynx.Lynxmotion.ik` (elbow up; |det J| is the same for both
+    elbows) and coloured by :meth:`kin.lynx.Lynxmotion.manipulability` over ``L1 L2 (L1 + L2 + L3)``
+    (dimensionless); unreachable points are blank. The loci where ``det J = 0``: the base axis r = 0,
+    and the circles where the wrist centre is ``L1 + L2`` (elbow stretched) or ``|L1 - L2|`` (folded)
+    from the shoulder, shifted by the last link ``L3 (sin psi, -cos psi)``.
+
+    Returns
+    -------
+    QuadMesh
+        For a colour bar.
+    """
+    reach = arm.L1 + arm.L2 + arm.L3
+    r = np.linspace(-reach, reach, n)
+    z = np.linspace(arm.d1 - reach, arm.d1 + reach, n)
+    R, Z = np.meshgrid(r, z)
+    poses = np.column_stack([R.ravel(), np.zeros(R.size), Z.ravel(), np.full(R.size, psi), np.zeros(R.size)])
+    q = arm.ik(poses)
+    m = np.full(R.size, np.nan)
+    ok = ~np.isnan(q[:, 0])
+    m[ok] = arm.manipulability(q[ok]) / (arm.L1 * arm.L2 * reach)
+    mesh = ax.pcolormesh(R, Z, m.reshape(R.shape), shading="auto", cmap="viridis", vmin=0.0)
+    # the pose's r is signed along +x: r < 0 is reached with theta1 = pi, where the same loci are mirrored
+    t = np.linspace(0.0, 2 * np.pi, 361)
+    for sign in (1.0, -1.0):
+        centre = np.array([sign * arm.L3 * np.sin(psi), arm.d1 - arm.L3 * np.cos(psi)])
+        for radius, style, label in ((arm.L1 + arm.L2, "-", "elbow stretched"),
+                                     (abs(arm.L1 - arm.L2), "--", "elbow folded")):
+            kw = {"label": label} if sign > 0 else {}
+            if radius > 0:
+                x = centre[0] + radius * np.cos(t)
+                ax.plot(np.where(sign * x >= 0, x, np.nan), centre[1] + radius * np.sin(t), style, color="tab:red",
+                        lw=1.4, **kw)          # each half-plane has its own loci
+            else:
+                ax.plot(*centre, "o", color="tab:red", ms=5, mfc="none", **kw)
+    ax.axvline(0.0, color="tab:orange", lw=1.6, ls=":", label="on the base axis (r = 0)")
+    ax.set_xlim(r[0], r[-1])
+    ax.set_ylim(z[0], z[-1])
+    ax.set_aspect("equal")
+    ax.set_xlabel("r [mm] (along the arm's plane)")
+    ax.set_ylabel("z [mm]")
+    ax.set_title(f"|det J| / (L1 L2 (L1+L2+L3)), ψ = {np.degrees(psi):.0f}°")
+    return mesh
