@@ -948,12 +948,13 @@ ELLIPSE_SECONDS = 0.25
 def velocity_ellipse_points(arm: Lynxmotion, q: Any, *, seconds: float = ELLIPSE_SECONDS, n: int = 73) -> np.ndarray:
     """The velocity ellipse of the end of the chain in the arm's vertical plane, as points in frame {0} (mm).
 
-    The in-plane velocities ``(r_dot, z_dot)`` reachable with shoulder, elbow and wrist rates of unit
-    norm, ``|(theta2_dot, theta3_dot, theta4_dot)| = 1`` rad/s, fill an ellipse: the image of the unit
-    sphere under the (r, z) rows of :meth:`kin.lynx.Lynxmotion.jacobian` restricted to joints 2-4, whose
-    semi-axes are the singular values (mm/s per rad/s) along the left singular vectors. It is drawn
-    about the end of the chain, scaled by ``seconds`` (mm = mm/s x s). At a stretched or folded elbow it
-    flattens to a segment.
+    The in-plane velocities ``(r_dot, z_dot)`` reachable with the pitch psi held
+    (``theta4_dot = -(theta2_dot + theta3_dot)``, as the pose's Jacobian holds it) and shoulder and
+    elbow rates of unit norm, ``|(theta2_dot, theta3_dot)| = 1`` rad/s, fill an ellipse: the image of
+    the unit circle under the (r, z) rows of :meth:`kin.lynx.Lynxmotion.jacobian` on those rates, whose
+    semi-axes are its singular values (mm/s per rad/s) along the left singular vectors. It is drawn
+    about the end of the chain, scaled by ``seconds`` (mm = mm/s x s). At a stretched or folded elbow
+    (where det J = 0) it flattens to a segment.
 
     Returns
     -------
@@ -963,8 +964,8 @@ def velocity_ellipse_points(arm: Lynxmotion, q: Any, *, seconds: float = ELLIPSE
     q = np.asarray(q, dtype=float)
     J = arm.jacobian(q)
     c, s = np.cos(q[0]), np.sin(q[0])
-    radial = c * J[0, 1:4] + s * J[1, 1:4]           # d r / d theta2..4, r along the arm's plane direction
-    U, S, _ = np.linalg.svd(np.array([radial, J[2, 1:4]]))
+    held = J[:, 1:3] - J[:, 3:4]                     # d / d theta2, d / d theta3 with theta4 keeping psi
+    U, S, _ = np.linalg.svd(np.array([c * held[0] + s * held[1], held[2]]))   # rows r (along the plane), z
     t = np.linspace(0.0, 2 * np.pi, n)
     rz = (U * S) @ np.array([np.cos(t), np.sin(t)]) * seconds          # (2, n): r and z offsets (mm)
     end = arm.fk(q)[:3]

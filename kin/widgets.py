@@ -698,8 +698,14 @@ class ArmPanel(Panel):
         ranges = [(0, 360), (-90, 270), (-180, 180), (-180, 180), (-180, 180)]
         for i, ((lo, hi), v) in enumerate(zip(ranges, deg), start=1):
             self.sliders[f"theta{i}"] = Slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
-        # room for issue 12's velocity ellipse and issue 15's workspace-boundary toggle: a row in `rows`
-        self._finish(self.drawing.artists, caption="drag the figure to turn the view, right-drag to zoom")
+        # the velocity ellipse (issue 12): one line, moved in place with the arm
+        from .plotting import ELLIPSE_SECONDS, velocity_ellipse_points  # here: keeps this panel's change local
+
+        self._ellipse_points = velocity_ellipse_points
+        (self.ellipse,) = ax.plot([], [], [], color="tab:purple", lw=1.5)
+        self._finish([*self.drawing.artists, self.ellipse],
+                     caption=f"purple: velocity ellipse in the arm's plane (mm moved in {ELLIPSE_SECONDS:g} s at "
+                             f"|(θ2', θ3', θ4')| = 1 rad/s); drag the figure to turn the view, right-drag to zoom")
 
     def q(self) -> np.ndarray:
         """Joint angles from the sliders (rad), shape (5,)."""
@@ -711,10 +717,14 @@ class ArmPanel(Panel):
     def _update(self, settle: bool) -> bool:
         q = self.q()
         self.drawing.update(q)
+        self.ellipse.set_data_3d(*self._ellipse_points(self.arm, q).T)
         pose = self.arm.fk(q)
         rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in self.drawing.transforms[-1])
+        singular = self.arm.singularity(q, tol=1e-3)
         text = (f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
-                f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n\nT05 =\n{rows}")
+                f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n"
+                f"|det J| = {self.arm.manipulability(q):.4g} mm^3"
+                f"{f' (singular: {singular})' if singular else ''}\n\nT05 =\n{rows}")
         inside = bool(self.arm.within_limits(q))
         self.drawing.set_alpha(1.0 if inside else 0.35)
         if not inside:

@@ -450,3 +450,34 @@ def test_the_canvas_sends_what_it_drew():
     changed = diff != 0
     assert 0 < changed.mean() < 0.2 and np.array_equal(diff[changed], now[changed])
     assert np.array_equal(np.where(changed, diff, first.view(np.uint32).squeeze(-1)), now)
+
+
+# ----------------------------------------------------------------------------- ArmPanel: the velocity ellipse
+
+def test_arm_panel_velocity_ellipse_moves_in_place():
+    arm = Lynxmotion()
+    panel = ArmPanel(arm, q=(0.3, 0.8, -0.7, 0.2, 0.1))
+    line, count = panel.ellipse, len(panel.ax.lines)
+    q = panel.q()
+    pts = np.column_stack(line.get_data_3d())
+    centre = arm.fk(q)[:3]
+    np.testing.assert_allclose(pts[0], pts[-1], atol=1e-9)                       # closed
+    np.testing.assert_allclose(np.cross(pts - centre, [0, 0, 1]) @ [np.cos(q[0]), np.sin(q[0]), 0], 0.0,
+                               atol=1e-9)                                         # in the arm's vertical plane
+    # its semi-axes: the singular values of the in-plane velocity map with psi held, times the drawing's seconds;
+    # that map is the one of the wrist centre (the last link keeps its direction), written out here
+    t1, t2, t3 = q[:3]
+    W = np.array([[-arm.L1 * np.sin(t2) - arm.L2 * np.sin(t2 + t3), -arm.L2 * np.sin(t2 + t3)],
+                  [arm.L1 * np.cos(t2) + arm.L2 * np.cos(t2 + t3), arm.L2 * np.cos(t2 + t3)]])
+    sigma = np.linalg.svd(W, compute_uv=False)
+    reach = np.linalg.norm(pts - centre, axis=1)
+    assert reach.max() == pytest.approx(0.25 * sigma[0], rel=1e-3)
+    assert reach.min() == pytest.approx(0.25 * sigma[1], rel=1e-2)
+    assert "|det J| = " in panel.message.value and "singular" not in panel.message.value
+    panel.sliders["theta3"].value = 0.0                                           # stretch the elbow
+    assert panel.ellipse is line and len(panel.ax.lines) == count                # updated, not redrawn
+    pts = np.column_stack(line.get_data_3d())
+    centre = arm.fk(panel.q())[:3]
+    d = pts - centre
+    assert np.linalg.matrix_rank(d - d.mean(axis=0), tol=1e-6) == 1                # flattened to a segment
+    assert "singular: elbow stretched" in panel.message.value
