@@ -1002,7 +1002,7 @@ def manipulability_plane(ax: Axes, arm: Lynxmotion, psi: float, *, n: int = 301)
         centre = np.array([sign * arm.L3 * np.sin(psi), arm.d1 - arm.L3 * np.cos(psi)])
         for radius, style, label in ((arm.L1 + arm.L2, "-", "elbow stretched"),
                                      (abs(arm.L1 - arm.L2), "--", "elbow folded")):
-            kw = {"label": label} if sign > 0 else {}
+            kw: dict[str, Any] = {"label": label} if sign > 0 else {}
             if radius > 0:
                 x = centre[0] + radius * np.cos(t)
                 ax.plot(np.where(sign * x >= 0, x, np.nan), centre[1] + radius * np.sin(t), style, color="tab:red",

@@ -702,7 +702,7 @@ class ArmPanel(Panel):
         from .plotting import ELLIPSE_SECONDS, velocity_ellipse_points  # here: keeps this panel's change local
 
         self._ellipse_points = velocity_ellipse_points
-        (self.ellipse,) = ax.plot([], [], [], color="tab:purple", lw=1.5)
+        self.ellipse = line3d(ax, [], [], [], color="tab:purple", lw=1.5)
         self._finish([*self.drawing.artists, self.ellipse],
                      caption=f"purple: velocity ellipse in the arm's plane (mm moved in {ELLIPSE_SECONDS:g} s at "
                              f"|(θ2', θ3', θ4')| = 1 rad/s); drag the figure to turn the view, right-drag to zoom")
