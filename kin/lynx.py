@@ -1695,6 +1695,7 @@ class Lynxmotion:
         if len(reach) == 0:
             return out
         S, valid = S[reach], valid[reach]
+        S = self._carry_theta1_on_axis(P[reach], S, valid)
         if start_q is None:
             named = BRANCHES.index((shoulder_, elbow_))
             start = named if valid[0, named] else int(np.argmax(valid[0]))
@@ -1720,6 +1721,29 @@ class Lynxmotion:
         moved = first + np.concatenate([np.zeros((1, 5)), np.cumsum(wrap_unchecked(np.diff(Q, axis=0)), axis=0)])
         out[reach] = Q + _TWO_PI * np.round((moved - Q) / _TWO_PI)
         return out
+
+    def _carry_theta1_on_axis(self, P: Float, S: Float, valid: NDArray[np.bool_]) -> Float:
+        """Branches ``S`` (M, 4, 5) of the reachable samples ``P`` (M, 5), with theta1 carried over the base axis.
+
+        Where the end of the chain is on the base axis (within the reach tolerance) theta1 moves nothing, and
+        ``atan2(0, 0) = 0`` would swing the arm round there by up to pi/2 in one sample. Such a sample takes
+        the theta1 of the sample before it (after it, at the start of a path; a path all on the axis keeps that
+        of its first sample), front and back shoulder alike:
+        the other joints do not depend on theta1 there, so every sample is still solved exactly.
+        """
+        free = np.hypot(P[:, 0], P[:, 1]) <= self._g.tol
+        if not free.any():
+            return S
+        k = np.arange(len(P))
+        before = np.maximum.accumulate(np.where(free, -1, k))
+        after = np.minimum.accumulate(np.where(free, len(P), k)[::-1])[::-1]
+        # a path all on the axis keeps the theta1 of its first sample
+        src = np.where(before >= 0, before, np.where(after < len(P), after, 0))[free]
+        front = np.arctan2(P[src, 1], P[src, 0])
+        theta1 = wrap_unchecked(np.stack([front, front, front + np.pi, front + np.pi], axis=1))
+        S = S.copy()
+        S[free, :, 0] = np.where(valid[free], theta1, np.nan)
+        return S
 
     # ------------------------------------------------------------------ inverse (frames)
     def _frames_in(self, T: ArrayLike) -> Float:

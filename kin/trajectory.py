@@ -48,7 +48,7 @@ if TYPE_CHECKING:  # pragma: no cover - obstacles imports this module
 __all__ = ["Trajectory", "TrajectorySummary", "Motion", "Timing", "SpeedProfile", "PathGeometry", "Line",
            "keyframe_joints", "free_motion", "straight_line", "follow_path", "speed_profile", "sample_times",
            "joint_path", "comparison_table", "MAX_SAMPLES", "DEFAULT_RAMP_TIME", "MIN_LENGTH", "MAX_JOINT_ANGLE",
-           "DT_SLACK", "BREAK_RTOL", "JOIN_RTOL"]
+           "DT_SLACK", "BREAK_RTOL", "JOIN_RTOL", "RATE_RTOL"]
 
 Kind = Literal["cubic", "quintic"]
 Profile = Literal["constant", "trapezoid"]
@@ -73,6 +73,9 @@ BREAK_RTOL = 1e-12
 #: Consecutive path geometries join when the end of one and the start of the next differ by less than this
 #: fraction of their size (poses in mm and rad, at least 1).
 JOIN_RTOL = 1e-9
+#: The end effector's velocity ``J(q) qd`` along a path must match the path's own rate to this fraction of
+#: the largest rate (a path through a singularity that needs unbounded joint rates is refused, not damped).
+RATE_RTOL = 1e-6
 
 
 # ------------------------------------------------------------------------------------------ checks
@@ -1288,6 +1291,24 @@ def _joint_rates(motion: _PathMotion, t: NDArray[np.float64]) -> tuple[NDArray[n
     return qd, qdd
 
 
+def _rates_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], t: NDArray[np.float64],
+                              pd: NDArray[np.float64], want: NDArray[np.float64], name: str) -> None:
+    """Refuse a path whose velocity ``J qd`` misses the path's rate (a singularity needing unbounded rates)."""
+    miss = np.linalg.norm(pd - want, axis=1)
+    bound = RATE_RTOL * max(float(np.linalg.norm(want, axis=1).max()), np.finfo(float).tiny)
+    if np.any(miss > bound):
+        k = int(np.argmax(miss > bound))
+        where = arm.singularity(q[k]) or "near a singularity"
+        raise Unreachable(f"{name}: at t = {t[k]:.6g} s the end effector cannot move at the path's rate: the arm is "
+                          f"{where}, and J qd misses the wanted velocity {_fmt_vec(want[k])} mm/s by {miss[k]:.3g} "
+                          f"mm/s "
+                          f"(more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)")
+
+
+def _fmt_vec(v: NDArray[np.float64]) -> str:
+    return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+
+
 def _task_velocity(arm: Lynxmotion, q: NDArray[np.float64], qd: NDArray[np.float64]) -> NDArray[np.float64]:
     """The end-effector velocity ``J(q) qd``, position rows (mm/s), shape (N, 3)."""
     return np.einsum("nij,nj->ni", arm.jacobian(q)[:, :3], qd)
@@ -1371,6 +1392,7 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
         pd = _task_velocity(arm, q, qd)
     _finite_or_refuse([qd, qdd, pd], f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
                                      f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow")
+    _rates_followed_or_refuse(arm, q, t, pd, motion.pose_rates(t)[:, :3], name)
     return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3],
                       keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]), name=name, pd=pd,
                       continuity=motion.continuity, motion=motion)

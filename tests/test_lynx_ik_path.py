@@ -1,12 +1,15 @@
 """ik_path: one branch along a path, carried across gaps, vectorised with a prefix scan (issue 10)."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from kin import Unreachable, wrap
-from kin.lynx import BRANCHES, Lynxmotion
+from kin.lynx import BRANCHES, REACH_RTOL, Lynxmotion
+from kin.trajectory import straight_line
 
 from .conftest import ARMS
 
@@ -15,15 +18,30 @@ def loop_path(arm, poses, q0=None, elbow="up", shoulder="front"):
     """The plain per-sample Python loop that ik_path must equal: ik(..., near=previous), gaps stepped over."""
     out = np.full((len(poses), 5), np.nan)
     previous = None if q0 is None else np.asarray(q0, dtype=float)
+    reach = [len(arm.ik_all(pose)) > 0 for pose in poses]
+    tol = REACH_RTOL * (arm.d1 + arm.L1 + arm.L2 + arm.L3)
+    on_axis = [math.hypot(pose[0], pose[1]) <= tol for pose in poses]
     for i, pose in enumerate(poses):
         solutions = arm.ik_all(pose)
         if len(solutions) == 0:
             continue                                  # no branch reaches it: a NaN row, the branch carries on
+        turn = 0.0                                    # on the base axis: theta1 of the reachable sample before
+        if on_axis[i]:                                # (after, at the start), as the front shoulder has it
+            near = [j for j in range(i - 1, -1, -1) if reach[j] and not on_axis[j]]
+            near = near or [j for j in range(i + 1, len(poses)) if reach[j] and not on_axis[j]]
+            near = near or [reach.index(True)]       # all on the axis: the first reachable sample's
+            turn = math.atan2(poses[near[0]][1], poses[near[0]][0])
+            turn -= math.atan2(pose[1], pose[0])     # from the front shoulder's theta1 there
+        turned = np.array([turn, 0, 0, 0, 0])
         if previous is None:
             try:
-                q = arm.ik(pose, elbow=elbow, shoulder=shoulder)
+                q = wrap(arm.ik(pose, elbow=elbow, shoulder=shoulder) + turned)
             except Unreachable:
-                q = solutions[0]                     # the first branch (in BRANCHES order) that reaches it
+                q = wrap(solutions[0] + turned)      # the first branch (in BRANCHES order) that reaches it
+        elif on_axis[i]:                             # ik(near=previous) among the turned solutions
+            solutions = solutions + turned
+            q = solutions[int(np.argmin(np.sum(wrap(solutions - previous) ** 2, axis=1)))]
+            q = previous + wrap(q - previous)
         else:
             q = arm.ik(pose, near=previous)
         out[i] = q
@@ -153,3 +171,25 @@ def test_all_unreachable_and_empty():
 def test_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
+
+
+@pytest.mark.parametrize("L3", [0.0, 100.0])
+@pytest.mark.parametrize("psi", [np.pi / 2, 0.4])
+def test_a_sample_on_the_base_axis_carries_theta1(L3, psi):
+    # the line crosses the base axis at a sample; atan2(0, 0) = 0 there would swing theta1 by pi/2 twice
+    arm = Lynxmotion(L3=L3)
+    line = np.linspace([0.0, -150.0, 300.0, psi, 0.0], [0.0, 150.0, 300.0, psi, 0.0], 301)
+    assert np.hypot(*line[150, :2]) == 0.0
+    q = arm.ik_path(line)
+    np.testing.assert_allclose(arm.fk(q)[:, :3], line[:, :3], atol=1e-9)
+    steps = np.abs(np.diff(q, axis=0)).max()
+    assert steps < 0.01, f"a jump of {steps:.3g} rad between neighbours 1 mm apart"
+    assert q[150, 0] == pytest.approx(q[149, 0], abs=1e-12)
+
+
+def test_straight_line_over_the_base_axis_moves_at_the_line_speed():
+    arm = Lynxmotion(L3=100.0)
+    keys = np.array([[0.0, -150.0, 300.0, np.pi / 2, 0.0], [0.0, 150.0, 300.0, np.pi / 2, 0.0]])
+    traj = straight_line(arm, keys, 50.0, dt=0.01, limits=False)
+    np.testing.assert_allclose(traj.pd, np.tile([0.0, 50.0, 0.0], (len(traj.t), 1)), atol=1e-9)
+    assert np.abs(traj.qd).max() < 1.0                     # rad/s: no swing round the axis

@@ -86,3 +86,13 @@ def test_pd_is_J_qd_for_every_generator(which):
     for tk in traj.keyframe_times:                   # not across a break where the velocity turns
         smooth &= ~((traj.t[:-2] < tk) & (traj.t[2:] > tk))
     assert np.abs(fd - traj.pd[1:-1])[smooth].max() <= 0.05 * np.abs(traj.pd).max()
+
+
+def test_a_line_into_the_stretched_elbow_at_speed_is_refused():
+    # at full reach the radial velocity is out of J's range: the joint rates would be unbounded
+    arm = Lynxmotion(L3=0.0)
+    keys = np.array([[300.0, 0.0, arm.d1, 0.0, 0.0], [600.0, 0.0, arm.d1, 0.0, 0.0]])
+    with pytest.raises(ValueError, match=r"at t = 6 s .* elbow stretched, and J qd misses .* by 50 mm/s"):
+        straight_line(arm, keys, 50.0, dt=0.01, limits=False)
+    arrive = straight_line(arm, keys, 50.0, dt=0.01, limits=False, profile="trapezoid", accel=100.0)
+    np.testing.assert_allclose(arrive.pd[-1], 0.0, atol=1e-9)            # arriving at rest it can
