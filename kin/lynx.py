@@ -45,6 +45,7 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 from sympy.simplify.fu import TR10, TR10i
 
+from ._annulus import chain_loops
 from ._check import finite_array, finite_scalar, flag, integer, option, positive_scalar, sample_budget
 from ._check import rng as make_rng
 from .angles import wrap_unchecked
@@ -622,22 +623,6 @@ def _distinct(values: Float, tol: float) -> Float:
     return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
 
 
-def _chain_loops(pieces: list[Float], tol: float) -> tuple[Float, ...]:
-    """Join boundary pieces (each (k, 2), oriented) end to start into closed loops."""
-    loops: list[Float] = []
-    left = list(pieces)
-    while left:
-        loop = [left.pop(0)]
-        while left and np.hypot(*(loop[-1][-1] - loop[0][0])) > tol:
-            gaps = [float(np.hypot(*(p[0] - loop[-1][-1]))) for p in left]
-            k = int(np.argmin(gaps))
-            if gaps[k] > tol:
-                break  # an open end (cannot happen for a closed boundary): keep what is joined
-            loop.append(left.pop(k)[1:])
-        loops.append(np.vstack(loop))
-    return tuple(loops)
-
-
 def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
     L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
     lo, hi = theta2
@@ -710,7 +695,7 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
                 spans.append([z0, z1])
     axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
     pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
-    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=_chain_loops(pieces, _SECTION_JOIN * scale),
+    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=tuple(chain_loops(pieces, _SECTION_JOIN * scale)),
                             area=area, volume=_TWO_PI * moment)
 
 
