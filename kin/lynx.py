@@ -34,6 +34,7 @@ tool axis may leave the arm's plane), :data:`MAX_LENGTH`, :data:`MIN_LENGTH` and
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -52,10 +53,31 @@ from .angles import wrap_unchecked
 from .errors import Unreachable
 from .mdh import cumulative, mdh_transform
 
-__all__ = ["Lynxmotion", "MDHRow", "WorkspaceSamples", "BoundaryArc", "AxisSegment", "WorkspaceSection",
-           "THETA", "DIMENSIONS", "BRANCHES", "Elbow", "Shoulder",
-           "REACH_RTOL", "ANGLE_TOL", "RIGID_TOL", "PLANE_TOL", "RESIDUAL_FACTOR", "MAX_LENGTH", "MIN_LENGTH",
-           "MIN_LINK_RATIO", "THETA_DOT", "DAMPING", "SINGULAR_TOL", "SINGULARITIES"]
+__all__ = [
+    "ANGLE_TOL",
+    "BRANCHES",
+    "DAMPING",
+    "DIMENSIONS",
+    "MAX_LENGTH",
+    "MIN_LENGTH",
+    "MIN_LINK_RATIO",
+    "PLANE_TOL",
+    "REACH_RTOL",
+    "RESIDUAL_FACTOR",
+    "RIGID_TOL",
+    "SINGULARITIES",
+    "SINGULAR_TOL",
+    "THETA",
+    "THETA_DOT",
+    "AxisSegment",
+    "BoundaryArc",
+    "Elbow",
+    "Lynxmotion",
+    "MDHRow",
+    "Shoulder",
+    "WorkspaceSamples",
+    "WorkspaceSection",
+]
 
 Float = NDArray[np.float64]
 Elbow = Literal["up", "down"]
@@ -316,7 +338,7 @@ def _symbolic_pose() -> sp.Matrix:
 
 @cache
 def _symbolic_jacobian() -> sp.Matrix:
-    """d pose / d q, 5 x 5 (mm/rad in the position rows, 1 in the angle rows)."""
+    """D pose / d q, 5 x 5 (mm/rad in the position rows, 1 in the angle rows)."""
     return _symbolic_pose().jacobian(THETA).applyfunc(_tidy)
 
 
@@ -332,8 +354,11 @@ def _symbolic_jacobian_dot() -> sp.Matrix:
 
 @cache
 def _symbolic_geometric_jacobian() -> sp.Matrix:
-    """Rows [v; omega] of the origin of {5} in {0}: column i is (z_i x (p - o_i), z_i) (modified DH: the axis of
-    joint i is z of frame {i}, through its origin)."""
+    """Rows [v; omega] of the origin of {5} in {0}.
+
+    Column i is (z_i x (p - o_i), z_i) (modified DH: the axis of joint i is z of frame {i}, through its
+    origin).
+    """
     frames: Any = _symbolic_frames()
     p = frames[-1][:3, 3]
     columns = []
@@ -352,15 +377,18 @@ def _radial() -> sp.Expr:
 
 @cache
 def _det_closed_form() -> sp.Expr:
-    """det J = -L1 L2 sin(theta3) r (the factorisation :meth:`Lynxmotion.symbolic_jacobian_det` derives)."""
+    """Det J = -L1 L2 sin(theta3) r (the factorisation :meth:`Lynxmotion.symbolic_jacobian_det` derives)."""
     _, L1, L2, _ = DIMENSIONS
     return -L1 * L2 * sp.sin(THETA[2]) * _radial()
 
 
 @cache
 def _det_factored() -> sp.Expr:
-    """det J computed and factored by sympy: the determinant of the sum-of-angles-expanded Jacobian as a polynomial
-    in c_i = cos(theta_i), s_i = sin(theta_i); its factors c_i^2 + s_i^2 (= 1) dropped; folded back into angles."""
+    """Det J computed and factored by sympy.
+
+    The determinant of the sum-of-angles-expanded Jacobian as a polynomial in c_i = cos(theta_i),
+    s_i = sin(theta_i); its factors c_i^2 + s_i^2 (= 1) dropped; folded back into angles.
+    """
     c, s = sp.symbols("c1:6"), sp.symbols("s1:6")
     to_poly = {**{sp.cos(t): ci for t, ci in zip(THETA, c)}, **{sp.sin(t): si for t, si in zip(THETA, s)}}
     back = {v: k for k, v in to_poly.items()}
@@ -399,8 +427,10 @@ def _det_fn(module: str) -> Callable[..., list[Any]]:
 
 def _fill(fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[float, ...],
           shape: tuple[int, ...]) -> Float:
-    """Entries of a lambdified matrix for a batch (columns of n values each), written block by block into one
-    ``(n, *shape)`` array (a block's temporaries stay in cache; constant entries broadcast)."""
+    """Entries of a lambdified matrix for a batch (columns of n values each), as one ``(n, *shape)`` array.
+
+    Written block by block (a block's temporaries stay in cache; constant entries broadcast).
+    """
     n = len(columns[0])
     out = np.empty((n, *shape))
     flat = out.reshape(n, -1)
@@ -442,8 +472,11 @@ def _five(value: object) -> list[float] | None:
 
 
 def _wrapped(rows: list[list[float]]) -> Float:
-    """Rows of angles as an array, wrapped to (-pi, pi]: already there, they are left as they are (as wrap leaves
-    them, bit for bit), which spares a single call the numpy work of wrapping five numbers."""
+    """Rows of angles as an array, wrapped to (-pi, pi].
+
+    Already there, they are left as they are (as wrap leaves them, bit for bit), which spares a single
+    call the numpy work of wrapping five numbers.
+    """
     if all(-math.pi < v <= math.pi for row in rows for v in row):
         return np.array(rows, dtype=float).reshape(len(rows), 5)
     return wrap_unchecked(np.array(rows, dtype=float).reshape(len(rows), 5))
@@ -574,7 +607,7 @@ def _in_intervals(phi: Float, intervals: Sequence[tuple[float, float]]) -> list[
 
 def _section_member(u: Float, v: Float, L1: float, rho_in: float, rho_out: float,
                     intervals: Sequence[tuple[float, float]]) -> NDArray[np.bool_]:
-    """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals?
+    """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals.
 
     With theta3 and theta4 turning fully, the end of the chain sweeps the annulus of radii
     |L2 - L3| .. L2 + L3 about the elbow; the point is reached iff its distance to the elbow, as
@@ -605,8 +638,11 @@ def _circle_crossings(c1: tuple[float, float], r1: float, c2: tuple[float, float
     return [base - spread, base + spread]
 
 
-def _arc_integrals(cu: float, cv: float, rho: float, t0: float, t1: float) -> tuple[float, float]:
-    """Along an arc: the area integral of u dv and the first-moment integral of u^2 / 2 dv (Green's theorem)."""
+def _arc_integrals(cu: float, rho: float, t0: float, t1: float) -> tuple[float, float]:
+    """Along an arc of centre (cu, .), radius rho: the integrals of u dv and u^2 / 2 dv (Green's theorem).
+
+    Neither depends on the height of the centre: dv = rho cos(t) dt.
+    """
     def area(t: float) -> float:
         return cu * rho * math.sin(t) + rho * rho * (t / 2 + math.sin(2 * t) / 4)
 
@@ -623,15 +659,9 @@ def _distinct(values: Float, tol: float) -> Float:
     return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
 
 
-def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
-    L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
-    lo, hi = theta2
-    if hi - lo >= _TWO_PI - ANGLE_TOL:
-        intervals: list[tuple[float, float]] = [(0.0, _TWO_PI)]
-    else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
-        intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
-    scale = g.L1 + g.L2 + g.L3
-    eps = _SECTION_MERGE * scale
+def _section_circles(L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]],
+                     eps: float) -> list[tuple[tuple[float, float], float]]:
+    """The circles that can bound the section (centre in the arm plane from the shoulder, radius), each once."""
     circles: list[tuple[tuple[float, float], float]] = []
     for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
         circles.append(((0.0, 0.0), r))  # envelopes of the annuli as the elbow runs along its arc
@@ -644,6 +674,46 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
         if r > eps and not any(math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps
                                for c2, r2 in unique):
             unique.append((c, r))
+    return unique
+
+
+def _boundary_runs(c: tuple[float, float], r: float, ts: Float, member: Callable[[float, float], bool],
+                   delta: float) -> list[list[float]]:
+    """The pieces of one circle that bound the section: ``[t0, t1, side]`` between its cut angles ``ts``.
+
+    ``side`` is +1 where the region is inside the circle, -1 outside; neighbouring pieces on the same side
+    are merged, across the cut at angle 0 too. Only the half-plane r >= 0 counts.
+    """
+    runs: list[list[float]] = []
+    for t0, t1 in itertools.pairwise(ts.tolist()):
+        tm = 0.5 * (t0 + t1)
+        cm, sm = math.cos(tm), math.sin(tm)
+        if c[0] + r * cm <= delta:
+            continue
+        inside = member(c[0] + (r - delta) * cm, c[1] + (r - delta) * sm)
+        if inside == member(c[0] + (r + delta) * cm, c[1] + (r + delta) * sm):
+            continue
+        side = 1.0 if inside else -1.0
+        if runs and runs[-1][1] == t0 and runs[-1][2] == side:
+            runs[-1][1] = t1
+        else:
+            runs.append([t0, t1, side])
+    if len(runs) > 1 and runs[-1][1] == runs[0][0] + _TWO_PI and runs[-1][2] == runs[0][2]:
+        runs[0] = [runs[-1][0], runs[0][1] + _TWO_PI, runs[0][2]]
+        runs.pop()
+    return runs
+
+
+def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
+    L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
+    lo, hi = theta2
+    if hi - lo >= _TWO_PI - ANGLE_TOL:
+        intervals: list[tuple[float, float]] = [(0.0, _TWO_PI)]
+    else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
+        intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
+    scale = g.L1 + g.L2 + g.L3
+    eps = _SECTION_MERGE * scale
+    unique = _section_circles(L1, rho_in, rho_out, intervals, eps)
 
     def member(u: float, v: float) -> bool:
         return bool(_section_member(np.array(u), np.array(v), L1, rho_in, rho_out, intervals))
@@ -660,30 +730,12 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
             cuts += [half, -half]
             axis_cuts += [c[1] + r * math.sin(half), c[1] - r * math.sin(half)]
         ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), _SECTION_MERGE)
-        ts = np.append(ts, ts[0] + _TWO_PI)
-        runs: list[list[float]] = []  # [t0, t1, +1 region inside / -1 outside] of boundary pieces, merged
-        for t0, t1 in zip(ts[:-1].tolist(), ts[1:].tolist()):
-            tm = 0.5 * (t0 + t1)
-            cm, sm = math.cos(tm), math.sin(tm)
-            if c[0] + r * cm <= delta:  # the half-plane r >= 0 only
-                continue
-            inside = member(c[0] + (r - delta) * cm, c[1] + (r - delta) * sm)
-            if inside == member(c[0] + (r + delta) * cm, c[1] + (r + delta) * sm):
-                continue
-            side = 1.0 if inside else -1.0
-            if runs and runs[-1][1] == t0 and runs[-1][2] == side:
-                runs[-1][1] = t1
-            else:
-                runs.append([t0, t1, side])
-        if len(runs) > 1 and runs[-1][1] == runs[0][0] + _TWO_PI and runs[-1][2] == runs[0][2]:
-            runs[0] = [runs[-1][0], runs[0][1] + _TWO_PI, runs[0][2]]  # across the cut at angle 0
-            runs.pop()
-        for t0, t1, side in runs:
+        for t0, t1, side in _boundary_runs(c, r, np.append(ts, ts[0] + _TWO_PI), member, delta):
             start, stop = (t0, t1) if side > 0 else (t1, t0)  # the region on the left
             arc = BoundaryArc((c[0], c[1] + g.d1), r, start, stop)
             arcs.append(arc)
             pieces.append(arc.points(max_step))
-            da, dm = _arc_integrals(c[0], c[1], r, start, stop)
+            da, dm = _arc_integrals(c[0], r, start, stop)
             area, moment = area + da, moment + dm
     cuts_z = _distinct(np.array(axis_cuts), eps).tolist()
     spans: list[list[float]] = []
@@ -1126,7 +1178,7 @@ class Lynxmotion:
         out = np.abs(det)
         return float(out[0]) if single else out
 
-    def singularity(self, q: ArrayLike, tol: float = SINGULAR_TOL) -> str | None | NDArray[np.object_]:
+    def singularity(self, q: ArrayLike, tol: float = SINGULAR_TOL) -> str | NDArray[np.object_] | None:
         r"""Name the singularity of a configuration, or None: where :math:`\det J = 0` (Eq. 6 differentiated).
 
         :math:`\det J = -L_1 L_2 \sin\theta_3\, r` (:meth:`symbolic_jacobian_det`), so the arm is singular
@@ -1248,7 +1300,7 @@ class Lynxmotion:
         return self._numbers(_symbolic_jacobian(), flag(symbolic_dimensions, "symbolic_dimensions"))
 
     def symbolic_jacobian_det(self, symbolic_dimensions: bool = False) -> sp.Expr:
-        r"""det J derived with sympy and factored: :math:`-L_1 L_2 \sin\theta_3\, r` (a few seconds, once).
+        r"""Det J derived with sympy and factored: :math:`-L_1 L_2 \sin\theta_3\, r` (a few seconds, once).
 
         The Jacobian's entries are expanded with the sum-of-angles identities into polynomials in
         :math:`c_i = \cos\theta_i`, :math:`s_i = \sin\theta_i`, the determinant is factored, the
@@ -1427,8 +1479,11 @@ class Lynxmotion:
 
     # ------------------------------------------------------------------ inverse (poses)
     def _solve(self, P: Float, shoulder: str, elbow: str) -> tuple[Float, NDArray[np.bool_]]:
-        """One branch for poses ``P`` of shape (N, 5): joint angles wrapped to (-pi, pi] (NaN rows where out
-        of reach), and whether the elbow is stretched or folded (both elbows coincide)."""
+        """One branch for poses ``P`` of shape (N, 5).
+
+        Joint angles wrapped to (-pi, pi] (NaN rows where out of reach), and whether the elbow is
+        stretched or folded (both elbows coincide).
+        """
         front = shoulder == "front"
         x, y, z, psi, mu = P.T
         rho = np.hypot(x, y)
@@ -1451,9 +1506,11 @@ class Lynxmotion:
         return [math.atan2(y, x) + (0.0 if front else math.pi), t2, t3, t4, mu], single
 
     def _branches(self, P: Float) -> tuple[Float, NDArray[np.bool_]]:
-        """All four branches for poses ``P`` of shape (N, 5): solutions (N, 4, 5) in the order of
-        :data:`BRANCHES` (NaN rows where a branch cannot reach), and (N, 4) True where a branch repeats the one
-        before it (elbow stretched or folded: "down" repeats "up")."""
+        """All four branches for poses ``P`` of shape (N, 5).
+
+        Solutions (N, 4, 5) in the order of :data:`BRANCHES` (NaN rows where a branch cannot reach), and
+        (N, 4) True where a branch repeats the one before it (elbow stretched or folded: "down" repeats "up").
+        """
         solved = [self._solve(P, s, e) for s, e in BRANCHES]  # four branches, not a loop over poses
         S = np.stack([q for q, _ in solved], axis=1)
         dup = np.stack([single & (b % 2 == 1) for b, (_, single) in enumerate(solved)], axis=1)
@@ -1461,7 +1518,7 @@ class Lynxmotion:
 
     def _reach_message(self, pose: ArrayLike, shoulder: str) -> str:
         """Why ``pose`` cannot be reached with the given shoulder (for Unreachable)."""
-        d1, L1, L2, L3 = self.dimensions
+        d1, _, _, L3 = self.dimensions
         x, y, z, psi, _ = np.asarray(pose, dtype=float)
         rho = math.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)
         D = math.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
@@ -1760,8 +1817,11 @@ class Lynxmotion:
         return F
 
     def _frame_solutions(self, F: Float) -> tuple[Float, Float, Float]:
-        """Solutions (N, 4, 5) of checked frames in :data:`BRANCHES` order (NaN where a branch does not reach the
-        frame or repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,)."""
+        """Solutions of checked frames, their out-of-plane angle and wrist-centre distance.
+
+        Solutions (N, 4, 5) in :data:`BRANCHES` order (NaN where a branch does not reach the frame or
+        repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,).
+        """
         g = self._g
         phi, psi, mu, u_end, out = _frame_plane(_NUMPY, g.tol, F[:, 0, 3], F[:, 1, 3], F[:, 0, 2], F[:, 1, 2],
                                                 F[:, 2, 2], F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])

@@ -32,9 +32,24 @@ if TYPE_CHECKING:  # the drawings only read attributes of these; the maths modul
     from .lynx import Lynxmotion
     from .parallel import Planar3RRR
 
-__all__ = ["ArmDrawing", "Blitter", "MinSnapDrawing", "Planar3RRRDrawing", "WorkspaceOutline", "WristReach", "arm_axes",
-           "arm_reach_box", "can_be_seen", "figure_png", "legend_labels", "legend_of_visible", "line3d",
-           "sphere_wireframe", "workspace_views", "animate_arm"]
+__all__ = [
+    "ArmDrawing",
+    "Blitter",
+    "MinSnapDrawing",
+    "Planar3RRRDrawing",
+    "WorkspaceOutline",
+    "WristReach",
+    "animate_arm",
+    "arm_axes",
+    "arm_reach_box",
+    "can_be_seen",
+    "figure_png",
+    "legend_labels",
+    "legend_of_visible",
+    "line3d",
+    "sphere_wireframe",
+    "workspace_views",
+]
 
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # x, y, z of each joint frame
 LEGEND_PT = 9.0  # legends and axis labels are at least this size (pt); tick labels one point smaller
@@ -613,7 +628,6 @@ def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=100, *, inte
     >>> len(list(animation.new_frame_seq())), offline_jshtml(animation).count("<img id=")
     (3, 1)
     """
-
     if not isinstance(frames, (int, np.integer)) or isinstance(frames, bool) or frames < 2:
         raise ValueError(f"frames must be an integer >= 2, got {frames!r}")
 
@@ -669,7 +683,6 @@ def offline_jshtml(animation, **kwargs):
     >>> "http" in html, 'class="fa' in html, "\u25b6" in html
     (False, False, True)
     """
-
     html = animation.to_jshtml(**kwargs)
     html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", html, flags=re.S)
     for css, text in _PLAYER_ICONS.items():
@@ -772,7 +785,7 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
 # ---------------------------------------------------------------------------------------------- Part I figures
 # (appended by the arm: the exact workspace section, the IK construction of Figs. 4-6, the keyframes of Fig. 7)
 
-__all__ += ["workspace_section_view", "ik_top_view", "ik_plane_view", "keyframe_arms", "draw_frame"]
+__all__ += ["draw_frame", "ik_plane_view", "ik_top_view", "keyframe_arms", "workspace_section_view"]
 
 
 def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:blue", label="exact boundary",
@@ -815,7 +828,6 @@ def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:bl
 
 def _angle_arc(ax, centre, radius, start, stop, label, *, colour, text_radius=None, fontsize=9):
     """An arc from angle ``start`` to ``stop`` (rad) about ``centre``, labelled at its middle."""
-
     lo, hi = sorted((start, stop))
     ax.add_patch(Arc(centre, 2 * radius, 2 * radius, theta1=np.degrees(lo), theta2=np.degrees(hi), color=colour,
                      lw=1.2))
@@ -959,7 +971,6 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
     -------
     ndarray of Axes, shape (len(rows), K)
     """
-
     labels = list(rows)
     K = len(np.asarray(rows[labels[0]]))
     axes = np.empty((len(labels), K), dtype=object)
@@ -995,7 +1006,7 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
 
 
 # ============================================================================ velocity (issue 12)
-__all__ += ["velocity_ellipse_points", "manipulability_plane"]
+__all__ += ["manipulability_plane", "velocity_ellipse_points"]
 
 #: The velocity ellipse is drawn as the displacement (mm) in this time (s) at joint speeds of norm 1 rad/s.
 ELLIPSE_SECONDS = 0.25

@@ -23,18 +23,44 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["TABLE2", "TABLE3", "TABLE4", "TABLE5", "TABLE7", "SECTION_1_3",
-           "APPENDIX_B", "APPENDIX_C", "APPENDIX_D", "FIGURE_CAPTIONS", "get_coeff", "eq32_segment_time",
-           "appendix_b_velocity", "appendix_c_ticks", "appendix_c_path", "look_ahead_point"]
+__all__ = [
+    "APPENDIX_B",
+    "APPENDIX_C",
+    "APPENDIX_D",
+    "FIGURE_CAPTIONS",
+    "SECTION_1_3",
+    "TABLE2",
+    "TABLE3",
+    "TABLE4",
+    "TABLE5",
+    "TABLE7",
+    "appendix_b_velocity",
+    "appendix_c_path",
+    "appendix_c_ticks",
+    "eq32_segment_time",
+    "get_coeff",
+    "look_ahead_point",
+]
 
 # ----------------------------------------------------------------------------- Part I, forward kinematics
 
-from typing import NamedTuple  # noqa: E402 - imported in its own section (the module is edited by section)
+from typing import NamedTuple
 
-import sympy as sp  # noqa: E402
+import sympy as sp
 
-__all__ += ["Section13", "Table1Row", "TABLE1", "APPENDIX_A_T", "APPENDIX_A_ROWS", "T45_printed", "eq6", "distal_val",
-            "appendix_a_links", "appendix_a_ef_pitch", "appendix_a_workspace"]
+__all__ += [
+    "APPENDIX_A_ROWS",
+    "APPENDIX_A_T",
+    "TABLE1",
+    "Section13",
+    "T45_printed",
+    "Table1Row",
+    "appendix_a_ef_pitch",
+    "appendix_a_links",
+    "appendix_a_workspace",
+    "distal_val",
+    "eq6",
+]
 
 _t1, _t2, _t3, _t4, _t5 = sp.symbols("theta1:6", real=True)
 _d1, _L1, _L2, _L3 = sp.symbols("d1 L1 L2 L3", positive=True)
@@ -160,14 +186,15 @@ def _split(pose: np.typing.ArrayLike) -> tuple[np.ndarray, ...]:
 
 
 def _arccos(c: np.ndarray) -> np.ndarray:
-    """arccos where the printed argument lies in [-1, 1]; NaN where the printed formula has no real answer."""
+    """Arccos where the printed argument lies in [-1, 1]; NaN where the printed formula has no real answer."""
     c = np.asarray(c, dtype=float)
     return np.where(np.abs(c) <= 1.0, np.arccos(np.clip(c, -1.0, 1.0)), np.nan)
 
 
 def eq9_wrist(pose: np.typing.ArrayLike, *, L3: float = 150.0) -> tuple[np.ndarray, np.ndarray]:
-    r"""Eq. 9 as printed: the wrist centre :math:`X_4 = \sqrt{P_x^2 + P_y^2} - L_3 c O_\psi`,
-    :math:`Z_4 = P_z - L_3 s O_\psi` (mm).
+    r"""Eq. 9 as printed: the wrist centre (mm).
+
+    :math:`X_4 = \sqrt{P_x^2 + P_y^2} - L_3 c O_\psi`, :math:`Z_4 = P_z - L_3 s O_\psi`.
 
     Where it goes wrong: the FK of Eq. 6 puts the last link along :math:`(\sin\psi, -\cos\psi)` in the
     arm's plane, so the wrist centre is :math:`(X_e - L_3 \sin\psi,\ Z_e + L_3 \cos\psi)`. The two agree
@@ -201,7 +228,8 @@ def eq12_theta3(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300
 
 def eq14_theta2(pose: np.typing.ArrayLike, theta3: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0,
                 L2: float = 300.0, L3: float = 150.0) -> np.ndarray:
-    r"""Eq. 14 as printed (rad):
+    r"""Eq. 14 as printed (rad).
+
     :math:`\theta_2 = \arctan\frac{Z_4 - d_1}{X_4} + \arctan\frac{L_2 s\theta_3}{L_1 + L_2 c\theta_3}`.
 
     Each arctangent evaluated with atan2, as the report says its code does. Where it goes wrong: with
@@ -492,7 +520,7 @@ TABLE5 = {"SA": 170.0, "L": 130.0, "R": 290.0, "r": 130.0}
 
 
 def _maths(*values: object) -> Any:
-    """sympy if any value is a sympy expression, else numpy (the printed formulas serve both)."""
+    """Sympy if any value is a sympy expression, else numpy (the printed formulas serve both)."""
     if any(type(v).__module__.startswith("sympy") for v in values):
         import sympy
 

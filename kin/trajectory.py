@@ -45,10 +45,31 @@ from .ppoly import JUMP_RTOL, PiecewiseChebyshev, PiecewisePolynomial
 if TYPE_CHECKING:  # pragma: no cover - obstacles imports this module
     from .obstacles import ClearanceReport
 
-__all__ = ["Trajectory", "TrajectorySummary", "Motion", "Timing", "SpeedProfile", "PathGeometry", "Line",
-           "keyframe_joints", "free_motion", "straight_line", "follow_path", "speed_profile", "sample_times",
-           "joint_path", "comparison_table", "MAX_SAMPLES", "DEFAULT_RAMP_TIME", "MIN_LENGTH", "MAX_JOINT_ANGLE",
-           "DT_SLACK", "BREAK_RTOL", "JOIN_RTOL", "RATE_RTOL"]
+__all__ = [
+    "BREAK_RTOL",
+    "DEFAULT_RAMP_TIME",
+    "DT_SLACK",
+    "JOIN_RTOL",
+    "MAX_JOINT_ANGLE",
+    "MAX_SAMPLES",
+    "MIN_LENGTH",
+    "RATE_RTOL",
+    "Line",
+    "Motion",
+    "PathGeometry",
+    "SpeedProfile",
+    "Timing",
+    "Trajectory",
+    "TrajectorySummary",
+    "comparison_table",
+    "follow_path",
+    "free_motion",
+    "joint_path",
+    "keyframe_joints",
+    "sample_times",
+    "speed_profile",
+    "straight_line",
+]
 
 Kind = Literal["cubic", "quintic"]
 Profile = Literal["constant", "trapezoid"]
@@ -511,11 +532,11 @@ class _SplineMotion:
 
     def joint_fit(self) -> PiecewiseChebyshev:
         """The spline as Chebyshev series (exact: a polynomial is its own interpolant)."""
-        return PiecewiseChebyshev.fit(lambda t, i: self.joint_spline(t), self.breaks)
+        return PiecewiseChebyshev.fit(lambda t, _i: self.joint_spline(t), self.breaks)
 
     def task_fit(self) -> PiecewiseChebyshev:
         if self._task is None:
-            self._task = PiecewiseChebyshev.fit(lambda t, i: self.arm.fk(self.joint_spline(t))[:, :3], self.breaks)
+            self._task = PiecewiseChebyshev.fit(lambda t, _i: self.arm.fk(self.joint_spline(t))[:, :3], self.breaks)
         return self._task
 
 
@@ -661,7 +682,7 @@ class _PathMotion:
 
     def task_fit(self) -> PiecewiseChebyshev:
         if self._task is None:
-            self._task = PiecewiseChebyshev.fit(lambda t, i: self.poses(t)[:, :3], self.breaks)
+            self._task = PiecewiseChebyshev.fit(lambda t, _i: self.poses(t)[:, :3], self.breaks)
         return self._task
 
 

@@ -99,8 +99,19 @@ if dict.__getitem__(matplotlib.rcParams, "backend") != _BACKEND:
         dict.__setitem__(matplotlib.rcParams, "backend", _BACKEND)
 matplotlib.rcParams["backend_fallback"] = _FALLBACK
 
-__all__ = ["Panel", "Slider", "ArmPanel", "IKPanel", "ParallelPanel", "TrajectoryPanel", "ObstaclePanel",
-           "MinSnapPanel", "live_panels", "STATIC_HINT", "MINIMISED"]
+__all__ = [
+    "MINIMISED",
+    "STATIC_HINT",
+    "ArmPanel",
+    "IKPanel",
+    "MinSnapPanel",
+    "ObstaclePanel",
+    "Panel",
+    "ParallelPanel",
+    "Slider",
+    "TrajectoryPanel",
+    "live_panels",
+]
 
 STATIC_HINT = "run this cell (or Run All) to use the sliders"
 

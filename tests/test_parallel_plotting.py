@@ -4,12 +4,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
 
-from kin import plotting  # noqa: E402
-from kin.parallel import Planar3RRR  # noqa: E402
+from kin import plotting
+from kin.parallel import Planar3RRR
 
 
 @pytest.mark.parametrize("leg", [1, 2, 3])

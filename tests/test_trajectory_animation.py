@@ -7,10 +7,10 @@ import pytest
 
 matplotlib.use("Agg")
 
-from kin.lynx import Lynxmotion  # noqa: E402
-from kin.plotting import animate_arm, offline_jshtml  # noqa: E402
-from kin.report import TABLE2  # noqa: E402
-from kin.trajectory import straight_line  # noqa: E402
+from kin.lynx import Lynxmotion
+from kin.plotting import animate_arm, offline_jshtml
+from kin.report import TABLE2
+from kin.trajectory import straight_line
 
 
 @pytest.fixture(scope="module")
