@@ -69,6 +69,7 @@ from .obstacles import avoid_sphere
 from .parallel import MODES, Planar3RRR
 from .plotting import (
     BOX_3D,
+    ELLIPSE_SECONDS,
     LEGEND_PT,
     ArmDrawing,
     Blitter,
@@ -82,6 +83,7 @@ from .plotting import (
     legend_of_visible,
     line3d,
     sphere_wireframe,
+    velocity_ellipse_points,
 )
 from .trajectory import Trajectory, joint_path
 
@@ -735,11 +737,18 @@ class ArmPanel(Panel):
         for i, ((lo, hi), v) in enumerate(zip(ranges, deg), start=1):
             self.sliders[f"theta{i}"] = Slider(f"θ{i}", float(np.clip(v, lo, hi)), lo, hi, 1.0, "deg")
         # the velocity ellipse (issue 12): one line, moved in place with the arm
-        from .plotting import ELLIPSE_SECONDS, velocity_ellipse_points  # here: keeps this panel's change local
-
-        self._ellipse_points = velocity_ellipse_points
-        self.ellipse = line3d(ax, [], [], [], color="tab:purple", lw=1.5)
-        self._finish([*self.drawing.artists, self.ellipse],
+        self.ellipse = line3d(ax, [], [], [], color="tab:purple", lw=1.5, label="velocity ellipse")
+        try:
+            self.outline: WorkspaceOutline | None = WorkspaceOutline(ax, arm)
+        except ValueError:  # a limited theta1, theta3 or theta4: no exact section to draw
+            self.outline = None
+        self.workspace = self.choices["workspace"] = W.ToggleButton(
+            False, description="workspace", disabled=self.outline is None,
+            tooltip="the exact workspace boundary in the arm's vertical plane"
+            if self.outline is not None else "needs full turns of theta1, theta3 and theta4",
+            layout=W.Layout(width="8em"))
+        extra = [self.outline.line] if self.outline is not None else []
+        self._finish([*self.drawing.artists, self.ellipse, *extra], rows=[_row("show", self.workspace)],
                      caption=f"purple: velocity ellipse in the arm's plane (mm moved in {ELLIPSE_SECONDS:g} s at "
                              f"|(θ2', θ3', θ4')| = 1 rad/s); drag the figure to turn the view, right-drag to zoom")
 
@@ -750,10 +759,18 @@ class ArmPanel(Panel):
     def _show_invalid(self) -> None:
         self.drawing.set_alpha(0.25)
 
+    def _named(self) -> list[Artist]:
+        """What the legend may name, in order."""
+        return [self.ellipse] + ([self.outline.line] if self.outline is not None else [])
+
     def _update(self, settle: bool) -> bool:
         q = self.q()
         self.drawing.update(q)
-        self.ellipse.set_data_3d(*self._ellipse_points(self.arm, q).T)
+        self.ellipse.set_data_3d(*velocity_ellipse_points(self.arm, q).T)
+        if self.outline is not None:
+            self.outline.line.set_visible(bool(self.workspace.value))
+            self.outline.update(float(q[0]))
+        self._relegend(self.ax, self._named(), **LEGEND_3D)
         pose = self.arm.fk(q)
         rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in self.drawing.transforms[-1])
         singular = self.arm.singularity(q, tol=1e-3)

@@ -548,3 +548,22 @@ def test_arm_panel_velocity_ellipse_moves_in_place():
     d = pts - centre
     assert np.linalg.matrix_rank(d - d.mean(axis=0), tol=1e-6) == 1                # flattened to a segment
     assert "singular: elbow stretched" in panel.message.value
+
+
+def test_arm_panel_workspace_boundary_turns_with_theta1():
+    panel = make("arm")
+    assert not panel.outline.line.get_visible()
+    panel.workspace.value = True
+    panel.sliders["theta1"].value = 30.0
+    px, py, pz = (np.asarray(c, float) for c in panel.outline.line.get_data_3d())
+    ok = np.isfinite(px)
+    t1 = np.radians(30.0)
+    np.testing.assert_allclose(px[ok] * np.sin(t1) - py[ok] * np.cos(t1), 0.0, atol=1e-9)  # the arm's plane
+    reach = panel.arm.L1 + panel.arm.L2 + panel.arm.L3
+    assert np.isclose(np.max(np.hypot(np.hypot(px[ok], py[ok]), pz[ok] - panel.arm.d1)), reach)
+    labels = [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    assert "workspace boundary" in labels and "velocity ellipse" in labels
+    panel.workspace.value = False
+    assert "workspace boundary" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
+    panel.reset()
+    assert not panel.workspace.value and not panel.outline.line.get_visible()

@@ -14,7 +14,7 @@ notebooks`` commits, with this checkout's panels), then:
    (drag) and zoom (right-drag) with the mouse and the sliders still work; a
    value typed into a slider's box that cannot be reached shows the panel's
    message; reset brings back the first values and view; play advances the
-   time slider; the IK panel's "same frame" and "workspace" buttons and the
+   time slider; the joint panel's "workspace" button, the IK panel's "same frame" and "workspace" buttons and the
    min-snap panel's minimised derivative change the figure; waypoint K2 put
    on K1 with distance-proportional times gives the panel's message;
 5. saved, closed (kernel stopped) and reopened: each panel comes back as it
@@ -52,6 +52,7 @@ NOTEBOOKS = {
 
 # Buttons a student clicks, and what the panel's message then says (each must change the figure too).
 TOGGLES = {
+    "ArmPanel": (("workspace", "x, y, z"),),
     "IKPanel": (("same frame", "joint solutions"), ("workspace", "joint solutions")),
     "MinSnapPanel": (("crackle", "crackle cost"), ("jerk", "jerk cost")),
 }
