@@ -433,7 +433,7 @@ def _fill(fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[fl
     """
     n = len(columns[0])
     out = np.empty((n, *shape))
-    flat = out.reshape(n, -1)
+    flat = out.reshape(n, math.prod(shape))  # not -1: an empty batch has no size to infer
     for start in range(0, n, _BLOCK):
         block = flat[start:start + _BLOCK]
         for k, entry in enumerate(fn(*(c[start:start + _BLOCK] for c in columns), *dims)):
@@ -1104,10 +1104,14 @@ class Lynxmotion:
         """
         Q, single = self._batch(q)
         V = finite_array(qd, "qd", last=5, ndim=(1, 2))
-        V = V[None] if V.ndim == 1 else V
-        if V.shape != Q.shape:
+        if (V.ndim == 1) != single or (V[None] if V.ndim == 1 else V).shape != Q.shape:
             raise ValueError(f"qd must have the shape of q, {Q[0].shape if single else Q.shape}, got {V.shape}")
-        Jd = _fill(_jacobian_dot_fn("numpy"), [*Q.T, *V.T], self.dimensions, (5, 5))
+        V = V[None] if V.ndim == 1 else V
+        with np.errstate(over="ignore", invalid="ignore"):
+            Jd = _fill(_jacobian_dot_fn("numpy"), [*Q.T, *V.T], self.dimensions, (5, 5))
+        if not np.isfinite(Jd).all():
+            raise ValueError(f"qd up to {np.abs(V).max():g} rad/s makes Jdot overflow double precision "
+                             f"(its entries are products of mm and rad/s)")
         return Jd[0] if single else Jd
 
     def geometric_jacobian(self, q: ArrayLike) -> Float:
@@ -1737,7 +1741,7 @@ class Lynxmotion:
         if len(reach) == 0:
             return out
         S, valid = S[reach], valid[reach]
-        S = self._carry_theta1_on_axis(P[reach], S, valid)
+        S = self._carry_theta1_on_axis(P[reach], S, valid, None if start_q is None else float(start_q[0]))
         if start_q is None:
             named = BRANCHES.index((shoulder_, elbow_))
             start = named if valid[0, named] else int(np.argmax(valid[0]))
@@ -1764,14 +1768,15 @@ class Lynxmotion:
         out[reach] = Q + _TWO_PI * np.round((moved - Q) / _TWO_PI)
         return out
 
-    def _carry_theta1_on_axis(self, P: Float, S: Float, valid: NDArray[np.bool_]) -> Float:
+    def _carry_theta1_on_axis(self, P: Float, S: Float, valid: NDArray[np.bool_], theta1_0: float | None) -> Float:
         """Branches ``S`` (M, 4, 5) of the reachable samples ``P`` (M, 5), with theta1 carried over the base axis.
 
         Where the end of the chain is on the base axis (within the reach tolerance) theta1 moves nothing, and
         ``atan2(0, 0) = 0`` would swing the arm round there by up to pi/2 in one sample. Such a sample takes
         the theta1 of the sample before it (after it, at the start of a path; a path all on the axis keeps that
         of its first sample), front and back shoulder alike:
-        the other joints do not depend on theta1 there, so every sample is still solved exactly.
+        the other joints do not depend on theta1 there, so every sample is still solved exactly. With a
+        starting joint vector, the samples on the axis at the start keep its theta1 (``theta1_0``).
         """
         free = np.hypot(P[:, 0], P[:, 1]) <= self._g.tol
         if not free.any():
@@ -1783,6 +1788,8 @@ class Lynxmotion:
         src = np.where(before >= 0, before, np.where(after < len(P), after, 0))[free]
         front = np.arctan2(P[src, 1], P[src, 0])
         theta1 = wrap_unchecked(np.stack([front, front, front + np.pi, front + np.pi], axis=1))
+        if theta1_0 is not None:  # on the axis any theta1 reaches the pose, with either shoulder's other joints
+            theta1 = np.where((before[free] < 0)[:, None], wrap_unchecked(np.array(theta1_0)), theta1)
         S = S.copy()
         S[free, :, 0] = np.where(valid[free], theta1, np.nan)
         return S

@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._check import durations as _durations
 from ._check import finite_array, finite_scalar, integer, option, positive_scalar
 from .errors import Unreachable
-from .lynx import Lynxmotion
+from .lynx import REACH_RTOL, Lynxmotion
 from .ppoly import JUMP_RTOL, PiecewiseChebyshev, PiecewisePolynomial
 
 if TYPE_CHECKING:  # pragma: no cover - obstacles imports this module
@@ -1326,6 +1326,73 @@ def _rates_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], t: NDArra
                           f"(more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)")
 
 
+def _accelerations_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], qd: NDArray[np.float64],
+                                      qdd: NDArray[np.float64], t: NDArray[np.float64], want: NDArray[np.float64],
+                                      rates: NDArray[np.float64], name: str) -> None:
+    """Refuse a path whose ``J qdd + Jdot qd`` misses its acceleration.
+
+    There the joint rates are not fixed by the end effector's motion (a singularity, e.g. arriving at rest with
+    the elbow stretched: ``qd = 0`` there is not the motion's limit).
+    """
+    got = (np.einsum("nij,nj->ni", arm.jacobian(q), qdd) + np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd))
+    miss = np.linalg.norm(got[:, :3] - want, axis=1)
+    size = arm.d1 + arm.L1 + arm.L2 + arm.L3
+    scale = float(np.linalg.norm(want, axis=1).max() + np.linalg.norm(rates, axis=1).max() ** 2 / size)
+    bound = RATE_RTOL * max(scale, np.finfo(float).tiny)
+    if np.any(miss > bound):
+        k = int(np.argmax(miss > bound))
+        where = arm.singularity(q[k]) or "near a singularity"
+        raise Unreachable(f"{name}: at t = {t[k]:.6g} s the arm is {where}, where the joint rates are not fixed by "
+                          f"the end effector's motion: J qdd + Jdot qd misses the path's acceleration by "
+                          f"{miss[k]:.3g} mm/s^2 (more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of its scale); "
+                          f"end the path short of the singularity")
+
+
+def _steps_explained_or_refuse(q: NDArray[np.float64], qd: NDArray[np.float64], qdd: NDArray[np.float64],
+                               t: NDArray[np.float64], name: str) -> None:
+    """Refuse a joint path that moves between two samples by more than its rates allow (a turn in no time)."""
+    if len(t) < 2:
+        return
+    dt = np.diff(t)[:, None]
+    step = np.abs(np.diff(q, axis=0))
+    allowed = (dt * (np.abs(qd[:-1]) + np.abs(qd[1:])) + dt**2 * (np.abs(qdd[:-1]) + np.abs(qdd[1:]))
+               + 1e-9 * (1.0 + np.abs(q[1:])))
+    bad = step > allowed
+    if bad.any():
+        k, j = (int(v) for v in np.argwhere(bad)[0])
+        raise Unreachable(f"{name}: theta{j + 1} must turn by {math.degrees(step[k, j]):.4g} deg between t = "
+                          f"{t[k]:.6g} s and {t[k + 1]:.6g} s while its rates allow {math.degrees(allowed[k, j]):.3g} "
+                          f"deg (the end of the chain is on the base axis at a corner, so theta1 would turn in no "
+                          f"time): pause there, or move the corner off the axis")
+
+
+def _axis_resolved_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], p: NDArray[np.float64],
+                             t: NDArray[np.float64], name: str) -> None:
+    """Refuse a path whose samples change shoulder (front to back) without the path going through the base axis.
+
+    Between two such samples the arm would have to pass the axis, which the path does not: the samples hide a
+    swing of theta1 by about pi (a path passing close to the axis, faster than its samples can show).
+    """
+    if len(t) < 2:
+        return
+    r = np.hypot(p[:, 0], p[:, 1])
+    tol = REACH_RTOL * (arm.d1 + arm.L1 + arm.L2 + arm.L3)
+    front = np.cos(q[:, 0] - np.arctan2(p[:, 1], p[:, 0])) > 0
+    a, b = p[:-1, :2], p[1:, :2]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    miss = np.abs(cross) / np.maximum(np.linalg.norm(b - a, axis=1), np.finfo(float).tiny)  # chord from axis (mm)
+    swap = (front[:-1] != front[1:]) & (r[:-1] > tol) & (r[1:] > tol) & (miss > tol)
+    if swap.any():
+        k = int(np.argmax(swap))
+        swing = abs(math.remainder(float(np.arctan2(p[k + 1, 1], p[k + 1, 0]) - np.arctan2(p[k, 1], p[k, 0])),
+                                   2 * math.pi))
+        raise Unreachable(f"{name}: between t = {t[k]:.6g} s and {t[k + 1]:.6g} s the end of the chain passes "
+                          f"{miss[k]:.3g} mm from the base axis, not through it, and theta1 swings by "
+                          f"{math.degrees(swing):.4g} deg there, faster than the samples show (they change from the "
+                          f"{'front' if front[k] else 'back'} to the {'front' if front[k + 1] else 'back'} shoulder): "
+                          f"sample finer, or pass through the axis or further from it")
+
+
 def _fmt_vec(v: NDArray[np.float64]) -> str:
     return "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
 
@@ -1414,6 +1481,10 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     _finite_or_refuse([qd, qdd, pd], f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
                                      f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow")
     _rates_followed_or_refuse(arm, q, t, pd, motion.pose_rates(t)[:, :3], name)
+    _accelerations_followed_or_refuse(arm, q, qd, qdd, t, motion.pose_accelerations(t)[:, :3],
+                                      motion.pose_rates(t)[:, :3], name)
+    _steps_explained_or_refuse(q, qd, qdd, t, name)
+    _axis_resolved_or_refuse(arm, q, arm.fk(q)[:, :3], t, name)
     return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3],
                       keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]), name=name, pd=pd,
                       continuity=motion.continuity, motion=motion)

@@ -40,6 +40,8 @@ def loop_path(arm, poses, q0=None, elbow="up", shoulder="front"):
                 q = wrap(solutions[0] + turned)      # the first branch (in BRANCHES order) that reaches it
         elif on_axis[i]:                             # ik(near=previous) among the turned solutions
             solutions = solutions + turned
+            if q0 is not None and not any(reach[j] and not on_axis[j] for j in range(i)):
+                solutions[:, 0] = q0[0]              # the start on the axis keeps q0's theta1, any shoulder
             q = solutions[int(np.argmin(np.sum(wrap(solutions - previous) ** 2, axis=1)))]
             q = previous + wrap(q - previous)
         else:
@@ -193,3 +195,16 @@ def test_straight_line_over_the_base_axis_moves_at_the_line_speed():
     traj = straight_line(arm, keys, 50.0, dt=0.01, limits=False)
     np.testing.assert_allclose(traj.pd, np.tile([0.0, 50.0, 0.0], (len(traj.t), 1)), atol=1e-9)
     assert np.abs(traj.qd).max() < 1.0                     # rad/s: no swing round the axis
+
+
+def test_q0_keeps_its_theta1_where_the_path_starts_on_the_base_axis():
+    arm = Lynxmotion()
+    p0 = np.array([0.0, 0.0, 400.0, 0.3, 0.0])
+    path = np.linspace(p0, p0 + [0, 0, 50, 0, 0], 3)
+    for solution in arm.ik_all(p0):                          # each shoulder's and elbow's other joints
+        q0 = solution.copy()
+        q0[0] = 2.0                                          # on the axis any theta1 reaches the pose
+        q = arm.ik_path(path, q0=q0)
+        np.testing.assert_allclose(q[0], q0, atol=1e-12)
+        np.testing.assert_allclose(q[:, 0], 2.0, atol=1e-12)
+        np.testing.assert_allclose(arm.fk(q)[:, :3], path[:, :3], atol=1e-9)

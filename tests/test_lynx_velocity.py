@@ -298,3 +298,20 @@ def test_appendix_b_velocity_differs_from_J_qd():
     np.testing.assert_allclose(arm.jacobian(q)[:3] @ (2 * qd), 2 * true[50], rtol=1e-12)
     assert np.linalg.norm(appendix_b_velocity(arm, 2 * qd) - 2 * printed[50]) > 100.0
     assert np.linalg.norm(printed - true, axis=1).min() > 100.0
+
+
+def test_empty_batches_have_empty_results():
+    arm, Z = Lynxmotion(), np.zeros((0, 5))
+    assert arm.jacobian(Z).shape == (0, 5, 5) and arm.geometric_jacobian(Z).shape == (0, 6, 5)
+    assert arm.manipulability(Z).shape == (0,) and arm.singularity(Z).shape == (0,)
+    assert arm.jacobian_dot(Z, Z).shape == (0, 5, 5) and arm.joint_rates(Z, Z).shape == (0, 5)
+
+
+def test_jacobian_dot_refuses_mismatched_shapes_and_overflow():
+    arm = Lynxmotion()
+    with pytest.raises(ValueError, match=r"qd must have the shape of q, \(1, 5\), got \(5,\)"):
+        arm.jacobian_dot(np.zeros((1, 5)), np.zeros(5))
+    with pytest.raises(ValueError, match=r"qd must have the shape of q, \(5,\), got \(1, 5\)"):
+        arm.jacobian_dot(np.zeros(5), np.zeros((1, 5)))
+    with pytest.raises(ValueError, match="qd up to 1e.306 rad/s makes Jdot overflow"):
+        arm.jacobian_dot([0.3, 0.8, -0.7, 0.2, 0.1], [1e306, -1e306, 1e306, 1e306, 0])

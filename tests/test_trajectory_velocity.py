@@ -94,5 +94,35 @@ def test_a_line_into_the_stretched_elbow_at_speed_is_refused():
     keys = np.array([[300.0, 0.0, arm.d1, 0.0, 0.0], [600.0, 0.0, arm.d1, 0.0, 0.0]])
     with pytest.raises(ValueError, match=r"at t = 6 s .* elbow stretched, and J qd misses .* by 50 mm/s"):
         straight_line(arm, keys, 50.0, dt=0.01, limits=False)
-    arrive = straight_line(arm, keys, 50.0, dt=0.01, limits=False, profile="trapezoid", accel=100.0)
-    np.testing.assert_allclose(arrive.pd[-1], 0.0, atol=1e-9)            # arriving at rest it can
+    # arriving at rest, the joints still move (theta3 ~ T - t): J cannot tell qd there, so that is refused too
+    with pytest.raises(ValueError, match=r"elbow stretched, where the joint rates are not fixed .* misses the path's "
+                                         r"acceleration by 100 mm/s\^2"):
+        straight_line(arm, keys, 50.0, dt=0.01, limits=False, profile="trapezoid", accel=100.0)
+
+
+def test_a_corner_on_the_base_axis_is_refused():
+    # theta1 would have to turn by 90 deg at once where the end of the chain stops on the axis
+    with pytest.raises(ValueError, match=r"at t = 6.5 s the arm is on the base axis, where the joint rates"):
+        straight_line(Lynxmotion(), [[300, 0, 300, 0, 0], [0, 0, 300, 0, 0], [0, 300, 300, 0, 0]], 50.0,
+                      profile="trapezoid")
+
+
+@pytest.mark.parametrize("offset", [1e-6, 0.5])
+def test_a_line_just_off_the_base_axis_is_refused(offset):
+    # the samples would change shoulder, hiding a swing of theta1 by about pi between two of them
+    with pytest.raises(ValueError, match=rf"passes {offset:.3g} mm from the base axis, not through it"):
+        straight_line(Lynxmotion(), [[-311, offset, 300, 0, 0], [300, offset, 300, 0, 0]], 50.0)
+    far = straight_line(Lynxmotion(), [[-311, 20, 300, 0, 0], [300, 20, 300, 0, 0]], 50.0)
+    np.testing.assert_allclose(far.pd[1:-1], np.tile([50.0, 0.0, 0.0], (len(far.t) - 2, 1)), atol=1e-9)
+
+
+def test_a_step_the_rates_cannot_explain_is_refused():
+    from kin.trajectory import _steps_explained_or_refuse
+
+    t = np.array([0.0, 0.1, 0.2])
+    q = np.zeros((3, 5))
+    q[2, 0] = 1.0                                          # a turn of 57 deg in 0.1 s at zero rate
+    with pytest.raises(ValueError, match=r"theta1 must turn by 57.3 deg between t = 0.1 s and 0.2 s"):
+        _steps_explained_or_refuse(q, np.zeros((3, 5)), np.zeros((3, 5)), t, "path")
+    q[2, 0] = 0.09                                          # 0.9 rad/s on average: the rates explain it
+    _steps_explained_or_refuse(q, np.full((3, 5), 0.9), np.zeros((3, 5)), t, "path")
