@@ -761,7 +761,8 @@ class ArmPanel(Panel):
 
     def _named(self) -> list[Artist]:
         """What the legend may name, in order."""
-        return [self.ellipse] + ([self.outline.line] if self.outline is not None else [])
+        named: list[Artist] = [self.ellipse]
+        return named + ([self.outline.line] if self.outline is not None else [])
 
     def _update(self, settle: bool) -> bool:
         q = self.q()
