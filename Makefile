@@ -56,9 +56,18 @@ notebooks: setup
 bench: setup
 	$(BIN)/python -m tests.benchmarks
 
-## mutants: mutation testing of the maths modules with mutmut (hours; not part of make test). MODULE=kin.minsnap for one
+## mutants: mutation testing of the maths modules with mutmut (hours; not part of make test). MODULE=kin.minsnap for one,
+## MUTMUT_CHILDREN=1 on a shared machine; prints the per-module table of tools/mutants_report.py at the end
+MUTMUT_CHILDREN ?= 2
 mutants: setup
-	$(BIN)/mutmut run --max-children 2 "$(or $(MODULE),kin)*"
+	status=0; HYPOTHESIS_PROFILE=ci $(BIN)/mutmut run --max-children $(MUTMUT_CHILDREN) "$(or $(MODULE),kin)*" || status=$$?; \
+	$(BIN)/python tools/mutants_report.py $(if $(MODULE),--module $(MODULE)); exit $$status
+
+## mutants-report: the per-module table of the last mutmut results (killed %, and with tests/MUTANTS.md's
+## equivalent mutants counted as explained) and the names of the survivors still to kill or explain
+.PHONY: mutants-report
+mutants-report:
+	$(BIN)/python tools/mutants_report.py $(if $(MODULE),--module $(MODULE))
 
 clean:
 	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants
