@@ -60,7 +60,7 @@ bench: setup
 ## MUTMUT_CHILDREN=1 on a shared machine; prints the per-module table of tools/mutants_report.py at the end
 MUTMUT_CHILDREN ?= 2
 mutants: setup
-	status=0; HYPOTHESIS_PROFILE=ci $(BIN)/mutmut run --max-children $(MUTMUT_CHILDREN) "$(or $(MODULE),kin)*" || status=$$?; \
+	status=0; HYPOTHESIS_PROFILE=mutants $(BIN)/mutmut run --max-children $(MUTMUT_CHILDREN) "$(or $(MODULE),kin)*" || status=$$?; \
 	$(BIN)/python tools/mutants_report.py $(if $(MODULE),--module $(MODULE)); exit $$status
 
 ## mutants-report: the per-module table of the last mutmut results (killed %, and with tests/MUTANTS.md's

@@ -10,6 +10,8 @@ settings.register_profile("kin", max_examples=200, deadline=None)
 # CI replays the same examples every run (a landing must not hinge on luck); locally each run explores new ones
 settings.register_profile("ci", max_examples=200, deadline=None, derandomize=True, database=None)
 settings.register_profile("explore", max_examples=2000, deadline=None)
+# make mutants: thousands of runs of the same tests, so fewer examples, the same ones each run (no false kills)
+settings.register_profile("mutants", max_examples=30, deadline=None, derandomize=True, database=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "kin"))
 
 #: Arms of several shapes: the report's, its trajectory variant, unequal links, no base height.

@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import signal
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -148,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--all-survivors", action="store_true",
                         help="also list the survivors already explained in MUTANTS.md")
     args = parser.parse_args(argv)
+    if hasattr(signal, "SIGPIPE"):  # `make mutants-report | head` ends quietly
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
 
     metas = sorted(args.mutants_dir.rglob("*.py.meta"))
     if not metas:

@@ -1,0 +1,42 @@
+"""Checks of kin.obstacles that mutation testing showed were missing (see tests/MUTANTS.md)."""
+
+import numpy as np
+import pytest
+
+from kin.obstacles import ClearanceReport, Sphere
+
+
+def _report(**changes):
+    fields = dict(sphere=Sphere([0, 0, 0], 1.0), required=2.0, min_end=2.5, min_link=3.0, end=[2.5, 3.0],
+                  links=[[3, 3, 3, 3]] * 2, waypoints=[[3, 0, 0], [4, 0, 0]], start=2.0, goal=3.0)
+    fields.update(changes)
+    return ClearanceReport(**fields)
+
+
+def test_clearance_report_holds_float_arrays():
+    r = _report()
+    assert isinstance(r.end, np.ndarray) and r.end.dtype == float and r.end.tolist() == [2.5, 3.0]
+    assert isinstance(r.links, np.ndarray) and r.links.shape == (2, 4) and r.links.dtype == float
+    assert isinstance(r.waypoints, np.ndarray) and r.waypoints.tolist() == [[3.0, 0.0, 0.0], [4.0, 0.0, 0.0]]
+    assert isinstance(r.required, float) and r.required == 2.0
+
+
+@pytest.mark.parametrize("changes, match", [
+    (dict(sphere=([0, 0, 0], 1.0)), r"sphere must be a kin\.obstacles\.Sphere, got \("),
+    (dict(required=float("nan")), r"required must be a finite number \(mm\), got nan"),
+    (dict(min_end=None), r"min_end must be a finite number \(mm\)"),
+    (dict(min_link="x"), r"min_link must be a finite number \(mm\)"),
+    (dict(start=float("inf")), r"start must be a finite number \(mm\)"),
+    (dict(goal=True), r"goal must be a finite number \(mm\)"),
+    (dict(end=[[2.5, 3.0]]), r"end must have 1 dimension\(s\)"),
+    (dict(end=[np.nan, 3.0]), r"end must be finite"),
+    (dict(links=[[[3, 3, 3, 3]] * 2]), r"links must have 2 dimension\(s\), got shape \(1, 2, 4\)"),
+    (dict(links=[[3, 3, 3]] * 2), r"links must have 4 entries along its last axis"),
+    (dict(end=[], links=np.zeros((0, 4))), r"end and links must have the same number of samples \(>= 1\), got 0 and 0"),
+    (dict(links=[[3, 3, 3, 3]] * 3), r"same number of samples \(>= 1\), got 2 and 3"),
+    (dict(waypoints=[[3, 0], [4, 0]]), r"waypoints must have 3 entries along its last axis"),
+    (dict(waypoints=[3, 0, 0]), r"waypoints must have 2 dimension\(s\)"),
+])
+def test_clearance_report_refuses(changes, match):
+    with pytest.raises(ValueError, match=match):
+        _report(**changes)

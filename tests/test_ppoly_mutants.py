@@ -1,0 +1,87 @@
+"""Checks of kin.ppoly that mutation testing showed were missing (see tests/MUTANTS.md)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from kin import ppoly
+from kin.ppoly import NORM_RTOL, PiecewiseChebyshev, PiecewisePolynomial
+
+
+def _chebyshev_T(n):
+    """The Chebyshev polynomial T_n as a one-dimensional series (coefficients (n + 1, 1))."""
+    c = np.zeros((n + 1, 1))
+    c[n, 0] = 1.0
+    return c
+
+
+@pytest.mark.parametrize("n", [5, 9, 12])
+def test_integral_of_norm_with_kinks_reaches_its_tolerance(n):
+    # T_n swings n times between -1 and 1: its total variation int |f'| is exactly 2 n. Its derivative
+    # vanishes n - 1 times, so the norm has n - 1 kinks that quad must isolate (to NORM_RTOL, within
+    # QUAD_LIMIT subintervals: with scipy's default tolerance or limit the error estimate is refused)
+    f = PiecewiseChebyshev([_chebyshev_T(n)], [0.0, 2.5])
+    assert f.integral_of_norm(1) == pytest.approx(2 * n, rel=NORM_RTOL)
+
+
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
+def test_integral_of_norm_refuses_what_quad_cannot_resolve():
+    # T_20's 19 kinks are more than quad resolves to 1e-9 in 200 subintervals: refused, naming the piece
+    f = PiecewiseChebyshev([_chebyshev_T(20), [[0.0], [1.0]]], [0.0, 1.0, 3.0])
+    with pytest.raises(ValueError, match=r"the integral of the norm did not reach the tolerance 1e-09 on \[0, 1\] s$"):
+        f.integral_of_norm(1)
+
+
+def _with_check(main, check, breaks):
+    f = PiecewiseChebyshev(main, breaks)
+    f.check = PiecewiseChebyshev(check, breaks)
+    return f
+
+
+def test_chebyshev_max_abs_check_has_an_absolute_floor():
+    # S x + eps T_3(x) on a piece of h = 0.5 s; its check drops the T_3 term. The second derivative is
+    # 24 eps x (2/h)^2 = 384 eps x (largest at the ends), the check's is 0. The disagreement counts
+    # against QUAD_RTOL times the natural scale S (2/h)^nu = 0.16 (S = 0.01, nu = 2), not against the
+    # (tiny) largest value itself: 0.8 of that floor passes, 1.2 of it is refused
+    S, h = 0.01, 0.5
+    floor = ppoly.QUAD_RTOL * S * (2 / h) ** 2
+    for fraction, ok in ((0.8, True), (1.2, False)):
+        eps = fraction * floor / 384
+        f = _with_check([[[0.0], [S], [0.0], [eps]]], [[[0.0], [S], [0.0], [0.0]]], [1.0, 1.0 + h])
+        if ok:
+            assert f.max_abs(2)[0] == pytest.approx(384 * eps, rel=1e-12)
+        else:
+            with pytest.raises(ValueError, match="largest derivative nu = 2 did not reach the tolerance 1e-06"):
+                f.max_abs(2)
+
+
+def test_chebyshev_max_abs_of_a_parabola_is_at_its_vertex():
+    # 1 - x^2 = T_0 / 2 - T_2 / 2 on [0, 2] s: zero at both ends, 1 at the vertex t = 1 s
+    f = PiecewiseChebyshev([[[0.5], [0.0], [-0.5]]], [0.0, 2.0])
+    assert f.max_abs(0).tolist() == [1.0]
+    assert f.max_abs(1).tolist() == [2.0]          # the slope -2 x (2/h) = -2 x at the ends
+
+
+def test_integral_beyond_floating_point_with_mixed_signs_is_refused():
+    # scaled to the unit time the two coefficients overflow to +inf and -inf: the sum inf - inf is NaN,
+    # refused with the message (not a floating-point warning)
+    pp = PiecewisePolynomial([[[0.0], [1e300], [-1e300]]], [1e10])
+    with pytest.raises(ValueError, match="integral of the squared derivative nu = 0 exceeds the floating-point range"):
+        pp.integral_of_squared(0)
+
+
+def test_a_derivative_zero_on_both_sides_does_not_jump():
+    # constant values written with a (zero) slope term: the slope is 0 on both sides of t = 1 s
+    pp = PiecewisePolynomial([[[1.0], [0.0]], [[1.0], [0.0]]], [1.0, 1.0])
+    assert pp.continuity() == math.inf
+
+
+@pytest.mark.parametrize("jump, expected", [(3.5e-6, math.inf), (4.5e-6, -1), (6e-6, -1)])
+def test_a_jump_counts_against_the_largest_size_on_the_curve(jump, expected):
+    # the ramp p = t on [0, 4] s in 4 segments (slope 1 throughout), its value lifted by `jump` after t = 1 s.
+    # The ramp's largest size is 4 (bounded per segment by |k| + 1 in the unit time): with rtol = 1e-6 a jump
+    # counts above 4e-6, not against the largest single coefficient (3) nor the sum over all segments (10)
+    c = np.array([[[k], [1.0]] for k in range(4)], dtype=float)
+    c[1:, 0, 0] += jump
+    assert PiecewisePolynomial(c, [1.0] * 4).continuity(rtol=1e-6) == expected
