@@ -85,3 +85,52 @@ def test_a_jump_counts_against_the_largest_size_on_the_curve(jump, expected):
     c = np.array([[[k], [1.0]] for k in range(4)], dtype=float)
     c[1:, 0, 0] += jump
     assert PiecewisePolynomial(c, [1.0] * 4).continuity(rtol=1e-6) == expected
+
+
+def test_integer_coefficients_on_a_power_of_two_duration_are_exact():
+    # p = 1 + 3 t + 5 t^2 + 7 t^3 on [0, 2] s rises throughout: the largest value is p(2) = 83 and the
+    # largest slope p'(2) = 3 + 20 + 84 = 107, exactly (the powers 2^j are exact; logarithms would round)
+    pp = PiecewisePolynomial([[[1.0], [3.0], [5.0], [7.0]]], [2.0])
+    assert pp.max_abs(0).tolist() == [83.0]
+    assert pp.max_abs(1).tolist() == [107.0]
+
+
+def test_zero_coefficients_of_powers_that_overflow_stay_zero():
+    # p = tau on T = 1e50 s, written with degree 7: T^7 overflows, but its coefficient is 0, so the
+    # integral of p^2 is T^3 / 3 (no 0 * inf = NaN on the way)
+    c = np.zeros((1, 8, 1))
+    c[0, 1, 0] = 1.0
+    assert PiecewisePolynomial(c, [1e50]).integral_of_squared(0) == pytest.approx(1e150 / 3, rel=1e-12)
+
+
+@pytest.mark.parametrize("nu", [0, 1])
+def test_an_integral_that_overflows_even_through_logarithms_is_refused(nu):
+    # t^2 on T = 1e200 s: T^2 overflows, and so does exp(2 log T); the integral (T^5 / 5 or 4 T^3 / 3) is
+    # beyond floating point: refused with the message, not a floating-point warning
+    pp = PiecewisePolynomial([[[0.0], [0.0], [1.0]]], [1e200])
+    with pytest.raises(ValueError, match=rf"squared derivative nu = {nu} exceeds the floating-point range "
+                                         r"\(durations up to 1e\+200 s\)"):
+        pp.integral_of_squared(nu)
+
+
+def test_chebyshev_integral_that_overflows_is_refused():
+    # T_3 + T_4 on a piece of 1e-150 s: the third derivative scales as (2/h)^3, beyond floating point
+    f = PiecewiseChebyshev([[[0.0], [0.0], [0.0], [1.0], [1.0]]], [0.0, 1e-150])
+    with pytest.raises(ValueError, match="the integral of the squared derivative nu = 3 exceeds the floating-point range"):
+        f.integral_of_squared(3)
+
+
+def test_chebyshev_integral_check_floor_for_a_small_curve():
+    # as test_ppoly's absolute-floor test, with a series 100 times smaller (S = 0.01): the natural scale
+    # h (S (2/h)^3)^2 = 0.0064 is far below 1, and it alone sets the floor
+    S = 0.01
+    floor = ppoly.QUAD_RTOL * (S * 8) ** 2
+    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3                     # int of (eps T4''' (2/h)^3)^2 over [0, 1]
+    for fraction, ok in ((0.8, True), (1.2, False)):
+        eps = np.sqrt(fraction * floor / per_eps2)
+        f = _with_check([[[0.0], [S], [0.0], [0.0], [eps]]], [[[0.0], [S], [0.0], [0.0], [0.0]]], [0.0, 1.0])
+        if ok:
+            assert f.integral_of_squared(3) == pytest.approx(fraction * floor, rel=1e-9)
+        else:
+            with pytest.raises(ValueError, match="nu = 3 did not reach the tolerance"):
+                f.integral_of_squared(3)
