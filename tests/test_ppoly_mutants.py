@@ -134,3 +134,31 @@ def test_chebyshev_integral_check_floor_for_a_small_curve():
         else:
             with pytest.raises(ValueError, match="nu = 3 did not reach the tolerance"):
                 f.integral_of_squared(3)
+
+
+def test_chebyshev_integral_check_floor_sums_the_pieces():
+    # two pieces of h = 0.5 s: a line of slope 1 per unit x (scale h (S (2/h)^3)^2 = 2048, no jerk), then
+    # a small series whose check disagrees about the jerk. The floor is QUAD_RTOL times the sum of the
+    # pieces' scales, so a disagreement of half of it passes though the jerk itself is tiny
+    h, S = 0.5, 0.01
+    scale = h * (1.0 * (2 / h) ** 3) ** 2 + h * (S * (2 / h) ** 3) ** 2
+    per_eps2 = h / 2 * 192**2 * (2 / h) ** 6 * 2 / 3           # int of (eps T4''' (2/h)^3)^2 over the piece
+    target = 0.5 * ppoly.QUAD_RTOL * scale
+    eps = np.sqrt(target / per_eps2)
+    line = [[0.0], [1.0], [0.0], [0.0], [0.0]]
+    f = _with_check([line, [[0.0], [S], [0.0], [0.0], [eps]]], [line, [[0.0], [S], [0.0], [0.0], [0.0]]],
+                    [0.0, h, 2 * h])
+    assert f.integral_of_squared(3) == pytest.approx(target, rel=1e-9)
+
+
+def test_chebyshev_figures_of_a_constant_are_zero():
+    # a constant: every derivative is 0 in the fit and in its check, with a natural scale of 0 as well
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.full((len(t), 1), 2.0), [0.0, 1.0])
+    assert fit.integral_of_squared(1) == 0.0
+    assert fit.max_abs(1).tolist() == [0.0]
+    assert fit.max_abs(0).tolist() == [2.0]
+
+
+def test_segment_values_default_to_the_values():
+    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])   # up, then down
+    assert pp.segment_values([0, 1], [1.0, 0.5]).tolist() == [[1.0], [0.5]]
