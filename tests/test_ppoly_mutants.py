@@ -162,3 +162,21 @@ def test_chebyshev_figures_of_a_constant_are_zero():
 def test_segment_values_default_to_the_values():
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])   # up, then down
     assert pp.segment_values([0, 1], [1.0, 0.5]).tolist() == [[1.0], [0.5]]
+
+
+def test_segment_values_take_scalars_and_refuse_matrices():
+    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
+    assert pp.segment_values(1, 0.25, nu=1).tolist() == [[-1.0]]
+    with pytest.raises(ValueError, match=r"k must have 0 or 1 dimension\(s\), got shape \(1, 1\)"):
+        pp.segment_values([[0]], [[0.5]])
+    with pytest.raises(ValueError, match=r"tau must have 0 or 1 dimension\(s\), got shape \(1, 1\)"):
+        pp.segment_values([0], [[0.5]])
+
+
+def test_segment_values_messages_show_the_first_five():
+    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
+    with pytest.raises(ValueError, match=r"k must hold segment indices 0\.\.1, got \[0\.0, 0\.0, 0\.0, 0\.0, 2\.0\]$"):
+        pp.segment_values([0, 0, 0, 0, 2, 0], [0.5] * 6)
+    with pytest.raises(ValueError, match=r"tau must lie within each segment's duration, "
+                                         r"got \[0\.5, 0\.5, 0\.5, 0\.5, 1\.5\] s$"):
+        pp.segment_values([0] * 6, [0.5, 0.5, 0.5, 0.5, 1.5, 0.5])
