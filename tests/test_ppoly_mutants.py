@@ -180,3 +180,22 @@ def test_segment_values_messages_show_the_first_five():
     with pytest.raises(ValueError, match=r"tau must lie within each segment's duration, "
                                          r"got \[0\.5, 0\.5, 0\.5, 0\.5, 1\.5\] s$"):
         pp.segment_values([0] * 6, [0.5, 0.5, 0.5, 0.5, 1.5, 0.5])
+
+
+def test_segment_values_clamp_tau_within_the_slack():
+    # a slope of 1e9 per s makes the TIME_SLACK (1e-9 s) visible: tau just outside is read at the end
+    pp = PiecewisePolynomial([[[0.0], [1e9]]], [1.0])
+    assert pp.segment_values(0, -0.5e-9).tolist() == [[0.0]]
+    assert pp.segment_values(0, 1.0 + 0.5e-9).tolist() == [[1e9]]
+
+
+def test_chebyshev_times_on_breaks_and_within_the_slack():
+    # piece 0 is x (from -1 to 1) on [0, 1e-8] s, piece 1 the constant 5 on [1e-8, 1] s
+    f = PiecewiseChebyshev([[[0.0], [1.0]], [[5.0]]], [0.0, 1e-8, 1.0])
+    assert f(0.5).tolist() == [[5.0]]                        # a scalar time
+    assert f(1e-8).tolist() == [[5.0]]                       # a break belongs to the later piece
+    assert f(-0.9e-9).tolist() == [[-1.0]]                   # within the slack before the start: the start
+    g = PiecewiseChebyshev([[[5.0]], [[0.0], [1.0]]], [0.0, 1.0 - 1e-8, 1.0])
+    assert g(1.0 + 0.9e-9).tolist() == [[1.0]]               # within the slack after the end: the end
+    with pytest.raises(ValueError, match="nu must be >= 0"):
+        f(0.5, nu=-1)
