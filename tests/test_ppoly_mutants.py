@@ -199,3 +199,19 @@ def test_chebyshev_times_on_breaks_and_within_the_slack():
     assert g(1.0 + 0.9e-9).tolist() == [[1.0]]               # within the slack after the end: the end
     with pytest.raises(ValueError, match="nu must be >= 0"):
         f(0.5, nu=-1)
+
+
+def test_chebyshev_fit_of_zero_keeps_one_term():
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.zeros((len(t), 2)), [0.0, 1.0])
+    assert [c.shape for c in fit.coefficients] == [(1, 2)]
+    assert fit(0.5).tolist() == [[0.0, 0.0]]
+
+
+def test_chebyshev_construction_messages():
+    one = [[1.0]]
+    with pytest.raises(ValueError, match=r"breaks must hold at least 2 increasing times, got \[0\.0, 1\.0, 1\.0\]"):
+        PiecewiseChebyshev([one, one], [0.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match=r"increasing times, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"):
+        PiecewiseChebyshev([one] * 6, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0])
+    with pytest.raises(ValueError, match=r"coefficients\[1\] must have 2 dimension\(s\), got shape \(1,\)"):
+        PiecewiseChebyshev([one, [1.0]], [0.0, 1.0, 2.0])
