@@ -1,6 +1,7 @@
 """Checks of kin.ppoly that mutation testing showed were missing (see tests/MUTANTS.md)."""
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -215,3 +216,25 @@ def test_chebyshev_construction_messages():
         PiecewiseChebyshev([one] * 6, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0])
     with pytest.raises(ValueError, match=r"coefficients\[1\] must have 2 dimension\(s\), got shape \(1,\)"):
         PiecewiseChebyshev([one, [1.0]], [0.0, 1.0, 2.0])
+
+
+def test_chebyshev_fit_of_an_even_function_that_needs_many_terms():
+    # cos(30 t) on [-1, 1] is even: its odd coefficients vanish, so a tail test that looked only at the
+    # last one would stop at the first 16 nodes. It needs about 45 terms; the fit must be accurate anyway
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.cos(30 * t)[:, None], [-1.0, 1.0])
+    t = np.linspace(-1.0, 1.0, 1001)
+    np.testing.assert_allclose(fit(t)[:, 0], np.cos(30 * t), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fit(t, nu=1)[:, 0], -30 * np.sin(30 * t), rtol=0, atol=1e-9)
+
+
+def test_chebyshev_shape_message_names_the_first_six():
+    shapes = [[[1.0]]] * 6 + [[[1.0, 2.0]]]
+    with pytest.raises(ValueError, match=r"got shapes \[\(1, 1\), \(1, 1\), \(1, 1\), \(1, 1\), \(1, 1\), \(1, 1\)\]$"):
+        PiecewiseChebyshev(shapes, np.arange(8.0))
+
+
+def test_chebyshev_fit_accepts_any_real_number_type():
+    # f may return Python objects that are real numbers (fractions, sympy or mpmath floats): converted
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.array([[Fraction(1, 2)] for _ in t], dtype=object), [0.0, 1.0])
+    assert fit(0.25).tolist() == [[0.5]]
+    assert PiecewiseChebyshev([[[1.0]]], [0.0, 1.0]).check is None
