@@ -238,3 +238,19 @@ def test_chebyshev_fit_accepts_any_real_number_type():
     fit = PiecewiseChebyshev.fit(lambda t, i: np.array([[Fraction(1, 2)] for _ in t], dtype=object), [0.0, 1.0])
     assert fit(0.25).tolist() == [[0.5]]
     assert PiecewiseChebyshev([[[1.0]]], [0.0, 1.0]).check is None
+
+
+def test_chebyshev_fit_of_a_small_function_is_accurate_relative_to_its_size():
+    # values of size 1e-8 (metres written in thousands of km, say): the fit is to 1e-12 of that size,
+    # so its rounding floor must scale with the values, not with 1
+    def f(t, i):
+        return 1e-8 * np.exp(np.sin(5 * t))[:, None]
+    fit = PiecewiseChebyshev.fit(f, [0.0, 3.0])
+    t = np.linspace(0.0, 3.0, 2001)
+    np.testing.assert_allclose(fit(t), f(t, 0), rtol=0, atol=1e-20)
+
+
+@pytest.mark.parametrize("breaks", [[0.0, 1.0, 1.0], [0.0, 2.0, 1.0], [1.0]])
+def test_chebyshev_fit_refuses_breaks_that_do_not_increase(breaks):
+    with pytest.raises(ValueError, match=r"breaks must hold at least 2 increasing times"):
+        PiecewiseChebyshev.fit(lambda t, i: t[:, None], breaks)
