@@ -254,3 +254,24 @@ def test_chebyshev_fit_of_a_small_function_is_accurate_relative_to_its_size():
 def test_chebyshev_fit_refuses_breaks_that_do_not_increase(breaks):
     with pytest.raises(ValueError, match=r"breaks must hold at least 2 increasing times"):
         PiecewiseChebyshev.fit(lambda t, i: t[:, None], breaks)
+
+
+def test_chebyshev_fit_halves_a_piece_up_to_six_times():
+    # 1 / (t + 0.01) on [0, 1] s is steep near 0: the first piece is halved the full MAX_SPLITS = 6 times
+    fit = PiecewiseChebyshev.fit(lambda t, i: (1 / (t + 0.01))[:, None], [0.0, 1.0])
+    assert fit.breaks[1] == 1.0 / 2**ppoly.MAX_SPLITS
+
+
+def test_chebyshev_fit_keeps_a_piece_of_exactly_split_terms():
+    # sin(19.5 t) on [0, 1] s: halved once into two pieces that need exactly SPLIT_TERMS = 24 terms,
+    # which is not more than the limit, so they are not halved again
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.sin(19.5 * t)[:, None], [0.0, 1.0])
+    assert fit.breaks.tolist() == [0.0, 0.5, 1.0]
+    assert [len(c) for c in fit.coefficients] == [ppoly.SPLIT_TERMS] * 2
+
+
+def test_chebyshev_fit_argument_messages():
+    with pytest.raises(ValueError, match=r"max_nodes must be <= 1024"):
+        PiecewiseChebyshev.fit(lambda t, i: t[:, None], [0.0, 1.0], max_nodes=2048)
+    with pytest.raises(ValueError, match=r"increasing times, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"):
+        PiecewiseChebyshev.fit(lambda t, i: t[:, None], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0])
