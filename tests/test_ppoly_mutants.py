@@ -257,9 +257,15 @@ def test_chebyshev_fit_refuses_breaks_that_do_not_increase(breaks):
 
 
 def test_chebyshev_fit_halves_a_piece_up_to_six_times():
-    # 1 / (t + 0.01) on [0, 1] s is steep near 0: the first piece is halved the full MAX_SPLITS = 6 times
-    fit = PiecewiseChebyshev.fit(lambda t, i: (1 / (t + 0.01))[:, None], [0.0, 1.0])
-    assert fit.breaks[1] == 1.0 / 2**ppoly.MAX_SPLITS
+    # 1 / (t + a) + 1 / (1 + a - t) on [0, 1] s is steep at both ends: the pieces there are halved the
+    # full MAX_SPLITS = 6 times (down to 1/64 s), and then kept although they still need more terms
+    a = 0.006
+    fit = PiecewiseChebyshev.fit(lambda t, i: (1 / (t + a) + 1 / (1 + a - t))[:, None], [0.0, 1.0])
+    inner = [2.0**-k for k in range(ppoly.MAX_SPLITS, 0, -1)]
+    assert fit.breaks.tolist() == [0.0] + inner + [1.0 - b for b in reversed(inner[:-1])] + [1.0]
+    terms = [len(c) for c in fit.coefficients]
+    assert terms[0] > ppoly.SPLIT_TERMS and terms[-1] > ppoly.SPLIT_TERMS
+    assert max(terms[1:-1]) <= ppoly.SPLIT_TERMS
 
 
 def test_chebyshev_fit_keeps_a_piece_of_exactly_split_terms():
