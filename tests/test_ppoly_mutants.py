@@ -281,3 +281,9 @@ def test_chebyshev_fit_argument_messages():
         PiecewiseChebyshev.fit(lambda t, i: t[:, None], [0.0, 1.0], max_nodes=2048)
     with pytest.raises(ValueError, match=r"increasing times, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"):
         PiecewiseChebyshev.fit(lambda t, i: t[:, None], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 5.0])
+
+
+def test_derivative_coefficients_refuse_a_negative_order():
+    pp = PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [1.0])
+    with pytest.raises(ValueError, match=r"nu must be >= 0, got -1"):
+        pp.derivative_coefficients(-1)
