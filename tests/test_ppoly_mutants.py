@@ -287,3 +287,12 @@ def test_derivative_coefficients_refuse_a_negative_order():
     pp = PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [1.0])
     with pytest.raises(ValueError, match=r"nu must be >= 0, got -1"):
         pp.derivative_coefficients(-1)
+
+
+def test_times_within_the_slack_are_clamped_to_the_curve():
+    # a slope of 1e9 per s in two segments: a time within TIME_SLACK outside the range reads the end
+    pp = PiecewisePolynomial([[[0.0], [1e9]], [[1e9], [1e9]]], [1.0, 1.0])
+    assert pp(-0.5e-9).tolist() == [[0.0]]                  # a scalar time, before the start
+    assert pp(2.0 + 0.5e-9).tolist() == [[2e9]]              # after the end
+    k, tau = pp.segment_of([-0.5e-9, 2.0 + 0.5e-9])
+    assert k.tolist() == [0, 1] and tau.tolist() == [0.0, 1.0]
