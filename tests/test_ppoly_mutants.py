@@ -296,3 +296,10 @@ def test_times_within_the_slack_are_clamped_to_the_curve():
     assert pp(2.0 + 0.5e-9).tolist() == [[2e9]]              # after the end
     k, tau = pp.segment_of([-0.5e-9, 2.0 + 0.5e-9])
     assert k.tolist() == [0, 1] and tau.tolist() == [0.0, 1.0]
+
+
+def test_boundaries_that_overflow_are_refused():
+    # each duration is finite, their sum is not
+    with pytest.raises(ValueError, match=r"not increasing in floating point \(t0 = 0 s, durations from 1e\+308 "
+                                         r"to 1e\+308 s\): shift t0 or rescale time"):
+        PiecewisePolynomial([[[0.0]], [[0.0]]], [1e308, 1e308])
