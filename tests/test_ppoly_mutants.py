@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from kin import ppoly
-from kin.ppoly import NORM_RTOL, PiecewiseChebyshev, PiecewisePolynomial
+from kin.ppoly import NORM_RTOL, PiecewiseChebyshev, PiecewisePolynomial, falling_factorial
 
 
 def _chebyshev_T(n):
@@ -303,3 +303,8 @@ def test_boundaries_that_overflow_are_refused():
     with pytest.raises(ValueError, match=r"not increasing in floating point \(t0 = 0 s, durations from 1e\+308 "
                                          r"to 1e\+308 s\): shift t0 or rescale time"):
         PiecewisePolynomial([[[0.0]], [[0.0]]], [1e308, 1e308])
+
+
+def test_falling_factorial_message_shows_the_first_five():
+    with pytest.raises(ValueError, match=r"non-negative integer powers, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0\]$"):
+        falling_factorial([0, 1, 2, 3, 4, -5], 2)
