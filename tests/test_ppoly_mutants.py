@@ -308,3 +308,13 @@ def test_boundaries_that_overflow_are_refused():
 def test_falling_factorial_message_shows_the_first_five():
     with pytest.raises(ValueError, match=r"non-negative integer powers, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0\]$"):
         falling_factorial([0, 1, 2, 3, 4, -5], 2)
+
+
+@pytest.mark.xfail(strict=True, reason="fit aliases: T_23 sampled at the first 16 nodes looks like T_9, whose tail "
+                                      "is small, so the fit stops there (found while killing mutants; not fixed)")
+def test_chebyshev_fit_of_a_polynomial_beyond_the_first_nodes():
+    c = np.zeros(24)
+    c[23] = 1.0
+    fit = PiecewiseChebyshev.fit(lambda t, i: np.polynomial.chebyshev.chebval(t, c)[:, None], [-1.0, 1.0])
+    t = np.linspace(-1.0, 1.0, 101)
+    np.testing.assert_allclose(fit(t)[:, 0], np.polynomial.chebyshev.chebval(t, c), rtol=0, atol=1e-12)
