@@ -1,6 +1,7 @@
 """Checks of kin.ppoly that mutation testing showed were missing (see tests/MUTANTS.md)."""
 
 import math
+import warnings
 from fractions import Fraction
 
 import numpy as np
@@ -318,3 +319,21 @@ def test_chebyshev_fit_of_a_polynomial_beyond_the_first_nodes():
     fit = PiecewiseChebyshev.fit(lambda t, i: np.polynomial.chebyshev.chebval(t, c)[:, None], [-1.0, 1.0])
     t = np.linspace(-1.0, 1.0, 101)
     np.testing.assert_allclose(fit(t)[:, 0], np.polynomial.chebyshev.chebval(t, c), rtol=0, atol=1e-12)
+
+
+def test_zero_coefficients_stay_zero_when_the_scaling_goes_through_logarithms():
+    # p = 1e-50 tau on T = 1e50 s, written with degree 7 (T^7 overflows): in the unit time p = s, and the
+    # integral of p^2 is 1e-100 T^3 / 3; the zero coefficients must stay 0, not become 1
+    c = np.zeros((1, 8, 1))
+    c[0, 1, 0] = 1e-50
+    assert PiecewisePolynomial(c, [1e50]).integral_of_squared(0) == pytest.approx(1e50 / 3, rel=1e-12)
+
+
+def test_overflows_are_refused_without_a_floating_point_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                      # numpy's warnings from its own code too
+        with pytest.raises(ValueError, match="not increasing in floating point"):
+            PiecewisePolynomial([[[0.0]], [[0.0]]], [1e308, 1e308])
+        f = PiecewiseChebyshev([[[0.0], [0.0], [0.0], [1.0], [1.0]]], [0.0, 1e-150])
+        with pytest.raises(ValueError, match="nu = 3 exceeds the floating-point range"):
+            f.integral_of_squared(3)
