@@ -40,3 +40,17 @@ def test_clearance_report_holds_float_arrays():
 def test_clearance_report_refuses(changes, match):
     with pytest.raises(ValueError, match=match):
         _report(**changes)
+
+
+def test_sphere_centre_is_a_read_only_copy():
+    given = np.array([1.0, 2.0, 3.0])
+    ball = Sphere(given, 2.0)
+    given[0] = 99.0                                        # the caller's array may change: the sphere does not
+    assert ball.centre.tolist() == [1.0, 2.0, 3.0]
+    with pytest.raises(ValueError, match="read-only"):
+        ball.centre[0] = 5.0
+
+
+def test_sphere_refuses_a_centre_of_several_points():
+    with pytest.raises(ValueError, match=r"centre must have 1 dimension\(s\), got shape \(1, 3\)"):
+        Sphere([[0.0, 0.0, 0.0]], 1.0)
