@@ -1,9 +1,11 @@
 """Checks of kin.obstacles that mutation testing showed were missing (see tests/MUTANTS.md)."""
 
+import warnings
+
 import numpy as np
 import pytest
 
-from kin.obstacles import ClearanceReport, Sphere
+from kin.obstacles import ClearanceReport, Sphere, required_clearance
 
 
 def _report(**changes):
@@ -54,3 +56,25 @@ def test_sphere_centre_is_a_read_only_copy():
 def test_sphere_refuses_a_centre_of_several_points():
     with pytest.raises(ValueError, match=r"centre must have 1 dimension\(s\), got shape \(1, 3\)"):
         Sphere([[0.0, 0.0, 0.0]], 1.0)
+
+
+BALL = Sphere([0.0, 0.0, 0.0], 10.0)
+
+
+def _at(clearance):
+    """A point on the x axis this far from BALL's surface (mm)."""
+    return [10.0 + clearance, 0.0, 0.0]
+
+
+@pytest.mark.parametrize("start, goal, expected", [(20.0, 50.0, 20.0), (50.0, 20.0, 20.0), (0.0, 50.0, 0.0),
+                                                   (0.5, 50.0, 0.5)])
+def test_required_clearance_is_the_least_of_d_start_and_goal(start, goal, expected):
+    with pytest.warns(UserWarning, match=rf"lies {min(start, goal):.1f} mm from the obstacle, inside the safe "
+                                         rf"distance D = 30 mm; the path keeps at least {expected:.1f} mm"):
+        assert required_clearance(_at(start), [-(10.0 + goal), 0, 0], BALL, 30.0) == expected
+
+
+def test_required_clearance_does_not_warn_at_exactly_d():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert required_clearance(_at(100.0), [-110.0, 0, 0], BALL, 100.0) == 100.0
