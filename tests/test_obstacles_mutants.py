@@ -78,3 +78,14 @@ def test_required_clearance_does_not_warn_at_exactly_d():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert required_clearance(_at(100.0), [-110.0, 0, 0], BALL, 100.0) == 100.0
+
+
+def test_avoid_sphere_warns_at_the_callers_line():
+    from kin.lynx import Lynxmotion
+    from kin.obstacles import avoid_sphere
+    from kin.trajectory import Timing
+
+    with pytest.warns(UserWarning, match="inside the safe distance") as record:
+        avoid_sphere(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], Sphere([500, 125, 100], 50.0),
+                     100.0, Timing(20.0))
+    assert {w.filename for w in record} == {__file__}
