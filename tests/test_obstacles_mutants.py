@@ -89,3 +89,13 @@ def test_avoid_sphere_warns_at_the_callers_line():
         avoid_sphere(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], Sphere([500, 125, 100], 50.0),
                      100.0, Timing(20.0))
     assert {w.filename for w in record} == {__file__}
+
+
+def test_detour_interpolates_the_wrist_angles_along_its_length():
+    from kin.obstacles import detour_paths
+
+    start, goal = [500, 250, 100, 0.3, -0.2], [500, 0, 100, 0.1, 0.4]
+    path = detour_paths(start, goal, Sphere([500, 125, 100], 50.0), 75.0)[0]
+    poses = path.pose(np.array([0.0, path.length / 4, path.length]))
+    np.testing.assert_allclose(poses[:, 3:], [[0.3, -0.2], [0.25, -0.05], [0.1, 0.4]], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(poses[[0, 2], :3], [[500, 250, 100], [500, 0, 100]], rtol=0, atol=1e-9)
