@@ -140,7 +140,7 @@ def format_table(results: list[ModuleResult]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n", 1)[0])
     parser.add_argument("--mutants-dir", type=Path, default=Path("mutants"), help="mutmut's output (default mutants/)")
     parser.add_argument("--equivalent", type=Path, default=Path("tests/MUTANTS.md"),
                         help="the list of equivalent mutants (default tests/MUTANTS.md)")
