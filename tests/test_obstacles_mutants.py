@@ -1,5 +1,6 @@
 """Checks of kin.obstacles that mutation testing showed were missing (see tests/MUTANTS.md)."""
 
+import os
 import warnings
 
 import numpy as np
@@ -80,6 +81,7 @@ def test_required_clearance_does_not_warn_at_exactly_d():
         assert required_clearance(_at(100.0), [-110.0, 0, 0], BALL, 100.0) == 100.0
 
 
+@pytest.mark.skipif("MUTANT_UNDER_TEST" in os.environ, reason="mutmut's trampolines add a frame to every call")
 def test_avoid_sphere_warns_at_the_callers_line():
     from kin.lynx import Lynxmotion
     from kin.obstacles import avoid_sphere
