@@ -76,7 +76,7 @@ def test_integral_beyond_floating_point_with_mixed_signs_is_refused():
 def test_a_derivative_zero_on_both_sides_does_not_jump():
     # constant values written with a (zero) slope term: the slope is 0 on both sides of t = 1 s
     pp = PiecewisePolynomial([[[1.0], [0.0]], [[1.0], [0.0]]], [1.0, 1.0])
-    assert pp.continuity() == math.inf
+    assert pp.measured_continuity() == math.inf
 
 
 @pytest.mark.parametrize("jump, expected", [(3.5e-6, math.inf), (4.5e-6, -1), (6e-6, -1)])
@@ -86,7 +86,7 @@ def test_a_jump_counts_against_the_largest_size_on_the_curve(jump, expected):
     # counts above 4e-6, not against the largest single coefficient (3) nor the sum over all segments (10)
     c = np.array([[[k], [1.0]] for k in range(4)], dtype=float)
     c[1:, 0, 0] += jump
-    assert PiecewisePolynomial(c, [1.0] * 4).continuity(rtol=1e-6) == expected
+    assert PiecewisePolynomial(c, [1.0] * 4).measured_continuity(rtol=1e-6) == expected
 
 
 def test_integer_coefficients_on_a_power_of_two_duration_are_exact():
