@@ -28,6 +28,7 @@ test: setup lint unit doctest nbval browser
 
 lint: setup
 	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 	$(BIN)/pyright kin
 
 unit: setup

@@ -118,8 +118,9 @@ def _triangle_height(dist: Float, r1: Float, r2: Float) -> Float:
     return np.where(dist > 0, 0.5 * np.sqrt(np.maximum(product, 0.0)) / safe, 0.0)
 
 
-def intersect_circles(centre1: ArrayLike, radius1: ArrayLike, centre2: ArrayLike, radius2: ArrayLike,
-                      *, scale: ArrayLike | None = None) -> CircleIntersection:
+def intersect_circles(
+    centre1: ArrayLike, radius1: ArrayLike, centre2: ArrayLike, radius2: ArrayLike, *, scale: ArrayLike | None = None
+) -> CircleIntersection:
     """The points where two circles meet, vectorised.
 
     Parameters
@@ -164,8 +165,7 @@ def intersect_circles(centre1: ArrayLike, radius1: ArrayLike, centre2: ArrayLike
     return CircleIntersection(points, n_points)
 
 
-def region_boundary(centres: ArrayLike, radii: ArrayLike, sides: ArrayLike, *,
-                    scale: ArrayLike | None = None) -> Arcs:
+def region_boundary(centres: ArrayLike, radii: ArrayLike, sides: ArrayLike, *, scale: ArrayLike | None = None) -> Arcs:
     """The arcs bounding the intersection of sides of ``n`` circles, vectorised over a batch.
 
     Every circle is cut at the points where another circle crosses it; a piece bounds the region
@@ -203,7 +203,7 @@ def region_boundary(centres: ArrayLike, radii: ArrayLike, sides: ArrayLike, *,
     n = c.shape[-2]
     rho = np.broadcast_to(np.asarray(radii, dtype=float), c.shape[:-1])
     side = np.asarray(sides, dtype=float)
-    tol = (COINCIDENT_TOL * (_default_scale(c, rho) if scale is None else np.asarray(scale, dtype=float)))
+    tol = COINCIDENT_TOL * (_default_scale(c, rho) if scale is None else np.asarray(scale, dtype=float))
     tol = np.asarray(tol)[..., None, None]
 
     # pairwise relations, [..., j, k]: circle k seen from circle j
@@ -211,16 +211,16 @@ def region_boundary(centres: ArrayLike, radii: ArrayLike, sides: ArrayLike, *,
     dist = np.hypot(dvec[..., 0], dvec[..., 1])
     rj, rk = rho[..., :, None], rho[..., None, :]
     coincident = (dist <= tol) & (np.abs(rj - rk) <= tol)
-    crossing = (~coincident & (dist > np.abs(rj - rk) + tol) & (dist < rj + rk - tol) & (rj > 0) & (rk > 0))
+    crossing = ~coincident & (dist > np.abs(rj - rk) + tol) & (dist < rj + rk - tol) & (rj > 0) & (rk > 0)
     safe = np.where(crossing, dist, 1.0)
     along = (dist * dist + (rj - rk) * (rj + rk)) / (2.0 * safe)
     half = np.arctan2(np.where(crossing, _triangle_height(dist, rj, rk), 0.0), along)
     direction = np.arctan2(dvec[..., 1], dvec[..., 0])
-    cuts = np.concatenate([direction - half, direction + half], axis=-1)     # (..., n, 2n)
+    cuts = np.concatenate([direction - half, direction + half], axis=-1)  # (..., n, 2n)
     cuts = np.where(np.concatenate([crossing, crossing], axis=-1), np.mod(cuts, 2 * np.pi), np.nan)
-    cuts = np.sort(cuts, axis=-1)                                             # NaN last
-    m = np.sum(~np.isnan(cuts), axis=-1)                                      # cuts per circle
-    cuts[..., 0] = np.where(m == 0, 0.0, cuts[..., 0])                        # an uncut circle: one full turn
+    cuts = np.sort(cuts, axis=-1)  # NaN last
+    m = np.sum(~np.isnan(cuts), axis=-1)  # cuts per circle
+    cuts[..., 0] = np.where(m == 0, 0.0, cuts[..., 0])  # an uncut circle: one full turn
     m = np.maximum(m, 1)
     idx = np.arange(2 * n)
     following = np.concatenate([cuts[..., 1:], cuts[..., :1]], axis=-1)
@@ -229,25 +229,24 @@ def region_boundary(centres: ArrayLike, radii: ArrayLike, sides: ArrayLike, *,
     end = np.where(last, cuts[..., :1] + 2 * np.pi, np.where(idx < m[..., None], following, 0.0))
 
     # side of every other circle at two probes on each piece: s > 0 outside circle l, s < 0 inside
-    t = start[..., None] + (end - start)[..., None] * _PROBES                # (..., n, K, P)
+    t = start[..., None] + (end - start)[..., None] * _PROBES  # (..., n, K, P)
     px = c[..., :, None, None, 0] + rho[..., :, None, None] * np.cos(t)
     py = c[..., :, None, None, 1] + rho[..., :, None, None] * np.sin(t)
-    cl = c[..., None, None, None, :, :]                                       # (..., 1, 1, 1, n, 2)
+    cl = c[..., None, None, None, :, :]  # (..., 1, 1, 1, n, 2)
     s = np.hypot(px[..., None] - cl[..., 0], py[..., None] - cl[..., 1]) - rho[..., None, None, None, :]
     decisive = np.take_along_axis(s, np.argmax(np.abs(s), axis=-2)[..., None, :], axis=-2)[..., 0, :]
-    correct_side = (-side * decisive >= 0.0) | coincident[..., :, None, :]     # (..., n, K, n)
+    correct_side = (-side * decisive >= 0.0) | coincident[..., :, None, :]  # (..., n, K, n)
     inside = np.all(correct_side, axis=-1)
 
     same_side = side[:, None] == side[None, :]
     earlier = np.tril(np.ones((n, n), dtype=bool), k=-1)
-    repeated = np.any(coincident & same_side & earlier, axis=-1)             # a copy of an earlier circle
-    opposed = np.any(coincident & ~same_side, axis=-1)                        # the region is empty along it
+    repeated = np.any(coincident & same_side & earlier, axis=-1)  # a copy of an earlier circle
+    opposed = np.any(coincident & ~same_side, axis=-1)  # the region is empty along it
     keep = (idx < m[..., None]) & inside & ~(repeated | opposed)[..., None] & (rho > 0)[..., None]
     return Arcs(c, np.array(rho), start, end, side, keep)
 
 
-def annuli_boundary(centres: ArrayLike, inner: ArrayLike, outer: ArrayLike, *,
-                    scale: ArrayLike | None = None) -> Arcs:
+def annuli_boundary(centres: ArrayLike, inner: ArrayLike, outer: ArrayLike, *, scale: ArrayLike | None = None) -> Arcs:
     """The arcs bounding the intersection of ``m`` annuli (report Fig. 14), vectorised over a batch.
 
     Parameters
@@ -275,8 +274,12 @@ def annuli_boundary(centres: ArrayLike, inner: ArrayLike, outer: ArrayLike, *,
     c = np.asarray(centres, dtype=float)
     r_in, r_out = np.asarray(inner, dtype=float), np.asarray(outer, dtype=float)
     m = c.shape[-2]
-    return region_boundary(np.concatenate([c, c], axis=-2), np.concatenate([r_out, r_in]),
-                           np.concatenate([np.ones(m), -np.ones(m)]), scale=scale)
+    return region_boundary(
+        np.concatenate([c, c], axis=-2),
+        np.concatenate([r_out, r_in]),
+        np.concatenate([np.ones(m), -np.ones(m)]),
+        scale=scale,
+    )
 
 
 def green_area(arcs: Arcs) -> Float:
@@ -318,8 +321,8 @@ def green_area(arcs: Arcs) -> Float:
     cx, cy = centres[..., 0][..., None], centres[..., 1][..., None]
     span = arcs.end - arcs.start
     mid, half = 0.5 * (arcs.start + arcs.end), 0.5 * span
-    dsin = 2.0 * np.cos(mid) * np.sin(half)                  # sin a1 - sin a0
-    dcos = -2.0 * np.sin(mid) * np.sin(half)                 # cos a1 - cos a0
+    dsin = 2.0 * np.cos(mid) * np.sin(half)  # sin a1 - sin a0
+    dcos = -2.0 * np.sin(mid) * np.sin(half)  # cos a1 - cos a0
     piece = 0.5 * (rho * rho * span + rho * (cx * dsin - cy * dcos))
     area = np.sum(np.where(arcs.keep, arcs.sides[:, None] * piece, 0.0), axis=(-2, -1))
     return np.maximum(area, 0.0)  # arcs that enclose nothing (or rounding of a region of no area) give 0, not < 0

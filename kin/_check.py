@@ -19,8 +19,9 @@ from numpy.typing import NDArray
 MAX_SAMPLES = 10**8
 
 
-def finite_array(value: Any, name: str, *, last: int | None = None,
-                 ndim: Sequence[int] | None = None, allow_nan: bool = False) -> NDArray[np.float64]:
+def finite_array(
+    value: Any, name: str, *, last: int | None = None, ndim: Sequence[int] | None = None, allow_nan: bool = False
+) -> NDArray[np.float64]:
     """Return ``value`` as a float array after checking it.
 
     Parameters
@@ -186,8 +187,10 @@ def sample_budget(n: float, what: str, *, limit: int = MAX_SAMPLES) -> int:
     ValueError: this call would need 1e+12 workspace samples, above the limit of 1e+08 (kin._check.MAX_SAMPLES)
     """
     if not np.isfinite(n) or n > limit:
-        raise ValueError(f"this call would need {float(n):.3g} {what}, above the limit of {float(limit):.0e} "
-                         f"(kin._check.MAX_SAMPLES)")
+        raise ValueError(
+            f"this call would need {float(n):.3g} {what}, above the limit of {float(limit):.0e} "
+            f"(kin._check.MAX_SAMPLES)"
+        )
     return int(np.ceil(n))
 
 

@@ -118,8 +118,9 @@ DAMPING = 1e-6
 SINGULAR_TOL = 1e-9
 #: The names :meth:`Lynxmotion.singularity` gives, in the order it joins them.
 SINGULARITIES = ("elbow stretched", "elbow folded", "on the base axis")
-_SINGULARITY_NAMES = np.array([" and ".join(n for b, n in enumerate(SINGULARITIES) if code >> b & 1) or None
-                               for code in range(8)], dtype=object)
+_SINGULARITY_NAMES = np.array(
+    [" and ".join(n for b, n in enumerate(SINGULARITIES) if code >> b & 1) or None for code in range(8)], dtype=object
+)
 
 #: The residual check of ik_frame accepts a solution whose end frame is within this many times the reach
 #: tolerance (position) and PLANE_TOL + RIGID_TOL (rotation entries) of the requested frame.
@@ -277,6 +278,7 @@ _MATH = _Ops(math.hypot, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, 
 
 # ------------------------------------------------------------------------------ the derivation (sympy)
 
+
 def _table1(dims: Sequence[Any], right_angle: Any, joints: Sequence[Any]) -> tuple[MDHRow[Any], ...]:
     """Rows of Table 1 for the given dimension values (symbols or numbers) and joint entries."""
     d1, L1, L2, L3 = dims
@@ -324,6 +326,7 @@ def _fk_end_frame(module: str) -> Callable[..., list[Any]]:
 
 # ------------------------------------------------------------------------------ velocity kinematics (sympy)
 # Differentiated from the same symbolic chain as the FK above, so the Jacobians cannot drift from Eq. 6.
+
 
 def _tidy(e: sp.Expr) -> sp.Expr:
     return TR10i(sp.factor_terms(e))
@@ -425,8 +428,9 @@ def _det_fn(module: str) -> Callable[..., list[Any]]:
     return _lambdified(sp.Matrix([_det_closed_form(), _radial()]), module)
 
 
-def _fill(fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[float, ...],
-          shape: tuple[int, ...]) -> Float:
+def _fill(
+    fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[float, ...], shape: tuple[int, ...]
+) -> Float:
     """Entries of a lambdified matrix for a batch (columns of n values each), as one ``(n, *shape)`` array.
 
     Written block by block (a block's temporaries stay in cache; constant entries broadcast).
@@ -435,13 +439,14 @@ def _fill(fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[fl
     out = np.empty((n, *shape))
     flat = out.reshape(n, math.prod(shape))  # not -1: an empty batch has no size to infer
     for start in range(0, n, _BLOCK):
-        block = flat[start:start + _BLOCK]
-        for k, entry in enumerate(fn(*(c[start:start + _BLOCK] for c in columns), *dims)):
+        block = flat[start : start + _BLOCK]
+        for k, entry in enumerate(fn(*(c[start : start + _BLOCK] for c in columns), *dims)):
             block[:, k] = entry
     return out
 
 
 # ------------------------------------------------------------------------------ input checks
+
 
 def _five(value: object) -> list[float] | None:
     """Five finite floats from a list, tuple or float64 array of shape (5,), quickly; None for anything else.
@@ -487,11 +492,15 @@ def _length(value: Any, name: str, *, positive: bool) -> float:
     if out < 0 or (positive and out == 0):
         raise ValueError(f"{name} must be {'> 0' if positive else '>= 0'} mm, got {out:g}")
     if out > MAX_LENGTH:
-        raise ValueError(f"{name} = {out:g} mm is beyond the largest supported length {MAX_LENGTH:g} mm: "
-                         f"the workspace volume (mm^3) of a larger arm overflows double precision")
+        raise ValueError(
+            f"{name} = {out:g} mm is beyond the largest supported length {MAX_LENGTH:g} mm: "
+            f"the workspace volume (mm^3) of a larger arm overflows double precision"
+        )
     if positive and out < MIN_LENGTH:
-        raise ValueError(f"{name} = {out:g} mm is below the smallest supported link length {MIN_LENGTH:g} mm: "
-                         f"the workspace volume (mm^3) of a smaller arm underflows double precision")
+        raise ValueError(
+            f"{name} = {out:g} mm is below the smallest supported link length {MIN_LENGTH:g} mm: "
+            f"the workspace volume (mm^3) of a smaller arm underflows double precision"
+        )
     return out
 
 
@@ -513,8 +522,9 @@ def _limits(value: Any) -> tuple[tuple[float, float], ...]:
     bad = np.flatnonzero((lim[:, 0] > lim[:, 1]) | (lim[:, 0] == np.inf) | (lim[:, 1] == -np.inf))
     if len(bad):
         k = int(bad[0])
-        raise ValueError(f"{what} with low <= high and finite ends where bounded: "
-                         f"theta{k + 1} has ({lim[k, 0]:g}, {lim[k, 1]:g})")
+        raise ValueError(
+            f"{what} with low <= high and finite ends where bounded: theta{k + 1} has ({lim[k, 0]:g}, {lim[k, 1]:g})"
+        )
     return tuple((float(lo), float(hi)) for lo, hi in lim)
 
 
@@ -527,6 +537,7 @@ _DEFAULT_LIMITS = ((0.0, _TWO_PI), (0.0, math.pi), (0.0, _TWO_PI), (0.0, _TWO_PI
 
 
 # ------------------------------------------------------------------------------ the IK kernel (one copy)
+
 
 def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float) -> tuple[Any, Any, Any, Any, Any]:
     """Shoulder, elbow and wrist angles in the arm's plane (corrected Eqs. 9-15), arrays or floats.
@@ -570,8 +581,9 @@ _POSITION = [3, 7, 11]  # entries of a flattened 4 x 4 frame
 _ROTATION = [0, 1, 2, 4, 5, 6, 8, 9, 10]
 
 
-def _frame_plane(ops: _Ops, tol: float, px: Any, py: Any, zx: Any, zy: Any, zz: Any,
-                 r00: Any, r01: Any, r10: Any, r11: Any) -> tuple[Any, Any, Any, Any, Any]:
+def _frame_plane(
+    ops: _Ops, tol: float, px: Any, py: Any, zx: Any, zy: Any, zz: Any, r00: Any, r01: Any, r10: Any, r11: Any
+) -> tuple[Any, Any, Any, Any, Any]:
     """The arm's plane for end frames (origin ``p``, tool axis ``z``, rotation entries ``r``), arrays or floats.
 
     Returns, for the front shoulder, theta1, psi, mu and the end of the chain along the plane, and
@@ -587,8 +599,9 @@ def _frame_plane(ops: _Ops, tol: float, px: Any, py: Any, zx: Any, zy: Any, zz: 
     return phi, psi, mu, c * px + s * py, ops.abs(c * zy - s * zx)
 
 
-def _frame_branch(ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: Any, z: Any, shoulder: str,
-                  elbow: str) -> tuple[Any, tuple[Any, Any, Any, Any, Any]]:
+def _frame_branch(
+    ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: Any, z: Any, shoulder: str, elbow: str
+) -> tuple[Any, tuple[Any, Any, Any, Any, Any]]:
     """One branch for end frames: whether it reaches (and is not a repeat of "up"), and the joint angles."""
     front = shoulder == "front"
     # the back shoulder turns the plane round: the same frame has the pose [x, y, z, -psi, mu + pi]
@@ -601,12 +614,14 @@ def _frame_branch(ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: A
 
 # ------------------------------------------------------------------------------ the workspace section
 
+
 def _in_intervals(phi: Float, intervals: Sequence[tuple[float, float]]) -> list[NDArray[np.bool_]]:
     return [np.mod(phi - a, _TWO_PI) <= (b - a) for a, b in intervals]
 
 
-def _section_member(u: Float, v: Float, L1: float, rho_in: float, rho_out: float,
-                    intervals: Sequence[tuple[float, float]]) -> NDArray[np.bool_]:
+def _section_member(
+    u: Float, v: Float, L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]]
+) -> NDArray[np.bool_]:
     """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals.
 
     With theta3 and theta4 turning fully, the end of the chain sweeps the annulus of radii
@@ -616,8 +631,9 @@ def _section_member(u: Float, v: Float, L1: float, rho_in: float, rho_out: float
     P = np.hypot(u, v)
     phi = np.arctan2(v, u)
     hit = np.zeros(np.shape(P), dtype=bool)
-    for (a, b), has_max, has_min in zip(intervals, _in_intervals(phi, intervals),
-                                        _in_intervals(phi + math.pi, intervals)):
+    for (a, b), has_max, has_min in zip(
+        intervals, _in_intervals(phi, intervals), _in_intervals(phi + math.pi, intervals)
+    ):
         ends = np.stack([np.cos(a - phi), np.cos(b - phi)])
         cmax = np.where(has_max, 1.0, ends.max(axis=0))
         cmin = np.where(has_min, -1.0, ends.min(axis=0))
@@ -643,6 +659,7 @@ def _arc_integrals(cu: float, rho: float, t0: float, t1: float) -> tuple[float, 
 
     Neither depends on the height of the centre: dv = rho cos(t) dt.
     """
+
     def area(t: float) -> float:
         return cu * rho * math.sin(t) + rho * rho * (t / 2 + math.sin(2 * t) / 4)
 
@@ -659,8 +676,9 @@ def _distinct(values: Float, tol: float) -> Float:
     return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
 
 
-def _section_circles(L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]],
-                     eps: float) -> list[tuple[tuple[float, float], float]]:
+def _section_circles(
+    L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]], eps: float
+) -> list[tuple[tuple[float, float], float]]:
     """The circles that can bound the section (centre in the arm plane from the shoulder, radius), each once."""
     circles: list[tuple[tuple[float, float], float]] = []
     for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
@@ -671,14 +689,16 @@ def _section_circles(L1: float, rho_in: float, rho_out: float, intervals: Sequen
                 circles.append(((L1 * math.cos(end), L1 * math.sin(end)), r))
     unique: list[tuple[tuple[float, float], float]] = []
     for c, r in circles:
-        if r > eps and not any(math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps
-                               for c2, r2 in unique):
+        if r > eps and not any(
+            math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps for c2, r2 in unique
+        ):
             unique.append((c, r))
     return unique
 
 
-def _boundary_runs(c: tuple[float, float], r: float, ts: Float, member: Callable[[float, float], bool],
-                   delta: float) -> list[list[float]]:
+def _boundary_runs(
+    c: tuple[float, float], r: float, ts: Float, member: Callable[[float, float], bool], delta: float
+) -> list[list[float]]:
     """The pieces of one circle that bound the section: ``[t0, t1, side]`` between its cut angles ``ts``.
 
     ``side`` is +1 where the region is inside the circle, -1 outside; neighbouring pieces on the same side
@@ -747,11 +767,17 @@ def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: floa
                 spans.append([z0, z1])
     axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
     pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
-    return WorkspaceSection(arcs=tuple(arcs), axis=tuple(axis), loops=tuple(chain_loops(pieces, _SECTION_JOIN * scale)),
-                            area=area, volume=_TWO_PI * moment)
+    return WorkspaceSection(
+        arcs=tuple(arcs),
+        axis=tuple(axis),
+        loops=tuple(chain_loops(pieces, _SECTION_JOIN * scale)),
+        area=area,
+        volume=_TWO_PI * moment,
+    )
 
 
 # ------------------------------------------------------------------------------ the arm
+
 
 @dataclass(frozen=True)
 class Lynxmotion:
@@ -813,9 +839,11 @@ class Lynxmotion:
         size = d1 + L1 + L2 + L3
         for name, value in (("L1", L1), ("L2", L2)):
             if value < MIN_LINK_RATIO * size:
-                raise ValueError(f"{name} = {value:g} mm is too short beside the arm's size d1 + L1 + L2 + L3 = "
-                                 f"{size:g} mm: L1 and L2 must each be at least {MIN_LINK_RATIO:g} of it, "
-                                 f"or the elbow angle is lost to rounding")
+                raise ValueError(
+                    f"{name} = {value:g} mm is too short beside the arm's size d1 + L1 + L2 + L3 = "
+                    f"{size:g} mm: L1 and L2 must each be at least {MIN_LINK_RATIO:g} of it, "
+                    f"or the elbow angle is lost to rounding"
+                )
         limits = _limits(self.limits)
         for name, value in (("d1", d1), ("L1", L1), ("L2", L2), ("L3", L3), ("limits", limits)):
             object.__setattr__(self, name, value)
@@ -965,8 +993,8 @@ class Lynxmotion:
         out = np.empty((n, 5, 4, 4))
         flat = out.reshape(n, 80)
         for start in range(0, n, _BLOCK):  # blocks of configurations, each vectorised
-            block = flat[start:start + _BLOCK]
-            for k, entry in enumerate(frames(*Q[start:start + _BLOCK].T, *self.dimensions)):
+            block = flat[start : start + _BLOCK]
+            for k, entry in enumerate(frames(*Q[start : start + _BLOCK].T, *self.dimensions)):
                 block[:, k] = entry
         return out
 
@@ -1110,8 +1138,10 @@ class Lynxmotion:
         with np.errstate(over="ignore", invalid="ignore"):
             Jd = _fill(_jacobian_dot_fn("numpy"), [*Q.T, *V.T], self.dimensions, (5, 5))
         if not np.isfinite(Jd).all():
-            raise ValueError(f"qd up to {np.abs(V).max():g} rad/s makes Jdot overflow double precision "
-                             f"(its entries are products of mm and rad/s)")
+            raise ValueError(
+                f"qd up to {np.abs(V).max():g} rad/s makes Jdot overflow double precision "
+                f"(its entries are products of mm and rad/s)"
+            )
         return Jd[0] if single else Jd
 
     def geometric_jacobian(self, q: ArrayLike) -> Float:
@@ -1279,8 +1309,9 @@ class Lynxmotion:
             big = np.maximum(s, lam)
             qd = np.einsum("nij,ni->nj", Vt, (s / big) / big * b)
         if not np.all(np.isfinite(qd)):
-            raise ValueError(f"xd up to {np.abs(X).max():g} (mm/s, rad/s) makes the joint rates overflow "
-                             f"with damping {lam:g}")
+            raise ValueError(
+                f"xd up to {np.abs(X).max():g} (mm/s, rad/s) makes the joint rates overflow with damping {lam:g}"
+            )
         return qd.reshape(shape)
 
     def symbolic_jacobian(self, symbolic_dimensions: bool = False) -> sp.Matrix:
@@ -1418,8 +1449,10 @@ class Lynxmotion:
         if restricted:
             k = restricted[0]
             lo, hi = np.degrees(self.limits[k])
-            raise ValueError(f"workspace_section needs full turns of theta1, theta3 and theta4 (only theta2 may be "
-                             f"limited); theta{k + 1} is limited to [{lo:g}, {hi:g}] deg")
+            raise ValueError(
+                f"workspace_section needs full turns of theta1, theta3 and theta4 (only theta2 may be "
+                f"limited); theta{k + 1} is limited to [{lo:g}, {hi:g}] deg"
+            )
         if step < 1e-6:
             raise ValueError(f"max_step must be at least 1e-06 rad (a million points per radian), got {step:g}")
         return _workspace_section(self._g, self.limits[1], step)
@@ -1491,8 +1524,9 @@ class Lynxmotion:
         front = shoulder == "front"
         x, y, z, psi, mu = P.T
         rho = np.hypot(x, y)
-        ok, t2, t3, t4, single = _plane_ik(_NUMPY, self._g, rho if front else -rho, z, psi,
-                                           _elbow_sign(shoulder, elbow))
+        ok, t2, t3, t4, single = _plane_ik(
+            _NUMPY, self._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow)
+        )
         # on the base axis atan2(0, 0) = 0: theta1 := 0 with the front shoulder, pi with the back one
         t1 = np.arctan2(y, x) + (0.0 if front else np.pi)
         q = wrap_unchecked(np.stack([t1, t2, t3, t4, mu], axis=-1))
@@ -1503,8 +1537,7 @@ class Lynxmotion:
         front = shoulder == "front"
         x, y, z, psi, mu = p
         rho = math.hypot(x, y)
-        ok, t2, t3, t4, single = _plane_ik(_MATH, self._g, rho if front else -rho, z, psi,
-                                           _elbow_sign(shoulder, elbow))
+        ok, t2, t3, t4, single = _plane_ik(_MATH, self._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
         if not ok:
             return None
         return [math.atan2(y, x) + (0.0 if front else math.pi), t2, t3, t4, mu], single
@@ -1531,10 +1564,14 @@ class Lynxmotion:
     def _reach_words(self, D: float) -> str:
         L1, L2 = self.L1, self.L2
         if D > L1 + L2:
-            return (f"wrist centre is {D - (L1 + L2):.6g} mm beyond the reach L1 + L2 = {L1 + L2:g} mm "
-                    f"of the shoulder (distance {D:.6g} mm)")
-        return (f"wrist centre is {abs(L1 - L2) - D:.6g} mm closer than |L1 - L2| = {abs(L1 - L2):g} mm "
-                f"to the shoulder (distance {D:.6g} mm)")
+            return (
+                f"wrist centre is {D - (L1 + L2):.6g} mm beyond the reach L1 + L2 = {L1 + L2:g} mm "
+                f"of the shoulder (distance {D:.6g} mm)"
+            )
+        return (
+            f"wrist centre is {abs(L1 - L2) - D:.6g} mm closer than |L1 - L2| = {abs(L1 - L2):g} mm "
+            f"to the shoulder (distance {D:.6g} mm)"
+        )
 
     def _one_pose(self, pose: ArrayLike, name: str = "pose") -> list[float]:
         one = _five(pose)
@@ -1592,8 +1629,15 @@ class Lynxmotion:
                     rows.append(down[0])
         return _wrapped(rows)
 
-    def ik(self, pose: ArrayLike, elbow: Elbow = "up", shoulder: Shoulder = "front", *,
-           near: ArrayLike | None = None, limits: bool = False) -> Float:
+    def ik(
+        self,
+        pose: ArrayLike,
+        elbow: Elbow = "up",
+        shoulder: Shoulder = "front",
+        *,
+        near: ArrayLike | None = None,
+        limits: bool = False,
+    ) -> Float:
         """One inverse-kinematics solution per pose, vectorised over a batch (corrected Eqs. 8-18).
 
         Parameters
@@ -1687,12 +1731,15 @@ class Lynxmotion:
         if limits and reachable.any():
             deg = np.degrees(self.limits[1])
             t2 = ", ".join(f"{a:.4f}" for a in solutions[reachable, 1])
-            return (f"pose {_fmt(pose)} is reachable but no solution lies within the joint ranges "
-                    f"(theta2 in [{deg[0]:g}, {deg[1]:g}] deg; the solutions have theta2 = {t2} rad)")
+            return (
+                f"pose {_fmt(pose)} is reachable but no solution lies within the joint ranges "
+                f"(theta2 in [{deg[0]:g}, {deg[1]:g}] deg; the solutions have theta2 = {t2} rad)"
+            )
         return self._reach_message(pose, shoulder)
 
-    def ik_path(self, poses: ArrayLike, q0: ArrayLike | None = None, *, elbow: Elbow = "up",
-                shoulder: Shoulder = "front") -> Float:
+    def ik_path(
+        self, poses: ArrayLike, q0: ArrayLike | None = None, *, elbow: Elbow = "up", shoulder: Shoulder = "front"
+    ) -> Float:
         """Inverse kinematics along a path, keeping one branch without jumps.
 
         Each reachable sample takes the solution nearest to the one chosen at the reachable
@@ -1799,8 +1846,9 @@ class Lynxmotion:
         """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
         F = finite_array(T, "T", ndim=(2, 3))
         if F.shape[-2:] != (4, 4):
-            raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), "
-                             f"got shape {F.shape}")
+            raise ValueError(
+                f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), got shape {F.shape}"
+            )
         F3 = F[None] if F.ndim == 2 else F
         if len(F3) == 0:
             return F
@@ -1812,15 +1860,20 @@ class Lynxmotion:
         orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
         det = np.linalg.det(R)
         row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1)
-        for bad, say in ((orth > RIGID_TOL, lambda k: f"its rotation is not orthonormal: R R^T differs from the "
-                                                      f"identity by {orth[k]:.3g}"),
-                         (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
-                         (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
-                         (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]")):
+        for bad, say in (
+            (
+                orth > RIGID_TOL,
+                lambda k: f"its rotation is not orthonormal: R R^T differs from the identity by {orth[k]:.3g}",
+            ),
+            (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
+            (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
+            (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]"),
+        ):
             if bad.any():
                 k = int(np.argmax(bad))
-                raise ValueError(f"{where(k)} is not a rigid transform: {say(k)} "
-                                 f"(tolerance kin.lynx.RIGID_TOL = {RIGID_TOL:g})")
+                raise ValueError(
+                    f"{where(k)} is not a rigid transform: {say(k)} (tolerance kin.lynx.RIGID_TOL = {RIGID_TOL:g})"
+                )
         return F
 
     def _frame_solutions(self, F: Float) -> tuple[Float, Float, Float]:
@@ -1830,8 +1883,19 @@ class Lynxmotion:
         repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,).
         """
         g = self._g
-        phi, psi, mu, u_end, out = _frame_plane(_NUMPY, g.tol, F[:, 0, 3], F[:, 1, 3], F[:, 0, 2], F[:, 1, 2],
-                                                F[:, 2, 2], F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])
+        phi, psi, mu, u_end, out = _frame_plane(
+            _NUMPY,
+            g.tol,
+            F[:, 0, 3],
+            F[:, 1, 3],
+            F[:, 0, 2],
+            F[:, 1, 2],
+            F[:, 2, 2],
+            F[:, 0, 0],
+            F[:, 0, 1],
+            F[:, 1, 0],
+            F[:, 1, 1],
+        )
         in_plane = out <= _PLANE_SINE
         S = np.full((len(F), 4, 5), np.nan)
         for b, (shoulder, elbow) in enumerate(BRANCHES):
@@ -1867,8 +1931,9 @@ class Lynxmotion:
     def _misses(self, end: Float, target: Float) -> NDArray[np.bool_]:
         """Rows of end frames (m, 16) that do not reproduce their target frames (see RESIDUAL_FACTOR)."""
         err = np.abs(end - target)
-        return ((err[:, _POSITION].max(axis=1) > RESIDUAL_FACTOR * self._g.tol)
-                | (err[:, _ROTATION].max(axis=1) > RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)))
+        return (err[:, _POSITION].max(axis=1) > RESIDUAL_FACTOR * self._g.tol) | (
+            err[:, _ROTATION].max(axis=1) > RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
+        )
 
     def ik_frame(self, T: ArrayLike, *, strict: bool = False) -> Float:
         """Every joint solution that puts frame {5} at the homogeneous transform ``T``.
@@ -1941,10 +2006,12 @@ class Lynxmotion:
 
     def _frame_message(self, where: str, angle: float, D: float) -> str:
         if angle > PLANE_TOL:
-            return (f"{where}: its tool axis (z of frame {{5}}) leaves the arm's vertical plane by "
-                    f"{math.degrees(angle):.6g} deg; a 5-DOF arm keeps the tool axis in the plane through the base "
-                    f"axis and the end of the chain (tolerance {PLANE_TOL:g} rad), so no joint vector takes this "
-                    f"orientation")
+            return (
+                f"{where}: its tool axis (z of frame {{5}}) leaves the arm's vertical plane by "
+                f"{math.degrees(angle):.6g} deg; a 5-DOF arm keeps the tool axis in the plane through the base "
+                f"axis and the end of the chain (tolerance {PLANE_TOL:g} rad), so no joint vector takes this "
+                f"orientation"
+            )
         return f"{where}: its {self._reach_words(D)}"
 
     def pose_of_frame(self, T: ArrayLike) -> Float:
@@ -1990,11 +2057,23 @@ class Lynxmotion:
             (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
             _, psi1, mu1, _, out1 = _frame_plane(_MATH, tol, px, py, r02, r12, r22, r00, r01, r10, r11)
             if out1 > _PLANE_SINE:
-                raise Unreachable(self._frame_message("frame T", math.asin(min(out1, 1.0)), 0.0)
-                                  + "; no pose vector describes it")
+                raise Unreachable(
+                    self._frame_message("frame T", math.asin(min(out1, 1.0)), 0.0) + "; no pose vector describes it"
+                )
             return np.array([px, py, pz, *wrap_unchecked(np.array([psi1, mu1]))])
-        _, psi, mu, _, out = _frame_plane(_NUMPY, tol, F[:, 0, 3], F[:, 1, 3], F[:, 0, 2], F[:, 1, 2], F[:, 2, 2],
-                                          F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1])
+        _, psi, mu, _, out = _frame_plane(
+            _NUMPY,
+            tol,
+            F[:, 0, 3],
+            F[:, 1, 3],
+            F[:, 0, 2],
+            F[:, 1, 2],
+            F[:, 2, 2],
+            F[:, 0, 0],
+            F[:, 0, 1],
+            F[:, 1, 0],
+            F[:, 1, 1],
+        )
         pose = np.column_stack([F[:, :3, 3], wrap_unchecked(psi), wrap_unchecked(mu)])
         pose[out > _PLANE_SINE] = np.nan
         return pose

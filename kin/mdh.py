@@ -58,8 +58,9 @@ def _symbolic_args(values: Sequence[object], convention: str) -> list[sp.Expr]:
     for value, name in zip(values, _NAMES):
         if isinstance(value, sp.Basic):
             if not isinstance(value, sp.Expr) or value.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
-                raise ValueError(f"{name} of the {convention} transform must be a finite real expression, "
-                                 f"got {value!r}")
+                raise ValueError(
+                    f"{name} of the {convention} transform must be a finite real expression, got {value!r}"
+                )
             out.append(value)
         else:  # a number beside symbols (e.g. alpha = pi/2 as a float): checked, kept exact where it is an int
             number = finite_scalar(value, name, unit="rad" if name in ("alpha", "theta") else "mm")
@@ -134,10 +135,9 @@ def mdh_transform(alpha: Any, a: Any, theta: Any, d: Any) -> NDArray[np.float64]
     if _is_symbolic(alpha, a, theta, d):
         al, aa, th, dd = _symbolic_args((alpha, a, theta, d), "modified DH")
         ca, sa, ct, st = sp.cos(al), sp.sin(al), sp.cos(th), sp.sin(th)
-        return sp.Matrix([[ct, -st, 0, aa],
-                          [st * ca, ct * ca, -sa, -sa * dd],
-                          [st * sa, ct * sa, ca, ca * dd],
-                          [0, 0, 0, 1]])
+        return sp.Matrix(
+            [[ct, -st, 0, aa], [st * ca, ct * ca, -sa, -sa * dd], [st * sa, ct * sa, ca, ca * dd], [0, 0, 0, 1]]
+        )
     al, aa, th, dd = _numeric_args((alpha, a, theta, d), "modified DH")
     ca, sa, ct, st = np.cos(al), np.sin(al), np.cos(th), np.sin(th)
     T = np.zeros(al.shape + (4, 4))
@@ -203,10 +203,9 @@ def dh_transform(alpha: Any, a: Any, theta: Any, d: Any) -> NDArray[np.float64] 
     if _is_symbolic(alpha, a, theta, d):
         al, aa, th, dd = _symbolic_args((alpha, a, theta, d), "standard DH")
         ca, sa, ct, st = sp.cos(al), sp.sin(al), sp.cos(th), sp.sin(th)
-        return sp.Matrix([[ct, -st * ca, st * sa, aa * ct],
-                          [st, ct * ca, -ct * sa, aa * st],
-                          [0, sa, ca, dd],
-                          [0, 0, 0, 1]])
+        return sp.Matrix(
+            [[ct, -st * ca, st * sa, aa * ct], [st, ct * ca, -ct * sa, aa * st], [0, sa, ca, dd], [0, 0, 0, 1]]
+        )
     al, aa, th, dd = _numeric_args((alpha, a, theta, d), "standard DH")
     ca, sa, ct, st = np.cos(al), np.sin(al), np.cos(th), np.sin(th)
     T = np.zeros(al.shape + (4, 4))
@@ -233,8 +232,9 @@ def _symbolic_links(transforms: Sequence[Any]) -> list[sp.Matrix] | None:
 def _numeric_links(transforms: Any) -> NDArray[np.float64]:
     links = finite_array(transforms, "transforms")
     if links.ndim < 3 or links.shape[-2:] != (4, 4) or links.shape[-3] == 0:
-        raise ValueError(f"transforms must have shape (..., n, 4, 4) with n >= 1 link transforms, "
-                         f"got shape {links.shape}")
+        raise ValueError(
+            f"transforms must have shape (..., n, 4, 4) with n >= 1 link transforms, got shape {links.shape}"
+        )
     return links
 
 

@@ -76,8 +76,17 @@ from .ppoly import TIME_SLACK, PiecewisePolynomial, falling_factorial
 if TYPE_CHECKING:  # pragma: no cover
     import sympy
 
-__all__ = ["ACCURACY", "DERIVATIVES", "MinSnapTrajectory", "QPMatrices", "SolveReport", "allocate_times", "min_snap",
-           "qp_matrices", "snap_matrix"]
+__all__ = [
+    "ACCURACY",
+    "DERIVATIVES",
+    "MinSnapTrajectory",
+    "QPMatrices",
+    "SolveReport",
+    "allocate_times",
+    "min_snap",
+    "qp_matrices",
+    "snap_matrix",
+]
 
 Method = Literal["auto", "fast", "cvxpy"]
 Derivative = Literal[2, 3, 4, 5, "acceleration", "jerk", "snap", "crackle"]
@@ -199,8 +208,15 @@ def _inverse(A: list[list[Fraction]]) -> list[list[Fraction]]:
 def _inner(a: list[Fraction], b: list[Fraction], r: int) -> Fraction:
     """Exact int_0^1 f^(r) g^(r) ds for polynomials with ascending coefficients a and b."""
     m = len(a)
-    return sum((a[i] * b[j] * _ff(i, r) * _ff(j, r) / (i + j - 2 * r + 1)
-                for i in range(r, m) for j in range(r, m) if a[i] and b[j]), Fraction(0))
+    return sum(
+        (
+            a[i] * b[j] * _ff(i, r) * _ff(j, r) / (i + j - 2 * r + 1)
+            for i in range(r, m)
+            for j in range(r, m)
+            if a[i] and b[j]
+        ),
+        Fraction(0),
+    )
 
 
 def _ldl(A: list[list[Fraction]]) -> tuple[list[list[Fraction]], list[Fraction]]:
@@ -218,8 +234,10 @@ def _ldl(A: list[list[Fraction]]) -> tuple[list[list[Fraction]], list[Fraction]]
 def _shift(columns: list[list[Fraction]]) -> list[list[Fraction]]:
     """Taylor coefficients about s = 1 (powers of s - 1) of polynomials given about s = 0 (columns)."""
     top = len(columns)
-    return [[sum((comb(l, j) * columns[l][a] for l in range(j, top)), Fraction(0)) for a in range(len(columns[0]))]
-            for j in range(top)]
+    return [
+        [sum((comb(l, j) * columns[l][a] for l in range(j, top)), Fraction(0)) for a in range(len(columns[0]))]
+        for j in range(top)
+    ]
 
 
 def _floats(rows: list[list[Fraction]]) -> NDArray[np.float64]:
@@ -232,12 +250,12 @@ class _Tables(NamedTuple):
     Hermite data ``u = [p(0), p'(0), .., p^(r-1)(0), p(1), p'(1), .., p^(r-1)(1)]`` in normalised time.
     """
 
-    B0: NDArray[np.float64]    # (n' + 1, 2r): u -> Taylor coefficients about s = 0 (n' = max(n, 2r - 1))
-    B1: NDArray[np.float64]    # (n' + 1, 2r): u -> Taylor coefficients about s = 1, powers of (s - 1)
-    F: NDArray[np.float64]     # (r, 2r): cost factor, int_0^1 (p^(r))^2 ds = |F u|^2
-    H: NDArray[np.float64]     # (2r, 2r): the cost's matrix F^T F
-    Bb0: NDArray[np.float64]   # (n' + 1, nb): bubbles' Taylor coefficients about s = 0 (orthonormal in the cost)
-    Bb1: NDArray[np.float64]   # (n' + 1, nb): about s = 1
+    B0: NDArray[np.float64]  # (n' + 1, 2r): u -> Taylor coefficients about s = 0 (n' = max(n, 2r - 1))
+    B1: NDArray[np.float64]  # (n' + 1, 2r): u -> Taylor coefficients about s = 1, powers of (s - 1)
+    F: NDArray[np.float64]  # (r, 2r): cost factor, int_0^1 (p^(r))^2 ds = |F u|^2
+    H: NDArray[np.float64]  # (2r, 2r): the cost's matrix F^T F
+    Bb0: NDArray[np.float64]  # (n' + 1, nb): bubbles' Taylor coefficients about s = 0 (orthonormal in the cost)
+    Bb1: NDArray[np.float64]  # (n' + 1, nb): about s = 1
 
 
 @cache
@@ -247,13 +265,13 @@ def _tables(r: int, n: int) -> _Tables:
     top = max(n, m - 1) + 1
     V = [[Fraction(_ff(j, i)) if j == i else Fraction(0) for j in range(m)] for i in range(r)]
     V += [[Fraction(_ff(j, i)) for j in range(m)] for i in range(r)]
-    B0 = _inverse(V) + [[Fraction(0)] * m for _ in range(top - m)]   # monomial coefficients of the Hermite basis
+    B0 = _inverse(V) + [[Fraction(0)] * m for _ in range(top - m)]  # monomial coefficients of the Hermite basis
     columns = [[B0[i][a] for i in range(top)] for a in range(m)]
     H = [[_inner(a, b, r) for b in columns] for a in columns]
     hi = [[Fraction(_ff(i, r) * _ff(j, r), i + j - 2 * r + 1) for j in range(r, m)] for i in range(r, m)]
-    L, d = _ldl(hi)                                                    # exact hi = L diag(d) L^T
+    L, d = _ldl(hi)  # exact hi = L diag(d) L^T
     LB = [[sum((L[k][i] * B0[k + r][a] for k in range(r)), Fraction(0)) for a in range(m)] for i in range(r)]
-    F = np.sqrt(_floats([d]))[0][:, None] * _floats(LB)                # one rounding per entry, then the sqrt
+    F = np.sqrt(_floats([d]))[0][:, None] * _floats(LB)  # one rounding per entry, then the sqrt
     basis: list[list[Fraction]] = []
     for j in range(top - m):  # bubbles s^r (1 - s)^r s^j, Gram-Schmidt in the cost's inner product (exact)
         v = [Fraction(0)] * top
@@ -271,8 +289,9 @@ def _tables(r: int, n: int) -> _Tables:
 
 # ----------------------------------------------------------------------------- the cost as a quadratic form
 @overload
-def snap_matrix(order: int, T: float | np.floating | np.integer = 1.0, *,
-                derivative: Derivative = 4) -> NDArray[np.float64]: ...
+def snap_matrix(
+    order: int, T: float | np.floating | np.integer = 1.0, *, derivative: Derivative = 4
+) -> NDArray[np.float64]: ...
 @overload
 def snap_matrix(order: int, T: sympy.Expr, *, derivative: Derivative = 4) -> sympy.Matrix: ...
 
@@ -312,16 +331,24 @@ def snap_matrix(order: int, T: Any = 1.0, *, derivative: Derivative = 4) -> Any:
 
         if not isinstance(T, sympy.Expr):
             raise ValueError(f"T must be a positive number or a sympy expression, got {_short(T)}")
-        return sympy.Matrix(n + 1, n + 1, lambda i, j: (sympy.Integer(_ff(i, r) * _ff(j, r))
-                                                        * T ** (i + j - 2 * r + 1) / (i + j - 2 * r + 1)
-                                                        if i >= r and j >= r else sympy.Integer(0)))
+        return sympy.Matrix(
+            n + 1,
+            n + 1,
+            lambda i, j: (
+                sympy.Integer(_ff(i, r) * _ff(j, r)) * T ** (i + j - 2 * r + 1) / (i + j - 2 * r + 1)
+                if i >= r and j >= r
+                else sympy.Integer(0)
+            ),
+        )
     duration = finite_scalar(T, "T", unit="s")
     if duration <= 0:
         raise ValueError(f"T must be positive, got {duration:g} s")
     top = max(2 * n + 1 - 2 * r, 1)
     if top * abs(np.log10(duration)) > FLOAT_EXPONENT_LIMIT:
-        raise ValueError(f"T = {duration:g} s is outside the floating-point range of snap_matrix for order {n}: "
-                         f"its entries grow as T^{top}; express time in other units")
+        raise ValueError(
+            f"T = {duration:g} s is outside the floating-point range of snap_matrix for order {n}: "
+            f"its entries grow as T^{top}; express time in other units"
+        )
     i = np.arange(n + 1)
     power = i[:, None] + i[None, :] - 2 * r + 1
     f = falling_factorial(i, r)
@@ -395,7 +422,8 @@ class SolveReport:
         if finite_scalar(self.spread, "spread") < 1:
             raise ValueError(f"spread must be >= 1 (longest over shortest duration), got {self.spread:g}")
         for name in ("residual", "solve_time") + tuple(
-                n for n in ("optimality", "backward_error", "solver_error") if getattr(self, n) is not None):
+            n for n in ("optimality", "backward_error", "solver_error") if getattr(self, n) is not None
+        ):
             if finite_scalar(getattr(self, name), name) < 0:
                 raise ValueError(f"{name} must be non-negative, got {getattr(self, name):g}")
         integer(self.refinement_steps, "refinement_steps", minimum=0)
@@ -440,33 +468,45 @@ class MinSnapTrajectory(PiecewisePolynomial):
     ([0.0, 1.0, 3.0], 'fast')
     """
 
-    def __init__(self, normalised: ArrayLike, normalised_end: ArrayLike, durations: ArrayLike,
-                 derivative: Derivative | int, report: SolveReport, segment_costs: ArrayLike | None = None) -> None:
+    def __init__(
+        self,
+        normalised: ArrayLike,
+        normalised_end: ArrayLike,
+        durations: ArrayLike,
+        derivative: Derivative | int,
+        report: SolveReport,
+        segment_costs: ArrayLike | None = None,
+    ) -> None:
         c = finite_array(normalised, "normalised", ndim=(3,))
         e = finite_array(normalised_end, "normalised_end", ndim=(3,))
         if c.shape != e.shape or 0 in c.shape:
-            raise ValueError(f"normalised and normalised_end must have the same non-empty shape (M, n + 1, D), "
-                             f"got {c.shape} and {e.shape}")
+            raise ValueError(
+                f"normalised and normalised_end must have the same non-empty shape (M, n + 1, D), "
+                f"got {c.shape} and {e.shape}"
+            )
         T = _positive_durations(durations, c.shape[0])
         if not isinstance(report, SolveReport):
             raise ValueError(f"report must be a SolveReport, got {_short(report)}")
         self.derivative = _derivative_order(derivative)
         log_t = float(np.max(np.abs(np.log10(T))))
         if (c.shape[1] - 1) * log_t > FLOAT_EXPONENT_LIMIT:
-            raise ValueError(f"durations from {T.min():g} to {T.max():g} s put local-time coefficients of order "
-                             f"{c.shape[1] - 1} outside the floating-point range; rescale time")
+            raise ValueError(
+                f"durations from {T.min():g} to {T.max():g} s put local-time coefficients of order "
+                f"{c.shape[1] - 1} outside the floating-point range; rescale time"
+            )
         j = np.arange(c.shape[1])
         super().__init__(c / T[:, None, None] ** j[None, :, None], T)
         self.normalised = c
         self.normalised_end = e
-        self._ends = np.stack([c, e])                                    # one gather per evaluation
+        self._ends = np.stack([c, e])  # one gather per evaluation
         self.report = report
         self.segment_costs = None
         if segment_costs is not None:
             costs = finite_array(segment_costs, "segment_costs", ndim=(1,))
             if costs.shape != T.shape or np.any(costs < 0):
-                raise ValueError(f"segment_costs must be {len(T)} non-negative numbers, one per segment, "
-                                 f"got shape {costs.shape}")
+                raise ValueError(
+                    f"segment_costs must be {len(T)} non-negative numbers, one per segment, got shape {costs.shape}"
+                )
             self.segment_costs = costs
 
     @property
@@ -571,8 +611,8 @@ class MinSnapTrajectory(PiecewisePolynomial):
         f = falling_factorial(np.arange(nu, self.order + 1), nu)[None, :, None]
         p = np.arange(self.order + 1 - nu)
         power = p[:, None] + p[None, :] + 1
-        near0 = 0.5 ** power / power                                  # int_0^(1/2) s^(i+j) ds
-        near1 = -((-0.5) ** power) / power                            # int_(-1/2)^0 x^(i+j) dx
+        near0 = 0.5**power / power  # int_0^(1/2) s^(i+j) ds
+        near1 = -((-0.5) ** power) / power  # int_(-1/2)^0 x^(i+j) dx
         c, e = self.normalised[:, nu:] * f, self.normalised_end[:, nu:] * f
         per = np.einsum("kid,ij,kjd->k", c, near0, c) + np.einsum("kid,ij,kjd->k", e, near1, e)
         return float(np.sum(per * self.durations ** (1.0 - 2 * nu)))
@@ -611,12 +651,12 @@ class MinSnapTrajectory(PiecewisePolynomial):
 
 # ----------------------------------------------------------------------------- inputs
 class _Inputs(NamedTuple):
-    W: NDArray[np.float64]      # (M + 1, D)
-    T: NDArray[np.float64]      # (M,)
+    W: NDArray[np.float64]  # (M + 1, D)
+    T: NDArray[np.float64]  # (M,)
     r: int
     n: int
-    v0: NDArray[np.float64]     # (k0, D) start derivatives 1..k0
-    v1: NDArray[np.float64]     # (k1, D) end derivatives 1..k1
+    v0: NDArray[np.float64]  # (k0, D) start derivatives 1..k0
+    v1: NDArray[np.float64]  # (k1, D) end derivatives 1..k1
 
 
 def _waypoints(waypoints: ArrayLike) -> NDArray[np.float64]:
@@ -627,8 +667,10 @@ def _waypoints(waypoints: ArrayLike) -> NDArray[np.float64]:
     if W.shape[1] == 0:
         raise ValueError("waypoints must have at least one coordinate, got shape (N, 0)")
     if len(W) - 1 > MAX_SEGMENTS:
-        raise ValueError(f"{len(W)} waypoints make {len(W) - 1} segments, above the limit of {MAX_SEGMENTS} "
-                         f"(kin.minsnap.MAX_SEGMENTS)")
+        raise ValueError(
+            f"{len(W)} waypoints make {len(W) - 1} segments, above the limit of {MAX_SEGMENTS} "
+            f"(kin.minsnap.MAX_SEGMENTS)"
+        )
     return W
 
 
@@ -642,13 +684,22 @@ def _ends(value: ArrayLike | None, name: str, D: int, r: int) -> NDArray[np.floa
     if v.ndim == 1 and D == 1:
         v = v[:, None]
     if v.ndim != 2 or v.shape[1] != D or v.shape[0] > r - 1:
-        raise ValueError(f"{name} must have shape (k, {D}): derivatives 1..k at the {where} waypoint with "
-                         f"k <= {r - 1} for minimum {_NAMES[r]}; got shape {np.shape(value)}")
+        raise ValueError(
+            f"{name} must have shape (k, {D}): derivatives 1..k at the {where} waypoint with "
+            f"k <= {r - 1} for minimum {_NAMES[r]}; got shape {np.shape(value)}"
+        )
     return v
 
 
-def _inputs(waypoints: ArrayLike, durations: ArrayLike, order: int | None, start: ArrayLike | None,
-            end: ArrayLike | None, derivative: Derivative, prefix: str = "") -> _Inputs:
+def _inputs(
+    waypoints: ArrayLike,
+    durations: ArrayLike,
+    order: int | None,
+    start: ArrayLike | None,
+    end: ArrayLike | None,
+    derivative: Derivative,
+    prefix: str = "",
+) -> _Inputs:
     r = _derivative_order(derivative)
     W = _waypoints(waypoints)
     M, D = len(W) - 1, W.shape[1]
@@ -661,23 +712,31 @@ def _inputs(waypoints: ArrayLike, durations: ArrayLike, order: int | None, start
     else:
         n = integer(order, "order")
         if n < r:
-            raise ValueError(f"order must be >= {r} for minimum {_NAMES[r]} (the cost is the integral of the "
-                             f"squared derivative {r}), got {n}")
+            raise ValueError(
+                f"order must be >= {r} for minimum {_NAMES[r]} (the cost is the integral of the "
+                f"squared derivative {r}), got {n}"
+            )
         if n > MAX_ORDER:
-            raise ValueError(f"order must be <= {MAX_ORDER} (kin.minsnap.MAX_ORDER): the problem grows with the "
-                             f"order and monomials above it lose their precision; got {n}")
+            raise ValueError(
+                f"order must be <= {MAX_ORDER} (kin.minsnap.MAX_ORDER): the problem grows with the "
+                f"order and monomials above it lose their precision; got {n}"
+            )
     v0, v1 = _ends(start, "start", D, r), _ends(end, "end", D, r)
     inp = _Inputs(W, T, r, n, v0, v1)
     _check_range(inp, prefix)
     free = (M + 1) * (r - 1) - len(v0) - len(v1) + M * (n + 1 - 2 * r)
     if free < 0:
-        raise ValueError(f"order {n} is too low for these constraints: {M} segment(s) of {n + 1} coefficients "
-                         f"cannot meet {M * (n + 1) - free} conditions (k = {len(v0)} at the start, {len(v1)} at the "
-                         f"end); raise the order or give fewer end derivatives")
+        raise ValueError(
+            f"order {n} is too low for these constraints: {M} segment(s) of {n + 1} coefficients "
+            f"cannot meet {M * (n + 1) - free} conditions (k = {len(v0)} at the start, {len(v1)} at the "
+            f"end); raise the order or give fewer end derivatives"
+        )
     if M + 1 + len(v0) + len(v1) < r:
-        raise ValueError(f"the minimum is not unique: {M + 1} waypoints and {len(v0) + len(v1)} end derivatives "
-                         f"leave polynomials of degree < {r} (zero {_NAMES[r]}) free; give at least "
-                         f"{r - M - 1} start or end derivatives in total")
+        raise ValueError(
+            f"the minimum is not unique: {M + 1} waypoints and {len(v0) + len(v1)} end derivatives "
+            f"leave polynomials of degree < {r} (zero {_NAMES[r]}) free; give at least "
+            f"{r - M - 1} start or end derivatives in total"
+        )
     return inp
 
 
@@ -697,20 +756,24 @@ def _check_range(inp: _Inputs, prefix: str = "") -> None:
     log_t = float(np.max(np.abs(np.log10(inp.T))))
     need = 2 * abs(log_s) + (2 * inp.n - 1) * log_t
     if need > FLOAT_EXPONENT_LIMIT:
-        raise ValueError(f"{prefix}durations from {inp.T.min():.3g} s to {inp.T.max():.3g} s with waypoints of size "
-                         f"{10 ** log_s:.3g} mm are outside the floating-point range of order-{inp.n} polynomials "
-                         f"in local time (coefficients ~ S / T^j and squared integrals ~ S^2 / T^(2j - 1), "
-                         f"j <= {inp.n}: 2 |log10 S| + {2 * inp.n - 1} |log10 T| = {need:.0f} > "
-                         f"{FLOAT_EXPONENT_LIMIT:.0f}); express time or distance in other units (e.g. ms or m)")
+        raise ValueError(
+            f"{prefix}durations from {inp.T.min():.3g} s to {inp.T.max():.3g} s with waypoints of size "
+            f"{10**log_s:.3g} mm are outside the floating-point range of order-{inp.n} polynomials "
+            f"in local time (coefficients ~ S / T^j and squared integrals ~ S^2 / T^(2j - 1), "
+            f"j <= {inp.n}: 2 |log10 S| + {2 * inp.n - 1} |log10 T| = {need:.0f} > "
+            f"{FLOAT_EXPONENT_LIMIT:.0f}); express time or distance in other units (e.g. ms or m)"
+        )
 
 
 def _spread(T: NDArray[np.float64], limit: float, method: str) -> float:
     spread = float(T.max() / T.min())
     if spread > limit:
-        raise ValueError(f"durations spread over a ratio of {spread:.3g} between the longest and the shortest "
-                         f"segment, above {limit:.0e}, the ratio up to which the {method} solver is verified to a "
-                         f"relative accuracy of {ACCURACY:.0e} (about 1e-12 measured); the answer cannot be guaranteed "
-                         f"beyond it: even out the durations or split the motion")
+        raise ValueError(
+            f"durations spread over a ratio of {spread:.3g} between the longest and the shortest "
+            f"segment, above {limit:.0e}, the ratio up to which the {method} solver is verified to a "
+            f"relative accuracy of {ACCURACY:.0e} (about 1e-12 measured); the answer cannot be guaranteed "
+            f"beyond it: even out the durations or split the motion"
+        )
     return spread
 
 
@@ -729,15 +792,15 @@ class _Scaled:
     inp: _Inputs
     L: float
     Tref: float
-    Tn: NDArray[np.float64]          # (M,) durations / Tref
-    h: NDArray[np.float64]           # (M + 1,) knot time scales
-    alpha: NDArray[np.float64]       # (M,)
-    beta: NDArray[np.float64]        # (M + 1,)
-    dP: NDArray[np.float64]          # (M, D) waypoint steps / L
-    left: NDArray[np.float64]        # (M, q) (Tn / h[:-1])^i, i = 1..q: knot units -> segment's normalised time
-    right: NDArray[np.float64]       # (M, q) (Tn / h[1:])^i
-    fixed: NDArray[np.bool_]         # (M + 1, q) given end derivatives
-    fixed_x: NDArray[np.float64]     # (M + 1, q, D) their scaled values (0 elsewhere)
+    Tn: NDArray[np.float64]  # (M,) durations / Tref
+    h: NDArray[np.float64]  # (M + 1,) knot time scales
+    alpha: NDArray[np.float64]  # (M,)
+    beta: NDArray[np.float64]  # (M + 1,)
+    dP: NDArray[np.float64]  # (M, D) waypoint steps / L
+    left: NDArray[np.float64]  # (M, q) (Tn / h[:-1])^i, i = 1..q: knot units -> segment's normalised time
+    right: NDArray[np.float64]  # (M, q) (Tn / h[1:])^i
+    fixed: NDArray[np.bool_]  # (M + 1, q) given end derivatives
+    fixed_x: NDArray[np.float64]  # (M + 1, q, D) their scaled values (0 elsewhere)
     spread: float
 
 
@@ -748,8 +811,11 @@ def _scale(inp: _Inputs) -> _Scaled:
     Tn = T / Tref
     dW = np.diff(W, axis=0)
     # the length scale: the largest step, or a given end derivative over its segment (as a length)
-    ends = [float(np.abs(v[i]).max()) * float(Tk) ** (i + 1) for v, Tk in ((inp.v0, T[0]), (inp.v1, T[-1]))
-            for i in range(len(v))]
+    ends = [
+        float(np.abs(v[i]).max()) * float(Tk) ** (i + 1)
+        for v, Tk in ((inp.v0, T[0]), (inp.v1, T[-1]))
+        for i in range(len(v))
+    ]
     L = max([float(np.abs(dW).max())] + ends)
     L = L if L > 0 else 1.0
     h = np.empty(M + 1)
@@ -764,8 +830,21 @@ def _scale(inp: _Inputs) -> _Scaled:
         fixed[j, :k] = True
         # physical derivative v_i -> units L / Tref^i -> knot units h^i -> divided by beta
         fixed_x[j, :k] = v * ((Tref * h[j]) ** i[:k] / L)[:, None] / beta[j]
-    return _Scaled(inp, L, Tref, Tn, h, Tn ** ((1 - 2 * r) / 2), beta, dW / L, (Tn / h[:-1])[:, None] ** i,
-                   (Tn / h[1:])[:, None] ** i, fixed, fixed_x, float(T.max() / Tref))
+    return _Scaled(
+        inp,
+        L,
+        Tref,
+        Tn,
+        h,
+        Tn ** ((1 - 2 * r) / 2),
+        beta,
+        dW / L,
+        (Tn / h[:-1])[:, None] ** i,
+        (Tn / h[1:])[:, None] ** i,
+        fixed,
+        fixed_x,
+        float(T.max() / Tref),
+    )
 
 
 def _hermite(S: _Scaled, x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -775,12 +854,13 @@ def _hermite(S: _Scaled, x: NDArray[np.float64]) -> NDArray[np.float64]:
     U = np.zeros((len(S.Tn), 2 * r, x.shape[2]))
     U[:, r] = S.dP
     U[:, 1:r] = S.left[:, :, None] * y[:-1]
-    U[:, r + 1:] = S.right[:, :, None] * y[1:]
+    U[:, r + 1 :] = S.right[:, :, None] * y[1:]
     return U
 
 
-def _taylor(S: _Scaled, U: NDArray[np.float64], bubbles: NDArray[np.float64] | None = None
-            ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _taylor(
+    S: _Scaled, U: NDArray[np.float64], bubbles: NDArray[np.float64] | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Nondimensional Taylor coefficients about both ends, shape (M, n' + 1, D), from Hermite data and bubbles."""
     tab = _tables(S.inp.r, S.inp.n)
     c, e = tab.B0 @ U, tab.B1 @ U
@@ -797,20 +877,22 @@ def _natural(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64]) -> NDAr
     return np.maximum(np.maximum(size, np.abs(S.dP).max(axis=1)), _TINY)
 
 
-def _knot_mismatch(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], orders: range,
-                   size: NDArray[np.float64]) -> float:
+def _knot_mismatch(
+    S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], orders: range, size: NDArray[np.float64]
+) -> float:
     """Largest relative jump of the given derivative orders at the interior knots."""
     if len(S.Tn) < 2 or len(orders) == 0:
         return 0.0
     nu = np.array(list(orders))[None, :, None]
     Ta, Tb = S.Tn[:-1, None, None], S.Tn[1:, None, None]
-    jump = c[1:, nu[0, :, 0]] / Tb ** nu - e[:-1, nu[0, :, 0]] / Ta ** nu
-    natural = np.maximum(size[:-1, None, None] / Ta ** nu, size[1:, None, None] / Tb ** nu)
+    jump = c[1:, nu[0, :, 0]] / Tb**nu - e[:-1, nu[0, :, 0]] / Ta**nu
+    natural = np.maximum(size[:-1, None, None] / Ta**nu, size[1:, None, None] / Tb**nu)
     return float(np.max(np.abs(jump) / natural))
 
 
-def _residuals(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optimality: bool
-               ) -> tuple[float, float | None]:
+def _residuals(
+    S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optimality: bool
+) -> tuple[float, float | None]:
     """(constraint residual, optimality residual or None), both relative to the natural scales."""
     inp = S.inp
     r, n, M = inp.r, inp.n, len(S.Tn)
@@ -819,10 +901,10 @@ def _residuals(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optim
     worst = max(worst, float(np.max(np.abs(c[:, 0]))), float(np.max(np.abs(e[:, 0] - S.dP))))
     for v, coeff, T, k in ((inp.v0, c, S.Tn[0], 0), (inp.v1, e, S.Tn[-1], M - 1)):
         for i, row in enumerate(v, start=1):
-            given = row * S.Tref ** i / S.L * T ** i / factorial(i)   # as a normalised Taylor coefficient
+            given = row * S.Tref**i / S.L * T**i / factorial(i)  # as a normalised Taylor coefficient
             worst = max(worst, float(np.max(np.abs(coeff[k, i] - given))) / max(size[k], float(np.abs(given).max())))
     if n < 2 * r - 1:
-        worst = max(worst, float(np.max(np.abs(c[:, n + 1:]) / size[:, None, None])))
+        worst = max(worst, float(np.max(np.abs(c[:, n + 1 :]) / size[:, None, None])))
     if not optimality:
         return worst, None
     opt = _knot_mismatch(S, c, e, range(r, 2 * r - 1), size)
@@ -832,35 +914,51 @@ def _residuals(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optim
     return worst, opt
 
 
-def _verified(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], optimality: bool, t_start: float,
-              costs: NDArray[np.float64] | None, **report: Any) -> MinSnapTrajectory:  # report: SolveReport fields
+def _verified(
+    S: _Scaled,
+    c: NDArray[np.float64],
+    e: NDArray[np.float64],
+    optimality: bool,
+    t_start: float,
+    costs: NDArray[np.float64] | None,
+    **report: Any,
+) -> MinSnapTrajectory:  # report: SolveReport fields
     """Check an answer and build the trajectory, or refuse it."""
     inp = S.inp
     residual, opt = _residuals(S, c, e, optimality)
     what = f"for durations spread over a ratio of {S.spread:.3g}"
     if not residual <= CONSTRAINT_TOL:
-        raise ValueError(f"min_snap refused its own answer: the continuity, end or degree conditions are violated "
-                         f"by {residual:.1e} (relative), above {CONSTRAINT_TOL:.0e}, {what}")
+        raise ValueError(
+            f"min_snap refused its own answer: the continuity, end or degree conditions are violated "
+            f"by {residual:.1e} (relative), above {CONSTRAINT_TOL:.0e}, {what}"
+        )
     if opt is not None and not opt <= OPTIMALITY_TOL:
-        raise ValueError(f"min_snap refused its own answer: the optimality conditions (continuity of derivatives "
-                         f"{inp.r}..{2 * inp.r - 2}) are violated by {opt:.1e} (relative), above "
-                         f"{OPTIMALITY_TOL:.0e}, {what}")
+        raise ValueError(
+            f"min_snap refused its own answer: the optimality conditions (continuity of derivatives "
+            f"{inp.r}..{2 * inp.r - 2}) are violated by {opt:.1e} (relative), above "
+            f"{OPTIMALITY_TOL:.0e}, {what}"
+        )
     n = inp.n
-    normalised, normalised_end = c[:, :n + 1] * S.L, e[:, :n + 1] * S.L
-    normalised[:, 0], normalised_end[:, 0] = inp.W[:-1], inp.W[1:]    # the waypoints, exactly
+    normalised, normalised_end = c[:, : n + 1] * S.L, e[:, : n + 1] * S.L
+    normalised[:, 0], normalised_end[:, 0] = inp.W[:-1], inp.W[1:]  # the waypoints, exactly
     if not (np.all(np.isfinite(normalised)) and np.all(np.isfinite(normalised_end))):
-        raise ValueError(f"the trajectory's coefficients overflow floating point {what}: its segments swing far "
-                         f"beyond the waypoints; even out the durations")
+        raise ValueError(
+            f"the trajectory's coefficients overflow floating point {what}: its segments swing far "
+            f"beyond the waypoints; even out the durations"
+        )
     fields: dict[str, Any] = dict(optimality=opt, derivative=inp.r, order=n, spread=S.spread, **report)
     if costs is not None:  # nondimensional -> (waypoint units)^2 / s^(2r - 1)
-        costs = costs * (S.L ** 2 * S.Tref ** (1.0 - 2 * inp.r))
-    traj = MinSnapTrajectory(normalised, normalised_end, inp.T, inp.r,
-                             SolveReport(residual=residual, solve_time=0.0, **fields), costs)
+        costs = costs * (S.L**2 * S.Tref ** (1.0 - 2 * inp.r))
+    traj = MinSnapTrajectory(
+        normalised, normalised_end, inp.T, inp.r, SolveReport(residual=residual, solve_time=0.0, **fields), costs
+    )
     scale = max(float(np.abs(inp.W).max()), _TINY)
     miss = float(np.max(np.abs(traj(traj.breaks) - inp.W))) / scale
     if not miss <= WAYPOINT_TOL:
-        raise ValueError(f"min_snap refused its own answer: it misses a waypoint by {miss:.1e} of the waypoint "
-                         f"scale, above {WAYPOINT_TOL:.0e}")
+        raise ValueError(
+            f"min_snap refused its own answer: it misses a waypoint by {miss:.1e} of the waypoint "
+            f"scale, above {WAYPOINT_TOL:.0e}"
+        )
     traj.report = SolveReport(residual=max(residual, miss), solve_time=time.perf_counter() - t_start, **fields)
     return traj
 
@@ -873,11 +971,11 @@ class _Blocks(NamedTuple):
     ``AL_j^T lambda_j + AR_{j-1}^T lambda_{j-1} = 0``, or ``x = value`` where given.
     """
 
-    AL: NDArray[np.float64]        # (M, r, q)
-    AR: NDArray[np.float64]        # (M, r, q)
-    b: NDArray[np.float64]         # (M, r, D)
-    fixed: NDArray[np.bool_]       # (M + 1, q)
-    value: NDArray[np.float64]     # (M + 1, q, D)
+    AL: NDArray[np.float64]  # (M, r, q)
+    AR: NDArray[np.float64]  # (M, r, q)
+    b: NDArray[np.float64]  # (M, r, D)
+    fixed: NDArray[np.bool_]  # (M + 1, q)
+    value: NDArray[np.float64]  # (M + 1, q, D)
 
 
 def _blocks(S: _Scaled) -> _Blocks:
@@ -886,9 +984,9 @@ def _blocks(S: _Scaled) -> _Blocks:
     r = inp.r
     F = _tables(r, inp.n).F
     AL = S.alpha[:, None, None] * F[None, :, 1:r] * S.left[:, None, :] * S.beta[:-1, None, None]
-    AR = S.alpha[:, None, None] * F[None, :, r + 1:] * S.right[:, None, :] * S.beta[1:, None, None]
+    AR = S.alpha[:, None, None] * F[None, :, r + 1 :] * S.right[:, None, :] * S.beta[1:, None, None]
     b = -(S.alpha[:, None] * F[None, :, r])[:, :, None] * S.dP[:, None, :]
-    b[0] -= AL[0] @ S.fixed_x[0]                                        # only the end knots have given values
+    b[0] -= AL[0] @ S.fixed_x[0]  # only the end knots have given values
     b[-1] -= AR[-1] @ S.fixed_x[-1]
     AL[0] *= ~S.fixed[0]
     AR[-1] *= ~S.fixed[-1]
@@ -906,13 +1004,13 @@ def _band(B: _Blocks, kl: int) -> NDArray[np.float64]:
     p = q + r
     G = np.zeros((M + 1, p, 3 * kl + 1))
     a, i = (g.ravel() for g in np.meshgrid(np.arange(r), np.arange(q), indexing="ij"))
-    G[:M, i, 2 * kl + q + a - i] = B.AL[:, a, i]                       # row lambda_k,a, column x_k,i
-    G[:M, q + a, 2 * kl - q - a + i] = B.AL[:, a, i]                   # row x_k,i, column lambda_k,a
-    G[1:, i, 2 * kl + q + a - p - i] = B.AR[:, a, i]                   # row lambda_k,a, column x_k+1,i
-    G[:M, q + a, 2 * kl - q - a + p + i] = B.AR[:, a, i]               # row x_k+1,i, column lambda_k,a
+    G[:M, i, 2 * kl + q + a - i] = B.AL[:, a, i]  # row lambda_k,a, column x_k,i
+    G[:M, q + a, 2 * kl - q - a + i] = B.AL[:, a, i]  # row x_k,i, column lambda_k,a
+    G[1:, i, 2 * kl + q + a - p - i] = B.AR[:, a, i]  # row lambda_k,a, column x_k+1,i
+    G[:M, q + a, 2 * kl - q - a + p + i] = B.AR[:, a, i]  # row x_k+1,i, column lambda_k,a
     G[:M, q + np.arange(r), 2 * kl] = -1.0
-    G[:, :q, 2 * kl] = np.where(B.fixed, 1.0, 0.0)                     # x = value where given
-    return G.reshape(-1, 3 * kl + 1).T[:, :M * p + q]
+    G[:, :q, 2 * kl] = np.where(B.fixed, 1.0, 0.0)  # x = value where given
+    return G.reshape(-1, 3 * kl + 1).T[:, : M * p + q]
 
 
 def _split(z: NDArray[np.float64], M: int, q: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -947,9 +1045,10 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     kl = 2 * r - 2
     lu, piv, info = _GBTRF(_band(B, kl), kl, kl, overwrite_ab=1)
     if info != 0:
-        raise ValueError("the optimality system is singular: the waypoints and end conditions do not determine "
-                         "the trajectory")
-    A = np.concatenate([B.AL, B.AR], axis=2)                           # (M, r, 2q): both knots of a segment
+        raise ValueError(
+            "the optimality system is singular: the waypoints and end conditions do not determine the trajectory"
+        )
+    A = np.concatenate([B.AL, B.AR], axis=2)  # (M, r, 2q): both knots of a segment
     AT = np.ascontiguousarray(np.swapaxes(A, 1, 2))
     absA, absAT = np.abs(A), np.abs(AT)
     free = ~B.fixed[:, :, None]
@@ -958,10 +1057,10 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
     steps, berr = 0, np.inf
     for steps in range(MAX_REFINEMENT_STEPS + 1):
         x, lam = _split(z, M, q)
-        pair = np.concatenate([x[:-1], x[1:]], axis=1)                  # (M, 2q, D)
+        pair = np.concatenate([x[:-1], x[1:]], axis=1)  # (M, 2q, D)
         res_rows = B.b - (A @ pair - lam)
         scale_rows = absA @ np.abs(pair) + np.abs(lam) + np.abs(B.b)
-        into, scale_into = AT @ lam, absAT @ np.abs(lam)                 # (M, 2q, D), to the two knots
+        into, scale_into = AT @ lam, absAT @ np.abs(lam)  # (M, 2q, D), to the two knots
         knots = np.concatenate([into[:, :q], np.zeros_like(x[-1:])])
         knots[1:] += into[:, q:]
         scale_knots = np.concatenate([scale_into[:, :q], np.zeros_like(x[-1:])])
@@ -985,18 +1084,34 @@ def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], i
     """
     x, lam, steps, berr, kl = _solve_blocks(_blocks(S))
     if not berr <= BACKWARD_ERROR_TOL:
-        raise ValueError(f"the minimum-{_NAMES[S.inp.r]} optimality system was solved only to a backward error of "
-                         f"{berr:.1e} (limit {BACKWARD_ERROR_TOL:.0e}) for durations spread over a ratio of "
-                         f"{S.spread:.3g}: the answer would not reach the promised accuracy of {ACCURACY:.0e}")
-    return x, np.sum(lam ** 2, axis=(1, 2)), steps, berr, kl
+        raise ValueError(
+            f"the minimum-{_NAMES[S.inp.r]} optimality system was solved only to a backward error of "
+            f"{berr:.1e} (limit {BACKWARD_ERROR_TOL:.0e}) for durations spread over a ratio of "
+            f"{S.spread:.3g}: the answer would not reach the promised accuracy of {ACCURACY:.0e}"
+        )
+    return x, np.sum(lam**2, axis=(1, 2)), steps, berr, kl
 
 
 def _fast(inp: _Inputs, t_start: float) -> MinSnapTrajectory:
     S = _scale(inp)
     x, costs, steps, berr, kl = _fast_knots(S)
     c, e = _taylor(S, _hermite(S, x))
-    return _verified(S, c, e, True, t_start, costs, method="fast", status="optimal", backward_error=berr,
-                     refinement_steps=steps, bandwidth=kl, polished=False, solver_error=None, rounds=0)
+    return _verified(
+        S,
+        c,
+        e,
+        True,
+        t_start,
+        costs,
+        method="fast",
+        status="optimal",
+        backward_error=berr,
+        refinement_steps=steps,
+        bandwidth=kl,
+        polished=False,
+        solver_error=None,
+        rounds=0,
+    )
 
 
 # ----------------------------------------------------------------------------- cvxpy: the QP in the same unknowns
@@ -1010,8 +1125,8 @@ class _QP:
     """
 
     S: _Scaled
-    free: NDArray[np.intp]                 # positions of the free unknowns in the flattened (M + 1) q knots
-    nb: int                                # bubbles per segment
+    free: NDArray[np.intp]  # positions of the free unknowns in the flattened (M + 1) q knots
+    nb: int  # bubbles per segment
     hermite: tuple[_Sparse, NDArray[np.float64]]
     start: tuple[_Sparse, NDArray[np.float64]]
     end: tuple[_Sparse, NDArray[np.float64]]
@@ -1027,7 +1142,7 @@ class _QP:
         S = self.S
         M, D, r = len(S.Tn), z.shape[1], S.inp.r
         U = (self.hermite[0] @ z + self.hermite[1]).reshape(M, 2 * r, D)
-        b = z[len(self.free):].reshape(M, self.nb, D) / S.alpha[:, None, None]
+        b = z[len(self.free) :].reshape(M, self.nb, D) / S.alpha[:, None, None]
         return U, b
 
 
@@ -1067,8 +1182,9 @@ def _qp_structure(S: _Scaled) -> _QP:
     start, end = taylor(tab.B0, tab.Bb0), taylor(tab.B1, tab.Bb1)
     AF = sps.kron(sps.diags(S.alpha), sps.csr_matrix(tab.F), format="csr")
     # each segment's rows together: its r Hermite rows, then its nb bubble rows
-    order = np.concatenate([np.arange(M)[:, None] * r + np.arange(r), M * r + np.arange(M)[:, None] * nb
-                            + np.arange(nb)], axis=1).ravel()
+    order = np.concatenate(
+        [np.arange(M)[:, None] * r + np.arange(r), M * r + np.arange(M)[:, None] * nb + np.arange(nb)], axis=1
+    ).ravel()
     stacked: _Sparse = sps.vstack([AF @ Hm, bubble_cols], format="csr")
     cost = sps.csr_matrix(stacked[order])
     cost_const = np.concatenate([-(AF @ const), np.zeros((M * nb, D))])[order]
@@ -1087,8 +1203,8 @@ class _Inequalities(NamedTuple):
 
     A: _Sparse
     b: NDArray[np.float64]
-    names: tuple[str, ...]          # which constraint each group of rows comes from (for messages)
-    scale: NDArray[np.float64]      # each row's bound magnitude, for the relative violation
+    names: tuple[str, ...]  # which constraint each group of rows comes from (for messages)
+    scale: NDArray[np.float64]  # each row's bound magnitude, for the relative violation
 
 
 def _samples(samples: int) -> NDArray[np.float64]:
@@ -1135,21 +1251,26 @@ def _keep_out(value: Any, D: int) -> tuple[NDArray[np.float64], float]:
     return c, rad
 
 
-def _check_feasibility(inp: _Inputs, speed: NDArray[np.float64] | None,
-                       sphere: tuple[NDArray[np.float64], float] | None) -> None:
+def _check_feasibility(
+    inp: _Inputs, speed: NDArray[np.float64] | None, sphere: tuple[NDArray[np.float64], float] | None
+) -> None:
     """Refuse, with the reason, problems that are infeasible whatever the solver."""
     if speed is not None:
         need = np.abs(np.diff(inp.W, axis=0)) / inp.T[:, None]
         if np.any(need > speed * (1 + FEASIBILITY_SLACK)):
             k, dim = np.argwhere(need > speed)[0]
-            raise ValueError(f"max_speed is infeasible: segment {k} needs an average speed of {need[k, dim]:.4g} "
-                             f"along axis {dim}, above the bound {speed[dim]:.4g}")
+            raise ValueError(
+                f"max_speed is infeasible: segment {k} needs an average speed of {need[k, dim]:.4g} "
+                f"along axis {dim}, above the bound {speed[dim]:.4g}"
+            )
     if sphere is not None:
         inside = sphere[1] - np.linalg.norm(inp.W - sphere[0], axis=1)
         if np.any(inside > 0):
             k = int(np.argmax(inside))
-            raise ValueError(f"keep_out is infeasible: waypoint {k} lies {inside[k]:.4g} mm inside the sphere of "
-                             f"radius {sphere[1]:g} mm")
+            raise ValueError(
+                f"keep_out is infeasible: waypoint {k} lies {inside[k]:.4g} mm inside the sphere of "
+                f"radius {sphere[1]:g} mm"
+            )
 
 
 def _stack_dims(mat: _Sparse, D: int) -> _Sparse:
@@ -1157,15 +1278,14 @@ def _stack_dims(mat: _Sparse, D: int) -> _Sparse:
     return sps.kron(sps.eye(D), mat, format="csr")
 
 
-def _bound_rows(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]], s: NDArray[np.float64]
-                ) -> _Inequalities:
+def _bound_rows(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]], s: NDArray[np.float64]) -> _Inequalities:
     """|nu-th derivative| <= bound per axis at the samples, as rows of A vec(z) <= b (nondimensional)."""
     S = qp.S
     D = S.inp.W.shape[1]
     mats, rhs, names, scales = [], [], [], []
     for nu, b, name in bounds:
         E, e0 = _evaluation(qp, nu, s)
-        bn = b * S.Tref ** nu / S.L                                      # the bound in nondimensional units
+        bn = b * S.Tref**nu / S.L  # the bound in nondimensional units
         big = np.maximum(abs(E).max(axis=1).toarray().ravel(), _TINY)
         Es = sps.diags(1.0 / big) @ E
         for sign in (1.0, -1.0):
@@ -1178,14 +1298,15 @@ def _bound_rows(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]], s: 
     return _Inequalities(sps.vstack(mats, format="csr"), np.concatenate(rhs), tuple(names), np.concatenate(scales))
 
 
-def _keep_out_rows(qp: _QP, sphere: tuple[NDArray[np.float64], float], s: NDArray[np.float64],
-                   z: NDArray[np.float64]) -> _Inequalities:
+def _keep_out_rows(
+    qp: _QP, sphere: tuple[NDArray[np.float64], float], s: NDArray[np.float64], z: NDArray[np.float64]
+) -> _Inequalities:
     """The sphere linearised about the trajectory z: n . p >= n . c + R at every sample, as A vec(z) <= b."""
     S = qp.S
     D, M = S.inp.W.shape[1], len(S.Tn)
     E0, e0 = _evaluation(qp, 0, s)
     E1, e1 = _evaluation(qp, 1, s)
-    origin = np.repeat(S.inp.W[:-1], len(s), axis=0)                      # each sample relative to its segment start
+    origin = np.repeat(S.inp.W[:-1], len(s), axis=0)  # each sample relative to its segment start
     offset = (E0 @ z + e0) * S.L + origin - sphere[0]
     normal = _keep_out_normals(offset, E1 @ z + e1, sphere[1])
     bound = (np.sum(normal * (sphere[0] - origin), axis=1) + sphere[1]) / S.L
@@ -1193,27 +1314,31 @@ def _keep_out_rows(qp: _QP, sphere: tuple[NDArray[np.float64], float], s: NDArra
     b = -bound + np.sum(normal * e0, axis=1)
     big = np.maximum(abs(A).max(axis=1).toarray().ravel(), _TINY)
     del M
-    return _Inequalities(sps.csr_matrix(sps.diags(1.0 / big) @ A), b / big, ("keep-out sphere",),
-                         np.full(len(b), sphere[1] / S.L) / big)
+    return _Inequalities(
+        sps.csr_matrix(sps.diags(1.0 / big) @ A), b / big, ("keep-out sphere",), np.full(len(b), sphere[1] / S.L) / big
+    )
 
 
-def _keep_out_normals(offset: NDArray[np.float64], velocity: NDArray[np.float64], radius: float
-                      ) -> NDArray[np.float64]:
+def _keep_out_normals(offset: NDArray[np.float64], velocity: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
     """Unit normals of the tangent half-spaces for samples at ``offset`` from a sphere's centre, shape (K, D)."""
     D = offset.shape[1]
     length = np.linalg.norm(offset, axis=1, keepdims=True)
     tangent = velocity / np.maximum(np.linalg.norm(velocity, axis=1, keepdims=True), _TINY)
     side = offset - np.sum(offset * tangent, axis=1, keepdims=True) * tangent
-    up = np.eye(D)[-1] - tangent * tangent[:, -1:]                     # "over the top": +z made perpendicular
+    up = np.eye(D)[-1] - tangent * tangent[:, -1:]  # "over the top": +z made perpendicular
     up = np.where(np.linalg.norm(up, axis=1, keepdims=True) > KEEP_OUT_VERTICAL, up, np.eye(D)[0])
     side = np.where(np.linalg.norm(side, axis=1, keepdims=True) > KEEP_OUT_ON_AXIS * radius, side, up)
-    n = np.where(length >= radius, offset, side)                       # outside: radial; inside: sideways
+    n = np.where(length >= radius, offset, side)  # outside: radial; inside: sideways
     return n / np.linalg.norm(n, axis=1, keepdims=True)
 
 
 def _join(a: _Inequalities, b: _Inequalities) -> _Inequalities:
-    return _Inequalities(sps.vstack([a.A, b.A], format="csr"), np.concatenate([a.b, b.b]), a.names + b.names,
-                         np.concatenate([a.scale, b.scale]))
+    return _Inequalities(
+        sps.vstack([a.A, b.A], format="csr"),
+        np.concatenate([a.b, b.b]),
+        a.names + b.names,
+        np.concatenate([a.scale, b.scale]),
+    )
 
 
 def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArray[np.float64], str]:
@@ -1239,9 +1364,11 @@ def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArra
         raise ValueError(f"the QP solver failed: {exc}") from exc
     status = str(problem.status)
     if status in ("infeasible", "infeasible_inaccurate"):
-        raise ValueError("the minimum-snap QP is infeasible: no trajectory meets the "
-                         + ", ".join(sorted(set(ineq.names)) or ["degree"])
-                         + " constraints together with the waypoints")
+        raise ValueError(
+            "the minimum-snap QP is infeasible: no trajectory meets the "
+            + ", ".join(sorted(set(ineq.names)) or ["degree"])
+            + " constraints together with the waypoints"
+        )
     if status not in ("optimal", "optimal_inaccurate") or z.value is None:
         raise ValueError(f"the QP solver did not report an optimal solution (status: {status})")
     duals = np.zeros(ineq.A.shape[0])
@@ -1250,8 +1377,9 @@ def _solve_qp(qp: _QP, ineq: _Inequalities) -> tuple[NDArray[np.float64], NDArra
     return np.asarray(z.value, dtype=float), duals, status
 
 
-def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
-               ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int, float]:
+def _kkt_solve(
+    qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int, float]:
     """Least squares on the cost rows subject to ``rows vec(z) = rhs``, by the augmented system (sparse LU).
 
     Returns vec(z) (nz D,), the multipliers of ``rows``, each segment's nondimensional cost, refinement
@@ -1266,10 +1394,12 @@ def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
     K = sps.bmat([[-sps.eye(nr), G, None], [G.T, None, C.T], [None, C, sps.csr_matrix((ne, ne))]], format="csc")
     b = np.concatenate([g, np.zeros(nz), d])
     try:
-        lu = spla.splu(K, permc_spec="MMD_AT_PLUS_A")   # a symmetric ordering keeps the pivots of the band
+        lu = spla.splu(K, permc_spec="MMD_AT_PLUS_A")  # a symmetric ordering keeps the pivots of the band
     except RuntimeError as exc:
-        raise ValueError("the constraints do not determine the trajectory (the KKT system is singular): the "
-                         "order is too low for them, or active bounds conflict") from exc
+        raise ValueError(
+            "the constraints do not determine the trajectory (the KKT system is singular): the "
+            "order is too low for them, or active bounds conflict"
+        ) from exc
     y = lu.solve(b)
     absK = abs(K)
     steps, berr = 0, np.inf
@@ -1280,15 +1410,18 @@ def _kkt_solve(qp: _QP, rows: _Sparse, rhs: NDArray[np.float64]
             break
         y = y + lu.solve(res)
     if not np.all(np.isfinite(y)) or not berr <= BACKWARD_ERROR_TOL:
-        raise ValueError(f"the KKT system of the QP was solved only to a backward error of {berr:.1e} (limit "
-                         f"{BACKWARD_ERROR_TOL:.0e}) for durations spread over a ratio of {qp.S.spread:.3g}")
+        raise ValueError(
+            f"the KKT system of the QP was solved only to a backward error of {berr:.1e} (limit "
+            f"{BACKWARD_ERROR_TOL:.0e}) for durations spread over a ratio of {qp.S.spread:.3g}"
+        )
     lam = y[:nr].reshape(D, len(qp.S.Tn), -1)
-    costs = np.sum(lam ** 2, axis=(0, 2))
-    return y[nr:nr + nz], y[nr + nz + qp.equality[0].shape[0] * D:], costs, steps, berr
+    costs = np.sum(lam**2, axis=(0, 2))
+    return y[nr : nr + nz], y[nr + nz + qp.equality[0].shape[0] * D :], costs, steps, berr
 
 
-def _polish(qp: _QP, ineq: _Inequalities, z: NDArray[np.float64], duals: NDArray[np.float64]
-            ) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float] | None:
+def _polish(
+    qp: _QP, ineq: _Inequalities, z: NDArray[np.float64], duals: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float] | None:
     """Polishing step: the QP solver's active inequalities as equalities, solved exactly; None if not verified."""
     D = qp.S.inp.W.shape[1]
     vec = z.T.ravel()
@@ -1310,21 +1443,29 @@ def _polish(qp: _QP, ineq: _Inequalities, z: NDArray[np.float64], duals: NDArray
     return v.reshape(D, -1).T, costs, steps, berr
 
 
-def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel: ArrayLike | None,
-           keep_out: Any, samples: int) -> MinSnapTrajectory:
+def _cvxpy(
+    inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel: ArrayLike | None, keep_out: Any, samples: int
+) -> MinSnapTrajectory:
     D, M = inp.W.shape[1], len(inp.T)
-    bounds = [(nu, _bound(value, name, D), name) for nu, value, name in
-              ((1, max_speed, "max_speed"), (2, max_accel, "max_accel")) if value is not None]
+    bounds = [
+        (nu, _bound(value, name, D), name)
+        for nu, value, name in ((1, max_speed, "max_speed"), (2, max_accel, "max_accel"))
+        if value is not None
+    ]
     sphere = _keep_out(keep_out, D) if keep_out is not None else None
     tab = _tables(inp.r, inp.n)
     unknowns = ((M + 1) * (inp.r - 1) + M * tab.Bb0.shape[1]) * D
     if unknowns > MAX_QP_UNKNOWNS:
-        raise ValueError(f"the QP would have {unknowns} unknowns ({M} segments x {D} dimensions), above the limit of "
-                         f"{MAX_QP_UNKNOWNS} (kin.minsnap.MAX_QP_UNKNOWNS); use method=\"fast\" without bounds")
+        raise ValueError(
+            f"the QP would have {unknowns} unknowns ({M} segments x {D} dimensions), above the limit of "
+            f'{MAX_QP_UNKNOWNS} (kin.minsnap.MAX_QP_UNKNOWNS); use method="fast" without bounds'
+        )
     inequality_rows = M * samples * (2 * D * len(bounds) + (sphere is not None))
     if inequality_rows > MAX_QP_ROWS:
-        raise ValueError(f"samples_per_segment = {samples} gives {inequality_rows} inequality rows, above the limit "
-                         f"of {MAX_QP_ROWS} (kin.minsnap.MAX_QP_ROWS); use fewer samples per segment")
+        raise ValueError(
+            f"samples_per_segment = {samples} gives {inequality_rows} inequality rows, above the limit "
+            f"of {MAX_QP_ROWS} (kin.minsnap.MAX_QP_ROWS); use fewer samples per segment"
+        )
     _check_feasibility(inp, next((b for nu, b, _ in bounds if nu == 1), None), sphere)
     S = _scale(inp)
     qp = _qp_structure(S)
@@ -1342,9 +1483,11 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
     vec = z.T.ravel()
     if polished is None:
         if S.spread > MAX_UNPOLISHED_SPREAD or status != "optimal":
-            raise ValueError(f"the QP solver's answer (status {status}) could not be polished and verified, and for "
-                             f"durations spread over a ratio of {S.spread:.3g} (above {MAX_UNPOLISHED_SPREAD:.0e}) "
-                             f"its own accuracy is not enough; even out the durations")
+            raise ValueError(
+                f"the QP solver's answer (status {status}) could not be polished and verified, and for "
+                f"durations spread over a ratio of {S.spread:.3g} (above {MAX_UNPOLISHED_SPREAD:.0e}) "
+                f"its own accuracy is not enough; even out the durations"
+            )
         U, bub, steps, berr, solver_error, costs = U0, b0, 0, None, None, None
     else:
         zp, costs, steps, berr = polished
@@ -1355,18 +1498,37 @@ def _cvxpy(inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel:
     if ineq.A.shape[0]:
         violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, _TINY)))
         if violation > INEQUALITY_TOL:
-            raise ValueError(f"min_snap refused the QP's answer: it violates the {', '.join(sorted(set(ineq.names)))} "
-                             f"constraints by {violation:.1e} of their bound, above {INEQUALITY_TOL:.0e}")
+            raise ValueError(
+                f"min_snap refused the QP's answer: it violates the {', '.join(sorted(set(ineq.names)))} "
+                f"constraints by {violation:.1e} of their bound, above {INEQUALITY_TOL:.0e}"
+            )
     c, e = _taylor(S, U, bub)
     unconstrained = not ineq.A.shape[0] and inp.n >= 2 * inp.r - 1
-    return _verified(S, c, e, unconstrained, t_start, costs, method="cvxpy", status=status, backward_error=berr,
-                     refinement_steps=steps, bandwidth=None, polished=polished is not None,
-                     solver_error=solver_error, rounds=rounds)
+    return _verified(
+        S,
+        c,
+        e,
+        unconstrained,
+        t_start,
+        costs,
+        method="cvxpy",
+        status=status,
+        backward_error=berr,
+        refinement_steps=steps,
+        bandwidth=None,
+        polished=polished is not None,
+        solver_error=solver_error,
+        rounds=rounds,
+    )
 
 
-def _determined(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]],
-                sphere: tuple[NDArray[np.float64], float] | None, s: NDArray[np.float64],
-                t_start: float) -> MinSnapTrajectory:
+def _determined(
+    qp: _QP,
+    bounds: list[tuple[int, NDArray[np.float64], str]],
+    sphere: tuple[NDArray[np.float64], float] | None,
+    s: NDArray[np.float64],
+    t_start: float,
+) -> MinSnapTrajectory:
     """The case without unknowns: the conditions fix the trajectory; check it against the inequalities."""
     S = qp.S
     D = S.inp.W.shape[1]
@@ -1374,7 +1536,7 @@ def _determined(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]],
     U, b = qp.unpack(z)
     names = []
     for nu, bound, name in bounds:
-        values = _evaluation(qp, nu, s)[1] * S.L / S.Tref ** nu
+        values = _evaluation(qp, nu, s)[1] * S.L / S.Tref**nu
         if np.any(np.abs(values) > bound * (1 + INEQUALITY_TOL)):
             names.append(name)
     if sphere is not None:
@@ -1383,17 +1545,34 @@ def _determined(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]],
         if np.any(np.linalg.norm(p - sphere[0], axis=1) < sphere[1] * (1 - INEQUALITY_TOL)):
             names.append("keep-out sphere")
     if names:
-        raise ValueError("the minimum-snap QP is infeasible: no trajectory meets the " + ", ".join(names)
-                         + " constraints together with the waypoints (the end conditions leave nothing free)")
+        raise ValueError(
+            "the minimum-snap QP is infeasible: no trajectory meets the "
+            + ", ".join(names)
+            + " constraints together with the waypoints (the end conditions leave nothing free)"
+        )
     c, e = _taylor(S, U, b)
     costs = np.sum((qp.cost[0] @ z - qp.cost[1]).reshape(len(S.Tn), -1, D) ** 2, axis=(1, 2))
-    return _verified(S, c, e, False, t_start, costs, method="cvxpy", status="optimal", backward_error=None,
-                     refinement_steps=0, bandwidth=None, polished=False, solver_error=None, rounds=0)
+    return _verified(
+        S,
+        c,
+        e,
+        False,
+        t_start,
+        costs,
+        method="cvxpy",
+        status="optimal",
+        backward_error=None,
+        refinement_steps=0,
+        bandwidth=None,
+        polished=False,
+        solver_error=None,
+        rounds=0,
+    )
 
 
-def _sequential_convex(qp: _QP, bounds: _Inequalities, sphere: tuple[NDArray[np.float64], float],
-                       s: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], str,
-                                                        _Inequalities, int]:
+def _sequential_convex(
+    qp: _QP, bounds: _Inequalities, sphere: tuple[NDArray[np.float64], float], s: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], str, _Inequalities, int]:
     """Keep-out by sequential convex programming: linearise the sphere about the current path, solve, repeat.
 
     The first path is the equality-constrained optimum (a direct KKT solve). A sample inside the sphere
@@ -1410,10 +1589,20 @@ def _sequential_convex(qp: _QP, bounds: _Inequalities, sphere: tuple[NDArray[np.
 
 
 # ----------------------------------------------------------------------------- the public entry point
-def min_snap(waypoints: ArrayLike, durations: ArrayLike, order: int | None = None, start: ArrayLike | None = None,
-             end: ArrayLike | None = None, method: Method = "auto", *, derivative: Derivative = 4,
-             max_speed: ArrayLike | None = None, max_accel: ArrayLike | None = None,
-             keep_out: tuple[ArrayLike, float] | None = None, samples_per_segment: int = 20) -> MinSnapTrajectory:
+def min_snap(
+    waypoints: ArrayLike,
+    durations: ArrayLike,
+    order: int | None = None,
+    start: ArrayLike | None = None,
+    end: ArrayLike | None = None,
+    method: Method = "auto",
+    *,
+    derivative: Derivative = 4,
+    max_speed: ArrayLike | None = None,
+    max_accel: ArrayLike | None = None,
+    keep_out: tuple[ArrayLike, float] | None = None,
+    samples_per_segment: int = 20,
+) -> MinSnapTrajectory:
     r"""Minimum-snap (or jerk, or crackle) piecewise polynomial through waypoints (Eqs. 48-50).
 
     Minimises :math:`\sum_k \int_0^{T_k} \lVert p_k^{(r)}(\tau) \rVert^2 d\tau` over piecewise
@@ -1486,9 +1675,11 @@ def min_snap(waypoints: ArrayLike, durations: ArrayLike, order: int | None = Non
         if inequalities:
             raise ValueError('bounds and keep-out zones need a QP solver: use method="cvxpy"')
         if inp.n < 2 * inp.r - 1:
-            raise ValueError(f'method="fast" solves order {2 * inp.r - 1} or higher for minimum '
-                             f'{_NAMES[inp.r]} (position to derivative {inp.r - 1} at both ends of each segment); '
-                             f'for order {inp.n} use method="cvxpy"')
+            raise ValueError(
+                f'method="fast" solves order {2 * inp.r - 1} or higher for minimum '
+                f"{_NAMES[inp.r]} (position to derivative {inp.r - 1} at both ends of each segment); "
+                f'for order {inp.n} use method="cvxpy"'
+            )
         _spread(inp.T, MAX_SPREAD, "fast")
         return _fast(inp, t_start)
     _spread(inp.T, MAX_SPREAD, "cvxpy")
@@ -1521,8 +1712,15 @@ class QPMatrices(NamedTuple):
     d_eq: NDArray[np.float64]
 
 
-def qp_matrices(waypoints: ArrayLike, durations: ArrayLike, order: int | None = None, start: ArrayLike | None = None,
-                end: ArrayLike | None = None, *, derivative: Derivative = 4) -> QPMatrices:
+def qp_matrices(
+    waypoints: ArrayLike,
+    durations: ArrayLike,
+    order: int | None = None,
+    start: ArrayLike | None = None,
+    end: ArrayLike | None = None,
+    *,
+    derivative: Derivative = 4,
+) -> QPMatrices:
     """The QP of Eq. 50 as the report states it, for small problems and for teaching.
 
     Unknowns ``a = [a_{0,0..n}, a_{1,0..n}, ...]``: segment ``k``'s coefficients of
@@ -1604,9 +1802,16 @@ def _cost_and_gradient(S: _Scaled) -> tuple[float, NDArray[np.float64]]:
     return float(np.sum(costs)), grad
 
 
-def allocate_times(waypoints: ArrayLike, total: float, method: Allocation = "equal", *, order: int | None = None,
-                   start: ArrayLike | None = None, end: ArrayLike | None = None,
-                   derivative: Derivative = 4) -> NDArray[np.float64]:
+def allocate_times(
+    waypoints: ArrayLike,
+    total: float,
+    method: Allocation = "equal",
+    *,
+    order: int | None = None,
+    start: ArrayLike | None = None,
+    end: ArrayLike | None = None,
+    derivative: Derivative = 4,
+) -> NDArray[np.float64]:
     """Segment durations (s) summing to ``total``: equal, by distance, or minimising the cost.
 
     Parameters
@@ -1655,32 +1860,52 @@ def allocate_times(waypoints: ArrayLike, total: float, method: Allocation = "equ
     if method == "distance":
         if np.any(lengths <= 0):
             k = int(np.argmax(lengths <= 0))
-            raise ValueError(f"segment {k} has zero length (waypoints {k} and {k + 1} coincide): a distance-based "
-                             f"allocation would give it no time; use 'equal' or 'optimal'")
+            raise ValueError(
+                f"segment {k} has zero length (waypoints {k} and {k + 1} coincide): a distance-based "
+                f"allocation would give it no time; use 'equal' or 'optimal'"
+            )
         return total * lengths / lengths.sum()
     return _optimal_times(W, total, lengths, order, start, end, derivative)
 
 
-def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.float64], order: int | None,
-                   start: ArrayLike | None, end: ArrayLike | None, derivative: Derivative) -> NDArray[np.float64]:
+def _optimal_times(
+    W: NDArray[np.float64],
+    total: float,
+    lengths: NDArray[np.float64],
+    order: int | None,
+    start: ArrayLike | None,
+    end: ArrayLike | None,
+    derivative: Derivative,
+) -> NDArray[np.float64]:
     from scipy.optimize import minimize
 
     M = len(lengths)
     r = _derivative_order(derivative)
     if order is not None and integer(order, "order") < 2 * r - 1:
-        raise ValueError(f"optimal time allocation uses the fast solver: order must be >= {2 * r - 1} for "
-                         f"minimum {_NAMES[r]}, got {order}")
+        raise ValueError(
+            f"optimal time allocation uses the fast solver: order must be >= {2 * r - 1} for "
+            f"minimum {_NAMES[r]}, got {order}"
+        )
     equal = np.full(M, total / M)
     prefix = f"total = {total:g} s allows "
-    inp = _inputs(W, equal * np.concatenate([[ALLOCATION_SPREAD], np.full(M - 1, 1 / ALLOCATION_SPREAD)]),
-                  order, start, end, derivative, prefix)._replace(T=equal)   # range checked at the extremes
+    inp = _inputs(
+        W,
+        equal * np.concatenate([[ALLOCATION_SPREAD], np.full(M - 1, 1 / ALLOCATION_SPREAD)]),
+        order,
+        start,
+        end,
+        derivative,
+        prefix,
+    )._replace(T=equal)  # range checked at the extremes
     if np.any(lengths <= 0):
         if _cost_and_gradient(_scale(inp))[0] <= 0:
-            return equal                                                  # no motion: every allocation is optimal
+            return equal  # no motion: every allocation is optimal
         k = int(np.argmax(lengths <= 0))
-        raise ValueError(f"segment {k} has zero length (waypoints {k} and {k + 1} coincide): the optimal allocation "
-                         f"would give it no time (the cost keeps falling as its duration shrinks); move the "
-                         f"waypoints apart or use 'equal'")
+        raise ValueError(
+            f"segment {k} has zero length (waypoints {k} and {k + 1} coincide): the optimal allocation "
+            f"would give it no time (the cost keeps falling as its duration shrinks); move the "
+            f"waypoints apart or use 'equal'"
+        )
     first = total * lengths / lengths.sum()
     inp = inp._replace(T=first)
 
@@ -1692,7 +1917,7 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
         T = durations(z)
         S = _scale(inp._replace(T=T))
         J, dJ = _cost_and_gradient(S)
-        g = dJ / (S.Tref * J)                                            # d log J / dT (s^-1)
+        g = dJ / (S.Tref * J)  # d log J / dT (s^-1)
         # log of the physical cost: the nondimensional one moves its unit with the shortest duration
         log_cost = np.log(J) + 2 * np.log(S.L) + (1 - 2 * inp.r) * np.log(S.Tref)
         return float(log_cost), T * (g - np.dot(T, g) / total)
@@ -1706,10 +1931,17 @@ def _optimal_times(W: NDArray[np.float64], total: float, lengths: NDArray[np.flo
         return f, g * (1.0 - (z / bound) ** 2)
 
     z0 = np.log(first / first.mean())
-    result = minimize(bounded, bound * np.arctanh(np.clip(z0 / bound, -0.999, 0.999)), jac=True, method="BFGS",
-                      options={"maxiter": ALLOCATION_MAX_ITER, "gtol": ALLOCATION_TARGET})
+    result = minimize(
+        bounded,
+        bound * np.arctanh(np.clip(z0 / bound, -0.999, 0.999)),
+        jac=True,
+        method="BFGS",
+        options={"maxiter": ALLOCATION_MAX_ITER, "gtol": ALLOCATION_TARGET},
+    )
     norm = float(np.linalg.norm(bounded(result.x)[1]))
     if not norm <= ALLOCATION_GTOL:
-        raise ValueError(f"the optimal time allocation did not converge: the gradient of log(cost) is {norm:.1e} "
-                         f"after {result.nit} iterations (limit {ALLOCATION_GTOL:.0e}); use 'distance'")
+        raise ValueError(
+            f"the optimal time allocation did not converge: the gradient of log(cost) is {norm:.1e} "
+            f"after {result.nit} iterations (limit {ALLOCATION_GTOL:.0e}); use 'distance'"
+        )
     return durations(bound * np.tanh(result.x / bound))

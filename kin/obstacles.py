@@ -169,8 +169,9 @@ class ClearanceReport:
         end = finite_array(self.end, "end", ndim=(1,))
         links = finite_array(self.links, "links", last=4, ndim=(2,))
         if len(end) == 0 or len(links) != len(end):
-            raise ValueError(f"end and links must have the same number of samples (>= 1), got {len(end)} "
-                             f"and {len(links)}")
+            raise ValueError(
+                f"end and links must have the same number of samples (>= 1), got {len(end)} and {len(links)}"
+            )
         object.__setattr__(self, "end", end)
         object.__setattr__(self, "links", links)
         object.__setattr__(self, "waypoints", finite_array(self.waypoints, "waypoints", last=3, ndim=(2,)))
@@ -234,12 +235,13 @@ def link_clearance(arm: Lynxmotion, q: ArrayLike, centre: ArrayLike, radius: flo
     a, ab = pts[:, :-1], np.diff(pts, axis=1)
     length2 = np.sum(ab * ab, axis=-1)
     with np.errstate(over="ignore", invalid="ignore"):
-        along = np.sum((c - a) * ab, axis=-1) / np.where(length2 > 0, length2, 1.0)   # +-inf clips to an end
+        along = np.sum((c - a) * ab, axis=-1) / np.where(length2 > 0, length2, 1.0)  # +-inf clips to an end
     u = np.clip(np.nan_to_num(along), 0.0, 1.0)
     return _distances(a + u[..., None] * ab, c) - R
 
 
 # ---------------------------------------------------------------------------------- the detour geometry
+
 
 class _Detour:
     """The shortest path from A to B round a disc in one plane: tangent, clockwise arc, tangent.
@@ -250,8 +252,17 @@ class _Detour:
     tangent at ``phiB`` to B. Pieces of zero length (A or B on the circle) are dropped.
     """
 
-    def __init__(self, A5: NDArray[np.float64], B5: NDArray[np.float64], u: NDArray[np.float64],
-                 n: NDArray[np.float64], o: NDArray[np.float64], r: float, phiA: float, sweep: float) -> None:
+    def __init__(
+        self,
+        A5: NDArray[np.float64],
+        B5: NDArray[np.float64],
+        u: NDArray[np.float64],
+        n: NDArray[np.float64],
+        o: NDArray[np.float64],
+        r: float,
+        phiA: float,
+        sweep: float,
+    ) -> None:
         self.A5, self.B5, self.u, self.n, self.o, self.r, self.phiA = A5, B5, u, n, o, r, phiA
         Bp = np.array([(B5[:3] - A5[:3]) @ u, 0.0])
         tA = o + r * np.array([math.cos(phiA), math.sin(phiA)])
@@ -268,7 +279,7 @@ class _Detour:
         self.polynomial = "arc" not in self.kinds
         # the arc starts after the tangent from A, if there is one
         self.arc_start = float(self.starts[self.kinds.index("arc")]) if "arc" in self.kinds else 0.0
-        self.rates = (B5[3:] - A5[3:]) / self.length            # wrist angles per mm, linear along the path
+        self.rates = (B5[3:] - A5[3:]) / self.length  # wrist angles per mm, linear along the path
 
     def _plane(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
         i = np.clip(np.searchsorted(self.joints, s, side="right"), 0, len(self.kinds) - 1)
@@ -319,16 +330,17 @@ class _Detour:
         return np.vstack([self.A5[:3], self.pose(self.joints)[:, :3], self.B5[:3]])
 
 
-def _detours(A5: NDArray[np.float64], B5: NDArray[np.float64], c: NDArray[np.float64], rho: float,
-             normals: NDArray[np.float64]) -> list[_Detour]:
+def _detours(
+    A5: NDArray[np.float64], B5: NDArray[np.float64], c: NDArray[np.float64], rho: float, normals: NDArray[np.float64]
+) -> list[_Detour]:
     """The detours in the half-planes towards each of ``normals`` (K, 3), vectorised over the planes."""
     A, B = A5[:3], B5[:3]
     u = (B - A) / np.linalg.norm(B - A)
     n = normals - np.outer(normals @ u, u)
     n /= np.linalg.norm(n, axis=1, keepdims=True)
-    h = np.cross(u, n) @ (c - A)                              # offset of the centre from each plane
-    r = np.sqrt(np.maximum(rho**2 - h**2, 0.0))               # radius of the disc cut from the ball
-    o = np.column_stack([np.full(len(n), (c - A) @ u), n @ (c - A)])   # disc centre, A at the origin
+    h = np.cross(u, n) @ (c - A)  # offset of the centre from each plane
+    r = np.sqrt(np.maximum(rho**2 - h**2, 0.0))  # radius of the disc cut from the ball
+    o = np.column_stack([np.full(len(n), (c - A) @ u), n @ (c - A)])  # disc centre, A at the origin
     a2 = -o
     b2 = np.array([(B - A) @ u, 0.0]) - o
     dA, dB = np.hypot(a2[:, 0], a2[:, 1]), np.hypot(b2[:, 0], b2[:, 1])
@@ -338,7 +350,7 @@ def _detours(A5: NDArray[np.float64], B5: NDArray[np.float64], c: NDArray[np.flo
         gB = np.arccos(np.minimum(1.0, r / np.where(ok, dB, 1.0)))
     phiA = np.arctan2(a2[:, 1], a2[:, 0]) - gA
     phiB = np.arctan2(b2[:, 1], b2[:, 0]) + gB
-    sweep = np.mod(phiA - phiB, 2 * np.pi)                    # clockwise from phiA to phiB
+    sweep = np.mod(phiA - phiB, 2 * np.pi)  # clockwise from phiA to phiB
     return [_Detour(A5, B5, u, n[i], o[i], float(r[i]), float(phiA[i]), float(sweep[i])) for i in np.flatnonzero(ok)]
 
 
@@ -372,13 +384,17 @@ def required_clearance(start: ArrayLike, goal: ArrayLike, sphere: Sphere, safe_d
         if cl < 0:
             raise ValueError(f"no plan: the {name} is inside the obstacle ({-cl:.3f} mm below its surface)")
         if cl < D:
-            warnings.warn(f"the {name} lies {cl:.1f} mm from the obstacle, inside the safe distance D = {D:g} mm; "
-                          f"the path keeps at least {min(D, cA, cB):.1f} mm", stacklevel=3)
+            warnings.warn(
+                f"the {name} lies {cl:.1f} mm from the obstacle, inside the safe distance D = {D:g} mm; "
+                f"the path keeps at least {min(D, cA, cB):.1f} mm",
+                stacklevel=3,
+            )
     return min(D, cA, cB)
 
 
-def detour_paths(start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: float, *,
-                 directions: int = DEFAULT_DIRECTIONS) -> list[PathGeometry]:
+def detour_paths(
+    start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: float, *, directions: int = DEFAULT_DIRECTIONS
+) -> list[PathGeometry]:
     """Candidate paths from ``start`` to ``goal`` that keep ``clearance`` from the sphere, shortest first.
 
     If the straight segment keeps it, that segment alone. Otherwise the shortest path round the
@@ -413,16 +429,18 @@ def detour_paths(start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: f
     for name, point in (("start", A), ("goal", B)):
         kept = float(ball.clearance(point))
         if kept < need - GEOMETRY_TOL:
-            raise ValueError(f"clearance {need:g} mm is more than the {name} keeps ({kept:g} mm from the sphere): "
-                             f"no path from it can keep it (see required_clearance)")
+            raise ValueError(
+                f"clearance {need:g} mm is more than the {name} keeps ({kept:g} mm from the sphere): "
+                f"no path from it can keep it (see required_clearance)"
+            )
     rho = ball.radius + need
     u = (B - A) / L
     nearest = A + np.clip((c - A) @ u, 0.0, L) * u
-    if np.linalg.norm(nearest - c) >= rho - GEOMETRY_TOL:    # the straight segment already keeps clear
+    if np.linalg.norm(nearest - c) >= rho - GEOMETRY_TOL:  # the straight segment already keeps clear
         return [Line(A5, B5)]
     towards = (c - A) - u * ((c - A) @ u)
     e1 = -towards if np.linalg.norm(towards) > GEOMETRY_TOL else np.cross(u, [0.0, 0.0, 1.0])
-    if np.linalg.norm(e1) < GEOMETRY_TOL:                    # start-goal line along z and through the centre
+    if np.linalg.norm(e1) < GEOMETRY_TOL:  # start-goal line along z and through the centre
         e1 = np.cross(u, [1.0, 0.0, 0.0])
     e1 = e1 / np.linalg.norm(e1)
     e2 = np.cross(u, e1)
@@ -433,20 +451,51 @@ def detour_paths(start: ArrayLike, goal: ArrayLike, sphere: Sphere, clearance: f
 
 
 @overload
-def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Sphere, safe_distance: float,
-                 timing: Timing | float, *, q0: ArrayLike | None = None, limits: bool = True,
-                 directions: int = DEFAULT_DIRECTIONS) -> Trajectory: ...
+def avoid_sphere(
+    arm: Lynxmotion,
+    start: ArrayLike,
+    goal: ArrayLike,
+    sphere: Sphere,
+    safe_distance: float,
+    timing: Timing | float,
+    *,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+    directions: int = DEFAULT_DIRECTIONS,
+) -> Trajectory: ...
 
 
 @overload
-def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: ArrayLike, safe_distance: float,
-                 timing: float, speed: float, /, *, q0: ArrayLike | None = None, limits: bool = True,
-                 directions: int = DEFAULT_DIRECTIONS, **timing_keywords: Any) -> Trajectory: ...
+def avoid_sphere(
+    arm: Lynxmotion,
+    start: ArrayLike,
+    goal: ArrayLike,
+    sphere: ArrayLike,
+    safe_distance: float,
+    timing: float,
+    speed: float,
+    /,
+    *,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+    directions: int = DEFAULT_DIRECTIONS,
+    **timing_keywords: Any,
+) -> Trajectory: ...
 
 
-def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any, safe_distance: float,
-                 timing: Any = None, *legacy: Any, q0: ArrayLike | None = None, limits: bool = True,
-                 directions: int = DEFAULT_DIRECTIONS, **timing_keywords: Any) -> Trajectory:
+def avoid_sphere(
+    arm: Lynxmotion,
+    start: ArrayLike,
+    goal: ArrayLike,
+    sphere: Any,
+    safe_distance: float,
+    timing: Any = None,
+    *legacy: Any,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+    directions: int = DEFAULT_DIRECTIONS,
+    **timing_keywords: Any,
+) -> Trajectory:
     """Move from ``start`` to ``goal`` keeping clear of a sphere along the whole path (Fig. 10, corrected).
 
     The required clearance (distance from the sphere's surface) is ``min(D, clearance of start,
@@ -509,7 +558,7 @@ def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any
     directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
     if np.linalg.norm(B5[:3] - A5[:3]) <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
-    keyframe_joints(arm, np.vstack([A5, B5]), limits=_flag(limits, "limits"))   # name an end out of reach first
+    keyframe_joints(arm, np.vstack([A5, B5]), limits=_flag(limits, "limits"))  # name an end out of reach first
     need = required_clearance(A5, B5, ball, D)
     failures = []
     for path in detour_paths(A5, B5, ball, need, directions=directions):
@@ -524,33 +573,47 @@ def avoid_sphere(arm: Lynxmotion, start: ArrayLike, goal: ArrayLike, sphere: Any
             continue
         end = ball.clearance(traj.p)
         waypoints = path.waypoints() if isinstance(path, _Detour) else np.vstack([A5[:3], B5[:3]])
-        report = ClearanceReport(sphere=ball, required=need, min_end=float(end.min()), min_link=float(links.min()),
-                                 end=end, links=links, waypoints=waypoints, start=float(ball.clearance(A5[:3])),
-                                 goal=float(ball.clearance(B5[:3])))
+        report = ClearanceReport(
+            sphere=ball,
+            required=need,
+            min_end=float(end.min()),
+            min_link=float(links.min()),
+            end=end,
+            links=links,
+            waypoints=waypoints,
+            start=float(ball.clearance(A5[:3])),
+            goal=float(ball.clearance(B5[:3])),
+        )
         return replace(traj, clearance=report)
-    raise ValueError(f"no plan: none of the detours round the sphere (R = {ball.radius:g} mm, keeping {need:g} mm "
-                     f"with safe_distance D = {D:g} mm) can be followed by the arm ("
-                     + "; ".join(sorted(set(failures))[:3]) + ")")
+    raise ValueError(
+        f"no plan: none of the detours round the sphere (R = {ball.radius:g} mm, keeping {need:g} mm "
+        f"with safe_distance D = {D:g} mm) can be followed by the arm (" + "; ".join(sorted(set(failures))[:3]) + ")"
+    )
 
 
-def _arguments(sphere: Any, safe_distance: Any, timing: Any, legacy: tuple[Any, ...],
-               keywords: dict[str, Any]) -> tuple[Sphere, float, Timing]:
+def _arguments(
+    sphere: Any, safe_distance: Any, timing: Any, legacy: tuple[Any, ...], keywords: dict[str, Any]
+) -> tuple[Sphere, float, Timing]:
     """The obstacle, D and the timing, from the call's arguments (either form)."""
     if isinstance(sphere, Sphere) or (isinstance(sphere, (tuple, list)) and len(sphere) == 2 and not legacy):
         if keywords:
-            raise ValueError(f"timing keywords {sorted(keywords)} are only for the earlier form; "
-                             f"give them in a Timing")
+            raise ValueError(f"timing keywords {sorted(keywords)} are only for the earlier form; give them in a Timing")
         if timing is None:
             raise ValueError("timing must be a kin.trajectory.Timing or a speed in mm/s, got None")
         ball = _sphere(sphere)
-        return ball, positive_scalar(safe_distance, "safe_distance", unit="mm", allow_zero=True), (
-            timing if isinstance(timing, Timing) else Timing(timing))
+        return (
+            ball,
+            positive_scalar(safe_distance, "safe_distance", unit="mm", allow_zero=True),
+            (timing if isinstance(timing, Timing) else Timing(timing)),
+        )
     # the earlier form: centre, radius, safe_distance, speed (positional or keyword), timing keywords
     speed = legacy[0] if legacy else keywords.pop("speed", None)
     unknown = set(keywords) - {"profile", "accel", "dt", "t0"}
     if len(legacy) > 1 or unknown:
-        raise ValueError(f"avoid_sphere takes (arm, start, goal, sphere, safe_distance, timing); got extra "
-                         f"arguments {legacy[1:] if len(legacy) > 1 else sorted(unknown)}")
+        raise ValueError(
+            f"avoid_sphere takes (arm, start, goal, sphere, safe_distance, timing); got extra "
+            f"arguments {legacy[1:] if len(legacy) > 1 else sorted(unknown)}"
+        )
     ball = Sphere(sphere, safe_distance)
     D = positive_scalar(timing, "safe_distance", unit="mm", allow_zero=True)
     return ball, D, Timing(speed, **keywords)

@@ -94,14 +94,15 @@ FK_NEWTON_STEPS = 8
 #: :meth:`Planar3RRR.jacobians`: theta must close every leg to this, relative to S_A + L.
 CONSISTENCY_TOL = 1e-6
 
-_U = np.exp(1j * PHI)                       # directions of the platform joints from {C}, as complex numbers
+_U = np.exp(1j * PHI)  # directions of the platform joints from {C}, as complex numbers
 _SIGNS: dict[str, tuple[float, float, float]] = {
-    m: (1.0 if m[0] == "+" else -1.0, 1.0 if m[1] == "+" else -1.0, 1.0 if m[2] == "+" else -1.0) for m in MODES}
+    m: (1.0 if m[0] == "+" else -1.0, 1.0 if m[1] == "+" else -1.0, 1.0 if m[2] == "+" else -1.0) for m in MODES
+}
 _MODE_COLUMNS = np.array([[0 if c == "+" else 1 for c in m] for m in MODES])
 _PAIRS = tuple((i, j, complex(_U[i] - _U[j])) for i, j in ((0, 1), (1, 2), (0, 2)))  # pairs of legs
-_FFT_SAMPLES = 8                            # > 2 * 3: the univariate is a trigonometric polynomial of degree 3
+_FFT_SAMPLES = 8  # > 2 * 3: the univariate is a trigonometric polynomial of degree 3
 _SAMPLES = np.exp(2j * np.pi * np.arange(_FFT_SAMPLES) / _FFT_SAMPLES)
-_CONVERGED = 4 * np.finfo(float).eps        # Newton stops when every leg closes to this (scaled units)
+_CONVERGED = 4 * np.finfo(float).eps  # Newton stops when every leg closes to this (scaled units)
 _INT_LIMIT = 2**1000
 
 
@@ -118,10 +119,18 @@ class _Ops(NamedTuple):
     select: Callable[[Any, Any, Any], Any]
 
 
-_MATH = _Ops(math.cos, math.sin, math.hypot, math.atan2, math.sqrt,
-             lambda v, lo, hi: min(max(v, lo), hi), lambda c, a, b: a if c else b)
-_NUMPY = _Ops(np.cos, np.sin, np.hypot, np.arctan2, np.sqrt,
-              lambda v, lo, hi: np.minimum(np.maximum(v, lo), hi), np.where)
+_MATH = _Ops(
+    math.cos,
+    math.sin,
+    math.hypot,
+    math.atan2,
+    math.sqrt,
+    lambda v, lo, hi: min(max(v, lo), hi),
+    lambda c, a, b: a if c else b,
+)
+_NUMPY = _Ops(
+    np.cos, np.sin, np.hypot, np.arctan2, np.sqrt, lambda v, lo, hi: np.minimum(np.maximum(v, lo), hi), np.where
+)
 
 
 class _Geometry(NamedTuple):
@@ -133,9 +142,9 @@ class _Geometry(NamedTuple):
     bx: tuple[float, float, float]
     by: tuple[float, float, float]
     phi: tuple[float, float, float]
-    reach: float   # S_A + L
-    fold: float    # |S_A - L|
-    tol: float     # REACH_TOL * (S_A + L)
+    reach: float  # S_A + L
+    fold: float  # |S_A - L|
+    tol: float  # REACH_TOL * (S_A + L)
 
 
 class _Leg(NamedTuple):
@@ -166,10 +175,11 @@ def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
     a, c = g.SA, g.L
     m = ops.clip(n, g.fold, g.reach)
     k = (a - c) * (a + c) + m * m
-    s = ops.sqrt(ops.clip((c - a + m) * (c + a - m), 0.0, math.inf)) * \
-        ops.sqrt(ops.clip((a + m - c) * (a + m + c), 0.0, math.inf))
+    s = ops.sqrt(ops.clip((c - a + m) * (c + a - m), 0.0, math.inf)) * ops.sqrt(
+        ops.clip((a + m - c) * (a + m + c), 0.0, math.inf)
+    )
     safe = ops.select(n > 0.0, n, 1.0)  # unit direction (no overflow far out); (0, 0) when P_i = B_i: then
-    ux, uy = dx / safe, dy / safe      # every theta_i closes the leg, and 0 is returned
+    ux, uy = dx / safe, dy / safe  # every theta_i closes the leg, and 0 is returned
     return _Leg(n, ux * k, uy * k, ux * s, uy * s)
 
 
@@ -252,15 +262,19 @@ class Planar3RRR:
         for name in ("SA", "L", "R", "r"):
             value = positive_scalar(getattr(self, name), name, unit="mm")
             if not lo <= value <= hi:
-                raise ValueError(f"{name} = {value:g} mm is outside the supported range {lo:g} .. {hi:g} mm "
-                                 f"(areas in mm^2 must stay representable)")
+                raise ValueError(
+                    f"{name} = {value:g} mm is outside the supported range {lo:g} .. {hi:g} mm "
+                    f"(areas in mm^2 must stay representable)"
+                )
             values[name] = value
             object.__setattr__(self, name, value)
         spread = max(values.values()) / min(values.values())
         if spread > MAX_ASPECT:
             dims = ", ".join(f"{k} = {v:g}" for k, v in values.items())
-            raise ValueError(f"the dimensions {dims} mm differ by a factor of {spread:.3g}, above the supported "
-                             f"{MAX_ASPECT:g}: the smaller ones would be lost in the rounding of the larger")
+            raise ValueError(
+                f"the dimensions {dims} mm differ by a factor of {spread:.3g}, above the supported "
+                f"{MAX_ASPECT:g}: the smaller ones would be lost in the rounding of the larger"
+            )
 
     # derived constants, computed once (cached_property writes to the instance dict: fine when frozen)
     @cached_property
@@ -280,9 +294,17 @@ class Planar3RRR:
     @cached_property
     def _geometry(self) -> _Geometry:
         bx, by, phi = (tuple(float(v) for v in col) for col in (self._base[:, 0], self._base[:, 1], PHI))
-        return _Geometry(self.SA, self.L, self.r, (bx[0], bx[1], bx[2]), (by[0], by[1], by[2]),
-                         (phi[0], phi[1], phi[2]), self.SA + self.L, abs(self.SA - self.L),
-                         REACH_TOL * (self.SA + self.L))
+        return _Geometry(
+            self.SA,
+            self.L,
+            self.r,
+            (bx[0], bx[1], bx[2]),
+            (by[0], by[1], by[2]),
+            (phi[0], phi[1], phi[2]),
+            self.SA + self.L,
+            abs(self.SA - self.L),
+            REACH_TOL * (self.SA + self.L),
+        )
 
     # ------------------------------------------------------------------------------------------ geometry
     @property
@@ -394,8 +416,9 @@ class Planar3RRR:
         try:
             shape = np.broadcast_shapes(x.shape, y.shape, alpha.shape)
         except ValueError as exc:
-            raise ValueError(f"x, y, alpha must broadcast together, got shapes {x.shape}, {y.shape}, "
-                             f"{alpha.shape}") from exc
+            raise ValueError(
+                f"x, y, alpha must broadcast together, got shapes {x.shape}, {y.shape}, {alpha.shape}"
+            ) from exc
         sample_budget(math.prod(shape), f"poses (x, y, alpha broadcast to shape {shape})")
         return x, y, alpha
 
@@ -447,13 +470,19 @@ class Planar3RRR:
         for i in range(3):
             n = math.hypot(*_leg_vector(_MATH, g, i, float(x), float(y), float(alpha)))
             if n > g.reach + g.tol:
-                parts.append(f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm exceeds S_A + L = {g.reach:g} mm "
-                             f"by {n - g.reach:.6g} mm")
+                parts.append(
+                    f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm exceeds S_A + L = {g.reach:g} mm "
+                    f"by {n - g.reach:.6g} mm"
+                )
             elif n < g.fold - g.tol:
-                parts.append(f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm is {g.fold - n:.6g} mm "
-                             f"short of |S_A - L| = {g.fold:g} mm")
-        return Unreachable(f"pose (x, y, alpha) = ({float(x):g} mm, {float(y):g} mm, {float(alpha):g} rad) is out "
-                           f"of reach: " + "; ".join(parts))
+                parts.append(
+                    f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm is {g.fold - n:.6g} mm "
+                    f"short of |S_A - L| = {g.fold:g} mm"
+                )
+        return Unreachable(
+            f"pose (x, y, alpha) = ({float(x):g} mm, {float(y):g} mm, {float(alpha):g} rad) is out "
+            f"of reach: " + "; ".join(parts)
+        )
 
     def ik(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, mode: Mode = "+++") -> Float:
         """Actuated angles of one working mode (corrected Eqs. 41-47), vectorised over arrays of poses.
@@ -546,8 +575,10 @@ class Planar3RRR:
         if fx is None or fy is None or fa is None:
             px, py, pa = self._pose(x, y, alpha)
             if px.ndim:
-                raise ValueError(f"ik_all takes one pose: x, y, alpha must be numbers, got shape {px.shape}; "
-                                 f"use ik for arrays of poses")
+                raise ValueError(
+                    f"ik_all takes one pose: x, y, alpha must be numbers, got shape {px.shape}; "
+                    f"use ik for arrays of poses"
+                )
             fx, fy, fa = float(px), float(py), float(pa)
         g = self._geometry
         both = []
@@ -630,15 +661,20 @@ class Planar3RRR:
         if continuum.translation:
             tidy = lambda v, unit: 0.0 if abs(v) <= 1e-12 * unit else v  # noqa: E731 - no 1e-17 in the message
             centre, beta = continuum.centre * self._scale, tidy(poses[0, 2], 1.0)
-            how = (f"the elbows E_1, E_2, E_3 form a copy of the platform triangle, so at alpha = {beta:.6g} rad "
-                   f"the platform translates on a circle of radius L = {self.L:g} mm about "
-                   f"({tidy(centre.real, self._scale):.6g}, {tidy(centre.imag, self._scale):.6g}) mm")
+            how = (
+                f"the elbows E_1, E_2, E_3 form a copy of the platform triangle, so at alpha = {beta:.6g} rad "
+                f"the platform translates on a circle of radius L = {self.L:g} mm about "
+                f"({tidy(centre.real, self._scale):.6g}, {tidy(centre.imag, self._scale):.6g}) mm"
+            )
         else:
             how = "for every orientation alpha there is a pose: the platform moves with the actuators locked"
         extra = f"; besides it, {len(isolated)} isolated pose(s)" if len(isolated) else ""
-        return SelfMotion(f"theta = [{angles}] rad gives a continuum of platform poses, not a finite list: {how} "
-                          f"(a self-motion, a type II singularity{extra}; SelfMotion.poses holds a sample)",
-                          poses, isolated)
+        return SelfMotion(
+            f"theta = [{angles}] rad gives a continuum of platform poses, not a finite list: {how} "
+            f"(a self-motion, a type II singularity{extra}; SelfMotion.poses holds a sample)",
+            poses,
+            isolated,
+        )
 
     # ------------------------------------------------------------------------------------------ workspace
     def _annuli(self, alpha: Float) -> tuple[Float, Float, Float]:
@@ -683,8 +719,15 @@ class Planar3RRR:
         sample_budget(a.size, "orientations (the size of alpha)")
         flat = a.ravel()
         chunk = 4096  # orientations per block: bounded memory for any size
-        area = np.concatenate([_annulus.green_area(_annulus.annuli_boundary(*self._annuli(flat[lo:lo + chunk])))
-                               for lo in range(0, max(flat.size, 1), chunk)]) * (self.SA + self.L) ** 2
+        area = (
+            np.concatenate(
+                [
+                    _annulus.green_area(_annulus.annuli_boundary(*self._annuli(flat[lo : lo + chunk])))
+                    for lo in range(0, max(flat.size, 1), chunk)
+                ]
+            )
+            * (self.SA + self.L) ** 2
+        )
         return float(area[0]) if a.ndim == 0 else area.reshape(a.shape)
 
     def workspace_boundary(self, alpha: float, points_per_radian: float = 40.0) -> list[Float]:
@@ -716,8 +759,10 @@ class Planar3RRR:
         density = positive_scalar(points_per_radian, "points_per_radian", unit="points per rad")
         arcs = _annulus.annuli_boundary(*self._annuli(np.array([a])))
         span = float(_annulus.total_angle(arcs)[0])
-        sample_budget(span * density + 2 * int(arcs.keep.sum()),
-                      f"boundary points (points_per_radian = {density:g} over {span:.3g} rad of arcs)")
+        sample_budget(
+            span * density + 2 * int(arcs.keep.sum()),
+            f"boundary points (points_per_radian = {density:g} over {span:.3g} rad of arcs)",
+        )
         one = _annulus.Arcs(arcs.centres[0], arcs.radii[0], arcs.start[0], arcs.end[0], arcs.sides, arcs.keep[0])
         unit = self.SA + self.L
         pieces = [p * unit for p in _annulus.sample_arcs(one, density)]
@@ -727,9 +772,9 @@ class Planar3RRR:
     def _jacobians(self, x: Float, y: Float, alpha: Float, theta: Float) -> tuple[Float, Float, Float]:
         """A, B and the passive links n_i (unchecked)."""
         ang = alpha[..., None] + PHI
-        p = self.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)              # P_i - C
-        s = self.SA * np.stack([np.cos(theta), np.sin(theta)], axis=-1)         # E_i - B_i
-        n = np.stack([x, y], axis=-1)[..., None, :] + p - self._base - s        # P_i - E_i
+        p = self.r * np.stack([np.cos(ang), np.sin(ang)], axis=-1)  # P_i - C
+        s = self.SA * np.stack([np.cos(theta), np.sin(theta)], axis=-1)  # E_i - B_i
+        n = np.stack([x, y], axis=-1)[..., None, :] + p - self._base - s  # P_i - E_i
         A = np.concatenate([n, (p[..., 0] * n[..., 1] - p[..., 1] * n[..., 0])[..., None]], axis=-1)
         B = (s[..., 0] * n[..., 1] - s[..., 1] * n[..., 0])[..., None] * np.eye(3)
         return A, B, n
@@ -775,8 +820,9 @@ class Planar3RRR:
         try:
             shape = np.broadcast_shapes(x.shape, theta.shape[:-1])
         except ValueError as exc:
-            raise ValueError(f"theta of shape {theta.shape} does not match poses (x, y, alpha) of shape "
-                             f"{x.shape}") from exc
+            raise ValueError(
+                f"theta of shape {theta.shape} does not match poses (x, y, alpha) of shape {x.shape}"
+            ) from exc
         x, y, alpha = (np.broadcast_to(v, shape) for v in (x, y, alpha))
         A, B, n = self._jacobians(x, y, alpha, theta)
         gap = np.abs(np.hypot(n[..., 0], n[..., 1]) - self.L)
@@ -784,9 +830,11 @@ class Planar3RRR:
         if np.any(gap > limit):
             where = np.unravel_index(int(np.argmax(gap)), gap.shape)
             leg = where[-1] + 1
-            raise ValueError(f"theta does not close the legs at the pose (x, y, alpha): leg {leg} has "
-                             f"|P{leg} - E{leg}| = {np.hypot(*n[where]):.6g} mm where L = {self.L:g} mm "
-                             f"(tolerance {limit:.3g} mm); use theta from ik")
+            raise ValueError(
+                f"theta does not close the legs at the pose (x, y, alpha): leg {leg} has "
+                f"|P{leg} - E{leg}| = {np.hypot(*n[where]):.6g} mm where L = {self.L:g} mm "
+                f"(tolerance {limit:.3g} mm); use theta from ik"
+            )
         return A, B
 
     def singularity(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, mode: Mode = "+++") -> tuple[Float, Float]:
@@ -818,7 +866,7 @@ class Planar3RRR:
         """
         theta = self.ik(x, y, alpha, mode)
         x, y, alpha = self._pose(x, y, alpha)
-        bad = np.isnan(theta).any(axis=-1)               # out of reach: NaN, and no NaN through det
+        bad = np.isnan(theta).any(axis=-1)  # out of reach: NaN, and no NaN through det
         A, B, _ = self._jacobians(x, y, alpha, np.nan_to_num(theta))
         type1 = np.min(np.abs(np.diagonal(B, axis1=-2, axis2=-1)), axis=-1) / (self.SA * self.L)
         A = A / self.L
@@ -843,11 +891,11 @@ class _Continuum(NamedTuple):
 class _Univariate(NamedTuple):
     """The pieces of F(alpha) at orientations alpha (arrays over alpha; lengths scaled)."""
 
-    D: NDArray[np.complex128]       # (n, 2): rows D_i = 2 (a_i - a_1), i = 2, 3, of the linear step
-    det: Float                      # (n,): its determinant, Im(conj(D_2) D_3)
-    adj: NDArray[np.complex128]     # (n,): det * C
-    F: Float                        # (n,): |adj + a_1 det|^2 - (L det)^2
-    size: Float                     # (n,): |adj + a_1 det|^2 + (L det)^2, the size of what cancels in F
+    D: NDArray[np.complex128]  # (n, 2): rows D_i = 2 (a_i - a_1), i = 2, 3, of the linear step
+    det: Float  # (n,): its determinant, Im(conj(D_2) D_3)
+    adj: NDArray[np.complex128]  # (n,): det * C
+    F: Float  # (n,): |adj + a_1 det|^2 - (L det)^2
+    size: Float  # (n,): |adj + a_1 det|^2 + (L det)^2, the size of what cancels in F
 
 
 def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, L: float) -> _Univariate:
@@ -890,7 +938,7 @@ def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex
     c = coefficients
     if not (size[0] > small and size[-1] > small):
         live = np.nonzero(size > small)[0]
-        c = coefficients[live[0]:live[-1] + 1]
+        c = coefficients[live[0] : live[-1] + 1]
     degree = len(c) - 1
     if degree < 1:
         return np.empty(0, dtype=complex)
@@ -913,12 +961,12 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
     regular, every orientation has a pose (a rotation, e.g. about coinciding elbows when L = r).
     """
     uni = _univariate(_SAMPLES, E, r, L)
-    c = np.fft.rfft(uni.F) / _FFT_SAMPLES                       # F = sum_{|k| <= 3} c_k z^k, c_{-k} = conj(c_k)
+    c = np.fft.rfft(uni.F) / _FFT_SAMPLES  # F = sum_{|k| <= 3} c_k z^k, c_{-k} = conj(c_k)
     e = E.tolist()
-    q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]      # = e^{i alpha} where circles i and j coincide
+    q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]  # = e^{i alpha} where circles i and j coincide
     alpha = np.array([cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL])
     continuum: _Continuum | None = None
-    if np.max(np.abs(c)) <= FK_ZERO_TOL * np.max(uni.size):       # F vanishes identically
+    if np.max(np.abs(c)) <= FK_ZERO_TOL * np.max(uni.size):  # F vanishes identically
         if np.any(_regular(uni.D, uni.det, L, FK_ZERO_TOL)):
             continuum = _Continuum(False, _rotation_sample(E, r, L), 0j)
         # else the linear step is singular for every alpha: solutions only where two circles coincide
@@ -934,13 +982,12 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
     C = at.adj[regular] / at.det[regular]
     rows = [np.column_stack([C.real, C.imag, alpha[regular]])]
     for k in np.nonzero(~regular)[0]:  # the few rank-deficient candidates
-        centres = E - r * z[k] * _U                                # the leg circles |C - centre_i| = L
+        centres = E - r * z[k] * _U  # the leg circles |C - centre_i| = L
         gaps = np.abs(centres[:, None] - centres[None, :])
         i, j = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
         if gaps[i, j] <= _annulus.COINCIDENT_TOL * L:
             C = centres[0] + L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False))
-            continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, alpha[k])]),
-                                   complex(centres[0]))
+            continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, alpha[k])]), complex(centres[0]))
             continue
         hit = _annulus.intersect_circles([centres[i].real, centres[i].imag], L, [centres[j].real, centres[j].imag], L)
         if hit.n_points > 0:
@@ -957,8 +1004,7 @@ def _rotation_sample(E: NDArray[np.complex128], r: float, L: float) -> Float:
     return np.column_stack([C.real, C.imag, alpha[ok]])
 
 
-def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r: float,
-                  L: float) -> NDArray[np.bool_]:
+def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r: float, L: float) -> NDArray[np.bool_]:
     """Which poses X (scaled units) belong to the continuum (rather than being isolated assembly modes)."""
     if continuum.translation:
         gap = np.abs(np.angle(np.exp(1j * (X[:, 2] - continuum.poses[0, 2]))))
@@ -969,8 +1015,9 @@ def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r:
     return regular & (np.abs(X[:, 0] + 1j * X[:, 1] - C) <= FK_RANK_TOL)
 
 
-def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
-            steps: int = FK_NEWTON_STEPS) -> tuple[Float, Float, int]:
+def _polish(
+    X: Float, E: NDArray[np.complex128], r: float, L: float, steps: int = FK_NEWTON_STEPS
+) -> tuple[Float, Float, int]:
     """Newton's method on ``g_i = |C + r Rot(alpha) u_i - E_i|^2 - L^2 = 0`` for all candidates at once.
 
     Returns the best iterate of each candidate (scaled units), its largest leg-length error
@@ -981,15 +1028,15 @@ def _polish(X: Float, E: NDArray[np.complex128], r: float, L: float,
     rU = r * _U
 
     def evaluate(X: Float) -> tuple[Any, Any, Float, Float]:  # p, w (complex), |w|, largest error
-        p = np.exp(1j * X[:, 2])[:, None] * rU                    # P_i - C
-        w = (X[:, 0] + 1j * X[:, 1])[:, None] + (p - E)           # P_i - E_i
+        p = np.exp(1j * X[:, 2])[:, None] * rU  # P_i - C
+        w = (X[:, 0] + 1j * X[:, 1])[:, None] + (p - E)  # P_i - E_i
         m = np.abs(w)
         return p, w, m, np.max(np.abs(m - L), axis=1)
 
     p, w, m, best_res = evaluate(X)
     best, taken = X, 0
     while taken < steps and not np.all(best_res <= _CONVERGED * (1.0 + L)):
-        J[..., 0], J[..., 1], J[..., 2] = w.real, w.imag, -(w.conj() * p).imag   # half of dg_i / d(x, y, alpha)
+        J[..., 0], J[..., 1], J[..., 2] = w.real, w.imag, -(w.conj() * p).imag  # half of dg_i / d(x, y, alpha)
         half_g = 0.5 * (m - L) * (m + L)
         try:
             X = X - np.linalg.solve(J, half_g[..., None])[..., 0]
@@ -1011,6 +1058,6 @@ def _distinct(X: Float) -> Float:
     if len(X) < 2:
         return X
     position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])
-    chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))      # |e^{i a} - e^{i b}|
+    chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))  # |e^{i a} - e^{i b}|
     same = (position <= FK_SAME_POSE_TOL) & (chord <= FK_SAME_POSE_TOL)
     return X[~np.any(np.tril(same, k=-1), axis=1)]

@@ -87,8 +87,9 @@ def arm_reach_box(arm: Lynxmotion) -> Bounds:
 BOX_3D = (-0.03, 0.0, 0.93, 1.0)  # where a figure's only 3D axes go (figure fractions) with zoom 1.05: all labels in
 
 
-def arm_axes(ax: Axes3D, arm: Lynxmotion, *, view: tuple[float, float] = (25.0, -60.0), zoom: float = 1.05,
-             ticks: int = 4) -> Axes3D:
+def arm_axes(
+    ax: Axes3D, arm: Lynxmotion, *, view: tuple[float, float] = (25.0, -60.0), zoom: float = 1.05, ticks: int = 4
+) -> Axes3D:
     """Fixed, labelled 3D axes that hold every pose of ``arm`` (mm), scaled equally and filling the axes.
 
     Parameters
@@ -147,8 +148,9 @@ class ArmDrawing:
         The frames {1}..{5} in {0} of the pose last drawn (mm), from ``arm.transforms``.
     """
 
-    def __init__(self, ax: Axes3D, arm: Lynxmotion, q: Any = None, *, frames: bool = True,
-                 frame_size: float = 60.0, **style: Any) -> None:
+    def __init__(
+        self, ax: Axes3D, arm: Lynxmotion, q: Any = None, *, frames: bool = True, frame_size: float = 60.0, **style: Any
+    ) -> None:
         self.arm = arm
         self.frame_size = frame_size
         style = {"color": "0.25", "lw": 3, "marker": "o", "ms": 5} | style
@@ -271,8 +273,16 @@ class WorkspaceOutline:
         return self.line
 
 
-def workspace_views(fig: Figure, points: Any, *, row: int = 0, rows: int = 1, title: str = "",
-                    colour: str = "tab:blue", size: float = 0.3) -> list[Axes]:
+def workspace_views(
+    fig: Figure,
+    points: Any,
+    *,
+    row: int = 0,
+    rows: int = 1,
+    title: str = "",
+    colour: str = "tab:blue",
+    size: float = 0.3,
+) -> list[Axes]:
     """A 3D point cloud and its XZ, XY and YZ views in one row of ``fig`` (report Fig. 3).
 
     Parameters
@@ -293,8 +303,14 @@ def workspace_views(fig: Figure, points: Any, *, row: int = 0, rows: int = 1, ti
     ax3 = fig.add_subplot(rows, 4, 4 * row + 1, projection="3d")
     assert isinstance(ax3, Axes3D)
     axes: list[Axes] = [ax3]
-    ax3.scatter(*points.T, s=size, color=colour, alpha=0.4, rasterized=True,  # pyright: ignore[reportArgumentType]
-                depthshade=False)  # (the stub types s as int)
+    ax3.scatter(
+        *points.T,
+        s=size,  # pyright: ignore[reportArgumentType] (the stub types s as int)
+        color=colour,
+        alpha=0.4,
+        rasterized=True,
+        depthshade=False,
+    )
     ax3.set_xlabel("x [mm]")
     ax3.set_ylabel("y [mm]")
     ax3.set_zlabel("z [mm]")
@@ -323,8 +339,16 @@ class Planar3RRRDrawing:
         Also draw a line for the workspace boundary (see :meth:`set_boundary`).
     """
 
-    def __init__(self, ax: Axes, robot: Planar3RRR, *, labels: bool = False, colour: str = "tab:blue",
-                 alpha: float = 1.0, boundary: bool = False) -> None:
+    def __init__(
+        self,
+        ax: Axes,
+        robot: Planar3RRR,
+        *,
+        labels: bool = False,
+        colour: str = "tab:blue",
+        alpha: float = 1.0,
+        boundary: bool = False,
+    ) -> None:
         self.robot = robot
         self.boundary: Line2D | None = None
         if boundary:
@@ -345,8 +369,9 @@ class Planar3RRRDrawing:
             for i, b in enumerate(B, start=1):
                 ax.annotate(f"$B_{i}$", b, xytext=(6, -10), textcoords="offset points", color="tab:red")
             ax.annotate("{B}", (0, 0), xytext=(6, -12), textcoords="offset points", color="tab:red")
-            self.texts = [ax.annotate("", (0, 0), xytext=(5, 5), textcoords="offset points", fontsize=8)
-                          for _ in range(7)]
+            self.texts = [
+                ax.annotate("", (0, 0), xytext=(5, 5), textcoords="offset points", fontsize=8) for _ in range(7)
+            ]
         ax.set_aspect("equal")
         ax.set_xlabel("x [mm]")
         ax.set_ylabel("y [mm]")
@@ -432,8 +457,9 @@ class MinSnapDrawing:
 
     def __init__(self, fig: Figure, names: str = "xyz", units: str = "mm") -> None:
         self.axes: list[Axes] = [fig.add_subplot(3, 1, i + 1) for i in range(3)]
-        self.lines: list[list[Line2D]] = [[ax.plot([], [], color=c, label=n)[0] for c, n in zip(self.colours, names)]
-                                          for ax in self.axes]
+        self.lines: list[list[Line2D]] = [
+            [ax.plot([], [], color=c, label=n)[0] for c, n in zip(self.colours, names)] for ax in self.axes
+        ]
         (self.marks,) = self.axes[0].plot([], [], "ks", ms=4, label="waypoints")
         for ax, label in zip(self.axes, (f"position [{units}]", f"velocity [{units}/s]", f"acceleration [{units}/s²]")):
             ax.set_ylabel(label, fontsize=LEGEND_PT)
@@ -456,8 +482,15 @@ class MinSnapDrawing:
         for artist in self.artists:
             artist.set_alpha(alpha)
 
-    def update(self, t: np.ndarray, values: Sequence[np.ndarray], breaks: np.ndarray, waypoints: np.ndarray, *,
-               tight: bool = True) -> bool:
+    def update(
+        self,
+        t: np.ndarray,
+        values: Sequence[np.ndarray],
+        breaks: np.ndarray,
+        waypoints: np.ndarray,
+        *,
+        tight: bool = True,
+    ) -> bool:
         """Draw the curves ``values[nu]`` (shape (N, D)) at times ``t`` (s) and the waypoints at ``breaks``.
 
         A vertical limit moves only when a curve leaves its axes (then with
@@ -548,8 +581,7 @@ class Blitter:
         picture to a browser; without, only the canvas's pixel buffer changes (for timing).
         """
         canvas = self.fig.canvas
-        if (self._background is None or not isinstance(canvas, FigureCanvasAgg)
-                or self._key != self._canvas_key()):
+        if self._background is None or not isinstance(canvas, FigureCanvasAgg) or self._key != self._canvas_key():
             return False
         canvas.restore_region(self._background)
         self._paint(canvas.get_renderer())
@@ -650,9 +682,17 @@ def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=100, *, inte
 
 
 #: The player's Font Awesome icons, as characters that every font has (no stylesheet to fetch).
-_PLAYER_ICONS = {"fa fa-minus": "\u2212", "fa fa-fast-backward": "\u23ee", "fa fa-step-backward": "\u25c1|",
-                 "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u2016", "fa fa-play": "\u25b6",
-                 "fa fa-step-forward": "|\u25b7", "fa fa-fast-forward": "\u23ed", "fa fa-plus": "+"}
+_PLAYER_ICONS = {
+    "fa fa-minus": "\u2212",
+    "fa fa-fast-backward": "\u23ee",
+    "fa fa-step-backward": "\u25c1|",
+    "fa fa-play fa-flip-horizontal": "\u25c0",
+    "fa fa-pause": "\u2016",
+    "fa fa-play": "\u25b6",
+    "fa fa-step-forward": "|\u25b7",
+    "fa fa-fast-forward": "\u23ed",
+    "fa fa-plus": "+",
+}
 
 
 def offline_jshtml(animation, **kwargs):
@@ -733,13 +773,15 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
     P = P_all[i]
     t, psi = float(np.asarray(theta)[i]), float(robot.passive_angles(x, y, alpha, theta)[i])
     rho = radius if radius is not None else min(robot.SA, robot.L) / 3
-    artists = [ax.fill(*P_all.T, color="tab:blue", alpha=0.08, zorder=0)[0],
-               ax.plot(*np.vstack([P_all, P_all[:1]]).T, color="tab:blue", lw=1, alpha=0.4)[0],
-               ax.plot([B[0], P[0]], [B[1], P[1]], ls="--", color="tab:green", lw=1.2,
-                       label=f"$P_{leg} - B_{leg}$")[0],
-               ax.plot([B[0], E[0]], [B[1], E[1]], color="k", lw=3, solid_capstyle="round", label="$S_A$")[0],
-               ax.plot([E[0], P[0]], [E[1], P[1]], color="0.45", lw=2.5, solid_capstyle="round", label="$L$")[0],
-               ax.plot(*np.array([B, E, P]).T, "o", color="k", ms=5, zorder=3)[0]]
+    artists = [
+        ax.fill(*P_all.T, color="tab:blue", alpha=0.08, zorder=0)[0],
+        ax.plot(*np.vstack([P_all, P_all[:1]]).T, color="tab:blue", lw=1, alpha=0.4)[0],
+        ax.plot([B[0], P[0]], [B[1], P[1]], ls="--", color="tab:green", lw=1.2, label=f"$P_{leg} - B_{leg}$")[0],
+        ax.plot([B[0], E[0]], [B[1], E[1]], color="k", lw=3, solid_capstyle="round", label="$S_A$")[0],
+        ax.plot([E[0], P[0]], [E[1], P[1]], color="0.45", lw=2.5, solid_capstyle="round", label="$L$")[0],
+        ax.plot(*np.array([B, E, P]).T, "o", color="k", ms=5, zorder=3)[0],
+    ]
+
     def placed(direction):
         """Text alignment that puts a label on the side ``direction`` points to."""
         hx = "left" if direction[0] > 0.3 else "right" if direction[0] < -0.3 else "center"
@@ -755,22 +797,52 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
         where = angle / 2 if abs(angle) >= np.radians(45) else -np.sign(angle) * np.radians(20)
         direction = np.array([np.cos(where), np.sin(where)])
         anchors.append(origin + 1.3 * rho * direction)
-        artists.append(ax.annotate(f"${name} = {np.degrees(angle):.1f}°$", anchors[-1], color=colour, fontsize=9,
-                                   bbox={"fc": "white", "ec": "none", "alpha": 0.75, "pad": 1}, **placed(direction)))
+        artists.append(
+            ax.annotate(
+                f"${name} = {np.degrees(angle):.1f}°$",
+                anchors[-1],
+                color=colour,
+                fontsize=9,
+                bbox={"fc": "white", "ec": "none", "alpha": 0.75, "pad": 1},
+                **placed(direction),
+            )
+        )
     for a, b, other, name in ((B, E, P, "$S_A$"), (E, P, B, "$L$")):
         d = (b - a) / np.hypot(*(b - a))
-        up = np.array([-d[1], d[0]]) * (1 if d[0] >= 0 else -1)    # the upward normal of text written along the link
+        up = np.array([-d[1], d[0]]) * (1 if d[0] >= 0 else -1)  # the upward normal of text written along the link
         side = up if np.dot(up, other - (a + b) / 2) < 0 else -up  # the side away from the other link
-        artists.append(ax.annotate(f"{name} = {np.hypot(*(b - a)):.0f} mm", a + 0.62 * (b - a), xytext=6 * side,
-                                   textcoords="offset points", fontsize=9, ha="center",
-                                   va="bottom" if side is up else "top", rotation_mode="anchor",
-                                   rotation=np.degrees(np.arctan2(d[1] * np.sign(d[0] or 1), abs(d[0])))))
+        artists.append(
+            ax.annotate(
+                f"{name} = {np.hypot(*(b - a)):.0f} mm",
+                a + 0.62 * (b - a),
+                xytext=6 * side,
+                textcoords="offset points",
+                fontsize=9,
+                ha="center",
+                va="bottom" if side is up else "top",
+                rotation_mode="anchor",
+                rotation=np.degrees(np.arctan2(d[1] * np.sign(d[0] or 1), abs(d[0]))),
+            )
+        )
     away_e = -((B - E) / np.hypot(*(B - E)) + (P - E) / np.hypot(*(P - E)))
-    for point, away, name, colour in ((B, B - E, f"$B_{leg}$", "tab:red"), (E, away_e, f"$E_{leg}$", "k"),
-                                      (P, P - E, f"$P_{leg}$", "tab:blue")):
+    for point, away, name, colour in (
+        (B, B - E, f"$B_{leg}$", "tab:red"),
+        (E, away_e, f"$E_{leg}$", "k"),
+        (P, P - E, f"$P_{leg}$", "tab:blue"),
+    ):
         away = away / max(np.hypot(*away), 1e-300)
-        artists.append(ax.annotate(name, point, xytext=10 * away, textcoords="offset points", color=colour,
-                                   fontsize=11, fontweight="bold", **placed(away)))
+        artists.append(
+            ax.annotate(
+                name,
+                point,
+                xytext=10 * away,
+                textcoords="offset points",
+                color=colour,
+                fontsize=11,
+                fontweight="bold",
+                **placed(away),
+            )
+        )
     corners = np.array(anchors)
     span = np.ptp(corners, axis=0).max()
     lo, hi = corners.min(axis=0) - 0.25 * span, corners.max(axis=0) + 0.25 * span
@@ -788,8 +860,7 @@ def leg_diagram(ax, robot, pose, theta, leg=1, *, radius=None):
 __all__ += ["draw_frame", "ik_plane_view", "ik_top_view", "keyframe_arms", "workspace_section_view"]
 
 
-def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:blue", label="exact boundary",
-                           size=0.5):
+def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:blue", label="exact boundary", size=0.5):
     """The exact workspace boundary in the XZ plane (both signs of x), over a thin slab of a sampled cloud.
 
     A solid of revolution is seen in its true shape only in a plane through its axis: the points of
@@ -814,8 +885,15 @@ def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:bl
     if points is not None:
         pts = np.asarray(points, float)
         near = np.abs(pts[:, 1]) < slab
-        ax.scatter(pts[near, 0], pts[near, 2], s=size, color=colour, alpha=0.35, rasterized=True,
-                   label=f"samples with |y| < {slab:g} mm")
+        ax.scatter(
+            pts[near, 0],
+            pts[near, 2],
+            s=size,
+            color=colour,
+            alpha=0.35,
+            rasterized=True,
+            label=f"samples with |y| < {slab:g} mm",
+        )
     gap = np.full((1, 2), np.nan)
     line = np.vstack([np.vstack([arc.points(0.005), gap]) for arc in section.arcs])
     (right,) = ax.plot(line[:, 0], line[:, 1], color="k", lw=1.4, label=label)
@@ -829,12 +907,19 @@ def workspace_section_view(ax, section, *, points=None, slab=5.0, colour="tab:bl
 def _angle_arc(ax, centre, radius, start, stop, label, *, colour, text_radius=None, fontsize=9):
     """An arc from angle ``start`` to ``stop`` (rad) about ``centre``, labelled at its middle."""
     lo, hi = sorted((start, stop))
-    ax.add_patch(Arc(centre, 2 * radius, 2 * radius, theta1=np.degrees(lo), theta2=np.degrees(hi), color=colour,
-                     lw=1.2))
+    ax.add_patch(
+        Arc(centre, 2 * radius, 2 * radius, theta1=np.degrees(lo), theta2=np.degrees(hi), color=colour, lw=1.2)
+    )
     mid = 0.5 * (start + stop)
     rt = text_radius if text_radius is not None else radius * 1.25
-    return ax.annotate(label, (centre[0] + rt * np.cos(mid), centre[1] + rt * np.sin(mid)), color=colour,
-                       ha="center", va="center", fontsize=fontsize)
+    return ax.annotate(
+        label,
+        (centre[0] + rt * np.cos(mid), centre[1] + rt * np.sin(mid)),
+        color=colour,
+        ha="center",
+        va="center",
+        fontsize=fontsize,
+    )
 
 
 def ik_top_view(ax, arm, pose):
@@ -858,10 +943,25 @@ def ik_top_view(ax, arm, pose):
     ax.plot([0, -0.5 * x], [0, -0.5 * y], color="0.2", lw=1, ls="--", label=r"back shoulder ($\theta_1 + \pi$)")
     ax.plot([x], [y], "x", color="tab:red", ms=9, mew=2, label="target $(P_x, P_y)$")
     ax.plot([x, x], [0, y], color="0.6", lw=0.8, ls=":")
-    _angle_arc(ax, (0, 0), 0.22 * rho, 0.0, t1, rf"$\theta_1 = {np.degrees(t1):.1f}°$", colour="tab:blue",
-               text_radius=0.32 * rho)
-    ax.annotate(rf"$\sqrt{{P_x^2 + P_y^2}} = {rho:.1f}$ mm", (0.5 * x, 0.5 * y), xytext=(-12, 10),
-                textcoords="offset points", rotation=np.degrees(t1), ha="center", fontsize=8)
+    _angle_arc(
+        ax,
+        (0, 0),
+        0.22 * rho,
+        0.0,
+        t1,
+        rf"$\theta_1 = {np.degrees(t1):.1f}°$",
+        colour="tab:blue",
+        text_radius=0.32 * rho,
+    )
+    ax.annotate(
+        rf"$\sqrt{{P_x^2 + P_y^2}} = {rho:.1f}$ mm",
+        (0.5 * x, 0.5 * y),
+        xytext=(-12, 10),
+        textcoords="offset points",
+        rotation=np.degrees(t1),
+        ha="center",
+        fontsize=8,
+    )
     ax.plot([0], [0], "ko", ms=5)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
@@ -904,39 +1004,68 @@ def ik_plane_view(ax, arm, pose, q):
     ax.plot(*np.array([E, E + 0.45 * L2 * np.array([np.cos(t2), np.sin(t2)])]).T, color="0.6", lw=0.8, ls=":")
     ax.plot([W[0], W[0]], [W[1], W[1] - 0.8 * max(L3, 0.2 * L2)], color="0.6", lw=0.8, ls=":")
     ax.plot(*P, "x", color="tab:red", ms=9, mew=2)
-    for point, name, offset in ((S, r"$q_2$", (-8, -12)), (E, r"$q_3$", (6, -12)), (W, r"$q_4$", (8, 4)),
-                                (P, "end of chain", (8, -10))):
-        ax.annotate(name, point, xytext=offset, textcoords="offset points", fontsize=8,
-                    ha="right" if offset[0] < 0 else "left")
+    for point, name, offset in (
+        (S, r"$q_2$", (-8, -12)),
+        (E, r"$q_3$", (6, -12)),
+        (W, r"$q_4$", (8, 4)),
+        (P, "end of chain", (8, -10)),
+    ):
+        ax.annotate(
+            name, point, xytext=offset, textcoords="offset points", fontsize=8, ha="right" if offset[0] < 0 else "left"
+        )
     r = 0.18 * L1
     _angle_arc(ax, S, r, 0.0, t2, r"$\theta_2$", colour="tab:blue", text_radius=1.35 * r)
     _angle_arc(ax, S, 2.1 * r, 0.0, theta, r"$\theta$", colour="tab:orange", text_radius=2.45 * r)
     _angle_arc(ax, S, 3.1 * r, theta, t2, r"$\alpha$", colour="tab:green", text_radius=3.5 * r)
     back = t2 + np.pi  # from the elbow: towards the shoulder, and along the forearm
-    _angle_arc(ax, E, 0.8 * r, back, t2 + t3 + (2 * np.pi if t3 < 0 and back > t2 + t3 + np.pi else 0.0),
-               r"$\theta_C$", colour="tab:red", text_radius=1.25 * r)
+    _angle_arc(
+        ax,
+        E,
+        0.8 * r,
+        back,
+        t2 + t3 + (2 * np.pi if t3 < 0 and back > t2 + t3 + np.pi else 0.0),
+        r"$\theta_C$",
+        colour="tab:red",
+        text_radius=1.25 * r,
+    )
     _angle_arc(ax, E, 1.7 * r, t2, t2 + t3, r"$\theta_3$", colour="tab:blue", text_radius=2.1 * r)
     if L3 > 0:
         label_at = -np.pi / 2 + psi / 2 + (0.9 if psi >= 0 else -0.9)  # beside the link, not on it
         _angle_arc(ax, W, 0.5 * L3, -np.pi / 2, -np.pi / 2 + psi, "", colour="tab:purple")
-        ax.annotate(r"$\psi$", W + 0.55 * L3 * np.array([np.cos(label_at), np.sin(label_at)]), color="tab:purple",
-                    ha="center", va="center", fontsize=9)
+        ax.annotate(
+            r"$\psi$",
+            W + 0.55 * L3 * np.array([np.cos(label_at), np.sin(label_at)]),
+            color="tab:purple",
+            ha="center",
+            va="center",
+            fontsize=9,
+        )
     for a, b, name, side in ((S, E, "$L_1$", -1), (E, W, "$L_2$", 1), (W, P, "$L_3$", 1)):
         if np.hypot(*(b - a)) > 0:
             normal = np.array([-(b - a)[1], (b - a)[0]]) / np.hypot(*(b - a))
             ax.annotate(name, 0.5 * (a + b) + side * 0.07 * L1 * normal, ha="center", va="center", fontsize=9)
     X4, Z4 = W[0], W[1]
-    values = "\n".join([
-        rf"$X_4 = {X4:.1f}$, $Z_4 - d_1 = {Z4 - d1:.1f}$ mm (Eq. 9, corrected)",
-        rf"$\theta = \mathrm{{atan2}}(Z_4 - d_1, X_4) = {np.degrees(theta):.1f}°$ (Eq. 13)",
-        rf"$\theta_C = {np.degrees(np.pi - abs(t3)):.1f}°$ (Eqs. 10-11), "
-        rf"$\theta_3 = \pi - \theta_C = {np.degrees(t3):.1f}°$ (Eq. 12)",
-        rf"$\alpha = \mathrm{{atan2}}(L_2 s\theta_3, L_1 + L_2 c\theta_3) = {np.degrees(abs(theta - t2)):.1f}°$"
-        " (Eq. 13)",
-        rf"$\theta_2 = \theta {'-' if t3 > 0 else '+'} \alpha = {np.degrees(t2):.1f}°$ (Eq. 14, sign corrected)",
-        rf"$\psi = {np.degrees(psi):.1f}°$: $L_3$ along $(\sin\psi, -\cos\psi)$"])
-    ax.text(0.02, 0.98, values, transform=ax.transAxes, va="top", fontsize=7.5,
-            bbox=dict(boxstyle="round", fc="white", ec="0.8", alpha=0.9))
+    values = "\n".join(
+        [
+            rf"$X_4 = {X4:.1f}$, $Z_4 - d_1 = {Z4 - d1:.1f}$ mm (Eq. 9, corrected)",
+            rf"$\theta = \mathrm{{atan2}}(Z_4 - d_1, X_4) = {np.degrees(theta):.1f}°$ (Eq. 13)",
+            rf"$\theta_C = {np.degrees(np.pi - abs(t3)):.1f}°$ (Eqs. 10-11), "
+            rf"$\theta_3 = \pi - \theta_C = {np.degrees(t3):.1f}°$ (Eq. 12)",
+            rf"$\alpha = \mathrm{{atan2}}(L_2 s\theta_3, L_1 + L_2 c\theta_3) = {np.degrees(abs(theta - t2)):.1f}°$"
+            " (Eq. 13)",
+            rf"$\theta_2 = \theta {'-' if t3 > 0 else '+'} \alpha = {np.degrees(t2):.1f}°$ (Eq. 14, sign corrected)",
+            rf"$\psi = {np.degrees(psi):.1f}°$: $L_3$ along $(\sin\psi, -\cos\psi)$",
+        ]
+    )
+    ax.text(
+        0.02,
+        0.98,
+        values,
+        transform=ax.transAxes,
+        va="top",
+        fontsize=7.5,
+        bbox=dict(boxstyle="round", fc="white", ec="0.8", alpha=0.9),
+    )
     ax.set_aspect("equal")
     ax.set_xlabel(r"$X$: along the arm's plane, $\sqrt{x^2 + y^2}$ [mm]")
     ax.set_ylabel("z [mm]")
@@ -947,8 +1076,10 @@ def draw_frame(ax, T, size=60.0, *, label=None, lw=2.0, alpha=1.0):
     """A coordinate frame (x red, y green, z blue) at the homogeneous transform ``T`` (mm) in 3D axes."""
     T = np.asarray(T, float)
     o = T[:3, 3]
-    lines = [ax.plot(*np.array([o, o + size * T[:3, k]]).T, color=c, lw=lw, alpha=alpha)[0]
-             for k, c in enumerate(_AXIS_COLOURS)]
+    lines = [
+        ax.plot(*np.array([o, o + size * T[:3, k]]).T, color=c, lw=lw, alpha=alpha)[0]
+        for k, c in enumerate(_AXIS_COLOURS)
+    ]
     if label:
         ax.text(*(o + 1.15 * size * T[:3, 2]), label, fontsize=8)
     return lines
@@ -975,8 +1106,9 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
     K = len(np.asarray(rows[labels[0]]))
     axes = np.empty((len(labels), K), dtype=object)
     lo, hi = np.degrees(arm.limits[1])
-    joints = np.concatenate([arm.transforms(np.asarray(q, float))[..., :3, 3].reshape(-1, 3) for q in rows.values()]
-                            + [np.zeros((1, 3))])
+    joints = np.concatenate(
+        [arm.transforms(np.asarray(q, float))[..., :3, 3].reshape(-1, 3) for q in rows.values()] + [np.zeros((1, 3))]
+    )
     box_lo, box_hi = joints.min(axis=0) - 60.0, joints.max(axis=0) + 60.0
     for i, label in enumerate(labels):
         q = np.asarray(rows[label], float)
@@ -1031,10 +1163,10 @@ def velocity_ellipse_points(arm: Lynxmotion, q: Any, *, seconds: float = ELLIPSE
     q = np.asarray(q, dtype=float)
     J = arm.jacobian(q)
     c, s = np.cos(q[0]), np.sin(q[0])
-    held = J[:, 1:3] - J[:, 3:4]                     # d / d theta2, d / d theta3 with theta4 keeping psi
-    U, S, _ = np.linalg.svd(np.array([c * held[0] + s * held[1], held[2]]))   # rows r (along the plane), z
+    held = J[:, 1:3] - J[:, 3:4]  # d / d theta2, d / d theta3 with theta4 keeping psi
+    U, S, _ = np.linalg.svd(np.array([c * held[0] + s * held[1], held[2]]))  # rows r (along the plane), z
     t = np.linspace(0.0, 2 * np.pi, n)
-    rz = (U * S) @ np.array([np.cos(t), np.sin(t)]) * seconds          # (2, n): r and z offsets (mm)
+    rz = (U * S) @ np.array([np.cos(t), np.sin(t)]) * seconds  # (2, n): r and z offsets (mm)
     end = arm.fk(q)[:3]
     return end + np.column_stack([c * rz[0], s * rz[0], rz[1]])
 
@@ -1067,13 +1199,21 @@ def manipulability_plane(ax: Axes, arm: Lynxmotion, psi: float, *, n: int = 301)
     t = np.linspace(0.0, 2 * np.pi, 361)
     for sign in (1.0, -1.0):
         centre = np.array([sign * arm.L3 * np.sin(psi), arm.d1 - arm.L3 * np.cos(psi)])
-        for radius, style, label in ((arm.L1 + arm.L2, "-", "elbow stretched"),
-                                     (abs(arm.L1 - arm.L2), "--", "elbow folded")):
+        for radius, style, label in (
+            (arm.L1 + arm.L2, "-", "elbow stretched"),
+            (abs(arm.L1 - arm.L2), "--", "elbow folded"),
+        ):
             kw: dict[str, Any] = {"label": label} if sign > 0 else {}
             if radius > 0:
                 x = centre[0] + radius * np.cos(t)
-                ax.plot(np.where(sign * x >= 0, x, np.nan), centre[1] + radius * np.sin(t), style, color="tab:red",
-                        lw=1.4, **kw)          # each half-plane has its own loci
+                ax.plot(
+                    np.where(sign * x >= 0, x, np.nan),
+                    centre[1] + radius * np.sin(t),
+                    style,
+                    color="tab:red",
+                    lw=1.4,
+                    **kw,
+                )  # each half-plane has its own loci
             else:
                 ax.plot(*centre, "o", color="tab:red", ms=5, mfc="none", **kw)
     ax.axvline(0.0, color="tab:orange", lw=1.6, ls=":", label="on the base axis (r = 0)")

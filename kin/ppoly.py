@@ -159,17 +159,20 @@ class PiecewisePolynomial:
     def __init__(self, coefficients: ArrayLike, durations: ArrayLike, t0: float = 0.0) -> None:
         c = finite_array(coefficients, "coefficients", ndim=(3,))
         if c.shape[0] == 0 or c.shape[1] == 0 or c.shape[2] == 0:
-            raise ValueError(f"coefficients need at least one segment, one power and one dimension, "
-                             f"got shape {c.shape}")
+            raise ValueError(
+                f"coefficients need at least one segment, one power and one dimension, got shape {c.shape}"
+            )
         self.coefficients = c
         self.durations = _check_durations(durations, c.shape[0])
         self.t0 = finite_scalar(t0, "t0", unit="s")
         with np.errstate(over="ignore", invalid="ignore"):
             self.breaks = self.t0 + np.concatenate([[0.0], np.cumsum(self.durations)])
         if not np.all(np.isfinite(self.breaks)) or np.any(np.diff(self.breaks) <= 0):
-            raise ValueError(f"the segment boundaries t0 + cumulative durations are not increasing in floating point "
-                             f"(t0 = {self.t0:g} s, durations from {self.durations.min():g} to "
-                             f"{self.durations.max():g} s): shift t0 or rescale time")
+            raise ValueError(
+                f"the segment boundaries t0 + cumulative durations are not increasing in floating point "
+                f"(t0 = {self.t0:g} s, durations from {self.durations.min():g} to "
+                f"{self.durations.max():g} s): shift t0 or rescale time"
+            )
 
     @property
     def order(self) -> int:
@@ -209,8 +212,10 @@ class PiecewisePolynomial:
         with np.errstate(over="ignore", invalid="ignore"):
             out = (c * factor[None, :, None])[:, nu:]
         if not np.all(np.isfinite(out)):
-            raise ValueError(f"the coefficients of derivative nu = {nu} overflow floating point "
-                             f"(largest coefficient {np.abs(c).max():.3g}): rescale time or values")
+            raise ValueError(
+                f"the coefficients of derivative nu = {nu} overflow floating point "
+                f"(largest coefficient {np.abs(c).max():.3g}): rescale time or values"
+            )
         return out
 
     def segment_of(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -273,7 +278,7 @@ class PiecewisePolynomial:
             return np.zeros((len(tau), self.dimensions))
         out = c[:, -1]
         with np.errstate(over="ignore", invalid="ignore"):
-            for j in range(c.shape[1] - 2, -1, -1):              # Horner over the powers, not over samples
+            for j in range(c.shape[1] - 2, -1, -1):  # Horner over the powers, not over samples
                 out = out * tau[:, None] + c[:, j]
         if not np.all(np.isfinite(out)):
             raise ValueError("the polynomial's values overflow floating point at these times: rescale time or values")
@@ -331,20 +336,22 @@ class PiecewisePolynomial:
         >>> pp.integral_of_squared(1)                                  # int_0^2 (2 + 6t)^2 dt
         152.0
         """
-        c = self.derivative_coefficients(nu)                   # (M, m, D)
+        c = self.derivative_coefficients(nu)  # (M, m, D)
         m = c.shape[1]
         if m == 0:
             return 0.0
         T = self.durations
-        b = _scaled_by_duration(c, T)                          # p^(nu)(s T) = sum_j b_j s^j
+        b = _scaled_by_duration(c, T)  # p^(nu)(s T) = sum_j b_j s^j
         p = np.arange(m)
-        hilbert = 1.0 / (p[:, None] + p[None, :] + 1)          # int_0^1 s^(i+j) ds
+        hilbert = 1.0 / (p[:, None] + p[None, :] + 1)  # int_0^1 s^(i+j) ds
         with np.errstate(over="ignore", invalid="ignore", under="ignore"):
-            per_segment = np.sum(b * np.matmul(hilbert, b), axis=(1, 2))   # b_k^T H b_k, summed over dimensions
+            per_segment = np.sum(b * np.matmul(hilbert, b), axis=(1, 2))  # b_k^T H b_k, summed over dimensions
             total = float(np.sum(per_segment * T))
         if not math.isfinite(total):
-            raise ValueError(f"the integral of the squared derivative nu = {nu} exceeds the floating-point range "
-                             f"(durations up to {T.max():g} s): rescale time or values")
+            raise ValueError(
+                f"the integral of the squared derivative nu = {nu} exceeds the floating-point range "
+                f"(durations up to {T.max():g} s): rescale time or values"
+            )
         return total
 
     def jumps(self, nu: int) -> NDArray[np.float64]:
@@ -399,10 +406,10 @@ class PiecewisePolynomial:
         inf
         """
         rtol = positive_scalar(rtol, "rtol")
-        for nu in range(self.order + 1):   # derivatives above the order are zero on both sides
+        for nu in range(self.order + 1):  # derivatives above the order are zero on both sides
             left, right = self._one_sided(nu)
             bound = np.abs(_scaled_by_duration(self.derivative_coefficients(nu), self.durations)).sum(axis=1)
-            if np.any(np.abs(right - left) > rtol * float(bound.max())):   # |p^(nu)| <= sum_j |b_j| per segment
+            if np.any(np.abs(right - left) > rtol * float(bound.max())):  # |p^(nu)| <= sum_j |b_j| per segment
                 return nu - 1
         return math.inf
 
@@ -421,7 +428,7 @@ class PiecewisePolynomial:
         c = self.derivative_coefficients(nu)
         if c.shape[1] == 0:
             return np.zeros(self.dimensions)
-        b = _scaled_by_duration(c, self.durations)            # in s = tau / T on [0, 1]
+        b = _scaled_by_duration(c, self.durations)  # in s = tau / T on [0, 1]
         best = np.zeros(self.dimensions)
         for k in range(b.shape[0]):
             for d in range(b.shape[2]):
@@ -448,11 +455,14 @@ class PiecewisePolynomial:
         return PPoly(np.moveaxis(self.coefficients[:, ::-1, :], 0, 1).copy(), self.breaks, extrapolate=False)
 
     def __repr__(self) -> str:
-        return (f"PiecewisePolynomial({len(self.durations)} segments of order {self.order}, "
-                f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)")
+        return (
+            f"PiecewisePolynomial({len(self.durations)} segments of order {self.order}, "
+            f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)"
+        )
 
 
 # --------------------------------------------------------------------------------------- Chebyshev pieces
+
 
 def _nodes(n: int) -> NDArray[np.float64]:
     """Chebyshev points of the first kind in [-1, 1], ascending."""
@@ -516,14 +526,17 @@ class PiecewiseChebyshev:
         if isinstance(coefficients, np.ndarray) and coefficients.ndim == 3:
             coefficients = list(coefficients)
         if isinstance(coefficients, (str, bytes)) or not isinstance(coefficients, Sequence):
-            raise ValueError(f"coefficients must be a sequence of (n, D) arrays, one per piece, "
-                             f"got {type(coefficients).__name__}")
+            raise ValueError(
+                f"coefficients must be a sequence of (n, D) arrays, one per piece, got {type(coefficients).__name__}"
+            )
         if len(coefficients) != len(b) - 1:
             raise ValueError(f"coefficients must hold one array per piece: {len(coefficients)} for {len(b) - 1} pieces")
         cs = [finite_array(c, f"coefficients[{i}]", ndim=(2,)) for i, c in enumerate(coefficients)]
         if any(c.shape[0] == 0 for c in cs) or len({c.shape[1] for c in cs}) != 1 or cs[0].shape[1] == 0:
-            raise ValueError(f"coefficients must be non-empty arrays with the same number of dimensions, "
-                             f"got shapes {[c.shape for c in cs][:6]}")
+            raise ValueError(
+                f"coefficients must be non-empty arrays with the same number of dimensions, "
+                f"got shapes {[c.shape for c in cs][:6]}"
+            )
         self.coefficients = cs
         self.breaks = b
         self.check: PiecewiseChebyshev | None = None
@@ -540,8 +553,9 @@ class PiecewiseChebyshev:
         return self.coefficients[0].shape[1]
 
     @classmethod
-    def fit(cls, f: Callable[[NDArray[np.float64], int], ArrayLike], breaks: ArrayLike, *,
-            max_nodes: int = MAX_NODES) -> PiecewiseChebyshev:
+    def fit(
+        cls, f: Callable[[NDArray[np.float64], int], ArrayLike], breaks: ArrayLike, *, max_nodes: int = MAX_NODES
+    ) -> PiecewiseChebyshev:
         """Fit ``f`` on each piece to rounding accuracy; attach an independent check fit.
 
         On each piece the number of Chebyshev nodes doubles from 16 until the last coefficients
@@ -580,7 +594,7 @@ class PiecewiseChebyshev:
         max_nodes = integer(max_nodes, "max_nodes", minimum=_FIRST_NODES, maximum=MAX_NODES)
         todo = [(float(b[i]), float(b[i + 1]), i, 0) for i in range(len(b) - 1)]
         done: list[tuple[float, float, int, NDArray[np.float64]]] = []
-        while todo:   # the pieces (a handful), each halved while its series is long, each fitted at once
+        while todo:  # the pieces (a handful), each halved while its series is long, each fitted at once
             a, e, i, depth = todo.pop(0)
             c = _chop(cls._fit_piece(f, a, e, i, max_nodes))
             if len(c) > SPLIT_TERMS and depth < MAX_SPLITS:
@@ -596,8 +610,9 @@ class PiecewiseChebyshev:
         return out
 
     @staticmethod
-    def _sample(f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int,
-                n: int) -> NDArray[np.float64]:
+    def _sample(
+        f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int, n: int
+    ) -> NDArray[np.float64]:
         t = a + (b - a) * (_nodes(n) + 1) / 2
         y = np.asarray(f(t, i), dtype=float)
         if y.ndim != 2 or len(y) != n:
@@ -607,8 +622,9 @@ class PiecewiseChebyshev:
         return y
 
     @classmethod
-    def _fit_piece(cls, f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int,
-                   max_nodes: int) -> NDArray[np.float64]:
+    def _fit_piece(
+        cls, f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int, max_nodes: int
+    ) -> NDArray[np.float64]:
         n = _FIRST_NODES
         while True:
             c = _coefficients(cls._sample(f, a, b, i, n))
@@ -617,9 +633,11 @@ class PiecewiseChebyshev:
             if tail <= max(FIT_TOL * variation, floor):
                 return c
             if 2 * n > max_nodes:
-                raise ValueError(f"the function is not resolved on the piece [{a:g}, {b:g}] s with {n} Chebyshev "
-                                 f"nodes (last coefficients {tail:.1e} of a variation of {variation:.1e}): it is not "
-                                 f"smooth there, e.g. it passes close to a singularity")
+                raise ValueError(
+                    f"the function is not resolved on the piece [{a:g}, {b:g}] s with {n} Chebyshev "
+                    f"nodes (last coefficients {tail:.1e} of a variation of {variation:.1e}): it is not "
+                    f"smooth there, e.g. it passes close to a singularity"
+                )
             n *= 2
 
     def _piece_of(self, t: ArrayLike) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
@@ -646,7 +664,7 @@ class PiecewiseChebyshev:
         nu = integer(nu, "nu", minimum=0)
         i, x = self._piece_of(t)
         out = np.zeros((len(x), self.dimensions))
-        for p in np.unique(i):    # a loop over the pieces, each evaluating all of its times at once
+        for p in np.unique(i):  # a loop over the pieces, each evaluating all of its times at once
             h = self.breaks[p + 1] - self.breaks[p]
             d = cheb.chebder(self.coefficients[p], nu, scl=2.0 / h, axis=0) if nu else self.coefficients[p]
             if len(d):
@@ -664,7 +682,7 @@ class PiecewiseChebyshev:
                 d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
                 if len(d) == 0 or not np.any(d):
                     continue
-                x, w = np.polynomial.legendre.leggauss(len(d) + 1)   # exact for the squared series
+                x, w = np.polynomial.legendre.leggauss(len(d) + 1)  # exact for the squared series
                 total += h / 2 * float(np.sum(w * np.sum(cheb.chebval(x, d) ** 2, axis=0)))
         if not (math.isfinite(total) and math.isfinite(scale)):
             raise ValueError(f"the integral of the squared derivative nu = {nu} exceeds the floating-point range")
@@ -693,14 +711,16 @@ class PiecewiseChebyshev:
         if self.check is not None:
             other, _ = self.check._integral(nu)
             if abs(value - other) > QUAD_RTOL * max(abs(value), scale):
-                raise ValueError(f"the integral of the squared derivative nu = {nu} did not reach the tolerance "
-                                 f"{QUAD_RTOL:g}: two fits give {value:.10g} and {other:.10g}")
+                raise ValueError(
+                    f"the integral of the squared derivative nu = {nu} did not reach the tolerance "
+                    f"{QUAD_RTOL:g}: two fits give {value:.10g} and {other:.10g}"
+                )
         return float(value)
 
     def _max_abs(self, nu: int) -> tuple[NDArray[np.float64], float]:
         best = np.zeros(self.dimensions)
         scale = 0.0
-        for p, c in enumerate(self.coefficients):   # pieces x dimensions, each a small series
+        for p, c in enumerate(self.coefficients):  # pieces x dimensions, each a small series
             h = self.breaks[p + 1] - self.breaks[p]
             scale = max(scale, _levels(c)[0] * (2.0 / h) ** nu)
             d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
@@ -730,8 +750,10 @@ class PiecewiseChebyshev:
         if self.check is not None:
             other, _ = self.check._max_abs(nu)
             if np.max(np.abs(value - other)) > QUAD_RTOL * max(float(np.max(value)), scale):
-                raise ValueError(f"the largest derivative nu = {nu} did not reach the tolerance {QUAD_RTOL:g}: "
-                                 f"two fits give {value.max():.10g} and {other.max():.10g}")
+                raise ValueError(
+                    f"the largest derivative nu = {nu} did not reach the tolerance {QUAD_RTOL:g}: "
+                    f"two fits give {value.max():.10g} and {other.max():.10g}"
+                )
         return value
 
     def integral_of_norm(self, nu: int = 1) -> float:
@@ -757,15 +779,25 @@ class PiecewiseChebyshev:
             d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
             if len(d) == 0:
                 continue
-            value, error = quad(lambda x, d=d: float(np.linalg.norm(cheb.chebval(x, d))), -1.0, 1.0, epsabs=0.0,
-                                epsrel=NORM_RTOL, limit=QUAD_LIMIT)
+            value, error = quad(
+                lambda x, d=d: float(np.linalg.norm(cheb.chebval(x, d))),
+                -1.0,
+                1.0,
+                epsabs=0.0,
+                epsrel=NORM_RTOL,
+                limit=QUAD_LIMIT,
+            )
             if not error <= 10 * NORM_RTOL * abs(value):  # pragma: no cover - the norm of a polynomial is tame
-                raise ValueError(f"the integral of the norm did not reach the tolerance {NORM_RTOL:g} on "
-                                 f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s")
+                raise ValueError(
+                    f"the integral of the norm did not reach the tolerance {NORM_RTOL:g} on "
+                    f"[{self.breaks[p]:g}, {self.breaks[p + 1]:g}] s"
+                )
             total += h / 2 * value
         return float(total)
 
     def __repr__(self) -> str:
         terms = [len(c) for c in self.coefficients]
-        return (f"PiecewiseChebyshev({len(terms)} pieces of {min(terms)}..{max(terms)} terms, "
-                f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)")
+        return (
+            f"PiecewiseChebyshev({len(terms)} pieces of {min(terms)}..{max(terms)} terms, "
+            f"{self.dimensions} dimension(s), t in [{self.breaks[0]:g}, {self.breaks[-1]:g}] s)"
+        )

@@ -95,9 +95,13 @@ class Table1Row(NamedTuple):
 
 #: Table 1 (modified DH, "proximal"), in the symbols d1, L1, L2, L3 and theta1..theta5 (the same symbols as
 #: :data:`kin.lynx.DIMENSIONS` and :data:`kin.lynx.THETA`). It is right: joint 4 has a_3 = L2.
-TABLE1 = (Table1Row(1, sp.Integer(0), 0, _d1, _t1), Table1Row(2, sp.Integer(0), 90, sp.Integer(0), _t2),
-          Table1Row(3, _L1, 0, sp.Integer(0), _t3), Table1Row(4, _L2, 0, sp.Integer(0), _t4),
-          Table1Row(5, sp.Integer(0), 90, _L3, _t5))
+TABLE1 = (
+    Table1Row(1, sp.Integer(0), 0, _d1, _t1),
+    Table1Row(2, sp.Integer(0), 90, sp.Integer(0), _t2),
+    Table1Row(3, _L1, 0, sp.Integer(0), _t3),
+    Table1Row(4, _L2, 0, sp.Integer(0), _t4),
+    Table1Row(5, sp.Integer(0), 90, _L3, _t5),
+)
 
 
 def T45_printed() -> sp.Matrix:
@@ -117,9 +121,15 @@ def eq6() -> sp.Matrix:
     the roll is called :math:`O_\phi` here and :math:`O_\mu` in the text around it (kin says mu).
     """
     bracket = sp.sin(_t2 + _t3 + _t4) + 2 * sp.cos(_t2 + _t3) + 2 * sp.cos(_t2)
-    return sp.Matrix([150 * sp.cos(_t1) * bracket, 150 * sp.sin(_t1) * bracket,
-                      300 * sp.sin(_t2 + _t3) - 150 * sp.cos(_t2 + _t3 + _t4) + 300 * sp.sin(_t2) + 100,
-                      _t2 + _t3 + _t4, _t5])
+    return sp.Matrix(
+        [
+            150 * sp.cos(_t1) * bracket,
+            150 * sp.sin(_t1) * bracket,
+            300 * sp.sin(_t2 + _t3) - 150 * sp.cos(_t2 + _t3 + _t4) + 300 * sp.sin(_t2) + 100,
+            _t2 + _t3 + _t4,
+            _t5,
+        ]
+    )
 
 
 #: The symbols ``t_1 .. t_5`` of Appendix A: joint angles in **degrees** (its ``Distal_val`` uses sind/cosd).
@@ -127,9 +137,13 @@ APPENDIX_A_T = sp.symbols("t_1:6", real=True)
 
 #: Appendix A's chain: ``Distal_val(a, alpha, d, t)`` for T_01 .. T_45, as printed (mm, deg). These are
 #: standard (distal) DH parameters, not those of Table 1.
-APPENDIX_A_ROWS = ((sp.Integer(0), 90, _d1, APPENDIX_A_T[0]), (_L1, 0, sp.Integer(0), APPENDIX_A_T[1]),
-                   (_L2, 0, sp.Integer(0), APPENDIX_A_T[2]), (sp.Integer(0), 90, sp.Integer(0), APPENDIX_A_T[3]),
-                   (sp.Integer(0), 0, _L3, APPENDIX_A_T[4]))
+APPENDIX_A_ROWS = (
+    (sp.Integer(0), 90, _d1, APPENDIX_A_T[0]),
+    (_L1, 0, sp.Integer(0), APPENDIX_A_T[1]),
+    (_L2, 0, sp.Integer(0), APPENDIX_A_T[2]),
+    (sp.Integer(0), 90, sp.Integer(0), APPENDIX_A_T[3]),
+    (sp.Integer(0), 0, _L3, APPENDIX_A_T[4]),
+)
 
 
 def distal_val(a: sp.Expr | float, alpha: float, d: sp.Expr | float, t: sp.Expr | float) -> sp.Matrix:
@@ -142,8 +156,7 @@ def distal_val(a: sp.Expr | float, alpha: float, d: sp.Expr | float, t: sp.Expr 
     """
     deg = sp.pi / 180
     ca, sa, ct, st = sp.cos(alpha * deg), sp.sin(alpha * deg), sp.cos(t * deg), sp.sin(t * deg)
-    return sp.Matrix([[ct, -ca * st, sa * st, a * ct], [st, ca * ct, -sa * ct, a * st], [0, sa, ca, d],
-                      [0, 0, 0, 1]])
+    return sp.Matrix([[ct, -ca * st, sa * st, a * ct], [st, ca * ct, -sa * ct, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
 
 
 def appendix_a_links() -> list[sp.Matrix]:
@@ -176,8 +189,17 @@ def appendix_a_workspace(L: Section13 = SECTION_1_3) -> tuple[np.ndarray, np.nda
 
 # ----------------------------------------------------------------------------- Part I, inverse kinematics
 
-__all__ += ["eq9_wrist", "eq10_cos_theta_c", "eq12_theta3", "eq14_theta2", "eq15_theta4", "eq17_theta1",
-            "eq18", "eq19", "get_ik"]
+__all__ += [
+    "eq9_wrist",
+    "eq10_cos_theta_c",
+    "eq12_theta3",
+    "eq14_theta2",
+    "eq15_theta4",
+    "eq17_theta1",
+    "eq18",
+    "eq19",
+    "get_ik",
+]
 
 
 def _split(pose: np.typing.ArrayLike) -> tuple[np.ndarray, ...]:
@@ -204,8 +226,9 @@ def eq9_wrist(pose: np.typing.ArrayLike, *, L3: float = 150.0) -> tuple[np.ndarr
     return np.hypot(x, y) - L3 * np.cos(psi), z - L3 * np.sin(psi)
 
 
-def eq10_cos_theta_c(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
-                     L3: float = 150.0) -> np.ndarray:
+def eq10_cos_theta_c(
+    pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0, L3: float = 150.0
+) -> np.ndarray:
     r"""Eq. 10 (last line) as printed: :math:`c\theta_C = (L_1^2 + L_2^2 - X_4^2 + (Z_4 - d_1)^2) / (2 L_1 L_2)`.
 
     Where it goes wrong: the bracket closes too early, so :math:`(Z_4 - d_1)^2` is added instead of
@@ -217,8 +240,9 @@ def eq10_cos_theta_c(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float 
     return (L1**2 + L2**2 - X4**2 + (Z4 - d1) ** 2) / (2 * L1 * L2)
 
 
-def eq12_theta3(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
-                L3: float = 150.0) -> np.ndarray:
+def eq12_theta3(
+    pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0, L3: float = 150.0
+) -> np.ndarray:
     r"""Eqs. 11-12 as printed: :math:`\theta_3 = \pi - \arccos(c\theta_C)` with the misprinted Eq. 10.
 
     NaN where the printed argument of the arccosine leaves [-1, 1] (the printed formula has no answer).
@@ -226,8 +250,15 @@ def eq12_theta3(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300
     return np.pi - _arccos(eq10_cos_theta_c(pose, d1=d1, L1=L1, L2=L2, L3=L3))
 
 
-def eq14_theta2(pose: np.typing.ArrayLike, theta3: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0,
-                L2: float = 300.0, L3: float = 150.0) -> np.ndarray:
+def eq14_theta2(
+    pose: np.typing.ArrayLike,
+    theta3: np.typing.ArrayLike,
+    *,
+    d1: float = 100.0,
+    L1: float = 300.0,
+    L2: float = 300.0,
+    L3: float = 150.0,
+) -> np.ndarray:
     r"""Eq. 14 as printed (rad).
 
     :math:`\theta_2 = \arctan\frac{Z_4 - d_1}{X_4} + \arctan\frac{L_2 s\theta_3}{L_1 + L_2 c\theta_3}`.
@@ -241,8 +272,9 @@ def eq14_theta2(pose: np.typing.ArrayLike, theta3: np.typing.ArrayLike, *, d1: f
     return np.arctan2(Z4 - d1, X4) + np.arctan2(L2 * np.sin(t3), L1 + L2 * np.cos(t3))
 
 
-def eq15_theta4(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
-                L3: float = 150.0) -> np.ndarray:
+def eq15_theta4(
+    pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0, L3: float = 150.0
+) -> np.ndarray:
     r"""Eq. 15 as printed: :math:`\theta_4 = O_\psi - \theta_3 - \theta_2`, with theta3 and theta2 written out.
 
     Where it goes wrong: it writes out Eq. 12 and Eq. 14 in full, so it repeats both the bracket
@@ -265,8 +297,9 @@ def eq17_theta1(pose: np.typing.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     return t1, t1 + np.pi
 
 
-def eq18(pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0,
-         L3: float = 150.0) -> np.ndarray:
+def eq18(
+    pose: np.typing.ArrayLike, *, d1: float = 100.0, L1: float = 300.0, L2: float = 300.0, L3: float = 150.0
+) -> np.ndarray:
     r"""Eq. 18 as printed: the report's IK model, ``[theta1, theta2, theta3, theta4, theta5]`` (rad).
 
     theta1 from Eq. 17 (its first choice), theta3 from Eq. 12, theta2 from Eq. 14, theta4 = psi - theta3
@@ -315,27 +348,39 @@ def get_ik(x: float, y: float, z: float, psi: float, phi: float) -> np.ndarray:
 
 
 #: Table 2 / Eq. 21: the keyframes, rows ``[x, y, z, psi, mu]`` (mm, rad).
-TABLE2 = np.array([[500.0, 250.0, 100.0, 0.0, 0.0],
-                   [350.0, 300.0, 250.0, 0.0, 0.0],
-                   [200.0, 400.0, 300.0, 0.0, 0.0],
-                   [150.0, 200.0, 150.0, 0.0, 0.0],
-                   [400.0, 0.0, 100.0, 0.0, 0.0]])
+TABLE2 = np.array(
+    [
+        [500.0, 250.0, 100.0, 0.0, 0.0],
+        [350.0, 300.0, 250.0, 0.0, 0.0],
+        [200.0, 400.0, 300.0, 0.0, 0.0],
+        [150.0, 200.0, 150.0, 0.0, 0.0],
+        [400.0, 0.0, 100.0, 0.0, 0.0],
+    ]
+)
 TABLE2.flags.writeable = False
 
 #: Table 3: the report's IK of Table 2 with L3 = 0 (rad, printed to 4 decimals): the elbow-down branch.
-TABLE3 = np.array([[0.4636, -0.3717, 0.7435, -0.3717, 0.0],
-                   [0.7086, -0.3155, 1.2603, -0.9447, 0.0],
-                   [1.1071, -0.1949, 1.2310, -1.0360, 0.0],
-                   [0.9273, -0.9345, 2.2638, -1.3293, 0.0],
-                   [0.0000, -0.8411, 1.6821, -0.8411, 0.0]])
+TABLE3 = np.array(
+    [
+        [0.4636, -0.3717, 0.7435, -0.3717, 0.0],
+        [0.7086, -0.3155, 1.2603, -0.9447, 0.0],
+        [1.1071, -0.1949, 1.2310, -1.0360, 0.0],
+        [0.9273, -0.9345, 2.2638, -1.3293, 0.0],
+        [0.0000, -0.8411, 1.6821, -0.8411, 0.0],
+    ]
+)
 TABLE3.flags.writeable = False
 
 #: Table 4: the report's FK of Table 3, rows ``[x, y, z, psi, mu]`` (mm, rad, 4 decimals).
-TABLE4 = np.array([[500.0109, 249.9757, 100.0280, 0.0001, 0.0],
-                   [349.9978, 299.9821, 250.0264, 0.0001, 0.0],
-                   [200.0107, 399.9728, 300.0265, 0.0001, 0.0],
-                   [150.0068, 200.0111, 150.0037, 0.0000, 0.0],
-                   [400.0083, -0.0000, 99.9800, -0.0001, 0.0]])
+TABLE4 = np.array(
+    [
+        [500.0109, 249.9757, 100.0280, 0.0001, 0.0],
+        [349.9978, 299.9821, 250.0264, 0.0001, 0.0],
+        [200.0107, 399.9728, 300.0265, 0.0001, 0.0],
+        [150.0068, 200.0111, 150.0037, 0.0000, 0.0],
+        [400.0083, -0.0000, 99.9800, -0.0001, 0.0],
+    ]
+)
 TABLE4.flags.writeable = False
 
 # ----------------------------------------------------------------------------- Part I, trajectories
@@ -347,13 +392,22 @@ APPENDIX_B = {"tstep": 0.01, "ts": (2.0, 2.0, 2.0, 2.0)}
 APPENDIX_C = {"v": 5.0, "tstep": 1.0}
 
 #: Appendix D (obstacle avoidance): the sphere's centre and radius R, the safe distance D (mm), the move, v, tstep.
-APPENDIX_D = {"obstacle": (500.0, 125.0, 100.0), "R": 50.0, "D": 100.0,
-              "start": (500.0, 250.0, 100.0), "goal": (500.0, 0.0, 100.0), "v": 1.0, "tstep": 1.0}
+APPENDIX_D = {
+    "obstacle": (500.0, 125.0, 100.0),
+    "R": 50.0,
+    "D": 100.0,
+    "start": (500.0, 250.0, 100.0),
+    "goal": (500.0, 0.0, 100.0),
+    "v": 1.0,
+    "tstep": 1.0,
+}
 
 #: The captions of Figs. 8-10 as printed. Fig. 10 (the obstacle avoidance) repeats Fig. 9's caption.
-FIGURE_CAPTIONS = {8: "Free motion trajectory. One timestamp represents 0.01 second.",
-                   9: "Straight line trajectory.",
-                   10: "Straight line trajectory."}
+FIGURE_CAPTIONS = {
+    8: "Free motion trajectory. One timestamp represents 0.01 second.",
+    9: "Straight line trajectory.",
+    10: "Straight line trajectory.",
+}
 
 
 def get_coeff(theta_prev, theta_i):
@@ -508,11 +562,11 @@ def look_ahead_point(obstacle, R, D):
     """
     return np.asarray(obstacle, dtype=float) - np.array([float(R) + float(D), 0.0, 0.0])
 
+
 # ----------------------------------------------------------------------------- Part II, the 3-RRR robot
 
 #: Table 5: the parallel robot's dimensions (mm).
 TABLE5 = {"SA": 170.0, "L": 130.0, "R": 290.0, "r": 130.0}
-
 
 
 # The printed formulas take numbers (numpy, elementwise) or sympy expressions alike, so that a notebook can show
@@ -562,9 +616,11 @@ def leg_vectors_as_printed(Xc: Any, Yc: Any, alpha: Any, R: Any, r: Any) -> tupl
     """
     m = _maths(Xc, Yc, alpha, R, r)
     pi, c, s, s3 = m.pi, m.cos, m.sin, m.sqrt(3)
-    return ((Xc + r * c(alpha), Yc + R - r * s(alpha)),
-            (Xc + s3 / 2 * R - r * c(alpha + pi / 3), Yc - R / 2 + r * s(alpha + pi / 3)),
-            (Xc - s3 / 2 * R - r * c(alpha - pi / 3), Yc - R / 2 + r * c(alpha + pi / 6)))
+    return (
+        (Xc + r * c(alpha), Yc + R - r * s(alpha)),
+        (Xc + s3 / 2 * R - r * c(alpha + pi / 3), Yc - R / 2 + r * s(alpha + pi / 3)),
+        (Xc - s3 / 2 * R - r * c(alpha - pi / 3), Yc - R / 2 + r * c(alpha + pi / 6)),
+    )
 
 
 def leg_vectors_substituted(Xc: Any, Yc: Any, alpha: Any) -> tuple[tuple[Any, Any], ...]:
@@ -580,9 +636,11 @@ def leg_vectors_substituted(Xc: Any, Yc: Any, alpha: Any) -> tuple[tuple[Any, An
     """
     m = _maths(Xc, Yc, alpha)
     pi, c, s, s3 = m.pi, m.cos, m.sin, m.sqrt(3)
-    return ((Xc + 130 * c(alpha), Yc - 130 * s(alpha) + 290),
-            (Xc - 130 * c(alpha + pi / 3) + 145 * s3, Yc + 130 * s(alpha + pi / 3) - 145),
-            (Xc - 130 * c(alpha - pi / 3) - 145 * s3, Yc - 130 * c(alpha + pi / 6) - 145))
+    return (
+        (Xc + 130 * c(alpha), Yc - 130 * s(alpha) + 290),
+        (Xc - 130 * c(alpha + pi / 3) + 145 * s3, Yc + 130 * s(alpha + pi / 3) - 145),
+        (Xc - 130 * c(alpha - pi / 3) - 145 * s3, Yc - 130 * c(alpha + pi / 6) - 145),
+    )
 
 
 def eq40_theta(Xc: Any, Yc: Any, alpha: Any) -> tuple[Any, Any, Any]:
@@ -602,9 +660,11 @@ def eq40_theta(Xc: Any, Yc: Any, alpha: Any) -> tuple[Any, Any, Any]:
     m = _maths(Xc, Yc, alpha)
     pi, c, s, s3 = m.pi, m.cos, m.sin, m.sqrt(3)
     atan2 = m.atan2 if m is not np else np.arctan2
-    return (atan2(Yc - 130 * s(alpha) + 290, Xc + 130 * c(alpha)),
-            atan2(Yc + 130 * s(alpha + pi / 3) - 145, Xc - 130 * c(alpha + pi / 6) + 145 * s3),
-            atan2(Yc - 130 * c(alpha + pi / 6) - 145, Xc - 130 * c(alpha - pi / 3) - 145 * s3))
+    return (
+        atan2(Yc - 130 * s(alpha) + 290, Xc + 130 * c(alpha)),
+        atan2(Yc + 130 * s(alpha + pi / 3) - 145, Xc - 130 * c(alpha + pi / 6) + 145 * s3),
+        atan2(Yc - 130 * c(alpha + pi / 6) - 145, Xc - 130 * c(alpha - pi / 3) - 145 * s3),
+    )
 
 
 def eq43_coefficients(PPx: Any, PPy: Any, SA: Any, L: Any) -> tuple[Any, Any, Any]:
@@ -642,8 +702,9 @@ def eq47_as_printed(e1: Any, e2: Any, e3: Any) -> tuple[Any, Any]:
     return 2 * m.atan((-e1 + root) / (e3 - e2)), 2 * m.atan((-e1 - root) / (e3 - e2))
 
 
-def appendix_f_leg_vectors(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, R: float = 290.0,
-                           r: float = 130.0) -> NDArray[np.float64]:
+def appendix_f_leg_vectors(
+    x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, R: float = 290.0, r: float = 130.0
+) -> NDArray[np.float64]:
     """Appendix F's ``PBPP = Base + Platform``: the leg vectors :math:`P_i - B_i` of the report's code (mm).
 
     ``Base(:, i) = -R (cos, sin)(90 + 120 (i - 1) deg)`` and ``Platform(:, i) = C - r (cos, sin)(alpha + 270 +
@@ -666,14 +727,22 @@ def appendix_f_leg_vectors(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, R: 
     return base + platform
 
 
-def _appendix_e(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float, L: float, R: float,
-                r: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+def _appendix_e(
+    x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float, L: float, R: float, r: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     d = appendix_f_leg_vectors(x_c, y_c, alpha, R, r)
     return eq43_coefficients(d[..., 0], d[..., 1], SA, L)
 
 
-def appendix_f_theta(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float = 170.0, L: float = 130.0,
-                     R: float = 290.0, r: float = 130.0) -> NDArray[np.float64]:
+def appendix_f_theta(
+    x_c: ArrayLike,
+    y_c: ArrayLike,
+    alpha: ArrayLike,
+    SA: float = 170.0,
+    L: float = 130.0,
+    R: float = 290.0,
+    r: float = 130.0,
+) -> NDArray[np.float64]:
     """Appendix F's IK: ``theta = 2 atan2(-e1 + sqrt(e1^2 + e2^2 - e3^2), e3 - e2)``, the ``+`` root (rad).
 
     It is working mode ``"+++"`` of :meth:`kin.parallel.Planar3RRR.ik` (NaN where a leg cannot reach).
@@ -689,8 +758,15 @@ def appendix_f_theta(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float
     return np.pi - np.mod(np.pi - theta, 2 * np.pi)  # as (-pi, pi], like kin
 
 
-def appendix_g_theta(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float = 170.0, L: float = 130.0,
-                     R: float = 290.0, r: float = 130.0) -> NDArray[np.complex128]:
+def appendix_g_theta(
+    x_c: ArrayLike,
+    y_c: ArrayLike,
+    alpha: ArrayLike,
+    SA: float = 170.0,
+    L: float = 130.0,
+    R: float = 290.0,
+    r: float = 130.0,
+) -> NDArray[np.complex128]:
     """Appendix G's IK: ``t = (-e1 - sqrt(e1^2 + e2^2 - e3^2)) / (e3 - e2)``, ``theta = 2 atan(t)``: the ``-`` root.
 
     In rad; complex where a leg cannot reach, as MATLAB's ``sqrt`` makes it (Appendix G keeps a point when every
@@ -707,8 +783,9 @@ def appendix_g_theta(x_c: ArrayLike, y_c: ArrayLike, alpha: ArrayLike, SA: float
         return 2 * np.arctan(t.astype(complex))
 
 
-def appendix_g_points(alpha: float, grid: ArrayLike | None = None, SA: float = 170.0, L: float = 130.0,
-                      R: float = 290.0, r: float = 130.0) -> NDArray[np.float64]:
+def appendix_g_points(
+    alpha: float, grid: ArrayLike | None = None, SA: float = 170.0, L: float = 130.0, R: float = 290.0, r: float = 130.0
+) -> NDArray[np.float64]:
     """Appendix G's ``points`` array as its MATLAB code leaves it: ``zeros(2, 2*180)``, then one column per kept pose.
 
     The grid is ``x_c = y_c = -150:6:150`` (mm), ``x_c`` in the outer loop. MATLAB grows the array past 360
@@ -727,22 +804,32 @@ def appendix_g_points(alpha: float, grid: ArrayLike | None = None, SA: float = 1
     ((2, 360), 63)
     """
     g = np.arange(-150.0, 151.0, 6.0) if grid is None else np.asarray(grid, dtype=float)
-    X, Y = np.meshgrid(g, g, indexing="ij")                     # j (x) outer, k (y) inner, as the loops run
+    X, Y = np.meshgrid(g, g, indexing="ij")  # j (x) outer, k (y) inner, as the loops run
     theta = appendix_g_theta(X, Y, alpha, SA, L, R, r)
     kept = np.all(np.abs(theta.imag) == 0, axis=-1).ravel()
     points = np.zeros((2, max(360, int(kept.sum()))))
-    points[:, :kept.sum()] = np.stack([X.ravel()[kept], Y.ravel()[kept]])
+    points[:, : kept.sum()] = np.stack([X.ravel()[kept], Y.ravel()[kept]])
     return points
 
 
-__all__ += ["appendix_f_leg_vectors", "appendix_f_theta", "appendix_g_points", "appendix_g_theta",
-            "eq36_platform_directions", "eq40_theta", "eq43_coefficients", "eq47_as_printed",
-            "leg_vectors_as_printed", "leg_vectors_substituted"]
+__all__ += [
+    "appendix_f_leg_vectors",
+    "appendix_f_theta",
+    "appendix_g_points",
+    "appendix_g_theta",
+    "eq36_platform_directions",
+    "eq40_theta",
+    "eq43_coefficients",
+    "eq47_as_printed",
+    "leg_vectors_as_printed",
+    "leg_vectors_substituted",
+]
 
 # ----------------------------------------------------------------------------- Part III, minimum snap
 
 #: Table 7: the 1-D minimum-snap example, ``(position, velocity, acceleration)`` at t = 0 and t = T = 1 s.
 TABLE7 = {"start": (0.0, 1.0, 0.0), "end": (1.0, 0.0, 0.0), "T": 1.0}
+
 
 # Table 6 / Appendix H: the constraint rows as printed, ``A_eq a = d_eq`` with ``a = [p5, p4, p3, p2, p1, p0]``
 # (highest power first) and rows ``x(0), x(T), v(0), v(T), a(0), a(T)``; Appendix H's ``A`` is this at T = 1.
@@ -763,12 +850,14 @@ def table6_a_eq(T):
     >>> table6_a_eq(2.0)[1]
     [32.0, 16.0, 8.0, 4.0, 2.0, 1]
     """
-    return [[0, 0, 0, 0, 0, 1],
-            [T**5, T**4, T**3, T**2, T, 1],
-            [0, 0, 0, 0, 1, 0],
-            [5 * T**4, 4 * T**3, 3 * T**2, 2 * T, 1, 0],
-            [0, 0, 0, 2, 0, 0],
-            [20 * T**3, 12 * T**2, 6 * T, 2, 0, 0]]
+    return [
+        [0, 0, 0, 0, 0, 1],
+        [T**5, T**4, T**3, T**2, T, 1],
+        [0, 0, 0, 0, 1, 0],
+        [5 * T**4, 4 * T**3, 3 * T**2, 2 * T, 1, 0],
+        [0, 0, 0, 2, 0, 0],
+        [20 * T**3, 12 * T**2, 6 * T, 2, 0, 0],
+    ]
 
 
 #: Appendix H: the ``H`` passed to ``quadprog`` as printed (columns ``p5..p0``). The cross term 720 should be
@@ -869,6 +958,16 @@ def eq49_snap_matrix_as_printed(order, t_start, t_end):
     return np.where(p > 0, np.outer(f, f) * dt ** np.maximum(p, 0) / np.maximum(p, 1), 0.0)
 
 
-__all__ += ["APPENDIX_H_A", "APPENDIX_H_CALL", "APPENDIX_H_D", "APPENDIX_H_H", "EQ48_DESCRIBED_AS", "EQ48_LABELS",
-            "eq49_snap_matrix_as_printed", "snap_cost_as_printed", "snap_integral_as_printed",
-            "snap_squared_as_printed", "table6_a_eq"]
+__all__ += [
+    "APPENDIX_H_A",
+    "APPENDIX_H_CALL",
+    "APPENDIX_H_D",
+    "APPENDIX_H_H",
+    "EQ48_DESCRIBED_AS",
+    "EQ48_LABELS",
+    "eq49_snap_matrix_as_printed",
+    "snap_cost_as_printed",
+    "snap_integral_as_printed",
+    "snap_squared_as_printed",
+    "table6_a_eq",
+]

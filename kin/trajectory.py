@@ -101,6 +101,7 @@ RATE_RTOL = 1e-6
 
 # ------------------------------------------------------------------------------------------ checks
 
+
 def _arm(arm: object) -> Lynxmotion:
     if not isinstance(arm, Lynxmotion):
         raise ValueError(f"arm must be a kin.lynx.Lynxmotion, got {type(arm).__name__} {arm!r:.40}")
@@ -140,6 +141,7 @@ def _norms(v: NDArray[np.float64]) -> NDArray[np.float64]:
 
 # ------------------------------------------------------------------------------------------ timing
 
+
 @dataclass(frozen=True)
 class Timing:
     """How a Cartesian motion is timed and sampled (shared by :func:`straight_line` and ``avoid_sphere``).
@@ -176,8 +178,7 @@ class Timing:
     def __post_init__(self) -> None:
         speed = positive_scalar(self.speed, "speed", unit="mm/s")
         option(self.profile, "profile", ("constant", "trapezoid"))
-        accel = speed / DEFAULT_RAMP_TIME if self.accel is None else positive_scalar(self.accel, "accel",
-                                                                                       unit="mm/s^2")
+        accel = speed / DEFAULT_RAMP_TIME if self.accel is None else positive_scalar(self.accel, "accel", unit="mm/s^2")
         object.__setattr__(self, "speed", speed)
         object.__setattr__(self, "accel", accel)
         object.__setattr__(self, "dt", positive_scalar(self.dt, "dt", unit="s"))
@@ -253,31 +254,40 @@ class SpeedProfile:
             if self.profile == "constant":
                 coefficients, T = [[[0.0], [v]]], [length / v]
                 peak, ramp = v, 0.0
-            elif length >= v * (v / a):                        # accelerate, cruise, decelerate
+            elif length >= v * (v / a):  # accelerate, cruise, decelerate
                 ramp = v / a
                 cruise = length / v - ramp
                 s_ramp = 0.5 * v * ramp
-                coefficients = [[[0.0], [0.0], [0.5 * a]], [[s_ramp], [v], [0.0]],
-                                [[length - s_ramp], [v], [-0.5 * a]]]
+                coefficients = [[[0.0], [0.0], [0.5 * a]], [[s_ramp], [v], [0.0]], [[length - s_ramp], [v], [-0.5 * a]]]
                 T = [ramp, cruise, ramp]
-                if not cruise > 0:                             # exactly v^2 / a long: no cruise
+                if not cruise > 0:  # exactly v^2 / a long: no cruise
                     coefficients, T = [coefficients[0], coefficients[2]], [ramp, ramp]
                 peak = v
-            else:                                              # too short to reach the speed: a triangle
+            else:  # too short to reach the speed: a triangle
                 ramp = math.sqrt(length / a)
                 peak = a * ramp
                 coefficients = [[[0.0], [0.0], [0.5 * a]], [[0.5 * length], [peak], [-0.5 * a]]]
                 T = [ramp, ramp]
         if not (all(math.isfinite(x) and x > 0 for x in T) and np.all(np.isfinite(coefficients))):
-            raise ValueError(f"the speed profile is out of floating-point range: length {length:g} mm at "
-                             f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives durations {T}")
+            raise ValueError(
+                f"the speed profile is out of floating-point range: length {length:g} mm at "
+                f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives durations {T}"
+            )
         try:
             law = PiecewisePolynomial(coefficients, T)
-        except ValueError:   # e.g. ramps of 1e-300 s beside a cruise of seconds: the corners coincide
-            raise ValueError(f"the speed profile cannot be represented in floating point: length {length:g} mm at "
-                             f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives pieces of {T} s") from None
-        for name, value in (("length", length), ("speed", v), ("accel", a), ("duration", float(law.duration)),
-                            ("peak_speed", peak), ("ramp_time", ramp)):
+        except ValueError:  # e.g. ramps of 1e-300 s beside a cruise of seconds: the corners coincide
+            raise ValueError(
+                f"the speed profile cannot be represented in floating point: length {length:g} mm at "
+                f"speed {v:g} mm/s with accel {a:g} mm/s^2 gives pieces of {T} s"
+            ) from None
+        for name, value in (
+            ("length", length),
+            ("speed", v),
+            ("accel", a),
+            ("duration", float(law.duration)),
+            ("peak_speed", peak),
+            ("ramp_time", ramp),
+        ):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "law", law)
 
@@ -333,7 +343,7 @@ class SpeedProfile:
         s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
         if np.any(s < -MIN_LENGTH) or np.any(s > self.length * (1 + BREAK_RTOL) + MIN_LENGTH):
             raise ValueError(f"s must lie within the leg [0, {self.length:g}] mm, got {s.tolist()[:5]}")
-        c = self.law.coefficients[:, :, 0]                      # (pieces, <= 3)
+        c = self.law.coefficients[:, :, 0]  # (pieces, <= 3)
         c = np.pad(c, ((0, 0), (0, 3 - c.shape[1])))
         k = np.clip(np.searchsorted(c[:, 0], s, side="right") - 1, 0, len(c) - 1)
         delta = np.maximum(s - c[k, 0], 0.0)
@@ -347,8 +357,9 @@ class SpeedProfile:
         return np.clip(self.law.breaks[k] + np.clip(tau, 0.0, self.law.durations[k]), 0.0, self.duration)
 
 
-def speed_profile(length: float, speed: float, profile: Profile = "constant", accel: float | None = None
-                  ) -> SpeedProfile:
+def speed_profile(
+    length: float, speed: float, profile: Profile = "constant", accel: float | None = None
+) -> SpeedProfile:
     """The :class:`SpeedProfile` of one leg (a function form of the constructor).
 
     Examples
@@ -360,6 +371,7 @@ def speed_profile(length: float, speed: float, profile: Profile = "constant", ac
 
 
 # ------------------------------------------------------------------------------------------ paths
+
 
 @runtime_checkable
 class PathGeometry(Protocol):
@@ -416,12 +428,15 @@ class Line:
             step = self.end - self.start
             self.length = float(_norms(step[:3]))
         if not math.isfinite(self.length) or not np.all(np.isfinite(step)):
-            raise ValueError(f"start and end are too far apart for floating point: {self.start[:3]} and "
-                             f"{self.end[:3]} mm")
+            raise ValueError(
+                f"start and end are too far apart for floating point: {self.start[:3]} and {self.end[:3]} mm"
+            )
         if self.length <= MIN_LENGTH:
-            raise ValueError(f"start and end are at the same position ({self.length:.3g} mm apart): a straight "
-                             f"segment of zero length has no direction or duration")
-        self.direction = step / self.length                     # d pose / ds: unit in position
+            raise ValueError(
+                f"start and end are at the same position ({self.length:.3g} mm apart): a straight "
+                f"segment of zero length has no direction or duration"
+            )
+        self.direction = step / self.length  # d pose / ds: unit in position
         self.joints = np.empty(0)
 
     def pose(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -474,8 +489,14 @@ def _one_sided(leg: _Leg, tau: float, law_piece: int, geo_piece: int) -> NDArray
     t = np.array([min(max(tau - leg.law.law.breaks[law_piece], 0.0), leg.law.law.durations[law_piece])])
     s0, s1, s2, s3, s4 = (float(leg.law.law.segment_values(k, t, nu)[0, 0]) for nu in range(5))
     g1, g2, g3, g4 = leg.geometry.derivatives(np.array([s0]), np.array([geo_piece], dtype=np.intp))[0]
-    return np.array([g1 * s1, g2 * s1**2 + g1 * s2, g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
-                     g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4])
+    return np.array(
+        [
+            g1 * s1,
+            g2 * s1**2 + g1 * s2,
+            g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
+            g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4,
+        ]
+    )
 
 
 @runtime_checkable
@@ -565,7 +586,7 @@ class _PathMotion:
         self.leg_of, self.law_of, self.geo_of = (np.concatenate(a).astype(np.intp) for a in (leg_of, law_of, geo_of))
         self.continuity = self._continuity()
         self.task_spline = self._task_spline()
-        self.sample_t: NDArray[np.float64] | None = None   # the samples and their branch, set by follow_path
+        self.sample_t: NDArray[np.float64] | None = None  # the samples and their branch, set by follow_path
         self.sample_q: NDArray[np.float64] | None = None
         self._joints: PiecewiseChebyshev | None = None
         self._task: PiecewiseChebyshev | None = None
@@ -579,26 +600,37 @@ class _PathMotion:
         sides = []
         for p in range(1, len(self.breaks) - 1):
             tb = self.breaks[p]
-            left = _one_sided(self.legs[self.leg_of[p - 1]], self._local(p - 1, tb), self.law_of[p - 1],
-                              self.geo_of[p - 1])
+            left = _one_sided(
+                self.legs[self.leg_of[p - 1]], self._local(p - 1, tb), self.law_of[p - 1], self.geo_of[p - 1]
+            )
             right = _one_sided(self.legs[self.leg_of[p]], self._local(p, tb), self.law_of[p], self.geo_of[p])
             sides.append((p, left, right))
         if not sides:
             return math.inf
-        parts = (slice(0, 3), slice(3, 5))                      # positions (mm) and wrist angles (rad) apart
-        scale = np.array([[max(float(np.abs(side[k][part]).max()) for _, left, right in sides for side in (left, right))
-                           for part in parts] for k in range(4)])
+        parts = (slice(0, 3), slice(3, 5))  # positions (mm) and wrist angles (rad) apart
+        scale = np.array(
+            [
+                [
+                    max(float(np.abs(side[k][part]).max()) for _, left, right in sides for side in (left, right))
+                    for part in parts
+                ]
+                for k in range(4)
+            ]
+        )
         result = math.inf
         for p, left, right in sides:
             here = math.inf
             for k in range(4):
-                if any(float(np.abs(right[k][part] - left[k][part]).max()) > JUMP_RTOL * scale[k, i]
-                       for i, part in enumerate(parts)):
-                    here = k                                    # derivative k + 1 jumps: C^k
+                if any(
+                    float(np.abs(right[k][part] - left[k][part]).max()) > JUMP_RTOL * scale[k, i]
+                    for i, part in enumerate(parts)
+                ):
+                    here = k  # derivative k + 1 jumps: C^k
                     break
-            if here == math.inf and not (self.legs[self.leg_of[p - 1]].geometry.polynomial
-                                         and self.legs[self.leg_of[p]].geometry.polynomial):
-                here = 4                                        # compared up to the 4th derivative only
+            if here == math.inf and not (
+                self.legs[self.leg_of[p - 1]].geometry.polynomial and self.legs[self.leg_of[p]].geometry.polynomial
+            ):
+                here = 4  # compared up to the 4th derivative only
             result = min(result, here)
         return result
 
@@ -610,10 +642,14 @@ class _PathMotion:
         for p in range(len(self.leg_of)):
             leg = self.legs[self.leg_of[p]]
             k = self.law_of[p]
-            tau0 = self._local(p, self.breaks[p]) - leg.law.law.breaks[k]     # in the profile's piece
+            tau0 = self._local(p, self.breaks[p]) - leg.law.law.breaks[k]  # in the profile's piece
             tau0 = min(max(tau0, 0.0), leg.law.law.durations[k])
-            c = np.array([leg.law.law.segment_values(np.array([k]), np.array([tau0]), nu)[0, 0] / math.factorial(nu)
-                          for nu in range(3)])                  # s(tau0 + u) = c0 + c1 u + c2 u^2
+            c = np.array(
+                [
+                    leg.law.law.segment_values(np.array([k]), np.array([tau0]), nu)[0, 0] / math.factorial(nu)
+                    for nu in range(3)
+                ]
+            )  # s(tau0 + u) = c0 + c1 u + c2 u^2
             s0 = float(c[0])
             g = leg.geometry
             point = g.pose(np.array([s0]))[0, :3]
@@ -626,7 +662,7 @@ class _PathMotion:
         starts = np.array([leg.t0 for leg in self.legs])
         j = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(self.legs) - 1)
         out = np.empty((len(t), 5))
-        for i, leg in enumerate(self.legs):     # a loop over the legs (keyframe segments), not samples
+        for i, leg in enumerate(self.legs):  # a loop over the legs (keyframe segments), not samples
             mask = j == i
             tau = np.clip(t[mask] - leg.t0, 0.0, leg.law.duration)
             s = np.where(tau >= leg.law.duration, leg.law.length, leg.law.s(tau))
@@ -651,7 +687,7 @@ class _PathMotion:
         """
         p = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self.leg_of) - 1)
         out = np.empty((len(t), 5))
-        for j, leg in enumerate(self.legs):     # a loop over the legs, not samples
+        for j, leg in enumerate(self.legs):  # a loop over the legs, not samples
             mask = self.leg_of[p] == j
             tau = np.clip(t[mask] - leg.t0, 0.0, leg.law.duration)
             s = np.clip(leg.law.s(tau), 0.0, leg.law.length)
@@ -688,6 +724,7 @@ class _PathMotion:
 
 # ------------------------------------------------------------------------------------------ the container
 
+
 @dataclass(frozen=True)
 class TrajectorySummary:
     """The comparison figures of one trajectory (:meth:`Trajectory.summary`), all exact or to tolerance.
@@ -723,8 +760,9 @@ class TrajectorySummary:
     def __post_init__(self) -> None:
         _text(self.name, "name")
         for field_name in ("duration", "path_length", "peak_joint_speed"):
-            object.__setattr__(self, field_name, positive_scalar(getattr(self, field_name), field_name,
-                                                                 allow_zero=True))
+            object.__setattr__(
+                self, field_name, positive_scalar(getattr(self, field_name), field_name, allow_zero=True)
+            )
         jerk = self.squared_jerk
         if not (isinstance(jerk, (int, float, np.floating)) and jerk == math.inf):
             jerk = positive_scalar(jerk, "squared_jerk", allow_zero=True)
@@ -758,10 +796,12 @@ def _continuity_class(value: object) -> float:
 
 def _why_infinite(continuity: float, nu: int) -> str:
     """Why the integral of the squared ``nu``-th derivative is infinite, for continuity < nu - 1 (nu <= 4)."""
-    jumps = int(continuity) + 1                                # the derivative that jumps: 0 .. nu - 1
+    jumps = int(continuity) + 1  # the derivative that jumps: 0 .. nu - 1
     via = "" if jumps + 1 == nu else f" (and the {_DERIVATIVES[nu]} is a derivative of those)"
-    return (f"the {_DERIVATIVES[jumps]} jumps (continuity C^{int(continuity)}), so the {_DERIVATIVES[jumps + 1]} "
-            f"contains impulses{via}: the integral of the squared {_DERIVATIVES[nu]} is infinite")
+    return (
+        f"the {_DERIVATIVES[jumps]} jumps (continuity C^{int(continuity)}), so the {_DERIVATIVES[jumps + 1]} "
+        f"contains impulses{via}: the integral of the squared {_DERIVATIVES[nu]} is infinite"
+    )
 
 
 @dataclass(eq=False)
@@ -936,8 +976,10 @@ class Trajectory:
         nu = integer(nu, "nu", minimum=0)
         option(space, "space", ("joint", "task"))
         if self.motion is None:
-            raise ValueError("this Trajectory was built from samples only (motion is None): its integrals need "
-                             "the exact motion its generator records")
+            raise ValueError(
+                "this Trajectory was built from samples only (motion is None): its integrals need "
+                "the exact motion its generator records"
+            )
         continuity = self.motion.continuity
         if nu >= 1 and continuity < nu - 1:
             return math.inf
@@ -970,8 +1012,9 @@ class Trajectory:
         """
         if self.continuity is None:
             raise ValueError("this Trajectory has no continuity class (built from samples only): no summary")
-        return TrajectorySummary(self.name, self.duration, self.path_length(), self.peak_joint_speed(),
-                                 self.squared_jerk(), self.continuity)
+        return TrajectorySummary(
+            self.name, self.duration, self.path_length(), self.peak_joint_speed(), self.squared_jerk(), self.continuity
+        )
 
     def at(self, time: float) -> int:
         """Index of the sample nearest to ``time`` (s), for scrubbing; a time outside gives the nearest end.
@@ -1020,8 +1063,10 @@ def comparison_table(trajectories: Mapping[str, Trajectory]) -> str:
     if not isinstance(trajectories, Mapping) or not trajectories:
         raise ValueError(f"trajectories must be a non-empty mapping of names to Trajectory, got {trajectories!r:.40}")
     rows, notes = [], {}
-    header = (f"{'plan':28s} {'duration [s]':>12s} {'path [mm]':>10s} {'peak joint speed [rad/s]':>25s} "
-              f"{'∫ jerk² dt [rad²/s⁵]':>22s} {'continuity':>10s}")
+    header = (
+        f"{'plan':28s} {'duration [s]':>12s} {'path [mm]':>10s} {'peak joint speed [rad/s]':>25s} "
+        f"{'∫ jerk² dt [rad²/s⁵]':>22s} {'continuity':>10s}"
+    )
     for name, traj in trajectories.items():
         if not isinstance(traj, Trajectory):
             raise ValueError(f"trajectories[{name!r}] must be a Trajectory, got {traj!r:.40}")
@@ -1033,16 +1078,23 @@ def comparison_table(trajectories: Mapping[str, Trajectory]) -> str:
         else:
             jerk = f"{s.squared_jerk:.4g}"
         cont = "C^∞" if s.continuity == math.inf else f"C^{s.continuity:.0f}"
-        rows.append(f"{name:28s} {s.duration:12.2f} {s.path_length:10.1f} {s.peak_joint_speed:25.3f} "
-                    f"{jerk:>22s} {cont:>10s}")
+        rows.append(
+            f"{name:28s} {s.duration:12.2f} {s.path_length:10.1f} {s.peak_joint_speed:25.3f} {jerk:>22s} {cont:>10s}"
+        )
     return "\n".join([header, *rows, *(f"{mark} {why}" for why, mark in notes.items())])
 
 
 # ------------------------------------------------------------------------------------------ generators
 
-def keyframe_joints(arm: Lynxmotion, keyframes: ArrayLike, *, limits: bool = True,
-                    elbow: Literal["up", "down"] = "up", shoulder: Literal["front", "back"] = "front"
-                    ) -> NDArray[np.float64]:
+
+def keyframe_joints(
+    arm: Lynxmotion,
+    keyframes: ArrayLike,
+    *,
+    limits: bool = True,
+    elbow: Literal["up", "down"] = "up",
+    shoulder: Literal["front", "back"] = "front",
+) -> NDArray[np.float64]:
     """Check a task (Eq. 21: every keyframe in the workspace) and return the joint vector of every keyframe.
 
     Parameters
@@ -1078,8 +1130,10 @@ def keyframe_joints(arm: Lynxmotion, keyframes: ArrayLike, *, limits: bool = Tru
     far = _beyond_reach(arm, P)
     if far < len(P):
         x, y, z = P[far, :3]
-        raise Unreachable(f"keyframe K{far} cannot be reached: the point ({x:.4g}, {y:.4g}, {z:.4g}) mm is beyond "
-                          f"the arm's reach of {_reach(arm):g} mm from its base")
+        raise Unreachable(
+            f"keyframe K{far} cannot be reached: the point ({x:.4g}, {y:.4g}, {z:.4g}) mm is beyond "
+            f"the arm's reach of {_reach(arm):g} mm from its base"
+        )
     q = arm.ik(P, elbow=elbow, shoulder=shoulder, limits=limits)
     bad = np.isnan(q[:, 0])
     if bad.any():
@@ -1133,8 +1187,10 @@ def sample_times(breaks: ArrayLike, dt: float) -> NDArray[np.float64]:
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         need = float(np.sum(np.ceil(T / dt))) + 1
     if not need <= MAX_SAMPLES:
-        raise ValueError(f"this call would need {need:.3g} samples (duration {b[-1] - b[0]:g} s / dt {dt:g} s), "
-                         f"above the limit of {MAX_SAMPLES:.0e} samples per trajectory (kin.trajectory.MAX_SAMPLES)")
+        raise ValueError(
+            f"this call would need {need:.3g} samples (duration {b[-1] - b[0]:g} s / dt {dt:g} s), "
+            f"above the limit of {MAX_SAMPLES:.0e} samples per trajectory (kin.trajectory.MAX_SAMPLES)"
+        )
     n = np.maximum(1, np.ceil(T / dt - DT_SLACK).astype(np.int64))
     seg = np.repeat(np.arange(len(T)), n)
     local = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
@@ -1149,8 +1205,9 @@ def _times(times: object, breaks: NDArray[np.float64]) -> NDArray[np.float64]:
     if len(t) > MAX_SAMPLES:
         raise ValueError(f"times holds {len(t)} samples, above the limit of {MAX_SAMPLES:.0e} per trajectory")
     if t[0] < breaks[0] or t[-1] > breaks[-1]:
-        raise ValueError(f"times must lie within the trajectory [{breaks[0]:g}, {breaks[-1]:g}] s, got "
-                         f"[{t[0]:g}, {t[-1]:g}] s")
+        raise ValueError(
+            f"times must lie within the trajectory [{breaks[0]:g}, {breaks[-1]:g}] s, got [{t[0]:g}, {t[-1]:g}] s"
+        )
     return t
 
 
@@ -1159,8 +1216,16 @@ def _finite_or_refuse(arrays: Sequence[NDArray[np.float64]], why: str) -> None:
         raise ValueError(why)
 
 
-def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 2.0, *, kind: Kind = "cubic",
-                dt: float = 0.01, t0: float = 0.0, times: ArrayLike | None = None) -> Trajectory:
+def free_motion(
+    arm: Lynxmotion,
+    q_keyframes: ArrayLike,
+    durations: ArrayLike = 2.0,
+    *,
+    kind: Kind = "cubic",
+    dt: float = 0.01,
+    t0: float = 0.0,
+    times: ArrayLike | None = None,
+) -> Trajectory:
     r"""Joint-space motion through keyframes, at rest at each one (Eqs. 22-30).
 
     Per joint and segment of duration :math:`T`, ``kind="cubic"`` solves Eqs. 24-26:
@@ -1203,12 +1268,13 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
     option(kind, "kind", ("cubic", "quintic"))
     Q = _keyframe_array(q_keyframes, "q_keyframes", at_least=2)
     if np.abs(Q).max() > MAX_JOINT_ANGLE:
-        raise ValueError(f"q_keyframes must hold angles below {MAX_JOINT_ANGLE:g} rad in size, got "
-                         f"{np.abs(Q).max():g} rad")
+        raise ValueError(
+            f"q_keyframes must hold angles below {MAX_JOINT_ANGLE:g} rad in size, got {np.abs(Q).max():g} rad"
+        )
     T = _durations(durations, len(Q) - 1)
     dt = positive_scalar(dt, "dt", unit="s")
     t0 = finite_scalar(t0, "t0", unit="s")
-    delta = np.diff(Q, axis=0)                                    # (M, 5)
+    delta = np.diff(Q, axis=0)  # (M, 5)
     Tc = T[:, None]
     c = np.zeros((len(T), 6 if kind == "quintic" else 4, 5))
     c[:, 0] = Q[:-1]
@@ -1217,8 +1283,10 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
             c[:, 2], c[:, 3] = 3 * delta / Tc**2, -2 * delta / Tc**3
         else:
             c[:, 3], c[:, 4], c[:, 5] = 10 * delta / Tc**3, -15 * delta / Tc**4, 6 * delta / Tc**5
-    too_fast = (f"durations down to {T.min():g} s are too short for floating point: the joint "
-                f"accelerations overflow (use longer durations)")
+    too_fast = (
+        f"durations down to {T.min():g} s are too short for floating point: the joint "
+        f"accelerations overflow (use longer durations)"
+    )
     _finite_or_refuse([c], too_fast)
     spline = PiecewisePolynomial(c, T, t0=t0)
     t = sample_times(spline.breaks, dt) if times is None else _times(times, spline.breaks)
@@ -1230,13 +1298,30 @@ def free_motion(arm: Lynxmotion, q_keyframes: ArrayLike, durations: ArrayLike = 
     with np.errstate(over="ignore", invalid="ignore"):
         pd = _task_velocity(arm, q, qd)
     _finite_or_refuse([pd], too_fast)
-    return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3], keyframe_times=spline.breaks,
-                      name=f"free motion ({kind})", pd=pd, spline=spline, continuity=motion.continuity,
-                      motion=motion)
+    return Trajectory(
+        t=t,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        p=arm.fk(q)[:, :3],
+        keyframe_times=spline.breaks,
+        name=f"free motion ({kind})",
+        pd=pd,
+        spline=spline,
+        continuity=motion.continuity,
+        motion=motion,
+    )
 
 
-def joint_path(arm: Lynxmotion, poses: ArrayLike, t: ArrayLike, *, q0: ArrayLike | None = None,
-               limits: bool = True, name: str = "path") -> NDArray[np.float64]:
+def joint_path(
+    arm: Lynxmotion,
+    poses: ArrayLike,
+    t: ArrayLike,
+    *,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+    name: str = "path",
+) -> NDArray[np.float64]:
     """IK along sampled poses on one branch; refuse, naming time and point, where the arm cannot follow.
 
     Parameters
@@ -1278,7 +1363,7 @@ def joint_path(arm: Lynxmotion, poses: ArrayLike, t: ArrayLike, *, q0: ArrayLike
     start = None if q0 is None else _joint_vector(q0, "q0")
     limits = _flag(limits, "limits")
     name = _text(name, "name")
-    far = _beyond_reach(arm, poses)                 # no IK (nor overflow) for points no arm of this size reaches
+    far = _beyond_reach(arm, poses)  # no IK (nor overflow) for points no arm of this size reaches
     q = np.full((len(poses), 5), np.nan)
     if far > 0:
         q[:far] = arm.ik_path(poses[:far], q0=start)
@@ -1312,29 +1397,44 @@ def _joint_rates(motion: _PathMotion, t: NDArray[np.float64]) -> tuple[NDArray[n
     return qd, qdd
 
 
-def _rates_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], t: NDArray[np.float64],
-                              pd: NDArray[np.float64], want: NDArray[np.float64], name: str) -> None:
+def _rates_followed_or_refuse(
+    arm: Lynxmotion,
+    q: NDArray[np.float64],
+    t: NDArray[np.float64],
+    pd: NDArray[np.float64],
+    want: NDArray[np.float64],
+    name: str,
+) -> None:
     """Refuse a path whose velocity ``J qd`` misses the path's rate (a singularity needing unbounded rates)."""
     miss = np.linalg.norm(pd - want, axis=1)
     bound = RATE_RTOL * max(float(np.linalg.norm(want, axis=1).max()), np.finfo(float).tiny)
     if np.any(miss > bound):
         k = int(np.argmax(miss > bound))
         where = arm.singularity(q[k]) or "near a singularity"
-        raise Unreachable(f"{name}: at t = {t[k]:.6g} s the end effector cannot move at the path's rate: the arm is "
-                          f"{where}, and J qd misses the wanted velocity {_fmt_vec(want[k])} mm/s by {miss[k]:.3g} "
-                          f"mm/s "
-                          f"(more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)")
+        raise Unreachable(
+            f"{name}: at t = {t[k]:.6g} s the end effector cannot move at the path's rate: the arm is "
+            f"{where}, and J qd misses the wanted velocity {_fmt_vec(want[k])} mm/s by {miss[k]:.3g} "
+            f"mm/s "
+            f"(more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)"
+        )
 
 
-def _accelerations_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], qd: NDArray[np.float64],
-                                      qdd: NDArray[np.float64], t: NDArray[np.float64], want: NDArray[np.float64],
-                                      rates: NDArray[np.float64], name: str) -> None:
+def _accelerations_followed_or_refuse(
+    arm: Lynxmotion,
+    q: NDArray[np.float64],
+    qd: NDArray[np.float64],
+    qdd: NDArray[np.float64],
+    t: NDArray[np.float64],
+    want: NDArray[np.float64],
+    rates: NDArray[np.float64],
+    name: str,
+) -> None:
     """Refuse a path whose ``J qdd + Jdot qd`` misses its acceleration.
 
     There the joint rates are not fixed by the end effector's motion (a singularity, e.g. arriving at rest with
     the elbow stretched: ``qd = 0`` there is not the motion's limit).
     """
-    got = (np.einsum("nij,nj->ni", arm.jacobian(q), qdd) + np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd))
+    got = np.einsum("nij,nj->ni", arm.jacobian(q), qdd) + np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
     miss = np.linalg.norm(got[:, :3] - want, axis=1)
     size = arm.d1 + arm.L1 + arm.L2 + arm.L3
     scale = float(np.linalg.norm(want, axis=1).max() + np.linalg.norm(rates, axis=1).max() ** 2 / size)
@@ -1342,32 +1442,41 @@ def _accelerations_followed_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], q
     if np.any(miss > bound):
         k = int(np.argmax(miss > bound))
         where = arm.singularity(q[k]) or "near a singularity"
-        raise Unreachable(f"{name}: at t = {t[k]:.6g} s the arm is {where}, where the joint rates are not fixed by "
-                          f"the end effector's motion: J qdd + Jdot qd misses the path's acceleration by "
-                          f"{miss[k]:.3g} mm/s^2 (more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of its scale); "
-                          f"end the path short of the singularity")
+        raise Unreachable(
+            f"{name}: at t = {t[k]:.6g} s the arm is {where}, where the joint rates are not fixed by "
+            f"the end effector's motion: J qdd + Jdot qd misses the path's acceleration by "
+            f"{miss[k]:.3g} mm/s^2 (more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of its scale); "
+            f"end the path short of the singularity"
+        )
 
 
-def _steps_explained_or_refuse(q: NDArray[np.float64], qd: NDArray[np.float64], qdd: NDArray[np.float64],
-                               t: NDArray[np.float64], name: str) -> None:
+def _steps_explained_or_refuse(
+    q: NDArray[np.float64], qd: NDArray[np.float64], qdd: NDArray[np.float64], t: NDArray[np.float64], name: str
+) -> None:
     """Refuse a joint path that moves between two samples by more than its rates allow (a turn in no time)."""
     if len(t) < 2:
         return
     dt = np.diff(t)[:, None]
     step = np.abs(np.diff(q, axis=0))
-    allowed = (dt * (np.abs(qd[:-1]) + np.abs(qd[1:])) + dt**2 * (np.abs(qdd[:-1]) + np.abs(qdd[1:]))
-               + 1e-9 * (1.0 + np.abs(q[1:])))
+    allowed = (
+        dt * (np.abs(qd[:-1]) + np.abs(qd[1:]))
+        + dt**2 * (np.abs(qdd[:-1]) + np.abs(qdd[1:]))
+        + 1e-9 * (1.0 + np.abs(q[1:]))
+    )
     bad = step > allowed
     if bad.any():
         k, j = (int(v) for v in np.argwhere(bad)[0])
-        raise Unreachable(f"{name}: theta{j + 1} must turn by {math.degrees(step[k, j]):.4g} deg between t = "
-                          f"{t[k]:.6g} s and {t[k + 1]:.6g} s while its rates allow {math.degrees(allowed[k, j]):.3g} "
-                          f"deg (the end of the chain is on the base axis at a corner, so theta1 would turn in no "
-                          f"time): pause there, or move the corner off the axis")
+        raise Unreachable(
+            f"{name}: theta{j + 1} must turn by {math.degrees(step[k, j]):.4g} deg between t = "
+            f"{t[k]:.6g} s and {t[k + 1]:.6g} s while its rates allow {math.degrees(allowed[k, j]):.3g} "
+            f"deg (the end of the chain is on the base axis at a corner, so theta1 would turn in no "
+            f"time): pause there, or move the corner off the axis"
+        )
 
 
-def _axis_resolved_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], p: NDArray[np.float64],
-                             t: NDArray[np.float64], name: str) -> None:
+def _axis_resolved_or_refuse(
+    arm: Lynxmotion, q: NDArray[np.float64], p: NDArray[np.float64], t: NDArray[np.float64], name: str
+) -> None:
     """Refuse a path whose samples change shoulder (front to back) without the path going through the base axis.
 
     Between two such samples the arm would have to pass the axis, which the path does not: the samples hide a
@@ -1384,13 +1493,16 @@ def _axis_resolved_or_refuse(arm: Lynxmotion, q: NDArray[np.float64], p: NDArray
     swap = (front[:-1] != front[1:]) & (r[:-1] > tol) & (r[1:] > tol) & (miss > tol)
     if swap.any():
         k = int(np.argmax(swap))
-        swing = abs(math.remainder(float(np.arctan2(p[k + 1, 1], p[k + 1, 0]) - np.arctan2(p[k, 1], p[k, 0])),
-                                   2 * math.pi))
-        raise Unreachable(f"{name}: between t = {t[k]:.6g} s and {t[k + 1]:.6g} s the end of the chain passes "
-                          f"{miss[k]:.3g} mm from the base axis, not through it, and theta1 swings by "
-                          f"{math.degrees(swing):.4g} deg there, faster than the samples show (they change from the "
-                          f"{'front' if front[k] else 'back'} to the {'front' if front[k + 1] else 'back'} shoulder): "
-                          f"sample finer, or pass through the axis or further from it")
+        swing = abs(
+            math.remainder(float(np.arctan2(p[k + 1, 1], p[k + 1, 0]) - np.arctan2(p[k, 1], p[k, 0])), 2 * math.pi)
+        )
+        raise Unreachable(
+            f"{name}: between t = {t[k]:.6g} s and {t[k + 1]:.6g} s the end of the chain passes "
+            f"{miss[k]:.3g} mm from the base axis, not through it, and theta1 swings by "
+            f"{math.degrees(swing):.4g} deg there, faster than the samples show (they change from the "
+            f"{'front' if front[k] else 'back'} to the {'front' if front[k + 1] else 'back'} shoulder): "
+            f"sample finer, or pass through the axis or further from it"
+        )
 
 
 def _fmt_vec(v: NDArray[np.float64]) -> str:
@@ -1402,8 +1514,15 @@ def _task_velocity(arm: Lynxmotion, q: NDArray[np.float64], qd: NDArray[np.float
     return np.einsum("nij,nj->ni", arm.jacobian(q)[:, :3], qd)
 
 
-def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Timing | float, *,
-                q0: ArrayLike | None = None, limits: bool = True, name: str = "path") -> Trajectory:
+def follow_path(
+    arm: Lynxmotion,
+    geometries: Sequence[PathGeometry],
+    timing: Timing | float,
+    *,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+    name: str = "path",
+) -> Trajectory:
     """Move the end effector along path geometries one after the other, each timed by ``timing`` (Eq. 32).
 
     Each geometry is a leg with its own :class:`SpeedProfile` (so with the trapezoid the arm stops at
@@ -1460,16 +1579,20 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     for g in geometries:
         law = timing.law(g.length)
         if not (math.isfinite(t_start + law.duration) and t_start + law.duration > t_start):
-            raise ValueError(f"at speed {timing.speed:g} mm/s a leg of {g.length:g} mm lasts {law.duration:.3g} s, "
-                             f"which does not advance the clock from t0 = {timing.t0:g} s in floating point")
+            raise ValueError(
+                f"at speed {timing.speed:g} mm/s a leg of {g.length:g} mm lasts {law.duration:.3g} s, "
+                f"which does not advance the clock from t0 = {timing.t0:g} s in floating point"
+            )
         legs.append(_Leg(g, law, t_start))
         t_start = t_start + law.duration
     motion = _PathMotion(arm, legs)
     try:
         t = sample_times(motion.breaks, timing.dt)
     except ValueError as exc:
-        raise ValueError(f"at speed {timing.speed:g} mm/s (accel {timing.accel:g} mm/s^2) the motion lasts "
-                         f"{t_start - timing.t0:.3g} s: {exc}") from None
+        raise ValueError(
+            f"at speed {timing.speed:g} mm/s (accel {timing.accel:g} mm/s^2) the motion lasts "
+            f"{t_start - timing.t0:.3g} s: {exc}"
+        ) from None
     poses = motion.poses(t)
     first = poses[0]
     start = keyframe_joints(arm, first[None], limits=limits)[0] if q0 is None else _joint_vector(q0, "q0")
@@ -1478,21 +1601,43 @@ def follow_path(arm: Lynxmotion, geometries: Sequence[PathGeometry], timing: Tim
     with np.errstate(over="ignore", invalid="ignore"):
         qd, qdd = _joint_rates(motion, t)
         pd = _task_velocity(arm, q, qd)
-    _finite_or_refuse([qd, qdd, pd], f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
-                                     f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow")
+    _finite_or_refuse(
+        [qd, qdd, pd],
+        f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
+        f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow",
+    )
     _rates_followed_or_refuse(arm, q, t, pd, motion.pose_rates(t)[:, :3], name)
-    _accelerations_followed_or_refuse(arm, q, qd, qdd, t, motion.pose_accelerations(t)[:, :3],
-                                      motion.pose_rates(t)[:, :3], name)
+    _accelerations_followed_or_refuse(
+        arm, q, qd, qdd, t, motion.pose_accelerations(t)[:, :3], motion.pose_rates(t)[:, :3], name
+    )
     _steps_explained_or_refuse(q, qd, qdd, t, name)
     _axis_resolved_or_refuse(arm, q, arm.fk(q)[:, :3], t, name)
-    return Trajectory(t=t, q=q, qd=qd, qdd=qdd, p=arm.fk(q)[:, :3],
-                      keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]), name=name, pd=pd,
-                      continuity=motion.continuity, motion=motion)
+    return Trajectory(
+        t=t,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        p=arm.fk(q)[:, :3],
+        keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]),
+        name=name,
+        pd=pd,
+        continuity=motion.continuity,
+        motion=motion,
+    )
 
 
-def straight_line(arm: Lynxmotion, keyframes: ArrayLike, speed: float | Timing, *, profile: Profile = "constant",
-                  accel: float | None = None, dt: float = 0.05, t0: float = 0.0, q0: ArrayLike | None = None,
-                  limits: bool = True) -> Trajectory:
+def straight_line(
+    arm: Lynxmotion,
+    keyframes: ArrayLike,
+    speed: float | Timing,
+    *,
+    profile: Profile = "constant",
+    accel: float | None = None,
+    dt: float = 0.05,
+    t0: float = 0.0,
+    q0: ArrayLike | None = None,
+    limits: bool = True,
+) -> Trajectory:
     r"""The end effector on straight segments between keyframes (Eqs. 31-32, corrected timing).
 
     Segment :math:`i` of length :math:`\ell_i = \lVert K_{i+1} - K_i \rVert` takes :math:`\ell_i / v`
@@ -1559,10 +1704,18 @@ def straight_line(arm: Lynxmotion, keyframes: ArrayLike, speed: float | Timing, 
     short = ~(lengths > MIN_LENGTH)
     if short.any():
         k = int(np.argmax(short))
-        raise ValueError(f"keyframes K{k} and K{k + 1} are at the same position: a straight segment of zero "
-                         f"length has no direction or duration (remove the repeat, or use free_motion to dwell)")
+        raise ValueError(
+            f"keyframes K{k} and K{k + 1} are at the same position: a straight segment of zero "
+            f"length has no direction or duration (remove the repeat, or use free_motion to dwell)"
+        )
     start = _joint_vector(q0, "q0") if q0 is not None else None
-    keys = keyframe_joints(arm, P, limits=limits)            # every keyframe first: name the one out of reach
+    keys = keyframe_joints(arm, P, limits=limits)  # every keyframe first: name the one out of reach
     lines = [Line(a, b) for a, b in zip(P[:-1], P[1:])]
-    return follow_path(arm, lines, timing, q0=keys[0] if start is None else start, limits=limits,
-                       name=f"straight line ({timing.profile}, {timing.speed:g} mm/s)")
+    return follow_path(
+        arm,
+        lines,
+        timing,
+        q0=keys[0] if start is None else start,
+        limits=limits,
+        name=f"straight line ({timing.profile}, {timing.speed:g} mm/s)",
+    )

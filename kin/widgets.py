@@ -134,7 +134,8 @@ _OFFLINE_HTML = (
     "border:1px solid #f0c36d;padding:2px 8px;font-size:13px;line-height:1.5;white-space:normal}"
     ".kin-panel .jupyter-widgets-disconnected::before,.kin-panel.jupyter-widgets-disconnected::before"
     "{display:none}</style>"
-    f"<div class='kin-offline'>Saved picture: {STATIC_HINT}.</div>")
+    f"<div class='kin-offline'>Saved picture: {STATIC_HINT}.</div>"
+)
 
 _PANELS: weakref.WeakValueDictionary[str, Panel] = weakref.WeakValueDictionary()
 _COUNTER = iter(range(1, 1 << 62))
@@ -266,8 +267,15 @@ class Slider(W.HBox):
         self.user = False
         self._syncing = True
         self._digits = _digits(step)
-        self.track = W.IntSlider(value=0, min=0, max=self._steps(lo, hi, step), step=1, readout=False,
-                                 continuous_update=True, layout=W.Layout(width=TRACK_WIDTH))
+        self.track = W.IntSlider(
+            value=0,
+            min=0,
+            max=self._steps(lo, hi, step),
+            step=1,
+            readout=False,
+            continuous_update=True,
+            layout=W.Layout(width=TRACK_WIDTH),
+        )
         self.box = W.BoundedFloatText(value=lo, min=lo, max=hi, step=step, layout=W.Layout(width=BOX_WIDTH))
         self.name = W.Label(f"{label} [{unit}]", layout=W.Layout(width=LABEL_WIDTH))
         super().__init__(children=[self.name, self.track, self.box], layout=W.Layout(align_items="center"))
@@ -362,9 +370,11 @@ def _chosen(widget: W.ValueWidget) -> Any:
 def _static_html(png: bytes, name: str) -> str:
     """What a notebook shows where the panel cannot run: the picture and how to bring it to life."""
     data = base64.b64encode(png).decode("ascii")
-    return (f"<div class='kin-static'><p class='kin-hint' style='margin:0 0 4px 0;padding:3px 8px;color:#7a4d00;"
-            f"background:#fff4d6;border:1px solid #f0c36d;display:inline-block'>{html.escape(name)}: a picture "
-            f"only - {STATIC_HINT}.</p><br><img src='data:image/png;base64,{data}' alt='{html.escape(name)}'></div>")
+    return (
+        f"<div class='kin-static'><p class='kin-hint' style='margin:0 0 4px 0;padding:3px 8px;color:#7a4d00;"
+        f"background:#fff4d6;border:1px solid #f0c36d;display:inline-block'>{html.escape(name)}: a picture "
+        f"only - {STATIC_HINT}.</p><br><img src='data:image/png;base64,{data}' alt='{html.escape(name)}'></div>"
+    )
 
 
 class Panel:
@@ -389,8 +399,8 @@ class Panel:
     dpi: ClassVar[float] = 100.0
     settle_delay: ClassVar[float] = 0.06  # s of rest after a move from the browser before the full update
     picture_delay: ClassVar[float] = 0.3  # s of rest before the picture is stored (panels without a full update)
-    deferred: ClassVar[bool] = False      # True if the fast update skips work that the full one does
-    constrained: ClassVar[bool] = True    # matplotlib's constrained layout, once (3D panels place their axes)
+    deferred: ClassVar[bool] = False  # True if the fast update skips work that the full one does
+    constrained: ClassVar[bool] = True  # matplotlib's constrained layout, once (3D panels place their axes)
     draw_after_reply: ClassVar[bool] = True  # draw a browser's move after the kernel's reply (see _frame_soon)
 
     def __init__(self) -> None:
@@ -403,8 +413,9 @@ class Panel:
         self.last_redraw_ms = float("nan")
         self.frames = 0
         self.full_draws = 0
-        self.reset_button = W.Button(description="reset", icon="undo", tooltip="the first values and view again",
-                                     layout=W.Layout(width="7em"))
+        self.reset_button = W.Button(
+            description="reset", icon="undo", tooltip="the first values and view again", layout=W.Layout(width="7em")
+        )
         self.buttons: list[W.Widget] = [self.reset_button]
         self.id = f"p{next(_COUNTER)}"
         self._blitter: Blitter | None = None
@@ -423,11 +434,14 @@ class Panel:
     def _finish(self, moving: Sequence[Artist], *, rows: Sequence[W.Widget] = (), caption: str = "") -> None:
         """Lay out the panel, hook the controls, draw the first state."""
         offline = W.HTML(_OFFLINE_HTML, layout=W.Layout(margin="0"))
-        controls = W.VBox([offline, *self.sliders.values(), *rows, W.HBox(self.buttons), self.message],
-                          layout=W.Layout(width=CONTROLS_WIDTH, min_width=CONTROLS_WIDTH))
+        controls = W.VBox(
+            [offline, *self.sliders.values(), *rows, W.HBox(self.buttons), self.message],
+            layout=W.Layout(width=CONTROLS_WIDTH, min_width=CONTROLS_WIDTH),
+        )
         view = self.canvas
-        figure = W.VBox([view] + ([W.HTML(f"<span style='font-size:{FONT_PX}px;color:#555'>{caption}</span>")]
-                                  if caption else []))
+        figure = W.VBox(
+            [view] + ([W.HTML(f"<span style='font-size:{FONT_PX}px;color:#555'>{caption}</span>")] if caption else [])
+        )
         self.widget = W.HBox([controls, figure], layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
         for cls in ("kin-panel", f"kin-{type(self).__name__}", f"kin-id-{self.id}"):
             self.widget.add_class(cls)
@@ -439,8 +453,11 @@ class Panel:
             c.observe(self._on_choice, names="value")
         self.reset_button.on_click(lambda _button: self.reset())
         self._first = self.state()
-        self._views = [(ax, (float(ax.elev), float(ax.azim), float(ax.roll)), [ax.get_xlim(), ax.get_ylim(),
-                        ax.get_zlim()]) for ax in self.fig.axes if isinstance(ax, Axes3D)]
+        self._views = [
+            (ax, (float(ax.elev), float(ax.azim), float(ax.roll)), [ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+            for ax in self.fig.axes
+            if isinstance(ax, Axes3D)
+        ]
         self._blitter = Blitter(self.fig, moving)
         self._run(settle=True, draw=False)
         self._legends()
@@ -595,8 +612,11 @@ class Panel:
             bad = next((s for s in self.sliders.values() if not math.isfinite(s.value)), None)
             if bad is not None:
                 self._show_invalid()
-                self._say(f"{bad.label} = {bad.value} is not a number: type a value between {bad.min:g} and "
-                          f"{bad.max:g} {bad.unit}.", error=True)
+                self._say(
+                    f"{bad.label} = {bad.value} is not a number: type a value between {bad.min:g} and "
+                    f"{bad.max:g} {bad.unit}.",
+                    error=True,
+                )
             else:
                 full = self._update(settle=settle)
         except Exception as exc:  # a callback never raises: the panel says what went wrong
@@ -661,8 +681,10 @@ class Panel:
         self.error = text if error else None
         colour = "#b00020" if error else "#333"
         # JupyterLab breaks an output's <pre> anywhere (word-break: break-all): here only between words
-        style = (f"color:{colour}; white-space:pre-wrap; word-break:normal; overflow-wrap:break-word; "
-                 f"font-size:{FONT_PX}px; margin:2px 0")
+        style = (
+            f"color:{colour}; white-space:pre-wrap; word-break:normal; overflow-wrap:break-word; "
+            f"font-size:{FONT_PX}px; margin:2px 0"
+        )
         self.message.value = f"<pre class='kin-message' style='{style}'>{html.escape(text)}</pre>"
 
     # ------------------------------------------------------------------ pictures and timing
@@ -743,14 +765,21 @@ class ArmPanel(Panel):
         except ValueError:  # a limited theta1, theta3 or theta4: no exact section to draw
             self.outline = None
         self.workspace = self.choices["workspace"] = W.ToggleButton(
-            False, description="workspace", disabled=self.outline is None,
+            False,
+            description="workspace",
+            disabled=self.outline is None,
             tooltip="the exact workspace boundary in the arm's vertical plane"
-            if self.outline is not None else "needs full turns of theta1, theta3 and theta4",
-            layout=W.Layout(width="8em"))
+            if self.outline is not None
+            else "needs full turns of theta1, theta3 and theta4",
+            layout=W.Layout(width="8em"),
+        )
         extra = [self.outline.line] if self.outline is not None else []
-        self._finish([*self.drawing.artists, self.ellipse, *extra], rows=[_row("show", self.workspace)],
-                     caption=f"purple: velocity ellipse in the arm's plane (mm moved in {ELLIPSE_SECONDS:g} s at "
-                             f"|(θ2', θ3', θ4')| = 1 rad/s); drag the figure to turn the view, right-drag to zoom")
+        self._finish(
+            [*self.drawing.artists, self.ellipse, *extra],
+            rows=[_row("show", self.workspace)],
+            caption=f"purple: velocity ellipse in the arm's plane (mm moved in {ELLIPSE_SECONDS:g} s at "
+            f"|(θ2', θ3', θ4')| = 1 rad/s); drag the figure to turn the view, right-drag to zoom",
+        )
 
     def q(self) -> np.ndarray:
         """Joint angles from the sliders (rad), shape (5,)."""
@@ -775,16 +804,21 @@ class ArmPanel(Panel):
         pose = self.arm.fk(q)
         rows = "\n".join("  [" + " ".join(f"{v:8.3f}" for v in row) + "]" for row in self.drawing.transforms[-1])
         singular = self.arm.singularity(q, tol=1e-3)
-        text = (f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
-                f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n"
-                f"|det J| = {self.arm.manipulability(q):.4g} mm^3"
-                f"{f' (singular: {singular})' if singular else ''}\n\nT05 =\n{rows}")
+        text = (
+            f"x, y, z = {pose[0]:.1f}, {pose[1]:.1f}, {pose[2]:.1f} mm\n"
+            f"psi = {np.degrees(pose[3]):.1f} deg, mu = {np.degrees(pose[4]):.1f} deg\n"
+            f"|det J| = {self.arm.manipulability(q):.4g} mm^3"
+            f"{f' (singular: {singular})' if singular else ''}\n\nT05 =\n{rows}"
+        )
         inside = bool(self.arm.within_limits(q))
         self.drawing.set_alpha(1.0 if inside else 0.35)
         if not inside:
             lo, hi = np.degrees(self.arm.limits[1])
-            self._say(f"Outside the joint ranges: theta2 = {np.degrees(q[1]):.0f} deg, the shoulder turns only "
-                      f"within [{lo:g}, {hi:g}] deg, so a real arm cannot take this pose.\n\n" + text, error=True)
+            self._say(
+                f"Outside the joint ranges: theta2 = {np.degrees(q[1]):.0f} deg, the shoulder turns only "
+                f"within [{lo:g}, {hi:g}] deg, so a real arm cannot take this pose.\n\n" + text,
+                error=True,
+            )
         else:
             self._say(text)
         return False
@@ -826,9 +860,16 @@ class IKPanel(Panel):
     # turned by 180 deg, the upper arm leaning back): dashed, painted over the drawn arm so that it shows
     ghost_styles: ClassVar[tuple[dict[str, Any], ...]] = (
         {"color": "tab:blue", "lw": 2, "ms": 3, "alpha": 0.4, "label": "same frame: other elbow"},
-        {"color": "tab:purple", "lw": 2, "ls": (0, (3, 3)), "ms": 3, "alpha": 0.8,
-         "label": "same frame: other shoulder"},
-        {"color": "tab:purple", "lw": 2, "ls": (3, (3, 3)), "ms": 3, "alpha": 0.8, "label": "_other shoulder"})
+        {
+            "color": "tab:purple",
+            "lw": 2,
+            "ls": (0, (3, 3)),
+            "ms": 3,
+            "alpha": 0.8,
+            "label": "same frame: other shoulder",
+        },
+        {"color": "tab:purple", "lw": 2, "ls": (3, (3, 3)), "ms": 3, "alpha": 0.8, "label": "_other shoulder"},
+    )
 
     def __init__(self, arm: Lynxmotion, pose: Sequence[float] = (350.0, 300.0, 250.0, 0.0, 0.0)) -> None:
         super().__init__()
@@ -853,18 +894,31 @@ class IKPanel(Panel):
         self.shoulder = self.choices["shoulder"] = _toggles(["front", "back"])
         self.elbow = self.choices["elbow"] = _toggles(["up", "down"])
         self.same_frame = self.choices["same_frame"] = W.ToggleButton(
-            False, description="same frame", tooltip="the other joint solutions that reach the same frame {5}",
-            layout=W.Layout(width="8em"))
+            False,
+            description="same frame",
+            tooltip="the other joint solutions that reach the same frame {5}",
+            layout=W.Layout(width="8em"),
+        )
         self.workspace = self.choices["workspace"] = W.ToggleButton(
-            False, description="workspace", disabled=self.outline is None,
+            False,
+            description="workspace",
+            disabled=self.outline is None,
             tooltip="the exact workspace boundary in the vertical plane through the target"
-            if self.outline is not None else "needs full turns of theta1, theta3 and theta4",
-            layout=W.Layout(width="8em"))
-        rows = [_row("shoulder", self.shoulder), _row("elbow", self.elbow),
-                _row("show", W.HBox([self.same_frame, self.workspace]))]
+            if self.outline is not None
+            else "needs full turns of theta1, theta3 and theta4",
+            layout=W.Layout(width="8em"),
+        )
+        rows = [
+            _row("shoulder", self.shoulder),
+            _row("elbow", self.elbow),
+            _row("show", W.HBox([self.same_frame, self.workspace])),
+        ]
         moving = [*self.drawing.artists, *(g.links for g in self.ghosts), *self.reach.lines, self.target]
-        self._finish(moving + ([self.outline.line] if self.outline is not None else []), rows=rows,
-                     caption="drag the figure to turn the view, right-drag to zoom")
+        self._finish(
+            moving + ([self.outline.line] if self.outline is not None else []),
+            rows=rows,
+            caption="drag the figure to turn the view, right-drag to zoom",
+        )
 
     def _named(self) -> list[Artist]:
         """What the legend may name, in order."""
@@ -874,8 +928,9 @@ class IKPanel(Panel):
     def pose(self) -> np.ndarray:
         """Target pose from the sliders, ``[x, y, z, psi, mu]`` (mm, rad)."""
         s = self.sliders
-        return np.array([s["x"].value, s["y"].value, s["z"].value,
-                         np.radians(s["psi"].value), np.radians(s["mu"].value)])
+        return np.array(
+            [s["x"].value, s["y"].value, s["z"].value, np.radians(s["psi"].value), np.radians(s["mu"].value)]
+        )
 
     def _show_invalid(self) -> None:
         self.drawing.set_alpha(0.25)
@@ -901,8 +956,12 @@ class IKPanel(Panel):
         lines = [f"\nthe same frame {{5}}: {len(sols)} joint solution{'s' if len(sols) != 1 else ''} [deg]"]
         for k, (sol, here, sh, ok) in enumerate(zip(sols, drawn, same_shoulder, inside), start=1):
             tag = "drawn" if here else ("other elbow" if sh else "other shoulder")
-            lines.append(f" {k}: [" + ", ".join(f"{v:6.1f}" for v in np.degrees(sol)) + f"] {tag}"
-                         + ("" if ok else ", theta2 out of range"))
+            lines.append(
+                f" {k}: ["
+                + ", ".join(f"{v:6.1f}" for v in np.degrees(sol))
+                + f"] {tag}"
+                + ("" if ok else ", theta2 out of range")
+            )
         if not same_shoulder.all():
             lines.append("the other shoulder's links run along these: theta1 + 180 deg, the upper arm leaning back")
         return "\n".join(lines)
@@ -925,8 +984,9 @@ class IKPanel(Panel):
         self.drawing.update(q)
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(q))
         inside = bool(self.arm.within_limits(q))
-        text = (f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}"
-                + ("" if inside else "  (theta2 outside [0, 180] deg)"))
+        text = f"theta1..5 = [{deg}] deg\nwithin joint ranges: {inside}" + (
+            "" if inside else "  (theta2 outside [0, 180] deg)"
+        )
         if self.same_frame.value:
             text += self._same_frame(q)
         else:
@@ -1044,21 +1104,33 @@ class TrajectoryPanel(Panel):
         self.obstacle = line3d(ax, [], [], [], color="tab:red", lw=0.5, alpha=0.6, label="obstacle")
         self.drawing = ArmDrawing(ax, arm, frame_size=40)
         first = next(iter(self.trajectories.values()))
-        self.choice = self.choices["choice"] = W.Dropdown(options=list(self.trajectories),
-                                                          layout=W.Layout(width="16em"))
+        self.choice = self.choices["choice"] = W.Dropdown(
+            options=list(self.trajectories), layout=W.Layout(width="16em")
+        )
         self.sliders["t"] = Slider("t", 0.0, 0.0, float(first.t[-1]), 0.05, "s")
         track = self.sliders["t"].track
         # animates in place: the Play widget steps the track in the browser (a link there, one way: a drag of the
         # track then sends no Play messages), the kernel draws what it can keep up with and, when the time slider
         # rests, puts the Play where the track is, so that play goes on from there
-        self.play = W.Play(value=0, min=0, max=track.max, step=1, interval=50, show_repeat=False,
-                           description="play", layout=W.Layout(width="7em"))
+        self.play = W.Play(
+            value=0,
+            min=0,
+            max=track.max,
+            step=1,
+            interval=50,
+            show_repeat=False,
+            description="play",
+            layout=W.Layout(width="7em"),
+        )
         W.jsdlink((self.play, "value"), (track, "value"))
         traitlets.dlink((track, "max"), (self.play, "max"))
         self.buttons.append(self.play)
         self._shown: Trajectory | None = None
-        self._finish(self.drawing.artists, rows=[_row("trajectory", self.choice)],
-                     caption="drag the figure to turn the view, right-drag to zoom")
+        self._finish(
+            self.drawing.artists,
+            rows=[_row("trajectory", self.choice)],
+            caption="drag the figure to turn the view, right-drag to zoom",
+        )
 
     def _rested(self) -> None:
         if not self.play.playing:
@@ -1087,8 +1159,10 @@ class TrajectoryPanel(Panel):
         self.drawing.set_alpha(1.0)
         x, y, z = traj.p[i]
         deg = ", ".join(f"{v:.1f}" for v in np.degrees(traj.q[i]))
-        self._say(f"t = {traj.t[i]:.2f} s of {traj.t[-1]:.2f} s\nend effector ({x:.1f}, {y:.1f}, {z:.1f}) mm\n"
-                  f"theta1..5 = [{deg}] deg")
+        self._say(
+            f"t = {traj.t[i]:.2f} s of {traj.t[-1]:.2f} s\nend effector ({x:.1f}, {y:.1f}, {z:.1f}) mm\n"
+            f"theta1..5 = [{deg}] deg"
+        )
         return full
 
     def _show_invalid(self) -> None:
@@ -1117,25 +1191,33 @@ class ObstaclePanel(Panel):
     constrained: ClassVar[bool] = False
     deferred: ClassVar[bool] = True  # planning takes 50-200 ms: while a slider is dragged only the sphere moves
 
-    def __init__(self, arm: Lynxmotion, start: Sequence[float], goal: Sequence[float],
-                 centre: Sequence[float] = (500.0, 125.0, 100.0), radius: float = 50.0, safe: float = 100.0,
-                 speed: float = 20.0) -> None:
+    def __init__(
+        self,
+        arm: Lynxmotion,
+        start: Sequence[float],
+        goal: Sequence[float],
+        centre: Sequence[float] = (500.0, 125.0, 100.0),
+        radius: float = 50.0,
+        safe: float = 100.0,
+        speed: float = 20.0,
+    ) -> None:
         super().__init__()
         self.arm = arm
         self.start, self.goal, self.speed = np.asarray(start, float), np.asarray(goal, float), speed
         self.ax = ax = self._axes3d(arm)
         self.path = line3d(ax, [], [], [], color="tab:green", lw=1.5, label="planned path")
         self.sphere = line3d(ax, [], [], [], color="tab:red", lw=0.5, alpha=0.7, label="obstacle")
-        self.ends = line3d(ax, *np.vstack([self.start[:3], self.goal[:3]]).T, "s", color="k", ms=4,
-                               label="start, goal")
+        self.ends = line3d(ax, *np.vstack([self.start[:3], self.goal[:3]]).T, "s", color="k", ms=4, label="start, goal")
         self.drawing = ArmDrawing(ax, arm, frame_size=40)
         for key, value in zip(("cx", "cy", "cz"), centre):
             self.sliders[key] = Slider(f"centre {key[1]}", float(value), -600, 600, 5.0, "mm")
         self.sliders["R"] = Slider("radius R", radius, 5, 200, 5.0, "mm")
         self.sliders["D"] = Slider("safe D", safe, 0, 200, 5.0, "mm")
         self.plan: Trajectory | None = None
-        self._finish([self.path, self.sphere, *self.drawing.artists],
-                     caption="drag the figure to turn the view, right-drag to zoom")
+        self._finish(
+            [self.path, self.sphere, *self.drawing.artists],
+            caption="drag the figure to turn the view, right-drag to zoom",
+        )
 
     def _show_invalid(self) -> None:
         self.plan = None
@@ -1154,8 +1236,10 @@ class ObstaclePanel(Panel):
         if not settle:  # a move from the browser: the sphere follows the hand, the last plan fades until the rest
             self.path.set_alpha(0.35)
             self.drawing.set_alpha(0.35)
-            self._say(f"sphere at ({centre[0]:.0f}, {centre[1]:.0f}, {centre[2]:.0f}) mm, R = {R:g} mm, "
-                      f"D = {D:g} mm\nplanning again when the slider rests")
+            self._say(
+                f"sphere at ({centre[0]:.0f}, {centre[1]:.0f}, {centre[2]:.0f}) mm, R = {R:g} mm, "
+                f"D = {D:g} mm\nplanning again when the slider rests"
+            )
             return self._relegend_obstacle()
         self.path.set_alpha(1.0)
         try:
@@ -1173,9 +1257,11 @@ class ObstaclePanel(Panel):
         note = "\n".join(str(w.message) for w in caught)
         report = plan.clearance
         assert report is not None  # avoid_sphere always reports its clearances
-        self._say(f"required clearance {report.required:.1f} mm\n"
-                  f"end effector keeps {report.min_end:.1f} mm, links keep {report.min_link:.1f} mm\n"
-                  f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else ""))
+        self._say(
+            f"required clearance {report.required:.1f} mm\n"
+            f"end effector keeps {report.min_end:.1f} mm, links keep {report.min_link:.1f} mm\n"
+            f"path {plan.path_length():.0f} mm in {plan.duration:.1f} s" + (f"\n{note}" if note else "")
+        )
         return self._relegend_obstacle()
 
 
@@ -1238,8 +1324,10 @@ class MinSnapPanel(Panel):
         super().__init__()
         self.waypoints = np.array(waypoints, dtype=float)
         if self.waypoints.ndim != 2 or len(self.waypoints) < 2 or not 0 <= moving < len(self.waypoints):
-            raise ValueError(f"MinSnapPanel needs waypoints of shape (M + 1, D) with M >= 1 and a moving index in "
-                             f"range, got shape {self.waypoints.shape} and moving={moving}")
+            raise ValueError(
+                f"MinSnapPanel needs waypoints of shape (M + 1, D) with M >= 1 and a moving index in "
+                f"range, got shape {self.waypoints.shape} and moving={moving}"
+            )
         self.arm, self.moving = arm, moving
         self.drawing = MinSnapDrawing(self.fig, "xyz"[: self.waypoints.shape[1]])
         self.lines = self.drawing.lines
@@ -1252,8 +1340,9 @@ class MinSnapPanel(Panel):
         self._optimal: dict[tuple[bytes, float, str], np.ndarray | Exception] = {}
         self._proportions: np.ndarray | None = None
         self._optimising: tuple[bytes, float, str] | None = None
-        self._finish(self.drawing.artists, rows=[_row("minimise", self.derivative),
-                                                        _row("segment times", self.allocation)])
+        self._finish(
+            self.drawing.artists, rows=[_row("minimise", self.derivative), _row("segment times", self.allocation)]
+        )
 
     def _show_invalid(self) -> None:
         self.trajectory = None
@@ -1334,9 +1423,12 @@ class MinSnapPanel(Panel):
         t = np.linspace(0.0, total, self.samples)
         values = [traj(t, nu) for nu in range(3)]
         changed = self.drawing.update(t, values, traj.breaks, W, tight=settle)
-        text = (f"durations {np.array2string(T, precision=2)} s" + (" (optimal on release)" if provisional else "")
-                + f"\n{self.minimised()} cost {traj.cost():.4g} mm^2/s^{2 * traj.derivative - 1}"
-                + f"\npeak speed {self.drawing.peak_speed:.1f} mm/s")
+        text = (
+            f"durations {np.array2string(T, precision=2)} s"
+            + (" (optimal on release)" if provisional else "")
+            + f"\n{self.minimised()} cost {traj.cost():.4g} mm^2/s^{2 * traj.derivative - 1}"
+            + f"\npeak speed {self.drawing.peak_speed:.1f} mm/s"
+        )
         if self.arm is not None:
             if not settle:
                 self._say(text + "\nIK check on release")

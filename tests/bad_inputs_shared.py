@@ -8,7 +8,11 @@ from .badinput import Entry
 
 ENTRIES = [
     # elementwise on any shape; NaN (an unreachable row of a batch IK) stays NaN
-    Entry("wrap", lambda angle: wrap(angle), {"angle": [0.1, 4.0]},
-          allowed={"angle": {"wrong shape", "3-D", "nan", "nan array"}},
-          check=lambda r: bool(np.all(np.isnan(r) | ((r > -np.pi) & (r <= np.pi))))),
+    Entry(
+        "wrap",
+        lambda angle: wrap(angle),
+        {"angle": [0.1, 4.0]},
+        allowed={"angle": {"wrong shape", "3-D", "nan", "nan array"}},
+        check=lambda r: bool(np.all(np.isnan(r) | ((r > -np.pi) & (r <= np.pi)))),
+    ),
 ]

@@ -22,7 +22,9 @@ def lens_area(d, r1, r2):
         return float(mpmath.pi * min(r1, r2) ** 2)
     a1 = mpmath.acos((d * d + r1 * r1 - r2 * r2) / (2 * d * r1))
     a2 = mpmath.acos((d * d + r2 * r2 - r1 * r1) / (2 * d * r2))
-    return float(r1 * r1 * a1 + r2 * r2 * a2 - mpmath.sqrt((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)) / 2)
+    return float(
+        r1 * r1 * a1 + r2 * r2 * a2 - mpmath.sqrt((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)) / 2
+    )
 
 
 def discs(centres, radii):
@@ -41,11 +43,11 @@ def test_intersect_circles_textbook():
     tangent = A.intersect_circles([0.0, 0.0], 1.0, [2.0, 0.0], 1.0)
     assert int(tangent.n_points) == 1
     np.testing.assert_allclose(tangent.points, [[1.0, 0.0], [1.0, 0.0]], atol=1e-15)
-    inside = A.intersect_circles([0.0, 0.0], 3.0, [1.0, 0.0], 2.0)               # internally tangent at (3, 0)
+    inside = A.intersect_circles([0.0, 0.0], 3.0, [1.0, 0.0], 2.0)  # internally tangent at (3, 0)
     assert int(inside.n_points) == 1
     np.testing.assert_allclose(inside.points[0], [3.0, 0.0], atol=1e-15)
-    assert int(A.intersect_circles([0.0, 0.0], 1.0, [3.0, 0.0], 1.0).n_points) == 0      # apart
-    assert int(A.intersect_circles([0.0, 0.0], 3.0, [0.5, 0.0], 1.0).n_points) == 0      # nested
+    assert int(A.intersect_circles([0.0, 0.0], 1.0, [3.0, 0.0], 1.0).n_points) == 0  # apart
+    assert int(A.intersect_circles([0.0, 0.0], 3.0, [0.5, 0.0], 1.0).n_points) == 0  # nested
     same = A.intersect_circles([1.0, 1.0], 2.0, [1.0, 1.0], 2.0)
     assert int(same.n_points) == -1 and np.isnan(same.points).all()
 
@@ -59,8 +61,8 @@ def test_intersection_points_lie_on_both_circles(d, r2, turn):
         np.testing.assert_allclose(np.hypot(*(hit.points - c2).T), r2, rtol=1e-12)
         d, v = c2 - [0.3, -0.2], hit.points - [0.3, -0.2]
         cross = d[0] * v[:, 1] - d[1] * v[:, 0]
-        assert cross[0] < 0 < cross[1]                                             # clockwise one first
-    elif int(hit.n_points) == 1:                                                   # tangent: one point, twice
+        assert cross[0] < 0 < cross[1]  # clockwise one first
+    elif int(hit.n_points) == 1:  # tangent: one point, twice
         assert min(abs(d - (1.5 + r2)), abs(d - abs(1.5 - r2))) <= 1e-9 * max(1.5, r2)
         np.testing.assert_allclose(hit.points[0], hit.points[1])
         np.testing.assert_allclose(np.hypot(*(hit.points[0] - c2)), r2, rtol=1e-9)
@@ -77,7 +79,7 @@ def test_intersect_circles_is_vectorised():
 
 # ------------------------------------------------------------------------------------------ areas
 @given(d=st.floats(0.0, 5.0), r1=st.floats(0.2, 2.0), r2=st.floats(0.2, 3.0))
-@example(d=1e-10, r1=1.0, r2=1.0)          # found by CI: one disc within the coincidence tolerance
+@example(d=1e-10, r1=1.0, r2=1.0)  # found by CI: one disc within the coincidence tolerance
 def test_area_of_two_discs_is_the_lens(d, r1, r2):
     area = float(discs([[0.0, 0.0], [d, 0.0]], [r1, r2]))
     tangent = min(abs(d - (r1 + r2)), abs(d - abs(r1 - r2)))
@@ -89,12 +91,14 @@ def test_area_of_two_discs_is_the_lens(d, r1, r2):
     assert area == pytest.approx(lens_area(d, r1, r2), rel=1e-12, abs=slack)
 
 
-@pytest.mark.parametrize("d, r1, r2", [(1.0, 1.0, 1.0), (3.0, 2.0, 2.5), (0.5, 1.0, 0.7), (4.4, 2.0, 2.5),
-                                       (1e-6, 1.0, 1.0), (1.999999, 1.0, 1.0)])
+@pytest.mark.parametrize(
+    "d, r1, r2",
+    [(1.0, 1.0, 1.0), (3.0, 2.0, 2.5), (0.5, 1.0, 0.7), (4.4, 2.0, 2.5), (1e-6, 1.0, 1.0), (1.999999, 1.0, 1.0)],
+)
 def test_lens_textbook_cases(d, r1, r2):
     # including two almost coinciding discs and two almost tangent ones
     assert float(discs([[0.0, 0.0], [d, 0.0]], [r1, r2])) == pytest.approx(lens_area(d, r1, r2), rel=1e-12)
-    shifted = float(discs([[100.0, -50.0], [100.0, -50.0 + d]], [r1, r2]))     # Green's sum far from the origin
+    shifted = float(discs([[100.0, -50.0], [100.0, -50.0 + d]], [r1, r2]))  # Green's sum far from the origin
     assert shifted == pytest.approx(lens_area(d, r1, r2), rel=1e-10)
 
 
@@ -104,14 +108,14 @@ def test_full_annulus_and_its_loops():
     assert float(A.total_angle(arcs)) == pytest.approx(4 * np.pi, rel=1e-15)
     loops = A.chain_loops(A.sample_arcs(arcs, 200.0), 1e-9)
     assert len(loops) == 2
-    areas = sorted(shoelace(lp) for lp in loops)            # the hole runs clockwise
+    areas = sorted(shoelace(lp) for lp in loops)  # the hole runs clockwise
     assert areas[0] == pytest.approx(-np.pi, rel=1e-4) and areas[1] == pytest.approx(9 * np.pi, rel=1e-4)
 
 
 def test_disjoint_nested_and_tangent_discs():
     assert float(discs([[0.0, 0.0], [5.0, 0.0]], [1.0, 1.0])) == 0.0
     assert float(discs([[0.0, 0.0], [0.5, 0.2]], [3.0, 1.0])) == pytest.approx(np.pi, rel=1e-15)
-    assert float(discs([[0.0, 0.0], [2.0, 0.0]], [1.0, 1.0])) == 0.0                            # touching outside
+    assert float(discs([[0.0, 0.0], [2.0, 0.0]], [1.0, 1.0])) == 0.0  # touching outside
     assert float(discs([[0.0, 0.0], [2.0, 0.0]], [3.0, 1.0])) == pytest.approx(np.pi, rel=1e-15)  # touching inside
     empty = A.region_boundary([[0.0, 0.0], [5.0, 0.0]], [1.0, 1.0], [1, 1])
     assert not empty.keep.any() and A.chain_loops(A.sample_arcs(empty, 10.0), 1e-9) == []
@@ -123,7 +127,7 @@ def test_tangent_at_a_probe_point_is_classified_by_the_other_probe():
     at = 2 * np.pi / 3
     centres = [[0.0, 0.0], [2 * np.cos(at), 2 * np.sin(at)]]
     assert float(discs(centres, [1.0, 1.0])) == 0.0
-    outside = A.green_area(A.region_boundary(centres, [1.0, 1.0], [1, -1]))     # A minus B: all of A
+    outside = A.green_area(A.region_boundary(centres, [1.0, 1.0], [1, -1]))  # A minus B: all of A
     assert float(outside) == pytest.approx(np.pi, rel=1e-15)
 
 
@@ -139,8 +143,8 @@ def test_reuleaux_triangle():
 def test_coincident_circles_count_once():
     three = A.annuli_boundary([[0.0, 0.0]] * 3, [1.0] * 3, [2.0] * 3)
     assert float(A.green_area(three)) == pytest.approx(3 * np.pi, rel=1e-15)
-    assert int(three.keep.sum()) == 2                           # one outer and one inner circle
-    touching = A.annuli_boundary([[0.0, 0.0]] * 2, [1.0, 2.0], [2.0, 3.0])   # the outer of one is the inner of the other
+    assert int(three.keep.sum()) == 2  # one outer and one inner circle
+    touching = A.annuli_boundary([[0.0, 0.0]] * 2, [1.0, 2.0], [2.0, 3.0])  # the outer of one is the inner of the other
     assert float(A.green_area(touching)) == 0.0 and not touching.keep.any()
     overlap = A.annuli_boundary([[0.0, 0.0]] * 2, [1.0, 0.5], [2.0, 1.5])
     assert float(A.green_area(overlap)) == pytest.approx(1.25 * np.pi, rel=1e-15)
@@ -188,13 +192,13 @@ def test_lens_far_from_the_origin():
     for offset in (1e3, 1e6, 1e7):
         for d in (1.0, 2 - 1.5e-9):
             arcs = A.region_boundary([[offset, -offset], [offset + d, -offset]], [1.0, 1.0], [1, 1], scale=1.0)
-            d_stored = (offset + d) - offset                      # the distance the rounded centres really have
+            d_stored = (offset + d) - offset  # the distance the rounded centres really have
             assert float(A.green_area(arcs)) == pytest.approx(lens_area(d_stored, 1.0, 1.0), rel=1e-6, abs=1e-18)
 
 
 def test_green_area_is_never_negative():
     hole = A.annuli_boundary([[0.0, 0.0]], [1.0], [2.0])
-    only_hole = hole._replace(keep=hole.keep & (hole.sides < 0)[:, None])   # a clockwise circle alone
+    only_hole = hole._replace(keep=hole.keep & (hole.sides < 0)[:, None])  # a clockwise circle alone
     assert float(A.green_area(only_hole)) == 0.0
     assert float(A.green_area(hole._replace(keep=hole.keep & (hole.sides > 0)[:, None]))) == pytest.approx(4 * np.pi)
 
@@ -221,8 +225,10 @@ def test_sample_arcs_takes_one_boundary_and_chain_closes_open_pieces():
     a, b = np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
     assert [lp.shape for lp in A.chain_loops([b, a], 1e-9)] == [(4, 2)]
     far = np.array([[5.0, 5.0], [6.0, 5.0]])
-    assert len(A.chain_loops([a, far], 1e-9)) == 2          # pieces that do not meet stay apart
+    assert len(A.chain_loops([a, far], 1e-9)) == 2  # pieces that do not meet stay apart
     pieces = A.sample_arcs(A.region_boundary([[0.0, 0.0], [1.0, 0.0]], [1.0, 1.0], [1, 1]), 3.0)
     assert [p.shape for p in pieces] == [(8, 2), (8, 2)]
-    assert [p.shape for p in A.sample_arcs(A.region_boundary([[0.0, 0.0], [1.0, 0.0]], [1.0, 1.0], [1, 1]), 0.0)] \
-        == [(2, 2), (2, 2)]
+    assert [p.shape for p in A.sample_arcs(A.region_boundary([[0.0, 0.0], [1.0, 0.0]], [1.0, 1.0], [1, 1]), 0.0)] == [
+        (2, 2),
+        (2, 2),
+    ]

@@ -40,7 +40,7 @@ def test_bad_value(entry, arg, bad):
     signal.alarm(SECONDS)
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", RuntimeWarning)   # overflow, invalid value, divide by zero
+            warnings.simplefilter("error", RuntimeWarning)  # overflow, invalid value, divide by zero
             warnings.filterwarnings("ignore", category=UserWarning)
             result = entry.call(**kwargs)
     except ValueError as exc:
@@ -48,7 +48,8 @@ def test_bad_value(entry, arg, bad):
         words = (arg, *entry.names.get(arg, ()))
         assert len(message) >= 20 and " " in message, f"{entry.name}({arg}={bad}): message too short: {message!r}"
         assert any(re.search(rf"\b{re.escape(w)}\b", message) for w in words), (
-            f"{entry.name}({arg}={bad}): the message does not name {words}: {message!r}")
+            f"{entry.name}({arg}={bad}): the message does not name {words}: {message!r}"
+        )
         return
     finally:
         signal.alarm(0)

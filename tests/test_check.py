@@ -17,8 +17,17 @@ def test_wrap_range_and_equivalence(a):
     assert abs(turns - round(turns)) < 1e-6
 
 
-@pytest.mark.parametrize("a, expected", [(np.pi, np.pi), (-np.pi, np.pi), (3 * np.pi, np.pi), (-1e-17, -1e-17),
-                                         (np.nextafter(-np.pi, 0), np.nextafter(-np.pi, 0)), (0.0, 0.0)])
+@pytest.mark.parametrize(
+    "a, expected",
+    [
+        (np.pi, np.pi),
+        (-np.pi, np.pi),
+        (3 * np.pi, np.pi),
+        (-1e-17, -1e-17),
+        (np.nextafter(-np.pi, 0), np.nextafter(-np.pi, 0)),
+        (0.0, 0.0),
+    ],
+)
 def test_wrap_edges(a, expected):
     assert wrap(a) == expected
 

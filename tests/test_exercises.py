@@ -29,8 +29,10 @@ _spec.loader.exec_module(tool)
 
 MASTERS = {m.stem: m for m in tool.masters()}
 # otter's traitlets configuration warns on import; it is not ours to fix
-pytestmark = [pytest.mark.filterwarnings("ignore:Traits should be given as instances:DeprecationWarning"),
-              pytest.mark.filterwarnings("ignore:The inplace keyword in DataFrame.drop is deprecated")]
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:Traits should be given as instances:DeprecationWarning"),
+    pytest.mark.filterwarnings("ignore:The inplace keyword in DataFrame.drop is deprecated"),
+]
 
 TOPICS = ("forward_kinematics", "inverse_kinematics", "trajectories", "parallel_robot", "minimum_snap")
 
@@ -48,37 +50,90 @@ class Mistake(NamedTuple):
 
 MISTAKES = [
     # ------------------------------------------------------------------ forward kinematics
-    Mistake("ex01_forward_kinematics", "q1", "printed 4_5T: +sin(alpha) d", "mdh_link", '''
+    Mistake(
+        "ex01_forward_kinematics",
+        "q1",
+        "printed 4_5T: +sin(alpha) d",
+        "mdh_link",
+        """
 def mdh_link(alpha, a, theta, d):
     ca, sa, ct, st = sp.cos(alpha), sp.sin(alpha), sp.cos(theta), sp.sin(theta)
     return sp.Matrix([[ct, -st, 0, a], [st * ca, ct * ca, -sa, sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
-''', "printed 4_5T"),
-    Mistake("ex01_forward_kinematics", "q1", "standard DH for Eq. 2", "mdh_link", '''
+""",
+        "printed 4_5T",
+    ),
+    Mistake(
+        "ex01_forward_kinematics",
+        "q1",
+        "standard DH for Eq. 2",
+        "mdh_link",
+        """
 def mdh_link(alpha, a, theta, d):
     return rot_z(theta) * trans_z(d) * trans_x(a) * rot_x(alpha)
-''', "standard (distal) DH"),
-    Mistake("ex01_forward_kinematics", "q3", "Appendix A's ef_pitch", "psi_distal",
-            "psi_distal = theta3 + theta4 + theta5", "ef_pitch = t_3 + t_4 + t_5"),
-    Mistake("ex01_forward_kinematics", "q3", "modified DH for Distal_val", "dh_link", '''
+""",
+        "standard (distal) DH",
+    ),
+    Mistake(
+        "ex01_forward_kinematics",
+        "q3",
+        "Appendix A's ef_pitch",
+        "psi_distal",
+        "psi_distal = theta3 + theta4 + theta5",
+        "ef_pitch = t_3 + t_4 + t_5",
+    ),
+    Mistake(
+        "ex01_forward_kinematics",
+        "q3",
+        "modified DH for Distal_val",
+        "dh_link",
+        """
 def dh_link(alpha, a, theta, d):
     return rot_x(alpha) * trans_x(a) * rot_z(theta) * trans_z(d)
-''', "This is Eq. 2, Craig's modified convention"),
+""",
+        "This is Eq. 2, Craig's modified convention",
+    ),
     # ------------------------------------------------------------------ inverse kinematics
-    Mistake("ex02_inverse_kinematics", "q1", "Eq. 9 offset along (cos psi, sin psi)", "wrist_centre", '''
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q1",
+        "Eq. 9 offset along (cos psi, sin psi)",
+        "wrist_centre",
+        """
 def wrist_centre(pose, L3=L3):
     pose = np.asarray(pose, dtype=float)
     x, y, z, psi = pose[..., 0], pose[..., 1], pose[..., 2], pose[..., 3]
     return np.hypot(x, y) - L3 * np.cos(psi), z - L3 * np.sin(psi)
-''', "report's Eq. 9"),
-    Mistake("ex02_inverse_kinematics", "q2", "Eq. 17 arctan(y / rho)", "base_angle", '''
+""",
+        "report's Eq. 9",
+    ),
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q2",
+        "Eq. 17 arctan(y / rho)",
+        "base_angle",
+        """
 def base_angle(x, y):
     return np.arctan(y / np.sqrt(x**2 + y**2))
-''', "report's Eq. 17"),
-    Mistake("ex02_inverse_kinematics", "q2", "arctan(y / x)", "base_angle", '''
+""",
+        "report's Eq. 17",
+    ),
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q2",
+        "arctan(y / x)",
+        "base_angle",
+        """
 def base_angle(x, y):
     return np.arctan(y / x)
-''', "loses the quadrant"),
-    Mistake("ex02_inverse_kinematics", "q3", "Eq. 14 adds the second arctangent", "ik", '''
+""",
+        "loses the quadrant",
+    ),
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q3",
+        "Eq. 14 adds the second arctangent",
+        "ik",
+        """
 def ik(pose, elbow="up", d1=D1, L1=L1, L2=L2, L3=L3):
     x, y, z, psi, mu = np.asarray(pose, dtype=float)
     X4, Z4 = wrist_centre(np.asarray(pose, dtype=float), L3)
@@ -87,8 +142,15 @@ def ik(pose, elbow="up", d1=D1, L1=L1, L2=L2, L3=L3):
     theta3 = -np.arccos(c3) if elbow == "up" else np.arccos(c3)
     theta2 = np.arctan2(v, u) + np.arctan2(L2 * np.sin(theta3), L1 + L2 * np.cos(theta3))
     return np.array([base_angle(x, y), theta2, theta3, psi - theta2 - theta3, mu])
-''', "Eqs. 14 and 18"),
-    Mistake("ex02_inverse_kinematics", "q3", "Eqs. 10-12 bracket", "ik", '''
+""",
+        "Eqs. 14 and 18",
+    ),
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q3",
+        "Eqs. 10-12 bracket",
+        "ik",
+        """
 def ik(pose, elbow="up", d1=D1, L1=L1, L2=L2, L3=L3):
     x, y, z, psi, mu = np.asarray(pose, dtype=float)
     X4, Z4 = wrist_centre(np.asarray(pose, dtype=float), L3)
@@ -97,53 +159,115 @@ def ik(pose, elbow="up", d1=D1, L1=L1, L2=L2, L3=L3):
     theta3 = -theta3 if elbow == "up" else theta3
     theta2 = np.arctan2(v, u) - np.arctan2(L2 * np.sin(theta3), L1 + L2 * np.cos(theta3))
     return np.array([base_angle(x, y), theta2, theta3, psi - theta2 - theta3, mu])
-''', "Eqs. 10-12"),
-    Mistake("ex02_inverse_kinematics", "q4", "Table 3's elbow-down branch", "table3_up",
-            'table3_up = np.array([ik(keyframe, "down", L3=0.0) for keyframe in TABLE2])', "report's Table 3"),
+""",
+        "Eqs. 10-12",
+    ),
+    Mistake(
+        "ex02_inverse_kinematics",
+        "q4",
+        "Table 3's elbow-down branch",
+        "table3_up",
+        'table3_up = np.array([ik(keyframe, "down", L3=0.0) for keyframe in TABLE2])',
+        "report's Table 3",
+    ),
     # ------------------------------------------------------------------ trajectories
-    Mistake("ex03_trajectories", "q1", "getCoeff's fixed T = 2", "cubic_coefficients", '''
+    Mistake(
+        "ex03_trajectories",
+        "q1",
+        "getCoeff's fixed T = 2",
+        "cubic_coefficients",
+        """
 def cubic_coefficients(theta0, thetaT, T):
     return np.array([(theta0 - thetaT) / 4, 3 * (thetaT - theta0) / 4, 0.0, theta0])
-''', "getCoeff"),
-    Mistake("ex03_trajectories", "q3", "Eq. 32 as printed, |d_i| / v", "segment_durations", '''
+""",
+        "getCoeff",
+    ),
+    Mistake(
+        "ex03_trajectories",
+        "q3",
+        "Eq. 32 as printed, |d_i| / v",
+        "segment_durations",
+        """
 def segment_durations(points, v):
     steps = np.diff(np.asarray(points, dtype=float), axis=0)
     directions = steps / np.linalg.norm(steps, axis=1, keepdims=True)
     return np.linalg.norm(directions, axis=1) / v
-''', "Eq. 32 as printed"),
+""",
+        "Eq. 32 as printed",
+    ),
     # ------------------------------------------------------------------ parallel robot
-    Mistake("ex04_parallel_robot", "q1", "the printed leg vectors PB_iPP_i", "annulus_centres", '''
+    Mistake(
+        "ex04_parallel_robot",
+        "q1",
+        "the printed leg vectors PB_iPP_i",
+        "annulus_centres",
+        """
 def annulus_centres(alpha):
     c, s, h = np.cos, np.sin, np.sqrt(3) / 2
     return -np.array([[r * c(alpha), R - r * s(alpha)],
                       [h * R - r * c(alpha + np.pi / 3), -R / 2 + r * s(alpha + np.pi / 3)],
                       [-h * R - r * c(alpha - np.pi / 3), -R / 2 + r * c(alpha + np.pi / 6)]])
-''', "printed leg vectors"),
-    Mistake("ex04_parallel_robot", "q2", "Eq. 47 with +e3^2", "eq47_roots", '''
+""",
+        "printed leg vectors",
+    ),
+    Mistake(
+        "ex04_parallel_robot",
+        "q2",
+        "Eq. 47 with +e3^2",
+        "eq47_roots",
+        """
 def eq47_roots(e1, e2, e3):
     e1, e2, e3 = (np.asarray(e, dtype=float) for e in (e1, e2, e3))
     root = np.sqrt(e1**2 + e2**2 + e3**2)
     return 2 * np.arctan((-e1 + root) / (e3 - e2)), 2 * np.arctan((-e1 - root) / (e3 - e2))
-''', "report's Eq. 47 as printed"),
-    Mistake("ex04_parallel_robot", "q3", "Eq. 40: atan2 of the leg vector", "leg_angles", '''
+""",
+        "report's Eq. 47 as printed",
+    ),
+    Mistake(
+        "ex04_parallel_robot",
+        "q3",
+        "Eq. 40: atan2 of the leg vector",
+        "leg_angles",
+        """
 def leg_angles(x, y, alpha):
     base = R * np.stack([np.cos(PHI), np.sin(PHI)], axis=1)
     d = np.array([x, y]) + r * np.stack([np.cos(alpha + PHI), np.sin(alpha + PHI)], axis=1) - base
     direction = np.arctan2(d[:, 1], d[:, 0])
     return np.stack([direction, direction], axis=1)
-''', "report's Eq. 40"),
+""",
+        "report's Eq. 40",
+    ),
     # ------------------------------------------------------------------ minimum snap
-    Mistake("ex05_minimum_snap", "q1", "Appendix H's halved cross term (720)", "snap_matrix", '''
+    Mistake(
+        "ex05_minimum_snap",
+        "q1",
+        "Appendix H's halved cross term (720)",
+        "snap_matrix",
+        """
 def snap_matrix(order, T):
     Q = _saved_snap_matrix(order, T)
     return Q / 2 + np.diag(np.diag(Q)) / 2
-''', "Appendix H, whose H has 720"),
-    Mistake("ex05_minimum_snap", "q2", "the cost with Appendix H's matrix", "J_star", '''
+""",
+        "Appendix H, whose H has 720",
+    ),
+    Mistake(
+        "ex05_minimum_snap",
+        "q2",
+        "the cost with Appendix H's matrix",
+        "J_star",
+        """
 Q_H = snap_matrix(5, 1.0)
 Q_H[4, 5] = Q_H[5, 4] = 720.0
 J_star = a_star @ Q_H @ a_star
-''', "report's Appendix H matrix"),
-    Mistake("ex05_minimum_snap", "q3", "the optimum for Appendix H's matrix", "min_snap_1d", '''
+""",
+        "report's Appendix H matrix",
+    ),
+    Mistake(
+        "ex05_minimum_snap",
+        "q3",
+        "the optimum for Appendix H's matrix",
+        "min_snap_1d",
+        """
 def min_snap_1d(order, T, start, end):
     A = boundary_matrix(T, order)
     Q = snap_matrix(order, T)
@@ -151,7 +275,9 @@ def min_snap_1d(order, T, start, end):
     n = order + 1
     kkt = np.block([[2 * Q, A.T], [A, np.zeros((6, 6))]])
     return np.linalg.solve(kkt, np.concatenate([np.zeros(n), start, end]))[:n]
-''', "Appendix H, whose H has 720"),
+""",
+        "Appendix H, whose H has 720",
+    ),
 ]
 
 
@@ -167,7 +293,9 @@ def _rounds(master: str) -> list[list[Mistake]]:
 
 
 def _check_cell(nb, question: str) -> int:
-    hits = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.source.strip() == f'grader.check("{question}")']
+    hits = [
+        i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.source.strip() == f'grader.check("{question}")'
+    ]
     assert len(hits) == 1, f"expected one grader.check cell for {question}, found {len(hits)}"
     return hits[0]
 
@@ -179,7 +307,7 @@ def _with_mistakes(solutions: Path, mistakes: list[Mistake], dest: Path) -> Path
         i = _check_cell(nb, m.question)
         wrong = nbformat.v4.new_code_cell(f"_saved_{m.name} = {m.name}\n" + m.code.strip())
         restore = nbformat.v4.new_code_cell(f"{m.name} = _saved_{m.name}")
-        nb.cells[i:i + 1] = [wrong, nb.cells[i], restore]
+        nb.cells[i : i + 1] = [wrong, nb.cells[i], restore]
     nbformat.write(nb, dest)
     return dest
 

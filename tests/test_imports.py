@@ -5,7 +5,9 @@ import sys
 
 
 def test_maths_modules_need_no_plotting():
-    code = ("import sys, kin, kin.lynx, kin.mdh, kin.parallel, kin.trajectory, kin.minsnap; "
-            "bad = [m for m in ('matplotlib', 'ipywidgets', 'ipympl', 'cvxpy') if m in sys.modules]; "
-            "assert not bad, bad")
+    code = (
+        "import sys, kin, kin.lynx, kin.mdh, kin.parallel, kin.trajectory, kin.minsnap; "
+        "bad = [m for m in ('matplotlib', 'ipywidgets', 'ipympl', 'cvxpy') if m in sys.modules]; "
+        "assert not bad, bad"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)

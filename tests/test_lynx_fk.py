@@ -51,10 +51,10 @@ def test_single_configuration_path_agrees_with_batch(dims, rng):
     Q = rng.uniform(-4, 4, (20, 5))
     batch, frames = arm.fk(Q), arm.transforms(Q)
     for k, q in enumerate(Q):
-        for form in (q, q.tolist(), tuple(q.tolist())):       # the fast path: float64 array, list, tuple
+        for form in (q, q.tolist(), tuple(q.tolist())):  # the fast path: float64 array, list, tuple
             np.testing.assert_allclose(arm.fk(form), batch[k], rtol=1e-13, atol=1e-12)
             np.testing.assert_allclose(arm.transforms(form), frames[k], rtol=1e-13, atol=1e-12)
-        np.testing.assert_allclose(arm.fk(q.astype(np.float32)), batch[k], atol=1e-3)   # declined: general path
+        np.testing.assert_allclose(arm.fk(q.astype(np.float32)), batch[k], atol=1e-3)  # declined: general path
     assert arm.fk([0, 0, 0, 0, 0]).dtype == np.float64 and arm.fk([0, 0, 0, 0, 0]).shape == (5,)
     np.testing.assert_array_equal(arm.fk([1, 0, 0, 0, 2]), arm.fk([1.0, 0.0, 0.0, 0.0, 2.0]))
 
@@ -71,7 +71,7 @@ def test_fk_shapes(rng):
 @pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
 def test_transforms_equal_the_link_product_across_blocks(dims, rng):
     arm = Lynxmotion(**dims)
-    n = 2 * lynx._BLOCK + 17                         # three blocks, the last one partial
+    n = 2 * lynx._BLOCK + 17  # three blocks, the last one partial
     Q = rng.uniform(-4, 4, (n, 5))
     T = arm.transforms(Q)
     for k in (0, 1, lynx._BLOCK - 1, lynx._BLOCK, 2 * lynx._BLOCK, n - 1):
@@ -88,8 +88,11 @@ def test_table4_reproduced_from_table3():
 def test_symbolic_position_is_eq6():
     t1, t2, t3, t4, t5 = THETA
     common = sp.sin(t2 + t3 + t4) + 2 * sp.cos(t2 + t3) + 2 * sp.cos(t2)
-    eq6 = [150 * sp.cos(t1) * common, 150 * sp.sin(t1) * common,
-           300 * sp.sin(t2 + t3) - 150 * sp.cos(t2 + t3 + t4) + 300 * sp.sin(t2) + 100]
+    eq6 = [
+        150 * sp.cos(t1) * common,
+        150 * sp.sin(t1) * common,
+        300 * sp.sin(t2 + t3) - 150 * sp.cos(t2 + t3 + t4) + 300 * sp.sin(t2) + 100,
+    ]
     T05 = Lynxmotion().symbolic_fk()
     P = Lynxmotion().symbolic_position()
     for i in range(3):
@@ -108,8 +111,12 @@ def test_symbolic_forms_keep_or_substitute_dimensions():
     frames = arm.symbolic_transforms()
     assert len(frames) == 5 and frames[2][2, 3] == 310 * sp.sin(THETA[1]) + 90
     assert arm.symbolic_transforms(symbolic_dimensions=True)[2][2, 3] == L1 * sp.sin(THETA[1]) + d1
-    assert sp.simplify(arm.symbolic_fk(symbolic_dimensions=True)[0, 2]
-                       - sp.sin(THETA[1] + THETA[2] + THETA[3]) * sp.cos(THETA[0])) == 0
+    assert (
+        sp.simplify(
+            arm.symbolic_fk(symbolic_dimensions=True)[0, 2] - sp.sin(THETA[1] + THETA[2] + THETA[3]) * sp.cos(THETA[0])
+        )
+        == 0
+    )
 
 
 def test_symbolic_and_numeric_transforms_agree(rng):
@@ -124,15 +131,15 @@ def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
     """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
     caches = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
     original = lynx._symbolic_rows()
-    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)   # a_3 = 2 L2
+    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
     try:
         for c in caches:
             c.cache_clear()
         monkeypatch.setattr(lynx, "_symbolic_rows", lambda: doubled)
         arm = Lynxmotion()
         expected = [300 + 600 + 0, 0, 100 - 150]
-        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)     # math path
-        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)      # numpy path
+        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path
+        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
         np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
         np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
     finally:
@@ -146,7 +153,7 @@ def test_dh_table_symbolic_rows_are_table1():
     d1, L1, L2, L3 = DIMENSIONS
     rows = Lynxmotion().dh_table(symbolic=True)
     assert [r.n for r in rows] == [1, 2, 3, 4, 5]
-    assert [r.a for r in rows] == [0, 0, L1, L2, 0]          # a_3 = L2 for joint 4 (symbols, not numbers)
+    assert [r.a for r in rows] == [0, 0, L1, L2, 0]  # a_3 = L2 for joint 4 (symbols, not numbers)
     assert [r.alpha for r in rows] == [0, sp.pi / 2, 0, 0, sp.pi / 2]
     assert [r.d for r in rows] == [d1, 0, 0, 0, L3]
     assert [r.theta for r in rows] == list(THETA)
@@ -179,54 +186,82 @@ def test_every_frame_is_a_rigid_transform(q):
 
 def test_within_limits():
     arm = Lynxmotion()
-    q = np.array([[0, 0, 0, 0, 0], [0, np.pi, 0, 0, 0], [0, -0.1, 0, 0, 0], [0, 2 * np.pi + 0.1, 0, 0, 0],
-                  [-3, 1, -3, -3, 100.0], [0, np.pi + 2e-9, 0, 0, 0], [0, np.pi + 5e-10, 0, 0, 0],
-                  [0, -5e-10, 0, 0, 0], [0, -2e-9, 0, 0, 0]])
+    q = np.array(
+        [
+            [0, 0, 0, 0, 0],
+            [0, np.pi, 0, 0, 0],
+            [0, -0.1, 0, 0, 0],
+            [0, 2 * np.pi + 0.1, 0, 0, 0],
+            [-3, 1, -3, -3, 100.0],
+            [0, np.pi + 2e-9, 0, 0, 0],
+            [0, np.pi + 5e-10, 0, 0, 0],
+            [0, -5e-10, 0, 0, 0],
+            [0, -2e-9, 0, 0, 0],
+        ]
+    )
     np.testing.assert_array_equal(arm.within_limits(q), [True, True, False, True, True, False, True, True, False])
     assert arm.within_limits(q[0]) is True and arm.within_limits(q[2]) is False
     narrow = Lynxmotion(limits=[[0.5, 1.0], [0, np.pi], [0, 2 * np.pi], [0, 2 * np.pi], [-1, 1]])
-    np.testing.assert_array_equal(narrow.within_limits([[0.7, 1, 0, 0, 0], [0.7 + 2 * np.pi, 1, 0, 0, 0],
-                                                       [0.2, 1, 0, 0, 0], [1.2, 1, 0, 0, 0],
-                                                       [0.7, 1, 0, 0, 1.5], [0.7, 1, 0, 0, -1.0]]),
-                                  [True, True, False, False, False, True])
+    np.testing.assert_array_equal(
+        narrow.within_limits(
+            [
+                [0.7, 1, 0, 0, 0],
+                [0.7 + 2 * np.pi, 1, 0, 0, 0],
+                [0.2, 1, 0, 0, 0],
+                [1.2, 1, 0, 0, 0],
+                [0.7, 1, 0, 0, 1.5],
+                [0.7, 1, 0, 0, -1.0],
+            ]
+        ),
+        [True, True, False, False, False, True],
+    )
 
 
 # ----------------------------------------------------------------------------------------------- constructor
 
+
 def test_dimensions_and_limits_are_normalised():
-    arm = Lynxmotion(d1=np.float32(100), L1=np.int64(300), L2=300, L3=150,
-                     limits=[[0, 2 * np.pi], [0, np.pi], [0, 2 * np.pi], [0, 2 * np.pi], [-np.inf, np.inf]])
+    arm = Lynxmotion(
+        d1=np.float32(100),
+        L1=np.int64(300),
+        L2=300,
+        L3=150,
+        limits=[[0, 2 * np.pi], [0, np.pi], [0, 2 * np.pi], [0, 2 * np.pi], [-np.inf, np.inf]],
+    )
     assert arm.dimensions == (100.0, 300.0, 300.0, 150.0) and all(type(v) is float for v in arm.dimensions)
     assert isinstance(arm.limits, tuple) and all(isinstance(p, tuple) and len(p) == 2 for p in arm.limits)
     assert all(type(v) is float for p in arm.limits for v in p)
-    assert arm == Lynxmotion() and hash(arm) == hash(Lynxmotion())      # hashable: a frozen value
+    assert arm == Lynxmotion() and hash(arm) == hash(Lynxmotion())  # hashable: a frozen value
     assert Lynxmotion(L3=0.0) != Lynxmotion() and len({Lynxmotion(), Lynxmotion(), Lynxmotion(L3=0)}) == 2
     assert "limits=((0.0, 6.28" in repr(arm)
 
 
-@pytest.mark.parametrize("dims, match", [
-    (dict(L1=-1.0), "L1 must be > 0 mm, got -1"),
-    (dict(L2=0.0), "L2 must be > 0 mm, got 0"),
-    (dict(L3=-5.0), "L3 must be >= 0 mm, got -5"),
-    (dict(d1=-0.5), "d1 must be >= 0 mm"),
-    (dict(d1=float("nan")), r"d1 must be a finite number \(mm\)"),
-    (dict(L1=True), r"L1 must be a finite number \(mm\), got True"),
-    (dict(L2="300"), "L2 must be a finite number"),
-    (dict(L3=None), "L3 must be a finite number"),
-    (dict(L1=1e150), r"L1 = 1e\+150 mm is beyond the largest supported length 1e\+100 mm"),
-    (dict(d1=2e100), r"d1 = 2e\+100 mm is beyond the largest supported length"),
-    (dict(L2=1e-300), r"L2 = 1e-300 mm is below the smallest supported link length 1e-100 mm"),
-    (dict(L1=1e-7), r"L1 = 1e-07 mm is too short beside the arm's size d1 \+ L1 \+ L2 \+ L3 = 550 mm"),
-    (dict(limits=((0, 1),)), r"limits must be 5 \(low, high\) pairs .*got shape \(1, 2\)"),
-    (dict(limits=[[0, 1]] * 4 + [[2, 1]]), r"low <= high .*theta5 has \(2, 1\)"),
-    (dict(limits=[[0, 1]] * 4 + [[np.inf, np.inf]]), r"theta5 has \(inf, inf\)"),
-    (dict(limits=[[0, 1]] * 4 + [[-np.inf, -np.inf]]), r"theta5 has \(-inf, -inf\)"),
-    (dict(limits=[[0, 1]] * 4 + [[0, np.nan]]), "not NaN"),
-    (dict(limits=[[0, 1]] * 4 + [[0]]), "limits must be 5"),
-    (dict(limits="abc"), "limits must be 5 .*'abc'"),
-    (dict(limits=None), "limits must be 5 .*None"),
-    (dict(limits=[[True, False]] * 5), "limits must be 5"),
-])
+@pytest.mark.parametrize(
+    "dims, match",
+    [
+        (dict(L1=-1.0), "L1 must be > 0 mm, got -1"),
+        (dict(L2=0.0), "L2 must be > 0 mm, got 0"),
+        (dict(L3=-5.0), "L3 must be >= 0 mm, got -5"),
+        (dict(d1=-0.5), "d1 must be >= 0 mm"),
+        (dict(d1=float("nan")), r"d1 must be a finite number \(mm\)"),
+        (dict(L1=True), r"L1 must be a finite number \(mm\), got True"),
+        (dict(L2="300"), "L2 must be a finite number"),
+        (dict(L3=None), "L3 must be a finite number"),
+        (dict(L1=1e150), r"L1 = 1e\+150 mm is beyond the largest supported length 1e\+100 mm"),
+        (dict(d1=2e100), r"d1 = 2e\+100 mm is beyond the largest supported length"),
+        (dict(L2=1e-300), r"L2 = 1e-300 mm is below the smallest supported link length 1e-100 mm"),
+        (dict(L1=1e-7), r"L1 = 1e-07 mm is too short beside the arm's size d1 \+ L1 \+ L2 \+ L3 = 550 mm"),
+        (dict(limits=((0, 1),)), r"limits must be 5 \(low, high\) pairs .*got shape \(1, 2\)"),
+        (dict(limits=[[0, 1]] * 4 + [[2, 1]]), r"low <= high .*theta5 has \(2, 1\)"),
+        (dict(limits=[[0, 1]] * 4 + [[np.inf, np.inf]]), r"theta5 has \(inf, inf\)"),
+        (dict(limits=[[0, 1]] * 4 + [[-np.inf, -np.inf]]), r"theta5 has \(-inf, -inf\)"),
+        (dict(limits=[[0, 1]] * 4 + [[0, np.nan]]), "not NaN"),
+        (dict(limits=[[0, 1]] * 4 + [[0]]), "limits must be 5"),
+        (dict(limits="abc"), "limits must be 5 .*'abc'"),
+        (dict(limits=None), "limits must be 5 .*None"),
+        (dict(limits=[[True, False]] * 5), "limits must be 5"),
+    ],
+)
 def test_bad_dimensions(dims, match):
     with pytest.raises(ValueError, match=match):
         Lynxmotion(**dims)
@@ -238,15 +273,17 @@ def test_extreme_but_supported_dimensions_work(rng):
         q = rng.uniform(-3, 3, (50, 5))
         pose = arm.fk(q)
         np.testing.assert_allclose(pose[:, :3] / scale, Lynxmotion(1.0, 3.0, 2.0, 1.0).fk(q)[:, :3], atol=1e-12)
-        sols = arm.ik(pose, near=q)                      # the branch of q, among all four
+        sols = arm.ik(pose, near=q)  # the branch of q, among all four
         np.testing.assert_allclose(sols, q, atol=1e-6)
         np.testing.assert_allclose(arm.fk(sols)[:, :3] / scale, pose[:, :3] / scale, atol=1e-11)
         assert np.isfinite(arm.workspace_volume()) and arm.workspace_volume() > 0
-        assert math.isclose(arm.workspace_volume() / scale**3, Lynxmotion(1.0, 3.0, 2.0, 1.0).workspace_volume(),
-                            rel_tol=1e-12)
+        assert math.isclose(
+            arm.workspace_volume() / scale**3, Lynxmotion(1.0, 3.0, 2.0, 1.0).workspace_volume(), rel_tol=1e-12
+        )
 
 
 # ----------------------------------------------------------------------------------------------- workspace
+
 
 def test_workspace_samples_within_reach_and_ranges():
     arm = Lynxmotion()
@@ -254,12 +291,12 @@ def test_workspace_samples_within_reach_and_ranges():
     assert pts.shape == (20000, 3) and q.shape == (20000, 5)
     assert np.all((q[:, 1] >= 0) & (q[:, 1] <= np.pi))
     assert np.all((q[:, 0] >= 0) & (q[:, 0] <= 2 * np.pi)) and np.all(np.abs(q[:, 4]) <= np.pi)
-    assert q[:, 4].min() < -3 and q[:, 4].max() > 3                       # theta5 unlimited: [-pi, pi]
+    assert q[:, 4].min() < -3 and q[:, 4].max() > 3  # theta5 unlimited: [-pi, pi]
     np.testing.assert_allclose(pts, arm.fk(q)[:, :3])
     reach = np.linalg.norm(pts - [0, 0, arm.d1], axis=1)
     assert reach.max() <= arm.L1 + arm.L2 + arm.L3 + 1e-9
     assert reach.max() > 0.98 * (arm.L1 + arm.L2 + arm.L3)  # the cloud fills out to the rim
-    assert pts[:, 2].min() >= arm.d1 - arm.L2 - arm.L3 - 1e-9             # nothing below d1 - L2 - L3
+    assert pts[:, 2].min() >= arm.d1 - arm.L2 - arm.L3 - 1e-9  # nothing below d1 - L2 - L3
     np.testing.assert_array_equal(arm.sample_workspace(10, rng=5), arm.sample_workspace(10, rng=5))
     generator = np.random.default_rng(5)
     np.testing.assert_array_equal(arm.sample_workspace(10, rng=generator), arm.sample_workspace(10, rng=5))
@@ -273,31 +310,47 @@ def test_workspace_empty_sample():
     assert Lynxmotion().sample_workspace(0).shape == (0, 3)
 
 
-@pytest.mark.parametrize("n, match", [(-1, "n must be >= 0, got -1"), (2.5, "n must be an integer, got 2.5"),
-                                      (True, "n must be an integer, got True"), ("10", "n must be an integer"),
-                                      (10**12, r"would need 1e\+12 joint samples \(n\), above the limit of 1e\+08")])
+@pytest.mark.parametrize(
+    "n, match",
+    [
+        (-1, "n must be >= 0, got -1"),
+        (2.5, "n must be an integer, got 2.5"),
+        (True, "n must be an integer, got True"),
+        ("10", "n must be an integer"),
+        (10**12, r"would need 1e\+12 joint samples \(n\), above the limit of 1e\+08"),
+    ],
+)
 def test_bad_sample_count(n, match):
     with pytest.raises(ValueError, match=match):
         Lynxmotion().sample_workspace(n)
 
 
-@pytest.mark.parametrize("kwargs, match", [(dict(rng="abc"), "rng must be None, an integer seed"),
-                                           (dict(rng=-1), "rng must be"), (dict(return_q="yes"), "return_q must be")])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(rng="abc"), "rng must be None, an integer seed"),
+        (dict(rng=-1), "rng must be"),
+        (dict(return_q="yes"), "return_q must be"),
+    ],
+)
 def test_bad_sample_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Lynxmotion().sample_workspace(10, **kwargs)
 
 
-@pytest.mark.parametrize("bad, match", [
-    (np.zeros(4), "5 entries"),
-    (np.zeros((3, 6)), "5 entries"),
-    (np.zeros((2, 2, 5)), "dimension"),
-    ([0, 0, np.nan, 0, 0], "finite"),
-    ([0, 0, 0, np.inf, 0], "finite"),
-    ([0.0, 0.0, 0.0, 1e308, 1e308], None),           # finite, the fast path's sum overflows: the full check accepts
-    ("hello", "numeric"),
-    (None, "numeric"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (np.zeros(4), "5 entries"),
+        (np.zeros((3, 6)), "5 entries"),
+        (np.zeros((2, 2, 5)), "dimension"),
+        ([0, 0, np.nan, 0, 0], "finite"),
+        ([0, 0, 0, np.inf, 0], "finite"),
+        ([0.0, 0.0, 0.0, 1e308, 1e308], None),  # finite, the fast path's sum overflows: the full check accepts
+        ("hello", "numeric"),
+        (None, "numeric"),
+    ],
+)
 def test_fk_bad_input(bad, match):
     arm = Lynxmotion()
     if match is None:
@@ -308,12 +361,15 @@ def test_fk_bad_input(bad, match):
             call(bad)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda a: a.symbolic_fk("yes"), "symbolic_dimensions must be True or False"),
-    (lambda a: a.symbolic_position(1), "symbolic_dimensions must be True or False"),
-    (lambda a: a.symbolic_transforms(None), "symbolic_dimensions must be True or False"),
-    (lambda a: a.dh_table(symbolic="no"), "symbolic must be True or False"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda a: a.symbolic_fk("yes"), "symbolic_dimensions must be True or False"),
+        (lambda a: a.symbolic_position(1), "symbolic_dimensions must be True or False"),
+        (lambda a: a.symbolic_transforms(None), "symbolic_dimensions must be True or False"),
+        (lambda a: a.dh_table(symbolic="no"), "symbolic must be True or False"),
+    ],
+)
 def test_bad_flags(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())

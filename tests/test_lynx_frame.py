@@ -33,9 +33,9 @@ def frame_error(arm, q, T):
 def test_property_q_is_among_the_frame_solutions(dims, q):
     arm = Lynxmotion(**dims)
     T = arm.transforms(q)[-1]
-    assume(np.hypot(T[0, 3], T[1, 3]) > 1e-6)             # on the base axis theta1 is free: tested separately
-    assume(abs(np.sin(q[2])) > 1e-4)                       # near a stretched or folded elbow: tested separately
-    assume(arm.L1 != arm.L2 or np.cos(q[2]) > -1 + 1e-9)   # wrist centre on the shoulder: theta2 free
+    assume(np.hypot(T[0, 3], T[1, 3]) > 1e-6)  # on the base axis theta1 is free: tested separately
+    assume(abs(np.sin(q[2])) > 1e-4)  # near a stretched or folded elbow: tested separately
+    assume(arm.L1 != arm.L2 or np.cos(q[2]) > -1 + 1e-9)  # wrist centre on the shoulder: theta2 free
     sols = arm.ik_frame(T)
     assert sols.shape == (4, 5)
     assert np.all((sols > -np.pi) & (sols <= np.pi))
@@ -43,7 +43,7 @@ def test_property_q_is_among_the_frame_solutions(dims, q):
     pos, rot = frame_error(arm, sols, T)
     assert pos <= 1e-9 and rot <= 1e-12
     # the four are distinct, and two of them are not solutions of q's own pose vector
-    assert np.min([np.abs(wrap(a - b)).max() for i, a in enumerate(sols) for b in sols[i + 1:]]) > 1e-6
+    assert np.min([np.abs(wrap(a - b)).max() for i, a in enumerate(sols) for b in sols[i + 1 :]]) > 1e-6
     pose_sols = arm.ik_all(arm.fk(q))
     shared = [np.min(np.abs(wrap(pose_sols - s)).max(axis=1)) < 1e-6 for s in sols]
     assert sum(shared) == 2
@@ -54,7 +54,7 @@ def test_batch_equals_single_frames(dims, rng):
     arm = Lynxmotion(**dims)
     q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
     T = arm.transforms(q)[:, -1]
-    T[::7] = T[::7] @ np.diag([1.0, -1.0, -1.0, 1.0])           # some frames flipped about x5: mostly out of reach
+    T[::7] = T[::7] @ np.diag([1.0, -1.0, -1.0, 1.0])  # some frames flipped about x5: mostly out of reach
     S = arm.ik_frame(T)
     assert S.shape == (300, 4, 5)
     for k in range(len(T)):
@@ -64,7 +64,7 @@ def test_batch_equals_single_frames(dims, rng):
             pos, rot = frame_error(arm, rows, T[k])
             assert pos <= 1e-9 and rot <= 1e-12
     found = ~np.isnan(S[..., 0])
-    assert found[1::7].all()                                    # unflipped frames: all four
+    assert found[1::7].all()  # unflipped frames: all four
     poses = arm.pose_of_frame(T)
     np.testing.assert_allclose(poses[1], arm.pose_of_frame(T[1]), atol=1e-12)
     np.testing.assert_array_equal(np.isnan(poses[:, 0]), ~found.any(axis=1) & np.isnan(poses[:, 0]))
@@ -81,8 +81,8 @@ def test_frame_of_table2_keyframe_four_ways():
         assert (abs(wrap(s[0] - q[0])) < 1e-12) == front
         assert np.sign(s[2]) == (-1 if (elbow == "up") == front else 1)
     psi = sols[:, 1] + sols[:, 2] + sols[:, 3]
-    np.testing.assert_allclose(wrap(psi[:2]), 0.3, atol=1e-12)            # front: the pose's psi and mu
-    np.testing.assert_allclose(wrap(psi[2:]), -0.3, atol=1e-12)           # back: -psi and mu + pi
+    np.testing.assert_allclose(wrap(psi[:2]), 0.3, atol=1e-12)  # front: the pose's psi and mu
+    np.testing.assert_allclose(wrap(psi[2:]), -0.3, atol=1e-12)  # back: -psi and mu + pi
     np.testing.assert_allclose(wrap(sols[2:, 4] - 0.2 - np.pi), 0.0, atol=1e-12)
 
 
@@ -92,7 +92,7 @@ def test_pose_of_frame_and_the_back_shoulder_pose():
         T = arm.transforms(q)[-1]
         pose = arm.pose_of_frame(T)
         np.testing.assert_allclose(pose[:3], T[:3, 3], atol=1e-12)
-        np.testing.assert_allclose(frame_error(arm, arm.ik(pose), T), 0.0, atol=1e-9)    # front shoulder reaches T
+        np.testing.assert_allclose(frame_error(arm, arm.ik(pose), T), 0.0, atol=1e-9)  # front shoulder reaches T
         back = pose + [0, 0, 0, 0, np.pi]
         back[3] = -pose[3]
         np.testing.assert_allclose(frame_error(arm, arm.ik(back, shoulder="back"), T), 0.0, atol=1e-9)
@@ -111,7 +111,7 @@ def test_stretched_elbow_gives_one_solution_per_shoulder(dims):
     np.testing.assert_allclose(wrap(sols[1, 0] - 0.3 - np.pi), 0.0, atol=1e-12)
     assert frame_error(arm, sols, T)[0] <= 1e-9
     S = arm.ik_frame(T[None])
-    np.testing.assert_array_equal(np.isnan(S[0, :, 0]), [False, True, False, True])   # "down" repeats "up"
+    np.testing.assert_array_equal(np.isnan(S[0, :, 0]), [False, True, False, True])  # "down" repeats "up"
 
 
 def test_folded_elbow_gives_one_solution_per_shoulder():
@@ -124,24 +124,23 @@ def test_folded_elbow_gives_one_solution_per_shoulder():
 
 def test_base_axis_frames():
     arm = Lynxmotion()
-    tilted = arm.transforms([0.8, 1.2, 0.9, 0.0, 0.3])[-1]              # choose a frame, then move it onto the axis
+    tilted = arm.transforms([0.8, 1.2, 0.9, 0.0, 0.3])[-1]  # choose a frame, then move it onto the axis
     T = tilted.copy()
     T[:3, 3] = [0.0, 0.0, 400.0]
     T[:3, :3] = rotation([0, 0, 1], 0.0) @ T[:3, :3]
-    if abs(T[2, 2]) < 1 - 1e-9:                                         # tool axis not vertical: it fixes the plane
+    if abs(T[2, 2]) < 1 - 1e-9:  # tool axis not vertical: it fixes the plane
         sols = arm.ik_frame(T)
         assert 1 <= len(sols) <= 4
         axis_dir = np.arctan2(T[1, 2], T[0, 2])
-        np.testing.assert_allclose(wrap(sols[:, 0] - axis_dir) * wrap(sols[:, 0] - axis_dir - np.pi), 0.0,
-                                   atol=1e-12)
+        np.testing.assert_allclose(wrap(sols[:, 0] - axis_dir) * wrap(sols[:, 0] - axis_dir - np.pi), 0.0, atol=1e-12)
         pos, rot = frame_error(arm, sols, T)
         assert pos <= 1e-9 and rot <= 1e-12
     down = np.eye(4)
-    down[:3, :3] = np.diag([1.0, -1.0, -1.0])                          # tool axis straight down, on the axis
+    down[:3, :3] = np.diag([1.0, -1.0, -1.0])  # tool axis straight down, on the axis
     down[:3, 3] = [0.0, 0.0, 500.0]
     sols = arm.ik_frame(down)
     assert len(sols) >= 2
-    np.testing.assert_allclose(sols[:2, 0], 0.0, atol=1e-15)           # documented choice: theta1 = 0 in front
+    np.testing.assert_allclose(sols[:2, 0], 0.0, atol=1e-15)  # documented choice: theta1 = 0 in front
     pos, rot = frame_error(arm, sols, down)
     assert pos <= 1e-9 and rot <= 1e-12
 
@@ -151,13 +150,16 @@ def test_frame_rotated_out_of_the_plane_has_no_solution(degrees):
     arm = Lynxmotion()
     q = [0.3, 0.8, -0.7, 0.2, 0.1]
     T = arm.transforms(q)[-1]
-    plane_normal = np.array([np.sin(q[0]), -np.cos(q[0]), 0.0])         # joints 2-4 turn about it
-    axis = np.cross(T[:3, 2], plane_normal)                             # turning about this tilts z5 out of the plane
+    plane_normal = np.array([np.sin(q[0]), -np.cos(q[0]), 0.0])  # joints 2-4 turn about it
+    axis = np.cross(T[:3, 2], plane_normal)  # turning about this tilts z5 out of the plane
     R = T.copy()
     R[:3, :3] = rotation(axis, np.radians(degrees)) @ T[:3, :3]
     assert arm.ik_frame(R).shape == (0, 5)
-    with pytest.raises(Unreachable, match=rf"frame T: its tool axis \(z of frame \{{5\}}\) leaves the arm's "
-                                          rf"vertical plane by {degrees:.6g} deg"):
+    with pytest.raises(
+        Unreachable,
+        match=rf"frame T: its tool axis \(z of frame \{{5\}}\) leaves the arm's "
+        rf"vertical plane by {degrees:.6g} deg",
+    ):
         arm.ik_frame(R, strict=True)
     with pytest.raises(Unreachable, match=rf"by {degrees:.6g} deg.*no pose vector describes it"):
         arm.pose_of_frame(R)
@@ -190,29 +192,35 @@ def test_out_of_reach_frame_message():
     T[:3, 3] *= 3
     wrist = np.linalg.norm(T[:3, 3] - arm.L3 * T[:3, 2] - [0, 0, arm.d1])
     assert arm.ik_frame(T).shape == (0, 5)
-    with pytest.raises(Unreachable, match=rf"frame T: its wrist centre is {wrist - 600:.6g} mm beyond the reach "
-                                          rf"L1 \+ L2 = 600 mm of the shoulder \(distance {wrist:.6g} mm\)"):
+    with pytest.raises(
+        Unreachable,
+        match=rf"frame T: its wrist centre is {wrist - 600:.6g} mm beyond the reach "
+        rf"L1 \+ L2 = 600 mm of the shoulder \(distance {wrist:.6g} mm\)",
+    ):
         arm.ik_frame(T, strict=True)
     with pytest.raises(Unreachable, match=r"frame T\[1\]: its wrist centre is"):
         arm.ik_frame(np.stack([np.eye(4) @ arm.transforms([0] * 5)[-1], T]), strict=True)
     near = Lynxmotion(L1=400.0, L2=250.0).transforms([0.0, 0.5, np.pi, 0.0, 0.0])[-1]
     wrist = near[:3, 3] - 150.0 * near[:3, 2]
-    near[:3, 3] += 0.3 * ([0, 0, 100.0] - wrist) / np.linalg.norm([0, 0, 100.0] - wrist)   # 0.3 mm closer
+    near[:3, 3] += 0.3 * ([0, 0, 100.0] - wrist) / np.linalg.norm([0, 0, 100.0] - wrist)  # 0.3 mm closer
     with pytest.raises(Unreachable, match=r"wrist centre is 0.3 mm closer than \|L1 - L2\| = 150 mm"):
         Lynxmotion(L1=400.0, L2=250.0).ik_frame(near, strict=True)
     assert arm.ik_frame(np.stack([T, T])).shape == (2, 4, 5) and np.isnan(arm.ik_frame(np.stack([T, T]))).all()
 
 
-@pytest.mark.parametrize("make, match", [
-    (lambda T: T * np.array([[1, 1, 1, 1], [1, 1, 1, 1], [1, 1, 1.01, 1], [1, 1, 1, 1]]), r"not orthonormal"),
-    (lambda T: T @ np.diag([1.0, 1.0, -1.0, 1.0]), r"reflection \(det R = -1\)"),
-    (lambda T: T + np.array([[0, 0, 0, 0]] * 3 + [[0, 0, 1e-6, 0]]), r"its last row is \[0, 0, 1e-06, 1\]"),
-    (lambda T: np.diag([2.0, 2.0, 2.0, 1.0]), r"not orthonormal: R R\^T differs from the identity by 3"),
-    (lambda T: T[:3], r"T must be a 4 x 4 homogeneous transform .* got shape \(3, 4\)"),
-    (lambda T: T.ravel(), r"T must have 2 or 3 dimension"),
-    (lambda T: np.where(np.eye(4) > 0, np.nan, T), "T must be finite"),
-    (lambda T: "frame", "T must be numeric"),
-])
+@pytest.mark.parametrize(
+    "make, match",
+    [
+        (lambda T: T * np.array([[1, 1, 1, 1], [1, 1, 1, 1], [1, 1, 1.01, 1], [1, 1, 1, 1]]), r"not orthonormal"),
+        (lambda T: T @ np.diag([1.0, 1.0, -1.0, 1.0]), r"reflection \(det R = -1\)"),
+        (lambda T: T + np.array([[0, 0, 0, 0]] * 3 + [[0, 0, 1e-6, 0]]), r"its last row is \[0, 0, 1e-06, 1\]"),
+        (lambda T: np.diag([2.0, 2.0, 2.0, 1.0]), r"not orthonormal: R R\^T differs from the identity by 3"),
+        (lambda T: T[:3], r"T must be a 4 x 4 homogeneous transform .* got shape \(3, 4\)"),
+        (lambda T: T.ravel(), r"T must have 2 or 3 dimension"),
+        (lambda T: np.where(np.eye(4) > 0, np.nan, T), "T must be finite"),
+        (lambda T: "frame", "T must be numeric"),
+    ],
+)
 def test_non_rigid_input_is_refused(make, match):
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
@@ -226,10 +234,12 @@ def test_rigid_tolerance_is_stated_in_the_message_and_batches_name_the_frame():
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
     slightly = T.copy()
-    slightly[:3, :3] *= 1 + 0.2 * RIGID_TOL                        # within the tolerance: accepted
+    slightly[:3, :3] *= 1 + 0.2 * RIGID_TOL  # within the tolerance: accepted
     assert len(arm.ik_frame(slightly)) == 4
     bent = np.stack([T, T @ np.diag([1.0, 1.0, -1.0, 1.0])])
-    with pytest.raises(ValueError, match=r"T\[1\] is not a rigid transform: .*\(tolerance kin.lynx.RIGID_TOL = 1e-09\)"):
+    with pytest.raises(
+        ValueError, match=r"T\[1\] is not a rigid transform: .*\(tolerance kin.lynx.RIGID_TOL = 1e-09\)"
+    ):
         arm.ik_frame(bent)
     with pytest.raises(ValueError, match="strict must be True or False"):
         arm.ik_frame(T, strict="yes")

@@ -28,9 +28,9 @@ def test_every_configuration_is_recovered(dims, rng):
     arm = Lynxmotion(**dims)
     q = wrap(rng.uniform(-np.pi, np.pi, (20000, 5)))
     pose = arm.fk(q)
-    sols = all_branches(arm, pose)                      # (N, 4, 5)
+    sols = all_branches(arm, pose)  # (N, 4, 5)
     gap = np.abs(wrap(sols - q[:, None, :])).max(axis=2)
-    assert np.all(np.nanmin(gap, axis=1) < 1e-7)        # q is one of the branches
+    assert np.all(np.nanmin(gap, axis=1) < 1e-7)  # q is one of the branches
     ok = ~np.isnan(sols[..., 0])
     assert ok.any(axis=1).all()
     pos_err, ang_err = pose_error(arm, sols[ok], np.repeat(pose[:, None], 4, axis=1)[ok])
@@ -84,7 +84,7 @@ def test_property_reachable_poses_round_trip(dims, pose):
     assert inner - 1e-9 <= D <= outer + 1e-9
     pos_err, ang_err = pose_error(arm, q, pose)
     assert pos_err <= 1e-9 and ang_err <= 1e-12
-    np.testing.assert_allclose(arm.ik(pose[None])[0], q, atol=1e-12)          # batch path = single path
+    np.testing.assert_allclose(arm.ik(pose[None])[0], q, atol=1e-12)  # batch path = single path
 
 
 def test_table3_is_the_elbow_down_branch():
@@ -149,7 +149,7 @@ def test_folded_equal_links_wrist_on_shoulder():
     pose = arm.fk([0.2, 0.9, np.pi, 0.1, 0.0])  # forearm back onto the upper arm: wrist at the shoulder
     sols = arm.ik_all(pose)
     front = sols[np.isclose(sols[:, 0], 0.2)]
-    assert len(front) == 1 and np.isfinite(sols).all()     # folded: one front solution, not two
+    assert len(front) == 1 and np.isfinite(sols).all()  # folded: one front solution, not two
     np.testing.assert_allclose(front[0, 1:3], [np.pi / 2, np.pi])  # documented choice: upper arm vertical
     assert pose_error(arm, sols, np.broadcast_to(pose, sols.shape))[0] < 1e-9
 
@@ -159,8 +159,8 @@ def test_end_on_base_axis():
     pose = np.array([0.0, 0.0, 500.0, 0.0, 0.0])
     sols = arm.ik_all(pose)
     assert len(sols) == 4 and np.isfinite(sols).all()
-    np.testing.assert_allclose(sols[:2, 0], 0.0)      # documented choice: theta1 = 0 in front
-    np.testing.assert_allclose(sols[2:, 0], np.pi)    # and pi behind
+    np.testing.assert_allclose(sols[:2, 0], 0.0)  # documented choice: theta1 = 0 in front
+    np.testing.assert_allclose(sols[2:, 0], np.pi)  # and pi behind
     assert pose_error(arm, sols, np.broadcast_to(pose, sols.shape))[0] < 1e-9
 
 
@@ -205,8 +205,15 @@ def test_no_solution_within_limits():
 
 def test_within_limits():
     arm = Lynxmotion()
-    q = np.array([[0, 0, 0, 0, 0], [0, np.pi, 0, 0, 0], [0, -0.1, 0, 0, 0], [0, 2 * np.pi + 0.1, 0, 0, 0],
-                  [-3, 1, -3, -3, 100.0]])
+    q = np.array(
+        [
+            [0, 0, 0, 0, 0],
+            [0, np.pi, 0, 0, 0],
+            [0, -0.1, 0, 0, 0],
+            [0, 2 * np.pi + 0.1, 0, 0, 0],
+            [-3, 1, -3, -3, 100.0],
+        ]
+    )
     np.testing.assert_array_equal(arm.within_limits(q), [True, True, False, True, True])
     assert arm.within_limits(q[0]) == np.True_
 
@@ -216,28 +223,31 @@ def test_near_picks_the_closest_branch_and_unwraps():
     pose = TABLE2[1]
     for s, e in BRANCHES:
         target = arm.ik(pose, elbow=e, shoulder=s)
-        prev = target + 0.05 + 2 * np.pi   # near that branch, one turn away
+        prev = target + 0.05 + 2 * np.pi  # near that branch, one turn away
         q = arm.ik(pose, near=prev)
         np.testing.assert_allclose(q, target + 2 * np.pi, atol=1e-12)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda a: a.ik([1, 2, np.nan, 0, 0]), "finite"),
-    (lambda a: a.ik([1, 2, 3]), "5 entries"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], elbow="sideways"), "elbow must be one of"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], shoulder="left"), "shoulder must be one of"),
-    (lambda a: a.ik_all(np.zeros((2, 5))), "one pose"),
-    (lambda a: a.ik(np.zeros((3, 5)), near=np.zeros((2, 5))), "near must have shape"),
-    (lambda a: a.ik_path(np.zeros(5)), r"poses must have 2 dimension"),
-    (lambda a: a.ik([300, 0, 200, np.inf, 0]), "finite"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda a: a.ik([1, 2, np.nan, 0, 0]), "finite"),
+        (lambda a: a.ik([1, 2, 3]), "5 entries"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], elbow="sideways"), "elbow must be one of"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], shoulder="left"), "shoulder must be one of"),
+        (lambda a: a.ik_all(np.zeros((2, 5))), "one pose"),
+        (lambda a: a.ik(np.zeros((3, 5)), near=np.zeros((2, 5))), "near must have shape"),
+        (lambda a: a.ik_path(np.zeros(5)), r"poses must have 2 dimension"),
+        (lambda a: a.ik([300, 0, 200, np.inf, 0]), "finite"),
+    ],
+)
 def test_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
 
 
 @pytest.mark.parametrize("dims, ends", [(dict(L3=0.0), "stretched"), (dict(L1=400.0, L2=250.0, L3=0.0), "folded")])
-@pytest.mark.parametrize("delta", [1e-4, 1e-7, 1e-10])   # beyond the reach tolerance (1e-12 of the arm)
+@pytest.mark.parametrize("delta", [1e-4, 1e-7, 1e-10])  # beyond the reach tolerance (1e-12 of the arm)
 def test_half_angle_elbow_keeps_its_digits(dims, ends, delta):
     """Near a stretched or folded elbow, theta3 is exact to the rounding of D (acos of Eq. 11 would lose half)."""
     import mpmath
@@ -245,7 +255,7 @@ def test_half_angle_elbow_keeps_its_digits(dims, ends, delta):
     arm = Lynxmotion(**dims)
     outer, inner = arm.L1 + arm.L2, abs(arm.L1 - arm.L2)
     D = outer * (1 - delta) if ends == "stretched" else inner * (1 + delta)
-    pose = np.array([D, 0.0, arm.d1, 0.0, 0.0])             # wrist centre on the x axis: D is exact in the kernel
+    pose = np.array([D, 0.0, arm.d1, 0.0, 0.0])  # wrist centre on the x axis: D is exact in the kernel
     with mpmath.workdps(50):
         Dm, L1, L2 = mpmath.mpf(D), mpmath.mpf(arm.L1), mpmath.mpf(arm.L2)
         exact = 2 * mpmath.atan(mpmath.sqrt(((L1 + L2) ** 2 - Dm**2) / (Dm**2 - (L1 - L2) ** 2)))
@@ -277,15 +287,15 @@ def test_branch_signs_and_order():
     pose = np.array([350.0, 200.0, 300.0, 0.4, 0.3])
     sols = arm.ik_all(pose)
     assert len(sols) == 4
-    np.testing.assert_allclose(sols[:2, 0], np.arctan2(200, 350), atol=1e-15)          # front: atan2(y, x)
+    np.testing.assert_allclose(sols[:2, 0], np.arctan2(200, 350), atol=1e-15)  # front: atan2(y, x)
     np.testing.assert_allclose(sols[2:, 0], np.arctan2(200, 350) - np.pi, atol=1e-15)  # back: + pi, wrapped
-    assert sols[0, 2] < 0 < sols[1, 2] and sols[2, 2] > 0 > sols[3, 2]                # elbow up / down
+    assert sols[0, 2] < 0 < sols[1, 2] and sols[2, 2] > 0 > sols[3, 2]  # elbow up / down
     np.testing.assert_array_equal(sols[:, 4], 0.3)
     for (s, e), row in zip(BRANCHES, sols):
         np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), row, atol=1e-15)
     assert np.all((sols > -np.pi) & (sols <= np.pi))
     wrapped = arm.ik(pose + [0, 0, 0, 4 * np.pi, 6 * np.pi])
-    np.testing.assert_allclose(wrapped, sols[0], atol=1e-12)                          # wrapped to (-pi, pi]
+    np.testing.assert_allclose(wrapped, sols[0], atol=1e-12)  # wrapped to (-pi, pi]
 
 
 def test_near_without_limits_and_with_limits():
@@ -294,8 +304,8 @@ def test_near_without_limits_and_with_limits():
     np.testing.assert_allclose(arm.ik(TABLE2, near=down + 0.01), down, atol=1e-12)
     np.testing.assert_allclose(arm.ik(TABLE2[0], near=down[0]), down[0], atol=1e-12)
     up = arm.ik(TABLE2, elbow="up")
-    np.testing.assert_allclose(wrap(arm.ik(TABLE2, near=down, limits=True)), up, atol=1e-12)   # within ranges
-    q = arm.ik(TABLE2, near=up[0] + 2 * np.pi)               # one near vector for the whole batch
+    np.testing.assert_allclose(wrap(arm.ik(TABLE2, near=down, limits=True)), up, atol=1e-12)  # within ranges
+    q = arm.ik(TABLE2, near=up[0] + 2 * np.pi)  # one near vector for the whole batch
     np.testing.assert_allclose(q, up + 2 * np.pi, atol=1e-9)
     with pytest.raises(Unreachable, match="within the joint ranges"):
         arm.ik([0.0, 0.0, -150.0, 0.0, 0.0], near=[0, 0, 0, 0, 0], limits=True)
@@ -304,24 +314,30 @@ def test_near_without_limits_and_with_limits():
 def test_no_solution_within_limits_message():
     arm = Lynxmotion(L3=0.0)
     pose = arm.fk([0.0, -1.2, 0.3, 0.0, 0.0])
-    with pytest.raises(Unreachable, match=r"is reachable but no solution lies within the joint ranges "
-                                          r"\(theta2 in \[0, 180\] deg; the solutions have theta2 = -0\.9000, -1\.2000, -2\.2416, -1\.9416 rad\)"):
+    with pytest.raises(
+        Unreachable,
+        match=r"is reachable but no solution lies within the joint ranges "
+        r"\(theta2 in \[0, 180\] deg; the solutions have theta2 = -0\.9000, -1\.2000, -2\.2416, -1\.9416 rad\)",
+    ):
         arm.ik(pose, limits=True)
     with pytest.raises(Unreachable, match=r"beyond the reach L1 \+ L2 = 600 mm .*\(back shoulder\)"):
         arm.ik([900, 0, 100, 0, 0], shoulder="back", limits=True)
     assert np.isnan(arm.ik(np.array([pose, TABLE2[0]]), limits=True)[0]).all()
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda a: a.ik([300, 0, 200, 0, 0], elbow=["up"]), "elbow must be one of 'up', 'down'; got"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], shoulder=np.zeros(3)), "shoulder must be one of 'front', 'back'"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], limits="yes"), "limits must be True or False"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, np.nan, 0, 0]), "near must be finite"),
-    (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, 0]), "near must have 5 entries"),
-    (lambda a: a.ik_all([1, 2, 3]), "pose must have 5 entries"),
-    (lambda a: a.ik_all(np.zeros((2, 5))), r"pose must be one pose of shape \(5,\), got shape \(2, 5\)"),
-    (lambda a: a.ik_all("abc"), "pose must be numeric"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda a: a.ik([300, 0, 200, 0, 0], elbow=["up"]), "elbow must be one of 'up', 'down'; got"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], shoulder=np.zeros(3)), "shoulder must be one of 'front', 'back'"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], limits="yes"), "limits must be True or False"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, np.nan, 0, 0]), "near must be finite"),
+        (lambda a: a.ik([300, 0, 200, 0, 0], near=[0, 0, 0]), "near must have 5 entries"),
+        (lambda a: a.ik_all([1, 2, 3]), "pose must have 5 entries"),
+        (lambda a: a.ik_all(np.zeros((2, 5))), r"pose must be one pose of shape \(5,\), got shape \(2, 5\)"),
+        (lambda a: a.ik_all("abc"), "pose must be numeric"),
+    ],
+)
 def test_bad_options(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
@@ -332,7 +348,7 @@ def test_single_calls_wrap_minus_pi_to_pi():
     pose = [400.0, 0.0, 200.0, 0.0, -np.pi]
     assert arm.ik(pose)[4] == np.pi and arm.ik(np.array(pose)[None])[0, 4] == np.pi
     assert np.all(arm.ik_all(pose)[:, 4] == np.pi)
-    q = arm.ik([400.0, 0.0, 200.0, 0.0, 3 * np.pi / 2])            # out of range: wrapped
+    q = arm.ik([400.0, 0.0, 200.0, 0.0, 3 * np.pi / 2])  # out of range: wrapped
     assert q[4] == pytest.approx(-np.pi / 2)
     inside = [400.0, 0.0, 200.0, 0.0, 0.1]
-    assert arm.ik(inside)[4] == 0.1                                   # in range: bit for bit
+    assert arm.ik(inside)[4] == 0.1  # in range: bit for bit

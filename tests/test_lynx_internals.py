@@ -31,7 +31,7 @@ def test_the_derivation_rebuilt_from_scratch(rng):
         assert [r.alpha for r in rows] == [0, sp.pi / 2, 0, 0, sp.pi / 2]
         frames = lynx._symbolic_frames()
         assert len(frames) == 5 and all(T.shape == (4, 4) for T in frames)
-        assert frames[2][2, 3] == L1 * sp.sin(THETA[1]) + d1                 # simplified with the sum of angles
+        assert frames[2][2, 3] == L1 * sp.sin(THETA[1]) + d1  # simplified with the sum of angles
         arm = Lynxmotion(d1=90.0, L1=310.0, L2=280.0, L3=120.0)
         Q = rng.uniform(-4, 4, (40, 5))
         expected = closed_form(Q, *arm.dimensions)
@@ -48,8 +48,14 @@ def test_the_derivation_rebuilt_from_scratch(rng):
             S = arm.ik_frame(want[-1])
             assert len(S) == 4 and np.min(np.abs(lynx.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
         P = arm.symbolic_position(symbolic_dimensions=True)
-        assert P.shape == (3, 1) and P[2] == L1 * sp.sin(THETA[1]) + L2 * sp.sin(THETA[1] + THETA[2]) \
-            - L3 * sp.cos(THETA[1] + THETA[2] + THETA[3]) + d1
+        assert (
+            P.shape == (3, 1)
+            and P[2]
+            == L1 * sp.sin(THETA[1])
+            + L2 * sp.sin(THETA[1] + THETA[2])
+            - L3 * sp.cos(THETA[1] + THETA[2] + THETA[3])
+            + d1
+        )
         assert arm.symbolic_fk(symbolic_dimensions=True).shape == (4, 4)
     finally:
         for c in CACHES:
@@ -64,7 +70,7 @@ def test_the_residual_check_drops_solutions_that_miss_the_frame(monkeypatch, err
 
     def off(ops, g, phi, psi, mu, u_end, z, shoulder, elbow):
         ok, (t1, t2, t3, t4, t5) = original(ops, g, phi, psi, mu, u_end, z, shoulder, elbow)
-        return ok, (t1, t2 + error, t3, t4, t5)                        # a kernel that misses by `error` rad
+        return ok, (t1, t2 + error, t3, t4, t5)  # a kernel that misses by `error` rad
 
     monkeypatch.setattr(lynx, "_frame_branch", off)
     assert len(arm.ik_frame(T)) == kept
@@ -80,10 +86,13 @@ def test_batch_strict_message_names_the_frame_and_the_distance():
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
     far = T.copy()
     far[:3, 3] = [900.0, 0.0, 400.0]
-    far[:3, :3] = np.diag([1.0, -1.0, -1.0])               # tool axis straight down: wrist centre 150 mm above
+    far[:3, :3] = np.diag([1.0, -1.0, -1.0])  # tool axis straight down: wrist centre 150 mm above
     wrist = np.linalg.norm(np.array([900.0, 0.0, 550.0]) - [0.0, 0.0, 100.0])
-    with pytest.raises(Unreachable, match=rf"^frame T\[1\]: its wrist centre is {wrist - 600:.6g} mm beyond the "
-                                          rf"reach L1 \+ L2 = 600 mm of the shoulder \(distance {wrist:.6g} mm\)$"):
+    with pytest.raises(
+        Unreachable,
+        match=rf"^frame T\[1\]: its wrist centre is {wrist - 600:.6g} mm beyond the "
+        rf"reach L1 \+ L2 = 600 mm of the shoulder \(distance {wrist:.6g} mm\)$",
+    ):
         arm.ik_frame(np.stack([T, far]), strict=True)
     with pytest.raises(Unreachable, match=rf"^frame T: its wrist centre is {wrist - 600:.6g} mm beyond"):
         arm.ik_frame(far, strict=True)
@@ -94,8 +103,9 @@ def test_messages_carry_the_pose():
     pose = arm.fk([0.0, -1.2, 0.3, 0.0, 0.0])
     with pytest.raises(Unreachable, match=r"^pose \[295.19, 0, -414.61, -0.9, 0\] is reachable but no solution"):
         arm.ik(pose, limits=True)
-    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1] @ np.array([[1, 0, 0, 0], [0, 0.6, -0.8, 0],
-                                                                    [0, 0.8, 0.6, 0], [0, 0, 0, 1.0]])
+    T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1] @ np.array(
+        [[1, 0, 0, 0], [0, 0.6, -0.8, 0], [0, 0.8, 0.6, 0], [0, 0, 0, 1.0]]
+    )
     with pytest.raises(Unreachable, match=r"^frame T: its tool axis .* no pose vector describes it$"):
         arm.pose_of_frame(T)
 
@@ -133,6 +143,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
             t3 = args[2]
             out[entry] = out[entry] + (np.where(t3 < 0, 1e-6, 0.0) if module == "numpy" else (1e-6 if t3 < 0 else 0.0))
             return out
+
         return g
 
     monkeypatch.setattr(lynx, "_fk_end_frame", shifted)
@@ -148,7 +159,7 @@ def test_single_frame_messages_say_T():
     with pytest.raises(ValueError, match=r"^T is not a rigid transform: its rotation is a reflection"):
         arm.ik_frame(T @ np.diag([1.0, 1.0, -1.0, 1.0]))
     scaled = T.copy()
-    scaled[:3, :3] *= 1 + 0.45e-9                   # R R^T within 1e-9 of I, but det R = 1 + 1.35e-9
+    scaled[:3, :3] *= 1 + 0.45e-9  # R R^T within 1e-9 of I, but det R = 1 + 1.35e-9
     with pytest.raises(ValueError, match=r"^T is not a rigid transform: det R = 1.0000000013\d*, not 1 \(tolerance"):
         arm.ik_frame(scaled)
     with pytest.raises(ValueError, match=r"^T\[0\] is not a rigid transform: det R"):
@@ -161,13 +172,19 @@ def test_reach_messages_with_numbers():
     pose = [900.0, 0.0, 100.0, 0.5, 0.0]
     for shoulder, sign in (("front", 1.0), ("back", -1.0)):
         D = np.hypot(sign * 900.0 - 150.0 * np.sin(0.5), 0.0 + 150.0 * np.cos(0.5))
-        with pytest.raises(Unreachable, match=rf"^pose \[900, 0, 100, 0.5, 0\]: wrist centre is {D - 600:.6g} mm "
-                                              rf"beyond the reach L1 \+ L2 = 600 mm of the shoulder "
-                                              rf"\(distance {D:.6g} mm\) \({shoulder} shoulder\)$"):
+        with pytest.raises(
+            Unreachable,
+            match=rf"^pose \[900, 0, 100, 0.5, 0\]: wrist centre is {D - 600:.6g} mm "
+            rf"beyond the reach L1 \+ L2 = 600 mm of the shoulder "
+            rf"\(distance {D:.6g} mm\) \({shoulder} shoulder\)$",
+        ):
             arm.ik(pose, shoulder=shoulder)
-    short = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)                 # the forearm longer than the upper arm
-    with pytest.raises(Unreachable, match=r"wrist centre is 100 mm closer than \|L1 - L2\| = 150 mm to the shoulder "
-                                          r"\(distance 50 mm\)"):
+    short = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)  # the forearm longer than the upper arm
+    with pytest.raises(
+        Unreachable,
+        match=r"wrist centre is 100 mm closer than \|L1 - L2\| = 150 mm to the shoulder "
+        r"\(distance 50 mm\)",
+    ):
         short.ik([50.0, 0.0, 100.0, 0.0, 0.0])
 
 
@@ -182,7 +199,7 @@ def test_sampling_a_half_open_range():
 
 def test_inputs_off_the_fast_path_give_the_same_answers():
     arm = Lynxmotion()
-    pose = [350, 200, 300, 0, 0]                                   # ints: a list the fast path takes
+    pose = [350, 200, 300, 0, 0]  # ints: a list the fast path takes
     want = arm.ik_all([350.0, 200.0, 300.0, 0.0, 0.0])
     for form in (np.array(pose), np.array(pose, dtype=np.float32), np.array(pose, dtype=np.int64), pose):
         np.testing.assert_allclose(arm.ik_all(form), want, atol=1e-12)
@@ -192,9 +209,9 @@ def test_inputs_off_the_fast_path_give_the_same_answers():
 
 def test_path_starts_on_the_first_branch_that_reaches_its_first_sample():
     arm = Lynxmotion(L1=400.0, L2=250.0, L3=100.0)
-    only_back = [60.0, 0.0, arm.d1, np.pi / 2, 0.0]               # the front shoulder cannot reach it
+    only_back = [60.0, 0.0, arm.d1, np.pi / 2, 0.0]  # the front shoulder cannot reach it
     everyone = [400.0, 0.0, 300.0, 0.0, 0.0]
     assert len(arm.ik_all(only_back)) == 2 and len(arm.ik_all(everyone)) == 4
     q = arm.ik_path([only_back, everyone])
-    np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)   # back / up: the first valid
+    np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)  # back / up: the first valid
     assert np.isfinite(q).all()

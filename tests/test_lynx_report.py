@@ -24,13 +24,14 @@ def miss(arm, q, pose):
 
 # ----------------------------------------------------------------------------------------------- forward kinematics
 
+
 def test_table1_is_the_symbolic_table_of_kin():
     rows = ARM.dh_table(symbolic=True)
     for printed, row in zip(R.TABLE1, rows):
         assert printed.joint == row.n
         assert printed.a == row.a and printed.d == row.d and printed.theta == row.theta
         assert sp.pi * printed.alpha_deg / 180 == row.alpha
-    assert R.TABLE1[3].a == DIMENSIONS[2] and R.TABLE1[2].a == DIMENSIONS[1]     # a_3 = L2, a_2 = L1
+    assert R.TABLE1[3].a == DIMENSIONS[2] and R.TABLE1[2].a == DIMENSIONS[1]  # a_3 = L2, a_2 = L1
 
 
 def test_section_1_3_lists_another_forearm():
@@ -43,8 +44,9 @@ def test_printed_t45_has_the_wrong_sign_and_misses_eq6():
     T45 = ARM.symbolic_transforms(symbolic_dimensions=True)
     links = [mdh_transform(r.alpha, r.a, r.theta, r.d) for r in ARM.dh_table(symbolic=True)]
     assert links[4][1, 3] == -DIMENSIONS[3] and R.T45_printed()[1, 3] == DIMENSIONS[3]
-    assert sp.simplify(R.T45_printed() - links[4]) == sp.Matrix(4, 4, lambda i, j: 2 * DIMENSIONS[3]
-                                                                if (i, j) == (1, 3) else 0)
+    assert sp.simplify(R.T45_printed() - links[4]) == sp.Matrix(
+        4, 4, lambda i, j: 2 * DIMENSIONS[3] if (i, j) == (1, 3) else 0
+    )
     printed = cumulative(links[:4] + [R.T45_printed()])[-1]
     x_printed = printed[0, 3].subs(dict(zip(DIMENSIONS, ARM.dimensions)))
     assert sp.simplify(x_printed - R.eq6()[0]) != 0
@@ -59,9 +61,9 @@ def test_eq6_is_right():
 
 
 def test_appendix_a_distal_chain_gives_the_same_end_frame_as_table1():
-    deg = {t: th * 180 / sp.pi for t, th in zip(R.APPENDIX_A_T, THETA)}       # Appendix A works in degrees
+    deg = {t: th * 180 / sp.pi for t, th in zip(R.APPENDIX_A_T, THETA)}  # Appendix A works in degrees
     distal = [L.subs(deg) for L in R.appendix_a_links()]
-    assert vanishes(cumulative(distal)[-1] - ARM.symbolic_fk(symbolic_dimensions=True))   # the same T05
+    assert vanishes(cumulative(distal)[-1] - ARM.symbolic_fk(symbolic_dimensions=True))  # the same T05
     # built with kin.mdh.dh_transform (radians) it is the same chain
     for (a, alpha, d, _), theta, link in zip(R.APPENDIX_A_ROWS, THETA, distal):
         assert vanishes(dh_transform(sp.pi * alpha / 180, a, theta, d) - link)
@@ -90,19 +92,23 @@ def test_appendix_a_workspace_is_one_sphere():
     x, y, z = R.appendix_a_workspace()
     assert x.shape == (360, 360)
     r = np.sqrt(x**2 + y**2 + (z - 100.0) ** 2)
-    assert np.ptp(r) < 1e-9 * r.mean()                   # theta3 = theta4 = 359 deg everywhere: a surface
+    assert np.ptp(r) < 1e-9 * r.mean()  # theta3 = theta4 = 359 deg everywhere: a surface
     arm400 = Lynxmotion(L2=400.0)
-    np.testing.assert_allclose(arm400.fk([np.radians(7), np.radians(3.5), np.radians(359), np.radians(359), 0])[:3],
-                               [x[7, 7], y[7, 7], z[7, 7]], atol=1e-9)
+    np.testing.assert_allclose(
+        arm400.fk([np.radians(7), np.radians(3.5), np.radians(359), np.radians(359), 0])[:3],
+        [x[7, 7], y[7, 7], z[7, 7]],
+        atol=1e-9,
+    )
 
 
 # ----------------------------------------------------------------------------------------------- inverse kinematics
+
 
 def test_eq9_wrist_centre_is_right_only_without_offset():
     pose = np.array([350.0, 300.0, 250.0, 0.3, 0.0])
     X4, Z4 = R.eq9_wrist(pose, L3=0.0)
     assert X4 == np.hypot(350, 300) and Z4 == 250.0
-    q = ARM.ik(pose)                                           # kin's wrist centre: joint 4's origin
+    q = ARM.ik(pose)  # kin's wrist centre: joint 4's origin
     wrist = ARM.transforms(q)[3, :3, 3]
     X4, Z4 = R.eq9_wrist(pose, L3=150.0)
     assert abs(np.hypot(*wrist[:2]) - X4) > 40 and abs(wrist[2] - Z4) > 40
@@ -115,9 +121,9 @@ def test_eq10_bracket_misprint():
     X4, Z4 = np.hypot(*pose[:2]), pose[2]
     repaired = (300**2 + 300**2 - (X4**2 + (Z4 - 100) ** 2)) / (2 * 300 * 300)
     assert printed == pytest.approx((300**2 + 300**2 - X4**2 + (Z4 - 100) ** 2) / (2 * 300 * 300))
-    assert abs(printed - repaired) == pytest.approx(2 * 150.0**2 / (2 * 300 * 300))   # 2 (Z4 - d1)^2 / (2 L1 L2)
+    assert abs(printed - repaired) == pytest.approx(2 * 150.0**2 / (2 * 300 * 300))  # 2 (Z4 - d1)^2 / (2 L1 L2)
     assert abs(R.eq12_theta3(pose, L3=0.0) - (np.pi - np.arccos(repaired))) > 0.1
-    far = R.eq12_theta3([10.0, 0.0, 700.0, 0.0, 0.0], L3=0.0)       # reachable, but the printed argument is 3
+    far = R.eq12_theta3([10.0, 0.0, 700.0, 0.0, 0.0], L3=0.0)  # reachable, but the printed argument is 3
     assert np.isnan(far)
 
 
@@ -125,12 +131,13 @@ def test_eq14_and_eq15_sign_and_bracket():
     pose = R.TABLE2[1]
     t3_repaired = np.pi - np.arccos((300**2 + 300**2 - (np.hypot(*pose[:2]) ** 2 + 150.0**2)) / (2 * 300 * 300))
     t2_printed = R.eq14_theta2(pose, t3_repaired, L3=0.0)
-    t2_minus = np.arctan2(150.0, np.hypot(*pose[:2])) - np.arctan2(300 * np.sin(t3_repaired),
-                                                                    300 + 300 * np.cos(t3_repaired))
+    t2_minus = np.arctan2(150.0, np.hypot(*pose[:2])) - np.arctan2(
+        300 * np.sin(t3_repaired), 300 + 300 * np.cos(t3_repaired)
+    )
     q_plus = [np.arctan2(pose[1], pose[0]), t2_printed, t3_repaired, -t2_printed - t3_repaired, 0.0]
     q_minus = [np.arctan2(pose[1], pose[0]), t2_minus, t3_repaired, -t2_minus - t3_repaired, 0.0]
     assert miss(ARM0, q_plus, pose) > 100 and miss(ARM0, q_minus, pose) < 1e-9
-    t4 = R.eq15_theta4(pose, L3=0.0)                                # Eq. 15 repeats both misprints
+    t4 = R.eq15_theta4(pose, L3=0.0)  # Eq. 15 repeats both misprints
     q15 = R.eq18(pose, L3=0.0)
     assert t4 == pytest.approx(q15[3]) and miss(ARM0, q15, pose) > 10
     np.testing.assert_allclose(q15[1] + q15[2] + q15[3], pose[3], atol=1e-12)
@@ -140,24 +147,24 @@ def test_eq17_is_not_the_base_angle():
     t1, t1b = R.eq17_theta1(R.TABLE2)
     np.testing.assert_allclose(t1b - t1, np.pi)
     right = np.arctan2(R.TABLE2[:, 1], R.TABLE2[:, 0])
-    assert np.abs(t1 - right)[:4].min() > 0.04 and t1[4] == right[4] == 0.0   # only K4 (y = 0) comes out right
-    assert np.isnan(R.eq17_theta1([0.0, 0.0, 300.0, 0, 0])[0])              # on the base axis: 0 / 0
+    assert np.abs(t1 - right)[:4].min() > 0.04 and t1[4] == right[4] == 0.0  # only K4 (y = 0) comes out right
+    assert np.isnan(R.eq17_theta1([0.0, 0.0, 300.0, 0, 0])[0])  # on the base axis: 0 / 0
 
 
 def test_eq19_reproduces_table3_and_is_the_elbow_down_branch():
     np.testing.assert_allclose(R.eq19(R.TABLE2).round(4), R.TABLE3, atol=1e-12)
     np.testing.assert_allclose(R.eq19(R.TABLE2), ARM0.ik(R.TABLE2, elbow="down"), atol=1e-12)
-    assert not ARM0.within_limits(R.eq19(R.TABLE2)).any()                   # theta2 < 0 everywhere
-    behind = np.array([-300.0, -200.0, 250.0, 0.0, 0.0])                  # Px < 0: arctan(Py / Px) is off by pi
+    assert not ARM0.within_limits(R.eq19(R.TABLE2)).any()  # theta2 < 0 everywhere
+    behind = np.array([-300.0, -200.0, 250.0, 0.0, 0.0])  # Px < 0: arctan(Py / Px) is off by pi
     assert miss(ARM0, R.eq19(behind), behind) > 2 * np.hypot(300, 200) - 1e-6
-    assert miss(ARM0, R.get_ik(*behind), behind) < 1e-9                   # the code's atan2 is right
+    assert miss(ARM0, R.get_ik(*behind), behind) < 1e-9  # the code's atan2 is right
 
 
 def test_get_ik_is_the_code_behind_table3():
     q = np.array([R.get_ik(*k) for k in R.TABLE2])
     np.testing.assert_allclose(q.round(4), R.TABLE3, atol=1e-12)
     np.testing.assert_allclose(ARM0.fk(R.TABLE3).round(4), R.TABLE4, atol=1e-12)
-    assert np.isnan(R.get_ik(900.0, 0.0, 100.0, 0.0, 0.0)).any()          # out of reach: no real arccos
+    assert np.isnan(R.get_ik(900.0, 0.0, 100.0, 0.0, 0.0)).any()  # out of reach: no real arccos
 
 
 def test_tables_are_read_only():

@@ -44,17 +44,18 @@ def det_by_hand(arm, q):
 
 # ------------------------------------------------------------------------------------ the analytic Jacobian
 
+
 @pytest.mark.parametrize("name", ARM_IDS)
 def test_jacobian_matches_central_differences(name, rng):
     arm = Lynxmotion(**ARMS[name])
     q = random_q(rng, 300)
     J = arm.jacobian(q)
     fd = central_jacobian(arm, q)
-    rel = np.abs(J - fd).max(axis=(1, 2)) / np.abs(J).max(axis=(1, 2))   # relative to the largest entry
+    rel = np.abs(J - fd).max(axis=(1, 2)) / np.abs(J).max(axis=(1, 2))  # relative to the largest entry
     assert J.shape == (300, 5, 5)
     assert rel.max() <= 1e-6
-    np.testing.assert_array_equal(J[:, 3], np.broadcast_to([0, 1, 1, 1, 0], (300, 5)))   # psi = t2 + t3 + t4
-    np.testing.assert_array_equal(J[:, 4], np.broadcast_to([0, 0, 0, 0, 1], (300, 5)))   # mu = t5
+    np.testing.assert_array_equal(J[:, 3], np.broadcast_to([0, 1, 1, 1, 0], (300, 5)))  # psi = t2 + t3 + t4
+    np.testing.assert_array_equal(J[:, 4], np.broadcast_to([0, 0, 0, 0, 1], (300, 5)))  # mu = t5
 
 
 @pytest.mark.parametrize("name", ARM_IDS)
@@ -65,7 +66,7 @@ def test_single_call_is_the_batch_row(name, rng):
         batch = fn(q)
         for i in range(4):
             np.testing.assert_allclose(fn(q[i]), batch[i], rtol=0, atol=1e-12)
-            np.testing.assert_allclose(fn(q[i].tolist()), batch[i], rtol=0, atol=1e-12)   # the math fast path
+            np.testing.assert_allclose(fn(q[i].tolist()), batch[i], rtol=0, atol=1e-12)  # the math fast path
     np.testing.assert_allclose(arm.manipulability(q[0]), arm.manipulability(q)[0], rtol=1e-15)
     assert isinstance(arm.manipulability(q[0]), float)
 
@@ -82,7 +83,7 @@ def test_symbolic_jacobian_is_the_derivative_of_eq6():
     pose = sp.Matrix([*arm.symbolic_position(symbolic_dimensions=True), THETA[1] + THETA[2] + THETA[3], THETA[4]])
     assert sp.simplify(J - pose.jacobian(THETA)) == sp.zeros(5, 5)
     assert J.free_symbols <= set(THETA) | set(DIMENSIONS)
-    assert arm.symbolic_jacobian()[0, 1].free_symbols <= set(THETA)   # numbers substituted
+    assert arm.symbolic_jacobian()[0, 1].free_symbols <= set(THETA)  # numbers substituted
 
 
 def test_jacobian_dot_is_the_time_derivative_of_the_jacobian(rng):
@@ -100,18 +101,19 @@ def test_jacobian_dot_is_the_time_derivative_of_the_jacobian(rng):
 
 # ------------------------------------------------------------------------------------ the geometric Jacobian
 
+
 @pytest.mark.parametrize("name", ARM_IDS)
 def test_geometric_jacobian_from_the_frames(name, rng):
     arm = Lynxmotion(**ARMS[name])
     q = random_q(rng, 100)
-    T = arm.transforms(q)                          # (N, 5, 4, 4), computed independently of the Jacobians
+    T = arm.transforms(q)  # (N, 5, 4, 4), computed independently of the Jacobians
     p = T[:, -1, :3, 3]
-    z, o = T[:, :, :3, 2], T[:, :, :3, 3]          # joint i turns about z of frame {i} (modified DH)
+    z, o = T[:, :, :3, 2], T[:, :, :3, 3]  # joint i turns about z of frame {i} (modified DH)
     expected = np.concatenate([np.cross(z, p[:, None] - o), z], axis=-1).transpose(0, 2, 1)
     J0 = arm.geometric_jacobian(q)
     assert J0.shape == (100, 6, 5)
     np.testing.assert_allclose(J0, expected, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(J0[:, :3], arm.jacobian(q)[:, :3], rtol=0, atol=1e-9)   # v rows = position rows
+    np.testing.assert_allclose(J0[:, :3], arm.jacobian(q)[:, :3], rtol=0, atol=1e-9)  # v rows = position rows
 
 
 def test_geometric_jacobian_gives_the_angular_velocity(rng):
@@ -127,12 +129,13 @@ def test_geometric_jacobian_gives_the_angular_velocity(rng):
 
 # ------------------------------------------------------------------------------------ det J and manipulability
 
+
 @pytest.mark.parametrize("name", ARM_IDS)
 def test_det_against_the_closed_form(name, rng):
     arm = Lynxmotion(**ARMS[name])
     q = random_q(rng, 2000)
     expected = det_by_hand(arm, q)
-    keep = np.abs(expected) > 1e-3 * arm.L1 * arm.L2 * (arm.L1 + arm.L2 + arm.L3)   # away from the singularities
+    keep = np.abs(expected) > 1e-3 * arm.L1 * arm.L2 * (arm.L1 + arm.L2 + arm.L3)  # away from the singularities
     det = np.linalg.det(arm.jacobian(q[keep]))
     assert np.abs(det / expected[keep] - 1).max() <= 1e-12
     m = arm.manipulability(q)
@@ -142,7 +145,7 @@ def test_det_against_the_closed_form(name, rng):
 
 def test_det_factors_into_radial_distance_times_L1_L2_sin_theta3():
     arm = Lynxmotion()
-    derived = arm.symbolic_jacobian_det(symbolic_dimensions=True)      # sympy's factorisation of det J
+    derived = arm.symbolic_jacobian_det(symbolic_dimensions=True)  # sympy's factorisation of det J
     d1, L1, L2, L3 = DIMENSIONS
     t1, t2, t3, t4, t5 = THETA
     r = L1 * sp.cos(t2) + L2 * sp.cos(t2 + t3) + L3 * sp.sin(t2 + t3 + t4)
@@ -150,23 +153,28 @@ def test_det_factors_into_radial_distance_times_L1_L2_sin_theta3():
     assert set(sp.Mul.make_args(sp.factor_terms(derived))) >= {L1, L2, sp.sin(t3)}
     direct = arm.symbolic_jacobian(symbolic_dimensions=True).det(method="berkowitz")
     rng = np.random.default_rng(7)
-    for values in rng.uniform(-3, 3, (4, 9)):                                           # it is det J: 50 digits
+    for values in rng.uniform(-3, 3, (4, 9)):  # it is det J: 50 digits
         at = dict(zip([*THETA, *DIMENSIONS], [sp.Rational(round(v * 1000), 1000) for v in values]))
         assert abs(sp.N((direct - derived).subs(at), 50)) < 1e-40
-    assert arm.symbolic_jacobian_det().free_symbols == {t2, t3, t4}                     # numbers substituted
+    assert arm.symbolic_jacobian_det().free_symbols == {t2, t3, t4}  # numbers substituted
 
 
 def test_manipulability_is_zero_exactly_at_the_singular_configurations():
     arm = Lynxmotion(L3=0.0)
-    q = np.array([[0.3, 0.8, 0.0, 0.2, 0.1],             # stretched
-                  [0.3, 0.8, np.pi, 0.2, 0.1],           # folded (sin(pi) is 1.2e-16)
-                  [0.3, np.pi / 2, 0.0, 0.0, 0.0]])      # straight up
+    q = np.array(
+        [
+            [0.3, 0.8, 0.0, 0.2, 0.1],  # stretched
+            [0.3, 0.8, np.pi, 0.2, 0.1],  # folded (sin(pi) is 1.2e-16)
+            [0.3, np.pi / 2, 0.0, 0.0, 0.0],
+        ]
+    )  # straight up
     m = arm.manipulability(q)
     assert m[0] == 0.0 and m[2] == 0.0 and m[1] < 1e-5
     assert arm.manipulability([0.3, 0.8, -0.7, 0.2, 0.1]) > 1e6
 
 
 # ------------------------------------------------------------------------------------ singularities
+
 
 def test_singularity_names():
     arm = Lynxmotion()
@@ -180,7 +188,7 @@ def test_singularity_names():
     t4 = math.asin(-(300 * math.cos(t2) + 300 * math.cos(t2 + t3)) / 150) - t2 - t3
     assert arm.singularity([0.7, t2, t3, t4, 0.0]) == "on the base axis"
     assert arm.singularity([1.0, np.pi / 2, 0.0, -np.pi / 2, 0.0]) == "elbow stretched and on the base axis"
-    folded_on_axis = Lynxmotion(L3=0.0).singularity([0.0, 0.4, np.pi, 0.0, 0.0])   # L1 = L2: the end is back home
+    folded_on_axis = Lynxmotion(L3=0.0).singularity([0.0, 0.4, np.pi, 0.0, 0.0])  # L1 = L2: the end is back home
     assert folded_on_axis == "elbow folded and on the base axis"
 
 
@@ -199,7 +207,7 @@ def test_singular_configurations_are_where_ik_branches_merge():
     arm = Lynxmotion()
     q_stretched = np.array([0.3, 0.8, 0.0, 0.2, 0.1])
     assert arm.singularity(q_stretched) == "elbow stretched"
-    assert len(arm.ik_frame(arm.transforms(q_stretched)[-1])) == 2     # one per shoulder: up and down coincide
+    assert len(arm.ik_frame(arm.transforms(q_stretched)[-1])) == 2  # one per shoulder: up and down coincide
     assert len(arm.ik_frame(arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1])) == 4
 
 
@@ -209,7 +217,7 @@ def test_det_vanishes_exactly_where_a_singularity_is_named(q):
     reach = arm.L1 + arm.L2 + arm.L3
     m = arm.manipulability(q)
     name = arm.singularity(q, tol=1e-6)
-    bound = arm.L1 * arm.L2 * reach                   # |det J| <= L1 L2 |sin t3| |r| with |r| <= reach
+    bound = arm.L1 * arm.L2 * reach  # |det J| <= L1 L2 |sin t3| |r| with |r| <= reach
     if name is None:
         assert m > 1e-6 * 1e-6 * arm.L1 * arm.L2 * reach * 0.99
     else:
@@ -217,6 +225,7 @@ def test_det_vanishes_exactly_where_a_singularity_is_named(q):
 
 
 # ------------------------------------------------------------------------------------ resolved rate
+
 
 @given(joints, st.lists(st.floats(-100, 100), min_size=5, max_size=5).map(np.array))
 def test_joint_rates_meet_the_pose_rate_away_from_singularities(q, xd):
@@ -252,8 +261,8 @@ def test_joint_rates_shapes_and_broadcasting(rng):
 
 def test_joint_rates_damped_at_a_singularity():
     arm = Lynxmotion(L3=0.0)
-    home = np.zeros(5)                                 # stretched along x
-    out = arm.joint_rates(home, [10.0, 0, 0, 0, 0])    # along the stretched arm: out of J's range
+    home = np.zeros(5)  # stretched along x
+    out = arm.joint_rates(home, [10.0, 0, 0, 0, 0])  # along the stretched arm: out of J's range
     assert np.abs(out).max() < 1e-4
     # a rate in J's range is still met, with the least joint motion: along z by the shoulder
     qd = arm.joint_rates(home, [0, 0, 60.0, 0, 0])
@@ -268,10 +277,10 @@ def test_joint_rates_damped_at_a_singularity():
         if exact:
             np.testing.assert_allclose(arm.jacobian(q) @ qd, [10, 0, 0, 0, 0], atol=1e-7)
         else:
-            assert np.abs(qd).max() <= 10.0 / reach / DAMPING * 1.01        # bounded by 1 / damping
+            assert np.abs(qd).max() <= 10.0 / reach / DAMPING * 1.01  # bounded by 1 / damping
     lighter = arm.joint_rates([0.0, 0.3, 1e-3, -0.3, 0.0], [10.0, 0, 0, 0, 0], damping=0.1)
     heavier = arm.joint_rates([0.0, 0.3, 1e-3, -0.3, 0.0], [10.0, 0, 0, 0, 0])
-    assert np.abs(lighter).max() < 0.01 * np.abs(heavier).max()          # more damping, smaller rates
+    assert np.abs(lighter).max() < 0.01 * np.abs(heavier).max()  # more damping, smaller rates
 
 
 def test_joint_rates_refuse_overflow():
@@ -280,6 +289,7 @@ def test_joint_rates_refuse_overflow():
 
 
 # ------------------------------------------------------------------------------------ Appendix B as printed
+
 
 def test_appendix_b_velocity_differs_from_J_qd():
     from kin.report import TABLE2, appendix_b_velocity
@@ -291,8 +301,8 @@ def test_appendix_b_velocity_differs_from_J_qd():
     true = np.einsum("nij,nj->ni", arm.jacobian(traj.q)[:, :3], traj.qd)
     np.testing.assert_allclose(traj.pd, true, atol=1e-9)
     at_rest = traj.at(traj.keyframe_times[1])
-    np.testing.assert_allclose(true[at_rest], 0.0, atol=1e-12)               # the arm is at rest there
-    np.testing.assert_allclose(printed[at_rest], [600.0, 0.0, 100.0], atol=1e-9)   # Appendix B: the home position
+    np.testing.assert_allclose(true[at_rest], 0.0, atol=1e-12)  # the arm is at rest there
+    np.testing.assert_allclose(printed[at_rest], [600.0, 0.0, 100.0], atol=1e-9)  # Appendix B: the home position
     # the velocity is linear in the rates and depends on q; the printed one is neither
     q, qd = traj.q[50], traj.qd[50]
     np.testing.assert_allclose(arm.jacobian(q)[:3] @ (2 * qd), 2 * true[50], rtol=1e-12)

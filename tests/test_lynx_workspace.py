@@ -10,9 +10,12 @@ from kin.lynx import AxisSegment, BoundaryArc, Lynxmotion
 
 from .conftest import ARMS
 
-SHAPES = {**ARMS, "long upper arm": dict(L1=400.0, L2=100.0, L3=50.0),
-          "theta2 in [-1, 0.5]": dict(limits=((0, 7), (-1, 0.5), (0, 7), (0, 7), (-np.inf, np.inf))),
-          "theta2 unlimited": dict(limits=((0, 7), (-4, 4), (0, 7), (0, 7), (-np.inf, np.inf)))}
+SHAPES = {
+    **ARMS,
+    "long upper arm": dict(L1=400.0, L2=100.0, L3=50.0),
+    "theta2 in [-1, 0.5]": dict(limits=((0, 7), (-1, 0.5), (0, 7), (0, 7), (-np.inf, np.inf))),
+    "theta2 unlimited": dict(limits=((0, 7), (-4, 4), (0, 7), (0, 7), (-np.inf, np.inf))),
+}
 
 
 def section_path(section):
@@ -59,7 +62,7 @@ def test_volume_against_monte_carlo_with_an_ik_oracle(dims):
     R = arm.L1 + arm.L2 + arm.L3
     rng = np.random.default_rng(11)
     n = 3000
-    r = R * np.sqrt(rng.random(n))                     # uniform in a cylinder of radius R, height 2R about the shoulder
+    r = R * np.sqrt(rng.random(n))  # uniform in a cylinder of radius R, height 2R about the shoulder
     z = arm.d1 + rng.uniform(-R, R, n)
     hit = reachable_by_ik(arm, r, z)
     cylinder = math.pi * R**2 * 2 * R
@@ -87,13 +90,13 @@ def test_l3_zero_equal_links_closed_form():
 def test_report_arm_section_and_fraction_of_the_ball():
     arm = Lynxmotion()
     s = arm.workspace_section()
-    assert s.arcs[0] == BoundaryArc((0.0, 100.0), 750.0, 0.0, math.pi / 2)          # above the shoulder
-    cap = s.arcs[1]                                                                  # below: about the elbow at theta2 = 0
+    assert s.arcs[0] == BoundaryArc((0.0, 100.0), 750.0, 0.0, math.pi / 2)  # above the shoulder
+    cap = s.arcs[1]  # below: about the elbow at theta2 = 0
     assert cap.centre == (300.0, 100.0) and cap.radius == 450.0 and cap.stop == pytest.approx(2 * math.pi)
-    assert math.isclose(cap.start, math.pi + math.acos(300 / 450), rel_tol=1e-15)   # where it meets the base axis
+    assert math.isclose(cap.start, math.pi + math.acos(300 / 450), rel_tol=1e-15)  # where it meets the base axis
     assert s.axis == (AxisSegment(850.0, pytest.approx(100 - math.sqrt(450**2 - 300**2), abs=1e-12)),)
     lowest = min(loop[:, 1].min() for loop in arm.workspace_section(max_step=1e-4).loops)
-    assert lowest == pytest.approx(100 - 450, abs=1e-5)                             # nothing below d1 - L2 - L3
+    assert lowest == pytest.approx(100 - 450, abs=1e-5)  # nothing below d1 - L2 - L3
     # closed form for this section: a quarter disc (first moment R^3 / 3) and a circular segment's moment
     quarter = 750.0**3 / 3
     a0, b = cap.start, 2 * math.pi
@@ -105,7 +108,7 @@ def test_report_arm_section_and_fraction_of_the_ball():
 
     assert math.isclose(arm.workspace_volume(), 2 * math.pi * (quarter + F(b) - F(a0)), rel_tol=1e-13)
     fraction = arm.workspace_volume() / (4 / 3 * math.pi * 750.0**3)
-    assert 0.84 < fraction < 0.85                                                  # "almost a full ball": 85 %
+    assert 0.84 < fraction < 0.85  # "almost a full ball": 85 %
 
 
 @pytest.mark.parametrize("dims", SHAPES.values(), ids=SHAPES.keys())
@@ -115,7 +118,7 @@ def test_boundary_points_are_on_the_boundary(dims):
     eps = 1e-4 * (arm.L1 + arm.L2 + arm.L3)
     for arc in s.arcs:
         t = np.linspace(arc.start, arc.stop, 9)[1:-1]
-        normal = np.column_stack([np.cos(t), np.sin(t)]) * (1 if arc.stop > arc.start else -1)   # points outwards
+        normal = np.column_stack([np.cos(t), np.sin(t)]) * (1 if arc.stop > arc.start else -1)  # points outwards
         on = np.column_stack([arc.centre[0] + arc.radius * np.cos(t), arc.centre[1] + arc.radius * np.sin(t)])
         keep = on[:, 0] > 2 * eps
         inner, outer = on[keep] - eps * normal[keep], on[keep] + eps * normal[keep]
@@ -131,18 +134,17 @@ def test_area_and_orientation_of_the_loops():
         arm = Lynxmotion(**dims)
         s = arm.workspace_section(max_step=1e-3)
         shoelace = sum(0.5 * np.sum(L[:-1, 0] * L[1:, 1] - L[1:, 0] * L[:-1, 1]) for L in s.loops)
-        assert math.isclose(shoelace, s.area, rel_tol=1e-5)      # counter-clockwise: the region on the left
+        assert math.isclose(shoelace, s.area, rel_tol=1e-5)  # counter-clockwise: the region on the left
         for loop in s.loops:
             np.testing.assert_allclose(loop[0], loop[-1], atol=1e-6)
         assert np.isnan(s.polyline()).sum() == 2 * (len(s.loops) - 1)
-        assert all(np.all(loop[:, 0] >= -1e-9) for loop in s.loops)       # the half-plane r >= 0
+        assert all(np.all(loop[:, 0] >= -1e-9) for loop in s.loops)  # the half-plane r >= 0
 
 
 def test_arc_points_and_steps():
     arc = BoundaryArc((0.0, 100.0), 750.0, math.pi / 2, 0.0)
     pts = arc.points(math.pi / 4)
-    np.testing.assert_allclose(pts, [[0, 850], [750 / math.sqrt(2), 100 + 750 / math.sqrt(2)], [750, 100]],
-                               atol=1e-12)
+    np.testing.assert_allclose(pts, [[0, 850], [750 / math.sqrt(2), 100 + 750 / math.sqrt(2)], [750, 100]], atol=1e-12)
     assert len(arc.points(0.01)) == math.ceil((math.pi / 2) / 0.01) + 1
     with pytest.raises(ValueError, match="max_step must be positive"):
         arc.points(0.0)
@@ -150,11 +152,14 @@ def test_arc_points_and_steps():
         arc.points(1e-12)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(max_step=0.0), "max_step must be positive"),
-    (dict(max_step=1e-9), "max_step must be at least 1e-06 rad"),
-    (dict(max_step="fine"), r"max_step must be a finite number \(rad\)"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(max_step=0.0), "max_step must be positive"),
+        (dict(max_step=1e-9), "max_step must be at least 1e-06 rad"),
+        (dict(max_step="fine"), r"max_step must be a finite number \(rad\)"),
+    ],
+)
 def test_bad_section_options(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Lynxmotion().workspace_section(**kwargs)
@@ -162,11 +167,16 @@ def test_bad_section_options(kwargs, match):
 
 def test_only_theta2_may_be_limited():
     arm = Lynxmotion(limits=((0, 2 * np.pi), (0, np.pi), (0, 2.0), (0, 2 * np.pi), (-1, 1)))
-    with pytest.raises(ValueError, match=r"needs full turns of theta1, theta3 and theta4 .*theta3 is limited to "
-                                         r"\[0, 114.592\] deg"):
+    with pytest.raises(
+        ValueError,
+        match=r"needs full turns of theta1, theta3 and theta4 .*theta3 is limited to "
+        r"\[0, 114.592\] deg",
+    ):
         arm.workspace_section()
     with pytest.raises(ValueError, match="theta1 is limited"):
         Lynxmotion(limits=((0, 1), (0, np.pi), (0, 7), (0, 7), (-1, 1))).workspace_volume()
     # theta5 only rolls the tool: any range gives the same workspace
-    assert Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (0, 0))).workspace_volume() == \
-        Lynxmotion().workspace_volume()
+    assert (
+        Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (0, 0))).workspace_volume()
+        == Lynxmotion().workspace_volume()
+    )

@@ -91,7 +91,7 @@ def test_standard_dh_matches_screw_product(alpha, a, theta, d):
 
 
 def test_standard_dh_hand_derived():
-    c, s = np.sqrt(3) / 2, 0.5                       # theta = 30 deg, alpha = 90 deg, a = 2, d = 5
+    c, s = np.sqrt(3) / 2, 0.5  # theta = 30 deg, alpha = 90 deg, a = 2, d = 5
     expected = np.array([[c, 0, s, 2 * c], [s, 0, -c, 2 * s], [0, 1, 0, 5], [0, 0, 0, 1]])
     np.testing.assert_allclose(dh_transform(np.pi / 2, 2.0, np.pi / 6, 5.0), expected, atol=1e-15)
 
@@ -110,8 +110,8 @@ def test_standard_dh_symbolic_equals_numeric():
     values = {al: 0.3, a: 12.0, th: -1.1, d: 4.5}
     np.testing.assert_allclose(np.array(Ts.subs(values), dtype=float), dh_transform(0.3, 12.0, -1.1, 4.5), atol=1e-14)
     assert dh_transform(sp.pi / 2, 0, th, 7)[2, 3] == 7 and dh_transform(sp.pi / 2, 0, th, 7)[2, 1] == 1
-    assert dh_transform(sp.pi / 2, 2, th, 0.5)[2, 3] == sp.Float(0.5)          # a plain number beside symbols
-    assert dh_transform(sp.pi / 2, 2, th, 3.0)[0, 3] == 2 * sp.cos(th)        # integral floats stay exact
+    assert dh_transform(sp.pi / 2, 2, th, 0.5)[2, 3] == sp.Float(0.5)  # a plain number beside symbols
+    assert dh_transform(sp.pi / 2, 2, th, 3.0)[0, 3] == 2 * sp.cos(th)  # integral floats stay exact
 
 
 @pytest.mark.parametrize("transform", [mdh_transform, dh_transform])
@@ -128,7 +128,7 @@ def test_one_symbolic_argument_gives_a_sympy_matrix(transform, k):
 
 def test_numbers_beside_symbols_stay_exact():
     t = sp.Symbol("t")
-    assert mdh_transform(t, 2.0**60, 0, 0)[0, 3] == sp.Integer(2**60)           # a whole float: an exact integer
+    assert mdh_transform(t, 2.0**60, 0, 0)[0, 3] == sp.Integer(2**60)  # a whole float: an exact integer
     assert dh_transform(0, 1e300, t, 0)[0, 3] == sp.Integer(int(1e300)) * sp.cos(t)
     assert mdh_transform(t, 0.5, 0, 0)[0, 3] == sp.Float(0.5)
 
@@ -139,25 +139,31 @@ def test_broadcast_shapes_of_both():
 
 
 @pytest.mark.parametrize("transform", [mdh_transform, dh_transform])
-@pytest.mark.parametrize("args, match", [
-    (([np.nan], 0.0, 0.0, 0.0), "alpha must be finite"),
-    ((0.0, "abc", 0.0, 0.0), "a must be numeric"),
-    ((0.0, 0.0, None, 0.0), "theta must be numeric"),
-    ((0.0, 0.0, 0.0, [np.inf]), "d must be finite"),
-    ((np.zeros(2), np.zeros(3), 0.0, 0.0), r"parameters do not broadcast together: alpha\(2,\), a\(3,\)"),
-    ((sp.Symbol("x"), "abc", 0.0, 0.0), r"a must be a finite number \(mm\), got 'abc'"),
-    ((sp.Symbol("x"), 0.0, float("nan"), 0.0), r"theta must be a finite number \(rad\)"),
-    ((sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
-    ((-sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
-    ((sp.Symbol("t"), sp.zoo, 0.0, 0.0), "a of the .* transform must be a finite real expression"),
-    ((sp.Symbol("t"), 0.0, 1 + sp.zoo, 0.0), "theta of the .* transform must be a finite real expression"),
-    ((np.nan, 0.0, sp.Symbol("t"), 0.0), r"alpha must be a finite number \(rad\), got nan"),
-    ((sp.Symbol("t"), 0.0, 0.0, "1"), r"d must be a finite number \(mm\), got '1'"),
-    ((sp.Symbol("x"), 0.0, 0.0, sp.nan), "d of the .* transform must be a finite real expression"),
-    ((sp.Symbol("x"), sp.Matrix([1]), 0.0, 0.0), r"a must be a finite number \(mm\), got Matrix"),
-    ((sp.Symbol("x"), sp.Eq(sp.Symbol("y"), 1), 0.0, 0.0), "a of the .* transform must be a finite real expression"),
-    ((sp.Symbol("x"), True, 0.0, 0.0), "a must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (([np.nan], 0.0, 0.0, 0.0), "alpha must be finite"),
+        ((0.0, "abc", 0.0, 0.0), "a must be numeric"),
+        ((0.0, 0.0, None, 0.0), "theta must be numeric"),
+        ((0.0, 0.0, 0.0, [np.inf]), "d must be finite"),
+        ((np.zeros(2), np.zeros(3), 0.0, 0.0), r"parameters do not broadcast together: alpha\(2,\), a\(3,\)"),
+        ((sp.Symbol("x"), "abc", 0.0, 0.0), r"a must be a finite number \(mm\), got 'abc'"),
+        ((sp.Symbol("x"), 0.0, float("nan"), 0.0), r"theta must be a finite number \(rad\)"),
+        ((sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
+        ((-sp.oo, 0.0, sp.Symbol("t"), 0.0), "alpha of the .* transform must be a finite real expression"),
+        ((sp.Symbol("t"), sp.zoo, 0.0, 0.0), "a of the .* transform must be a finite real expression"),
+        ((sp.Symbol("t"), 0.0, 1 + sp.zoo, 0.0), "theta of the .* transform must be a finite real expression"),
+        ((np.nan, 0.0, sp.Symbol("t"), 0.0), r"alpha must be a finite number \(rad\), got nan"),
+        ((sp.Symbol("t"), 0.0, 0.0, "1"), r"d must be a finite number \(mm\), got '1'"),
+        ((sp.Symbol("x"), 0.0, 0.0, sp.nan), "d of the .* transform must be a finite real expression"),
+        ((sp.Symbol("x"), sp.Matrix([1]), 0.0, 0.0), r"a must be a finite number \(mm\), got Matrix"),
+        (
+            (sp.Symbol("x"), sp.Eq(sp.Symbol("y"), 1), 0.0, 0.0),
+            "a of the .* transform must be a finite real expression",
+        ),
+        ((sp.Symbol("x"), True, 0.0, 0.0), "a must be a finite number"),
+    ],
+)
 def test_bad_input_is_named(transform, args, match):
     with pytest.raises(ValueError, match=match):
         transform(*args)
@@ -174,15 +180,18 @@ def test_symbolic_message_names_the_convention():
         mdh_transform(np.zeros(2), np.zeros(3), 0.0, 0.0)
 
 
-@pytest.mark.parametrize("bad, match", [
-    (np.zeros((0, 4, 4)), r"n >= 1 link transforms, got shape \(0, 4, 4\)"),
-    (np.zeros((4, 4)), r"shape \(..., n, 4, 4\) .*got shape \(4, 4\)"),
-    (np.zeros((2, 3, 4)), r"got shape \(2, 3, 4\)"),
-    (np.full((1, 4, 4), np.nan), "transforms must be finite"),
-    ("abc", "transforms must be numeric"),
-    ([sp.eye(4), np.eye(4)], "transforms must all be 4 x 4 sympy matrices when one is; link 1 is ndarray"),
-    ([sp.eye(4), sp.eye(3)], r"link 1 is \(3, 3\)"),
-])
+@pytest.mark.parametrize(
+    "bad, match",
+    [
+        (np.zeros((0, 4, 4)), r"n >= 1 link transforms, got shape \(0, 4, 4\)"),
+        (np.zeros((4, 4)), r"shape \(..., n, 4, 4\) .*got shape \(4, 4\)"),
+        (np.zeros((2, 3, 4)), r"got shape \(2, 3, 4\)"),
+        (np.full((1, 4, 4), np.nan), "transforms must be finite"),
+        ("abc", "transforms must be numeric"),
+        ([sp.eye(4), np.eye(4)], "transforms must all be 4 x 4 sympy matrices when one is; link 1 is ndarray"),
+        ([sp.eye(4), sp.eye(3)], r"link 1 is \(3, 3\)"),
+    ],
+)
 def test_chain_bad_input(bad, match):
     for f in (chain, cumulative):
         with pytest.raises(ValueError, match=match):
@@ -193,9 +202,9 @@ def test_chain_of_one_link_and_batches():
     T = mdh_transform(0.1, 2.0, 0.3, 4.0)
     np.testing.assert_array_equal(chain(T[None]), T)
     np.testing.assert_array_equal(cumulative(T[None])[0], T)
-    links = mdh_transform(np.zeros((5, 3)), 1.0, np.linspace(0, 1, 15).reshape(5, 3), 0.0)   # 5 chains of 3 links
+    links = mdh_transform(np.zeros((5, 3)), 1.0, np.linspace(0, 1, 15).reshape(5, 3), 0.0)  # 5 chains of 3 links
     frames = cumulative(links)
     assert frames.shape == (5, 3, 4, 4) and chain(links).shape == (5, 4, 4)
     np.testing.assert_allclose(chain(links)[2], links[2, 0] @ links[2, 1] @ links[2, 2], atol=1e-14)
-    assert not np.shares_memory(frames, links)                 # the input is not overwritten
+    assert not np.shares_memory(frames, links)  # the input is not overwritten
     assert chain([sp.eye(4)]) == sp.eye(4) and cumulative((sp.eye(4), sp.eye(4))) == [sp.eye(4), sp.eye(4)]

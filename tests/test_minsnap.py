@@ -41,7 +41,9 @@ def test_report_example_coefficients(method):
 
 
 def test_report_example_needs_the_qp_at_order_5():
-    with pytest.raises(ValueError, match=r'method="fast" solves order 7 or higher for minimum snap .* use method="cvxpy"'):
+    with pytest.raises(
+        ValueError, match=r'method="fast" solves order 7 or higher for minimum snap .* use method="cvxpy"'
+    ):
         min_snap([0.0, 1.0], [1.0], order=5, start=[1.0, 0.0], end=[0.0, 0.0], method="fast")
 
 
@@ -60,9 +62,9 @@ def test_snap_matrix_symbolic_matches_the_integral():
 
 def test_snap_matrix_numbers():
     Q = snap_matrix(5)
-    assert Q[4:, 4:].tolist() == [[576.0, 1440.0], [1440.0, 4800.0]]     # the report's 720 is 1440
+    assert Q[4:, 4:].tolist() == [[576.0, 1440.0], [1440.0, 4800.0]]  # the report's 720 is 1440
     assert np.all(Q[:4] == 0) and np.all(Q[:, :4] == 0)
-    for T in (2, np.int64(2), np.float32(2.0), 2.0):                   # np.int64 gave a list
+    for T in (2, np.int64(2), np.float32(2.0), 2.0):  # np.int64 gave a list
         Q2 = snap_matrix(5, T)
         assert isinstance(Q2, np.ndarray) and Q2.dtype == float
         np.testing.assert_allclose(Q2[4:, 4:], [[576 * 2, 1440 * 4], [1440 * 4, 4800 * 8]])
@@ -70,17 +72,20 @@ def test_snap_matrix_numbers():
     assert snap_matrix(2).shape == (3, 3) and not np.any(snap_matrix(3))
 
 
-@pytest.mark.parametrize("args, kwargs, match", [
-    ((7, -1.0), {}, "T must be positive, got -1 s"),
-    ((7, 0.0), {}, "T must be positive"),
-    ((7, 1e40), {}, r"T = 1e\+40 s is outside the floating-point range of snap_matrix for order 7: .* T\^7"),
-    ((7, "abc"), {}, "T must be a finite number"),
-    ((16,), {}, "order must be <= 15"),
-    ((-1,), {}, "order must be >= 0"),
-    ((7.0,), {}, "order must be an integer"),
-    ((7,), {"derivative": 6}, r"derivative must be one of 2 or 'acceleration', 3 or 'jerk', 4 or 'snap'"),
-    ((7,), {"derivative": True}, "derivative must be one of"),
-])
+@pytest.mark.parametrize(
+    "args, kwargs, match",
+    [
+        ((7, -1.0), {}, "T must be positive, got -1 s"),
+        ((7, 0.0), {}, "T must be positive"),
+        ((7, 1e40), {}, r"T = 1e\+40 s is outside the floating-point range of snap_matrix for order 7: .* T\^7"),
+        ((7, "abc"), {}, "T must be a finite number"),
+        ((16,), {}, "order must be <= 15"),
+        ((-1,), {}, "order must be >= 0"),
+        ((7.0,), {}, "order must be an integer"),
+        ((7,), {"derivative": 6}, r"derivative must be one of 2 or 'acceleration', 3 or 'jerk', 4 or 'snap'"),
+        ((7,), {"derivative": True}, "derivative must be one of"),
+    ],
+)
 def test_snap_matrix_errors(args, kwargs, match):
     with pytest.raises(ValueError, match=match):
         snap_matrix(*args, **kwargs)
@@ -105,15 +110,18 @@ def test_optimum_is_scipys_interpolating_spline(r):
             traj = min_snap(W6, T6, derivative=r, start=ends, end=ends, method=method)
             for nu in range(2 * r - 1):  # relative to the natural scale of the derivative, |W| nu! / T^nu
                 natural = np.abs(W6).max() * factorial(nu) / T6.min() ** nu
-                assert np.abs(traj(t, nu) - spline(t, nu)).max() <= 1e-10 * natural, (method, nu)   # scipy: LU
+                assert np.abs(traj(t, nu) - spline(t, nu)).max() <= 1e-10 * natural, (method, nu)  # scipy: LU
 
 
 def test_minimum_acceleration_is_the_cubic_spline():
     x = breaks(T4)
     t = np.linspace(0, x[-1], 101)
     for bc, ends in (("natural", []), ("clamped", None)):
-        np.testing.assert_allclose(min_snap(W4, T4, derivative="acceleration", start=ends, end=ends)(t),
-                                   CubicSpline(x, W4, bc_type=bc)(t), atol=1e-12)
+        np.testing.assert_allclose(
+            min_snap(W4, T4, derivative="acceleration", start=ends, end=ends)(t),
+            CubicSpline(x, W4, bc_type=bc)(t),
+            atol=1e-12,
+        )
 
 
 def test_given_end_derivatives_are_met():
@@ -125,7 +133,7 @@ def test_given_end_derivatives_are_met():
             np.testing.assert_allclose(traj([0.0], nu)[0], v0[nu - 1], rtol=1e-12, atol=1e-12)
         for nu in (1, 2):
             np.testing.assert_allclose(traj([T4.sum()], nu)[0], v1[nu - 1], rtol=1e-12, atol=1e-12)
-        assert np.abs(traj([T4.sum()], 4)[0]).max() < 1e-9    # jerk free at the end: its natural partner is 0
+        assert np.abs(traj([T4.sum()], 4)[0]).max() < 1e-9  # jerk free at the end: its natural partner is 0
 
 
 @pytest.mark.parametrize("seed", range(5))
@@ -158,12 +166,12 @@ def test_the_literal_qp_has_the_same_optimum():
     qp = qp_matrices(W, T)
     Q, A = qp.Q.toarray(), qp.A_eq.toarray()
     K = np.block([[2 * Q, A.T], [A, np.zeros((len(A), len(A)))]])
-    a = np.linalg.solve(K, np.vstack([np.zeros((len(Q), 2)), qp.d_eq]))[:len(Q)]
+    a = np.linalg.solve(K, np.vstack([np.zeros((len(Q), 2)), qp.d_eq]))[: len(Q)]
     np.testing.assert_allclose(traj.coefficients.reshape(-1, 2), a, rtol=1e-8, atol=1e-8 * np.abs(a).max())
     x = traj.coefficients.reshape(-1, 2)
     np.testing.assert_allclose(A @ x, qp.d_eq, atol=1e-9 * np.abs(W).max())
     assert np.einsum("id,ij,jd->", x, Q, x) == pytest.approx(traj.cost(), rel=1e-12)
-    null = np.linalg.svd(A)[2][len(A):]                                  # feasible directions
+    null = np.linalg.svd(A)[2][len(A) :]  # feasible directions
     for _ in range(5):
         z = null.T @ rng.normal(size=(len(null), 2))
         y = x + 1e-3 * z * np.abs(x).max()
@@ -174,10 +182,10 @@ def test_qp_matrices_layout():
     qp = qp_matrices([0.0, 1.0, 3.0], [1.0, 2.0], order=5, derivative="jerk", start=[1.0], end=[])
     assert qp.Q.shape == (12, 12) and qp.A_eq.shape == (2 * 2 + 2 * 1 + 1, 12)
     A = qp.A_eq.toarray()
-    np.testing.assert_array_equal(A[0, :6], [1, 0, 0, 0, 0, 0])           # p_0(0)
-    np.testing.assert_array_equal(A[3, 6:], [1, 2, 4, 8, 16, 32])         # p_1(T_1 = 2)
-    np.testing.assert_array_equal(A[4], [0, 1, 2, 3, 4, 5, 0, -1, 0, 0, 0, 0])   # velocity continuity
-    np.testing.assert_array_equal(A[6, :6], [0, 1, 0, 0, 0, 0])           # the given start velocity
+    np.testing.assert_array_equal(A[0, :6], [1, 0, 0, 0, 0, 0])  # p_0(0)
+    np.testing.assert_array_equal(A[3, 6:], [1, 2, 4, 8, 16, 32])  # p_1(T_1 = 2)
+    np.testing.assert_array_equal(A[4], [0, 1, 2, 3, 4, 5, 0, -1, 0, 0, 0, 0])  # velocity continuity
+    np.testing.assert_array_equal(A[6, :6], [0, 1, 0, 0, 0, 0])  # the given start velocity
     assert qp.d_eq[:, 0].tolist() == [0.0, 1.0, 1.0, 3.0, 0.0, 0.0, 1.0]
     np.testing.assert_array_equal(qp.Q.toarray()[6:, 6:], snap_matrix(5, 2.0, derivative=3))
 
@@ -211,7 +219,7 @@ def test_a_higher_order_gives_the_same_curve(method):
 def test_bubbles_are_orthonormal_in_the_cost_and_orthogonal_to_the_hermite_part():
     r, n = 4, 11
     tab = ms._tables(r, n)
-    gram = snap_matrix(n)                                                 # int_0^1 of squared snap
+    gram = snap_matrix(n)  # int_0^1 of squared snap
     np.testing.assert_allclose(tab.Bb0.T @ gram @ tab.Bb0, np.eye(n + 1 - 2 * r), atol=1e-7)
     np.testing.assert_allclose(tab.B0.T @ gram @ tab.Bb0, 0.0, atol=1e-7)
     np.testing.assert_allclose(tab.F.T @ tab.F, tab.B0.T @ gram @ tab.B0, rtol=1e-12, atol=1e-9)
@@ -228,7 +236,7 @@ def test_a_lower_order_with_the_qp():
     qp = qp_matrices(W, T, order=5)
     Q, A = qp.Q.toarray(), qp.A_eq.toarray()
     K = np.block([[2 * Q, A.T], [A, np.zeros((len(A), len(A)))]])
-    a = np.linalg.lstsq(K, np.vstack([np.zeros((len(Q), 3)), qp.d_eq]), rcond=None)[0][:len(Q)]
+    a = np.linalg.lstsq(K, np.vstack([np.zeros((len(Q), 3)), qp.d_eq]), rcond=None)[0][: len(Q)]
     np.testing.assert_allclose(traj.coefficients.reshape(-1, 3), a, atol=1e-8 * np.abs(a).max())
     assert traj.cost() > min_snap(W, T).cost()
 
@@ -240,7 +248,7 @@ def test_derivative_names_and_numbers():
         assert traj.derivative == r and traj.order == 2 * r - 1 and traj.report.bandwidth == 2 * r - 2
         assert traj.cost() == pytest.approx(min_snap(W4, T4, derivative=np.int64(r)).cost(), rel=1e-14)
         assert traj.cost() == pytest.approx(traj.integral_of_squared(r), rel=1e-12)
-    ends = np.zeros((2, 2))                                           # the same end conditions for both
+    ends = np.zeros((2, 2))  # the same end conditions for both
     jerk, snap = min_snap(W4, T4, derivative="jerk", start=ends, end=ends), min_snap(W4, T4, start=ends, end=ends)
     assert snap.snap_cost() < jerk.snap_cost() and jerk.integral_of_squared(3) < snap.integral_of_squared(3)
 
@@ -327,14 +335,19 @@ def test_solve_report_is_typed_and_checked():
     with pytest.raises(dataclasses.FrozenInstanceError):
         report.status = "x"  # type: ignore[misc]
     fields = dataclasses.asdict(report)
-    for name, bad, match in [("method", "osqp", "method must be one of"), ("status", 3, "status must be a string"),
-                             ("spread", 0.5, "spread must be >= 1"), ("residual", -1.0, "residual must be non-negative"),
-                             ("optimality", np.nan, "optimality must be a finite number"),
-                             ("refinement_steps", -1, "refinement_steps must be >= 0"),
-                             ("bandwidth", 1.5, "bandwidth must be an integer"),
-                             ("polished", "yes", "polished must be True or False"),
-                             ("rounds", None, "rounds must be an integer"), ("order", 99, "order must be <= 15"),
-                             ("derivative", 9, "derivative must be one of")]:
+    for name, bad, match in [
+        ("method", "osqp", "method must be one of"),
+        ("status", 3, "status must be a string"),
+        ("spread", 0.5, "spread must be >= 1"),
+        ("residual", -1.0, "residual must be non-negative"),
+        ("optimality", np.nan, "optimality must be a finite number"),
+        ("refinement_steps", -1, "refinement_steps must be >= 0"),
+        ("bandwidth", 1.5, "bandwidth must be an integer"),
+        ("polished", "yes", "polished must be True or False"),
+        ("rounds", None, "rounds must be an integer"),
+        ("order", 99, "order must be <= 15"),
+        ("derivative", 9, "derivative must be one of"),
+    ]:
         with pytest.raises(ValueError, match=match):
             SolveReport(**{**fields, name: bad})
 
@@ -342,8 +355,11 @@ def test_solve_report_is_typed_and_checked():
 # ----------------------------------------------------------------------------- extreme magnitudes
 @pytest.mark.parametrize("T", [1e-50, 1e50, 1e-30])
 def test_durations_beyond_floating_point_are_refused_in_the_users_terms(T):
-    with pytest.raises(ValueError, match=r"durations from .* s with waypoints of size .* mm are outside the "
-                                         r"floating-point range of order-7 polynomials .* in other units"):
+    with pytest.raises(
+        ValueError,
+        match=r"durations from .* s with waypoints of size .* mm are outside the "
+        r"floating-point range of order-7 polynomials .* in other units",
+    ):
         min_snap(W4, T)
 
 
@@ -352,7 +368,7 @@ def test_extreme_but_representable_durations_work(T):
     traj = min_snap(W4, [T, 2 * T, 1.5 * T])
     assert np.array_equal(traj(traj.breaks), W4) and np.isfinite(traj.cost()) and traj.cost() > 0
     ref = min_snap(W4, T4)
-    assert traj.cost() == pytest.approx(ref.cost() * T ** -7, rel=1e-12)           # J scales as T^(1 - 2r)
+    assert traj.cost() == pytest.approx(ref.cost() * T**-7, rel=1e-12)  # J scales as T^(1 - 2r)
     np.testing.assert_allclose(traj(traj.breaks[1:2] + 0.25 * T, 1), ref([1.25], 1) / T, rtol=1e-12)
 
 
@@ -372,8 +388,8 @@ def test_speed_bound_is_respected():
     bounded = min_snap(W, T, max_speed=0.9 * peak, samples_per_segment=60)
     s = (np.arange(60) + 0.5) / 60
     samples = np.concatenate([s * 2.0, 2.0 + s * 2.0])
-    assert np.abs(bounded(samples, 1)).max() <= 0.9 * peak * (1 + 1e-7)     # at the samples, to tolerance
-    assert np.abs(bounded(t, 1)).max() <= 0.9 * peak * 1.02                 # between them, a little slack
+    assert np.abs(bounded(samples, 1)).max() <= 0.9 * peak * (1 + 1e-7)  # at the samples, to tolerance
+    assert np.abs(bounded(t, 1)).max() <= 0.9 * peak * 1.02  # between them, a little slack
     assert bounded.report.method == "cvxpy" and bounded.report.optimality is None and bounded.report.polished
     assert bounded.cost() > free.cost()
     assert np.array_equal(bounded(breaks(T)), W)
@@ -385,10 +401,10 @@ def test_acceleration_bound_per_axis():
     free = min_snap(W, T)
     t = np.linspace(0, 4, 801)
     peak = np.abs(free(t, 2)).max(axis=0)
-    limit = np.array([0.95 * peak[0], peak[1] * 2])                      # 0.9 is infeasible at these durations
+    limit = np.array([0.95 * peak[0], peak[1] * 2])  # 0.9 is infeasible at these durations
     bounded = min_snap(W, T, max_accel=limit, samples_per_segment=40)
     assert np.abs(bounded(t, 2)).max(axis=0)[0] <= limit[0] * 1.01
-    assert np.abs(bounded(t, 2)).max(axis=0)[0] > 0.99 * limit[0]           # the bound is active
+    assert np.abs(bounded(t, 2)).max(axis=0)[0] > 0.99 * limit[0]  # the bound is active
     with pytest.raises(ValueError, match="QP is infeasible: no trajectory meets the max_accel constraints"):
         min_snap(W, T, max_accel=[0.9 * peak[0], 2 * peak[1]], samples_per_segment=40)
 
@@ -398,7 +414,7 @@ def test_keep_out_sphere():
     centre = np.array([100.0, 10.0, 0.0])
     traj = min_snap(W, [4.0], order=11, keep_out=(centre, 40.0), samples_per_segment=80)
     s = (np.arange(80) + 0.5) / 80
-    assert np.linalg.norm(traj(4.0 * s) - centre, axis=1).min() >= 40.0 * (1 - 1e-7)   # exact at the samples
+    assert np.linalg.norm(traj(4.0 * s) - centre, axis=1).min() >= 40.0 * (1 - 1e-7)  # exact at the samples
     assert np.linalg.norm(traj(np.linspace(0, 4, 400)) - centre, axis=1).min() >= 40.0 - 1.0
     assert traj.report.rounds == ms.SCP_ROUNDS and np.array_equal(traj(traj.breaks), W)
     free = min_snap(W, [4.0], order=11)
@@ -409,24 +425,39 @@ def test_keep_out_normals():
     offset = np.array([[2.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]])
     velocity = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     n = ms._keep_out_normals(offset, velocity, 1.0)
-    np.testing.assert_allclose(n, [[1, 0, 0], [0, 0, 1], [0, 0, 1]])       # outside: radial; on the path: over
+    np.testing.assert_allclose(n, [[1, 0, 0], [0, 0, 1], [0, 0, 1]])  # outside: radial; on the path: over
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(max_speed=5.0), r"max_speed is infeasible: segment 0 needs an average speed of 10 along axis 0, "
-                          r"above the bound 5"),
-    (dict(keep_out=([2.0, 0.0], 3.0)), r"keep_out is infeasible: waypoint 0 lies 1 mm inside the sphere of radius 3"),
-    (dict(max_accel=1e-3), r"the minimum-snap QP is infeasible: no trajectory meets the max_accel constraints "
-                           r"together with the waypoints \(the end conditions leave nothing free\)"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (
+            dict(max_speed=5.0),
+            r"max_speed is infeasible: segment 0 needs an average speed of 10 along axis 0, "
+            r"above the bound 5",
+        ),
+        (
+            dict(keep_out=([2.0, 0.0], 3.0)),
+            r"keep_out is infeasible: waypoint 0 lies 1 mm inside the sphere of radius 3",
+        ),
+        (
+            dict(max_accel=1e-3),
+            r"the minimum-snap QP is infeasible: no trajectory meets the max_accel constraints "
+            r"together with the waypoints \(the end conditions leave nothing free\)",
+        ),
+    ],
+)
 def test_infeasible_problems(kwargs, match):
     with pytest.raises(ValueError, match=match):
         min_snap([[0.0, 0.0], [10.0, 0.0]], [1.0], **kwargs)
 
 
 def test_the_qp_solvers_infeasible_verdict():
-    with pytest.raises(ValueError, match=r"the minimum-snap QP is infeasible: no trajectory meets the max_accel, "
-                                         r"max_speed constraints together with the waypoints$"):
+    with pytest.raises(
+        ValueError,
+        match=r"the minimum-snap QP is infeasible: no trajectory meets the max_accel, "
+        r"max_speed constraints together with the waypoints$",
+    ):
         min_snap([[0.0, 0.0], [5.0, 0.0], [10.0, 0.0]], [1.0, 1.0], max_accel=1e-3, max_speed=100.0)
 
 
@@ -471,18 +502,24 @@ def test_a_wrong_optimal_answer_is_refused(monkeypatch):
     monkeypatch.setattr(cp.Problem, "solve", lies)
     with pytest.raises(ValueError, match="violates the max_speed constraints"):
         min_snap(W4, T4, method="cvxpy", max_speed=5.0)
-    good = min_snap(W4, T4, method="cvxpy")                                 # no inequalities: polishing repairs it
+    good = min_snap(W4, T4, method="cvxpy")  # no inequalities: polishing repairs it
     assert good.report.polished and good.report.solver_error > 10.0
     assert good.cost() == pytest.approx(min_snap(W4, T4).cost(), rel=1e-12)
 
 
 def test_qp_size_is_bounded_before_anything_is_built():
-    with pytest.raises(ValueError, match=r"samples_per_segment = 100000 gives 1200000 inequality rows, above the "
-                                         r"limit of 200000 \(kin.minsnap.MAX_QP_ROWS\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"samples_per_segment = 100000 gives 1200000 inequality rows, above the "
+        r"limit of 200000 \(kin.minsnap.MAX_QP_ROWS\)",
+    ):
         min_snap(W4, T4, max_speed=10.0, samples_per_segment=100_000)
     W = np.zeros((40_001, 2))
-    with pytest.raises(ValueError, match=r"the QP would have 240006 unknowns \(40000 segments x 2 dimensions\), above the limit of 200000 "
-                                         r"\(kin.minsnap.MAX_QP_UNKNOWNS\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"the QP would have 240006 unknowns \(40000 segments x 2 dimensions\), above the limit of 200000 "
+        r"\(kin.minsnap.MAX_QP_UNKNOWNS\)",
+    ):
         min_snap(W, 1.0, method="cvxpy")
     with pytest.raises(ValueError, match="order must be <= 15"):
         min_snap(W4, T4, order=10**4, method="cvxpy")
@@ -491,47 +528,76 @@ def test_qp_size_is_bounded_before_anything_is_built():
 
 
 # ----------------------------------------------------------------------------- errors at the door
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(waypoints=[[0.0]], durations=[]), "min_snap needs at least 2 waypoints, got 1"),
-    (dict(waypoints=np.zeros((3, 0)), durations=[1.0, 1.0]), "waypoints must have at least one coordinate"),
-    (dict(waypoints=[0.0, 1.0, 2.0], durations=[1.0, 0.0]), "durations must be positive: segment 1 has duration 0"),
-    (dict(waypoints=[0.0, 1.0], durations=[-1.0]), "must be positive"),
-    (dict(waypoints=[0.0, 1.0, 2.0], durations=[1.0]), r"durations must have shape \(2,\) for 3 waypoints"),
-    (dict(waypoints=[0.0, np.nan], durations=[1.0]), "waypoints must be finite"),
-    (dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], start=np.zeros((3, 3))),
-     r"start must have shape \(k, 2\): derivatives 1..k at the first waypoint with k <= 3 for minimum snap"),
-    (dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], end=np.zeros((4, 2))),
-     r"end must have shape \(k, 2\): derivatives 1..k at the last waypoint"),
-    (dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], end=[1.0, 2.0]), r"end must have shape \(k, 2\)"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], order=6), "order 6 is too low for these constraints: 1 segment"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], order=3), r"order must be >= 4 for minimum snap \(the cost is the "
-                                                           r"integral of the squared derivative 4\), got 3"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], order=16), r"order must be <= 15 \(kin.minsnap.MAX_ORDER\)"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], order=7.0), "order must be an integer"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], start=[], end=[]),
-     r"the minimum is not unique: 2 waypoints and 0 end derivatives leave polynomials of degree < 4 \(zero snap\) "
-     r"free; give at least 2 start or end derivatives"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], order=9, method="fast", derivative=5, start=[], end=[]),
-     "the minimum is not unique"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], max_speed=1.0, method="fast"), 'use method="cvxpy"'),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], method="osqp"), "method must be one of 'auto', 'fast', 'cvxpy'"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], derivative="pop"), "derivative must be one of"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], derivative=4.0), "derivative must be one of"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=0), "samples_per_segment must be >= 1"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=0, max_speed=5.0),
-     "samples_per_segment must be >= 1"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=2.5), "samples_per_segment must be an integer"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], max_speed=-1.0), r"max_speed must be positive, got \[-1.0\]"),
-    (dict(waypoints=[[0.0, 0], [1, 1]], durations=[1.0], max_accel=[1.0, 2.0, 3.0]),
-     r"max_accel must be a number or have shape \(2,\), one bound per axis; got shape \(3,\)"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=5.0), r"keep_out must be a \(centre, radius\) pair, got 5.0"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out="ab"), r"keep_out must be a \(centre, radius\) pair"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5, 0.0], 1.0)),
-     r"keep_out centre must have 1 coordinates \(mm\), got shape \(2,\)"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], 0.0)), "keep_out radius must be positive, got 0 mm"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], -2.0)), "keep_out radius must be positive"),
-    (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], [1.0, 2.0])), "keep_out radius must be a finite"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(waypoints=[[0.0]], durations=[]), "min_snap needs at least 2 waypoints, got 1"),
+        (dict(waypoints=np.zeros((3, 0)), durations=[1.0, 1.0]), "waypoints must have at least one coordinate"),
+        (dict(waypoints=[0.0, 1.0, 2.0], durations=[1.0, 0.0]), "durations must be positive: segment 1 has duration 0"),
+        (dict(waypoints=[0.0, 1.0], durations=[-1.0]), "must be positive"),
+        (dict(waypoints=[0.0, 1.0, 2.0], durations=[1.0]), r"durations must have shape \(2,\) for 3 waypoints"),
+        (dict(waypoints=[0.0, np.nan], durations=[1.0]), "waypoints must be finite"),
+        (
+            dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], start=np.zeros((3, 3))),
+            r"start must have shape \(k, 2\): derivatives 1..k at the first waypoint with k <= 3 for minimum snap",
+        ),
+        (
+            dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], end=np.zeros((4, 2))),
+            r"end must have shape \(k, 2\): derivatives 1..k at the last waypoint",
+        ),
+        (dict(waypoints=[[0.0, 1.0], [1.0, 2.0]], durations=[1.0], end=[1.0, 2.0]), r"end must have shape \(k, 2\)"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], order=6), "order 6 is too low for these constraints: 1 segment"),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], order=3),
+            r"order must be >= 4 for minimum snap \(the cost is the "
+            r"integral of the squared derivative 4\), got 3",
+        ),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], order=16), r"order must be <= 15 \(kin.minsnap.MAX_ORDER\)"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], order=7.0), "order must be an integer"),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], start=[], end=[]),
+            r"the minimum is not unique: 2 waypoints and 0 end derivatives leave polynomials of degree < 4 \(zero snap\) "
+            r"free; give at least 2 start or end derivatives",
+        ),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], order=9, method="fast", derivative=5, start=[], end=[]),
+            "the minimum is not unique",
+        ),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], max_speed=1.0, method="fast"), 'use method="cvxpy"'),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], method="osqp"), "method must be one of 'auto', 'fast', 'cvxpy'"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], derivative="pop"), "derivative must be one of"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], derivative=4.0), "derivative must be one of"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=0), "samples_per_segment must be >= 1"),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=0, max_speed=5.0),
+            "samples_per_segment must be >= 1",
+        ),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], samples_per_segment=2.5),
+            "samples_per_segment must be an integer",
+        ),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], max_speed=-1.0), r"max_speed must be positive, got \[-1.0\]"),
+        (
+            dict(waypoints=[[0.0, 0], [1, 1]], durations=[1.0], max_accel=[1.0, 2.0, 3.0]),
+            r"max_accel must be a number or have shape \(2,\), one bound per axis; got shape \(3,\)",
+        ),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=5.0),
+            r"keep_out must be a \(centre, radius\) pair, got 5.0",
+        ),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out="ab"), r"keep_out must be a \(centre, radius\) pair"),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5, 0.0], 1.0)),
+            r"keep_out centre must have 1 coordinates \(mm\), got shape \(2,\)",
+        ),
+        (
+            dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], 0.0)),
+            "keep_out radius must be positive, got 0 mm",
+        ),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], -2.0)), "keep_out radius must be positive"),
+        (dict(waypoints=[0.0, 1.0], durations=[1.0], keep_out=([0.5], [1.0, 2.0])), "keep_out radius must be a finite"),
+    ],
+)
 def test_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         min_snap(**kwargs)
@@ -569,10 +635,11 @@ def test_time_allocation():
 def test_optimal_allocation_of_table2_and_of_a_symmetric_path():
     T = allocate_times(TABLE2[:, :3], 8.0, "optimal")
     np.testing.assert_allclose(T, [2.38548, 0.97544, 1.98213, 2.65695], atol=1e-4)
-    T3 = allocate_times([[0.0], [1.0], [2.0], [3.0]], 3.0, "optimal")   # symmetric, the ends slowed by rest
+    T3 = allocate_times([[0.0], [1.0], [2.0], [3.0]], 3.0, "optimal")  # symmetric, the ends slowed by rest
     assert T3[0] == pytest.approx(T3[2], rel=1e-5) and T3[1] < T3[0] and T3.sum() == pytest.approx(3.0)
-    np.testing.assert_allclose(allocate_times([[0.0], [1.0], [2.0]], 2.0, "optimal", derivative="jerk"),
-                               [1.0, 1.0], rtol=1e-6)
+    np.testing.assert_allclose(
+        allocate_times([[0.0], [1.0], [2.0]], 2.0, "optimal", derivative="jerk"), [1.0, 1.0], rtol=1e-6
+    )
     assert allocate_times([[0.0], [1.0]], 5.0, "optimal").tolist() == [5.0]
 
 
@@ -582,11 +649,13 @@ def test_cost_gradient_is_exact():
     for r in (3, 4, 5):
         S = ms._scale(ms._inputs(W, T, None, None, None, r))
         J, dJ = ms._cost_and_gradient(S)
-        unit = S.L ** 2 * S.Tref ** (1 - 2 * r)
+        unit = S.L**2 * S.Tref ** (1 - 2 * r)
         assert J * unit == pytest.approx(min_snap(W, T, derivative=r).cost(), rel=1e-13)
         h = 1e-6
-        fd = [(min_snap(W, T + h * e, derivative=r).cost() - min_snap(W, T - h * e, derivative=r).cost()) / (2 * h)
-              for e in np.eye(4)]
+        fd = [
+            (min_snap(W, T + h * e, derivative=r).cost() - min_snap(W, T - h * e, derivative=r).cost()) / (2 * h)
+            for e in np.eye(4)
+        ]
         np.testing.assert_allclose(dJ * unit / S.Tref, fd, rtol=1e-6)
 
 
@@ -594,19 +663,25 @@ def test_motionless_optimal_allocation_is_any():
     np.testing.assert_allclose(allocate_times(np.ones((4, 2)), 6.0, "optimal"), [2.0, 2.0, 2.0])
 
 
-@pytest.mark.parametrize("args, kwargs, match", [
-    (([[0.0], [1.0], [1.0]], 2.0, "distance"), {}, r"segment 1 has zero length \(waypoints 1 and 2 coincide\)"),
-    (([[0.0], [1.0]], 0.0, "equal"), {}, "total time must be positive, got 0 s"),
-    (([[0.0], [1.0]], -2.0, "equal"), {}, "total time must be positive"),
-    (([[0.0], [1.0]], None, "equal"), {}, "total must be a finite number"),
-    (([[0.0]], 1.0, "equal"), {}, "at least 2 waypoints"),
-    (([[0.0], [1.0]], 1.0, "fastest"), {}, "method must be one of 'equal', 'distance', 'optimal'"),
-    (([[0.0], [1.0], [3.0]], 1.0, "optimal"), {"order": 5}, "optimal time allocation uses the fast solver: order "
-                                                           "must be >= 7 for minimum snap, got 5"),
-    (([[0.0], [1.0], [3.0]], 1e40, "optimal"), {}, r"total = 1e\+40 s allows durations from"),
-    (([[0.0], [1.0]], 1.0, "optimal"), {"order": 5}, "order 5 is too low"),
-    (([[0.0], [1.0], [3.0]], 1.0, "optimal"), {"derivative": "pop"}, "derivative must be one of"),
-])
+@pytest.mark.parametrize(
+    "args, kwargs, match",
+    [
+        (([[0.0], [1.0], [1.0]], 2.0, "distance"), {}, r"segment 1 has zero length \(waypoints 1 and 2 coincide\)"),
+        (([[0.0], [1.0]], 0.0, "equal"), {}, "total time must be positive, got 0 s"),
+        (([[0.0], [1.0]], -2.0, "equal"), {}, "total time must be positive"),
+        (([[0.0], [1.0]], None, "equal"), {}, "total must be a finite number"),
+        (([[0.0]], 1.0, "equal"), {}, "at least 2 waypoints"),
+        (([[0.0], [1.0]], 1.0, "fastest"), {}, "method must be one of 'equal', 'distance', 'optimal'"),
+        (
+            ([[0.0], [1.0], [3.0]], 1.0, "optimal"),
+            {"order": 5},
+            "optimal time allocation uses the fast solver: order must be >= 7 for minimum snap, got 5",
+        ),
+        (([[0.0], [1.0], [3.0]], 1e40, "optimal"), {}, r"total = 1e\+40 s allows durations from"),
+        (([[0.0], [1.0]], 1.0, "optimal"), {"order": 5}, "order 5 is too low"),
+        (([[0.0], [1.0], [3.0]], 1.0, "optimal"), {"derivative": "pop"}, "derivative must be one of"),
+    ],
+)
 def test_allocation_errors(args, kwargs, match):
     with pytest.raises(ValueError, match=match):
         allocate_times(*args, **kwargs)
@@ -620,16 +695,22 @@ def test_allocation_that_does_not_converge_is_refused(monkeypatch):
             self.x, self.nit = x0, 0
 
     monkeypatch.setattr(scipy.optimize, "minimize", lambda fun, x0, **kwargs: Stuck(np.asarray(x0) + 0.3))
-    with pytest.raises(ValueError, match=r"the optimal time allocation did not converge: the gradient of log\(cost\) "
-                                         r"is .* after 0 iterations \(limit 1e-06\); use 'distance'"):
+    with pytest.raises(
+        ValueError,
+        match=r"the optimal time allocation did not converge: the gradient of log\(cost\) "
+        r"is .* after 0 iterations \(limit 1e-06\); use 'distance'",
+    ):
         allocate_times(TABLE2[:, :3], 8.0, "optimal")
 
 
 def test_zero_length_segment_has_no_optimal_time():
     # the cost keeps falling as the zero-length segment's duration shrinks: the infimum is not attained
     W = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 1.0]]
-    with pytest.raises(ValueError, match=r"segment 1 has zero length \(waypoints 1 and 2 coincide\): the optimal "
-                                         r"allocation would give it no time"):
+    with pytest.raises(
+        ValueError,
+        match=r"segment 1 has zero length \(waypoints 1 and 2 coincide\): the optimal "
+        r"allocation would give it no time",
+    ):
         allocate_times(W, 6.0, "optimal")
     costs = [min_snap(W, [3.0 - h / 2, h, 3.0 - h / 2]).cost() for h in (0.1, 0.01, 0.001)]
     assert costs[0] > costs[1] > costs[2]
@@ -637,6 +718,7 @@ def test_zero_length_segment_has_no_optimal_time():
 
 def test_falling_factorial_comes_from_ppoly():
     from kin import ppoly
+
     assert ms.falling_factorial is ppoly.falling_factorial
     assert "jumps" not in vars(ms.MinSnapTrajectory) or ms.MinSnapTrajectory.jumps.__doc__.startswith("Jump")
     assert factorial(7) == ms._ff(7, 7)
@@ -651,18 +733,21 @@ def test_a_determined_trajectory_is_checked_in_physical_units():
     # one segment at rest at both ends: nothing is free, the septic d (35 s^4 - 84 s^5 + 70 s^6 - 20 s^7)
     d, T, samples = 10.0, 2.0, 200
     s = (np.arange(samples) + 0.5) / samples
-    peak = np.abs(420 * s**2 - 1680 * s**3 + 2100 * s**4 - 840 * s**5).max() * d / T**2    # at the samples
+    peak = np.abs(420 * s**2 - 1680 * s**3 + 2100 * s**4 - 840 * s**5).max() * d / T**2  # at the samples
     W = [[0.0, 0.0], [d, 0.0]]
     ok = min_snap(W, [T], max_accel=peak * (1 + 1e-6), max_speed=100.0, samples_per_segment=samples)
     assert ok.report.optimality is None and ok.report.backward_error is None and ok.report.refinement_steps == 0
     assert ok.report.status == "optimal" and ok.report.method == "cvxpy"
     assert ok.cost() == pytest.approx(ok.integral_of_squared(4), rel=1e-12)
-    with pytest.raises(ValueError, match=r"no trajectory meets the max_accel constraints together with the "
-                                         r"waypoints \(the end conditions leave nothing free\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"no trajectory meets the max_accel constraints together with the "
+        r"waypoints \(the end conditions leave nothing free\)",
+    ):
         min_snap(W, [T], max_accel=peak * (1 - 1e-6), samples_per_segment=samples)
     with pytest.raises(ValueError, match="no trajectory meets the max_speed, max_accel constraints"):
-        min_snap(W, [T], max_accel=1.0, max_speed=6.0, samples_per_segment=samples)   # average 5, peak 10.9
-    assert min_snap(W, [T], keep_out=([15.0, 0.0], 2.0)).report.rounds == 0   # beyond the path's end: clear
+        min_snap(W, [T], max_accel=1.0, max_speed=6.0, samples_per_segment=samples)  # average 5, peak 10.9
+    assert min_snap(W, [T], keep_out=([15.0, 0.0], 2.0)).report.rounds == 0  # beyond the path's end: clear
 
 
 def test_long_values_are_shortened_in_messages():
@@ -671,7 +756,7 @@ def test_long_values_are_shortened_in_messages():
     assert str(info.value).endswith("got " + repr("x" * 100)[:57] + "...")
     with pytest.raises(ValueError) as info:
         min_snap([0.0, 1.0], [1.0], method="x" * 58)
-    assert str(info.value).endswith("got " + repr("x" * 58))                      # 60 characters: kept whole
+    assert str(info.value).endswith("got " + repr("x" * 58))  # 60 characters: kept whole
     with pytest.raises(ValueError, match=r"got 'abc'$"):
         min_snap([0.0, 1.0], [1.0], derivative="abc")
 
@@ -686,34 +771,38 @@ def test_hermite_tables_against_sympy(r, n):
     poly = sum(c * s**j for j, c in enumerate(coeffs))
     data = [sp.diff(poly, s, i).subs(s, 0) for i in range(r)] + [sp.diff(poly, s, i).subs(s, 1) for i in range(r)]
     V = sp.Matrix([[sp.expand(d).coeff(c) for c in coeffs] for d in data])
-    B0 = V.inv()                                                       # Hermite data -> monomials
-    np.testing.assert_allclose(tab.B0[:2 * r], np.array(B0, dtype=float), rtol=0, atol=1e-12)
-    assert not np.any(tab.B0[2 * r:])
-    shift = sp.Matrix(top, top, lambda j, i: sp.binomial(i, j))        # Taylor about 0 -> Taylor about 1
+    B0 = V.inv()  # Hermite data -> monomials
+    np.testing.assert_allclose(tab.B0[: 2 * r], np.array(B0, dtype=float), rtol=0, atol=1e-12)
+    assert not np.any(tab.B0[2 * r :])
+    shift = sp.Matrix(top, top, lambda j, i: sp.binomial(i, j))  # Taylor about 0 -> Taylor about 1
     B0top = B0.col_join(sp.zeros(top - 2 * r, 2 * r))
     B1 = np.array(shift * B0top, dtype=float)
     np.testing.assert_allclose(tab.B1, B1, rtol=0, atol=1e-9 * np.abs(B1).max())
-    gram = sp.Matrix(top, top, lambda i, j: sp.Rational(ms._ff(i, r) * ms._ff(j, r), i + j - 2 * r + 1)
-                     if i >= r and j >= r else 0)                       # int_0^1 of s^i s^j differentiated r times
+    gram = sp.Matrix(
+        top, top, lambda i, j: sp.Rational(ms._ff(i, r) * ms._ff(j, r), i + j - 2 * r + 1) if i >= r and j >= r else 0
+    )  # int_0^1 of s^i s^j differentiated r times
     H = np.array(B0top.T * gram * B0top, dtype=float)
     np.testing.assert_allclose(tab.H, H, rtol=1e-14, atol=1e-12)
     np.testing.assert_allclose(tab.F.T @ tab.F, H, rtol=1e-12, atol=1e-10 * np.abs(H).max())
     assert tab.F.shape == (r, 2 * r) and tab.Bb0.shape == tab.Bb1.shape == (top, top - 2 * r)
     G = np.array(gram, dtype=float)
     np.testing.assert_allclose(tab.Bb0.T @ G @ tab.Bb0, np.eye(top - 2 * r), atol=1e-7)
-    np.testing.assert_allclose(tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max([1.0, *np.abs(tab.Bb1).ravel()]))
+    np.testing.assert_allclose(
+        tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max([1.0, *np.abs(tab.Bb1).ravel()])
+    )
 
 
 def test_exact_helpers():
     from fractions import Fraction as Fr
+
     A = [[Fr(2), Fr(1)], [Fr(1), Fr(3)]]
     assert ms._inverse(A) == [[Fr(3, 5), Fr(-1, 5)], [Fr(-1, 5), Fr(2, 5)]]
-    assert ms._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]            # needs the pivot swap
+    assert ms._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]  # needs the pivot swap
     L, d = ms._ldl([[Fr(4), Fr(2)], [Fr(2), Fr(3)]])
     assert L == [[1, 0], [Fr(1, 2), 1]] and d == [4, 2]
-    assert ms._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4            # int_0^1 2 * 2 ds
-    assert ms._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6   # int 6s * 2 ds
-    assert ms._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]                   # s^2 = 1 + 2(s-1) + (s-1)^2
+    assert ms._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4  # int_0^1 2 * 2 ds
+    assert ms._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6  # int 6s * 2 ds
+    assert ms._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]  # s^2 = 1 + 2(s-1) + (s-1)^2
     assert ms._floats([[Fr(1, 4), Fr(3)]]).tolist() == [[0.25, 3.0]] and ms._floats([[]]).shape == (1, 0)
     assert [ms._ff(j, 3) for j in range(6)] == [0, 0, 0, 6, 24, 60]
 
@@ -724,8 +813,9 @@ def test_allocation_order_and_range_boundaries():
     np.testing.assert_allclose(allocate_times(W, 8.0, "optimal", order=9), allocate_times(W, 8.0, "optimal"))
     with pytest.raises(ValueError, match="order must be >= 7 for minimum snap, got 6"):
         allocate_times(W, 8.0, "optimal", order=6)
-    np.testing.assert_allclose(allocate_times(W, 8.0, "optimal", order=5, derivative="jerk"),
-                               allocate_times(W, 8.0, "optimal", derivative=3))
+    np.testing.assert_allclose(
+        allocate_times(W, 8.0, "optimal", order=5, derivative="jerk"), allocate_times(W, 8.0, "optimal", derivative=3)
+    )
     with pytest.raises(ValueError, match=r"order must be <= 15 \(kin.minsnap.MAX_ORDER\)"):
         allocate_times(W, 8.0, "optimal", order=16)
     with pytest.raises(ValueError, match="order must be an integer"):
@@ -736,10 +826,13 @@ def test_allocation_order_and_range_boundaries():
     np.testing.assert_allclose(allocate_times(W, 8e12, "optimal"), base * 1e12, rtol=1e-5)
     np.testing.assert_allclose(allocate_times(W, 8e-12, "optimal"), base * 1e-12, rtol=1e-5)
     for total in (4e16, 4e-16):
-        with pytest.raises(ValueError, match=re.escape(f"total = {total:g} s allows durations from") + ".* outside the "
-                                             r"floating-point range"):
+        with pytest.raises(
+            ValueError,
+            match=re.escape(f"total = {total:g} s allows durations from") + ".* outside the "
+            r"floating-point range",
+        ):
             allocate_times(W, total, "optimal")
-    start = [[50.0, 0.0, 0.0]]                                         # a given start velocity moves the optimum
+    start = [[50.0, 0.0, 0.0]]  # a given start velocity moves the optimum
     moved = allocate_times(W, 8.0, "optimal", start=start)
     assert np.abs(moved - base).max() > 1e-3 and moved.sum() == pytest.approx(8.0)
     J = min_snap(W, moved, start=start).cost()
@@ -751,8 +844,8 @@ def test_allocation_order_and_range_boundaries():
 
 
 def test_snap_matrix_small_orders_and_messages():
-    assert not np.any(snap_matrix(2, 1e200))                             # no entry reaches the snap: zeros
-    assert snap_matrix(4, 1e40)[4, 4] == pytest.approx(576e40)          # T^1 only
+    assert not np.any(snap_matrix(2, 1e200))  # no entry reaches the snap: zeros
+    assert snap_matrix(4, 1e40)[4, 4] == pytest.approx(576e40)  # T^1 only
     with pytest.raises(ValueError, match=r"T must be a finite number \(s\), got nan"):
         snap_matrix(5, np.nan)
     with pytest.raises(ValueError, match=r"T must be a positive number or a sympy expression, got Matrix\("):
@@ -764,23 +857,32 @@ def test_singular_kkt_is_reported(monkeypatch):
         raise RuntimeError("Factor is exactly singular")
 
     monkeypatch.setattr(ms.spla, "splu", singular)
-    with pytest.raises(ValueError, match=r"the constraints do not determine the trajectory \(the KKT system is "
-                                         r"singular\): the order is too low for them, or active bounds conflict"):
+    with pytest.raises(
+        ValueError,
+        match=r"the constraints do not determine the trajectory \(the KKT system is "
+        r"singular\): the order is too low for them, or active bounds conflict",
+    ):
         min_snap(W4, T4, method="cvxpy")
 
 
 def test_kkt_backward_error_is_checked(monkeypatch):
     monkeypatch.setattr(ms, "BACKWARD_ERROR_TOL", 1e-30)
-    with pytest.raises(ValueError, match=r"the KKT system of the QP was solved only to a backward error of .* "
-                                         r"\(limit 1e-30\) for durations spread over a ratio of 2"):
+    with pytest.raises(
+        ValueError,
+        match=r"the KKT system of the QP was solved only to a backward error of .* "
+        r"\(limit 1e-30\) for durations spread over a ratio of 2",
+    ):
         min_snap(W4, T4, method="cvxpy")
 
 
-@pytest.mark.parametrize("status, match", [
-    ("infeasible_inaccurate", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
-    ("infeasible", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
-    ("user_limit", r"did not report an optimal solution \(status: user_limit\)"),
-])
+@pytest.mark.parametrize(
+    "status, match",
+    [
+        ("infeasible_inaccurate", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
+        ("infeasible", "the minimum-snap QP is infeasible: no trajectory meets the degree constraints"),
+        ("user_limit", r"did not report an optimal solution \(status: user_limit\)"),
+    ],
+)
 def test_solver_statuses(monkeypatch, status, match):
     import cvxpy as cp
 
@@ -804,12 +906,12 @@ def test_polishing_with_degree_constraints_and_an_active_bound():
     s = (np.arange(30) + 0.5) / 30
     samples = np.concatenate([b + s * d for b, d in zip(bounded.breaks[:-1], T)])
     assert np.abs(bounded(samples, 1)).max() <= 0.9 * peak * (1 + 1e-7)
-    assert np.abs(bounded(samples, 1)).max() >= 0.9 * peak * (1 - 1e-7)             # active: on the bound
+    assert np.abs(bounded(samples, 1)).max() >= 0.9 * peak * (1 - 1e-7)  # active: on the bound
 
 
 def test_bounds_with_unequal_durations_are_in_physical_units():
     W = np.array([[0.0, 0.0], [100.0, 10.0], [100.0, 100.0]])
-    T = np.array([3.0, 4.0])                                             # the shortest is not 1 s
+    T = np.array([3.0, 4.0])  # the shortest is not 1 s
     t = np.linspace(0, 7, 1401)
     free = min_snap(W, T)
     peak_v, peak_a = np.abs(free(t, 1)).max(), np.abs(free(t, 2)).max()
@@ -818,8 +920,10 @@ def test_bounds_with_unequal_durations_are_in_physical_units():
     samples = np.concatenate([s * 3.0, 3.0 + s * 4.0])
     assert np.abs(bounded(samples, 1)).max() <= 0.95 * peak_v * (1 + 1e-7)
     assert np.abs(bounded(samples, 2)).max() <= 0.97 * peak_a * (1 + 1e-7)
-    assert max(np.abs(bounded(samples, 1)).max() / (0.95 * peak_v),
-               np.abs(bounded(samples, 2)).max() / (0.97 * peak_a)) > 1 - 1e-6   # and some bound is active
+    assert (
+        max(np.abs(bounded(samples, 1)).max() / (0.95 * peak_v), np.abs(bounded(samples, 2)).max() / (0.97 * peak_a))
+        > 1 - 1e-6
+    )  # and some bound is active
     with pytest.raises(ValueError, match="max_speed must be positive, got"):
         min_snap(W, T, max_speed=0.0)
 
@@ -839,27 +943,34 @@ def test_keep_out_rows_are_the_tangent_half_spaces():
     times = np.concatenate([b + s * d for b, d in zip(traj.breaks[:-1], T)])
     p, v = traj(times), traj(times, 1)
     n = ms._keep_out_normals(p - centre, v, R)
-    np.testing.assert_allclose((rows.A @ vec - rows.b) / rows.scale, 1 - np.sum(n * (p - centre), axis=1) / R,
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        (rows.A @ vec - rows.b) / rows.scale, 1 - np.sum(n * (p - centre), axis=1) / R, atol=1e-9
+    )
     assert rows.names == ("keep-out sphere",) and rows.A.shape == (len(times), qp.size * 3)
 
 
 def test_keep_out_normals_in_every_case():
-    offsets = np.array([[20.0, 0.0, 0.0],       # outside: radial
-                        [10.0, 0.0, 0.0],       # on the surface: radial
-                        [2.0, 3.0, 0.0],        # inside, off the path: sideways, perpendicular to the path
-                        [1e-6, 0.0, 0.0],       # inside, on the path's line: over the top
-                        [0.0, 0.0, 0.0],        # at the centre, path along +z: along x
-                        [1.0, 0.0, 1.0]])       # inside, path tilted up: over the top, perpendicular to it
+    offsets = np.array(
+        [
+            [20.0, 0.0, 0.0],  # outside: radial
+            [10.0, 0.0, 0.0],  # on the surface: radial
+            [2.0, 3.0, 0.0],  # inside, off the path: sideways, perpendicular to the path
+            [1e-6, 0.0, 0.0],  # inside, on the path's line: over the top
+            [0.0, 0.0, 0.0],  # at the centre, path along +z: along x
+            [1.0, 0.0, 1.0],
+        ]
+    )  # inside, path tilted up: over the top, perpendicular to it
     velocity = np.array([[0, 3.0, 0], [0, 3.0, 0], [3.0, 0, 0], [1e-3, 0, 0], [0, 0, 2.0], [3.0, 0, 3.0]])
     n = ms._keep_out_normals(offsets, velocity, 10.0)
     up = np.array([-1.0, 0.0, 1.0]) / np.sqrt(2)
     np.testing.assert_allclose(n, [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 0], up], atol=1e-12)
-    off_axis = np.array([[0.0, 5e-5, 0.0]])                              # 5e-5 from the line through the centre
-    np.testing.assert_allclose(ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]],
-                               atol=1e-12)                              # below 1e-6 R = 1e-4: on the axis
-    np.testing.assert_allclose(ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]],
-                               atol=1e-12)                              # above 1e-6 R = 1e-5: sideways
+    off_axis = np.array([[0.0, 5e-5, 0.0]])  # 5e-5 from the line through the centre
+    np.testing.assert_allclose(
+        ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]], atol=1e-12
+    )  # below 1e-6 R = 1e-4: on the axis
+    np.testing.assert_allclose(
+        ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]], atol=1e-12
+    )  # above 1e-6 R = 1e-5: sideways
 
 
 def test_more_messages():

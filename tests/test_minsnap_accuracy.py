@@ -44,8 +44,11 @@ def exact(W, T, r, v0, v1):
     rows = []
 
     def deriv(k, nu, end):
-        return {k * m + j: (flint.fmpq(ff(j, nu)) * Tq[k] ** (j - nu) if end else flint.fmpq(ff(j, nu)))
-                for j in range(nu, m) if end or j == nu}
+        return {
+            k * m + j: (flint.fmpq(ff(j, nu)) * Tq[k] ** (j - nu) if end else flint.fmpq(ff(j, nu)))
+            for j in range(nu, m)
+            if end or j == nu
+        }
 
     zero = [flint.fmpq(0)] * D
     for k in range(M):
@@ -80,8 +83,12 @@ def exact(W, T, r, v0, v1):
 
 
 def evaluate(C, k, tau, nu):
-    return np.array([float(sum((ff(j, nu) * C[k][j][d] * tau ** (j - nu) for j in range(nu, len(C[k]))),
-                               flint.fmpq(0))) for d in range(len(C[k][0]))])
+    return np.array(
+        [
+            float(sum((ff(j, nu) * C[k][j][d] * tau ** (j - nu) for j in range(nu, len(C[k]))), flint.fmpq(0)))
+            for d in range(len(C[k][0]))
+        ]
+    )
 
 
 def cost(C, Tq, r):
@@ -114,8 +121,11 @@ def errors(traj, W, T, r, v0, v1):
             natural = size * factorial(nu) / T[k] ** nu
             start = factorial(nu) * traj.normalised[k, nu] / T[k] ** nu
             end = factorial(nu) * traj.normalised_end[k, nu] / T[k] ** nu
-            worst_d = max(worst_d, np.abs(start - evaluate(C, k, flint.fmpq(0), nu)).max() / natural,
-                          np.abs(end - evaluate(C, k, Tq[k], nu)).max() / natural)
+            worst_d = max(
+                worst_d,
+                np.abs(start - evaluate(C, k, flint.fmpq(0), nu)).max() / natural,
+                np.abs(end - evaluate(C, k, Tq[k], nu)).max() / natural,
+            )
     for nu in range(1, 2 * r - 1):
         natural = np.maximum(np.array(sizes[:-1]) / T[:-1] ** nu, np.array(sizes[1:]) / T[1:] ** nu) * factorial(nu)
         if M > 1:
@@ -132,12 +142,17 @@ def durations(pattern, spread, M, rng):
     else:
         logs = rng.uniform(0.0, np.log10(spread), M)
         logs[0], logs[-1] = 0.0, np.log10(spread)
-    return 10.0 ** logs
+    return 10.0**logs
 
 
-CASES = [(r, spread, pattern, method) for r in (2, 3, 4, 5) for spread in (1.0, 1e2, 1e4, MAX_SPREAD)
-         for pattern in ("long-short", "short-long", "random") for method in ("fast", "cvxpy")
-         if not (spread == 1.0 and pattern != "random")]
+CASES = [
+    (r, spread, pattern, method)
+    for r in (2, 3, 4, 5)
+    for spread in (1.0, 1e2, 1e4, MAX_SPREAD)
+    for pattern in ("long-short", "short-long", "random")
+    for method in ("fast", "cvxpy")
+    if not (spread == 1.0 and pattern != "random")
+]
 
 
 @pytest.mark.parametrize("r, spread, pattern, method", CASES)
@@ -151,7 +166,7 @@ def test_agrees_with_exact_reference(r, spread, pattern, method):
         k0 = r - 1
     v0, v1 = rng.normal(0.0, 30.0, (k0, D)), rng.normal(0.0, 30.0, (k1, D))
     traj = min_snap(W, T, start=v0, end=v1, derivative=r, method=method)
-    assert np.array_equal(traj(traj.breaks), W)                      # the waypoints, exactly
+    assert np.array_equal(traj(traj.breaks), W)  # the waypoints, exactly
     p, d, j, c = errors(traj, W, T, r, v0, v1)
     assert p <= ACCURACY and d <= ACCURACY and j <= ACCURACY and c <= ACCURACY, (p, d, j, c)
     assert traj.report.method == method and traj.report.spread == pytest.approx(T.max() / T.min())
@@ -162,7 +177,7 @@ def test_issue_example_hits_its_waypoints(method):
     W = np.array([[0, 0, 0], [100, 50, 20], [200, -30, 60], [150, 80, 0]], float)
     T = np.array([1 / 300, 1.0, 300.0])
     traj = min_snap(W, T, method=method)
-    assert np.array_equal(traj(traj.breaks), W)                      # was off by 16.7 mm (cvxpy 26.3 mm)
+    assert np.array_equal(traj(traj.breaks), W)  # was off by 16.7 mm (cvxpy 26.3 mm)
     zero = np.zeros((3, 3))
     p, d, j, c = errors(traj, W, T, 4, zero, zero)
     assert max(p, d, j, c) <= ACCURACY
@@ -172,8 +187,8 @@ def test_issue_example_hits_its_waypoints(method):
 def test_spread_beyond_the_verified_range_is_refused(method):
     W = [[0, 0, 0], [100, 50, 20], [200, -30, 60], [150, 80, 0]]
     with pytest.raises(ValueError, match=r"spread over a ratio of 1e\+12 .* above 1e\+06, .* accuracy of 1e-09"):
-        min_snap(W, [1e-6, 1.0, 1e6], method=method)                   # was off by 6e17 mm
-    min_snap(W, [1.0, 1.0, MAX_SPREAD], method=method)                # the limit itself is accepted
+        min_snap(W, [1e-6, 1.0, 1e6], method=method)  # was off by 6e17 mm
+    min_snap(W, [1.0, 1.0, MAX_SPREAD], method=method)  # the limit itself is accepted
 
 
 STIFF = (np.array([[0.0, 10.0], [80.0, -40.0], [120.0, 30.0], [60.0, 90.0]]), np.array([1e4, 1.0, 1e4]))
@@ -207,12 +222,12 @@ def test_optimality_check_refuses_a_wrong_answer(monkeypatch):
 
     def wrong(B):
         x, lam, steps, berr, kl = real(B)
-        return x * (1 + 1e-6), lam, steps, berr, kl                   # reports a good backward error regardless
+        return x * (1 + 1e-6), lam, steps, berr, kl  # reports a good backward error regardless
 
     monkeypatch.setattr(ms, "_solve_blocks", wrong)
     with pytest.raises(ValueError, match=r"optimality conditions \(continuity of derivatives 4\.\.6\) are violated"):
         min_snap(W, T)
-    monkeypatch.setattr(ms, "OPTIMALITY_TOL", np.inf)               # without the check the wrong answer comes out
+    monkeypatch.setattr(ms, "OPTIMALITY_TOL", np.inf)  # without the check the wrong answer comes out
     zero = np.zeros((3, 2))
     assert errors(min_snap(W, T), W, T, 4, zero, zero)[1] > ACCURACY
 
@@ -227,7 +242,7 @@ def test_constraint_check_refuses_broken_tables(monkeypatch):
 
 def test_waypoints_need_the_evaluation_from_the_nearer_end(monkeypatch):
     W = np.array([[0.0], [100.0], [250.0]])
-    T = np.array([1.0, 1e6])                  # the long segment swings ~1e20 mm away: Horner from tau = 0 loses it
+    T = np.array([1.0, 1e6])  # the long segment swings ~1e20 mm away: Horner from tau = 0 loses it
     traj = min_snap(W, T)
     assert np.array_equal(traj(traj.breaks), W)
     assert np.abs(PiecewisePolynomial.__call__(traj, traj.breaks) - W).max() > 1.0
@@ -258,8 +273,10 @@ def test_many_segments_need_the_band():
     traj = min_snap(W, T)
     assert traj.report.bandwidth == 6 and traj.report.backward_error <= 1e-15
     assert np.array_equal(traj(traj.breaks), W)
-    scale = np.maximum(np.abs(traj.normalised).max(axis=(1, 2))[:-1] / T[:-1] ** 6,
-                       np.abs(traj.normalised).max(axis=(1, 2))[1:] / T[1:] ** 6)
+    scale = np.maximum(
+        np.abs(traj.normalised).max(axis=(1, 2))[:-1] / T[:-1] ** 6,
+        np.abs(traj.normalised).max(axis=(1, 2))[1:] / T[1:] ** 6,
+    )
     assert np.max(np.abs(traj.jumps(6)).max(axis=1) / scale) <= 1e-9 * factorial(6)
 
 
@@ -272,5 +289,5 @@ def test_polishing_is_what_makes_cvxpy_accurate(monkeypatch):
     monkeypatch.setattr(ms, "_polish", lambda *args: None)
     with pytest.raises(ValueError, match=r"could not be polished and verified, .* \(above 1e\+02\)"):
         min_snap(W, T, method="cvxpy")
-    mild = min_snap(W, [1.0, 2.0, 3.0], method="cvxpy")               # within MAX_UNPOLISHED_SPREAD: Clarabel's own
+    mild = min_snap(W, [1.0, 2.0, 3.0], method="cvxpy")  # within MAX_UNPOLISHED_SPREAD: Clarabel's own
     assert not mild.report.polished and mild.report.solver_error is None and mild.segment_costs is None

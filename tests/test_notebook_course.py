@@ -48,7 +48,9 @@ def test_opens_with_objectives_and_the_assert_sentence(notebook):
     objectives = re.findall(r"^\d\. ", first.split("## What you will learn")[1].split("\n\n**")[0], flags=re.M)
     assert 3 <= len(objectives) <= 5, f"{len(objectives)} objectives"
     assert re.search(r"`assert`[^.]*notebook checking itself", first)
-    assert "alert-warning" not in first and not re.search(r"\*\*What (the report gets wrong|this notebook corrects)", first)
+    assert "alert-warning" not in first and not re.search(
+        r"\*\*What (the report gets wrong|this notebook corrects)", first
+    )
 
 
 def test_errata_sit_in_boxes_after_the_first_section(notebook):
@@ -88,7 +90,7 @@ def test_references_are_in_the_notebook(notebook):
 def test_timing_cells_only_under_for_developers(notebook):
     nb = cells(notebook)
     start = next((i for i, c in enumerate(nb) if source(c).startswith("## For developers")), len(nb))
-    assert all(c["cell_type"] == "code" for c in nb[start + 1:])
+    assert all(c["cell_type"] == "code" for c in nb[start + 1 :])
     early = [source(c)[:60] for c in nb[:start] if c["cell_type"] == "code" and TIMING.search(source(c))]
     assert not early, f"timing cells before 'For developers': {early}"
 

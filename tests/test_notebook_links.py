@@ -80,8 +80,10 @@ def dead_links(path: Path) -> list[str]:
         have = anchors(dest) if dest.suffix == ".ipynb" else []
         if anchor not in have:
             near = [a for a in have if a.lower()[:12] == anchor.lower()[:12]]
-            problems.append(f"[{text}]({target}): {dest.name} has no heading with anchor {anchor!r}"
-                            + (f" (did you mean {near[0]!r}?)" if near else ""))
+            problems.append(
+                f"[{text}]({target}): {dest.name} has no heading with anchor {anchor!r}"
+                + (f" (did you mean {near[0]!r}?)" if near else "")
+            )
         elif have.count(anchor) > 1:
             problems.append(f"[{text}]({target}): {dest.name} has {have.count(anchor)} headings with anchor {anchor!r}")
     return problems
@@ -116,10 +118,23 @@ def test_heading_anchors_follow_jupyterlab():
 
 
 def test_a_dead_link_is_reported(tmp_path):
-    (tmp_path / "a.ipynb").write_text(json.dumps({"cells": [
-        {"cell_type": "markdown", "source": ["## 1. Real heading\n", "[ok](<a.ipynb#1.-Real-heading>) ",
-                                             "[gone](<a.ipynb#1.-Other>) [file](b.ipynb) ",
-                                             "[dash](<a.ipynb#1.-Real–heading>) [web](https://example.org)"]}]}))
+    (tmp_path / "a.ipynb").write_text(
+        json.dumps(
+            {
+                "cells": [
+                    {
+                        "cell_type": "markdown",
+                        "source": [
+                            "## 1. Real heading\n",
+                            "[ok](<a.ipynb#1.-Real-heading>) ",
+                            "[gone](<a.ipynb#1.-Other>) [file](b.ipynb) ",
+                            "[dash](<a.ipynb#1.-Real–heading>) [web](https://example.org)",
+                        ],
+                    }
+                ]
+            }
+        )
+    )
     problems = dead_links(tmp_path / "a.ipynb")
     assert len(problems) == 3
     assert "no heading with anchor '1.-Other'" in problems[0] and "no file" in problems[1]

@@ -37,14 +37,18 @@ def quiet(call, *args, **kwargs):
 
 # ----------------------------------------------------------------------------------- the sphere and clearances
 
+
 def test_sphere():
     centre, radius = BALL
     assert centre.tolist() == [500.0, 125.0, 100.0] and radius == 50.0
     assert not BALL.centre.flags.writeable
     assert repr(BALL) == "Sphere(centre=[500.0, 125.0, 100.0], radius=50)"
     np.testing.assert_allclose(BALL.clearance([[500, 250, 100], [500, 125, 100]]), [75.0, -50.0])
-    for args, match in ((([0, 0], 1.0), "centre must have 3 entries"), (([0, 0, 0], 0.0), "radius must be positive"),
-                        (([0, 0, np.nan], 1.0), "centre must be finite")):
+    for args, match in (
+        (([0, 0], 1.0), "centre must have 3 entries"),
+        (([0, 0, 0], 0.0), "radius must be positive"),
+        (([0, 0, np.nan], 1.0), "centre must be finite"),
+    ):
         with pytest.raises(ValueError, match=match):
             Sphere(*args)
 
@@ -60,10 +64,10 @@ def test_link_clearance_against_dense_points(arm, rng):
     T = arm.transforms(q)
     joints = np.concatenate([np.zeros((50, 1, 3)), T[:, [0, 2, 3, 4]][..., :3, 3]], axis=1)
     u = np.linspace(0, 1, 20001)[None, None, :, None]
-    dense = joints[:, :-1, None] + u * (joints[:, 1:, None] - joints[:, :-1, None])      # (N, 4, 20001, 3)
+    dense = joints[:, :-1, None] + u * (joints[:, 1:, None] - joints[:, :-1, None])  # (N, 4, 20001, 3)
     expected = np.linalg.norm(dense - centre, axis=-1).min(axis=-1) - radius
     np.testing.assert_allclose(got, expected, atol=1e-3)
-    assert np.all(got <= expected + 1e-9)                                              # the exact minimum
+    assert np.all(got <= expected + 1e-9)  # the exact minimum
     with pytest.raises(ValueError, match="arm must be a kin.lynx.Lynxmotion"):
         link_clearance(None, q, centre, radius)
 
@@ -71,8 +75,9 @@ def test_link_clearance_against_dense_points(arm, rng):
 def test_required_clearance_warns_and_refuses():
     with pytest.warns(UserWarning) as caught:
         assert required_clearance(START, GOAL, BALL, 100.0) == 75.0
-    assert str(caught[0].message) == ("the start lies 75.0 mm from the obstacle, inside the safe distance D = 100 mm; "
-                                      "the path keeps at least 75.0 mm")
+    assert str(caught[0].message) == (
+        "the start lies 75.0 mm from the obstacle, inside the safe distance D = 100 mm; the path keeps at least 75.0 mm"
+    )
     assert required_clearance(START[:3], GOAL[:3], BALL, 20.0) == 20.0
     with pytest.raises(ValueError, match=r"the goal is inside the obstacle \(30.000 mm below its surface\)"):
         required_clearance(START, GOAL, Sphere([500, 20, 100], 50.0), 10.0)
@@ -86,10 +91,11 @@ def test_required_clearance_warns_and_refuses():
 
 # ----------------------------------------------------------------------------------- the detour geometry
 
+
 def test_report_case_is_a_half_circle():
     (best, *others) = detour_paths(START, GOAL, BALL, 75.0)
-    assert best.length == pytest.approx(125 * np.pi, rel=1e-12)            # start and goal on the inflated ball
-    assert best.joints.size == 0 and not best.polynomial                 # one arc, no tangent lines
+    assert best.length == pytest.approx(125 * np.pi, rel=1e-12)  # start and goal on the inflated ball
+    assert best.joints.size == 0 and not best.polynomial  # one arc, no tangent lines
     s = np.linspace(0, best.length, 2001)
     np.testing.assert_allclose(BALL.clearance(best.pose(s)[:, :3]), 75.0, atol=1e-9)
     np.testing.assert_array_equal(best.pose(np.array([0.0, best.length])), [START, GOAL])
@@ -113,10 +119,13 @@ def test_detour_is_shortest_and_tangent(rng):
         # in the plane through the centre (the geodesic): tangent, arc, tangent, computed independently
         dA, dB, dAB = np.linalg.norm(c - A[:3]), np.linalg.norm(c - B[:3]), np.linalg.norm(B[:3] - A[:3])
         angle = np.arccos(np.clip((dA**2 + dB**2 - dAB**2) / (2 * dA * dB), -1, 1))
-        geodesic = (np.sqrt(dA**2 - rho**2) + np.sqrt(dB**2 - rho**2)
-                    + rho * (angle - np.arccos(rho / dA) - np.arccos(rho / dB)))
+        geodesic = (
+            np.sqrt(dA**2 - rho**2)
+            + np.sqrt(dB**2 - rho**2)
+            + rho * (angle - np.arccos(rho / dA) - np.arccos(rho / dB))
+        )
         assert best.length >= geodesic * (1 - 1e-9)
-        assert best.length <= geodesic * (1 + 0.02)               # 36 planes: within 2% of the geodesic
+        assert best.length <= geodesic * (1 + 0.02)  # 36 planes: within 2% of the geodesic
         s = np.linspace(0, best.length, 4001)
         pose = best.pose(s)
         assert BALL is not ball and ball.clearance(pose[:, :3]).min() >= need - 1e-9
@@ -131,17 +140,17 @@ def test_detour_is_shortest_and_tangent(rng):
 
 
 def test_detour_derivatives_against_finite_differences(rng):
-    path = detour_paths([450.0, -150, 150, 0.2, 0], [300.0, 300, 250, -0.1, 0.3], Sphere([380, 70, 210], 40.0),
-                        30.0)[0]
+    path = detour_paths([450.0, -150, 150, 0.2, 0], [300.0, 300, 250, -0.1, 0.3], Sphere([380, 70, 210], 40.0), 30.0)[0]
     h, h2 = 1e-4, 1e-3
     for piece, (a, length) in enumerate(zip(np.concatenate([[0.0], path.joints]), path.lengths)):
         s = a + rng.uniform(0.1, 0.9, 5) * length
         on = np.full(5, piece)
         d = path.derivatives(s, on)
         np.testing.assert_allclose(d[:, 0], (path.pose(s + h) - path.pose(s - h)) / (2 * h), atol=1e-7)
-        np.testing.assert_allclose(d[:, 1], (path.pose(s + h2) - 2 * path.pose(s) + path.pose(s - h2)) / h2**2,
-                                   atol=1e-4)
-        for k in (2, 3):   # each derivative the derivative of the one before
+        np.testing.assert_allclose(
+            d[:, 1], (path.pose(s + h2) - 2 * path.pose(s) + path.pose(s - h2)) / h2**2, atol=1e-4
+        )
+        for k in (2, 3):  # each derivative the derivative of the one before
             fd = (path.derivatives(s + h, on)[:, k - 1] - path.derivatives(s - h, on)[:, k - 1]) / (2 * h)
             np.testing.assert_allclose(d[:, k], fd, atol=1e-9)
 
@@ -164,10 +173,11 @@ def test_detour_round_a_centre_on_the_vertical_line():
     A, B = np.array([400.0, 0, -100, 0, 0]), np.array([400.0, 0, 400, 0, 0])
     paths = detour_paths(A, B, Sphere([400.0, 0, 150], 50.0), 20.0, directions=4)
     assert len(paths) == 4
-    np.testing.assert_allclose([p.length for p in paths], paths[0].length, rtol=1e-12)   # symmetric
+    np.testing.assert_allclose([p.length for p in paths], paths[0].length, rtol=1e-12)  # symmetric
 
 
 # ----------------------------------------------------------------------------------- avoid_sphere
+
 
 @pytest.mark.parametrize("seed", range(8))
 def test_avoidance_keeps_the_clearance(seed):
@@ -194,14 +204,16 @@ def test_report_case(arm):
     with pytest.warns(UserWarning) as caught:
         plan = avoid_sphere(arm, START, GOAL, BALL, 100.0, Timing(20.0))
     assert [str(w.message).split(",")[0] for w in caught] == [
-        "the start lies 75.0 mm from the obstacle", "the goal lies 75.0 mm from the obstacle"]
+        "the start lies 75.0 mm from the obstacle",
+        "the goal lies 75.0 mm from the obstacle",
+    ]
     report = plan.clearance
     assert isinstance(report, ClearanceReport) and report.sphere is BALL
     assert report.required == 75.0 and report.min_end >= 75.0 - 1e-9 and report.min_link > 60
     assert (report.start, report.goal) == pytest.approx((75.0, 75.0))
     assert plan.path_length() == pytest.approx(125 * np.pi, rel=1e-12)
     assert plan.duration == pytest.approx(125 * np.pi / 20.0, rel=1e-12)
-    assert plan.continuity == math.inf                          # one arc at constant speed: smooth
+    assert plan.continuity == math.inf  # one arc at constant speed: smooth
     assert plan.squared_jerk() < math.inf
     np.testing.assert_allclose(np.linalg.norm(plan.pd, axis=1), 20.0, rtol=1e-12)
 
@@ -210,8 +222,14 @@ def test_report_case_figures_do_not_depend_on_dt(arm):
     values = []
     for dt in (0.2, 0.05, 0.01):
         plan = quiet(avoid_sphere, arm, START, GOAL, BALL, 100.0, Timing(20.0, dt=dt))
-        values.append([plan.squared_jerk(), plan.integral_of_squared(2), plan.integral_of_squared(4, "task"),
-                       plan.peak_joint_speed()])
+        values.append(
+            [
+                plan.squared_jerk(),
+                plan.integral_of_squared(2),
+                plan.integral_of_squared(4, "task"),
+                plan.peak_joint_speed(),
+            ]
+        )
     np.testing.assert_allclose(values[1:], [values[0]] * 2, rtol=1e-7)
     # uniform circular motion of radius 125 mm at 20 mm/s: |p''''|^2 = r^2 (v / r)^8, constant
     assert values[0][2] == pytest.approx(125.0**2 * (20.0 / 125.0) ** 8 * 125 * np.pi / 20.0, rel=1e-7)
@@ -222,7 +240,7 @@ def test_detour_with_tangents_is_C1(arm):
     A, B = np.array([500.0, 290.0, 100.0, 0, 0]), np.array([480.0, -60.0, 100.0, 0, 0])
     plan = quiet(avoid_sphere, arm, A, B, BALL, 30.0, Timing(25.0, dt=0.1))
     assert len(plan.clearance.waypoints) == 4
-    assert plan.continuity == 1                                 # the acceleration jumps where a line meets the arc
+    assert plan.continuity == 1  # the acceleration jumps where a line meets the arc
     assert plan.squared_jerk() == math.inf and plan.integral_of_squared(2) < math.inf
     # the velocity does not jump at the tangent points (the breaks inside the motion); the acceleration does
     inner = plan.motion.breaks[1:-1]
@@ -261,8 +279,14 @@ def test_earlier_form_is_still_accepted(arm):
 def test_avoidance_errors(arm):
     with pytest.raises(ValueError, match="goal is inside the obstacle"):
         avoid_sphere(arm, START, GOAL, Sphere([500, 10, 100], 50.0), 10.0, 20.0)
-    with pytest.raises(ValueError, match=r"no plan: none of the detours round the sphere \(R = 50 mm, keeping "
-                                         r"100 mm with safe_distance D = 100 mm\)"), warnings.catch_warnings():
+    with (
+        pytest.raises(
+            ValueError,
+            match=r"no plan: none of the detours round the sphere \(R = 50 mm, keeping "
+            r"100 mm with safe_distance D = 100 mm\)",
+        ),
+        warnings.catch_warnings(),
+    ):
         warnings.simplefilter("ignore", UserWarning)
         # a sphere round the shoulder: the end effector keeps clear, the upper arm cannot
         avoid_sphere(arm, [300, 300, 100, 0, 0], [300, -300, 100, 0, 0], Sphere([0, 0, 100], 50.0), 100.0, 20.0)
@@ -276,14 +300,28 @@ def test_avoidance_errors(arm):
     assert time.perf_counter() - start < 1.0
 
 
-@pytest.mark.parametrize("change, match", [
-    (dict(sphere=(1, 2)), "sphere must be a kin.obstacles.Sphere"), (dict(required=math.nan), "required must be"),
-    (dict(end=[]), "same number of samples"), (dict(links=[[1, 2, 3]]), "4 entries"),
-    (dict(waypoints=[[1, 2]]), "3 entries"),
-])
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        (dict(sphere=(1, 2)), "sphere must be a kin.obstacles.Sphere"),
+        (dict(required=math.nan), "required must be"),
+        (dict(end=[]), "same number of samples"),
+        (dict(links=[[1, 2, 3]]), "4 entries"),
+        (dict(waypoints=[[1, 2]]), "3 entries"),
+    ],
+)
 def test_clearance_report_checks(change, match):
-    fields = dict(sphere=BALL, required=1.0, min_end=1.0, min_link=1.0, end=[1.0], links=[[1, 1, 1, 1]],
-                  waypoints=[[0, 0, 0]], start=1.0, goal=1.0)
+    fields = dict(
+        sphere=BALL,
+        required=1.0,
+        min_end=1.0,
+        min_link=1.0,
+        end=[1.0],
+        links=[[1, 1, 1, 1]],
+        waypoints=[[0, 0, 0]],
+        start=1.0,
+        goal=1.0,
+    )
     with pytest.raises(ValueError, match=match):
         ClearanceReport(**(fields | change))
 
@@ -296,17 +334,17 @@ def test_detours_out_of_reach_are_skipped(arm):
     assert len(far) == 3 and all(p is q for p, q in zip(far, paths))
     plan = quiet(avoid_sphere, arm, A, B, ball, 10.0, Timing(50.0, dt=0.1), directions=8)
     assert plan.path_length() == pytest.approx(paths[3].length, rel=1e-12)
-    assert plan.p[:, 2].max() > 160                                  # over the top instead
+    assert plan.p[:, 2].max() > 160  # over the top instead
 
 
 def test_default_directions_and_the_largest(arm):
-    assert len(detour_paths(START, GOAL, BALL, 75.0)) == 24             # every plane cuts the inflated ball
+    assert len(detour_paths(START, GOAL, BALL, 75.0)) == 24  # every plane cuts the inflated ball
     assert len(detour_paths(START, GOAL, BALL, 75.0, directions=MAX_DIRECTIONS)) == 360
 
 
 def test_a_segment_just_inside_the_inflated_ball_is_detoured():
     A, B = np.array([0.0, -100, 0, 0, 0]), np.array([0.0, 100, 0, 0, 0])
-    inside = detour_paths(A, B, Sphere([29.5, 0, 0], 20.0), 10.0)       # passes 0.5 mm inside R + 10 mm
+    inside = detour_paths(A, B, Sphere([29.5, 0, 0], 20.0), 10.0)  # passes 0.5 mm inside R + 10 mm
     assert not isinstance(inside[0], Line) and inside[0].length > 200.0
-    touching = detour_paths(A, B, Sphere([30.0, 0, 0], 20.0), 10.0)     # exactly tangent: clear
+    touching = detour_paths(A, B, Sphere([30.0, 0, 0], 20.0), 10.0)  # exactly tangent: clear
     assert isinstance(touching[0], Line)

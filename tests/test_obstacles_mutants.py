@@ -10,8 +10,17 @@ from kin.obstacles import ClearanceReport, Sphere, required_clearance
 
 
 def _report(**changes):
-    fields = dict(sphere=Sphere([0, 0, 0], 1.0), required=2.0, min_end=2.5, min_link=3.0, end=[2.5, 3.0],
-                  links=[[3, 3, 3, 3]] * 2, waypoints=[[3, 0, 0], [4, 0, 0]], start=2.0, goal=3.0)
+    fields = dict(
+        sphere=Sphere([0, 0, 0], 1.0),
+        required=2.0,
+        min_end=2.5,
+        min_link=3.0,
+        end=[2.5, 3.0],
+        links=[[3, 3, 3, 3]] * 2,
+        waypoints=[[3, 0, 0], [4, 0, 0]],
+        start=2.0,
+        goal=3.0,
+    )
     fields.update(changes)
     return ClearanceReport(**fields)
 
@@ -24,22 +33,28 @@ def test_clearance_report_holds_float_arrays():
     assert isinstance(r.required, float) and r.required == 2.0
 
 
-@pytest.mark.parametrize("changes, match", [
-    (dict(sphere=([0, 0, 0], 1.0)), r"sphere must be a kin\.obstacles\.Sphere, got \("),
-    (dict(required=float("nan")), r"required must be a finite number \(mm\), got nan"),
-    (dict(min_end=None), r"min_end must be a finite number \(mm\)"),
-    (dict(min_link="x"), r"min_link must be a finite number \(mm\)"),
-    (dict(start=float("inf")), r"start must be a finite number \(mm\)"),
-    (dict(goal=True), r"goal must be a finite number \(mm\)"),
-    (dict(end=[[2.5, 3.0]]), r"end must have 1 dimension\(s\)"),
-    (dict(end=[np.nan, 3.0]), r"end must be finite"),
-    (dict(links=[[[3, 3, 3, 3]] * 2]), r"links must have 2 dimension\(s\), got shape \(1, 2, 4\)"),
-    (dict(links=[[3, 3, 3]] * 2), r"links must have 4 entries along its last axis"),
-    (dict(end=[], links=np.zeros((0, 4))), r"end and links must have the same number of samples \(>= 1\), got 0 and 0"),
-    (dict(links=[[3, 3, 3, 3]] * 3), r"same number of samples \(>= 1\), got 2 and 3"),
-    (dict(waypoints=[[3, 0], [4, 0]]), r"waypoints must have 3 entries along its last axis"),
-    (dict(waypoints=[3, 0, 0]), r"waypoints must have 2 dimension\(s\)"),
-])
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        (dict(sphere=([0, 0, 0], 1.0)), r"sphere must be a kin\.obstacles\.Sphere, got \("),
+        (dict(required=float("nan")), r"required must be a finite number \(mm\), got nan"),
+        (dict(min_end=None), r"min_end must be a finite number \(mm\)"),
+        (dict(min_link="x"), r"min_link must be a finite number \(mm\)"),
+        (dict(start=float("inf")), r"start must be a finite number \(mm\)"),
+        (dict(goal=True), r"goal must be a finite number \(mm\)"),
+        (dict(end=[[2.5, 3.0]]), r"end must have 1 dimension\(s\)"),
+        (dict(end=[np.nan, 3.0]), r"end must be finite"),
+        (dict(links=[[[3, 3, 3, 3]] * 2]), r"links must have 2 dimension\(s\), got shape \(1, 2, 4\)"),
+        (dict(links=[[3, 3, 3]] * 2), r"links must have 4 entries along its last axis"),
+        (
+            dict(end=[], links=np.zeros((0, 4))),
+            r"end and links must have the same number of samples \(>= 1\), got 0 and 0",
+        ),
+        (dict(links=[[3, 3, 3, 3]] * 3), r"same number of samples \(>= 1\), got 2 and 3"),
+        (dict(waypoints=[[3, 0], [4, 0]]), r"waypoints must have 3 entries along its last axis"),
+        (dict(waypoints=[3, 0, 0]), r"waypoints must have 2 dimension\(s\)"),
+    ],
+)
 def test_clearance_report_refuses(changes, match):
     with pytest.raises(ValueError, match=match):
         _report(**changes)
@@ -48,7 +63,7 @@ def test_clearance_report_refuses(changes, match):
 def test_sphere_centre_is_a_read_only_copy():
     given = np.array([1.0, 2.0, 3.0])
     ball = Sphere(given, 2.0)
-    given[0] = 99.0                                        # the caller's array may change: the sphere does not
+    given[0] = 99.0  # the caller's array may change: the sphere does not
     assert ball.centre.tolist() == [1.0, 2.0, 3.0]
     with pytest.raises(ValueError, match="read-only"):
         ball.centre[0] = 5.0
@@ -67,11 +82,15 @@ def _at(clearance):
     return [10.0 + clearance, 0.0, 0.0]
 
 
-@pytest.mark.parametrize("start, goal, expected", [(20.0, 50.0, 20.0), (50.0, 20.0, 20.0), (0.0, 50.0, 0.0),
-                                                   (0.5, 50.0, 0.5)])
+@pytest.mark.parametrize(
+    "start, goal, expected", [(20.0, 50.0, 20.0), (50.0, 20.0, 20.0), (0.0, 50.0, 0.0), (0.5, 50.0, 0.5)]
+)
 def test_required_clearance_is_the_least_of_d_start_and_goal(start, goal, expected):
-    with pytest.warns(UserWarning, match=rf"lies {min(start, goal):.1f} mm from the obstacle, inside the safe "
-                                         rf"distance D = 30 mm; the path keeps at least {expected:.1f} mm"):
+    with pytest.warns(
+        UserWarning,
+        match=rf"lies {min(start, goal):.1f} mm from the obstacle, inside the safe "
+        rf"distance D = 30 mm; the path keeps at least {expected:.1f} mm",
+    ):
         assert required_clearance(_at(start), [-(10.0 + goal), 0, 0], BALL, 30.0) == expected
 
 
@@ -88,8 +107,14 @@ def test_avoid_sphere_warns_at_the_callers_line():
     from kin.trajectory import Timing
 
     with pytest.warns(UserWarning, match="inside the safe distance") as record:
-        avoid_sphere(Lynxmotion(L3=0.0), [500, 250, 100, 0, 0], [500, 0, 100, 0, 0], Sphere([500, 125, 100], 50.0),
-                     100.0, Timing(20.0))
+        avoid_sphere(
+            Lynxmotion(L3=0.0),
+            [500, 250, 100, 0, 0],
+            [500, 0, 100, 0, 0],
+            Sphere([500, 125, 100], 50.0),
+            100.0,
+            Timing(20.0),
+        )
     assert {w.filename for w in record} == {__file__}
 
 

@@ -17,8 +17,9 @@ from kin.parallel import CONSISTENCY_TOL, LENGTH_RANGE, MAX_ASPECT, MODES, PHI, 
 
 def random_reachable(robot, rng, n):
     """Reachable poses drawn around the centre, shape (n, 3)."""
-    pts = np.column_stack([rng.uniform(-160, 160, 4 * n), rng.uniform(-160, 160, 4 * n),
-                           rng.uniform(-np.pi / 3, np.pi / 3, 4 * n)])
+    pts = np.column_stack(
+        [rng.uniform(-160, 160, 4 * n), rng.uniform(-160, 160, 4 * n), rng.uniform(-np.pi / 3, np.pi / 3, 4 * n)]
+    )
     pts = pts[robot.reachable(pts[:, 0], pts[:, 1], pts[:, 2])]
     assert len(pts) >= n
     return pts[:n]
@@ -28,8 +29,10 @@ def leg_vector(robot, pose, i):
     """P_i - B_i written out (Appendix F's PBPP), for checks independent of kin's formulas."""
     x, y, a = pose
     phi = math.radians(90 + 120 * i)
-    return (x + robot.r * math.cos(a + phi) - robot.R * math.cos(phi),
-            y + robot.r * math.sin(a + phi) - robot.R * math.sin(phi))
+    return (
+        x + robot.r * math.cos(a + phi) - robot.R * math.cos(phi),
+        y + robot.r * math.sin(a + phi) - robot.R * math.sin(phi),
+    )
 
 
 # ------------------------------------------------------------------------------------------ construction
@@ -37,30 +40,41 @@ def test_table5_defaults_and_joints():
     robot = Planar3RRR()
     assert (robot.SA, robot.L, robot.R, robot.r) == (170.0, 130.0, 290.0, 130.0)
     np.testing.assert_allclose(robot.base_joints, [[0, 290], [-251.14736907, -145], [251.14736907, -145]], atol=1e-8)
-    np.testing.assert_allclose(robot.platform_joints(0.0, 0.0, 0.0), [[0, 130], [-112.58330249, -65],
-                                                                       [112.58330249, -65]], atol=1e-8)
+    np.testing.assert_allclose(
+        robot.platform_joints(0.0, 0.0, 0.0), [[0, 130], [-112.58330249, -65], [112.58330249, -65]], atol=1e-8
+    )
     np.testing.assert_allclose(robot.platform_joints(10.0, -5.0, np.pi / 2)[0], [10 - 130, -5], atol=1e-12)
-    np.testing.assert_allclose(robot.elbows([np.pi, 0.0, np.pi / 2]),
-                               [[-170, 290], [-81.14736907, -145], [251.14736907, 25]], atol=1e-8)
+    np.testing.assert_allclose(
+        robot.elbows([np.pi, 0.0, np.pi / 2]), [[-170, 290], [-81.14736907, -145], [251.14736907, 25]], atol=1e-8
+    )
     b = robot.base_joints
-    b[0] = 0.0                                     # a copy: the robot's own joints do not change
+    b[0] = 0.0  # a copy: the robot's own joints do not change
     assert robot.base_joints[0, 1] == 290.0
     assert robot == Planar3RRR(170, 130, 290, 130) and isinstance(Planar3RRR(170, 130, 290, 130).SA, float)
     assert hash(robot) == hash(Planar3RRR()) and "SA=170.0" in repr(robot)
     assert np.array_equal(PHI, np.radians([90.0, 210.0, 330.0])) and MODES[0] == "+++" and MODES[-1] == "---"
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"SA": -1.0}, "SA must be positive, got -1 mm"),
-    ({"L": 0.0}, "L must be positive, got 0 mm"),
-    ({"R": True}, "R must be a finite number"),
-    ({"r": "130"}, "r must be a finite number"),
-    ({"SA": 1e150, "L": 1e150, "R": 1e150, "r": 1e150}, r"SA = 1e\+150 mm is outside the supported range 1e-100 \.\. "
-                                                         r"1e\+100 mm \(areas in mm\^2 must stay representable\)"),
-    ({"L": 1e-120}, "L = 1e-120 mm is outside the supported range"),
-    ({"r": 1e-5}, r"the dimensions SA = 170, L = 130, R = 290, r = 1e-05 mm differ by a factor of 2\.9e\+07, above "
-                  r"the supported 1e\+06: the smaller ones would be lost in the rounding of the larger"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"SA": -1.0}, "SA must be positive, got -1 mm"),
+        ({"L": 0.0}, "L must be positive, got 0 mm"),
+        ({"R": True}, "R must be a finite number"),
+        ({"r": "130"}, "r must be a finite number"),
+        (
+            {"SA": 1e150, "L": 1e150, "R": 1e150, "r": 1e150},
+            r"SA = 1e\+150 mm is outside the supported range 1e-100 \.\. "
+            r"1e\+100 mm \(areas in mm\^2 must stay representable\)",
+        ),
+        ({"L": 1e-120}, "L = 1e-120 mm is outside the supported range"),
+        (
+            {"r": 1e-5},
+            r"the dimensions SA = 170, L = 130, R = 290, r = 1e-05 mm differ by a factor of 2\.9e\+07, above "
+            r"the supported 1e\+06: the smaller ones would be lost in the rounding of the larger",
+        ),
+    ],
+)
 def test_constructor_refuses(kwargs, match):
     with pytest.raises(ValueError, match=match):
         Planar3RRR(**kwargs)
@@ -76,7 +90,7 @@ def test_extreme_but_supported_dimensions_work():
         assert len(robot.fk(theta)) >= 1
         (loop,) = robot.workspace_boundary(0.5)
         assert np.isfinite(loop).all()
-    Planar3RRR(1.0, 1.0, MAX_ASPECT, 1.0)          # the largest spread accepted
+    Planar3RRR(1.0, 1.0, MAX_ASPECT, 1.0)  # the largest spread accepted
     with pytest.raises(ValueError, match="differ by a factor of 1e\\+06"):
         Planar3RRR(1.0, 1.0, MAX_ASPECT * (1 + 1e-12), 1.0)
     assert Planar3RRR(lo, lo, lo, lo).workspace_area(0.0) > 0 and Planar3RRR(hi, hi, hi, hi).SA == hi
@@ -100,7 +114,7 @@ def test_scalar_path_agrees_with_the_vector_path(rng):
         batch = robot.ik(poses[:, 0], poses[:, 1], poses[:, 2], mode)
         one = np.array([robot.ik(float(x), float(y), float(a), mode) for x, y, a in poses])
         np.testing.assert_allclose(one, batch, rtol=0, atol=1e-14)
-        zero_d = robot.ik(np.float64(poses[0, 0]), np.array(poses[0, 1]), 0, mode)   # other scalar types
+        zero_d = robot.ik(np.float64(poses[0, 0]), np.array(poses[0, 1]), 0, mode)  # other scalar types
         np.testing.assert_allclose(zero_d, robot.ik(float(poses[0, 0]), float(poses[0, 1]), 0.0, mode), atol=1e-14)
 
 
@@ -147,18 +161,21 @@ def test_reachable_agrees_with_ik_all(x, y, alpha):
 
 def test_unreachable_says_which_leg_and_by_how_much():
     robot = Planar3RRR()
-    with pytest.raises(Unreachable, match=r"pose \(x, y, alpha\) = \(300 mm, 0 mm, 0 rad\) is out of reach: leg 1: "
-                                          r"\|P1 - B1\| = 340 mm exceeds S_A \+ L = 300 mm by 40 mm; leg 2: \|P2 - B2\| = 445\.801 mm "
-                                          r"exceeds S_A \+ L = 300 mm by 145\.801 mm$"):
+    with pytest.raises(
+        Unreachable,
+        match=r"pose \(x, y, alpha\) = \(300 mm, 0 mm, 0 rad\) is out of reach: leg 1: "
+        r"\|P1 - B1\| = 340 mm exceeds S_A \+ L = 300 mm by 40 mm; leg 2: \|P2 - B2\| = 445\.801 mm "
+        r"exceeds S_A \+ L = 300 mm by 145\.801 mm$",
+    ):
         robot.ik(300.0, 0.0, 0.0)
-    folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)         # |S_A - L| = 70 mm: a hole at the centre
+    folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)  # |S_A - L| = 70 mm: a hole at the centre
     with pytest.raises(Unreachable, match=r"leg 1: \|P1 - B1\| = 10 mm is 60 mm short of \|S_A - L\| = 70 mm"):
         folded.ik(0.0, -10.0, 0.0)
     with pytest.raises(Unreachable, match=r"leg 1: .* by 68\.9173 mm; leg 3: .* by 45\.7248 mm$"):
-        robot.ik(np.array(-200.0), np.array(-150.0), np.array(0.0))   # 0-d arrays are one pose too
+        robot.ik(np.array(-200.0), np.array(-150.0), np.array(0.0))  # 0-d arrays are one pose too
     with pytest.raises(Unreachable, match="out of reach"):
         robot.ik_all(np.array(400.0), 0.0, 0.0)
-    batch = robot.ik([0.0, 300.0, 1e307, -1e307], 0.0, 0.0)          # arrays: NaN rows, no error, no overflow
+    batch = robot.ik([0.0, 300.0, 1e307, -1e307], 0.0, 0.0)  # arrays: NaN rows, no error, no overflow
     assert np.isfinite(batch[0]).all() and np.isnan(batch[1:]).all()
     assert not robot.reachable(1e300, -1e300, 0.0)
 
@@ -169,25 +186,25 @@ def test_tolerance_at_full_stretch_and_fold():
     # P1 exactly S_A + L below B1 (alpha = 0 puts P1 straight above C)
     C = B1 + (robot.SA + robot.L) * np.array([0.0, -1.0]) - [0.0, robot.r]
     allm = robot.ik_all(C[0], C[1], 0.0)
-    np.testing.assert_allclose(allm[0, 0], allm[4, 0], atol=1e-7)      # "+" and "-" coincide on leg 1
+    np.testing.assert_allclose(allm[0, 0], allm[4, 0], atol=1e-7)  # "+" and "-" coincide on leg 1
     assert abs(allm[0, 0] + np.pi / 2) < 1e-7
     t1, _ = robot.singularity(C[0], C[1], 0.0, "+++")
-    assert t1 < 1e-6                                                   # a type I singularity
+    assert t1 < 1e-6  # a type I singularity
     tol = REACH_TOL * (robot.SA + robot.L)
-    robot.ik(C[0], C[1] - 0.5 * tol, 0.0)                              # within the tolerance: reaches
+    robot.ik(C[0], C[1] - 0.5 * tol, 0.0)  # within the tolerance: reaches
     with pytest.raises(Unreachable, match="leg 1"):
         robot.ik(C[0], C[1] - 3 * tol - 1e-9, 0.0)
 
 
 def test_leg_on_its_base_joint_when_SA_equals_L():
     robot = Planar3RRR(SA=150.0, L=150.0, R=290.0, r=290.0)
-    theta = robot.ik(0.0, 0.0, 0.0)                                     # every P_i on its B_i: any theta closes
+    theta = robot.ik(0.0, 0.0, 0.0)  # every P_i on its B_i: any theta closes
     np.testing.assert_array_equal(theta, [0.0, 0.0, 0.0])
     np.testing.assert_allclose(robot.leg_lengths(0.0, 0.0, 0.0, theta), 150.0, rtol=1e-15)
 
 
 def test_theta_is_in_minus_pi_pi():
-    leg = P._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)                          # atan2 rounds to -pi here
+    leg = P._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)  # atan2 rounds to -pi here
     assert P._theta(P._MATH, leg, 1.0) == math.pi
     assert float(P._theta(P._NUMPY, leg, 1.0)) == math.pi
     leg = P._Leg(1.0, -1.0, -0.0, 0.0, 0.0)
@@ -207,30 +224,44 @@ def test_passive_angles_close_eq41(rng):
         theta = robot.ik(*pose, "+-+")
         psi = robot.passive_angles(*pose, theta)
         assert np.all((psi > -np.pi) & (psi <= np.pi))
-        P_ = robot.base_joints + robot.SA * np.column_stack([np.cos(theta), np.sin(theta)]) \
+        P_ = (
+            robot.base_joints
+            + robot.SA * np.column_stack([np.cos(theta), np.sin(theta)])
             + robot.L * np.column_stack([np.cos(psi), np.sin(psi)])
+        )
         np.testing.assert_allclose(P_, robot.platform_joints(*pose), atol=1e-9)
     assert robot.passive_angles(np.zeros(4), 0.0, 0.0, np.tile(robot.ik(0.0, 0.0, 0.0), (4, 1))).shape == (4, 3)
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda r: r.ik(np.nan, 0.0, 0.0), "x must be finite"),
-    (lambda r: r.ik(0.0, float("inf"), 0.0), "y must be finite"),
-    (lambda r: r.ik(0.0, 0.0, 0.0, mode="++"), r"mode must be one of '\+\+\+', '\+\+-', .* '---'; got '\+\+'"),
-    (lambda r: r.ik(0.0, 0.0, 0.0, mode=np.zeros(3)), "mode must be one of"),
-    (lambda r: r.ik(0.0, 0.0, 0.0, mode="x" * 100), r"got 'xxxxxxxx.*\.\.\.$"),
-    (lambda r: r.ik_all(np.zeros(2), 0.0, 0.0), "ik_all takes one pose: x, y, alpha must be numbers, got shape"),
-    (lambda r: r.reachable(np.zeros(2), np.zeros(3), 0.0), r"x, y, alpha must broadcast together, got shapes \(2,\)"),
-    (lambda r: r.ik(np.zeros(2), 0.0, np.zeros(3)), r"got shapes \(2,\), \(\), \(3,\)"),
-    (lambda r: r.ik(np.zeros((20000, 1)), np.zeros((1, 20000)), 0.0),
-     r"4e\+08 poses \(x, y, alpha broadcast to shape \(20000, 20000\)\)"),
-    (lambda r: r.fk([0.0, 1.0]), "3 entries"),
-    (lambda r: r.workspace_area(np.inf), "alpha must be finite"),
-    (lambda r: r.workspace_boundary(np.zeros(2)), "alpha must be a finite number"),
-    (lambda r: r.workspace_boundary(0.0, 1e12), r"1\.2e\+13 boundary points \(points_per_radian = 1e\+12 over 12 rad of arcs\)"),
-    (lambda r: r.workspace_boundary(0.0, -1.0), "points_per_radian must be positive"),
-    (lambda r: r.elbows([1.0, 2.0]), "theta must have 3 entries"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda r: r.ik(np.nan, 0.0, 0.0), "x must be finite"),
+        (lambda r: r.ik(0.0, float("inf"), 0.0), "y must be finite"),
+        (lambda r: r.ik(0.0, 0.0, 0.0, mode="++"), r"mode must be one of '\+\+\+', '\+\+-', .* '---'; got '\+\+'"),
+        (lambda r: r.ik(0.0, 0.0, 0.0, mode=np.zeros(3)), "mode must be one of"),
+        (lambda r: r.ik(0.0, 0.0, 0.0, mode="x" * 100), r"got 'xxxxxxxx.*\.\.\.$"),
+        (lambda r: r.ik_all(np.zeros(2), 0.0, 0.0), "ik_all takes one pose: x, y, alpha must be numbers, got shape"),
+        (
+            lambda r: r.reachable(np.zeros(2), np.zeros(3), 0.0),
+            r"x, y, alpha must broadcast together, got shapes \(2,\)",
+        ),
+        (lambda r: r.ik(np.zeros(2), 0.0, np.zeros(3)), r"got shapes \(2,\), \(\), \(3,\)"),
+        (
+            lambda r: r.ik(np.zeros((20000, 1)), np.zeros((1, 20000)), 0.0),
+            r"4e\+08 poses \(x, y, alpha broadcast to shape \(20000, 20000\)\)",
+        ),
+        (lambda r: r.fk([0.0, 1.0]), "3 entries"),
+        (lambda r: r.workspace_area(np.inf), "alpha must be finite"),
+        (lambda r: r.workspace_boundary(np.zeros(2)), "alpha must be a finite number"),
+        (
+            lambda r: r.workspace_boundary(0.0, 1e12),
+            r"1\.2e\+13 boundary points \(points_per_radian = 1e\+12 over 12 rad of arcs\)",
+        ),
+        (lambda r: r.workspace_boundary(0.0, -1.0), "points_per_radian must be positive"),
+        (lambda r: r.elbows([1.0, 2.0]), "theta must have 3 entries"),
+    ],
+)
 def test_bad_input(call, match):
     with pytest.raises(ValueError, match=match):
         call(Planar3RRR())
@@ -252,28 +283,29 @@ def test_area_matches_monte_carlo(alpha_deg):
 def test_area_values_of_the_report_orientations():
     # regression figures (checked against Monte Carlo above and the boundary's shoelace below)
     areas = Planar3RRR().workspace_area(np.radians([0.0, 15.0, 30.0, 45.0, 60.0]))
-    np.testing.assert_allclose(areas, [64785.9907583, 61149.1731395, 49662.2932271, 28413.0104580, 10690.5404034],
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        areas, [64785.9907583, 61149.1731395, 49662.2932271, 28413.0104580, 10690.5404034], rtol=1e-10
+    )
 
 
 def test_area_vectorised_and_exact_for_concentric_annuli():
-    robot = Planar3RRR(r=290.0)   # platform joints on the base circle: three identical annuli at alpha = 0
+    robot = Planar3RRR(r=290.0)  # platform joints on the base circle: three identical annuli at alpha = 0
     assert robot.workspace_area(0.0) == pytest.approx(np.pi * (300.0**2 - 40.0**2), rel=1e-15)
     areas = Planar3RRR().workspace_area(np.radians([[15.0, 30.0]]))
     assert areas.shape == (1, 2)
-    np.testing.assert_allclose(areas[0], [Planar3RRR().workspace_area(np.radians(a)) for a in (15.0, 30.0)],
-                               rtol=1e-15)
+    np.testing.assert_allclose(areas[0], [Planar3RRR().workspace_area(np.radians(a)) for a in (15.0, 30.0)], rtol=1e-15)
     assert Planar3RRR().workspace_area([]).shape == (0,)
     assert isinstance(Planar3RRR().workspace_area(0.1), float)
 
 
 def test_area_in_blocks_equals_one_by_one():
     robot = Planar3RRR()
-    alphas = np.linspace(-1.5, 1.5, 4096 + 37)               # more than one block of orientations
+    alphas = np.linspace(-1.5, 1.5, 4096 + 37)  # more than one block of orientations
     areas = robot.workspace_area(alphas)
-    np.testing.assert_allclose(areas[[0, 4095, 4096, -1]], [robot.workspace_area(a) for a in alphas[[0, 4095, 4096, -1]]],
-                               rtol=1e-15)
-    np.testing.assert_allclose(areas, areas[::-1], rtol=1e-10)   # the robot is mirror-symmetric: A(alpha) = A(-alpha)
+    np.testing.assert_allclose(
+        areas[[0, 4095, 4096, -1]], [robot.workspace_area(a) for a in alphas[[0, 4095, 4096, -1]]], rtol=1e-15
+    )
+    np.testing.assert_allclose(areas, areas[::-1], rtol=1e-10)  # the robot is mirror-symmetric: A(alpha) = A(-alpha)
 
 
 @pytest.mark.parametrize("alpha", [1e-15, 1e-12, 1e-10, 3e-10, 5e-10, 1e-9, 2e-9, 3e-9, 1e-8, 1e-6])
@@ -307,11 +339,11 @@ def test_boundary_encloses_the_area():
     t1, _ = robot.singularity(loop[:, 0], loop[:, 1], alpha)
     assert np.nanmax(t1) < 1e-5 and not np.isnan(t1).any()
     coarse = robot.workspace_boundary(alpha, points_per_radian=1e-9)[0]
-    assert 4 <= len(coarse) <= 20                                 # at least the ends of every arc
+    assert 4 <= len(coarse) <= 20  # at least the ends of every arc
 
 
 def test_boundary_with_a_hole_runs_clockwise_around_it():
-    robot = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)       # three equal annuli: a ring
+    robot = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)  # three equal annuli: a ring
     loops = robot.workspace_boundary(0.0, points_per_radian=500)
     areas = sorted(0.5 * np.sum(lp[:-1, 0] * lp[1:, 1] - lp[1:, 0] * lp[:-1, 1]) for lp in loops)
     assert len(loops) == 2 and areas[0] < 0 < areas[1]
@@ -335,14 +367,17 @@ def test_jacobians_match_finite_differences(rng):
 def test_jacobians_refuse_angles_of_another_pose():
     robot = Planar3RRR()
     theta = robot.ik(0.0, 0.0, 0.0)
-    with pytest.raises(ValueError, match=r"theta does not close the legs at the pose \(x, y, alpha\): leg 1 has "
-                                         r"\|P1 - E1\| = .* mm where L = 130 mm \(tolerance 0\.0003 mm\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"theta does not close the legs at the pose \(x, y, alpha\): leg 1 has "
+        r"\|P1 - E1\| = .* mm where L = 130 mm \(tolerance 0\.0003 mm\)",
+    ):
         robot.jacobians(1.0, 0.0, 0.0, theta)
     limit = CONSISTENCY_TOL * (robot.SA + robot.L)
-    robot.jacobians(0.0, 0.5 * limit, 0.0, theta)                 # within the stated tolerance
+    robot.jacobians(0.0, 0.5 * limit, 0.0, theta)  # within the stated tolerance
     with pytest.raises(ValueError, match=r"theta of shape \(2, 3\) does not match poses"):
         robot.jacobians(np.zeros(3), 0.0, 0.0, np.tile(theta, (2, 1)))
-    A, B = robot.jacobians(np.zeros(2), 0.0, 0.0, theta)          # one theta for several equal poses broadcasts
+    A, B = robot.jacobians(np.zeros(2), 0.0, 0.0, theta)  # one theta for several equal poses broadcasts
     assert A.shape == B.shape == (2, 3, 3)
 
 
@@ -352,7 +387,7 @@ def test_type2_changes_sign_across_its_locus():
     t1, t2 = robot.singularity(x, 0.0, np.radians(30), "+-+")
     finite = t2[np.isfinite(t2)]
     assert finite.min() < 0 < finite.max()
-    assert np.array_equal(np.isnan(t1), np.isnan(t2)) and np.isnan(t1[0])     # x = -150 is out of reach
+    assert np.array_equal(np.isnan(t1), np.isnan(t2)) and np.isnan(t1[0])  # x = -150 is out of reach
 
 
 def test_singularity_values_at_home():
@@ -381,9 +416,9 @@ def test_type1_poses_are_the_circles_only_inside_the_workspace():
             pts = centre + rho * np.column_stack([np.cos(t), np.sin(t)])
             t1, _ = robot.singularity(pts[:, 0], pts[:, 1], alpha)
             ok = np.isfinite(t1)
-            assert np.all(t1[ok] < 1e-6)                          # where reachable, leg i is stretched or folded
+            assert np.all(t1[ok] < 1e-6)  # where reachable, leg i is stretched or folded
             inside, total = inside + ok.sum(), total + len(t)
-    assert 0 < inside < 0.25 * total                               # most of the circles is not a pose at all
+    assert 0 < inside < 0.25 * total  # most of the circles is not a pose at all
 
 
 def test_passive_angle_of_minus_pi_is_pi():
@@ -392,9 +427,9 @@ def test_passive_angle_of_minus_pi_is_pi():
     theta = np.array([-1.0, 0.4, 2.5])
     E1 = robot.elbows(theta)[0]
     found = False
-    for k in range(1, 40):                     # nudge P1 below E1 by k ulps until P1_y - E1_y is a tiny negative
+    for k in range(1, 40):  # nudge P1 below E1 by k ulps until P1_y - E1_y is a tiny negative
         y1 = E1[1] - k * np.spacing(E1[1])
-        C = np.array([E1[0] - robot.L, y1]) - [0.0, robot.r]         # alpha = 0 puts P1 straight above C
+        C = np.array([E1[0] - robot.L, y1]) - [0.0, robot.r]  # alpha = 0 puts P1 straight above C
         w = robot.platform_joints(C[0], C[1], 0.0)[0] - E1
         if w[1] < 0 and np.arctan2(w[1], w[0]) == -np.pi:
             found = True
@@ -421,7 +456,7 @@ def test_jacobians_name_the_worst_leg():
 
 
 def test_workspace_area_refuses_too_many_orientations():
-    huge = np.broadcast_to(0.0, (10001, 10001))      # 1.0002e8 orientations, no memory behind them
+    huge = np.broadcast_to(0.0, (10001, 10001))  # 1.0002e8 orientations, no memory behind them
     with pytest.raises(ValueError, match=r"1e\+08 orientations \(the size of alpha\), above the limit of 1e\+08"):
         Planar3RRR().workspace_area(huge)
 
@@ -433,7 +468,7 @@ def test_unreachable_names_only_the_legs_that_fail():
         for alpha in np.linspace(-1.0, 1.0, 9):
             centre1 = robot.base_joints[0] - robot.r * np.array([np.cos(alpha + PHI[0]), np.sin(alpha + PHI[0])])
             for psi in np.linspace(0, 2 * np.pi, 24, endpoint=False):
-                C = centre1 + rho * np.array([np.cos(psi), np.sin(psi)])   # leg 1 at full stretch or fold
+                C = centre1 + rho * np.array([np.cos(psi), np.sin(psi)])  # leg 1 at full stretch or fold
                 try:
                     robot.ik(C[0], C[1], alpha)
                 except Unreachable as exc:
@@ -450,15 +485,16 @@ def test_reachable_at_the_tolerance_edges():
     just_in = centre1 + (robot.SA + robot.L + 0.5 * tol) * down
     just_out = centre1 + (robot.SA + robot.L + 3 * tol + 1e-9) * down
     assert robot.reachable(*just_in, 0.0) and not robot.reachable(*just_out, 0.0)
-    thin = Planar3RRR(SA=150.0, L=150.0, R=290.0, r=290.0)     # |S_A - L| = 0: every leg reaches its own base
+    thin = Planar3RRR(SA=150.0, L=150.0, R=290.0, r=290.0)  # |S_A - L| = 0: every leg reaches its own base
     assert thin.reachable(0.0, 0.5, 0.0) and thin.reachable(0.0, 0.0, 0.0)
-    folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)   # fold at 70 mm
+    folded = Planar3RRR(SA=170.0, L=100.0, R=290.0, r=290.0)  # fold at 70 mm
     ftol = REACH_TOL * 270.0
     assert folded.reachable(0.0, -70.0 + 0.5 * ftol, 0.0) and not folded.reachable(0.0, -70.0 + 3 * ftol + 1e-9, 0.0)
 
 
 def test_singularity_of_a_batch_with_unreachable_rows_raises_no_warning():
     import warnings
+
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         t1, t2 = Planar3RRR().singularity(np.array([0.0, 300.0]), 0.0, 0.0)
@@ -471,7 +507,7 @@ def test_messages_state_units_and_truncate_long_values():
         robot.workspace_boundary(np.zeros(2))
     with pytest.raises(ValueError, match=r"^points_per_radian must be positive, got -1 points per rad$"):
         robot.workspace_boundary(0.0, -1.0)
-    sixty = "x" * 58                                           # its repr has 60 characters: shown whole
+    sixty = "x" * 58  # its repr has 60 characters: shown whole
     with pytest.raises(ValueError, match=rf"; got '{sixty}'$"):
         robot.ik(0.0, 0.0, 0.0, sixty)
     with pytest.raises(ValueError, match=rf"; got '{'x' * 56}\.\.\.$"):
@@ -486,8 +522,15 @@ def test_batch_ik_marks_each_leg_that_fails():
     rng = np.random.default_rng(5)
     pts = rng.uniform(-250, 250, (4000, 2))
     for x, y in pts:
-        n = [math.hypot(*((np.array([x, y]) + robot.r * np.array([np.cos(alpha + PHI[i]), np.sin(alpha + PHI[i])]))
-                          - robot.base_joints[i])) for i in range(3)]
+        n = [
+            math.hypot(
+                *(
+                    (np.array([x, y]) + robot.r * np.array([np.cos(alpha + PHI[i]), np.sin(alpha + PHI[i])]))
+                    - robot.base_joints[i]
+                )
+            )
+            for i in range(3)
+        ]
         bad = [not (abs(robot.SA - robot.L) <= v <= robot.SA + robot.L) for v in n]
         if sum(bad) == 1:
             rows.append((x, y))

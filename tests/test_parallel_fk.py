@@ -23,8 +23,13 @@ PHI_DEG = (90.0, 210.0, 330.0)
 # ------------------------------------------------------------------------------------------ an independent reference
 def elbows(robot, theta):
     """E_i = B_i + S_A (cos theta_i, sin theta_i), written out here (not kin's code)."""
-    return [(robot.R * math.cos(math.radians(p)) + robot.SA * math.cos(t),
-             robot.R * math.sin(math.radians(p)) + robot.SA * math.sin(t)) for p, t in zip(PHI_DEG, theta)]
+    return [
+        (
+            robot.R * math.cos(math.radians(p)) + robot.SA * math.cos(t),
+            robot.R * math.sin(math.radians(p)) + robot.SA * math.sin(t),
+        )
+        for p, t in zip(PHI_DEG, theta)
+    ]
 
 
 def leg_residuals(robot, theta, pose):
@@ -53,9 +58,12 @@ def scan_solutions(robot, theta, n=40000):
         dist = np.hypot(d[..., 0], d[..., 1])
         h2 = robot.L**2 - (dist / 2) ** 2
         h = np.sqrt(np.where(h2 >= 0, h2, np.nan))
-        centre = (c[..., 0, :] + c[..., 1, :]) / 2 + sign * h[..., None] * np.stack([-d[..., 1], d[..., 0]], -1) / dist[..., None]
-        return centre, np.hypot(*(centre - c[..., 2, :]).T) - robot.L if centre.ndim == 1 else \
-            np.hypot(centre[..., 0] - c[..., 2, 0], centre[..., 1] - c[..., 2, 1]) - robot.L
+        centre = (c[..., 0, :] + c[..., 1, :]) / 2 + sign * h[..., None] * np.stack([-d[..., 1], d[..., 0]], -1) / dist[
+            ..., None
+        ]
+        return centre, np.hypot(*(centre - c[..., 2, :]).T) - robot.L if centre.ndim == 1 else np.hypot(
+            centre[..., 0] - c[..., 2, 0], centre[..., 1] - c[..., 2, 1]
+        ) - robot.L
 
     alpha = np.linspace(-np.pi, np.pi, n)
     found = []
@@ -64,7 +72,7 @@ def scan_solutions(robot, theta, n=40000):
         for k in np.nonzero((np.sign(f[:-1]) * np.sign(f[1:])) < 0)[0]:
             a = brentq(lambda t, s=sign: float(branch(np.array(t), s)[1]), alpha[k], alpha[k + 1], xtol=1e-15)
             centre, _ = branch(np.array(a), sign)
-            if max(leg_errors(robot, theta, (centre[0], centre[1], a))) < 1e-7:   # not a jump between branches
+            if max(leg_errors(robot, theta, (centre[0], centre[1], a))) < 1e-7:  # not a jump between branches
                 found.append([centre[0], centre[1], a])
     return np.array(found).reshape(-1, 3)
 
@@ -75,8 +83,9 @@ def same_pose(a, b):
 
 
 def random_reachable(robot, rng, n):
-    pts = np.column_stack([rng.uniform(-160, 160, 4 * n), rng.uniform(-160, 160, 4 * n),
-                           rng.uniform(-np.pi / 3, np.pi / 3, 4 * n)])
+    pts = np.column_stack(
+        [rng.uniform(-160, 160, 4 * n), rng.uniform(-160, 160, 4 * n), rng.uniform(-np.pi / 3, np.pi / 3, 4 * n)]
+    )
     pts = pts[robot.reachable(pts[:, 0], pts[:, 1], pts[:, 2])]
     assert len(pts) >= n
     return pts[:n]
@@ -94,7 +103,7 @@ def test_true_pose_among_direct_kinematics(rng):
             for s in sols:
                 assert max(leg_errors(robot, theta, s)) <= FK_RESIDUAL_TOL * (robot.SA + robot.L) + 1e-12
                 assert -np.pi < s[2] <= np.pi
-            assert np.all(np.diff(sols[:, 2]) > 0)       # sorted by alpha, no repeats
+            assert np.all(np.diff(sols[:, 2]) > 0)  # sorted by alpha, no repeats
 
 
 @settings(max_examples=60)
@@ -121,7 +130,7 @@ def test_six_assembly_modes_of_fig12a_in_mode_ppp():
 
 def test_fk_of_unassemblable_angles_is_empty():
     robot = Planar3RRR()
-    theta = np.radians([90.0, 210.0, 330.0])   # every elbow pointing away from the centre
+    theta = np.radians([90.0, 210.0, 330.0])  # every elbow pointing away from the centre
     assert robot.fk(theta).shape == (0, 3)
     assert len(scan_solutions(robot, theta)) == 0
 
@@ -151,28 +160,32 @@ def test_scale_invariance(k, rng):
     np.testing.assert_allclose(b[:, :2] / f, a[:, :2], rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(b[:, 2], a[:, 2], atol=1e-9)
     np.testing.assert_allclose(scaled.workspace_area(0.3) / f**2, base.workspace_area(0.3), rtol=1e-12)
-    np.testing.assert_allclose(np.array(scaled.singularity(pose[0] * f, pose[1] * f, pose[2])),
-                               np.array(base.singularity(*pose)), rtol=1e-10)
+    np.testing.assert_allclose(
+        np.array(scaled.singularity(pose[0] * f, pose[1] * f, pose[2])), np.array(base.singularity(*pose)), rtol=1e-10
+    )
 
 
 # ------------------------------------------------------------------------------------------ degenerate cases
 def test_self_motion_translation_when_R_equals_r_and_angles_equal():
     """R = r and theta_1 = theta_2 = theta_3: the elbows are a translated base, the platform slides on a circle."""
     robot = Planar3RRR(r=290.0)
-    with pytest.raises(SelfMotion, match=r"continuum of platform poses, not a finite list: the elbows E_1, E_2, E_3 "
-                                         r"form a copy of the platform triangle, so at alpha = 0 rad the platform "
-                                         r"translates on a circle of radius L = 130 mm about \(149\.189, 81\.5023\) "
-                                         r"mm .*besides it, 2 isolated pose") as info:
+    with pytest.raises(
+        SelfMotion,
+        match=r"continuum of platform poses, not a finite list: the elbows E_1, E_2, E_3 "
+        r"form a copy of the platform triangle, so at alpha = 0 rad the platform "
+        r"translates on a circle of radius L = 130 mm about \(149\.189, 81\.5023\) "
+        r"mm .*besides it, 2 isolated pose",
+    ) as info:
         robot.fk([0.5, 0.5, 0.5])
     poses = info.value.poses
-    assert poses.shape == (8, 3) and np.ptp(poses[:, :2], axis=0).min() > 100    # really a circle of poses
+    assert poses.shape == (8, 3) and np.ptp(poses[:, :2], axis=0).min() > 100  # really a circle of poses
     np.testing.assert_allclose(np.hypot(poses[:, 0] - 149.18903552, poses[:, 1] - 81.50234156), 130.0, atol=1e-6)
     for pose in np.vstack([poses, info.value.isolated]):
         assert max(leg_errors(robot, [0.5, 0.5, 0.5], pose)) < 1e-9
     isolated = info.value.isolated
     assert isolated.shape == (2, 3) and np.all(np.abs(isolated[:, 2]) > 0.4)
     for ref in scan_solutions(robot, [0.5, 0.5, 0.5]):
-        if abs(ref[2]) > 1e-3:                          # the isolated modes, away from the continuum at alpha = 0
+        if abs(ref[2]) > 1e-3:  # the isolated modes, away from the continuum at alpha = 0
             assert min(same_pose(s, ref) for s in isolated) < 1e-8
 
 
@@ -180,8 +193,11 @@ def test_self_motion_rotation_about_coinciding_elbows():
     """S_A = R and L = r with every elbow at the centre: the platform turns freely about it."""
     robot = Planar3RRR(SA=290.0, L=130.0, R=290.0, r=130.0)
     theta = np.radians([270.0, 30.0, 150.0])
-    with pytest.raises(SelfMotion, match="for every orientation alpha there is a pose: the platform moves with the "
-                                         r"actuators locked \(a self-motion, a type II singularity; SelfMotion") as info:
+    with pytest.raises(
+        SelfMotion,
+        match="for every orientation alpha there is a pose: the platform moves with the "
+        r"actuators locked \(a self-motion, a type II singularity; SelfMotion",
+    ) as info:
         robot.fk(theta)
     poses = info.value.poses
     assert len(poses) >= 6 and np.ptp(poses[:, 2]) > 4.0
@@ -205,7 +221,9 @@ def reflected_configuration(robot, seed=3):
     def equations(p):
         E = robot.elbows(p[:3])
         M = np.array([[np.cos(2 * p[3]), np.sin(2 * p[3])], [np.sin(2 * p[3]), -np.cos(2 * p[3])]])
-        return np.concatenate([(E[1] - E[0]) - robot.r * M @ (u[1] - u[0]), (E[2] - E[0]) - robot.r * M @ (u[2] - u[0])])
+        return np.concatenate(
+            [(E[1] - E[0]) - robot.r * M @ (u[1] - u[0]), (E[2] - E[0]) - robot.r * M @ (u[2] - u[0])]
+        )
 
     rng = np.random.default_rng(seed)
     for _ in range(200):
@@ -235,9 +253,11 @@ def pair_configuration(robot, alpha, psi, mode3):
     """A pose whose passive links 1 and 2 are parallel: then E_1 - E_2 = P_1 - P_2, one side of the elbow
     triangle equals the platform's, and at this alpha the circles of legs 1 and 2 coincide (built here by hand)."""
     phi = np.radians(PHI_DEG)
-    off = robot.r * np.stack([np.cos(alpha + phi), np.sin(alpha + phi)], -1) + robot.L * np.array([np.cos(psi), np.sin(psi)])
+    off = robot.r * np.stack([np.cos(alpha + phi), np.sin(alpha + phi)], -1) + robot.L * np.array(
+        [np.cos(psi), np.sin(psi)]
+    )
     B = robot.R * np.stack([np.cos(phi), np.sin(phi)], -1)
-    c1, c2 = B[0] - off[0], B[1] - off[1]           # C lies S_A from both: intersect two circles
+    c1, c2 = B[0] - off[0], B[1] - off[1]  # C lies S_A from both: intersect two circles
     d = c2 - c1
     dist = np.hypot(*d)
     h = math.sqrt(robot.SA**2 - (dist / 2) ** 2)
@@ -248,7 +268,9 @@ def pair_configuration(robot, alpha, psi, mode3):
     return np.array([C[0], C[1], alpha]), np.array(theta)
 
 
-@pytest.mark.parametrize("alpha, psi, mode3", [(0.25, -1.3, "+"), (0.25, -1.3, "-"), (-0.4, -2.0, "+"), (0.1, -0.9, "-")])
+@pytest.mark.parametrize(
+    "alpha, psi, mode3", [(0.25, -1.3, "+"), (0.25, -1.3, "-"), (-0.4, -2.0, "+"), (0.1, -0.9, "-")]
+)
 def test_one_side_of_the_elbow_triangle_equal_to_the_platform_side(alpha, psi, mode3):
     """|E_1 - E_2| = r sqrt(3): at the pose's own orientation the circles of legs 1 and 2 coincide and the linear
     step of the elimination is singular; the pose comes from intersecting circles instead (the first landing lost it)."""
@@ -285,11 +307,11 @@ def test_univariate_is_a_trigonometric_polynomial_of_degree_3():
 
 
 def test_companion_roots_trim_each_end_alone():
-    lead = np.array([2.0, -3.0, 1.0, 0.0], dtype=complex)                 # (z - 1)(z - 2), a zero leading term
+    lead = np.array([2.0, -3.0, 1.0, 0.0], dtype=complex)  # (z - 1)(z - 2), a zero leading term
     np.testing.assert_allclose(np.sort_complex(P._companion_roots(lead)), [1.0, 2.0], atol=1e-12)
-    trail = np.array([0.0, 2.0, -3.0, 1.0], dtype=complex)                # z (z - 1)(z - 2): the root 0 dropped
+    trail = np.array([0.0, 2.0, -3.0, 1.0], dtype=complex)  # z (z - 1)(z - 2): the root 0 dropped
     np.testing.assert_allclose(np.sort_complex(P._companion_roots(trail)), [1.0, 2.0], atol=1e-12)
-    inner = np.array([1.0, 0.0, -1.0], dtype=complex)                     # a zero inside stays
+    inner = np.array([1.0, 0.0, -1.0], dtype=complex)  # a zero inside stays
     np.testing.assert_allclose(np.sort_complex(P._companion_roots(inner)), [-1.0, 1.0], atol=1e-12)
     # negligible means relative to the largest coefficient: 1e-14 against 1e4 is dropped, against 1 it is not
     tiny = np.array([2e4, -3e4, 1e4, 1e-14], dtype=complex)
@@ -303,14 +325,14 @@ def test_companion_roots_match_numpy_and_drop_vanishing_ends(rng):
         ours = np.sort_complex(P._companion_roots(c))
         theirs = np.sort_complex(np.roots(c[::-1]))
         np.testing.assert_allclose(ours, theirs, rtol=1e-9)
-    c = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0.0, 1e-30], dtype=complex)   # z^2 (z - 1)(z - 2): a degree-2 core
+    c = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0.0, 1e-30], dtype=complex)  # z^2 (z - 1)(z - 2): a degree-2 core
     np.testing.assert_allclose(np.sort_complex(P._companion_roots(c)), [1.0, 2.0], atol=1e-12)
     assert P._companion_roots(np.array([0.0, 3.0, 0.0], dtype=complex)).size == 0
 
 
-def near_type2_singularity(robot, alpha=0.5235987755982988, mode="+-+"):   # 30 deg
+def near_type2_singularity(robot, alpha=0.5235987755982988, mode="+-+"):  # 30 deg
     """A pose 0.01 mm from the type II locus: two assembly modes nearly merge there (a near-double root)."""
-    f = lambda x: float(robot.singularity(x, 0.0, alpha, mode)[1])   # noqa: E731
+    f = lambda x: float(robot.singularity(x, 0.0, alpha, mode)[1])  # noqa: E731
     x0 = brentq(f, 111.5, 112.0, xtol=1e-14)
     return np.array([x0 + 0.01, 0.0, alpha])
 
@@ -336,13 +358,13 @@ def test_polish_converges_quadratically_from_a_perturbed_start():
     r, L = robot.r / s, robot.L / s
     X, res, taken = P._polish(start, E, r, L)
     assert res[0] < 1e-15 and same_pose(X[0] * [s, s, 1], pose) < 1e-11
-    assert 3 <= taken <= 5 < FK_NEWTON_STEPS                  # stops once converged, well before the limit
+    assert 3 <= taken <= 5 < FK_NEWTON_STEPS  # stops once converged, well before the limit
     X1, res1, taken1 = P._polish(start, E, r, L, steps=1)
     X0, res0, taken0 = P._polish(start, E, r, L, steps=0)
     assert (taken0, taken1) == (0, 1)
-    assert res0[0] > 1e-4 > res1[0] > 1e-12                   # one step is not enough: the loop really iterates
+    assert res0[0] > 1e-4 > res1[0] > 1e-12  # one step is not enough: the loop really iterates
     np.testing.assert_array_equal(X0, start)
-    Xc, resc, takenc = P._polish(X, E, r, L)                  # already converged: no step at all
+    Xc, resc, takenc = P._polish(X, E, r, L)  # already converged: no step at all
     assert takenc == 0 and resc[0] == res[0]
 
 
@@ -365,9 +387,9 @@ def test_polish_falls_back_to_least_squares(monkeypatch):
 
 
 def test_distinct_of_two_rows_and_of_positions():
-    X = np.array([[0.1, 0.2, 0.5], [0.1, 0.2 + 0.7e-9, 0.5]])          # 0.7e-9 apart in y only: one pose
+    X = np.array([[0.1, 0.2, 0.5], [0.1, 0.2 + 0.7e-9, 0.5]])  # 0.7e-9 apart in y only: one pose
     assert len(P._distinct(X)) == 1
-    assert len(P._distinct(X + [[0, 0, 0], [0, 0.5e-9, 0]])) == 2       # 1.2e-9 apart: two
+    assert len(P._distinct(X + [[0, 0, 0], [0, 0.5e-9, 0]])) == 2  # 1.2e-9 apart: two
     assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1 + 2e-9, 0.2, 0.5]]))) == 2
     assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1, 0.2, 0.5 + 2e-9]]))) == 2
     assert len(P._distinct(X[:1])) == 1 and len(P._distinct(X[:0])) == 0
@@ -405,16 +427,20 @@ def table5_self_motion(sign=1.0):
 @pytest.mark.parametrize("sign", [1.0, -1.0])
 def test_table5_robot_has_a_self_motion(sign):
     robot, beta, theta = table5_self_motion(sign)
-    with pytest.raises(SelfMotion, match=rf"^theta = \[{theta[0]:.6g}, {theta[1]:.6g}, {theta[2]:.6g}\] rad gives a "
-                                         rf"continuum .* so at alpha = {beta:.6g} rad the platform translates on a "
-                                         r"circle of radius L = 130 mm about \(0, 0\) mm \(a self-motion, a type II "
-                                         r"singularity; besides it, 2 isolated pose\(s\); SelfMotion\.poses holds a "
-                                         r"sample\)$") as info:
+    with pytest.raises(
+        SelfMotion,
+        match=rf"^theta = \[{theta[0]:.6g}, {theta[1]:.6g}, {theta[2]:.6g}\] rad gives a "
+        rf"continuum .* so at alpha = {beta:.6g} rad the platform translates on a "
+        r"circle of radius L = 130 mm about \(0, 0\) mm \(a self-motion, a type II "
+        r"singularity; besides it, 2 isolated pose\(s\); SelfMotion\.poses holds a "
+        r"sample\)$",
+    ) as info:
         robot.fk(theta)
     poses = info.value.poses
     # eight poses evenly spaced around the circle |C| = L, starting at psi = 0, all at alpha = beta
-    np.testing.assert_allclose(poses[:, 0] + 1j * poses[:, 1],
-                               robot.L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False)), atol=1e-9)
+    np.testing.assert_allclose(
+        poses[:, 0] + 1j * poses[:, 1], robot.L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False)), atol=1e-9
+    )
     np.testing.assert_allclose(poses[:, 2], beta, atol=1e-12)
     for pose in np.vstack([poses, info.value.isolated]):
         assert max(leg_errors(robot, theta, pose)) < 1e-9
@@ -453,8 +479,15 @@ def test_on_continuum_tells_members_from_isolated_poses(rng):
     members = P._on_continuum(rotation, np.vstack([sample, off]), E, r, L)
     assert members.tolist() == [True] * len(sample) + [False] * len(sample)
     translation = P._Continuum(True, np.array([[0.1, 0.2, 0.5], [0.3, 0.1, 0.5]]), 0j)
-    X = np.array([[5.0, 5.0, 0.5 + 2 * np.pi], [0.0, 0.0, 0.5 + 1e-3], [0.0, 0.0, -0.5], [1.0, 1.0, 0.5 - 1e-9],
-                  [0.1, 0.2, 0.5 + np.pi]])
+    X = np.array(
+        [
+            [5.0, 5.0, 0.5 + 2 * np.pi],
+            [0.0, 0.0, 0.5 + 1e-3],
+            [0.0, 0.0, -0.5],
+            [1.0, 1.0, 0.5 - 1e-9],
+            [0.1, 0.2, 0.5 + np.pi],
+        ]
+    )
     assert P._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True, False]
 
 
@@ -469,7 +502,7 @@ def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
     theta = robot.ik(50.0, 50.0, 0.5, "+-+")
     poses = robot.fk(theta)
     monkeypatch.setattr(P, "finite_array", no_arrays)
-    np.testing.assert_array_equal(robot.fk(theta), poses)                 # a finite float64 array of 3
+    np.testing.assert_array_equal(robot.fk(theta), poses)  # a finite float64 array of 3
     for bad in (list(theta), theta.astype(np.float32), np.append(theta, 0.0), np.array([0.0, np.nan, 1.0])):
         with pytest.raises(AssertionError, match="array path"):
             robot.fk(bad)

@@ -20,7 +20,10 @@ def correct_leg_vectors():
     for i in range(3):
         b = sp.pi / 2 + i * 2 * sp.pi / 3
         base = (-R_ * sp.cos(b), -R_ * sp.sin(b))
-        platform = (X - r_ * sp.cos(A + 3 * sp.pi / 2 + i * 2 * sp.pi / 3), Y - r_ * sp.sin(A + 3 * sp.pi / 2 + i * 2 * sp.pi / 3))
+        platform = (
+            X - r_ * sp.cos(A + 3 * sp.pi / 2 + i * 2 * sp.pi / 3),
+            Y - r_ * sp.sin(A + 3 * sp.pi / 2 + i * 2 * sp.pi / 3),
+        )
         out.append((base[0] + platform[0], base[1] + platform[1]))
     return out
 
@@ -38,7 +41,7 @@ def test_printed_leg_vectors_at_home_make_the_home_pose_unreachable():
     code = report.appendix_f_leg_vectors(0.0, 0.0, 0.0)
     np.testing.assert_allclose(code, [[0.0, -160.0], [138.564, 80.0], [-138.564, 80.0]], atol=1e-3)
     np.testing.assert_allclose(code, ROBOT.platform_joints(0.0, 0.0, 0.0) - ROBOT.base_joints, atol=1e-12)
-    ROBOT.ik(0.0, 0.0, 0.0)                                    # kin: the home pose is reachable
+    ROBOT.ik(0.0, 0.0, 0.0)  # kin: the home pose is reachable
 
 
 def test_printed_leg_vectors_are_wrong_symbolically():
@@ -57,18 +60,19 @@ def test_kin_follows_appendix_f():
     rng = np.random.default_rng(1)
     pts = np.column_stack([rng.uniform(-100, 100, 200), rng.uniform(-100, 100, 200), rng.uniform(-0.8, 0.8, 200)])
     code = report.appendix_f_leg_vectors(pts[:, 0], pts[:, 1], pts[:, 2])
-    np.testing.assert_allclose(code, ROBOT.platform_joints(pts[:, 0], pts[:, 1], pts[:, 2]) - ROBOT.base_joints,
-                               atol=1e-11)
+    np.testing.assert_allclose(
+        code, ROBOT.platform_joints(pts[:, 0], pts[:, 1], pts[:, 2]) - ROBOT.base_joints, atol=1e-11
+    )
     theta_f = report.appendix_f_theta(pts[:, 0], pts[:, 1], pts[:, 2])
     theta_g = report.appendix_g_theta(pts[:, 0], pts[:, 1], pts[:, 2])
     ok = ROBOT.reachable(pts[:, 0], pts[:, 1], pts[:, 2])
     assert 50 < ok.sum() < 200
     assert np.array_equal(np.isfinite(theta_f).all(axis=1), ok)
-    assert np.array_equal((theta_g.imag == 0).all(axis=1), ok)          # Appendix G's reality test is reach
-    diff = lambda a, b: np.abs(np.angle(np.exp(1j * (a - b))))          # noqa: E731
-    assert diff(theta_f[ok], ROBOT.ik(*pts[ok].T, "+++")).max() < 1e-9   # Appendix F: mode +++
-    assert diff(theta_g[ok].real, ROBOT.ik(*pts[ok].T, "---")).max() < 1e-9   # Appendix G: mode ---
-    assert diff(theta_f[ok], theta_g[ok].real).min() > 1e-3             # two different working modes
+    assert np.array_equal((theta_g.imag == 0).all(axis=1), ok)  # Appendix G's reality test is reach
+    diff = lambda a, b: np.abs(np.angle(np.exp(1j * (a - b))))  # noqa: E731
+    assert diff(theta_f[ok], ROBOT.ik(*pts[ok].T, "+++")).max() < 1e-9  # Appendix F: mode +++
+    assert diff(theta_g[ok].real, ROBOT.ik(*pts[ok].T, "---")).max() < 1e-9  # Appendix G: mode ---
+    assert diff(theta_f[ok], theta_g[ok].real).min() > 1e-3  # two different working modes
 
 
 def test_eq36_puts_p1_at_alpha_not_alpha_plus_90_degrees():
@@ -84,7 +88,7 @@ def test_third_leg_y_flips_sign_when_the_values_are_substituted():
     symbolic = report.leg_vectors_as_printed(X, Y, A, 290, 130)
     substituted = report.leg_vectors_substituted(X, Y, A)
     assert sp.simplify(symbolic[2][1] - substituted[2][1] - 260 * sp.cos(A + sp.pi / 6)) == 0
-    for k in (0, 1):                                         # the other components agree
+    for k in (0, 1):  # the other components agree
         assert sp.simplify(sp.expand_trig(symbolic[k][0] - substituted[k][0])) == 0
         assert sp.simplify(sp.expand_trig(symbolic[k][1] - substituted[k][1])) == 0
     assert float(substituted[2][1].subs({X: 0, Y: 0, A: 0})) == pytest.approx(-257.58, abs=0.01)
@@ -97,7 +101,7 @@ def test_eq40_theta2_uses_another_angle_than_its_vector():
     assert sp.simplify(theta[0] - sp.atan2(vector[0][1], vector[0][0])) == 0
     assert sp.simplify(theta[2] - sp.atan2(vector[2][1], vector[2][0])) == 0
     numbers = {X: 10, Y: -20, A: sp.pi / 6}
-    assert abs(float((theta[1] - sp.atan2(vector[1][1], vector[1][0])).subs(numbers))) > 0.04   # 2.5 deg
+    assert abs(float((theta[1] - sp.atan2(vector[1][1], vector[1][0])).subs(numbers))) > 0.04  # 2.5 deg
     # and Eq. 40 is not an actuated angle at all: the legs do not close
     t = np.array([float(v) for v in report.eq40_theta(50.0, 50.0, np.radians(30))])
     assert np.abs(ROBOT.leg_lengths(50.0, 50.0, np.radians(30), t) - ROBOT.L).min() > 10.0
@@ -105,7 +109,7 @@ def test_eq40_theta2_uses_another_angle_than_its_vector():
 
 def test_eq47_with_plus_e3_squared_does_not_close_the_legs():
     e1, e2, e3, t = sp.symbols("e1 e2 e3 t", real=True)
-    quadratic = (e3 - e2) * t**2 + 2 * e1 * t + (e2 + e3)               # Eq. 46, correct as printed
+    quadratic = (e3 - e2) * t**2 + 2 * e1 * t + (e2 + e3)  # Eq. 46, correct as printed
     assert sp.expand(sp.discriminant(quadratic, t) / 4 - (e1**2 + e2**2 - e3**2)) == 0
     d = ROBOT.platform_joints(50.0, 50.0, np.radians(30)) - ROBOT.base_joints
     e = report.eq43_coefficients(d[:, 0], d[:, 1], ROBOT.SA, ROBOT.L)
@@ -126,10 +130,11 @@ def test_eq47_with_plus_e3_squared_does_not_close_the_legs():
 def test_appendix_g_points_leaves_unused_columns_at_the_origin(alpha_deg, kept):
     pts = report.appendix_g_points(np.radians(alpha_deg))
     assert pts.shape == (2, max(360, kept))
-    assert int((~np.all(pts == 0, axis=0)).sum()) == kept - 1      # the grid's own (0, 0) is one kept point
-    assert int(np.all(pts[:, kept:] == 0)) == 1                      # the rest: zeros, plotted at the origin
+    assert int((~np.all(pts == 0, axis=0)).sum()) == kept - 1  # the grid's own (0, 0) is one kept point
+    assert int(np.all(pts[:, kept:] == 0)) == 1  # the rest: zeros, plotted at the origin
     g = np.arange(-150.0, 151.0, 6.0)
     GX, GY = np.meshgrid(g, g, indexing="ij")
     assert ROBOT.reachable(GX, GY, np.radians(alpha_deg)).sum() == kept
-    np.testing.assert_array_equal(pts[:, :kept], np.stack([GX, GY]).reshape(2, -1)[:, ROBOT.reachable(
-        GX, GY, np.radians(alpha_deg)).ravel()])
+    np.testing.assert_array_equal(
+        pts[:, :kept], np.stack([GX, GY]).reshape(2, -1)[:, ROBOT.reachable(GX, GY, np.radians(alpha_deg)).ravel()]
+    )

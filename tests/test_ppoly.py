@@ -29,6 +29,7 @@ def cubic_rest_to_rest(Q, T):
 
 # ----------------------------------------------------------------------------------- falling factorial
 
+
 def test_falling_factorial_against_factorials():
     j = np.arange(10)
     for r in range(6):
@@ -39,19 +40,26 @@ def test_falling_factorial_against_factorials():
 def test_falling_factorial_huge_order_is_zero_and_quick():
     start = time.perf_counter()
     np.testing.assert_array_equal(falling_factorial(np.arange(8), 10**9), np.zeros(8))
-    assert time.perf_counter() - start < 1.0          # r factors would take minutes; beyond max(j) all are 0
+    assert time.perf_counter() - start < 1.0  # r factors would take minutes; beyond max(j) all are 0
 
 
-@pytest.mark.parametrize("j, r, match", [
-    ([1.5], 2, "non-negative integer powers"), ([-1], 2, "non-negative integer powers"),
-    ([1e300], 3, "overflows floating point"), ([3], -1, "r must be >= 0"), ([3], 2.0, "r must be an integer"),
-])
+@pytest.mark.parametrize(
+    "j, r, match",
+    [
+        ([1.5], 2, "non-negative integer powers"),
+        ([-1], 2, "non-negative integer powers"),
+        ([1e300], 3, "overflows floating point"),
+        ([3], -1, "r must be >= 0"),
+        ([3], 2.0, "r must be an integer"),
+    ],
+)
 def test_falling_factorial_refuses(j, r, match):
     with pytest.raises(ValueError, match=match):
         falling_factorial(j, r)
 
 
 # ----------------------------------------------------------------------------------- evaluation
+
 
 def test_values_and_derivatives_agree_with_scipy(curve, rng):
     ref = curve.to_ppoly()
@@ -71,22 +79,30 @@ def test_properties_and_repr(curve):
 def test_segment_of_boundaries():
     pp = PiecewisePolynomial([[[0.0]], [[1.0]], [[2.0]]], [1.0, 2.0, 3.0])
     k, tau = pp.segment_of([0.0, 1.0, 2.999, 3.0, 6.0, 6.0 + 1e-10])
-    assert k.tolist() == [0, 1, 1, 2, 2, 2]                      # a boundary belongs to the later segment
+    assert k.tolist() == [0, 1, 1, 2, 2, 2]  # a boundary belongs to the later segment
     np.testing.assert_allclose(tau, [0.0, 0.0, 1.999, 0.0, 3.0, 3.0])
 
 
 def test_segment_values_are_one_sided():
     pp = cubic_rest_to_rest(np.array([[0.0], [1.0], [3.0]]), np.array([1.0, 2.0]))
     left, right = pp.segment_values([0], [1.0], 2), pp.segment_values([1], [0.0], 2)
-    np.testing.assert_allclose(left, [[-6.0]])                  # -6 delta / T^2 at the end of segment 0
-    np.testing.assert_allclose(right, [[6 * 2.0 / 4.0]])        # +6 delta / T^2 at the start of segment 1
-    np.testing.assert_allclose(pp([1.0], 2), right)             # the call takes the later segment
+    np.testing.assert_allclose(left, [[-6.0]])  # -6 delta / T^2 at the end of segment 0
+    np.testing.assert_allclose(right, [[6 * 2.0 / 4.0]])  # +6 delta / T^2 at the start of segment 1
+    np.testing.assert_allclose(pp([1.0], 2), right)  # the call takes the later segment
     np.testing.assert_allclose(pp.jumps(2), right - left)
 
 
-@pytest.mark.parametrize("k, tau, match", [([0, 1], [0.5], "same shape"), ([2], [0.5], "segment indices 0..1"),
-                                           ([0.5], [0.5], "segment indices"), ([-1], [0.5], "segment indices"),
-                                           ([0], [1.5], "within each segment"), ([1], [-0.1], "within each segment")])
+@pytest.mark.parametrize(
+    "k, tau, match",
+    [
+        ([0, 1], [0.5], "same shape"),
+        ([2], [0.5], "segment indices 0..1"),
+        ([0.5], [0.5], "segment indices"),
+        ([-1], [0.5], "segment indices"),
+        ([0], [1.5], "within each segment"),
+        ([1], [-0.1], "within each segment"),
+    ],
+)
 def test_segment_values_refuses(k, tau, match):
     with pytest.raises(ValueError, match=match):
         PiecewisePolynomial([[[0.0]], [[1.0]]], [1.0, 2.0]).segment_values(k, tau)
@@ -110,29 +126,33 @@ def test_evaluation_overflow_is_refused():
 
 # ----------------------------------------------------------------------------------- integrals
 
+
 def test_integral_of_squared_against_quadrature(curve):
     for nu in range(4):
         ref = curve.to_ppoly().derivative(nu) if nu else curve.to_ppoly()
-        total = sum(quad(lambda t, d=d, f=ref: f(t)[d] ** 2, a, b, epsabs=0, epsrel=1e-13)[0]
-                    for a, b in zip(curve.breaks[:-1], curve.breaks[1:]) for d in range(2))
+        total = sum(
+            quad(lambda t, d=d, f=ref: f(t)[d] ** 2, a, b, epsabs=0, epsrel=1e-13)[0]
+            for a, b in zip(curve.breaks[:-1], curve.breaks[1:])
+            for d in range(2)
+        )
         assert curve.integral_of_squared(nu) == pytest.approx(total, rel=1e-10)
 
 
 def test_integral_of_squared_closed_forms():
-    pp = PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [2.0])      # 1 + 2 t + 3 t^2 on [0, 2]
-    assert pp.integral_of_squared(1) == 152.0                      # int_0^2 (2 + 6t)^2 dt, exactly
-    assert pp.integral_of_squared(2) == 72.0                       # int_0^2 36 dt
+    pp = PiecewisePolynomial([[[1.0], [2.0], [3.0]]], [2.0])  # 1 + 2 t + 3 t^2 on [0, 2]
+    assert pp.integral_of_squared(1) == 152.0  # int_0^2 (2 + 6t)^2 dt, exactly
+    assert pp.integral_of_squared(2) == 72.0  # int_0^2 36 dt
     # the rest-to-rest cubic: jerk -12 delta / T^3, so int jerk^2 = 144 delta^2 / T^5 per segment
     cubic = cubic_rest_to_rest(np.array([[0.0, 1.0], [2.0, -1.0]]), np.array([3.0]))
     assert cubic.integral_of_squared(3) == pytest.approx(144 * (4 + 4) / 3**5, rel=1e-14)
-    assert cubic.integral_of_squared(2) == pytest.approx(12 * (4 + 4) / 3**3, rel=1e-14)   # 12 delta^2 / T^3
+    assert cubic.integral_of_squared(2) == pytest.approx(12 * (4 + 4) / 3**3, rel=1e-14)  # 12 delta^2 / T^3
 
 
 @pytest.mark.parametrize("T", [1e40, 1e-40])
 def test_integral_of_squared_extreme_durations(T):
     # (t / T)^7 on [0, T]: int_0^T (t/T)^14 dt = T / 15; its derivative 7 t^6 / T^7 gives 49 / (13 T)
     c = np.zeros((1, 8, 1))
-    c[0, 7, 0] = T ** -7.0
+    c[0, 7, 0] = T**-7.0
     pp = PiecewisePolynomial(c, [T])
     assert pp.integral_of_squared(0) == pytest.approx(T / 15, rel=1e-12)
     assert pp.integral_of_squared(1) == pytest.approx(49 / (13 * T), rel=1e-12)
@@ -145,13 +165,18 @@ def test_integral_beyond_floating_point_is_refused():
 
 def test_scipy_integral_of_the_curve(curve):
     ref = curve.to_ppoly()
-    segment = [quad(lambda t, d=d: curve([t])[0, d], a, b)[0]
-               for a, b in zip(curve.breaks[:-1], curve.breaks[1:]) for d in range(2)]
-    np.testing.assert_allclose(ref.integrate(curve.breaks[0], curve.breaks[-1]),
-                               np.array(segment).reshape(-1, 2).sum(axis=0), rtol=1e-10)
+    segment = [
+        quad(lambda t, d=d: curve([t])[0, d], a, b)[0]
+        for a, b in zip(curve.breaks[:-1], curve.breaks[1:])
+        for d in range(2)
+    ]
+    np.testing.assert_allclose(
+        ref.integrate(curve.breaks[0], curve.breaks[-1]), np.array(segment).reshape(-1, 2).sum(axis=0), rtol=1e-10
+    )
 
 
 # ----------------------------------------------------------------------------------- jumps and continuity
+
 
 def test_jumps_at_the_boundaries(curve):
     eps = 1e-7
@@ -159,7 +184,7 @@ def test_jumps_at_the_boundaries(curve):
         left = curve(curve.breaks[1:-1] - eps, nu)
         right = curve(curve.breaks[1:-1], nu)
         np.testing.assert_allclose(curve.jumps(nu), right - left, atol=1e-4)
-    smooth = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0]]], [1.0, 1.0])   # t, then 1 + t: C^1
+    smooth = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0]]], [1.0, 1.0])  # t, then 1 + t: C^1
     np.testing.assert_array_equal(smooth.jumps(0), [[0.0]])
     np.testing.assert_array_equal(smooth.jumps(1), [[0.0]])
     assert smooth.measured_continuity() == math.inf
@@ -169,10 +194,10 @@ def test_jumps_at_the_boundaries(curve):
 def test_continuity_classes(rng):
     Q = rng.uniform(-2, 2, (5, 3))
     T = rng.uniform(0.5, 3.0, 4)
-    assert cubic_rest_to_rest(Q, T).measured_continuity() == 1            # the acceleration jumps at the keyframes
+    assert cubic_rest_to_rest(Q, T).measured_continuity() == 1  # the acceleration jumps at the keyframes
     assert cubic_rest_to_rest(Q[:2], T[:1]).measured_continuity() == math.inf
     there_and_back = cubic_rest_to_rest(np.array([[0.0], [1.0], [0.0]]), np.array([2.0, 2.0]))
-    assert there_and_back.measured_continuity() == 2                      # -6D/T^2 on both sides; the jerk flips
+    assert there_and_back.measured_continuity() == 2  # -6D/T^2 on both sides; the jerk flips
     corner = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
     assert corner.measured_continuity() == 0
     gap = PiecewisePolynomial([[[0.0], [1.0]], [[1.5], [1.0]]], [1.0, 1.0])
@@ -182,7 +207,7 @@ def test_continuity_classes(rng):
 def test_continuity_tolerance():
     # a jump of 1e-12 in the slope of a curve whose slope is about 1
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0 + 1e-12]]], [1.0, 1.0])
-    assert pp.measured_continuity() == math.inf                          # below JUMP_RTOL = 1e-10: rounding
+    assert pp.measured_continuity() == math.inf  # below JUMP_RTOL = 1e-10: rounding
     assert pp.measured_continuity(rtol=1e-14) == 0
     with pytest.raises(ValueError, match="rtol must be positive"):
         pp.measured_continuity(0.0)
@@ -190,13 +215,13 @@ def test_continuity_tolerance():
 
 # ----------------------------------------------------------------------------------- largest derivative
 
+
 def test_max_abs_exact(rng):
     Q = rng.uniform(-2, 2, (4, 2))
     T = rng.uniform(0.5, 3.0, 3)
     pp = cubic_rest_to_rest(Q, T)
     # the cubic's speed 6 delta (s - s^2) / T peaks at s = 1/2: 1.5 |delta| / T
-    np.testing.assert_allclose(pp.max_abs(1), (1.5 * np.abs(np.diff(Q, axis=0)) / T[:, None]).max(axis=0),
-                               rtol=1e-14)
+    np.testing.assert_allclose(pp.max_abs(1), (1.5 * np.abs(np.diff(Q, axis=0)) / T[:, None]).max(axis=0), rtol=1e-14)
     np.testing.assert_allclose(pp.max_abs(0), np.abs(Q).max(axis=0), rtol=1e-14)
 
 
@@ -216,15 +241,18 @@ def test_to_ppoly_round_trip(curve):
     assert ref.c.shape == (6, 4, 2)
 
 
-@pytest.mark.parametrize("args, match", [
-    (([[[1.0]]], [0.0]), "segment 0 has duration 0"),
-    (([[[1.0]]], [1.0, 2.0]), "shape"),
-    (([1.0], [1.0]), "dimension"),
-    (([[[np.nan]]], [1.0]), "finite"),
-    ((np.zeros((0, 2, 1)), []), "at least one segment"),
-    (([[[1.0]], [[1.0]]], [1.0, 1e-300], 1e10), "not increasing in floating point"),
-    (([[[1.0]]], [1.0], None), "t0 must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (([[[1.0]]], [0.0]), "segment 0 has duration 0"),
+        (([[[1.0]]], [1.0, 2.0]), "shape"),
+        (([1.0], [1.0]), "dimension"),
+        (([[[np.nan]]], [1.0]), "finite"),
+        ((np.zeros((0, 2, 1)), []), "at least one segment"),
+        (([[[1.0]], [[1.0]]], [1.0, 1e-300], 1e10), "not increasing in floating point"),
+        (([[[1.0]]], [1.0], None), "t0 must be a finite number"),
+    ],
+)
 def test_bad_construction(args, match):
     with pytest.raises(ValueError, match=match):
         PiecewisePolynomial(*args)
@@ -233,12 +261,13 @@ def test_bad_construction(args, match):
 def test_times_outside_are_refused(curve):
     with pytest.raises(ValueError, match=r"t must lie within the curve's time range \[-1.5, "):
         curve([curve.breaks[-1] + 1.0])
-    curve([curve.breaks[-1] + 0.5 * ppoly.TIME_SLACK])           # within the slack: clamped
+    curve([curve.breaks[-1] + 0.5 * ppoly.TIME_SLACK])  # within the slack: clamped
     with pytest.raises(ValueError, match="nu must be"):
         curve([0.0], nu=-1)
 
 
 # ----------------------------------------------------------------------------------- Chebyshev pieces
+
 
 def test_chebyshev_fit_of_analytic_functions():
     fit = PiecewiseChebyshev.fit(lambda t, i: np.column_stack([np.sin(t), np.exp(t)]), [0.0, 1.0, 2.0])
@@ -248,10 +277,10 @@ def test_chebyshev_fit_of_analytic_functions():
     np.testing.assert_allclose(fit(t, 2), np.column_stack([-np.sin(t), np.exp(t)]), rtol=0, atol=1e-9)
     # int_0^2 cos^2 + e^(2t) = 1 + sin(4)/4 + (e^4 - 1)/2
     assert fit.integral_of_squared(1) == pytest.approx(1 + np.sin(4) / 4 + (np.e**4 - 1) / 2, rel=1e-12)
-    np.testing.assert_allclose(fit.max_abs(0), [1.0, np.e**2], rtol=1e-13)   # sin peaks inside, at pi/2
-    np.testing.assert_allclose(fit.max_abs(1), [1.0, np.e**2], rtol=1e-12)   # cos at t = 0
+    np.testing.assert_allclose(fit.max_abs(0), [1.0, np.e**2], rtol=1e-13)  # sin peaks inside, at pi/2
+    np.testing.assert_allclose(fit.max_abs(1), [1.0, np.e**2], rtol=1e-12)  # cos at t = 0
     assert fit.check is not None and len(fit.check.coefficients) == len(fit.coefficients)
-    assert all(len(c) < 16 for c in fit.coefficients)                   # chopped below the first 16 nodes
+    assert all(len(c) < 16 for c in fit.coefficients)  # chopped below the first 16 nodes
 
 
 def test_chebyshev_fit_halves_long_pieces():
@@ -287,7 +316,7 @@ def test_chebyshev_check_refuses_a_disagreement():
         fit.integral_of_squared(1)
     with pytest.raises(ValueError, match="largest derivative nu = 1 did not reach the tolerance"):
         fit.max_abs(1)
-    fit.check = PiecewiseChebyshev([fit.coefficients[0] * (1 + 1e-9)], fit.breaks)   # within QUAD_RTOL
+    fit.check = PiecewiseChebyshev([fit.coefficients[0] * (1 + 1e-9)], fit.breaks)  # within QUAD_RTOL
     assert fit.integral_of_squared(1) == pytest.approx((np.e**2 - 1) / 2, rel=1e-12)
 
 
@@ -302,11 +331,17 @@ def test_chebyshev_refuses_what_it_cannot_resolve():
         PiecewiseChebyshev.fit(3.0, [0.0, 1.0])
 
 
-@pytest.mark.parametrize("args, match", [
-    (([[[1.0]]], [0.0]), "at least 2 increasing"), (([[[1.0]]], [1.0, 0.0]), "at least 2 increasing"),
-    (([[[1.0]], [[1.0]]], [0.0, 1.0]), "one array per piece"), ((3.0, [0.0, 1.0]), "sequence"),
-    (([np.zeros((0, 1))], [0.0, 1.0]), "non-empty"), (([[[1.0]], [[1.0, 2.0]]], [0, 1, 2]), "same number"),
-])
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        (([[[1.0]]], [0.0]), "at least 2 increasing"),
+        (([[[1.0]]], [1.0, 0.0]), "at least 2 increasing"),
+        (([[[1.0]], [[1.0]]], [0.0, 1.0]), "one array per piece"),
+        ((3.0, [0.0, 1.0]), "sequence"),
+        (([np.zeros((0, 1))], [0.0, 1.0]), "non-empty"),
+        (([[[1.0]], [[1.0, 2.0]]], [0, 1, 2]), "same number"),
+    ],
+)
 def test_chebyshev_bad_construction(args, match):
     with pytest.raises(ValueError, match=match):
         PiecewiseChebyshev(*args)
@@ -339,7 +374,7 @@ def test_scaled_coefficients_without_overflow():
 
 def test_jump_tolerance_sees_a_small_real_jump():
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [1.0 + 1e-6]]], [1.0, 1.0])
-    assert pp.measured_continuity() == 0                                  # 1e-6 of the slope is a jump, not rounding
+    assert pp.measured_continuity() == 0  # 1e-6 of the slope is a jump, not rounding
 
 
 def test_chebyshev_derivatives_above_the_degree():
@@ -347,16 +382,16 @@ def test_chebyshev_derivatives_above_the_degree():
     assert line.integral_of_squared(2) == 0.0
     np.testing.assert_array_equal(line.max_abs(2), [0.0, 0.0])
     assert line.integral_of_norm(2) == 0.0
-    assert line.integral_of_squared(1) == pytest.approx(3 * 5.0, rel=1e-13)   # |(2, -1)|^2 over 3 s
+    assert line.integral_of_squared(1) == pytest.approx(3 * 5.0, rel=1e-13)  # |(2, -1)|^2 over 3 s
     np.testing.assert_allclose(line.max_abs(1), [2.0, 1.0], rtol=1e-13)
     assert line.integral_of_norm(1) == pytest.approx(3 * np.sqrt(5.0), rel=1e-13)
 
 
 def test_max_abs_default_order_and_an_extreme_at_the_start():
-    falling = PiecewisePolynomial([[[1.0], [-1.0]], [[0.0], [0.5]]], [1.0, 1.0])   # 1 - t, then t/2 - 1/2... at 0
-    np.testing.assert_allclose(falling.max_abs(0), [1.0])           # at t = 0, the start of the first segment
-    np.testing.assert_allclose(falling.max_abs(), [1.0])             # the default: the first derivative
-    hill = PiecewisePolynomial([[[0.0], [4.0], [-4.0]]], [1.0])      # 4 t (1 - t): 1 at t = 1/2, slope 4 at t = 0
+    falling = PiecewisePolynomial([[[1.0], [-1.0]], [[0.0], [0.5]]], [1.0, 1.0])  # 1 - t, then t/2 - 1/2... at 0
+    np.testing.assert_allclose(falling.max_abs(0), [1.0])  # at t = 0, the start of the first segment
+    np.testing.assert_allclose(falling.max_abs(), [1.0])  # the default: the first derivative
+    hill = PiecewisePolynomial([[[0.0], [4.0], [-4.0]]], [1.0])  # 4 t (1 - t): 1 at t = 1/2, slope 4 at t = 0
     np.testing.assert_allclose(hill.max_abs(0), [1.0])
     np.testing.assert_allclose(hill.max_abs(), [4.0])
 
@@ -383,11 +418,12 @@ def test_reprs_name_the_whole_range():
 def test_chebyshev_pieces_without_a_derivative_do_not_stop_the_sum():
     # piece 0 constant (no first derivative at all), piece 1 moving: both integrals count piece 1
     fit = PiecewiseChebyshev.fit(lambda t, i: (np.sin(t) if i else np.ones_like(t))[:, None], [0.0, 1.0, 2.0])
-    assert fit.integral_of_squared(1) == pytest.approx(0.5 + (np.sin(4) - np.sin(2)) / 4, rel=1e-12)   # cos^2 on [1, 2]
-    assert fit.integral_of_norm(1) == pytest.approx(2 - np.sin(1) - np.sin(2), rel=1e-9)   # |cos| turns at pi/2
+    assert fit.integral_of_squared(1) == pytest.approx(0.5 + (np.sin(4) - np.sin(2)) / 4, rel=1e-12)  # cos^2 on [1, 2]
+    assert fit.integral_of_norm(1) == pytest.approx(2 - np.sin(1) - np.sin(2), rel=1e-9)  # |cos| turns at pi/2
     assert fit.integral_of_norm() == fit.integral_of_norm(1) and fit.integral_of_norm(0) == pytest.approx(
-        1.0 + np.cos(1) - np.cos(2), rel=1e-12)
-    np.testing.assert_allclose(fit.max_abs(), [np.cos(1.0)], rtol=1e-12)            # the default: nu = 1
+        1.0 + np.cos(1) - np.cos(2), rel=1e-12
+    )
+    np.testing.assert_allclose(fit.max_abs(), [np.cos(1.0)], rtol=1e-12)  # the default: nu = 1
     for method in (fit.integral_of_squared, fit.max_abs, fit.integral_of_norm):
         with pytest.raises(ValueError, match="nu must be >= 0"):
             method(-1)
@@ -400,8 +436,9 @@ def test_chebyshev_check_has_an_absolute_floor():
         main = PiecewiseChebyshev([[[0.0], [1.0], [0.0], [0.0], [eps]]], [0.0, 1.0])
         main.check = PiecewiseChebyshev([[[0.0], [1.0], [0.0], [0.0], [0.0]]], [0.0, 1.0])
         return main
+
     floor = ppoly.QUAD_RTOL * 64.0
-    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3                     # int of (eps T4''' (2/h)^3)^2 over [0, 1]
+    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3  # int of (eps T4''' (2/h)^3)^2 over [0, 1]
     inside = pair(np.sqrt(0.8 * floor / per_eps2))
     assert inside.integral_of_squared(3) == pytest.approx(0.8 * floor, rel=1e-9)
     with pytest.raises(ValueError, match="nu = 3 did not reach the tolerance"):
@@ -409,5 +446,5 @@ def test_chebyshev_check_has_an_absolute_floor():
 
 
 def test_chebyshev_max_abs_at_the_start_of_a_piece():
-    fit = PiecewiseChebyshev.fit(lambda t, i: (3.0 - t)[:, None], [0.0, 1.0, 2.0])   # largest at t = 0
+    fit = PiecewiseChebyshev.fit(lambda t, i: (3.0 - t)[:, None], [0.0, 1.0, 2.0])  # largest at t = 0
     np.testing.assert_allclose(fit.max_abs(0), [3.0], rtol=1e-14)

@@ -62,7 +62,7 @@ def test_chebyshev_max_abs_of_a_parabola_is_at_its_vertex():
     # 1 - x^2 = T_0 / 2 - T_2 / 2 on [0, 2] s: zero at both ends, 1 at the vertex t = 1 s
     f = PiecewiseChebyshev([[[0.5], [0.0], [-0.5]]], [0.0, 2.0])
     assert f.max_abs(0).tolist() == [1.0]
-    assert f.max_abs(1).tolist() == [2.0]          # the slope -2 x (2/h) = -2 x at the ends
+    assert f.max_abs(1).tolist() == [2.0]  # the slope -2 x (2/h) = -2 x at the ends
 
 
 def test_integral_beyond_floating_point_with_mixed_signs_is_refused():
@@ -110,15 +110,20 @@ def test_an_integral_that_overflows_even_through_logarithms_is_refused(nu):
     # t^2 on T = 1e200 s: T^2 overflows, and so does exp(2 log T); the integral (T^5 / 5 or 4 T^3 / 3) is
     # beyond floating point: refused with the message, not a floating-point warning
     pp = PiecewisePolynomial([[[0.0], [0.0], [1.0]]], [1e200])
-    with pytest.raises(ValueError, match=rf"squared derivative nu = {nu} exceeds the floating-point range "
-                                         r"\(durations up to 1e\+200 s\)"):
+    with pytest.raises(
+        ValueError,
+        match=rf"squared derivative nu = {nu} exceeds the floating-point range "
+        r"\(durations up to 1e\+200 s\)",
+    ):
         pp.integral_of_squared(nu)
 
 
 def test_chebyshev_integral_that_overflows_is_refused():
     # T_3 + T_4 on a piece of 1e-150 s: the third derivative scales as (2/h)^3, beyond floating point
     f = PiecewiseChebyshev([[[0.0], [0.0], [0.0], [1.0], [1.0]]], [0.0, 1e-150])
-    with pytest.raises(ValueError, match="the integral of the squared derivative nu = 3 exceeds the floating-point range"):
+    with pytest.raises(
+        ValueError, match="the integral of the squared derivative nu = 3 exceeds the floating-point range"
+    ):
         f.integral_of_squared(3)
 
 
@@ -127,7 +132,7 @@ def test_chebyshev_integral_check_floor_for_a_small_curve():
     # h (S (2/h)^3)^2 = 0.0064 is far below 1, and it alone sets the floor
     S = 0.01
     floor = ppoly.QUAD_RTOL * (S * 8) ** 2
-    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3                     # int of (eps T4''' (2/h)^3)^2 over [0, 1]
+    per_eps2 = 64 * 0.5 * 192**2 * 2 / 3  # int of (eps T4''' (2/h)^3)^2 over [0, 1]
     for fraction, ok in ((0.8, True), (1.2, False)):
         eps = np.sqrt(fraction * floor / per_eps2)
         f = _with_check([[[0.0], [S], [0.0], [0.0], [eps]]], [[[0.0], [S], [0.0], [0.0], [0.0]]], [0.0, 1.0])
@@ -144,12 +149,13 @@ def test_chebyshev_integral_check_floor_sums_the_pieces():
     # pieces' scales, so a disagreement of half of it passes though the jerk itself is tiny
     h, S = 0.5, 0.01
     scale = h * (1.0 * (2 / h) ** 3) ** 2 + h * (S * (2 / h) ** 3) ** 2
-    per_eps2 = h / 2 * 192**2 * (2 / h) ** 6 * 2 / 3           # int of (eps T4''' (2/h)^3)^2 over the piece
+    per_eps2 = h / 2 * 192**2 * (2 / h) ** 6 * 2 / 3  # int of (eps T4''' (2/h)^3)^2 over the piece
     target = 0.5 * ppoly.QUAD_RTOL * scale
     eps = np.sqrt(target / per_eps2)
     line = [[0.0], [1.0], [0.0], [0.0], [0.0]]
-    f = _with_check([line, [[0.0], [S], [0.0], [0.0], [eps]]], [line, [[0.0], [S], [0.0], [0.0], [0.0]]],
-                    [0.0, h, 2 * h])
+    f = _with_check(
+        [line, [[0.0], [S], [0.0], [0.0], [eps]]], [line, [[0.0], [S], [0.0], [0.0], [0.0]]], [0.0, h, 2 * h]
+    )
     assert f.integral_of_squared(3) == pytest.approx(target, rel=1e-9)
 
 
@@ -162,7 +168,7 @@ def test_chebyshev_figures_of_a_constant_are_zero():
 
 
 def test_segment_values_default_to_the_values():
-    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])   # up, then down
+    pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])  # up, then down
     assert pp.segment_values([0, 1], [1.0, 0.5]).tolist() == [[1.0], [0.5]]
 
 
@@ -179,8 +185,11 @@ def test_segment_values_messages_show_the_first_five():
     pp = PiecewisePolynomial([[[0.0], [1.0]], [[1.0], [-1.0]]], [1.0, 1.0])
     with pytest.raises(ValueError, match=r"k must hold segment indices 0\.\.1, got \[0\.0, 0\.0, 0\.0, 0\.0, 2\.0\]$"):
         pp.segment_values([0, 0, 0, 0, 2, 0], [0.5] * 6)
-    with pytest.raises(ValueError, match=r"tau must lie within each segment's duration, "
-                                         r"got \[0\.5, 0\.5, 0\.5, 0\.5, 1\.5\] s$"):
+    with pytest.raises(
+        ValueError,
+        match=r"tau must lie within each segment's duration, "
+        r"got \[0\.5, 0\.5, 0\.5, 0\.5, 1\.5\] s$",
+    ):
         pp.segment_values([0] * 6, [0.5, 0.5, 0.5, 0.5, 1.5, 0.5])
 
 
@@ -194,11 +203,11 @@ def test_segment_values_clamp_tau_within_the_slack():
 def test_chebyshev_times_on_breaks_and_within_the_slack():
     # piece 0 is x (from -1 to 1) on [0, 1e-8] s, piece 1 the constant 5 on [1e-8, 1] s
     f = PiecewiseChebyshev([[[0.0], [1.0]], [[5.0]]], [0.0, 1e-8, 1.0])
-    assert f(0.5).tolist() == [[5.0]]                        # a scalar time
-    assert f(1e-8).tolist() == [[5.0]]                       # a break belongs to the later piece
-    assert f(-0.9e-9).tolist() == [[-1.0]]                   # within the slack before the start: the start
+    assert f(0.5).tolist() == [[5.0]]  # a scalar time
+    assert f(1e-8).tolist() == [[5.0]]  # a break belongs to the later piece
+    assert f(-0.9e-9).tolist() == [[-1.0]]  # within the slack before the start: the start
     g = PiecewiseChebyshev([[[5.0]], [[0.0], [1.0]]], [0.0, 1.0 - 1e-8, 1.0])
-    assert g(1.0 + 0.9e-9).tolist() == [[1.0]]               # within the slack after the end: the end
+    assert g(1.0 + 0.9e-9).tolist() == [[1.0]]  # within the slack after the end: the end
     with pytest.raises(ValueError, match="nu must be >= 0"):
         f(0.5, nu=-1)
 
@@ -246,6 +255,7 @@ def test_chebyshev_fit_of_a_small_function_is_accurate_relative_to_its_size():
     # so its rounding floor must scale with the values, not with 1
     def f(t, i):
         return 1e-8 * np.exp(np.sin(5 * t))[:, None]
+
     fit = PiecewiseChebyshev.fit(f, [0.0, 3.0])
     t = np.linspace(0.0, 3.0, 2001)
     np.testing.assert_allclose(fit(t), f(t, 0), rtol=0, atol=1e-20)
@@ -293,16 +303,19 @@ def test_derivative_coefficients_refuse_a_negative_order():
 def test_times_within_the_slack_are_clamped_to_the_curve():
     # a slope of 1e9 per s in two segments: a time within TIME_SLACK outside the range reads the end
     pp = PiecewisePolynomial([[[0.0], [1e9]], [[1e9], [1e9]]], [1.0, 1.0])
-    assert pp(-0.5e-9).tolist() == [[0.0]]                  # a scalar time, before the start
-    assert pp(2.0 + 0.5e-9).tolist() == [[2e9]]              # after the end
+    assert pp(-0.5e-9).tolist() == [[0.0]]  # a scalar time, before the start
+    assert pp(2.0 + 0.5e-9).tolist() == [[2e9]]  # after the end
     k, tau = pp.segment_of([-0.5e-9, 2.0 + 0.5e-9])
     assert k.tolist() == [0, 1] and tau.tolist() == [0.0, 1.0]
 
 
 def test_boundaries_that_overflow_are_refused():
     # each duration is finite, their sum is not
-    with pytest.raises(ValueError, match=r"not increasing in floating point \(t0 = 0 s, durations from 1e\+308 "
-                                         r"to 1e\+308 s\): shift t0 or rescale time"):
+    with pytest.raises(
+        ValueError,
+        match=r"not increasing in floating point \(t0 = 0 s, durations from 1e\+308 "
+        r"to 1e\+308 s\): shift t0 or rescale time",
+    ):
         PiecewisePolynomial([[[0.0]], [[0.0]]], [1e308, 1e308])
 
 
@@ -311,8 +324,11 @@ def test_falling_factorial_message_shows_the_first_five():
         falling_factorial([0, 1, 2, 3, 4, -5], 2)
 
 
-@pytest.mark.xfail(strict=True, reason="fit aliases: T_23 sampled at the first 16 nodes looks like T_9, whose tail "
-                                      "is small, so the fit stops there (found while killing mutants; not fixed)")
+@pytest.mark.xfail(
+    strict=True,
+    reason="fit aliases: T_23 sampled at the first 16 nodes looks like T_9, whose tail "
+    "is small, so the fit stops there (found while killing mutants; not fixed)",
+)
 def test_chebyshev_fit_of_a_polynomial_beyond_the_first_nodes():
     c = np.zeros(24)
     c[23] = 1.0
@@ -331,7 +347,7 @@ def test_zero_coefficients_stay_zero_when_the_scaling_goes_through_logarithms():
 
 def test_overflows_are_refused_without_a_floating_point_warning():
     with warnings.catch_warnings():
-        warnings.simplefilter("error")                      # numpy's warnings from its own code too
+        warnings.simplefilter("error")  # numpy's warnings from its own code too
         with pytest.raises(ValueError, match="not increasing in floating point"):
             PiecewisePolynomial([[[0.0]], [[0.0]]], [1e308, 1e308])
         f = PiecewiseChebyshev([[[0.0], [0.0], [0.0], [1.0], [1.0]]], [0.0, 1e-150])

@@ -46,6 +46,7 @@ def lengths_of(P):
 
 # ----------------------------------------------------------------------------------- an independent reference
 
+
 def reference_ik(A, B, T, d1=100.0, L1=300.0, L2=300.0):
     """theta1..4(t) along the line A -> B in T seconds, in closed form with sympy (L3 = 0, psi = 0, elbow up)."""
     t = sp.Symbol("t", real=True)
@@ -59,11 +60,13 @@ def reference_ik(A, B, T, d1=100.0, L1=300.0, L2=300.0):
 
 def reference_integral(A, B, T, nu):
     t, thetas = reference_ik(A, B, T)
-    return sum(quad(sp.lambdify(t, sp.diff(e, t, nu) ** 2, "math"), 0, T, epsabs=0, epsrel=1e-13, limit=200)[0]
-               for e in thetas)
+    return sum(
+        quad(sp.lambdify(t, sp.diff(e, t, nu) ** 2, "math"), 0, T, epsabs=0, epsrel=1e-13, limit=200)[0] for e in thetas
+    )
 
 
 # ----------------------------------------------------------------------------------- free motion
+
 
 @pytest.mark.parametrize("kind", ["cubic", "quintic"])
 def test_free_motion_boundary_conditions(kind, rng):
@@ -87,7 +90,7 @@ def test_free_motion_boundary_conditions(kind, rng):
 def test_report_first_segment_coefficients(arm):
     q = keyframe_joints(arm, TABLE2, limits=False, elbow="down")
     c = free_motion(arm, q).spline.coefficients[0, ::-1, 1]
-    np.testing.assert_allclose(c, [-0.01405, 0.04215, 0.0, -0.3717], atol=6e-5)   # the report's p_{2,1}
+    np.testing.assert_allclose(c, [-0.01405, 0.04215, 0.0, -0.3717], atol=6e-5)  # the report's p_{2,1}
 
 
 def test_free_motion_start_equal_to_goal_and_offset_times(arm):
@@ -109,7 +112,7 @@ def test_free_motion_samples_the_spline(arm, q_keys):
     inner = traj.t[1:-1]
     fd = (arm.fk(traj.spline(inner + h))[:, :3] - arm.fk(traj.spline(inner - h))[:, :3]) / (2 * h)
     np.testing.assert_allclose(traj.pd[1:-1], fd, atol=1e-5)
-    np.testing.assert_allclose(traj.pd[[0, -1]], 0.0, atol=1e-8)          # at rest at the ends (to 1e-11 of 300 mm/s)
+    np.testing.assert_allclose(traj.pd[[0, -1]], 0.0, atol=1e-8)  # at rest at the ends (to 1e-11 of 300 mm/s)
 
 
 def test_free_motion_exact_squared_jerk(arm, q_keys):
@@ -117,8 +120,8 @@ def test_free_motion_exact_squared_jerk(arm, q_keys):
     delta2 = float(np.sum(np.diff(Q, axis=0) ** 2))
     cubic = free_motion(arm, Q, T)
     quintic = free_motion(arm, Q, T, kind="quintic")
-    assert cubic.squared_jerk() == pytest.approx(144 * delta2 / T**5, rel=1e-13)     # jerk -12 delta / T^3
-    assert quintic.squared_jerk() == pytest.approx(720 * delta2 / T**5, rel=1e-13)   # the minimum-jerk 720
+    assert cubic.squared_jerk() == pytest.approx(144 * delta2 / T**5, rel=1e-13)  # jerk -12 delta / T^3
+    assert quintic.squared_jerk() == pytest.approx(720 * delta2 / T**5, rel=1e-13)  # the minimum-jerk 720
     assert quintic.integral_of_squared(4) == pytest.approx(43200 * delta2 / T**7, rel=1e-12)
     assert quintic.integral_of_squared(2) == pytest.approx(120 / 7 * delta2 / T**3, rel=1e-13)
     # through the interior keyframes the cubic's acceleration jumps: its jerk has impulses
@@ -131,8 +134,15 @@ def test_free_motion_figures_do_not_depend_on_dt(arm, q_keys):
     figures = []
     for dt in (0.1, 0.01, 0.001):
         quintic, cubic = free_motion(arm, q_keys, kind="quintic", dt=dt), free_motion(arm, q_keys, dt=dt)
-        figures.append((quintic.squared_jerk(), quintic.integral_of_squared(3, "task"), cubic.integral_of_squared(2),
-                        cubic.peak_joint_speed(), cubic.path_length()))
+        figures.append(
+            (
+                quintic.squared_jerk(),
+                quintic.integral_of_squared(3, "task"),
+                cubic.integral_of_squared(2),
+                cubic.peak_joint_speed(),
+                cubic.path_length(),
+            )
+        )
     np.testing.assert_allclose(figures[1:], [figures[0]] * 2, rtol=1e-9)
     # the samples' finite differences grow without bound instead (the report's kind of figure)
     cubic = [free_motion(arm, q_keys, dt=dt) for dt in (0.01, 0.001)]
@@ -154,6 +164,7 @@ def test_free_motion_task_space_is_checked_against_the_exact_joint_space(arm, q_
 
 # ----------------------------------------------------------------------------------- speed profiles
 
+
 def test_constant_profile():
     law = SpeedProfile(120.0, 40.0)
     assert (law.duration, law.peak_speed, law.ramp_time) == (3.0, 40.0, 0.0)
@@ -163,20 +174,20 @@ def test_constant_profile():
 
 
 def test_trapezoid_peak_speed_and_arrival():
-    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)     # ramps of 0.5 s, 12.5 mm each
-    assert law.duration == pytest.approx(2.5, rel=1e-15)           # length / v + v / a
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)  # ramps of 0.5 s, 12.5 mm each
+    assert law.duration == pytest.approx(2.5, rel=1e-15)  # length / v + v / a
     assert (law.peak_speed, law.ramp_time) == (50.0, 0.5)
     np.testing.assert_allclose(law.s([0.5, 2.0, 2.5]), [12.5, 87.5, 100.0], rtol=1e-15)
     np.testing.assert_allclose(law.sd([0.0, 0.25, 0.5, 1.0, 2.25, 2.5]), [0, 25, 50, 50, 25, 0], atol=1e-12)
     np.testing.assert_allclose(law.sdd([0.1, 1.0, 2.4]), [100.0, 0.0, -100.0])
-    assert law.law.measured_continuity() == 1                               # the acceleration jumps at the corners
+    assert law.law.measured_continuity() == 1  # the acceleration jumps at the corners
     assert Timing(50.0, "trapezoid").law(100.0).ramp_time == trajectory.DEFAULT_RAMP_TIME
 
 
 def test_triangle_peak_speed_and_arrival():
-    law = SpeedProfile(10.0, 50.0, "trapezoid", accel=100.0)      # 10 mm < v^2 / a = 25 mm: a triangle
-    assert law.ramp_time == pytest.approx(np.sqrt(0.1), rel=1e-15)   # sqrt(length / accel)
-    assert law.peak_speed == pytest.approx(np.sqrt(1000.0), rel=1e-15)   # sqrt(accel * length) < 50
+    law = SpeedProfile(10.0, 50.0, "trapezoid", accel=100.0)  # 10 mm < v^2 / a = 25 mm: a triangle
+    assert law.ramp_time == pytest.approx(np.sqrt(0.1), rel=1e-15)  # sqrt(length / accel)
+    assert law.peak_speed == pytest.approx(np.sqrt(1000.0), rel=1e-15)  # sqrt(accel * length) < 50
     assert law.duration == pytest.approx(2 * np.sqrt(0.1), rel=1e-15)
     np.testing.assert_allclose(law.s([law.ramp_time, law.duration]), [5.0, 10.0], rtol=1e-14)
     np.testing.assert_allclose(law.sd([law.ramp_time, law.duration]), [np.sqrt(1000.0), 0.0], atol=1e-12)
@@ -184,13 +195,17 @@ def test_triangle_peak_speed_and_arrival():
 
 
 def test_trapezoid_exactly_without_cruise():
-    law = SpeedProfile(25.0, 50.0, "trapezoid", accel=100.0)      # exactly v^2 / a
+    law = SpeedProfile(25.0, 50.0, "trapezoid", accel=100.0)  # exactly v^2 / a
     assert len(law.law.durations) == 2 and law.duration == 1.0 and law.peak_speed == 50.0
 
 
 def test_time_at_inverts_the_profile(rng):
-    for law in (SpeedProfile(100.0, 50.0, "trapezoid", 100.0), SpeedProfile(10.0, 50.0, "trapezoid", 100.0),
-                SpeedProfile(7.0, 3.0), speed_profile(1e-3, 1e3, "trapezoid", 1e9)):
+    for law in (
+        SpeedProfile(100.0, 50.0, "trapezoid", 100.0),
+        SpeedProfile(10.0, 50.0, "trapezoid", 100.0),
+        SpeedProfile(7.0, 3.0),
+        speed_profile(1e-3, 1e3, "trapezoid", 1e9),
+    ):
         tau = np.sort(np.concatenate([rng.uniform(0, law.duration, 200), law.law.breaks]))
         np.testing.assert_allclose(law.time_at(law.s(tau)), tau, rtol=0, atol=1e-12 * law.duration)
     with pytest.raises(ValueError, match=r"s must lie within the leg \[0, 7\] mm"):
@@ -199,12 +214,16 @@ def test_time_at_inverts_the_profile(rng):
         SpeedProfile(7.0, 3.0).s([-1.0])
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(length=0.0, speed=1.0), "length must be positive"), (dict(length=1.0, speed=-1.0), "speed must be positive"),
-    (dict(length=1.0, speed=1.0, profile="ramp"), "profile must be one of 'constant', 'trapezoid'"),
-    (dict(length=1.0, speed=1.0, profile="trapezoid", accel=0.0), "accel must be positive"),
-    (dict(length=100.0, speed=1.0, profile="trapezoid", accel=1e300), "cannot be represented in floating point"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(length=0.0, speed=1.0), "length must be positive"),
+        (dict(length=1.0, speed=-1.0), "speed must be positive"),
+        (dict(length=1.0, speed=1.0, profile="ramp"), "profile must be one of 'constant', 'trapezoid'"),
+        (dict(length=1.0, speed=1.0, profile="trapezoid", accel=0.0), "accel must be positive"),
+        (dict(length=100.0, speed=1.0, profile="trapezoid", accel=1e300), "cannot be represented in floating point"),
+    ],
+)
 def test_speed_profile_refuses(kwargs, match):
     with pytest.raises(ValueError, match=match):
         SpeedProfile(**kwargs)
@@ -214,16 +233,19 @@ def test_timing():
     timing = Timing(40.0, "trapezoid", dt=0.02, t0=-1.0)
     assert (timing.speed, timing.accel, timing.dt, timing.t0) == (40.0, 80.0, 0.02, -1.0)
     assert Timing(40.0, accel=10).accel == 10.0
-    for kwargs, match in ((dict(speed=None), r"speed must be a finite number \(mm/s\), got None"),
-                          (dict(speed=1.0, dt="abc"), r"dt must be a finite number \(s\), got 'abc'"),
-                          (dict(speed=1.0, t0=math.nan), r"t0 must be a finite number \(s\)"),
-                          (dict(speed=1.0, t0=None), "t0 must be a finite number"),
-                          (dict(speed=1.0, accel=-2.0), "accel must be positive")):
+    for kwargs, match in (
+        (dict(speed=None), r"speed must be a finite number \(mm/s\), got None"),
+        (dict(speed=1.0, dt="abc"), r"dt must be a finite number \(s\), got 'abc'"),
+        (dict(speed=1.0, t0=math.nan), r"t0 must be a finite number \(s\)"),
+        (dict(speed=1.0, t0=None), "t0 must be a finite number"),
+        (dict(speed=1.0, accel=-2.0), "accel must be positive"),
+    ):
         with pytest.raises(ValueError, match=match):
             Timing(**kwargs)
 
 
 # ----------------------------------------------------------------------------------- sample times
+
 
 def test_sample_times_include_the_breaks_and_keep_the_spacing(rng):
     for _ in range(20):
@@ -232,14 +254,19 @@ def test_sample_times_include_the_breaks_and_keep_the_spacing(rng):
         t = sample_times(b, dt)
         assert np.all(np.isin(b, t)) and np.all(np.diff(t) <= dt * (1 + 1e-12)) and np.all(np.diff(t) > 0)
         # as a plain loop over the segments would make them
-        loop = np.concatenate([np.linspace(a, c, max(1, math.ceil((c - a) / dt - trajectory.DT_SLACK)) + 1)[:-1]
-                               for a, c in zip(b[:-1], b[1:])] + [b[-1:]])
+        loop = np.concatenate(
+            [
+                np.linspace(a, c, max(1, math.ceil((c - a) / dt - trajectory.DT_SLACK)) + 1)[:-1]
+                for a, c in zip(b[:-1], b[1:])
+            ]
+            + [b[-1:]]
+        )
         np.testing.assert_allclose(t, loop, rtol=0, atol=1e-12)
 
 
 def test_sample_times_whole_steps_get_no_extra_interval():
-    assert len(sample_times([0.0, 1.0000000000000002], 0.1)) == 11   # 10 intervals, not 11 (DT_SLACK)
-    assert len(sample_times([0.0, 1.0 + 1e-6], 0.1)) == 12            # a real remainder gets one more
+    assert len(sample_times([0.0, 1.0000000000000002], 0.1)) == 11  # 10 intervals, not 11 (DT_SLACK)
+    assert len(sample_times([0.0, 1.0 + 1e-6], 0.1)) == 12  # a real remainder gets one more
 
 
 def test_work_is_bounded_before_memory_is_touched(arm, q_keys):
@@ -257,6 +284,7 @@ def test_work_is_bounded_before_memory_is_touched(arm, q_keys):
 
 # ----------------------------------------------------------------------------------- straight lines
 
+
 @pytest.mark.parametrize("profile", ["constant", "trapezoid"])
 def test_straight_line_on_segments_and_on_time(arm, profile):
     speed = 40.0
@@ -264,7 +292,7 @@ def test_straight_line_on_segments_and_on_time(arm, profile):
     lengths = lengths_of(TABLE2)
     if profile == "constant":
         np.testing.assert_allclose(np.diff(traj.keyframe_times), lengths / speed, rtol=1e-14)
-    else:   # each segment length / v + v / a, a = v / 0.5 s
+    else:  # each segment length / v + v / a, a = v / 0.5 s
         np.testing.assert_allclose(np.diff(traj.keyframe_times), lengths / speed + 0.5, rtol=1e-14)
     for k, tk in enumerate(traj.keyframe_times):
         i = traj.at(tk)
@@ -277,8 +305,9 @@ def test_straight_line_on_segments_and_on_time(arm, profile):
     assert np.linalg.norm(off, axis=1).max() <= 1e-9
     v = np.linalg.norm(traj.pd, axis=1)
     assert v.max() == pytest.approx(speed, rel=1e-12)
-    np.testing.assert_allclose(traj.pd / np.maximum(v, 1e-300)[:, None], np.where(v[:, None] > 0, u, traj.pd),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        traj.pd / np.maximum(v, 1e-300)[:, None], np.where(v[:, None] > 0, u, traj.pd), atol=1e-12
+    )
     if profile == "trapezoid":
         np.testing.assert_allclose(v[[traj.at(tk) for tk in traj.keyframe_times]], 0.0, atol=1e-9)
         assert traj.continuity == 1
@@ -286,7 +315,7 @@ def test_straight_line_on_segments_and_on_time(arm, profile):
         np.testing.assert_allclose(v, speed, rtol=1e-12)
         assert traj.continuity == 0
     assert arm.within_limits(traj.q).all()
-    assert np.abs(np.diff(traj.q, axis=0)).max() < 0.1   # one branch, no jumps
+    assert np.abs(np.diff(traj.q, axis=0)).max() < 0.1  # one branch, no jumps
 
 
 def test_straight_line_corners_of_the_profile_are_samples(arm):
@@ -304,8 +333,9 @@ def test_straight_line_joint_rates_are_exact(arm):
     traj = straight_line(arm, TABLE2[:2], speed, dt=0.1)
     t, thetas = reference_ik(A, B, T)
     for nu, field, tol in ((0, "q", 1e-12), (1, "qd", 1e-10), (2, "qdd", 1e-8)):
-        exact = np.column_stack([sp.lambdify(t, sp.diff(e, t, nu), "numpy")(traj.t) * np.ones_like(traj.t)
-                                 for e in thetas])
+        exact = np.column_stack(
+            [sp.lambdify(t, sp.diff(e, t, nu), "numpy")(traj.t) * np.ones_like(traj.t) for e in thetas]
+        )
         np.testing.assert_allclose(getattr(traj, field)[:, :4], exact, rtol=0, atol=tol)
     # and they agree with finite differences of the samples to the order of dt^2
     fine = straight_line(arm, TABLE2[:2], speed, dt=0.001)
@@ -326,11 +356,11 @@ def test_straight_line_task_space_is_exact(arm):
     lengths = lengths_of(TABLE2)
     line = straight_line(arm, TABLE2, 50.0)
     assert line.motion.task_spline is not None
-    assert line.integral_of_squared(1, "task") == pytest.approx(50.0 * lengths.sum(), rel=1e-13)   # v^2 T
+    assert line.integral_of_squared(1, "task") == pytest.approx(50.0 * lengths.sum(), rel=1e-13)  # v^2 T
     assert line.integral_of_squared(2, "task") == math.inf
     trap = straight_line(arm, TABLE2, 50.0, profile="trapezoid", accel=100.0)
     ta = 0.5
-    per_leg = 2 * 100.0**2 * ta**3 / 3 + 50.0**2 * (lengths / 50.0 + ta - 2 * ta)   # ramps, then cruise
+    per_leg = 2 * 100.0**2 * ta**3 / 3 + 50.0**2 * (lengths / 50.0 + ta - 2 * ta)  # ramps, then cruise
     assert trap.integral_of_squared(1, "task") == pytest.approx(per_leg.sum(), rel=1e-13)
     assert trap.integral_of_squared(2, "task") == pytest.approx(2 * 100.0**2 * ta * len(lengths), rel=1e-13)
     assert trap.path_length() == pytest.approx(lengths.sum(), rel=1e-15)
@@ -341,10 +371,18 @@ def test_straight_line_figures_do_not_depend_on_dt(arm):
     for dt in (0.05, 0.01, 0.002):
         line = straight_line(arm, TABLE2, 50.0, dt=dt)
         trap = straight_line(arm, TABLE2, 50.0, profile="trapezoid", dt=dt)
-        figures.append((line.integral_of_squared(1), trap.integral_of_squared(2), line.peak_joint_speed(),
-                        trap.peak_joint_speed(), line.path_length(), line.squared_jerk(), trap.squared_jerk()))
-    np.testing.assert_allclose(np.array(figures[1:], dtype=float), np.array([figures[0]] * 2, dtype=float),
-                               rtol=1e-9)
+        figures.append(
+            (
+                line.integral_of_squared(1),
+                trap.integral_of_squared(2),
+                line.peak_joint_speed(),
+                trap.peak_joint_speed(),
+                line.path_length(),
+                line.squared_jerk(),
+                trap.squared_jerk(),
+            )
+        )
+    np.testing.assert_allclose(np.array(figures[1:], dtype=float), np.array([figures[0]] * 2, dtype=float), rtol=1e-9)
     assert figures[0][-2:] == (math.inf, math.inf)
 
 
@@ -359,9 +397,9 @@ def test_peak_joint_speed_is_the_supremum(arm):
 def test_collinear_keyframes_at_constant_speed_do_not_turn(arm):
     A, B = TABLE2[0], TABLE2[1]
     three = np.vstack([A, 0.5 * (A + B), B])
-    assert straight_line(arm, three, 50.0).continuity == math.inf     # same velocity either side
+    assert straight_line(arm, three, 50.0).continuity == math.inf  # same velocity either side
     assert straight_line(arm, three, 50.0, profile="trapezoid").continuity == 1
-    back = np.vstack([A, B, A])                                       # a reversal at constant speed
+    back = np.vstack([A, B, A])  # a reversal at constant speed
     assert straight_line(arm, back, 50.0).continuity == 0
 
 
@@ -376,7 +414,7 @@ def test_straight_line_through_the_poses_exactly(arm):
 
 
 def test_straight_line_leaving_the_workspace_names_time_and_point():
-    arm = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)    # a hole of radius 150 mm round the shoulder
+    arm = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)  # a hole of radius 150 mm round the shoulder
     poses = np.array([[250.0, 10.0, 100.0, 0, 0], [-250.0, 10.0, 100.0, 0, 0]])
     with pytest.raises(Unreachable, match=r"at t = \d+\.\d+ s cannot be reached"):
         straight_line(arm, poses, 50.0, limits=False)
@@ -406,8 +444,9 @@ def test_follow_path_checks_its_legs(arm):
 def test_line():
     line = Line([0, 0, 0, 0, 0], [30, 40, 0, 1, 0])
     assert line.length == 50.0 and line.polynomial and line.joints.size == 0
-    np.testing.assert_array_equal(line.pose(np.array([0.0, 50.0, 80.0])),
-                                  [[0, 0, 0, 0, 0], [30, 40, 0, 1, 0], [30, 40, 0, 1, 0]])
+    np.testing.assert_array_equal(
+        line.pose(np.array([0.0, 50.0, 80.0])), [[0, 0, 0, 0, 0], [30, 40, 0, 1, 0], [30, 40, 0, 1, 0]]
+    )
     d = line.derivatives(np.array([10.0]), np.array([0]))
     np.testing.assert_allclose(d[0, 0], [0.6, 0.8, 0, 0.02, 0])
     np.testing.assert_array_equal(d[0, 1:], 0.0)
@@ -422,10 +461,11 @@ def test_line():
 
 # ----------------------------------------------------------------------------------- the container
 
+
 def test_trajectory_equality_is_identity(arm, q_keys):
     traj = free_motion(arm, q_keys)
     other = copy.copy(traj)
-    assert traj == traj and not (traj == other) and traj != other     # no elementwise comparison, no error
+    assert traj == traj and not (traj == other) and traj != other  # no elementwise comparison, no error
     assert traj in [traj] and other not in [traj]
 
 
@@ -452,13 +492,18 @@ def test_summary_is_typed(arm, q_keys):
 
 
 def test_comparison_table_prints_infinity_and_why(arm, q_keys):
-    table = comparison_table({"cubic": free_motion(arm, q_keys), "quintic": free_motion(arm, q_keys, kind="quintic"),
-                              "line": straight_line(arm, TABLE2, 50.0), "trapezoid": straight_line(
-                                  arm, TABLE2, 50.0, profile="trapezoid")}).splitlines()
+    table = comparison_table(
+        {
+            "cubic": free_motion(arm, q_keys),
+            "quintic": free_motion(arm, q_keys, kind="quintic"),
+            "line": straight_line(arm, TABLE2, 50.0),
+            "trapezoid": straight_line(arm, TABLE2, 50.0, profile="trapezoid"),
+        }
+    ).splitlines()
     assert table[0].split()[:3] == ["plan", "duration", "[s]"]
     assert table[1].split()[-2:] == ["∞*", "C^1"] and table[3].split()[-2:] == ["∞**", "C^0"]
     assert table[2].split()[-2:] == ["90.42", "C^2"]
-    assert table[4].split()[-2:] == ["∞*", "C^1"]                          # the same reason, the same mark
+    assert table[4].split()[-2:] == ["∞*", "C^1"]  # the same reason, the same mark
     assert table[5].startswith("* the acceleration jumps") and table[6].startswith("** the velocity jumps")
     with pytest.raises(ValueError, match="non-empty mapping"):
         comparison_table({})
@@ -475,18 +520,29 @@ def test_trajectory_from_samples_only(arm, q_keys):
         bare.squared_jerk()
     with pytest.raises(ValueError, match="no continuity class"):
         bare.summary()
-    assert Trajectory(full.t, full.q, full.qd, full.qdd, full.p, full.keyframe_times, motion=full.motion).continuity == 1
+    assert (
+        Trajectory(full.t, full.q, full.qd, full.qdd, full.p, full.keyframe_times, motion=full.motion).continuity == 1
+    )
 
 
-@pytest.mark.parametrize("change, match", [
-    (dict(t=[]), "at least one time"), (dict(t=np.zeros(81)), "strictly increasing"),
-    (dict(q=np.zeros((3, 5))), "q must have one row per time"), (dict(p=np.zeros((81, 5))), "3 entries"),
-    (dict(pd=np.zeros((3, 3))), "pd must have one row per time"), (dict(name=3), "name must be a string"),
-    (dict(keyframe_times=[2.0, 1.0]), "non-decreasing"), (dict(spline=1.0), "spline must be a kin.ppoly"),
-    (dict(clearance=1.0), "clearance must be a kin.obstacles.ClearanceReport"),
-    (dict(motion=1.0), "motion must be a kin.trajectory.Motion"), (dict(continuity=0.5), "integer >= -1"),
-    (dict(continuity=-2), "integer >= -1"), (dict(continuity=True), "continuity must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        (dict(t=[]), "at least one time"),
+        (dict(t=np.zeros(81)), "strictly increasing"),
+        (dict(q=np.zeros((3, 5))), "q must have one row per time"),
+        (dict(p=np.zeros((81, 5))), "3 entries"),
+        (dict(pd=np.zeros((3, 3))), "pd must have one row per time"),
+        (dict(name=3), "name must be a string"),
+        (dict(keyframe_times=[2.0, 1.0]), "non-decreasing"),
+        (dict(spline=1.0), "spline must be a kin.ppoly"),
+        (dict(clearance=1.0), "clearance must be a kin.obstacles.ClearanceReport"),
+        (dict(motion=1.0), "motion must be a kin.trajectory.Motion"),
+        (dict(continuity=0.5), "integer >= -1"),
+        (dict(continuity=-2), "integer >= -1"),
+        (dict(continuity=True), "continuity must be a finite number"),
+    ],
+)
 def test_trajectory_checks_its_fields(arm, q_keys, change, match):
     full = free_motion(arm, q_keys, dt=0.1)
     fields = dict(t=full.t, q=full.q, qd=full.qd, qdd=full.qdd, p=full.p, keyframe_times=full.keyframe_times)
@@ -517,51 +573,65 @@ def test_csv_export(arm, tmp_path):
 
 # ----------------------------------------------------------------------------------- options and extremes
 
-@pytest.mark.parametrize("call, exc, match", [
-    (lambda a: straight_line(a, np.vstack([TABLE2[:2], TABLE2[1:2]]), 50.0), ValueError, "K1 and K2 are at the same"),
-    (lambda a: straight_line(a, TABLE2, 0.0), ValueError, "speed must be positive"),
-    (lambda a: straight_line(a, TABLE2, -5.0), ValueError, "speed must be positive"),
-    (lambda a: straight_line(a, TABLE2, None), ValueError, r"speed must be a finite number \(mm/s\), got None"),
-    (lambda a: straight_line(a, TABLE2, 5.0, profile="trapezoid", accel=0.0), ValueError, "accel must be positive"),
-    (lambda a: straight_line(a, TABLE2, 5.0, dt="abc"), ValueError, "dt must be a finite number"),
-    (lambda a: straight_line(a, TABLE2[:1], 5.0), ValueError, "at least 2 pose"),
-    (lambda a: straight_line(a, TABLE2, 5.0, q0=[0, 1, 2]), ValueError, "q0 must have 5 entries"),
-    (lambda a: straight_line(a, TABLE2, 5.0, q0=np.zeros((2, 5))), ValueError, "q0 must have 1 dimension"),
-    (lambda a: straight_line(a, TABLE2, 5.0, limits="yes"), ValueError, "limits must be True or False"),
-    (lambda a: straight_line(a, np.vstack([TABLE2[:1], [1e150, 0, 0, 0, 0]]), 5.0), Unreachable,
-     r"keyframe K1 cannot be reached: the point \(1e\+150, 0, 0\) mm is beyond the arm's reach of 700 mm"),
-    (lambda a: straight_line(a, TABLE2[:2], 1e300), ValueError, "too fast for floating point: speed 1e\\+300"),
-    (lambda a: straight_line(a, TABLE2[:2], 1e-300), ValueError, "at speed 1e-300 mm/s"),
-    (lambda a: straight_line(1.0, TABLE2, 5.0), ValueError, "arm must be a kin.lynx.Lynxmotion"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 0.0]), ValueError, "segment 1 has duration 0"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, -2.0]), ValueError, "must be positive"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 2.0, 3.0]), ValueError, "shape \\(2,\\)"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), kind="linear"), ValueError, "kind must be one of"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), t0=math.nan), ValueError, r"t0 must be a finite number \(s\)"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), t0=None), ValueError, "t0 must be a finite number"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), times=[]), ValueError, "times must hold at least one time"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), times=[1.0, 0.5]), ValueError, "strictly increasing"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), times=[5.0]), ValueError, r"times must lie within the trajectory"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), 1e-300), ValueError, "durations down to 1e-300 s are too short"),
-    (lambda a: free_motion(a, np.zeros((1, 5))), ValueError, "at least 2 pose"),
-    (lambda a: free_motion(a, np.full((2, 5), 1e7)), ValueError, "angles below 1e\\+06 rad"),
-    (lambda a: free_motion(a, np.zeros((3, 5)), dt=0.0), ValueError, "dt must be positive"),
-    (lambda a: keyframe_joints(a, np.vstack([TABLE2, [900, 0, 100, 0, 0]])), Unreachable, "keyframe K5"),
-    (lambda a: keyframe_joints(a, TABLE2, elbow=np.zeros(3)), ValueError, "elbow must be one of 'up', 'down'"),
-    (lambda a: keyframe_joints(a, np.zeros((0, 5))), ValueError, "at least 1 pose"),
-    (lambda a: straight_line(a, np.vstack([TABLE2[:1], [np.nan, 0, 0, 0, 0]]), 5.0), ValueError, "finite"),
-    (lambda a: joint_path(a, TABLE2, [0.0, 1.0]), ValueError, "one time per pose: 2 times for 5 poses"),
-    (lambda a: joint_path(a, TABLE2, np.arange(5.0), name=3), ValueError, "name must be a string"),
-    (lambda a: joint_path(a, np.array([[0.0, 0.0, -600.0, 0, 0]]), [0.0], name="dip"), Unreachable,
-     r"dip: the point \(0.0, 0.0, -600.0\) mm at t = 0.000 s cannot be reached"),
-])
+
+@pytest.mark.parametrize(
+    "call, exc, match",
+    [
+        (
+            lambda a: straight_line(a, np.vstack([TABLE2[:2], TABLE2[1:2]]), 50.0),
+            ValueError,
+            "K1 and K2 are at the same",
+        ),
+        (lambda a: straight_line(a, TABLE2, 0.0), ValueError, "speed must be positive"),
+        (lambda a: straight_line(a, TABLE2, -5.0), ValueError, "speed must be positive"),
+        (lambda a: straight_line(a, TABLE2, None), ValueError, r"speed must be a finite number \(mm/s\), got None"),
+        (lambda a: straight_line(a, TABLE2, 5.0, profile="trapezoid", accel=0.0), ValueError, "accel must be positive"),
+        (lambda a: straight_line(a, TABLE2, 5.0, dt="abc"), ValueError, "dt must be a finite number"),
+        (lambda a: straight_line(a, TABLE2[:1], 5.0), ValueError, "at least 2 pose"),
+        (lambda a: straight_line(a, TABLE2, 5.0, q0=[0, 1, 2]), ValueError, "q0 must have 5 entries"),
+        (lambda a: straight_line(a, TABLE2, 5.0, q0=np.zeros((2, 5))), ValueError, "q0 must have 1 dimension"),
+        (lambda a: straight_line(a, TABLE2, 5.0, limits="yes"), ValueError, "limits must be True or False"),
+        (
+            lambda a: straight_line(a, np.vstack([TABLE2[:1], [1e150, 0, 0, 0, 0]]), 5.0),
+            Unreachable,
+            r"keyframe K1 cannot be reached: the point \(1e\+150, 0, 0\) mm is beyond the arm's reach of 700 mm",
+        ),
+        (lambda a: straight_line(a, TABLE2[:2], 1e300), ValueError, "too fast for floating point: speed 1e\\+300"),
+        (lambda a: straight_line(a, TABLE2[:2], 1e-300), ValueError, "at speed 1e-300 mm/s"),
+        (lambda a: straight_line(1.0, TABLE2, 5.0), ValueError, "arm must be a kin.lynx.Lynxmotion"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 0.0]), ValueError, "segment 1 has duration 0"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, -2.0]), ValueError, "must be positive"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), [1.0, 2.0, 3.0]), ValueError, "shape \\(2,\\)"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), kind="linear"), ValueError, "kind must be one of"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), t0=math.nan), ValueError, r"t0 must be a finite number \(s\)"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), t0=None), ValueError, "t0 must be a finite number"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), times=[]), ValueError, "times must hold at least one time"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), times=[1.0, 0.5]), ValueError, "strictly increasing"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), times=[5.0]), ValueError, r"times must lie within the trajectory"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), 1e-300), ValueError, "durations down to 1e-300 s are too short"),
+        (lambda a: free_motion(a, np.zeros((1, 5))), ValueError, "at least 2 pose"),
+        (lambda a: free_motion(a, np.full((2, 5), 1e7)), ValueError, "angles below 1e\\+06 rad"),
+        (lambda a: free_motion(a, np.zeros((3, 5)), dt=0.0), ValueError, "dt must be positive"),
+        (lambda a: keyframe_joints(a, np.vstack([TABLE2, [900, 0, 100, 0, 0]])), Unreachable, "keyframe K5"),
+        (lambda a: keyframe_joints(a, TABLE2, elbow=np.zeros(3)), ValueError, "elbow must be one of 'up', 'down'"),
+        (lambda a: keyframe_joints(a, np.zeros((0, 5))), ValueError, "at least 1 pose"),
+        (lambda a: straight_line(a, np.vstack([TABLE2[:1], [np.nan, 0, 0, 0, 0]]), 5.0), ValueError, "finite"),
+        (lambda a: joint_path(a, TABLE2, [0.0, 1.0]), ValueError, "one time per pose: 2 times for 5 poses"),
+        (lambda a: joint_path(a, TABLE2, np.arange(5.0), name=3), ValueError, "name must be a string"),
+        (
+            lambda a: joint_path(a, np.array([[0.0, 0.0, -600.0, 0, 0]]), [0.0], name="dip"),
+            Unreachable,
+            r"dip: the point \(0.0, 0.0, -600.0\) mm at t = 0.000 s cannot be reached",
+        ),
+    ],
+)
 def test_bad_input(arm, call, exc, match):
     with pytest.raises(exc, match=match):
         call(arm)
 
 
 def test_joint_path_outside_the_ranges(arm):
-    q = keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0]        # theta2 < 0: out of range
+    q = keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0]  # theta2 < 0: out of range
     with pytest.raises(Unreachable, match="is only reachable outside the joint ranges"):
         joint_path(arm, TABLE2[:1], [0.0], q0=q)
     np.testing.assert_allclose(joint_path(arm, TABLE2[:1], [0.0], q0=q, limits=False)[0], q, atol=1e-12)
@@ -577,16 +647,18 @@ def test_far_points_are_refused_without_the_ik(arm, recwarn):
 def test_extreme_durations(arm, q_keys):
     tiny = free_motion(arm, q_keys[:2], 1e-50, kind="quintic")
     np.testing.assert_allclose(tiny.q[[0, -1]], q_keys[:2], atol=1e-12)
-    assert tiny.squared_jerk() == pytest.approx(720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e-250,
-                                                rel=1e-12)
+    assert tiny.squared_jerk() == pytest.approx(
+        720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e-250, rel=1e-12
+    )
     huge = free_motion(arm, q_keys[:2], 1e50, times=[0.0, 5e49, 1e50])
     np.testing.assert_allclose(huge.q[1], q_keys[:2].mean(axis=0), atol=1e-12)
-    assert huge.squared_jerk() == pytest.approx(720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e250,
-                                                rel=1e-12)
+    assert huge.squared_jerk() == pytest.approx(
+        720 * float(np.sum(np.diff(q_keys[:2], axis=0) ** 2)) / 1e250, rel=1e-12
+    )
 
 
 def test_limits_at_their_edges(arm, q_keys):
-    step = 0.5e-3 * (TABLE2[1] - TABLE2[0]) / np.linalg.norm(TABLE2[1, :3] - TABLE2[0, :3])   # 0.5 um apart
+    step = 0.5e-3 * (TABLE2[1] - TABLE2[0]) / np.linalg.norm(TABLE2[1, :3] - TABLE2[0, :3])  # 0.5 um apart
     short = straight_line(arm, np.vstack([TABLE2[0], TABLE2[0] + 1000 * step]), 5.0, dt=0.01)  # a 0.5 mm segment
     assert short.path_length() == pytest.approx(0.5, rel=1e-12)
     with pytest.raises(ValueError, match="same position"):
@@ -594,7 +666,7 @@ def test_limits_at_their_edges(arm, q_keys):
     assert len(sample_times([0.0, 1.0], 1 / 9e5)) == 900001
     with pytest.raises(ValueError, match="would need 1.5e\\+06 samples"):
         sample_times([0.0, 1.0], 1 / 1.5e6)
-    joint_path(arm, TABLE2[:1], [0.0], q0=q_keys[0] + [0, 0, 0, 0, 1e6 - 1])        # theta5 is free
+    joint_path(arm, TABLE2[:1], [0.0], q0=q_keys[0] + [0, 0, 0, 0, 1e6 - 1])  # theta5 is free
     with pytest.raises(ValueError, match="q0 must hold angles below 1e\\+06 rad"):
         joint_path(arm, TABLE2[:1], [0.0], q0=q_keys[0] + [0, 0, 0, 0, 1e6 + 0.5])
 
@@ -626,20 +698,27 @@ def test_one_sample_per_leg_is_enough(arm):
 def test_why_infinite_in_full():
     def why(c):
         return TrajectorySummary("x", 1.0, 1.0, 1.0, math.inf, c).why_infinite
-    assert why(1) == ("the acceleration jumps (continuity C^1), so the jerk contains impulses: "
-                      "the integral of the squared jerk is infinite")
-    assert why(0) == ("the velocity jumps (continuity C^0), so the acceleration contains impulses (and the jerk is a "
-                      "derivative of those): the integral of the squared jerk is infinite")
-    assert why(-1) == ("the position jumps (continuity C^-1), so the velocity contains impulses (and the jerk is a "
-                       "derivative of those): the integral of the squared jerk is infinite")
+
+    assert why(1) == (
+        "the acceleration jumps (continuity C^1), so the jerk contains impulses: "
+        "the integral of the squared jerk is infinite"
+    )
+    assert why(0) == (
+        "the velocity jumps (continuity C^0), so the acceleration contains impulses (and the jerk is a "
+        "derivative of those): the integral of the squared jerk is infinite"
+    )
+    assert why(-1) == (
+        "the position jumps (continuity C^-1), so the velocity contains impulses (and the jerk is a "
+        "derivative of those): the integral of the squared jerk is infinite"
+    )
     assert TrajectorySummary("x", 1.0, 1.0, 1.0, 2.5, 2).why_infinite == ""
 
 
 def test_defaults(arm, q_keys):
-    free = free_motion(arm, q_keys)                              # 2 s per segment, cubic, dt = 0.01 s, from t = 0
+    free = free_motion(arm, q_keys)  # 2 s per segment, cubic, dt = 0.01 s, from t = 0
     assert len(free.t) == 801 and free.t[0] == 0.0 and free.duration == 8.0 and free.continuity == 1
     assert free.name == "free motion (cubic)"
-    line = straight_line(arm, TABLE2, 50.0)                      # constant speed, dt = 0.05 s, from t = 0
+    line = straight_line(arm, TABLE2, 50.0)  # constant speed, dt = 0.05 s, from t = 0
     steps = np.ceil(lengths_of(TABLE2) / 50.0 / 0.05)
     assert len(line.t) == steps.sum() + 1 and line.t[0] == 0.0 and line.continuity == 0
     assert line.name == "straight line (constant, 50 mm/s)"
@@ -650,10 +729,21 @@ def test_defaults(arm, q_keys):
     assert path.name == "path" and path.integral_of_squared(2) == path.integral_of_squared(2, "joint")
     assert path.integral_of_squared(2) != path.integral_of_squared(2, "task")
     bare = Trajectory(free.t, free.q, free.qd, free.qdd, free.p, free.keyframe_times)
-    assert (bare.name, bare.pd, bare.spline, bare.clearance, bare.continuity, bare.motion) == ("", None, None, None,
-                                                                                                None, None)
-    with pytest.raises(Unreachable, match=r"^path: the point \(650.0, 0.0, 100.0\) mm at t = 0.000 s cannot be reached$"):
+    assert (bare.name, bare.pd, bare.spline, bare.clearance, bare.continuity, bare.motion) == (
+        "",
+        None,
+        None,
+        None,
+        None,
+        None,
+    )
+    with pytest.raises(
+        Unreachable, match=r"^path: the point \(650.0, 0.0, 100.0\) mm at t = 0.000 s cannot be reached$"
+    ):
         joint_path(arm, [[650.0, 0, 100, 0, 0]], [0.0])
-    with pytest.raises(Unreachable, match=r"^path: the point \(500.0, 250.0, 100.0\) mm at t = 0.000 s is only "
-                                          r"reachable outside the joint ranges$"):
+    with pytest.raises(
+        Unreachable,
+        match=r"^path: the point \(500.0, 250.0, 100.0\) mm at t = 0.000 s is only "
+        r"reachable outside the joint ranges$",
+    ):
         joint_path(arm, TABLE2[:1], [0.0], q0=keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0])

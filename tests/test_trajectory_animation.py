@@ -29,10 +29,19 @@ def test_player_needs_no_network(animation):
     html = offline_jshtml(animation, fps=4)
     assert not re.search(r"https?://", html) and "font-awesome" not in html and 'class="fa' not in html
     buttons = re.findall(r'<button title="([^"]+)"', html)
-    assert buttons == ["Decrease speed", "First frame", "Previous frame", "Play backwards", "Pause", "Play",
-                       "Next frame", "Last frame", "Increase speed"]
+    assert buttons == [
+        "Decrease speed",
+        "First frame",
+        "Previous frame",
+        "Play backwards",
+        "Pause",
+        "Play",
+        "Next frame",
+        "Last frame",
+        "Increase speed",
+    ]
     assert html.count('<span aria-hidden="true">') == 9 and "\u25b6" in html
-    assert html.count("data:image/") == 4                     # the frames are embedded, not linked
+    assert html.count("data:image/") == 4  # the frames are embedded, not linked
 
 
 def test_frames_must_be_two_or_more():

@@ -59,11 +59,11 @@ def test_joint_rates_are_exact_from_the_jacobian(profile):
 def test_qd_agrees_with_finite_differences_of_q_to_order_dt_squared():
     errors = []
     for dt in (0.04, 0.02, 0.01):
-        traj = straight_line(ARM, TABLE2[:2], Timing(50.0, "constant", dt=dt))   # one smooth segment
+        traj = straight_line(ARM, TABLE2[:2], Timing(50.0, "constant", dt=dt))  # one smooth segment
         fd = (traj.q[2:] - traj.q[:-2]) / (traj.t[2:] - traj.t[:-2])[:, None]
         errors.append(np.abs(fd - traj.qd[1:-1]).max())
     assert errors[0] < 1e-4
-    assert 3.5 < errors[0] / errors[1] < 4.5 and 3.5 < errors[1] / errors[2] < 4.5   # halving dt quarters it
+    assert 3.5 < errors[0] / errors[1] < 4.5 and 3.5 < errors[1] / errors[2] < 4.5  # halving dt quarters it
 
 
 @pytest.mark.parametrize("which", ["free cubic", "free quintic", "straight", "trapezoid", "sphere"])
@@ -77,13 +77,13 @@ def test_pd_is_J_qd_for_every_generator(which):
         traj = straight_line(ARM, TABLE2, Timing(50.0, "constant" if which == "straight" else "trapezoid"))
     expected = np.einsum("nij,nj->ni", ARM.jacobian(traj.q)[:, :3], traj.qd)
     np.testing.assert_allclose(traj.pd, expected, rtol=0, atol=1e-9)
-    if which.startswith("free"):                      # at rest at every keyframe: the velocity is zero there
+    if which.startswith("free"):  # at rest at every keyframe: the velocity is zero there
         at_keys = [traj.at(t) for t in traj.keyframe_times]
         np.testing.assert_allclose(traj.pd[at_keys], 0.0, atol=1e-12)
     # and it is the velocity of the positions: central differences of p
     fd = (traj.p[2:] - traj.p[:-2]) / (traj.t[2:] - traj.t[:-2])[:, None]
     smooth = np.ones(len(fd), dtype=bool)
-    for tk in traj.keyframe_times:                   # not across a break where the velocity turns
+    for tk in traj.keyframe_times:  # not across a break where the velocity turns
         smooth &= ~((traj.t[:-2] < tk) & (traj.t[2:] > tk))
     assert np.abs(fd - traj.pd[1:-1])[smooth].max() <= 0.05 * np.abs(traj.pd).max()
 
@@ -95,16 +95,20 @@ def test_a_line_into_the_stretched_elbow_at_speed_is_refused():
     with pytest.raises(ValueError, match=r"at t = 6 s .* elbow stretched, and J qd misses .* by 50 mm/s"):
         straight_line(arm, keys, 50.0, dt=0.01, limits=False)
     # arriving at rest, the joints still move (theta3 ~ T - t): J cannot tell qd there, so that is refused too
-    with pytest.raises(ValueError, match=r"elbow stretched, where the joint rates are not fixed .* misses the path's "
-                                         r"acceleration by 100 mm/s\^2"):
+    with pytest.raises(
+        ValueError,
+        match=r"elbow stretched, where the joint rates are not fixed .* misses the path's "
+        r"acceleration by 100 mm/s\^2",
+    ):
         straight_line(arm, keys, 50.0, dt=0.01, limits=False, profile="trapezoid", accel=100.0)
 
 
 def test_a_corner_on_the_base_axis_is_refused():
     # theta1 would have to turn by 90 deg at once where the end of the chain stops on the axis
     with pytest.raises(ValueError, match=r"at t = 6.5 s the arm is on the base axis, where the joint rates"):
-        straight_line(Lynxmotion(), [[300, 0, 300, 0, 0], [0, 0, 300, 0, 0], [0, 300, 300, 0, 0]], 50.0,
-                      profile="trapezoid")
+        straight_line(
+            Lynxmotion(), [[300, 0, 300, 0, 0], [0, 0, 300, 0, 0], [0, 300, 300, 0, 0]], 50.0, profile="trapezoid"
+        )
 
 
 @pytest.mark.parametrize("offset", [1e-6, 0.5])
@@ -121,8 +125,8 @@ def test_a_step_the_rates_cannot_explain_is_refused():
 
     t = np.array([0.0, 0.1, 0.2])
     q = np.zeros((3, 5))
-    q[2, 0] = 1.0                                          # a turn of 57 deg in 0.1 s at zero rate
+    q[2, 0] = 1.0  # a turn of 57 deg in 0.1 s at zero rate
     with pytest.raises(ValueError, match=r"theta1 must turn by 57.3 deg between t = 0.1 s and 0.2 s"):
         _steps_explained_or_refuse(q, np.zeros((3, 5)), np.zeros((3, 5)), t, "path")
-    q[2, 0] = 0.09                                          # 0.9 rad/s on average: the rates explain it
+    q[2, 0] = 0.09  # 0.9 rad/s on average: the rates explain it
     _steps_explained_or_refuse(q, np.full((3, 5), 0.9), np.zeros((3, 5)), t, "path")

@@ -63,12 +63,12 @@ def test_slider_keeps_a_value_set_from_code_exactly_and_shows_the_nearest_step()
     s = Slider("centre y", 125.0, -600.0, 600.0, 5.0, "mm")
     for value in (20.0, 22.918311805232928, -599.999, 125.0):
         s.value = value
-        assert s.value == value                       # never rounded to the step
+        assert s.value == value  # never rounded to the step
         assert s.track.value == round((value + 600.0) / 5.0)
         assert s.box.value == pytest.approx(value, abs=0.005)  # shown to two decimals more than the step
-    s.track.value = 0                                 # the browser's drag to the left end
+    s.track.value = 0  # the browser's drag to the left end
     assert s.value == -600.0
-    s.box.value = 33.3                                # typed into the box
+    s.box.value = 33.3  # typed into the box
     assert s.value == 33.3 and s.track.value == round(633.3 / 5.0)
 
 
@@ -120,9 +120,11 @@ def test_every_slider_redraws_in_place(panels, name):
         before, said = pixels(panel), panel.message.value
         slider.value = min(slider.max, old + 10 * slider.step) if old < slider.max else old - 10 * slider.step
         # the figure or the message must follow (a larger safe distance D may leave the path as it is)
-        assert not np.array_equal(pixels(panel), before) or panel.message.value != said, f"{name}: {key} changed nothing"
+        assert not np.array_equal(pixels(panel), before) or panel.message.value != said, (
+            f"{name}: {key} changed nothing"
+        )
         slider.value = old
-    assert len(panel.fig.findobj()) == figure_artists        # artists moved in place, none added
+    assert len(panel.fig.findobj()) == figure_artists  # artists moved in place, none added
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -150,13 +152,13 @@ def test_minsnap_waypoint_on_its_neighbour_gives_a_message(allocation):
     panel = make("minsnap")
     panel.allocation.value = allocation
     with panel.hold():
-        for key, value in zip("xyz", TABLE2[1, :3]):          # K2 onto K1
+        for key, value in zip("xyz", TABLE2[1, :3]):  # K2 onto K1
             panel.sliders[key].value = value
     if allocation == "equal":
         assert panel.error is None or "could not" not in panel.error
     else:
         assert panel.error is not None and panel.error.startswith("No trajectory"), panel.error
-        assert panel.trajectory is None                     # no stale curve claimed as current
+        assert panel.trajectory is None  # no stale curve claimed as current
         assert all(line.get_alpha() < 1 for row in panel.lines for line in row)
         assert "the arm can follow it" not in panel.message.value
 
@@ -172,13 +174,16 @@ def test_an_unexpected_error_is_shown_not_raised(monkeypatch):
     assert panel.error == "The panel could not update: RuntimeError: boom"
 
 
-@pytest.mark.parametrize("name, key, value, text", [
-    ("arm", "theta2", -45.0, "Outside the joint ranges"),
-    ("ik", "x", 750.0, "beyond the reach"),
-    ("parallel", "x", 200.0, "leg 2"),
-    ("obstacle", "cy", 0.0, "goal is inside the obstacle"),
-    ("minsnap", "x", 700.0, "leaves the workspace"),
-])
+@pytest.mark.parametrize(
+    "name, key, value, text",
+    [
+        ("arm", "theta2", -45.0, "Outside the joint ranges"),
+        ("ik", "x", 750.0, "beyond the reach"),
+        ("parallel", "x", 200.0, "leg 2"),
+        ("obstacle", "cy", 0.0, "goal is inside the obstacle"),
+        ("minsnap", "x", 700.0, "leaves the workspace"),
+    ],
+)
 def test_unreachable_values_give_friendly_messages(name, key, value, text):
     panel = make(name)
     assert panel.error is None
@@ -230,9 +235,9 @@ def test_reset_brings_back_every_first_value_and_view(name):
 def test_play_follows_the_time_track_of_the_chosen_trajectory():
     panel = make("trajectory")
     assert panel.play in panel.buttons and panel.play.max == panel.sliders["t"].track.max
-    panel.sliders["t"].value = 2.0                      # from code: play goes on from there
+    panel.sliders["t"].value = 2.0  # from code: play goes on from there
     assert panel.play.value == panel.sliders["t"].track.value == 40
-    panel.sliders["t"].track.value = 50                 # a drag: the Play follows once the track rests
+    panel.sliders["t"].track.value = 50  # a drag: the Play follows once the track rests
     assert panel.play.value == 50
     panel.choice.value = "line"
     line_end = panel.trajectories["line"].t[-1]
@@ -245,20 +250,20 @@ def test_play_follows_the_time_track_of_the_chosen_trajectory():
 def test_a_blit_paints_what_a_full_draw_paints(name, monkeypatch):
     """The fast path (moving artists over the cached axes) gives the same picture as drawing everything."""
     panel = make(name)
-    monkeypatch.setattr(panel, "_front_end", lambda: True)   # paint as if a browser were watching
+    monkeypatch.setattr(panel, "_front_end", lambda: True)  # paint as if a browser were watching
     canvas = panel.fig.canvas
     FigureCanvasAgg.draw(canvas)
     for key, slider in panel.sliders.items():
         before = np.asarray(canvas.buffer_rgba()).copy()
         frames = panel.frames
-        slider.track.value += -3 if slider.track.value >= 3 else 3   # what a drag does
+        slider.track.value += -3 if slider.track.value >= 3 else 3  # what a drag does
         assert panel.frames > frames
         fast = np.asarray(canvas.buffer_rgba()).copy()
         FigureCanvasAgg.draw(canvas)
         full = np.asarray(canvas.buffer_rgba())
         assert np.abs(fast.astype(int) - full.astype(int)).max() <= 1, key
         assert not np.array_equal(fast, before) or panel.message.value, key
-    assert panel.frames - panel.full_draws > 0             # most moves were blits
+    assert panel.frames - panel.full_draws > 0  # most moves were blits
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -266,7 +271,7 @@ def test_figures_are_readable(name):
     panel = make(name)
     assert panel.fig.dpi >= 100
     w, h = panel.fig.get_size_inches() * panel.fig.dpi
-    assert w >= 500 and h >= 480                       # was 400 x 360 px
+    assert w >= 500 and h >= 480  # was 400 x 360 px
     for legend in panel.fig.findobj(Legend):
         for text in legend.get_texts():
             assert text.get_fontsize() >= 9
@@ -276,20 +281,20 @@ def test_figures_are_readable(name):
 
 
 def test_no_legend_entry_for_what_cannot_be_seen():
-    equal = IKPanel(Lynxmotion(L1=300.0, L2=300.0))    # |L1 - L2| = 0: no inner circle
+    equal = IKPanel(Lynxmotion(L1=300.0, L2=300.0))  # |L1 - L2| = 0: no inner circle
     labels = [t.get_text() for t in equal.ax.get_legend().get_texts()]
     assert "wrist reach |L1 - L2|" not in labels and "wrist reach L1 + L2" in labels
     unequal = IKPanel(Lynxmotion(L1=300.0, L2=200.0))
     assert "wrist reach |L1 - L2|" in [t.get_text() for t in unequal.ax.get_legend().get_texts()]
     obstacle = make("obstacle")
     assert "planned path" in [t.get_text() for t in obstacle.ax.get_legend().get_texts()]
-    obstacle.sliders["cy"].value = 0.0                  # no plan: nothing drawn as the path
+    obstacle.sliders["cy"].value = 0.0  # no plan: nothing drawn as the path
     assert "planned path" not in [t.get_text() for t in obstacle.ax.get_legend().get_texts()]
 
 
 def test_headless_panels_send_no_pictures(panels):
     for panel in panels.values():
-        assert panel.frames == 0                       # no browser: nothing rendered per change
+        assert panel.frames == 0  # no browser: nothing rendered per change
 
 
 # ----------------------------------------------------------------------------- deferred work
@@ -298,15 +303,15 @@ def test_minsnap_checks_the_ik_when_the_dragged_slider_rests():
     slider = panel.sliders["x"]
 
     async def drag():
-        slider.track.value = slider.track.max          # 700 mm: out of reach
-        await asyncio.sleep(0)                         # the frame is drawn once the kernel has replied
+        slider.track.value = slider.track.max  # 700 mm: out of reach
+        await asyncio.sleep(0)  # the frame is drawn once the kernel has replied
         assert "IK check on release" in panel.message.value and panel.error is None
         await asyncio.sleep(4 * panel.settle_delay)
         return panel.error
 
     error = asyncio.run(drag())
     assert error is not None and "leaves the workspace" in error
-    slider.track.value = slider._index(200.0)           # no event loop: the full update at once
+    slider.track.value = slider._index(200.0)  # no event loop: the full update at once
     assert panel.error is None and "the arm can follow it" in panel.message.value
 
 
@@ -317,7 +322,7 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
 
     fast = kin.widgets._optimal_times
 
-    def slow(W, total, r):                   # the worker outlasts the settle delay whatever the machine's speed
+    def slow(W, total, r):  # the worker outlasts the settle delay whatever the machine's speed
         time.sleep(1.0)
         return fast(W, total, r)
 
@@ -327,7 +332,7 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
     optimal = panel.message.value
     assert "(optimal on release)" not in optimal
     panel._proportions = np.array([0.1, 0.2, 0.3, 0.4])
-    panel.sliders["total"].value = 10.0                # from code: optimised at once
+    panel.sliders["total"].value = 10.0  # from code: optimised at once
     assert "(optimal on release)" not in panel.message.value
 
     async def drag():
@@ -335,7 +340,7 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
         await asyncio.sleep(0)
         during = panel.message.value
         await asyncio.sleep(2 * panel.settle_delay)
-        resting = panel.message.value, panel.settled      # the optimum is being computed in a worker thread
+        resting = panel.message.value, panel.settled  # the optimum is being computed in a worker thread
         for _ in range(200):
             if panel.settled:
                 break
@@ -346,7 +351,7 @@ def test_minsnap_optimal_times_are_provisional_while_dragging(monkeypatch):
     assert "(optimal on release)" in during and "(optimal on release)" in resting and not settled
     assert "(optimal on release)" not in after and panel.settled
     optimum = panel.trajectory.breaks
-    panel.redraw()                                          # the same optimum, from the cache
+    panel.redraw()  # the same optimum, from the cache
     np.testing.assert_allclose(panel.trajectory.breaks, optimum)
 
 
@@ -378,7 +383,7 @@ def test_static_picture_says_how_to_use_the_sliders(name):
     assert "FloatSlider(" not in bundle["text/plain"]
     png = base64.b64decode(bundle["text/html"].split("base64,")[1].split("'")[0])
     assert Image.open(io.BytesIO(png)).size == tuple(round(v) for v in panel.fig.get_size_inches() * panel.dpi)
-    offline = panel.widget.children[0].children[0].value      # the line a restored (disconnected) panel shows
+    offline = panel.widget.children[0].children[0].value  # the line a restored (disconnected) panel shows
     assert "kin-offline" in offline and STATIC_HINT in offline
 
 
@@ -408,8 +413,8 @@ def test_the_stored_picture_follows_the_panel():
     assert second != first and second.startswith("data:image/png;base64,")
     stored = np.asarray(Image.open(io.BytesIO(base64.b64decode(second.split(",", 1)[1]))))
     assert stored.shape == pixels(panel).shape
-    assert np.mean(np.any(stored != pixels(panel), axis=-1)) < 0.01   # the same picture (antialiasing aside)
-    panel.sync_picture()                                   # nothing changed: nothing stored again
+    assert np.mean(np.any(stored != pixels(panel), axis=-1)) < 0.01  # the same picture (antialiasing aside)
+    panel.sync_picture()  # nothing changed: nothing stored again
     assert panel.canvas._data_url is second
 
 
@@ -419,10 +424,13 @@ def test_importing_the_panels_keeps_the_notebooks_backend(pyplot_first):
     import subprocess
     import sys
 
-    code = ("import matplotlib; matplotlib.use('svg'); " + ("import matplotlib.pyplot as plt; " if pyplot_first else "")
-            + "import kin.widgets; import matplotlib.pyplot as plt; "
-            "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend(); "
-            "assert type(plt.figure().canvas).__name__ == 'FigureCanvasSVG'")
+    code = (
+        "import matplotlib; matplotlib.use('svg'); "
+        + ("import matplotlib.pyplot as plt; " if pyplot_first else "")
+        + "import kin.widgets; import matplotlib.pyplot as plt; "
+        "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend(); "
+        "assert type(plt.figure().canvas).__name__ == 'FigureCanvasSVG'"
+    )
     subprocess.run([sys.executable, "-c", code], check=True, env={"MPLBACKEND": "", "PATH": ""})
 
 
@@ -434,7 +442,7 @@ def test_a_new_legend_is_blitted_not_drawn_in_full(monkeypatch):
     FigureCanvasAgg.draw(canvas)
     full_draws = panel.full_draws
     slider = panel.sliders["cy"]
-    slider.track.value = slider._index(20.0)               # the goal inside the sphere: no plan
+    slider.track.value = slider._index(20.0)  # the goal inside the sphere: no plan
     assert panel.error.startswith("No plan") and panel.full_draws == full_draws
     assert "planned path" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
     fast = np.asarray(canvas.buffer_rgba()).copy()
@@ -450,7 +458,7 @@ def test_the_canvas_sends_what_it_drew():
     canvas._png_is_old, canvas._force_full = True, True
     first = np.asarray(Image.open(io.BytesIO(canvas.get_diff_image())))
     np.testing.assert_array_equal(first, np.asarray(canvas.buffer_rgba()))
-    assert canvas.get_diff_image() is None                  # nothing new drawn: nothing sent
+    assert canvas.get_diff_image() is None  # nothing new drawn: nothing sent
     panel.sliders["theta1"].value = 120.0
     FigureCanvasAgg.draw(canvas)
     canvas._png_is_old = True
@@ -475,7 +483,7 @@ def test_ik_same_frame_draws_the_other_solutions_of_the_frame_the_arm_reaches():
         assert not np.allclose(ghost.transforms[:, :3, :3], panel.drawing.transforms[:, :3, :3], atol=1e-6)
     labels = [t.get_text() for t in panel.ax.get_legend().get_texts()]
     assert "same frame: other elbow" in labels and "same frame: other shoulder" in labels
-    panel.sliders["x"].value = 900.0                     # out of reach: no frame, no ghosts
+    panel.sliders["x"].value = 900.0  # out of reach: no frame, no ghosts
     assert panel.error is not None and not any(g.links.get_visible() for g in panel.ghosts)
     assert "same frame: other elbow" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
     panel.reset()
@@ -492,7 +500,7 @@ def test_ik_workspace_boundary_lies_in_the_targets_vertical_plane():
     np.testing.assert_allclose(px[ok] * y - py[ok] * x, 0.0, atol=1e-9 * 750**2)  # in the plane through the target
     reach = panel.arm.L1 + panel.arm.L2 + panel.arm.L3
     r = np.hypot(px[ok], py[ok])
-    assert np.isclose(np.max(np.hypot(r, pz[ok] - panel.arm.d1)), reach)            # the outer envelope
+    assert np.isclose(np.max(np.hypot(r, pz[ok] - panel.arm.d1)), reach)  # the outer envelope
     assert "workspace boundary" in [t.get_text() for t in panel.ax.get_legend().get_texts()]
     panel.workspace.value = False
     assert "workspace boundary" not in [t.get_text() for t in panel.ax.get_legend().get_texts()]
@@ -504,7 +512,7 @@ def test_obstacle_plans_again_only_when_the_slider_rests():
     slider = panel.sliders["cy"]
 
     async def drag():
-        slider.track.value -= 4                           # 20 mm towards the goal
+        slider.track.value -= 4  # 20 mm towards the goal
         await asyncio.sleep(0)
         during = panel.plan, panel.message.value, panel.path.get_alpha()
         for _ in range(100):
@@ -521,6 +529,7 @@ def test_obstacle_plans_again_only_when_the_slider_rests():
 
 # ----------------------------------------------------------------------------- ArmPanel: the velocity ellipse
 
+
 def test_arm_panel_velocity_ellipse_moves_in_place():
     arm = Lynxmotion()
     panel = ArmPanel(arm, q=(0.3, 0.8, -0.7, 0.2, 0.1))
@@ -528,25 +537,30 @@ def test_arm_panel_velocity_ellipse_moves_in_place():
     q = panel.q()
     pts = np.column_stack(line.get_data_3d())
     centre = arm.fk(q)[:3]
-    np.testing.assert_allclose(pts[0], pts[-1], atol=1e-9)                       # closed
-    np.testing.assert_allclose(np.cross(pts - centre, [0, 0, 1]) @ [np.cos(q[0]), np.sin(q[0]), 0], 0.0,
-                               atol=1e-9)                                         # in the arm's vertical plane
+    np.testing.assert_allclose(pts[0], pts[-1], atol=1e-9)  # closed
+    np.testing.assert_allclose(
+        np.cross(pts - centre, [0, 0, 1]) @ [np.cos(q[0]), np.sin(q[0]), 0], 0.0, atol=1e-9
+    )  # in the arm's vertical plane
     # its semi-axes: the singular values of the in-plane velocity map with psi held, times the drawing's seconds;
     # that map is the one of the wrist centre (the last link keeps its direction), written out here
     t1, t2, t3 = q[:3]
-    W = np.array([[-arm.L1 * np.sin(t2) - arm.L2 * np.sin(t2 + t3), -arm.L2 * np.sin(t2 + t3)],
-                  [arm.L1 * np.cos(t2) + arm.L2 * np.cos(t2 + t3), arm.L2 * np.cos(t2 + t3)]])
+    W = np.array(
+        [
+            [-arm.L1 * np.sin(t2) - arm.L2 * np.sin(t2 + t3), -arm.L2 * np.sin(t2 + t3)],
+            [arm.L1 * np.cos(t2) + arm.L2 * np.cos(t2 + t3), arm.L2 * np.cos(t2 + t3)],
+        ]
+    )
     sigma = np.linalg.svd(W, compute_uv=False)
     reach = np.linalg.norm(pts - centre, axis=1)
     assert reach.max() == pytest.approx(0.25 * sigma[0], rel=1e-3)
     assert reach.min() == pytest.approx(0.25 * sigma[1], rel=1e-2)
     assert "|det J| = " in panel.message.value and "singular" not in panel.message.value
-    panel.sliders["theta3"].value = 0.0                                           # stretch the elbow
-    assert panel.ellipse is line and len(panel.ax.lines) == count                # updated, not redrawn
+    panel.sliders["theta3"].value = 0.0  # stretch the elbow
+    assert panel.ellipse is line and len(panel.ax.lines) == count  # updated, not redrawn
     pts = np.column_stack(line.get_data_3d())
     centre = arm.fk(panel.q())[:3]
     d = pts - centre
-    assert np.linalg.matrix_rank(d - d.mean(axis=0), tol=1e-6) == 1                # flattened to a segment
+    assert np.linalg.matrix_rank(d - d.mean(axis=0), tol=1e-6) == 1  # flattened to a segment
     assert "singular: elbow stretched" in panel.message.value
 
 

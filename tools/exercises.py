@@ -96,9 +96,12 @@ def grade(submission: Path, autograder: Path, name: str | None = None) -> dict[s
         if name is not None and submission.name != f"{name}.ipynb":
             submission = Path(shutil.copy(submission, Path(tmp) / f"{name}.ipynb"))
         results = grade_submission(str(submission), str(autograder), quiet=True)
-    return {question: QuestionResult(float(r.score), float(r.possible),
-                                 tuple(tc.message for tc in r.test_case_results if not tc.passed))
-            for question, r in results.results.items()}
+    return {
+        question: QuestionResult(
+            float(r.score), float(r.possible), tuple(tc.message for tc in r.test_case_results if not tc.passed)
+        )
+        for question, r in results.results.items()
+    }
 
 
 def feedback(results: dict[str, QuestionResult]) -> str:
@@ -135,8 +138,9 @@ def main(argv: list[str] | None = None) -> int:
     g = sub.add_parser("grade", help="grade submitted notebooks of one exercise")
     g.add_argument("name", help="the exercise, e.g. ex02_inverse_kinematics or ex02")
     g.add_argument("paths", nargs="+", help="submitted notebooks, or folders of them")
-    g.add_argument("--out", help="where to write scores.csv and the feedback files (default: "
-                                 "build/exercises/<name>/graded)")
+    g.add_argument(
+        "--out", help="where to write scores.csv and the feedback files (default: build/exercises/<name>/graded)"
+    )
     args = parser.parse_args(argv)
 
     if args.command == "build":
@@ -155,8 +159,9 @@ def main(argv: list[str] | None = None) -> int:
         results = grade(path, ex.autograder, ex.name)
         (out / f"{path.stem}.txt").write_text(feedback(results) + "\n", encoding="utf-8")
         total, possible = sum(r.score for r in results.values()), sum(r.possible for r in results.values())
-        rows.append({"submission": str(path), **{q: r.score for q, r in results.items()},
-                     "total": total, "possible": possible})
+        rows.append(
+            {"submission": str(path), **{q: r.score for q, r in results.items()}, "total": total, "possible": possible}
+        )
         print(f"{path.name}: {total:g} / {possible:g}")
     with open(out / "scores.csv", "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))

@@ -27,7 +27,9 @@ from pathlib import Path
 OVERRIDES = {"@jupyter-widgets/jupyterlab-manager:plugin": {"saveState": True}}
 
 MARK = "# kin: kernel websockets without Nagle's algorithm (tools/lab_settings.py)"
-SERVER_CONFIG = MARK + '''
+SERVER_CONFIG = (
+    MARK
+    + """
 def _kin_nodelay():
     try:
         from jupyter_server.services.kernels.websocket import KernelWebsocketHandler
@@ -46,7 +48,8 @@ def _kin_nodelay():
 
 
 _kin_nodelay()
-'''
+"""
+)
 
 
 def write(settings_dir):

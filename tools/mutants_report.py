@@ -128,8 +128,10 @@ def equivalent_names(path: Path) -> set[str]:
 
 
 def format_table(results: list[ModuleResult]) -> str:
-    header = f"{'module':<16} {'total':>6} {'tested':>6} {'killed':>6} {'surv':>5} {'tmout':>5} {'other':>5} " \
-             f"{'killed%':>7} {'expl%':>6}"
+    header = (
+        f"{'module':<16} {'total':>6} {'tested':>6} {'killed':>6} {'surv':>5} {'tmout':>5} {'other':>5} "
+        f"{'killed%':>7} {'expl%':>6}"
+    )
     lines = [header, "-" * len(header)]
     for r in results:
         lines.append(
@@ -142,12 +144,21 @@ def format_table(results: list[ModuleResult]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n", 1)[0])
     parser.add_argument("--mutants-dir", type=Path, default=Path("mutants"), help="mutmut's output (default mutants/)")
-    parser.add_argument("--equivalent", type=Path, default=Path("tests/MUTANTS.md"),
-                        help="the list of equivalent mutants (default tests/MUTANTS.md)")
-    parser.add_argument("--module", action="append", default=[],
-                        help="only this module, e.g. kin.ppoly (repeatable; a trailing * is ignored)")
-    parser.add_argument("--all-survivors", action="store_true",
-                        help="also list the survivors already explained in MUTANTS.md")
+    parser.add_argument(
+        "--equivalent",
+        type=Path,
+        default=Path("tests/MUTANTS.md"),
+        help="the list of equivalent mutants (default tests/MUTANTS.md)",
+    )
+    parser.add_argument(
+        "--module",
+        action="append",
+        default=[],
+        help="only this module, e.g. kin.ppoly (repeatable; a trailing * is ignored)",
+    )
+    parser.add_argument(
+        "--all-survivors", action="store_true", help="also list the survivors already explained in MUTANTS.md"
+    )
     args = parser.parse_args(argv)
     if hasattr(signal, "SIGPIPE"):  # `make mutants-report | head` ends quietly
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)

@@ -18,8 +18,13 @@ from pathlib import Path
 
 from tests.browser import lab
 
-NOTEBOOKS = ["01_forward_kinematics", "02_inverse_kinematics", "03_trajectories", "04_parallel_robot",
-             "05_minimum_snap"]
+NOTEBOOKS = [
+    "01_forward_kinematics",
+    "02_inverse_kinematics",
+    "03_trajectories",
+    "04_parallel_robot",
+    "05_minimum_snap",
+]
 # the slider a student drags in each kind of panel (default: the first)
 SLIDER = {"MinSnapPanel": "x", "TrajectoryPanel": "t", "ObstaclePanel": "cy"}
 PRESSES = 20
@@ -53,11 +58,21 @@ def measure_panel(page, panel, label):
     drag = lab.measure_drag(page, panel, slider)
     missed = f", {keys.missed} missed" if keys.missed else ""
     end = "ends on the handle" if drag.final_ok else "STALE END"
-    return [(f"{label} key -> frame", f"{keys.median:.0f} / {keys.p90:.0f} ms",
-             f"med / p90; kernel {kernel_ms:.0f} ms{missed}", "<= 100 / 150 ms"),
-            (f"{label} drag", f"{drag.fps:.1f} fps", f"{drag.frames} frames in {drag.seconds:.1f} s", ">= 15 fps"),
-            (f"{label} release -> final frame", f"{drag.release_to_final:.0f} ms", f"{drag.after} frames after; {end}",
-             "<= 150 ms")]
+    return [
+        (
+            f"{label} key -> frame",
+            f"{keys.median:.0f} / {keys.p90:.0f} ms",
+            f"med / p90; kernel {kernel_ms:.0f} ms{missed}",
+            "<= 100 / 150 ms",
+        ),
+        (f"{label} drag", f"{drag.fps:.1f} fps", f"{drag.frames} frames in {drag.seconds:.1f} s", ">= 15 fps"),
+        (
+            f"{label} release -> final frame",
+            f"{drag.release_to_final:.0f} ms",
+            f"{drag.after} frames after; {end}",
+            "<= 150 ms",
+        ),
+    ]
 
 
 def run():
@@ -69,8 +84,14 @@ def run():
     notebooks = [n for n in NOTEBOOKS if not chosen or n[:2] in chosen.split(",")]
     source = Path(baseline) / "notebooks" if baseline else None
     load = os.getloadavg()[0]
-    rows = [("browser: " + (f"baseline {baseline}" if baseline else "this checkout"), f"load {load:.1f}",
-             f"{os.cpu_count()} cores; 1440 x 900, headless", "")]
+    rows = [
+        (
+            "browser: " + (f"baseline {baseline}" if baseline else "this checkout"),
+            f"load {load:.1f}",
+            f"{os.cpu_count()} cores; 1440 x 900, headless",
+            "",
+        )
+    ]
     with lab.LabServer(notebooks=source, python_path=baseline) as server, lab.chromium() as browser:
         for name in notebooks:
             rows += measure(browser, server, name)

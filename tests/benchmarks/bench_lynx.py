@@ -24,8 +24,9 @@ def closed_form_fk(q, d1=D1, L1=L1, L2=L2, L3=L3):
     t23 = t2 + t3
     t234 = t23 + t4
     radial = L1 * np.cos(t2) + L2 * np.cos(t23) + L3 * np.sin(t234)
-    return np.stack([np.cos(t1) * radial, np.sin(t1) * radial,
-                     d1 + L1 * np.sin(t2) + L2 * np.sin(t23) - L3 * np.cos(t234)], axis=-1)
+    return np.stack(
+        [np.cos(t1) * radial, np.sin(t1) * radial, d1 + L1 * np.sin(t2) + L2 * np.sin(t23) - L3 * np.cos(t234)], axis=-1
+    )
 
 
 def closed_form_ik(P, d1=D1, L1=L1, L2=L2, L3=L3):
@@ -46,8 +47,8 @@ def closed_form_jacobian(q, L1=L1, L2=L2, L3=L3):
     t23 = t2 + t3
     t234 = t23 + t4
     c2, s2, c23, s23, c234, s234 = np.cos(t2), np.sin(t2), np.cos(t23), np.sin(t23), np.cos(t234), np.sin(t234)
-    r4, z4 = L3 * s234, L3 * c234                  # d r / d theta4 = L3 c234 ...
-    r3, z3 = L2 * c23 + r4, L2 * s23 - z4          # z here is the height minus d1
+    r4, z4 = L3 * s234, L3 * c234  # d r / d theta4 = L3 c234 ...
+    r3, z3 = L2 * c23 + r4, L2 * s23 - z4  # z here is the height minus d1
     r2, z2 = L1 * c2 + r3, L1 * s2 + z3
     J = np.zeros((len(q), 5, 5))
     J[:, 0, 0], J[:, 1, 0] = -s1 * r2, c1 * r2
@@ -65,8 +66,13 @@ def math_fk(q):
     t23 = t2 + t3
     t234 = t23 + t4
     r = L1 * math.cos(t2) + L2 * math.cos(t23) + L3 * math.sin(t234)
-    return [math.cos(t1) * r, math.sin(t1) * r, D1 + L1 * math.sin(t2) + L2 * math.sin(t23) - L3 * math.cos(t234),
-            t234, t5]
+    return [
+        math.cos(t1) * r,
+        math.sin(t1) * r,
+        D1 + L1 * math.sin(t2) + L2 * math.sin(t23) - L3 * math.cos(t234),
+        t234,
+        t5,
+    ]
 
 
 def math_ik(p, sigma=1.0, up=True):
@@ -113,17 +119,19 @@ def run():
     q1 = [0.3, 0.8, -0.7, 0.2, 0.1]
     pose1 = arm.fk(q1).tolist()
     frame1 = arm.transforms(q1)[-1]
-    for label, fn, ref, arg, target in [("fk(q), one configuration", arm.fk, math_fk, q1, "<= 10x"),
-                                        ("ik(pose), one pose", arm.ik, math_ik, pose1, "<= 20x"),
-                                        ("ik_all(pose), one pose", arm.ik_all, math_ik_all, pose1, "<= 25x")]:
+    for label, fn, ref, arg, target in [
+        ("fk(q), one configuration", arm.fk, math_fk, q1, "<= 10x"),
+        ("ik(pose), one pose", arm.ik, math_ik, pose1, "<= 20x"),
+        ("ik_all(pose), one pose", arm.ik_all, math_ik_all, pose1, "<= 25x"),
+    ]:
         t_kin, t_ref = paired(fn, ref, arg)
-        rows.append((label, f"{t_kin * 1e6:.2f} us", f"{t_kin / t_ref:.1f}x plain math ({t_ref * 1e6:.2f} us)",
-                     target))
+        rows.append((label, f"{t_kin * 1e6:.2f} us", f"{t_kin / t_ref:.1f}x plain math ({t_ref * 1e6:.2f} us)", target))
     t_tf1 = per_call(arm.transforms, q1)
     rows.append(("transforms(q), one configuration", f"{t_tf1 * 1e6:.2f} us", "", ""))
     t_frame = per_call(arm.ik_frame, frame1, number=500)
-    rows.append(("ik_frame(T), one frame (4 solutions, checked)", f"{t_frame * 1e6:.0f} us", "per slider move",
-                 "<< 100 ms"))
+    rows.append(
+        ("ik_frame(T), one frame (4 solutions, checked)", f"{t_frame * 1e6:.0f} us", "per slider move", "<< 100 ms")
+    )
     t_pof = per_call(arm.pose_of_frame, frame1, number=500)
     rows.append(("pose_of_frame(T), one frame", f"{t_pof * 1e6:.0f} us", "", ""))
 
@@ -132,19 +140,30 @@ def run():
     t_kin, pose = best_time(arm.fk, q)
     t_ref, ref = best_time(closed_form_fk, q)
     assert np.abs(pose[:, :3] - ref).max() < 1e-9
-    rows.append(("fk, 1e6 configurations", f"{t_kin * 1e3:.0f} ms", f"{t_kin / t_ref:.2f}x numpy closed form",
-                 "<= 3x"))
+    rows.append(("fk, 1e6 configurations", f"{t_kin * 1e3:.0f} ms", f"{t_kin / t_ref:.2f}x numpy closed form", "<= 3x"))
     t_tf, T = best_time(arm.transforms, q, repeats=3)
     assert np.abs(T[:, -1, :3, 3] - pose[:, :3]).max() < 1e-9
-    rows.append(("transforms, 1e6 configurations (N, 5, 4, 4)", f"{t_tf / N * 1e6:.2f} us/config",
-                 f"{t_tf / t_kin:.1f}x fk in this run", "<= 1.0 us, <= 8x"))
+    rows.append(
+        (
+            "transforms, 1e6 configurations (N, 5, 4, 4)",
+            f"{t_tf / N * 1e6:.2f} us/config",
+            f"{t_tf / t_kin:.1f}x fk in this run",
+            "<= 1.0 us, <= 8x",
+        )
+    )
     del T
 
     t_jac, J = best_time(arm.jacobian, q, repeats=3)
     t_jac_ref, J_ref = best_time(closed_form_jacobian, q, repeats=3)
     assert np.abs(J - J_ref).max() < 1e-9
-    rows.append(("jacobian, 1e6 configurations (N, 5, 5)", f"{t_jac * 1e3:.0f} ms",
-                 f"{t_jac / t_jac_ref:.2f}x numpy closed form", "<= 3x"))
+    rows.append(
+        (
+            "jacobian, 1e6 configurations (N, 5, 5)",
+            f"{t_jac * 1e3:.0f} ms",
+            f"{t_jac / t_jac_ref:.2f}x numpy closed form",
+            "<= 3x",
+        )
+    )
     del J, J_ref
 
     t_ws, _ = best_time(arm.sample_workspace, N, rng=1)
@@ -155,8 +174,9 @@ def run():
     poses = arm.fk(q_in)
     t_ik, _ = best_time(arm.ik, poses)
     t_ik_ref, _ = best_time(closed_form_ik, poses)
-    rows.append(("ik (one branch), 1e6 poses", f"{t_ik * 1e3:.0f} ms", f"{t_ik / t_ik_ref:.2f}x numpy closed form",
-                 "<= 3x"))
+    rows.append(
+        ("ik (one branch), 1e6 poses", f"{t_ik * 1e3:.0f} ms", f"{t_ik / t_ik_ref:.2f}x numpy closed form", "<= 3x")
+    )
     rows.append(("  ik throughput", f"{N / t_ik / 1e6:.1f} M poses/s", "", ""))
 
     sols = np.stack([arm.ik(poses, elbow=e, shoulder=s) for s, e in BRANCHES], axis=1)
@@ -166,19 +186,32 @@ def run():
     target = np.repeat(poses[:, None], 4, axis=1)[ok]
     pos_err = np.abs(back[:, :3] - target[:, :3]).max()
     ang_err = np.abs(wrap(back[:, 3:] - target[:, 3:])).max()
-    rows.append(("round trip fk(ik(fk(q))), 1e6 q x 4 branches", f"{pos_err:.1e} mm", f"{ang_err:.1e} rad",
-                 "<= 1e-9 mm"))
+    rows.append(
+        ("round trip fk(ik(fk(q))), 1e6 q x 4 branches", f"{pos_err:.1e} mm", f"{ang_err:.1e} rad", "<= 1e-9 mm")
+    )
     rows.append(("  q recovered among the branches", f"{match.max():.1e} rad worst", "", ""))
 
-    frames = arm.transforms(q_in[:10**5])[:, -1]
+    frames = arm.transforms(q_in[: 10**5])[:, -1]
     t_fb, S = best_time(arm.ik_frame, frames, repeats=3)
-    rows.append(("ik_frame, 1e5 frames (N, 4, 5)", f"{t_fb * 1e3:.0f} ms",
-                 f"{t_fb / 1e5 * 1e6:.2f} us/frame, {np.mean(~np.isnan(S[..., 0])) * 4:.2f} solutions each", ""))
+    rows.append(
+        (
+            "ik_frame, 1e5 frames (N, 4, 5)",
+            f"{t_fb * 1e3:.0f} ms",
+            f"{t_fb / 1e5 * 1e6:.2f} us/frame, {np.mean(~np.isnan(S[..., 0])) * 4:.2f} solutions each",
+            "",
+        )
+    )
     s = np.linspace(0, 1, 10**5)[:, None]
     path = (1 - s) * [450, -200, 150, -0.3, -3.0] + s * [300, 350, 350, 0.4, 3.0]
     t_path, _ = best_time(arm.ik_path, path, repeats=3)
     rows.append(("ik_path, 1e5 samples (prefix scan)", f"{t_path * 1e3:.0f} ms", "", ""))
     t_vol = per_call(Lynxmotion(L2=301.0).workspace_section, number=5, repeat=3)
-    rows.append(("workspace_section (exact arcs, volume)", f"{t_vol * 1e3:.1f} ms",
-                 f"volume {arm.workspace_volume():.6e} mm^3", ""))
+    rows.append(
+        (
+            "workspace_section (exact arcs, volume)",
+            f"{t_vol * 1e3:.1f} ms",
+            f"volume {arm.workspace_volume():.6e} mm^3",
+            "",
+        )
+    )
     return rows

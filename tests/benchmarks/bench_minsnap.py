@@ -38,25 +38,32 @@ def timing_rows(rng):
         growth = f"; {t / previous:.1f}x per 10x M" if previous else ""
         previous = t
         target = {10_000: "< 100 ms", 100_000: "< 1 s"}.get(M, "")
-        rows.append((f"fast, 3-D, M = {M}", f"{t * 1e3:.2f} ms",
-                     f"{t / t_sp:.2f}x scipy B-spline{growth}", target))
+        rows.append((f"fast, 3-D, M = {M}", f"{t * 1e3:.2f} ms", f"{t / t_sp:.2f}x scipy B-spline{growth}", target))
     W = TABLE2[:, :3]
     T = allocate_times(W, 8.0, "equal")
     t, _ = best_time(min_snap, W, T, repeats=20)
-    rows.append(("fast, Table 2 (4 segments), one solve", f"{t * 1e3:.2f} ms", "the panel's solve per slider move",
-                 "< 5 ms"))
+    rows.append(
+        ("fast, Table 2 (4 segments), one solve", f"{t * 1e3:.2f} ms", "the panel's solve per slider move", "< 5 ms")
+    )
     t, _ = best_time(allocate_times, W, 8.0, "optimal", repeats=5)
     t_d, _ = best_time(allocate_times, W, 8.0, "distance", repeats=20)
-    rows.append(("allocate_times(Table 2, 8 s, 'optimal')", f"{t * 1e3:.1f} ms", f"{t / t_d:.0f}x 'distance'",
-                 "< 30 ms"))
+    rows.append(
+        ("allocate_times(Table 2, 8 s, 'optimal')", f"{t * 1e3:.1f} ms", f"{t / t_d:.0f}x 'distance'", "< 30 ms")
+    )
     min_snap([0.0, 1.0], [1.0], method="cvxpy")  # warm up: cvxpy's first call compiles and imports
     for M in (10, 100, 1000):
         t_fast, W, T = fast_times[M]
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             t, traj = best_time(min_snap, W, T, method="cvxpy", repeats=1)
-        rows.append((f"cvxpy (Clarabel, polished), 3-D, M = {M}", f"{t * 1e3:.0f} ms",
-                     f"{t / t_fast:.0f}x fast; Clarabel alone off by {traj.report.solver_error:.0e}", ""))
+        rows.append(
+            (
+                f"cvxpy (Clarabel, polished), 3-D, M = {M}",
+                f"{t * 1e3:.0f} ms",
+                f"{t / t_fast:.0f}x fast; Clarabel alone off by {traj.report.solver_error:.0e}",
+                "",
+            )
+        )
     return rows
 
 
@@ -73,13 +80,25 @@ def accuracy_rows():
             traj = min_snap(W, T, method=method)
             worst[method] = max(errors(traj, W, T, 4, zero, zero))
             clarabel = traj.report.solver_error if method == "cvxpy" else None
-        rows.append((f"accuracy, durations [{spread:g}, 1, {spread:g}] s", f"{worst['fast']:.1e}",
-                     f"cvxpy {worst['cvxpy']:.1e}, Clarabel alone {clarabel:.0e}", "<= 1e-9"))
+        rows.append(
+            (
+                f"accuracy, durations [{spread:g}, 1, {spread:g}] s",
+                f"{worst['fast']:.1e}",
+                f"cvxpy {worst['cvxpy']:.1e}, Clarabel alone {clarabel:.0e}",
+                "<= 1e-9",
+            )
+        )
     T = np.array([1 / 300, 1.0, 300.0])
     traj = min_snap(W, T)
     miss = np.abs(traj(traj.breaks) - W).max()
-    rows.append(("issue example [1/300, 1, 300] s: waypoint miss", f"{miss:.1e} mm",
-                 f"error {max(errors(traj, W, T, 4, zero, zero)):.1e} (was 16.7 mm)", "<= 1e-12 x scale"))
+    rows.append(
+        (
+            "issue example [1/300, 1, 300] s: waypoint miss",
+            f"{miss:.1e} mm",
+            f"error {max(errors(traj, W, T, 4, zero, zero)):.1e} (was 16.7 mm)",
+            "<= 1e-12 x scale",
+        )
+    )
     return rows
 
 

@@ -61,11 +61,19 @@ def single_calls(robot):
 
     t_fsolve, _ = best_time(one_mode, repeats=50)
     return [
-        ("Planar3RRR.ik, one pose", f"{t_ik * 1e6:.1f} us",
-         f"{t_ik / t_base:.1f}x plain math ({t_base * 1e6:.1f} us)", "<= 20 us"),
+        (
+            "Planar3RRR.ik, one pose",
+            f"{t_ik * 1e6:.1f} us",
+            f"{t_ik / t_base:.1f}x plain math ({t_base * 1e6:.1f} us)",
+            "<= 20 us",
+        ),
         ("Planar3RRR.ik_all, one pose (8 modes)", f"{t_all * 1e6:.1f} us", f"{t_all / t_ik:.1f}x one mode", ""),
-        ("Planar3RRR.fk, one set of angles", f"{t_fk * 1e6:.0f} us",
-         f"{len(sols)} modes; fsolve, 1 mode: {t_fsolve * 1e6:.0f} us", "<= 300 us"),
+        (
+            "Planar3RRR.fk, one set of angles",
+            f"{t_fk * 1e6:.0f} us",
+            f"{len(sols)} modes; fsolve, 1 mode: {t_fsolve * 1e6:.0f} us",
+            "<= 300 us",
+        ),
     ]
 
 
@@ -80,15 +88,27 @@ def run():
     t_loop, inside_loop = best_time(report_grid_loop, robot, sub, sub, alpha, repeats=1)
     assert np.array_equal(inside_loop, inside[::10, ::10])
     per_vec, per_loop = t_vec / X.size, t_loop / inside_loop.size
-    rows += [("reachable, 1000 x 1000 grid", f"{t_vec * 1e3:.0f} ms", f"{per_loop / per_vec:.0f}x the Appendix G loop",
-              ">= 100x"),
-             ("  Appendix G loop (100 x 100 points)", f"{t_loop * 1e3:.0f} ms", f"{per_loop * 1e6:.2f} us/point", "")]
+    rows += [
+        (
+            "reachable, 1000 x 1000 grid",
+            f"{t_vec * 1e3:.0f} ms",
+            f"{per_loop / per_vec:.0f}x the Appendix G loop",
+            ">= 100x",
+        ),
+        ("  Appendix G loop (100 x 100 points)", f"{t_loop * 1e3:.0f} ms", f"{per_loop * 1e6:.2f} us/point", ""),
+    ]
     t_area, _ = best_time(robot.workspace_area, alpha, repeats=20)
     rows.append(("workspace_area, one orientation", f"{t_area * 1e3:.2f} ms", "", "<= 5 ms"))
     alphas = np.radians(np.linspace(-60, 60, 1201))
     t_many, _ = best_time(robot.workspace_area, alphas, repeats=3)
-    rows.append(("workspace_area, 1201 orientations at once", f"{t_many * 1e3:.1f} ms",
-                 f"{t_many / len(alphas) * 1e6:.0f} us each", ""))
+    rows.append(
+        (
+            "workspace_area, 1201 orientations at once",
+            f"{t_many * 1e3:.1f} ms",
+            f"{t_many / len(alphas) * 1e6:.0f} us each",
+            "",
+        )
+    )
     t_bound, _ = best_time(robot.workspace_boundary, alpha, repeats=20)
     rows.append(("workspace_boundary, one orientation (panel)", f"{t_bound * 1e3:.2f} ms", "", ""))
     return rows

@@ -22,8 +22,10 @@ from kin.report import TABLE2
 from kin.trajectory import free_motion, keyframe_joints
 from kin.widgets import ArmPanel, IKPanel, MinSnapPanel, ObstaclePanel, ParallelPanel, TrajectoryPanel
 
-MATHS = {f"{name}.py" for name in ("lynx", "parallel", "trajectory", "obstacles", "minsnap", "ppoly", "mdh", "angles",
-                                   "_check", "errors")}
+MATHS = {
+    f"{name}.py"
+    for name in ("lynx", "parallel", "trajectory", "obstacles", "minsnap", "ppoly", "mdh", "angles", "_check", "errors")
+}
 CALLERS = {"widgets.py", "plotting.py"}
 SLIDER = {"MinSnapPanel": "x", "TrajectoryPanel": "t", "ObstaclePanel": "cy"}
 MOVES = 30
@@ -31,9 +33,14 @@ MOVES = 30
 
 def panels():
     arm, arm0 = Lynxmotion(), Lynxmotion(L3=0.0)
-    return [ArmPanel(arm), IKPanel(arm), ParallelPanel(Planar3RRR()),
-            TrajectoryPanel(arm0, {"free": free_motion(arm0, keyframe_joints(arm0, TABLE2))}),
-            ObstaclePanel(arm0, TABLE2[0], [500, 0, 100, 0, 0]), MinSnapPanel(TABLE2[:, :3], arm=arm0)]
+    return [
+        ArmPanel(arm),
+        IKPanel(arm),
+        ParallelPanel(Planar3RRR()),
+        TrajectoryPanel(arm0, {"free": free_motion(arm0, keyframe_joints(arm0, TABLE2))}),
+        ObstaclePanel(arm0, TABLE2[0], [500, 0, 100, 0, 0]),
+        MinSnapPanel(TABLE2[:, :3], arm=arm0),
+    ]
 
 
 def as_in_a_browser(panel):
@@ -90,8 +97,10 @@ def run():
         fast = 1e3 * float(np.median(times))
         full = panel.time_redraw(5, full=True)
         maths, repaint, total = split(panel, slider)
-        share = f"kin {100 * maths / total:.0f}%, repaint {100 * repaint / total:.0f}%, other " \
-                f"{100 * (total - maths - repaint) / total:.0f}%"
+        share = (
+            f"kin {100 * maths / total:.0f}%, repaint {100 * repaint / total:.0f}%, other "
+            f"{100 * (total - maths - repaint) / total:.0f}%"
+        )
         rows.append((f"{kind} move from the browser (kernel)", f"{fast:.1f} ms", share, "< ~100 ms (with the browser)"))
         rows.append((f"{kind} full update + full draw", f"{full:.0f} ms", "on release, from code, new view", ""))
     return rows

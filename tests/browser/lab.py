@@ -44,10 +44,19 @@ WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 
 # Chromium flags for a closed network (no background fetches, sync, first-run, GPU) and for steady timing in a
 # headless window (no throttling of timers or rendering in the background)
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
-                 "--disable-background-timer-throttling", "--disable-renderer-backgrounding",
-                 "--disable-backgrounding-occluded-windows"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-dev-shm-usage",
+    "--disable-background-timer-throttling",
+    "--disable-renderer-backgrounding",
+    "--disable-backgrounding-occluded-windows",
+]
 
 SERVER_CONFIG = """
 c.ServerApp.ip = "127.0.0.1"
@@ -98,8 +107,9 @@ class LabServer:
         ``make notebooks`` commits, with the panels of this checkout.
     """
 
-    def __init__(self, notebooks: Path | None = None, python_path: str | None = None,
-                 execute: tuple[str, ...] = ()) -> None:
+    def __init__(
+        self, notebooks: Path | None = None, python_path: str | None = None, execute: tuple[str, ...] = ()
+    ) -> None:
         self.base = Path(tempfile.mkdtemp(prefix="kin-lab-"))
         dirs = {n: self.base / n for n in ("root", "ws", "settings", "app", "data", "runtime", "config")}
         for folder in dirs.values():
@@ -114,11 +124,24 @@ class LabServer:
         port = _free_port()
         config = lab_settings.write_server_config(dirs["config"])  # what make lab ships, then the test set-up
         assert config is not None
-        config.write_text(config.read_text() + SERVER_CONFIG.format(
-            port=port, root=str(self.root), workspaces=str(dirs["ws"]), settings=str(dirs["settings"]),
-            app_settings=str(dirs["app"])))
-        self.env = dict(os.environ, JUPYTER_CONFIG_DIR=str(dirs["config"]), JUPYTER_RUNTIME_DIR=str(dirs["runtime"]),
-                        JUPYTER_DATA_DIR=str(dirs["data"]), MPLBACKEND="Agg", PYDEVD_DISABLE_FILE_VALIDATION="1")
+        config.write_text(
+            config.read_text()
+            + SERVER_CONFIG.format(
+                port=port,
+                root=str(self.root),
+                workspaces=str(dirs["ws"]),
+                settings=str(dirs["settings"]),
+                app_settings=str(dirs["app"]),
+            )
+        )
+        self.env = dict(
+            os.environ,
+            JUPYTER_CONFIG_DIR=str(dirs["config"]),
+            JUPYTER_RUNTIME_DIR=str(dirs["runtime"]),
+            JUPYTER_DATA_DIR=str(dirs["data"]),
+            MPLBACKEND="Agg",
+            PYDEVD_DISABLE_FILE_VALIDATION="1",
+        )
         if python_path:
             self.env["PYTHONPATH"] = os.pathsep.join(filter(None, [python_path, self.env.get("PYTHONPATH")]))
         self._execute = tuple(execute)
@@ -131,15 +154,36 @@ class LabServer:
         """Re-run one notebook of the copy headless, saving its outputs (restart and run all)."""
         path = self.root / "notebooks" / f"{stem}.ipynb"
         env = {k: v for k, v in self.env.items() if k not in ("JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR")}
-        subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook", "--execute", "--inplace",
-                        "--log-level=ERROR", str(path)], env=env, check=True, cwd=path.parent, timeout=300)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "jupyter",
+                "nbconvert",
+                "--to",
+                "notebook",
+                "--execute",
+                "--inplace",
+                "--log-level=ERROR",
+                str(path),
+            ],
+            env=env,
+            check=True,
+            cwd=path.parent,
+            timeout=300,
+        )
 
     def __enter__(self) -> LabServer:
         for stem in self._execute:
             self.execute(stem)
         self._log = open(self.base / "server.log", "w")
-        self._proc = subprocess.Popen([sys.executable, "-m", "jupyter", "lab"],
-                                      env=self.env, stdout=self._log, stderr=subprocess.STDOUT, cwd=self.root)
+        self._proc = subprocess.Popen(
+            [sys.executable, "-m", "jupyter", "lab"],
+            env=self.env,
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+            cwd=self.root,
+        )
         deadline = time.monotonic() + 90
         while True:
             try:
@@ -150,7 +194,9 @@ class LabServer:
                 pass
             if self._proc.poll() is not None or time.monotonic() > deadline:
                 self.__exit__()
-                raise RuntimeError(f"JupyterLab did not start; its log:\n{(self.base / 'server.log').read_text()[-3000:]}")
+                raise RuntimeError(
+                    f"JupyterLab did not start; its log:\n{(self.base / 'server.log').read_text()[-3000:]}"
+                )
             time.sleep(0.3)
 
     def __exit__(self, *exc: object) -> None:
@@ -254,8 +300,10 @@ LOG_ENTRIES = """(level) => {
 def open_notebook(page: Any, url: str, name: str, *, reset: bool = True) -> None:
     """Open ``notebooks/name.ipynb`` and wait for its kernel."""
     page.goto(f"{url}/lab/tree/notebooks/{name}.ipynb" + ("?reset" if reset else ""))
-    page.wait_for_function("window.jupyterapp !== undefined && window.jupyterapp.shell.currentWidget !== null"
-                           " && window.jupyterapp.shell.currentWidget.context !== undefined")
+    page.wait_for_function(
+        "window.jupyterapp !== undefined && window.jupyterapp.shell.currentWidget !== null"
+        " && window.jupyterapp.shell.currentWidget.context !== undefined"
+    )
     page.wait_for_selector(".jp-NotebookPanel .jp-Cell", state="attached")
     page.wait_for_function(KERNEL_IDLE, timeout=120_000, polling=250)
     page.evaluate(LOG_ENTRIES, "debug")  # keep every message the kernel sends outside a cell
@@ -281,7 +329,10 @@ def run_all(page: Any) -> None:
         """() => {
             const prompts = [...document.querySelectorAll('.jp-CodeCell .jp-InputArea-prompt')].map(p => p.textContent);
             return prompts.length > 0 && prompts.every(t => /\\[\\d+\\]/.test(t));
-        }""", timeout=240_000, polling=500)
+        }""",
+        timeout=240_000,
+        polling=500,
+    )
     wait_idle(page)
     kernel_run(page, "import gc as _kin_gc, json as _kin_json, kin.widgets as _kin_widgets")
 
@@ -351,11 +402,14 @@ class PanelView:
 def find_panels(page: Any) -> list[PanelView]:
     """Every panel in the notebook, in order, each bound in the kernel as ``_kin_p[k]``."""
     ids = page.evaluate(TAG_PANELS)
-    kernel_run(page, f"_kin_ids = {ids!r}\n"
-                     "_kin_all = [o for o in _kin_gc.get_objects() if isinstance(o, _kin_widgets.Panel)]\n"
-                     "_kin_p = {k: next(o for o in _kin_all if getattr(getattr(o, 'widget', None), 'model_id', None)"
-                     " == mid) for k, mid in enumerate(_kin_ids)}\n"
-                     "del _kin_all")
+    kernel_run(
+        page,
+        f"_kin_ids = {ids!r}\n"
+        "_kin_all = [o for o in _kin_gc.get_objects() if isinstance(o, _kin_widgets.Panel)]\n"
+        "_kin_p = {k: next(o for o in _kin_all if getattr(getattr(o, 'widget', None), 'model_id', None)"
+        " == mid) for k, mid in enumerate(_kin_ids)}\n"
+        "del _kin_all",
+    )
     views = []
     for k, mid in enumerate(ids):
         view = PanelView(page, k, mid)
@@ -411,8 +465,12 @@ def measure_keys(page: Any, panel: PanelView, name: str, presses: int = 20, time
         page.keyboard.press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
         t0 = page.evaluate("window.__kinKeys[window.__kinKeys.length - 1]")
         try:
-            page.wait_for_function("([c, n]) => (c.__kinFrames || []).length > n", arg=[panel.canvas().element_handle(), n0],
-                                   timeout=timeout_ms, polling="raf")
+            page.wait_for_function(
+                "([c, n]) => (c.__kinFrames || []).length > n",
+                arg=[panel.canvas().element_handle(), n0],
+                timeout=timeout_ms,
+                polling="raf",
+            )
         except Exception:
             missed += 1
             continue
@@ -429,11 +487,11 @@ def measure_keys(page: Any, panel: PanelView, name: str, presses: int = 20, time
 class Drag:
     """A continuous mouse drag of a slider handle."""
 
-    seconds: float          # from the first move to the release (page clock)
-    frames: int             # frames painted in that time
-    after: int              # frames painted after the release
+    seconds: float  # from the first move to the release (page clock)
+    frames: int  # frames painted in that time
+    after: int  # frames painted after the release
     release_to_final: float  # ms from the release to the last frame
-    final_ok: bool          # the kernel ended on the value the handle shows
+    final_ok: bool  # the kernel ended on the value the handle shows
 
     @property
     def fps(self) -> float:
@@ -467,8 +525,9 @@ DRAG = """async ([handle, span, seconds, rate]) => {
 }"""
 
 
-def measure_drag(page: Any, panel: PanelView, name: str, seconds: float = 2.0, span_px: float = 60.0,
-                 rate_hz: float = 60.0) -> Drag:
+def measure_drag(
+    page: Any, panel: PanelView, name: str, seconds: float = 2.0, span_px: float = 60.0, rate_hz: float = 60.0
+) -> Drag:
     """Drag the handle of slider ``name`` right and back by ``span_px`` for ``seconds`` at ``rate_hz`` moves/s."""
     panel.node.scroll_into_view_if_needed()
     quiet(page, panel)
@@ -481,5 +540,6 @@ def measure_drag(page: Any, panel: PanelView, name: str, seconds: float = 2.0, s
     shown = float(panel.handle(name).get_attribute("aria-valuenow") or "nan")
     slider = f"{panel.ref}.sliders[{name!r}]"
     kept = kernel(page, f"getattr(getattr({slider}, 'track', {slider}), 'value')")  # a baseline's FloatSlider: value
-    return Drag((t_up - t_start) / 1e3, len(during), len(after), (after[-1] - t_up) if after else 0.0,
-                abs(kept - shown) < 1e-6)
+    return Drag(
+        (t_up - t_start) / 1e3, len(during), len(after), (after[-1] - t_up) if after else 0.0, abs(kept - shown) < 1e-6
+    )

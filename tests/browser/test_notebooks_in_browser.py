@@ -38,7 +38,7 @@ from . import lab
 
 @dataclass(frozen=True)
 class Expect:
-    kinds: tuple[str, ...]       # panels the notebook must have, in order (others may be between them)
+    kinds: tuple[str, ...]  # panels the notebook must have, in order (others may be between them)
     bad: tuple[str, str, str, str]  # (panel kind, slider, value typed into its box, text of the message)
 
 
@@ -83,7 +83,9 @@ def shows_the_kernel_values(panel):
     for name, (value, index) in kernel.items():
         box = float(panel.box(name).input_value())
         aria = float(panel.handle(name).get_attribute("aria-valuenow"))
-        assert box == pytest.approx(value, abs=0.01), f"{panel.kind}.{name}: the box shows {box}, the kernel has {value}"
+        assert box == pytest.approx(value, abs=0.01), (
+            f"{panel.kind}.{name}: the box shows {box}, the kernel has {value}"
+        )
         assert aria == index, f"{panel.kind}.{name}: the track shows step {aria}, the kernel has {index}"
 
 
@@ -92,8 +94,12 @@ def canvas_pixels(panel):
 
 
 def wait_for_frame(page, panel, before, timeout_ms=20_000):
-    page.wait_for_function("([c, n]) => (c.__kinFrames || []).length > n",
-                           arg=[panel.canvas().element_handle(), before], timeout=timeout_ms, polling=100)
+    page.wait_for_function(
+        "([c, n]) => (c.__kinFrames || []).length > n",
+        arg=[panel.canvas().element_handle(), before],
+        timeout=timeout_ms,
+        polling=100,
+    )
     lab.quiet(page, panel)
 
 
@@ -219,10 +225,13 @@ def check_notebook(page, server, name, expect):
 
     for panel in (p for p in panels if p.kind == "MinSnapPanel"):  # K2 onto K1, then distance times: a message
         panel.node.scroll_into_view_if_needed()
-        lab.kernel_run(page, f"""
+        lab.kernel_run(
+            page,
+            f"""
 with {panel.ref}.hold():
     for _k, _v in zip('xyz', {panel.ref}.waypoints[{panel.ref}.moving - 1]):
-        {panel.ref}.sliders[_k].value = float(_v)""")
+        {panel.ref}.sliders[_k].value = float(_v)""",
+        )
         panel.node.locator("button", has_text="distance").click()
         panel.node.locator(".kin-message").filter(has_text="No trajectory").wait_for(timeout=20_000)
         assert lab.kernel(page, f"{panel.ref}.error").startswith("No trajectory")
@@ -246,8 +255,9 @@ with {panel.ref}.hold():
         play = panel.node.locator(".widget-play button").first
         play.click()
         page.wait_for_timeout(1500)
-        page.wait_for_function("h => Number(h.getAttribute('aria-valuenow')) > 5",
-                               arg=panel.handle("t").element_handle(), timeout=20_000)
+        page.wait_for_function(
+            "h => Number(h.getAttribute('aria-valuenow')) > 5", arg=panel.handle("t").element_handle(), timeout=20_000
+        )
         play.click()  # the same button pauses
         lab.quiet(page, panel)
         t = lab.kernel(page, f"{panel.ref}.sliders['t'].value")
