@@ -1,0 +1,341 @@
+"""Checks of kin.trajectory that mutation testing showed were missing (see tests/MUTANTS.md)."""
+
+import math
+import re
+import warnings
+
+import numpy as np
+import pytest
+from numpy.polynomial import Polynomial
+
+from kin import trajectory
+from kin.errors import Unreachable
+from kin.lynx import Lynxmotion
+from kin.ppoly import PiecewisePolynomial
+from kin.report import TABLE2
+from kin.trajectory import (
+    Line,
+    SpeedProfile,
+    Timing,
+    Trajectory,
+    TrajectorySummary,
+    comparison_table,
+    follow_path,
+    free_motion,
+    keyframe_joints,
+    straight_line,
+)
+
+ARM = Lynxmotion(L3=0.0)
+
+
+# ------------------------------------------------------------------ Faa di Bruno at a break (_one_sided)
+
+
+class _PowerCurve:
+    """A test geometry g(s) = [s, s^2/2, s^3/6, s^4/24, s^5/120]: every derivative 1..4 is non-zero somewhere."""
+
+    polynomial = True
+    length = 100.0
+    joints = np.empty(0)
+    coefficients = ((0, 1), (0, 0, 1 / 2), (0, 0, 0, 1 / 6), (0, 0, 0, 0, 1 / 24), (0, 0, 0, 0, 0, 1 / 120))
+
+    def pose(self, s):
+        return np.stack([Polynomial(c)(s) for c in self.coefficients], axis=-1)
+
+    def derivatives(self, s, piece):
+        return np.stack(
+            [np.stack([Polynomial(c).deriv(k)(s) for c in self.coefficients], axis=-1) for k in range(1, 5)], axis=1
+        )
+
+
+@pytest.mark.parametrize(
+    "tau, law_piece, s_local",
+    [
+        (0.3, 0, Polynomial([0.0, 0.0, 50.0])),  # ramp up: s = a u^2 / 2, a = 100 mm/s^2
+        (1.2, 1, Polynomial([12.5, 50.0])),  # cruise at 50 mm/s from s = 12.5 mm
+        (2.2, 2, Polynomial([87.5, 50.0, -50.0])),  # ramp down from s = 87.5 mm
+    ],
+)
+def test_one_sided_derivatives_are_those_of_the_composed_polynomial(tau, law_piece, s_local):
+    """p(t) = g(s(t)) with g and s polynomials: its time derivatives by composing and differentiating."""
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)  # breaks 0, 0.5, 2.0, 2.5 s
+    leg = trajectory._Leg(_PowerCurve(), law, 0.0)
+    u = tau - law.law.breaks[law_piece]
+    expected = np.array([[Polynomial(c)(s_local).deriv(k)(u) for c in _PowerCurve.coefficients] for k in range(1, 5)])
+    got = trajectory._one_sided(leg, tau, law_piece, 0)
+    assert got.shape == (4, 5)
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+
+
+# ------------------------------------------------------------------ comparison_table
+
+
+def test_comparison_table_header_and_smooth_row():
+    table = comparison_table({"line one": straight_line(ARM, TABLE2[:2], 50.0)}).splitlines()
+    assert table[0] == (
+        "plan                         duration [s]  path [mm]  peak joint speed [rad/s]   ∫ jerk² dt [rad²/s⁵] continuity"
+    )
+    assert table[1].endswith("0.004335        C^∞")  # one segment at constant speed: smooth
+    assert len(table) == 2  # no infinite figure, no note
+
+
+def test_comparison_table_marks_each_reason_once():
+    cubic = free_motion(ARM, keyframe_joints(ARM, TABLE2))
+    table = comparison_table({"cubic": cubic, "again": cubic, "line": straight_line(ARM, TABLE2, 50.0)})
+    rows = table.splitlines()
+    assert rows[1].endswith("∞*        C^1") and rows[2].endswith("∞*        C^1")
+    assert rows[3].endswith("∞**        C^0")
+    assert rows[4].startswith("* the acceleration jumps (continuity C^1)")
+    assert rows[5].startswith("** the velocity jumps (continuity C^0)")
+    assert len(rows) == 6
+
+
+# ------------------------------------------------------------------ Line
+
+
+def test_line_length_is_the_distance_in_position_only():
+    line = Line([0, 0, 0, 0, 0], [30, 40, 0, 1, 2])  # the wrist angles do not count
+    assert line.length == 50.0
+    assert line.direction.tolist() == [0.6, 0.8, 0.0, 0.02, 0.04]
+
+
+def test_line_pose_is_clamped_to_its_ends_exactly():
+    a, b = [7.1, 270.3, -213.5, 269.2, -112.9], [-46.0, 196.6, -54.5, 29.8, -283.5]
+    line = Line(a, b)  # start + length * direction misses b's psi by 1e-14 in floating point
+    assert line.pose(np.array([line.length])).tolist() == [b]
+    assert line.pose(np.array([line.length + 5.0, -5.0])).tolist() == [b, a]
+
+
+@pytest.mark.parametrize("which", ["start", "end"])
+def test_line_refuses_a_matrix_of_poses(which):
+    poses = {"start": [0, 0, 0, 0, 0], "end": [10, 0, 0, 0, 0]}
+    poses[which] = [poses[which]]
+    with pytest.raises(ValueError, match=rf"^{which} must have 1 dimension\(s\), got shape \(1, 5\)"):
+        Line(poses["start"], poses["end"])
+
+
+def test_line_refuses_wrist_angles_too_far_apart():
+    with pytest.raises(
+        ValueError, match=r"too far apart for floating point: \[0\. 0\. 0\.\] and \[10\.  0\.  0\.\] mm"
+    ):
+        Line([0, 0, 0, 1e308, 0], [10, 0, 0, -1e308, 0])
+
+
+def test_line_refuses_positions_too_far_apart_naming_the_positions():
+    start, end = np.array([1e308, 0, 0, 7, 0]), np.array([-1e308, 0, 0, 9, 0])
+    message = f"start and end are too far apart for floating point: {start[:3]} and {end[:3]} mm"
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        Line(start, end)
+
+
+def test_line_of_exactly_the_minimum_length_is_refused():
+    with pytest.raises(ValueError, match=r"at the same position \(1e-09 mm apart\)"):
+        Line([0, 0, 0, 0, 0], [trajectory.MIN_LENGTH, 0, 0, 0, 0])
+
+
+def test_line_derivatives_take_a_scalar_and_refuse_a_matrix():
+    line = Line([0, 0, 0, 0, 0], [3, 4, 0, 0, 0])
+    d = line.derivatives(2.0, 0)
+    assert d.shape == (1, 4, 5) and d[0, 0].tolist() == [0.6, 0.8, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"^s must have 0 or 1 dimension\(s\), got shape \(1, 1\)"):
+        line.derivatives(np.array([[2.0]]), 0)
+
+
+# ------------------------------------------------------------------ sample times given (free_motion's times)
+
+Q3 = keyframe_joints(ARM, TABLE2[:3])
+
+
+def test_times_may_be_one_number():
+    traj = free_motion(ARM, Q3, 2.0, times=1.0)
+    assert traj.t.tolist() == [1.0] and traj.q.shape == (1, 5)
+
+
+def test_times_reach_the_end_of_the_last_segment():
+    traj = free_motion(ARM, Q3, 2.0, times=[0.0, 3.0, 4.0])
+    np.testing.assert_allclose(traj.q[[0, 2]], Q3[[0, 2]], atol=1e-15)
+
+
+def test_times_refuse_a_matrix():
+    with pytest.raises(ValueError, match=r"^times must have 0 or 1 dimension\(s\), got shape \(1, 2\)"):
+        free_motion(ARM, Q3, 2.0, times=[[0.0, 1.0]])
+
+
+@pytest.mark.parametrize(
+    "times, shown",
+    [
+        ([1.0, 0.5], "[1.0, 0.5]"),
+        ([1.0, 1.0], "[1.0, 1.0]"),  # strictly
+        ([4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5], "[4.0, 3.5, 3.0, 2.5, 2.0, 1.5]"),  # the first six
+    ],
+)
+def test_times_must_increase_strictly(times, shown):
+    with pytest.raises(ValueError, match=f"at least one time, strictly increasing, got {re.escape(shown)}$"):
+        free_motion(ARM, Q3, 2.0, times=times)
+
+
+def test_times_up_to_the_sample_limit_are_allowed(monkeypatch):
+    monkeypatch.setattr(trajectory, "MAX_SAMPLES", 3)
+    assert len(free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0]).t) == 3
+    with pytest.raises(ValueError, match=r"^times holds 4 samples, above the limit of 3e\+00 per trajectory"):
+        free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0, 3.0])
+
+
+# ------------------------------------------------------------------ free_motion
+
+
+def test_free_motion_takes_angles_of_exactly_the_largest_size():
+    q = np.zeros((2, 5))
+    q[:, 0] = trajectory.MAX_JOINT_ANGLE
+    q[1, 4] = 0.5
+    traj = free_motion(ARM, q, 2.0)
+    assert traj.q[0, 0] == trajectory.MAX_JOINT_ANGLE and traj.q[-1, 4] == 0.5
+
+
+def test_quintic_spline_is_of_degree_five():
+    traj = free_motion(ARM, Q3, 2.0, kind="quintic")
+    assert traj.spline.coefficients.shape == (2, 6, 5)
+
+
+def _one_joint_move(delta=1.0, joint=0):
+    q0 = keyframe_joints(ARM, TABLE2[:1])[0]
+    q1 = q0.copy()
+    q1[joint] += delta
+    return free_motion(ARM, [q0, q1], 2.0)
+
+
+def test_free_motion_figures_are_exact():
+    """A cubic over T = 2 s by 1 rad: peak speed 1.5/T, integral of the squared jerk (12/T^3)^2 T."""
+    traj = _one_joint_move()
+    assert traj.peak_joint_speed() == 0.75  # not the peak acceleration 6/T^2 = 1.5
+    assert traj.squared_jerk() == 4.5  # exact from the polynomial (a Chebyshev fit misses by 1e-14)
+
+
+def test_free_motion_task_integral_is_of_the_position_only():
+    """Turning theta2 alone moves the tip on a circle of radius R: |p'|^2 = R^2 theta2'^2 (psi turns too)."""
+    delta = 0.5
+    traj = _one_joint_move(delta, joint=1)
+    chord = np.linalg.norm(traj.p[-1] - traj.p[0])
+    radius = chord / (2 * math.sin(delta / 2))
+    # integral of theta2'^2 for the cubic: 36 delta^2 / T^2 * T * integral_0^1 (s - s^2)^2 ds = 1.2 delta^2 / T
+    expected = radius**2 * 1.2 * delta**2 / 2.0
+    assert traj.integral_of_squared(1, "task") == pytest.approx(expected, rel=1e-10)
+
+
+# ------------------------------------------------------------------ Trajectory and its summary
+
+
+def _samples(t, q=None, p=None):
+    n = len(t)
+    q = np.zeros((n, 5)) if q is None else q
+    p = np.zeros((n, 3)) if p is None else p
+    return Trajectory(t=t, q=q, qd=np.zeros((n, 5)), qdd=np.zeros((n, 5)), p=p, keyframe_times=[t[0], t[-1]])
+
+
+@pytest.mark.parametrize("time, index", [(-1.0, 0), (0.0, 0), (0.4, 0), (0.6, 1), (1.0, 1), (5.0, 1)])
+def test_at_with_two_samples(time, index):
+    assert _samples([0.0, 1.0]).at(time) == index
+
+
+def test_at_a_tie_takes_the_earlier_sample():
+    traj = _samples([0.0, 1.0, 2.0])
+    assert [traj.at(x) for x in (0.5, 1.5, 1.6)] == [0, 1, 2]
+
+
+def test_to_csv_writes_ten_significant_digits(tmp_path):
+    q = np.array([[1.5e-12, 0.1, 0.2, 0.3, 0.4], [1 / 3, 0, 0, 0, 0]])
+    p = np.array([[100.0, 200.0, 300.0], [1e20, 0, 0]])
+    path = str(tmp_path / "t.csv")  # a plain string
+    _samples([0.0, 0.5], q, p).to_csv(path)
+    lines = open(path).read().splitlines()
+    assert lines[0] == "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,theta5_rad,x_mm,y_mm,z_mm"
+    assert lines[1:] == ["0,1.5e-12,0.1,0.2,0.3,0.4,100,200,300", "0.5,0.3333333333,0,0,0,0,1e+20,0,0"]
+
+
+def test_to_csv_refuses_an_empty_name():
+    with pytest.raises(ValueError, match=r"^path must be a file name or path, got ''"):
+        _samples([0.0, 1.0]).to_csv("")
+
+
+def test_summary_holds_a_float_jerk_and_an_integer_continuity():
+    s = TrajectorySummary("still", 1.0, 0.0, 0.0, 0, 2.0)  # a zero squared jerk is allowed
+    assert type(s.squared_jerk) is float and s.squared_jerk == 0.0
+    assert type(s.continuity) is int and s.continuity == 2
+    assert s.why_infinite == ""
+
+
+class _JumpingMotion:
+    """A motion whose position jumps at t = 1 s (continuity -1), as a user's own Motion may."""
+
+    breaks = np.array([0.0, 1.0, 2.0])
+    continuity = -1
+    joint_spline = PiecewisePolynomial(np.zeros((2, 1, 5)), [1.0, 1.0])
+    task_spline = None
+    length = None
+
+    def joint_fit(self):
+        raise AssertionError("not needed")
+
+    def task_fit(self):
+        raise AssertionError("not needed")
+
+
+def test_a_jumping_position_has_an_infinite_squared_velocity():
+    traj = _samples([0.0, 1.0, 2.0])
+    traj.motion = _JumpingMotion()
+    assert traj.integral_of_squared(1) == math.inf
+    assert traj.integral_of_squared(0) == 0.0
+
+
+# ------------------------------------------------------------------ straight_line
+
+OUT_OF_RANGE = [-400.0, 0.0, -250.0, 0.0, 0.0]  # reachable, but only with theta2 outside [0, 180] deg
+
+
+def test_straight_line_keeps_the_joint_ranges_by_default():
+    with pytest.raises(Unreachable, match=r"keyframe K1 cannot be reached: .*no solution lies within the joint ranges"):
+        straight_line(ARM, [[-400.0, 0.0, -150.0, 0.0, 0.0], OUT_OF_RANGE], 50.0)
+
+
+def test_straight_line_without_ranges_takes_keyframes_outside_them():
+    traj = straight_line(ARM, [[-400.0, 0.0, -150.0, 0.0, 0.0], OUT_OF_RANGE], 50.0, limits=False)
+    np.testing.assert_allclose(traj.p[-1], OUT_OF_RANGE[:3], atol=1e-9)
+
+
+def test_straight_line_starts_on_the_branch_of_q0():
+    down = keyframe_joints(ARM, TABLE2[:1], elbow="down", limits=False)[0]
+    traj = straight_line(ARM, TABLE2[:2], 50.0, q0=down, limits=False)
+    np.testing.assert_allclose(traj.q[0], down, atol=1e-9)
+    up = straight_line(ARM, TABLE2[:2], 50.0, limits=False)
+    assert np.abs(up.q[0] - down).max() > 0.1  # the default branch is another
+    # the exact motion behind the samples (its figures' source) stays on that branch between the samples
+    np.testing.assert_allclose(traj.motion.joint_fit()(traj.t), traj.q, atol=1e-9)
+
+
+def test_straight_line_of_huge_keyframes_is_refused_without_a_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(Unreachable, match=r"^keyframe K0 cannot be reached: the point \(1e\+308, 0, 0\) mm"):
+            straight_line(ARM, [[1e308, 0, 0, 0, 0], [-1e308, 0, 0, 0, 0]], 50.0)
+
+
+def test_straight_line_refuses_keyframes_exactly_the_minimum_length_apart():
+    with pytest.raises(ValueError, match=r"^keyframes K0 and K1 are at the same position"):
+        straight_line(ARM, [[0, 0, 0, 0, 0], [0, 0, trajectory.MIN_LENGTH, 0, 0]], 50.0)
+
+
+class _UnflaggedLine(Line):
+    """A straight segment that does not declare itself polynomial: its task figures come from a fit."""
+
+    polynomial = False
+
+
+def test_task_integral_of_a_fitted_path_is_of_the_position_only():
+    """At constant speed v along a line of length L: integral of |p'|^2 = v^2 L / v, the wrist turning or not."""
+    a, b = TABLE2[0].copy(), TABLE2[1].copy()
+    b[3] = 0.5  # psi turns by 0.5 rad along the way
+    line = _UnflaggedLine(a, b)
+    traj = follow_path(ARM, [line], Timing(50.0))
+    assert traj.motion.task_spline is None  # the fit is used
+    assert traj.integral_of_squared(1, "task") == pytest.approx(50.0 * line.length, rel=1e-9)
