@@ -339,3 +339,88 @@ def test_task_integral_of_a_fitted_path_is_of_the_position_only():
     traj = follow_path(ARM, [line], Timing(50.0))
     assert traj.motion.task_spline is None  # the fit is used
     assert traj.integral_of_squared(1, "task") == pytest.approx(50.0 * line.length, rel=1e-9)
+
+
+def test_timing_holds_floats():
+    timing = Timing(50, dt=1, t0=2)
+    assert [type(x) for x in (timing.speed, timing.dt, timing.t0)] == [float, float, float]
+    assert (timing.speed, timing.dt, timing.t0) == (50.0, 1.0, 2.0)
+
+
+# ------------------------------------------------------------------ a path just off the base axis
+
+
+def _axis_message(t0, t1, swing_rad, start, end):
+    return (
+        f"straight line (constant, 50 mm/s): between t = {t0:.6g} s and {t1:.6g} s the end of the chain passes "
+        f"0.5 mm from the base axis, not through it, and theta1 swings by {math.degrees(swing_rad):.4g} deg "
+        f"there, faster than the samples show (they change from the {start} to the {end} shoulder): sample "
+        f"finer, or pass through the axis or further from it"
+    )
+
+
+@pytest.mark.parametrize("shoulder, start, end", [("front", "front", "back"), ("back", "back", "front")])
+def test_a_line_half_a_millimetre_off_the_axis_names_the_samples_and_the_swing(shoulder, start, end):
+    """611 mm at 50 mm/s in 245 steps of 12.22/245 s: the axis (x = 0) lies between samples 124 and 125."""
+    arm = Lynxmotion()
+    keys = [[-311, 0.5, 300, 0, 0], [300, 0.5, 300, 0, 0]]
+    q0 = keyframe_joints(arm, keys[:1], shoulder=shoulder, limits=False)[0]
+    t0, t1 = 12.22 * 124 / 245, 12.22 * 125 / 245
+    x0, x1 = -311 + 50 * t0, -311 + 50 * t1
+    swing = math.atan2(0.5, x0) - math.atan2(0.5, x1)
+    with pytest.raises(Unreachable, match=f"^{re.escape(_axis_message(t0, t1, swing, start, end))}$"):
+        straight_line(arm, keys, 50.0, q0=q0, limits=False)
+
+
+def test_a_line_off_the_axis_between_its_only_two_samples_is_refused():
+    swing = math.atan2(0.5, -2) - math.atan2(0.5, 1)
+    with pytest.raises(Unreachable, match=f"^{re.escape(_axis_message(0, 0.06, swing, 'front', 'back'))}$"):
+        straight_line(Lynxmotion(), [[-2, 0.5, 300, 0, 0], [1, 0.5, 300, 0, 0]], 50.0, dt=1.0)
+
+
+# ------------------------------------------------------------------ a curved path's exact accelerations
+
+
+class _Arc:
+    """A test geometry: the arc of radius R round the base axis at height z from angle phi0 to phi1."""
+
+    polynomial = False
+    joints = np.empty(0)
+
+    def __init__(self, radius, z, phi0, phi1):
+        self.radius, self.z, self.phi0 = radius, z, phi0
+        self.length = radius * (phi1 - phi0)
+
+    def pose(self, s):
+        phi = self.phi0 + np.asarray(s) / self.radius
+        zero = np.zeros_like(phi)
+        return np.stack([self.radius * np.cos(phi), self.radius * np.sin(phi), zero + self.z, zero, zero], axis=-1)
+
+    def derivatives(self, s, piece):
+        phi = self.phi0 + np.asarray(s) / self.radius
+        out = np.zeros((len(phi), 4, 5))
+        for k in range(1, 5):  # d^k/ds^k of R (cos, sin)(phi0 + s/R) = R^(1-k) (cos, sin)(phi + k pi/2)
+            out[:, k - 1, 0] = self.radius ** (1 - k) * np.cos(phi + k * np.pi / 2)
+            out[:, k - 1, 1] = self.radius ** (1 - k) * np.sin(phi + k * np.pi / 2)
+        return out
+
+
+def test_pose_accelerations_on_arcs_are_tangential_plus_centripetal():
+    """Trapezoid at 50 mm/s, accel 100 mm/s^2 on two arcs of R = 400 mm: a = sdd t + sd^2 / R n."""
+    radius, a = 400.0, 100.0
+    arcs = [_Arc(radius, 100.0, 0.2, 0.5), _Arc(radius, 100.0, 0.5, 0.8)]  # each 120 mm: 2.9 s with ramps
+    traj = follow_path(Lynxmotion(), arcs, Timing(50.0, "trapezoid", accel=a, t0=1.0))
+    start2 = 1.0 + 120.0 / 50.0 + 50.0 / a  # the second leg starts after the first one's 2.9 s
+    t = np.array([1.2, 2.0, start2 + 0.3])  # ramp, cruise (first leg), ramp (second leg)
+    sd = np.array([a * 0.2, 50.0, a * 0.3])
+    sdd = np.array([a, 0.0, a])
+    s = np.array([0.5 * a * 0.2**2, 12.5 + 50.0 * 0.5, 0.5 * a * 0.3**2])
+    phi = np.array([0.2, 0.2, 0.5]) + s / radius
+    tangent = np.stack([-np.sin(phi), np.cos(phi)], axis=1)
+    inward = -np.stack([np.cos(phi), np.sin(phi)], axis=1)
+    expected = sdd[:, None] * tangent + (sd**2 / radius)[:, None] * inward
+    got = traj.motion.pose_accelerations(t)
+    np.testing.assert_allclose(got[:, :2], expected, rtol=1e-12, atol=1e-12)
+    assert np.all(got[:, 2:] == 0)
+    rates = traj.motion.pose_rates(t)
+    np.testing.assert_allclose(rates[:, :2], sd[:, None] * tangent, rtol=1e-12, atol=1e-12)
