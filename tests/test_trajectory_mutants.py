@@ -350,10 +350,10 @@ def test_timing_holds_floats():
 # ------------------------------------------------------------------ a path just off the base axis
 
 
-def _axis_message(t0, t1, swing_rad, start, end):
+def _axis_message(t0, t1, swing_rad, start, end, miss=0.5):
     return (
         f"straight line (constant, 50 mm/s): between t = {t0:.6g} s and {t1:.6g} s the end of the chain passes "
-        f"0.5 mm from the base axis, not through it, and theta1 swings by {math.degrees(swing_rad):.4g} deg "
+        f"{miss:.3g} mm from the base axis, not through it, and theta1 swings by {math.degrees(swing_rad):.4g} deg "
         f"there, faster than the samples show (they change from the {start} to the {end} shoulder): sample "
         f"finer, or pass through the axis or further from it"
     )
@@ -424,3 +424,45 @@ def test_pose_accelerations_on_arcs_are_tangential_plus_centripetal():
     assert np.all(got[:, 2:] == 0)
     rates = traj.motion.pose_rates(t)
     np.testing.assert_allclose(rates[:, :2], sd[:, None] * tangent, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "a, b, k",
+    [
+        ([-311, -0.5, 300], [300, -0.5, 300], 124),  # on the other side of the x axis
+        ([-0.5, 300, 300], [-0.5, -311, 300], 120),  # across the negative x axis: atan2 wraps by 2 pi
+    ],
+)
+def test_lines_off_the_axis_elsewhere_name_the_swing(a, b, k):
+    """611 mm at 50 mm/s in 245 steps; theta1 turns by the angle between the two samples' directions (mod 2 pi)."""
+    t0, t1 = 12.22 * k / 245, 12.22 * (k + 1) / 245
+    p0, p1 = (np.array(a) + (np.array(b) - a) * t / 12.22 for t in (t0, t1))
+    swing = abs(math.remainder(math.atan2(p1[1], p1[0]) - math.atan2(p0[1], p0[0]), 2 * math.pi))
+    with pytest.raises(Unreachable, match=f"^{re.escape(_axis_message(t0, t1, swing, 'front', 'back'))}$"):
+        straight_line(Lynxmotion(), [[*a, 0, 0], [*b, 0, 0]], 50.0)
+
+
+def test_a_corner_before_the_line_off_the_axis_does_not_change_the_chord():
+    """The chord between the two samples either side of the axis is measured, not one from the start."""
+    t0, t1 = (99.5 / 50 + 12.22 * k / 245 for k in (124, 125))
+    x0, x1 = (-311 + 50 * (t - 99.5 / 50) for t in (t0, t1))
+    swing = math.atan2(0.5, x0) - math.atan2(0.5, x1)
+    keys = [[-311, 100, 300, 0, 0], [-311, 0.5, 300, 0, 0], [300, 0.5, 300, 0, 0]]
+    with pytest.raises(Unreachable, match=f"^{re.escape(_axis_message(t0, t1, swing, 'front', 'back'))}$"):
+        straight_line(Lynxmotion(), keys, 50.0)
+
+
+def test_a_sample_on_the_x_axis_still_counts_as_off_the_base_axis():
+    """Two samples, (-2, 0) and (1, 0.75): the chord passes 1.5 / |(3, 0.75)| mm from the axis."""
+    miss = 1.5 / math.hypot(3, 0.75)
+    swing = math.atan2(0, -2) - math.atan2(0.75, 1)
+    message = _axis_message(0, math.hypot(3, 0.75) / 50, swing, "front", "back", miss)
+    with pytest.raises(Unreachable, match=f"^{re.escape(message)}$"):
+        straight_line(Lynxmotion(), [[-2, 0, 300, 0, 0], [1, 0.75, 300, 0, 0]], 50.0, dt=1.0)
+
+
+def test_the_stretched_elbow_refusal_names_the_wanted_velocity():
+    arm = Lynxmotion(L3=0.0)
+    keys = np.array([[300.0, 0.0, arm.d1, 0.0, 0.0], [600.0, 0.0, arm.d1, 0.0, 0.0]])
+    with pytest.raises(ValueError, match=r"J qd misses the wanted velocity \[50, 0, 0\] mm/s by 50 mm/s"):
+        straight_line(arm, keys, 50.0, dt=0.01, limits=False)
