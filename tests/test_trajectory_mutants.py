@@ -466,3 +466,10 @@ def test_the_stretched_elbow_refusal_names_the_wanted_velocity():
     keys = np.array([[300.0, 0.0, arm.d1, 0.0, 0.0], [600.0, 0.0, arm.d1, 0.0, 0.0]])
     with pytest.raises(ValueError, match=r"J qd misses the wanted velocity \[50, 0, 0\] mm/s by 50 mm/s"):
         straight_line(arm, keys, 50.0, dt=0.01, limits=False)
+
+
+def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
+    with pytest.raises(ValueError, match=r"^q0 must have 1 dimension\(s\), got shape \(1, 5\)"):
+        straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
+    edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
+    assert trajectory._joint_vector(edge, "q0").tolist() == edge
