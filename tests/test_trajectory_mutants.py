@@ -473,3 +473,15 @@ def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
         straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
     edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
     assert trajectory._joint_vector(edge, "q0").tolist() == edge
+
+
+def test_joint_path_names_a_first_point_out_of_reach():
+    with pytest.raises(
+        Unreachable, match=r"^path: the point \(900\.0, 0\.0, 200\.0\) mm at t = 0\.000 s cannot be reached$"
+    ):
+        trajectory.joint_path(Lynxmotion(), [[900, 0, 200, 0, 0]], [0.0])
+
+
+def test_joint_path_writes_a_coordinate_of_a_million_mm_in_short():
+    with pytest.raises(Unreachable, match=r"^path: the point \(1e\+06, -999999\.9, 0\.0\) mm at t = 2\.000 s cannot"):
+        trajectory.joint_path(Lynxmotion(), [[400, 0, 200, 0, 0], [1e6, -999999.9, 0, 0, 0]], [1.0, 2.0])
