@@ -485,3 +485,28 @@ def test_joint_path_names_a_first_point_out_of_reach():
 def test_joint_path_writes_a_coordinate_of_a_million_mm_in_short():
     with pytest.raises(Unreachable, match=r"^path: the point \(1e\+06, -999999\.9, 0\.0\) mm at t = 2\.000 s cannot"):
         trajectory.joint_path(Lynxmotion(), [[400, 0, 200, 0, 0], [1e6, -999999.9, 0, 0, 0]], [1.0, 2.0])
+
+
+# ------------------------------------------------------------------ SpeedProfile.time_at, the inverse of s
+
+
+def test_time_at_takes_a_number_and_the_ends_within_their_slack():
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)  # corners at 0.5 s (12.5 mm) and 2 s (87.5 mm)
+    assert law.time_at(12.5).tolist() == [0.5]
+    assert law.time_at([-trajectory.MIN_LENGTH]).tolist() == [0.0]  # just before the start: the start
+    big = SpeedProfile(1e6, 50.0)
+    assert big.time_at([1e6 + 5e-7]).tolist() == [big.duration]  # within BREAK_RTOL of the length
+
+
+@pytest.mark.parametrize("s", [[-1.0], [101.0], [101.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]])
+def test_time_at_refuses_arc_lengths_off_the_leg_showing_five(s):
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)
+    with pytest.raises(ValueError, match=rf"^s must lie within the leg \[0, 100\] mm, got {re.escape(str(s[:5]))}$"):
+        law.time_at(s)
+
+
+def test_time_at_slow_speeds_and_accelerations_below_one():
+    """Speeds and accelerations below 1 (mm/s, mm/s^2) are as good as any: tau = s / v, and sqrt(2 s / a)."""
+    assert SpeedProfile(10.0, 0.5).time_at([5.0]).tolist() == [10.0]
+    slow = SpeedProfile(10.0, 1.0, "trapezoid", accel=0.5)  # 2 s ramps to 1 mm/s, 1 mm each
+    np.testing.assert_allclose(slow.time_at([0.25, 1.0, 5.5]), [1.0, 2.0, 6.5], rtol=1e-15)
