@@ -510,3 +510,5 @@ def test_time_at_slow_speeds_and_accelerations_below_one():
     assert SpeedProfile(10.0, 0.5).time_at([5.0]).tolist() == [10.0]
     slow = SpeedProfile(10.0, 1.0, "trapezoid", accel=0.5)  # 2 s ramps to 1 mm/s, 1 mm each
     np.testing.assert_allclose(slow.time_at([0.25, 1.0, 5.5]), [1.0, 2.0, 6.5], rtol=1e-15)
+    slower = SpeedProfile(10.0, 0.5, "trapezoid", accel=0.25)  # ramps of 2 s (0.5 mm), 18 s of cruise
+    np.testing.assert_allclose(slower.time_at([9.875]), [21.0], rtol=1e-15)  # 1 s into the last ramp
