@@ -1378,67 +1378,57 @@ def joint_path(
     return q
 
 
-def _joint_rates(motion: _PathMotion, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Joint velocities and accelerations at the samples (rad/s, rad/s^2), exact to rounding, from the Jacobian.
+def _joint_rates(
+    arm: Lynxmotion, q: NDArray[np.float64], rates: NDArray[np.float64], accels: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Joint velocities, accelerations (rad/s, rad/s^2) and ``Jdot qd`` at the samples, exact to rounding.
 
-    Resolved rate on the exact pose rates of the path: ``qd = J^-1 xd`` and ``qdd = J^-1 (xdd - Jdot qd)``
-    (:meth:`kin.lynx.Lynxmotion.joint_rates`, damped only where a singular value of the normalised Jacobian is
-    below :data:`kin.lynx.DAMPING`). Rates that overflow come back as inf, for the caller's message.
+    Resolved rate on the exact pose rates and accelerations of the path: ``qd = J^-1 xd`` and
+    ``qdd = J^-1 (xdd - Jdot qd)`` (:meth:`kin.lynx.Lynxmotion.joint_rates`, damped only where a singular value
+    of the normalised Jacobian is below :data:`kin.lynx.DAMPING`). Rates that overflow come back as inf, for
+    the caller's message.
     """
-    arm, q = motion.arm, motion.sample_q
-    if q is None or motion.sample_t is None or len(q) != len(t):  # pragma: no cover - follow_path sets them first
-        raise RuntimeError("the samples' joint angles are not known yet")
     try:
-        qd = arm.joint_rates(q, motion.pose_rates(t))
+        qd = arm.joint_rates(q, rates)
         bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
-        qdd = arm.joint_rates(q, motion.pose_accelerations(t) - bias)
+        qdd = arm.joint_rates(q, accels - bias)
     except ValueError:
-        return np.full_like(q, np.inf), np.full_like(q, np.inf)
-    return qd, qdd
+        inf = np.full_like(q, np.inf)
+        return inf, inf, inf
+    return qd, qdd, bias
 
 
-def _rates_followed_or_refuse(
+def _motion_followed_or_refuse(
     arm: Lynxmotion,
     q: NDArray[np.float64],
     t: NDArray[np.float64],
-    pd: NDArray[np.float64],
-    want: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    acceleration: NDArray[np.float64],
+    rates: NDArray[np.float64],
+    accels: NDArray[np.float64],
     name: str,
 ) -> None:
-    """Refuse a path whose velocity ``J qd`` misses the path's rate (a singularity needing unbounded rates)."""
-    miss = np.linalg.norm(pd - want, axis=1)
-    bound = RATE_RTOL * max(float(np.linalg.norm(want, axis=1).max()), np.finfo(float).tiny)
+    """Refuse a path whose ``J qd`` misses its velocity or ``J qdd + Jdot qd`` its acceleration (positions).
+
+    At such a sample the arm is at a singularity: the velocity needs unbounded joint rates, or the joint rates
+    are not fixed by the end effector's motion (e.g. arriving at rest with the elbow stretched, where
+    ``qd = 0`` is not the motion's limit).
+    """
+    tiny = np.finfo(float).tiny
+    speed = np.linalg.norm(rates, axis=1)
+    miss = np.linalg.norm(velocity - rates, axis=1)
+    bound = RATE_RTOL * max(float(speed.max()), tiny)
     if np.any(miss > bound):
         k = int(np.argmax(miss > bound))
         where = arm.singularity(q[k]) or "near a singularity"
         raise Unreachable(
             f"{name}: at t = {t[k]:.6g} s the end effector cannot move at the path's rate: the arm is "
-            f"{where}, and J qd misses the wanted velocity {_fmt_vec(want[k])} mm/s by {miss[k]:.3g} "
-            f"mm/s "
-            f"(more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)"
+            f"{where}, and J qd misses the wanted velocity {_fmt_vec(rates[k])} mm/s by {miss[k]:.3g} "
+            f"mm/s (more than kin.trajectory.RATE_RTOL = {RATE_RTOL:g} of the path's speed)"
         )
-
-
-def _accelerations_followed_or_refuse(
-    arm: Lynxmotion,
-    q: NDArray[np.float64],
-    qd: NDArray[np.float64],
-    qdd: NDArray[np.float64],
-    t: NDArray[np.float64],
-    want: NDArray[np.float64],
-    rates: NDArray[np.float64],
-    name: str,
-) -> None:
-    """Refuse a path whose ``J qdd + Jdot qd`` misses its acceleration.
-
-    There the joint rates are not fixed by the end effector's motion (a singularity, e.g. arriving at rest with
-    the elbow stretched: ``qd = 0`` there is not the motion's limit).
-    """
-    got = np.einsum("nij,nj->ni", arm.jacobian(q), qdd) + np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
-    miss = np.linalg.norm(got[:, :3] - want, axis=1)
+    miss = np.linalg.norm(acceleration - accels, axis=1)
     size = arm.d1 + arm.L1 + arm.L2 + arm.L3
-    scale = float(np.linalg.norm(want, axis=1).max() + np.linalg.norm(rates, axis=1).max() ** 2 / size)
-    bound = RATE_RTOL * max(scale, np.finfo(float).tiny)
+    bound = RATE_RTOL * max(float(np.linalg.norm(accels, axis=1).max() + speed.max() ** 2 / size), tiny)
     if np.any(miss > bound):
         k = int(np.argmax(miss > bound))
         where = arm.singularity(q[k]) or "near a singularity"
@@ -1484,13 +1474,12 @@ def _axis_resolved_or_refuse(
     """
     if len(t) < 2:
         return
-    r = np.hypot(p[:, 0], p[:, 1])
     tol = REACH_RTOL * (arm.d1 + arm.L1 + arm.L2 + arm.L3)
     front = np.cos(q[:, 0] - np.arctan2(p[:, 1], p[:, 0])) > 0
     a, b = p[:-1, :2], p[1:, :2]
     cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     miss = np.abs(cross) / np.maximum(np.linalg.norm(b - a, axis=1), np.finfo(float).tiny)  # chord from axis (mm)
-    swap = (front[:-1] != front[1:]) & (r[:-1] > tol) & (r[1:] > tol) & (miss > tol)
+    swap = (front[:-1] != front[1:]) & (miss > tol)  # a sample on the axis has its chord within tol too
     if swap.any():
         k = int(np.argmax(swap))
         swing = abs(
@@ -1599,25 +1588,26 @@ def follow_path(
     q = joint_path(arm, poses, t, q0=start, limits=limits, name=name)
     motion.sample_t, motion.sample_q = t, q
     with np.errstate(over="ignore", invalid="ignore"):
-        qd, qdd = _joint_rates(motion, t)
-        pd = _task_velocity(arm, q, qd)
+        rates, accels = motion.pose_rates(t), motion.pose_accelerations(t)
+        qd, qdd, bias = _joint_rates(arm, q, rates, accels)
+        J = arm.jacobian(q)[:, :3]  # the position rows, once for the velocity and the acceleration
+        pd = np.einsum("nij,nj->ni", J, qd)
+        reached = np.einsum("nij,nj->ni", J, qdd) + bias[:, :3]
     _finite_or_refuse(
         [qd, qdd, pd],
         f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
         f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow",
     )
-    _rates_followed_or_refuse(arm, q, t, pd, motion.pose_rates(t)[:, :3], name)
-    _accelerations_followed_or_refuse(
-        arm, q, qd, qdd, t, motion.pose_accelerations(t)[:, :3], motion.pose_rates(t)[:, :3], name
-    )
+    _motion_followed_or_refuse(arm, q, t, pd, reached, rates[:, :3], accels[:, :3], name)
     _steps_explained_or_refuse(q, qd, qdd, t, name)
-    _axis_resolved_or_refuse(arm, q, arm.fk(q)[:, :3], t, name)
+    p = arm.fk(q)[:, :3]
+    _axis_resolved_or_refuse(arm, q, p, t, name)
     return Trajectory(
         t=t,
         q=q,
         qd=qd,
         qdd=qdd,
-        p=arm.fk(q)[:, :3],
+        p=p,
         keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]),
         name=name,
         pd=pd,
