@@ -57,6 +57,9 @@ JUMP_RTOL = 1e-10
 #: :meth:`PiecewiseChebyshev.fit` stops doubling the nodes when the last Chebyshev coefficients are below
 #: this fraction of the function's variation on the piece (or at the rounding level of its values).
 FIT_TOL = 1e-13
+#: ... and when a second fit on other nodes agrees with the first to this fraction of the variation (a small
+#: tail alone can be aliasing: a mode above the nodes' reach folds onto a lower one).
+FIT_AGREE_RTOL = 1e-10
 #: Coefficients below this fraction of the variation are rounding noise and are dropped (chopped), so
 #: that differentiating the series does not amplify them.
 CHOP_TOL = 1e-14
@@ -484,6 +487,20 @@ def _levels(c: NDArray[np.float64]) -> tuple[float, float]:
     return variation, floor
 
 
+def _difference(c: NDArray[np.float64], other: NDArray[np.float64]) -> float:
+    """The largest difference of two series' coefficients (the shorter padded with zeros)."""
+    d = np.zeros((max(len(c), len(other)), c.shape[1]))
+    d[: len(c)] += c
+    d[: len(other)] -= other
+    return float(np.abs(d).max())
+
+
+def _agree(c: NDArray[np.float64], other: NDArray[np.float64]) -> bool:
+    """Whether two fits of one function (on different nodes) agree to FIT_AGREE_RTOL or their rounding."""
+    variation, floor = _levels(c)
+    return _difference(c, other) <= max(FIT_AGREE_RTOL * variation, 100 * floor)
+
+
 def _chop(c: NDArray[np.float64]) -> NDArray[np.float64]:
     """Drop the trailing coefficients that are rounding noise (below CHOP_TOL of the variation)."""
     variation, floor = _levels(c)
@@ -592,21 +609,32 @@ class PiecewiseChebyshev:
         if len(b) < 2 or np.any(np.diff(b) <= 0):
             raise ValueError(f"breaks must hold at least 2 increasing times, got {b.tolist()[:6]}")
         max_nodes = integer(max_nodes, "max_nodes", minimum=_FIRST_NODES, maximum=MAX_NODES)
-        todo = [(float(b[i]), float(b[i + 1]), i, 0) for i in range(len(b) - 1)]
-        done: list[tuple[float, float, int, NDArray[np.float64]]] = []
+        todo = [(float(b[i]), float(b[i + 1]), i, 0, _FIRST_NODES) for i in range(len(b) - 1)]
+        done: list[tuple[float, float, int, NDArray[np.float64], NDArray[np.float64]]] = []
         while todo:  # the pieces (a handful), each halved while its series is long, each fitted at once
-            a, e, i, depth = todo.pop(0)
-            c = _chop(cls._fit_piece(f, a, e, i, max_nodes))
+            a, e, i, depth, first = todo.pop(0)
+            raw = cls._fit_piece(f, a, e, i, max_nodes, first)
+            c = _chop(raw)
             if len(c) > SPLIT_TERMS and depth < MAX_SPLITS:
                 mid = 0.5 * (a + e)
-                todo[:0] = [(a, mid, i, depth + 1), (mid, e, i, depth + 1)]
+                todo[:0] = [(a, mid, i, depth + 1, _FIRST_NODES), (mid, e, i, depth + 1, _FIRST_NODES)]
+                continue
+            # the check: other nodes (about 1.5 times as many), so independent rounding; a small tail can be
+            # aliasing (T_23 sampled at 16 nodes is -T_9), which other nodes fold elsewhere: then refit
+            check = _chop(_coefficients(cls._sample(f, a, e, i, len(c) + len(c) // 2 + 4)))
+            if _agree(c, check):
+                done.append((a, e, i, c, check))
+            elif 2 * len(raw) > max_nodes:
+                raise ValueError(
+                    f"the function is not resolved on the piece [{a:g}, {e:g}] s with {len(raw)} Chebyshev "
+                    f"nodes (fits on two sets of nodes differ by {_difference(c, check):.1e} for a "
+                    f"variation of {_levels(c)[0]:.1e}): it is not smooth there, e.g. it passes close to a singularity"
+                )
             else:
-                done.append((a, e, i, c))
+                todo.insert(0, (a, e, i, depth, 2 * len(raw)))
         breaks_out = np.array([d[0] for d in done] + [done[-1][1]])
-        # the check: other nodes (about 1.5 times as many), so independent rounding
-        check = [_chop(_coefficients(cls._sample(f, a, e, i, len(c) + len(c) // 2 + 4))) for a, e, i, c in done]
         out = cls([d[3] for d in done], breaks_out)
-        out.check = cls(check, breaks_out)
+        out.check = cls([d[4] for d in done], breaks_out)
         return out
 
     @staticmethod
@@ -623,9 +651,15 @@ class PiecewiseChebyshev:
 
     @classmethod
     def _fit_piece(
-        cls, f: Callable[[NDArray[np.float64], int], ArrayLike], a: float, b: float, i: int, max_nodes: int
+        cls,
+        f: Callable[[NDArray[np.float64], int], ArrayLike],
+        a: float,
+        b: float,
+        i: int,
+        max_nodes: int,
+        first: int,
     ) -> NDArray[np.float64]:
-        n = _FIRST_NODES
+        n = first
         while True:
             c = _coefficients(cls._sample(f, a, b, i, n))
             variation, floor = _levels(c)

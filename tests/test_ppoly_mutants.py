@@ -324,17 +324,28 @@ def test_falling_factorial_message_shows_the_first_five():
         falling_factorial([0, 1, 2, 3, 4, -5], 2)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="fit aliases: T_23 sampled at the first 16 nodes looks like T_9, whose tail "
-    "is small, so the fit stops there (found while killing mutants; not fixed)",
-)
-def test_chebyshev_fit_of_a_polynomial_beyond_the_first_nodes():
+def _t23(t, i):
     c = np.zeros(24)
     c[23] = 1.0
-    fit = PiecewiseChebyshev.fit(lambda t, i: np.polynomial.chebyshev.chebval(t, c)[:, None], [-1.0, 1.0])
+    return np.polynomial.chebyshev.chebval(t, c)[:, None]
+
+
+def test_chebyshev_fit_of_a_polynomial_beyond_the_first_nodes():
+    # at the first 16 nodes T_23 equals -T_9, whose tail is small: only a second set of nodes tells them apart
+    # (the fit used to stop there, off by 2.0)
+    fit = PiecewiseChebyshev.fit(_t23, [-1.0, 1.0])
     t = np.linspace(-1.0, 1.0, 101)
-    np.testing.assert_allclose(fit(t)[:, 0], np.polynomial.chebyshev.chebval(t, c), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fit(t), _t23(t, 0), rtol=0, atol=1e-12)
+    assert len(fit.coefficients[0]) == 24
+
+
+def test_chebyshev_fit_refuses_what_its_nodes_cannot_tell_apart():
+    with pytest.raises(
+        ValueError,
+        match=r"not resolved on the piece \[-1, 1\] s with 16 Chebyshev nodes \(fits on "
+        r"two sets of nodes differ by 1\.0e\+00 for a variation of 1\.0e\+00\)",
+    ):
+        PiecewiseChebyshev.fit(_t23, [-1.0, 1.0], max_nodes=16)
 
 
 def test_zero_coefficients_stay_zero_when_the_scaling_goes_through_logarithms():
