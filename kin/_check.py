@@ -59,7 +59,10 @@ def finite_array(
     """
     if value is None or isinstance(value, (str, bytes)):
         raise ValueError(f"{name} must be numeric, got {value!r}")
-    raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    try:
+        raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    except ValueError as exc:  # numpy refuses nested sequences of different lengths
+        raise ValueError(f"{name} must be a rectangular array (rows of equal length), got {_short(value)}") from exc
     if raw.dtype == bool or raw.dtype.kind in "cUSOVMm":
         if raw.dtype.kind == "O":
             try:

@@ -118,7 +118,10 @@ def _sphere(value: object) -> Sphere:
     if isinstance(value, Sphere):
         return value
     if isinstance(value, (tuple, list)) and len(value) == 2:
-        return Sphere(*value)
+        try:
+            return Sphere(*value)
+        except ValueError as exc:
+            raise ValueError(f"sphere: {exc}") from exc
     raise ValueError(f"sphere must be a kin.obstacles.Sphere (or a (centre, radius) pair), got {value!r:.60}")
 
 

@@ -712,7 +712,8 @@ class PiecewiseChebyshev:
             h = self.breaks[p + 1] - self.breaks[p]
             variation, _ = _levels(c)
             with np.errstate(over="ignore", invalid="ignore"):
-                scale += h * (variation * (2.0 / h) ** nu) ** 2
+                if variation > 0:  # a constant piece adds nothing, however short (0 * inf would be NaN)
+                    scale += h * (variation * (2.0 / h) ** nu) ** 2
                 d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
                 if len(d) == 0 or not np.any(d):
                     continue
@@ -756,7 +757,9 @@ class PiecewiseChebyshev:
         scale = 0.0
         for p, c in enumerate(self.coefficients):  # pieces x dimensions, each a small series
             h = self.breaks[p + 1] - self.breaks[p]
-            scale = max(scale, _levels(c)[0] * (2.0 / h) ** nu)
+            variation = _levels(c)[0]
+            if variation > 0:  # a constant piece adds nothing, however short (0 * inf would be NaN)
+                scale = max(scale, variation * (2.0 / h) ** nu)
             d = cheb.chebder(c, nu, scl=2.0 / h, axis=0) if nu else c
             if len(d) == 0:
                 continue

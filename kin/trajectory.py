@@ -461,7 +461,11 @@ class Line:
         [[0.6, 0.8, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 0.0]]
         """
         s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
-        if np.any(np.asarray(piece) != 0) or np.shape(piece) not in ((), s.shape):
+        try:
+            p = np.asarray(piece)
+        except ValueError:  # nested sequences of different lengths
+            p = np.array([1])
+        if np.any(p != 0) or p.shape not in ((), s.shape):
             raise ValueError(f"piece must be 0 (a line has one piece) for each s, got {piece!r:.40}")
         out = np.zeros((len(s), 4, 5))
         out[:, 0] = self.direction

@@ -38,11 +38,25 @@ BAD_VALUES: dict[str, Any] = {
     "object": object(),
     "nan array": np.array([np.nan, 1.0, 2.0]),
     "complex": 1 + 2j,
+    "ragged": [[0.0, 1.0], [2.0]],
 }
 
 #: Values that no numeric argument may take: a call given one must refuse it (unless ``Entry.allowed``
 #: says that argument takes it, e.g. ``None`` for an optional one, ``True`` for a flag).
-MUST_REFUSE = {"nan", "inf", "-inf", "None", "True", "string", "wrong shape", "3-D", "object", "nan array", "complex"}
+MUST_REFUSE = {
+    "nan",
+    "inf",
+    "-inf",
+    "None",
+    "True",
+    "string",
+    "wrong shape",
+    "3-D",
+    "object",
+    "nan array",
+    "complex",
+    "ragged",
+}
 
 
 def finite_everywhere(result: Any) -> bool:

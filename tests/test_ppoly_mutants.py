@@ -364,3 +364,14 @@ def test_overflows_are_refused_without_a_floating_point_warning():
         f = PiecewiseChebyshev([[[0.0], [0.0], [0.0], [1.0], [1.0]]], [0.0, 1e-150])
         with pytest.raises(ValueError, match="nu = 3 exceeds the floating-point range"):
             f.integral_of_squared(3)
+
+
+def test_a_constant_piece_however_short_adds_nothing():
+    # a constant on 1e-200 s, then x on [1e-200, 1] s (values -1 to 1): its (2/h)^nu scale is 0 * inf, which
+    # used to make every integral from nu = 2 on "exceed the floating-point range"
+    f = PiecewiseChebyshev([[[1.0]], [[0.0], [1.0]]], [0.0, 1e-200, 1.0])
+    assert f.integral_of_squared(0) == pytest.approx(1 / 3 + 1e-200, rel=1e-14)
+    assert f.integral_of_squared(1) == pytest.approx(4.0, rel=1e-14)  # (2/h)^2 h with h = 1 - 1e-200
+    assert f.integral_of_squared(2) == 0.0
+    assert f.max_abs(1).tolist() == pytest.approx([2.0], rel=1e-14)
+    assert f.max_abs(2).tolist() == [0.0]
