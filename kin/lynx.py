@@ -1576,7 +1576,7 @@ class Lynxmotion:
     def _one_pose(self, pose: ArrayLike, name: str = "pose") -> list[float]:
         one = _five(pose)
         if one is None:
-            P = finite_array(pose, name, last=5, ndim=(1, 2))
+            P = finite_array(pose, name, last=5)
             if P.ndim != 1:
                 raise ValueError(f"{name} must be one pose of shape (5,), got shape {P.shape}")
             one = P.tolist()
