@@ -134,3 +134,45 @@ def test_the_stack_check_names_the_frame_that_is_not_rigid():
     T[1, 3, 2] = 1e-3
     with pytest.raises(ValueError, match=r"T\[1\] is not a rigid transform: its last row is \[0, 0, 0\.001, 1\]"):
         Lynxmotion().ik_frame(T)
+
+
+@pytest.mark.parametrize("lam, damped", [(1e-3, 1), (10.0, 5)])
+def test_damped_joint_rates_follow_the_stated_formula(lam, damped):
+    # near the stretched elbow one normalised singular value is below a damping of 1e-3 (all five below 10):
+    # the damped least-squares formula of the docstring, written out here with the position rows divided by
+    # the reach
+    arm = Lynxmotion(**ARMS["L1!=L2"])
+    q = np.array([0.2, 0.3, 1e-7, -0.3, 0.4])
+    xd = np.array([10.0, -4.0, 7.0, 0.3, -0.2])
+    S = np.diag([1 / 730.0] * 3 + [1.0, 1.0])  # reach L1 + L2 + L3 = 250 + 400 + 80 mm
+    U, s, Vt = np.linalg.svd(S @ arm.jacobian(q))
+    assert np.sum(s < lam) == damped
+    expected = Vt.T @ (s / np.maximum(s, lam) ** 2 * (U.T @ (S @ xd)))
+    np.testing.assert_allclose(arm.joint_rates(q, xd, damping=lam), expected, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize(
+    "q, xd, match",
+    [
+        (np.zeros(4), np.zeros(4), r"q must have 5 entries along its last axis, got shape \(4,\)"),
+        (np.zeros((2, 2, 5)), np.zeros(5), r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"),
+        (np.zeros(5), np.zeros(4), r"xd must have 5 entries along its last axis, got shape \(4,\)"),
+        (np.zeros(5), np.zeros((2, 2, 5)), r"xd must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"),
+    ],
+)
+def test_joint_rates_check_each_argument(q, xd, match):
+    with pytest.raises(ValueError, match=match):
+        Lynxmotion().joint_rates(q, xd)
+
+
+@pytest.mark.parametrize("method", ["jacobian", "geometric_jacobian", "manipulability", "singularity"])
+def test_a_stack_of_three_dimensions_is_refused(method):
+    with pytest.raises(ValueError, match=r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        getattr(Lynxmotion(), method)(np.zeros((2, 2, 5)))
+
+
+def test_joint_rates_overflow_is_refused_without_a_floating_point_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="makes the joint rates overflow with damping"):
+            Lynxmotion().joint_rates([0.0, 0.3, 1e-12, -0.3, 0.0], [1e300, 0, 0, 0, 0], damping=1e-300)
