@@ -75,6 +75,9 @@ def finite_array(
         else:
             kind = {"b": "boolean", "c": "complex"}.get(raw.dtype.kind, str(raw.dtype))
             raise ValueError(f"{name} must be numeric, got {kind} values {_short(value)}")
+    if raw.dtype.kind in "iuf" and isinstance(value, (list, tuple)) and _has_bool(value):
+        # numpy turns [True, 0] into integers: a flag among numbers is a mistake, not the number 1
+        raise ValueError(f"{name} must be numeric, not boolean, got {_short(value)}")
     try:
         arr = np.asarray(raw, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -89,6 +92,15 @@ def finite_array(
         bad = np.argwhere(np.atleast_1d(bad_entries))[0]
         raise ValueError(f"{name} must be finite, got {np.atleast_1d(arr)[tuple(bad)]} at index {tuple(bad.tolist())}")
     return arr
+
+
+def _has_bool(value: Any, depth: int = 0) -> bool:
+    """Whether a nested list or tuple holds a bool anywhere (numpy would have made it an integer)."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)) and depth < 32:
+        return any(_has_bool(v, depth + 1) for v in value)
+    return False
 
 
 def _short(value: Any) -> str:

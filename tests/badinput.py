@@ -39,6 +39,7 @@ BAD_VALUES: dict[str, Any] = {
     "nan array": np.array([np.nan, 1.0, 2.0]),
     "complex": 1 + 2j,
     "ragged": [[0.0, 1.0], [2.0]],
+    "bool inside": [[0.0, True], [2.0, 3.0]],
 }
 
 #: Values that no numeric argument may take: a call given one must refuse it (unless ``Entry.allowed``

@@ -39,3 +39,15 @@ def test_finite_array_messages():
         finite_array(np.zeros((2, 4)), "x", last=3)
     with pytest.raises(ValueError, match="one of 'a', 'b'"):
         choice("c", "mode", ("a", "b"))
+
+
+@pytest.mark.parametrize("value", [[True, 0.0], (1.0, np.True_), [[0.0, 1.0], [2.0, False]], [[[0.0, True]]]])
+def test_a_bool_among_numbers_is_refused(value):
+    # numpy turns [True, 0.0] into [1.0, 0.0]: a flag among numbers is refused, as a flag alone is
+    with pytest.raises(ValueError, match=r"^x must be numeric, not boolean, got "):
+        finite_array(value, "x")
+
+
+def test_ragged_rows_are_refused():
+    with pytest.raises(ValueError, match=r"^x must be a rectangular array \(rows of equal length\), got \[\[0"):
+        finite_array([[0.0, 1.0], [2.0]], "x")

@@ -176,3 +176,9 @@ def test_joint_rates_overflow_is_refused_without_a_floating_point_warning():
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match="makes the joint rates overflow with damping"):
             Lynxmotion().joint_rates([0.0, 0.3, 1e-12, -0.3, 0.0], [1e300, 0, 0, 0, 0], damping=1e-300)
+
+
+@pytest.mark.parametrize("method", ["fk", "transforms", "jacobian", "geometric_jacobian"])
+def test_a_bool_in_one_configuration_is_refused_by_the_fast_path_too(method):
+    with pytest.raises(ValueError, match="q must be numeric, not boolean"):
+        getattr(Lynxmotion(), method)([True, 0.0, 0.0, 0.0, 0.0])
