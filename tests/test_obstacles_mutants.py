@@ -126,3 +126,77 @@ def test_detour_interpolates_the_wrist_angles_along_its_length():
     poses = path.pose(np.array([0.0, path.length / 4, path.length]))
     np.testing.assert_allclose(poses[:, 3:], [[0.3, -0.2], [0.25, -0.05], [0.1, 0.4]], rtol=0, atol=1e-12)
     np.testing.assert_allclose(poses[[0, 2], :3], [[500, 250, 100], [500, 0, 100]], rtol=0, atol=1e-9)
+
+
+# ------------------------------------------------------------------- found by the sampled run of 2026-12-14
+
+_S, _G = np.array([500.0, 250.0, 100.0, 0, 0]), np.array([500.0, 0.0, 100.0, 0, 0])
+_BALL = Sphere([500.0, 125.0, 100.0], 50.0)
+
+
+def _calls():
+    from kin import Lynxmotion
+    from kin.obstacles import avoid_sphere, detour_paths, link_clearance, sphere_clearance
+    from kin.trajectory import Timing
+
+    arm = Lynxmotion()
+    return [
+        (
+            lambda: sphere_clearance([0, 0, 0], [[0, 0, 0]], 1.0),
+            r"centre must have 1 dimension\(s\), got shape \(1, 3\)",
+        ),
+        (
+            lambda: link_clearance(arm, np.zeros((2, 2, 5)), [0, 0, 0], 1.0),
+            r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)",
+        ),
+        (lambda: detour_paths(_S, _G[None], _BALL, 10.0), r"goal must have 1 dimension\(s\), got shape \(1, 5\)"),
+        (
+            lambda: avoid_sphere(arm, _S, _G[None], _BALL, 100.0, Timing(40.0)),
+            r"goal must have 1 dimension\(s\), got shape \(1, 5\)",
+        ),
+        (
+            lambda: avoid_sphere(arm, _S, _G, _BALL, 100.0, Timing(40.0), directions=0),
+            r"directions must be >= 1, got 0",
+        ),
+        (
+            lambda: avoid_sphere(arm, _S, _G, _BALL, -1.0, Timing(40.0)),
+            r"safe_distance must be non-negative, got -1 mm",
+        ),
+    ]
+
+
+@pytest.mark.parametrize("k", range(6))
+def test_obstacle_arguments_are_checked_where_they_enter(k):
+    call, match = _calls()[k]
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+def test_the_earlier_form_takes_the_timing_keywords():
+    # avoid_sphere(arm, start, goal, centre, radius, safe_distance, speed, profile=..., accel=..., dt=...)
+    from kin import Lynxmotion
+    from kin.obstacles import avoid_sphere
+    from kin.trajectory import Timing
+
+    arm = Lynxmotion()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        old = avoid_sphere(arm, _S, _G, _BALL.centre, 50.0, 100.0, 40.0, profile="trapezoid", accel=100.0, dt=0.2)
+        new = avoid_sphere(arm, _S, _G, _BALL, 100.0, Timing(40.0, "trapezoid", accel=100.0, dt=0.2))
+    assert old.continuity == new.continuity == 1  # the trapezoid's acceleration jumps
+    np.testing.assert_allclose(old.p, new.p, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(old.t, new.t, rtol=0, atol=1e-12)
+
+
+def test_a_link_of_zero_length_is_a_point():
+    # with L3 = 0 the wrist offset is a point: its clearance is the distance of that point, not 0 / 0
+    from kin import Lynxmotion
+    from kin.obstacles import link_clearance
+
+    arm = Lynxmotion(L3=0.0)
+    q = np.array([0.3, 0.8, -0.7, 0.2, 0.1])
+    end = arm.fk(q)[:3]
+    centre = end + [30.0, 40.0, 0.0]  # 50 mm from the end of the chain
+    clearance = link_clearance(arm, q, centre, 20.0)
+    assert clearance.shape == (1, 4)
+    assert clearance[0, 3] == pytest.approx(30.0, abs=1e-9)
