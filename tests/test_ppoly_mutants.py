@@ -375,3 +375,22 @@ def test_a_constant_piece_however_short_adds_nothing():
     assert f.integral_of_squared(2) == 0.0
     assert f.max_abs(1).tolist() == pytest.approx([2.0], rel=1e-14)
     assert f.max_abs(2).tolist() == [0.0]
+
+
+def test_chebyshev_fit_of_a_small_aliased_polynomial():
+    # the agreement of the two fits is relative to the function's size: 1e-6 T_23 must be refitted too
+    fit = PiecewiseChebyshev.fit(lambda t, i: 1e-6 * _t23(t, i), [-1.0, 1.0])
+    t = np.linspace(-1.0, 1.0, 101)
+    np.testing.assert_allclose(fit(t), 1e-6 * _t23(t, 0), rtol=0, atol=1e-18)
+
+
+def test_chebyshev_fit_keeps_the_pieces_in_order_when_one_is_refitted():
+    # the first of two pieces is refitted (T_23 aliases at 16 nodes), the second is not: breaks stay sorted
+    def f(t, i):
+        return _t23(2 * t + 1, 0) if i == 0 else np.sin(t)[:, None]
+
+    fit = PiecewiseChebyshev.fit(f, [-1.0, 0.0, 1.0])
+    assert fit.breaks.tolist() == [-1.0, 0.0, 1.0]
+    t = np.linspace(-1.0, -1e-9, 50)
+    np.testing.assert_allclose(fit(t), _t23(2 * t + 1, 0), rtol=0, atol=1e-11)
+    np.testing.assert_allclose(fit(-t[::-1])[:, 0], np.sin(-t[::-1]), rtol=0, atol=1e-14)
