@@ -512,3 +512,59 @@ def test_time_at_slow_speeds_and_accelerations_below_one():
     np.testing.assert_allclose(slow.time_at([0.25, 1.0, 5.5]), [1.0, 2.0, 6.5], rtol=1e-15)
     slower = SpeedProfile(10.0, 0.5, "trapezoid", accel=0.25)  # ramps of 2 s (0.5 mm), 18 s of cruise
     np.testing.assert_allclose(slower.time_at([9.875]), [21.0], rtol=1e-15)  # 1 s into the last ramp
+
+
+# ------------------------------------------- the refusal of motions J cannot give, on synthetic samples
+
+_N = 100
+_Q = np.tile([0.3, 0.8, -0.7, 0.2, 0.1], (_N, 1))  # away from every singularity
+_T = np.linspace(0.0, 1.0, _N)
+
+
+def _followed(velocity, acceleration, rates, accels, arm=None):
+    trajectory._motion_followed_or_refuse(arm or Lynxmotion(), _Q, _T, velocity, acceleration, rates, accels, "path")
+
+
+@pytest.mark.parametrize("miss, refused", [(5e-6, False), (2e-5, True), (1e-6, False)])
+def test_a_velocity_miss_is_measured_against_the_fastest_sample(miss, refused):
+    # the bound is RATE_RTOL = 1e-6 of the largest speed (10 mm/s at every sample but the last, which is at
+    # rest): 1e-5 mm/s, not 1e-6 / 10 nor 1e-6 of the norm of all samples together (1e-4); the last case
+    # misses by the bound exactly (at rest there: 1e-6 mm/s against speed 1) and passes
+    rates = np.tile([10.0, 0.0, 0.0], (_N, 1))
+    rates[-1] = 0.0
+    velocity = rates.copy()
+    if miss == 1e-6:
+        rates[:-1] = [1.0, 0.0, 0.0]
+        velocity[:-1] = rates[:-1]
+    velocity[-1] = [miss, 0.0, 0.0]
+    zeros = np.zeros((_N, 3))
+    if refused:
+        with pytest.raises(
+            Unreachable,
+            match=r"at t = 1 s the end effector cannot move at the path's rate: the arm "
+            r"is near a singularity, and J qd misses",
+        ):
+            _followed(velocity, zeros, rates, zeros)
+    else:
+        _followed(velocity, zeros, rates, zeros)
+
+
+@pytest.mark.parametrize("miss, refused", [(8.4e-4, False), (8.55e-4, True)])
+def test_an_acceleration_miss_is_measured_against_its_scale(miss, refused):
+    # scale = largest |acceleration| (1 mm/s^2 at every sample) + largest speed^2 / (d1 + L1 + L2 + L3)
+    # = 850^2 / 850 mm/s^2, so the bound is 1e-6 * 851 = 8.51e-4 mm/s^2
+    arm = Lynxmotion()  # d1 + L1 + L2 + L3 = 100 + 300 + 300 + 150 = 850 mm
+    rates = np.tile([850.0, 0.0, 0.0], (_N, 1))
+    accels = np.tile([0.0, 1.0, 0.0], (_N, 1))
+    acceleration = accels.copy()
+    acceleration[-1, 2] += miss
+    if refused:
+        with pytest.raises(
+            Unreachable,
+            match=r"at t = 1 s the arm is near a singularity, where the joint rates are "
+            r"not fixed by the end effector's motion: J qdd \+ Jdot qd misses the path's acceleration "
+            r"by 0.000855 mm/s\^2",
+        ):
+            _followed(rates, acceleration, rates, accels, arm)
+    else:
+        _followed(rates, acceleration, rates, accels, arm)
