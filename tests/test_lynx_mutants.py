@@ -182,3 +182,43 @@ def test_joint_rates_overflow_is_refused_without_a_floating_point_warning():
 def test_a_bool_in_one_configuration_is_refused_by_the_fast_path_too(method):
     with pytest.raises(ValueError, match="q must be numeric, not boolean"):
         getattr(Lynxmotion(), method)([True, 0.0, 0.0, 0.0, 0.0])
+
+
+def test_ik_of_one_pose_in_another_dtype_names_the_reach():
+    # a float32 pose skips the fast path; out of reach it must say by how much, as the fast path does
+    pose = np.array([900.0, 0.0, 100.0, 0.0, 0.0], dtype=np.float32)
+    with pytest.raises(kin.Unreachable, match=r"pose \[900, 0, 100, 0, 0\]: wrist centre is 312.414 mm beyond"):
+        Lynxmotion().ik(pose)
+
+
+def test_ik_near_of_three_dimensions_is_refused():
+    with pytest.raises(ValueError, match=r"near must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        Lynxmotion().ik([400.0, 0.0, 100.0, 0.0, 0.0], near=np.zeros((2, 2, 5)))
+
+
+@pytest.mark.parametrize("name", ["L1", "L2"])
+def test_a_link_too_short_for_the_arm_is_named_with_the_arm_size(name):
+    # d1 + L1 + L2 + L3 = 100 + 300 + 1e-9 + 150 mm; the message names the link and that sum
+    with pytest.raises(
+        ValueError,
+        match=rf"^{name} = 1e-09 mm is too short beside the arm's size d1 \+ L1 \+ L2 "
+        r"\+ L3 = 550 mm: L1 and L2 must each be at least 1e-09 of it",
+    ):
+        Lynxmotion(**{name: 1e-9})
+
+
+def test_a_path_that_starts_on_the_base_axis_takes_theta1_from_its_first_sample_off_it():
+    # without q0 the samples on the axis (theta1 free) take the theta1 of the first sample after them
+    # (atan2(10, 0) = pi/2), not of a later one; the path then turns towards +x
+    arm = Lynxmotion()
+    xy = [(0, 0)] * 3 + [(0, 10), (10, 10), (30, 10)]
+    P = np.array([[x, y, 400.0, 0.0, 0.0] for x, y in xy], dtype=float)
+    q = arm.ik_path(P)
+    expected = [math.pi / 2] * 4 + [math.atan2(10, 10), math.atan2(10, 30)]
+    np.testing.assert_allclose(q[:, 0], expected, rtol=0, atol=1e-12)
+
+
+def test_boundary_arc_points_name_the_unit_of_max_step():
+    arc = Lynxmotion().workspace_section().arcs[0]
+    with pytest.raises(ValueError, match=r"max_step must be positive, got -1 rad"):
+        arc.points(max_step=-1.0)
