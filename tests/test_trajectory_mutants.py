@@ -568,3 +568,66 @@ def test_an_acceleration_miss_is_measured_against_its_scale(miss, refused):
             _followed(rates, acceleration, rates, accels, arm)
     else:
         _followed(rates, acceleration, rates, accels, arm)
+
+
+# ----------------------------------------------------- the step check, the profile's fields, shapes refused
+
+
+def _steps(step, qd=0.0, qdd=0.0, q1=0.0, n=3, dt=0.1):
+    t = np.arange(n) * dt
+    q = np.zeros((n, 5))
+    q[:, 0] = q1
+    q[-1, 0] += step
+    rates = np.full((n, 5), qd)
+    accels = np.full((n, 5), qdd) if np.ndim(qdd) == 0 else np.repeat(np.asarray(qdd, float)[:, None], 5, axis=1)
+    trajectory._steps_explained_or_refuse(q, rates, accels, t, "path")
+
+
+@pytest.mark.parametrize(
+    "kwargs, refused",
+    [
+        # allowed = dt (|qd_k| + |qd_k+1|) + dt^2 (|qdd_k| + |qdd_k+1|) + 1e-9 (1 + |q_k+1|)
+        (dict(step=0.019, qdd=1.0), False),  # 0.1^2 * 2 = 0.02 rad, not 0.1^3 * 2
+        (dict(step=0.03, qdd=1.0), True),  # nor 0.1 * 2 * 2 = 0.4 rad
+        (dict(step=0.015, qdd=[0.0, 1.0, 1.0]), False),  # the step from sample 1 to 2 uses qdd_1 + qdd_2
+        (dict(step=1.9e-9, q1=1.0), False),  # the floor: 1e-9 (1 + 1) rad
+        (dict(step=2.5e-9, q1=1.0), True),
+        (dict(step=0.5, n=2), True),  # two samples are checked too
+    ],
+)
+def test_a_step_is_explained_by_the_rates_either_side(kwargs, refused):
+    if refused:
+        with pytest.raises(Unreachable, match=r"path: theta1 must turn by"):
+            _steps(**kwargs)
+    else:
+        _steps(**kwargs)
+
+
+def test_speed_profile_fields_hold_the_resolved_values():
+    law = SpeedProfile(100, 10.0, "trapezoid")  # accel defaults to speed / DEFAULT_RAMP_TIME = 20 mm/s^2
+    assert law.accel == 20.0 and type(law.length) is float and law.length == 100.0
+    # a cruise of 0.25 s (shorter than a second): ramps of 0.5 s, so 0.5 + 0.25 + 0.5 s in all
+    short = SpeedProfile(10.0 * 0.5 + 10.0 * 0.25, 10.0, "trapezoid", accel=20.0)
+    assert short.duration == pytest.approx(1.25, rel=1e-15)
+    assert float(short.law(np.array([1.25]))[0, 0]) == pytest.approx(7.5, rel=1e-15)
+
+
+def test_keyframe_joints_take_the_elbow_asked_for():
+    down = keyframe_joints(ARM, TABLE2, elbow="down", limits=False)
+    for k, pose in enumerate(TABLE2):
+        np.testing.assert_allclose(down[k], ARM.ik(pose, elbow="down", limits=False), rtol=0, atol=1e-12)
+    assert not np.allclose(down, keyframe_joints(ARM, TABLE2, limits=False))
+
+
+def test_shapes_are_refused_where_they_enter():
+    import dataclasses
+
+    line = straight_line(ARM, TABLE2, 50.0)
+    with pytest.raises(ValueError, match=r"pd must have 3 entries along its last axis, got shape \(\d+, 2\)"):
+        dataclasses.replace(line, pd=line.pd[:, :2])
+    with pytest.raises(ValueError, match=r"pd must have 2 dimension\(s\), got shape \(1, \d+, 3\)"):
+        dataclasses.replace(line, pd=line.pd[None])
+    with pytest.raises(ValueError, match=r"q must have 2 dimension\(s\), got shape \(1, \d+, 5\)"):
+        dataclasses.replace(line, q=line.q[None])
+    with pytest.raises(ValueError, match=r"keyframes must have 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        straight_line(ARM, np.zeros((2, 2, 5)), 50.0)
