@@ -150,6 +150,11 @@ def _calls():
             r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)",
         ),
         (lambda: detour_paths(_S, _G[None], _BALL, 10.0), r"goal must have 1 dimension\(s\), got shape \(1, 5\)"),
+        (lambda: detour_paths(_S[None], _G, _BALL, 10.0), r"start must have 1 dimension\(s\), got shape \(1, 5\)"),
+        (
+            lambda: avoid_sphere(arm, _S, _S, _BALL, 100.0, Timing(40.0)),
+            r"start and goal are at the same position: there is nothing to plan",
+        ),
         (
             lambda: avoid_sphere(arm, _S, _G[None], _BALL, 100.0, Timing(40.0)),
             r"goal must have 1 dimension\(s\), got shape \(1, 5\)",
@@ -165,7 +170,7 @@ def _calls():
     ]
 
 
-@pytest.mark.parametrize("k", range(6))
+@pytest.mark.parametrize("k", range(8))
 def test_obstacle_arguments_are_checked_where_they_enter(k):
     call, match = _calls()[k]
     with pytest.raises(ValueError, match=match):
@@ -181,8 +186,11 @@ def test_the_earlier_form_takes_the_timing_keywords():
     arm = Lynxmotion()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        old = avoid_sphere(arm, _S, _G, _BALL.centre, 50.0, 100.0, 40.0, profile="trapezoid", accel=100.0, dt=0.2)
-        new = avoid_sphere(arm, _S, _G, _BALL, 100.0, Timing(40.0, "trapezoid", accel=100.0, dt=0.2))
+        old = avoid_sphere(
+            arm, _S, _G, _BALL.centre, 50.0, 100.0, 40.0, profile="trapezoid", accel=100.0, dt=0.2, t0=5.0
+        )
+        new = avoid_sphere(arm, _S, _G, _BALL, 100.0, Timing(40.0, "trapezoid", accel=100.0, dt=0.2, t0=5.0))
+    assert old.t[0] == 5.0
     assert old.continuity == new.continuity == 1  # the trapezoid's acceleration jumps
     np.testing.assert_allclose(old.p, new.p, rtol=0, atol=1e-12)
     np.testing.assert_allclose(old.t, new.t, rtol=0, atol=1e-12)
