@@ -578,7 +578,10 @@ class PiecewiseChebyshev:
         On each piece the number of Chebyshev nodes doubles from 16 until the last coefficients
         fall below :data:`FIT_TOL` of the function's variation there (or its rounding level); the
         coefficients below :data:`CHOP_TOL` are then dropped, and a piece that still needs more than
-        :data:`SPLIT_TERMS` terms is halved (so the fit's breaks may be finer than ``breaks``). ``f``
+        :data:`SPLIT_TERMS` terms is halved (so the fit's breaks may be finer than ``breaks``). A small
+        tail can be aliasing (T_23 at 16 nodes is -T_9), so a piece is kept only when a second fit on
+        other nodes (the :attr:`check`) agrees with it to :data:`FIT_AGREE_RTOL`; else it is refitted
+        with twice the nodes. ``f``
         must be smooth (analytic) inside every piece; it need not be at the breaks.
 
         Parameters
