@@ -631,3 +631,12 @@ def test_shapes_are_refused_where_they_enter():
         dataclasses.replace(line, q=line.q[None])
     with pytest.raises(ValueError, match=r"keyframes must have 2 dimension\(s\), got shape \(2, 2, 5\)"):
         straight_line(ARM, np.zeros((2, 2, 5)), 50.0)
+
+
+def test_the_task_spline_of_a_line_starts_at_t0():
+    # the exact spline of the positions is placed in time: started at t0 = 5 s it gives the samples' p and pd
+    line = straight_line(ARM, TABLE2, Timing(50.0, "trapezoid", t0=5.0))
+    spline = line.motion.task_spline
+    assert spline.breaks[0] == 5.0
+    np.testing.assert_allclose(spline(line.t), line.p, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(spline(line.t, 1), line.pd, rtol=0, atol=1e-9)
