@@ -640,3 +640,15 @@ def test_the_task_spline_of_a_line_starts_at_t0():
     assert spline.breaks[0] == 5.0
     np.testing.assert_allclose(spline(line.t), line.p, rtol=0, atol=1e-9)
     np.testing.assert_allclose(spline(line.t, 1), line.pd, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("offset, through", [(6e-10, True), (9e-10, False)])
+def test_a_line_within_the_reach_tolerance_of_the_axis_goes_through_it(offset, through):
+    # the chord's distance from the axis is compared with REACH_RTOL (1e-12) of d1 + L1 + L2 + L3 = 850 mm,
+    # 8.5e-10 mm: a line 6e-10 mm off counts as through the axis, one 9e-10 mm off does not
+    keys = [[-311, offset, 300, 0, 0], [300, offset, 300, 0, 0]]
+    if through:
+        assert len(straight_line(Lynxmotion(), keys, 50.0).t) == 246
+    else:
+        with pytest.raises(Unreachable, match=r"passes 9e-10 mm from the base axis, not through it"):
+            straight_line(Lynxmotion(), keys, 50.0)
