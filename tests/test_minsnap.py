@@ -980,3 +980,9 @@ def test_more_messages():
     with pytest.raises(ValueError, match="nu must be >= 0"):
         traj.jumps(-1)
     assert traj.jumps(9).shape == (2, 2) and traj.jumps(7).shape == (2, 2)
+
+
+def test_values_in_messages_are_cut_after_60_characters():
+    # repr of 58 x's is 60 characters with its quotes: kept; of 59, 61: cut to 57 and "..."
+    assert ms._short("x" * 58) == "'" + "x" * 58 + "'"
+    assert ms._short("x" * 59) == "'" + "x" * 56 + "..."
