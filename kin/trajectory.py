@@ -462,10 +462,10 @@ class Line:
         """
         s = np.atleast_1d(finite_array(s, "s", ndim=(0, 1)))
         try:
-            p = np.asarray(piece)
+            bad = bool(np.any(np.asarray(piece) != 0)) or np.shape(piece) not in ((), s.shape)
         except ValueError:  # nested sequences of different lengths
-            p = np.array([1])
-        if np.any(p != 0) or p.shape not in ((), s.shape):
+            bad = True
+        if bad:
             raise ValueError(f"piece must be 0 (a line has one piece) for each s, got {piece!r:.40}")
         out = np.zeros((len(s), 4, 5))
         out[:, 0] = self.direction
