@@ -7,7 +7,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean mutants
+.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean mutants js js-check
 
 ## setup: create .venv and install the pinned environment and kin (editable)
 setup: $(STAMP)
@@ -23,8 +23,9 @@ lab: setup
 	$(BIN)/python tools/lab_settings.py
 	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
-## test: lint, unit and property tests, docstring examples, notebooks (nbval, strict), browser tests
-test: setup lint unit doctest nbval browser
+## test: lint, the page bundle up to date, unit and property tests, docstring examples, notebooks (nbval, strict),
+## browser tests
+test: setup lint js-check unit doctest nbval browser
 
 lint: setup
 	$(BIN)/ruff check .
@@ -70,6 +71,17 @@ mutants: setup
 .PHONY: mutants-report
 mutants-report:
 	$(BIN)/python tools/mutants_report.py $(if $(MODULE),--module $(MODULE))
+
+## js: rebuild the panels' page bundle kin/widgets/static/panel.js from js/src with esbuild (pinned in
+## js/package-lock.json); the bundle is committed, so a student's set-up needs no Node.js
+js:
+	cd js && npm ci --no-audit --no-fund --loglevel=error && npm run --silent build
+
+## js-check: the committed bundle is what js/src builds to (fails if someone edited one without the other)
+js-check:
+	cd js && npm ci --no-audit --no-fund --loglevel=error && npx esbuild src/panel.js --bundle --format=esm --minify \
+	    --target=es2020 --legal-comments=none --log-level=warning --outfile=$(CURDIR)/build/panel.check.js
+	cmp build/panel.check.js kin/widgets/static/panel.js || { echo "kin/widgets/static/panel.js is stale: run make js"; exit 1; }
 
 clean:
 	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants

@@ -1,32 +1,29 @@
-"""Matplotlib drawings of the mechanisms (kept out of the maths modules).
+"""Matplotlib drawings of the mechanisms for the notebooks' static figures (kept out of the maths modules).
 
 Every drawing object creates its artists once and then only moves them
-(``set_data_3d``), so the same object serves a static figure, a slider panel
-that redraws in place, and an animation. :class:`Blitter` repaints only the
-moving artists of a figure over a cached picture of the rest, which is what
-lets a panel follow a dragged slider.
+(``set_data_3d``), so the same object serves a figure and an animation. The
+geometry comes from :mod:`kin.shapes`, which the panels drawn in the page
+(:mod:`kin.widgets`) share; the panels themselves draw no matplotlib.
 """
 
 from __future__ import annotations
 
-import io
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
-from matplotlib.backend_bases import DrawEvent, Event
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc
 from matplotlib.ticker import FixedLocator, MaxNLocator
 from mpl_toolkits.mplot3d.art3d import Line3D
 from mpl_toolkits.mplot3d.axes3d import Axes3D
+
+from .shapes import arm_reach_box, sphere_wireframe, velocity_ellipse_points
 
 if TYPE_CHECKING:  # the drawings only read attributes of these; the maths modules never import this one
     from .lynx import Lynxmotion
@@ -35,58 +32,24 @@ if TYPE_CHECKING:  # the drawings only read attributes of these; the maths modul
 
 __all__ = [
     "ArmDrawing",
-    "Blitter",
-    "MinSnapDrawing",
     "Planar3RRRDrawing",
-    "WorkspaceOutline",
-    "WristReach",
     "animate_arm",
     "arm_axes",
     "arm_reach_box",
-    "can_be_seen",
-    "figure_png",
-    "legend_labels",
-    "legend_of_visible",
     "line3d",
     "segments_view",
     "sphere_wireframe",
+    "velocity_ellipse_points",
     "workspace_views",
 ]
 
 _AXIS_COLOURS = ("tab:red", "tab:green", "tab:blue")  # x, y, z of each joint frame
 LEGEND_PT = 9.0  # legends and axis labels are at least this size (pt); tick labels one point smaller
-Bounds = tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
 
 
 def line3d(ax: Axes3D, *args: Any, **kwargs: Any) -> Line3D:
     """``ax.plot(x, y, z, ...)`` for one line, typed as the ``Line3D`` it is."""
     return cast(Line3D, ax.plot(*args, **kwargs)[0])
-
-
-def arm_reach_box(arm: Lynxmotion) -> Bounds:
-    """Axis limits ``((x0, x1), (y0, y1), (z0, z1))`` (mm) that hold every pose of ``arm`` and little more.
-
-    The end of the chain stays within ``L1 + L2 + L3`` of the shoulder, which
-    sits at height ``d1`` on the base axis. While the shoulder keeps to its
-    range (``theta2`` in [0, pi], the upper arm level or above), the lowest
-    point is the forearm and wrist hanging from a level upper arm,
-    ``d1 - L2 - L3``; a range that lets the upper arm point down opens the
-    whole sphere. The floor (z = 0) is always in view.
-
-    Examples
-    --------
-    >>> from kin.lynx import Lynxmotion
-    >>> arm_reach_box(Lynxmotion())
-    ((-750.0, 750.0), (-750.0, 750.0), (-350.0, 850.0))
-    """
-    reach = float(arm.L1 + arm.L2 + arm.L3)
-    low, high = (float(v) for v in arm.limits[1])
-    upper_arm_down = low < 0.0 or high > np.pi
-    z_low = arm.d1 - (reach if upper_arm_down else arm.L2 + arm.L3)
-    return (-reach, reach), (-reach, reach), (float(min(0.0, z_low)), float(arm.d1 + reach))
-
-
-BOX_3D = (-0.03, 0.0, 0.93, 1.0)  # where a figure's only 3D axes go (figure fractions) with zoom 1.05: all labels in
 
 
 def arm_axes(
@@ -193,86 +156,6 @@ class ArmDrawing:
             seg = np.stack([origins, tips, np.full_like(origins, np.nan)], axis=1).reshape(-1, 3)
             line.set_data_3d(seg[:, 0], seg[:, 1], seg[:, 2])
         return self.artists
-
-
-class WristReach:
-    """Where the wrist centre can be: circles about the shoulder in the arm's vertical plane.
-
-    The outer circle has radius ``L1 + L2``; the inner one, radius ``|L1 - L2|``,
-    is drawn (and named in a legend) only when that radius is not zero.
-
-    Parameters
-    ----------
-    ax : mpl_toolkits.mplot3d.Axes3D
-    arm : kin.lynx.Lynxmotion
-    samples : int
-        Points per circle.
-    """
-
-    def __init__(self, ax: Axes3D, arm: Lynxmotion, *, samples: int = 121) -> None:
-        self.arm = arm
-        self._angles = np.linspace(0.0, 2.0 * np.pi, samples)
-        outer = line3d(ax, [], [], [], ls="--", lw=1.2, color="tab:orange", label="wrist reach L1 + L2")
-        self.lines: list[Line3D] = [outer]
-        self.radii = [float(arm.L1 + arm.L2)]
-        inner = abs(float(arm.L1 - arm.L2))
-        if inner > 1e-9 * self.radii[0]:  # a circle of radius 0 is a point: neither drawn nor listed
-            self.lines.append(line3d(ax, [], [], [], ls=":", lw=1.2, color="tab:purple", label="wrist reach |L1 - L2|"))
-            self.radii.append(inner)
-
-    def update(self, x: float, y: float, shoulder: str = "front") -> list[Line3D]:
-        """Put the circles in the vertical plane through the base axis and ``(x, y)`` (mm), on that shoulder's side."""
-        azimuth = np.arctan2(y, x) + (np.pi if shoulder == "back" else 0.0)
-        for line, radius in zip(self.lines, self.radii):
-            u, v = radius * np.cos(self._angles), radius * np.sin(self._angles)
-            line.set_data_3d(u * np.cos(azimuth), u * np.sin(azimuth), self.arm.d1 + v)
-        return self.lines
-
-
-class WorkspaceOutline:
-    """The exact workspace boundary of the end of the chain, drawn in one vertical plane through the base axis.
-
-    The workspace is a solid of revolution about the base axis; its true
-    shape shows in a plane through that axis. The arcs of
-    :meth:`kin.lynx.Lynxmotion.workspace_section` are drawn on both sides of
-    the axis (``+r`` and ``-r``) in the plane at a given azimuth; the pieces
-    on the base axis lie inside the solid and are left out.
-
-    Parameters
-    ----------
-    ax : mpl_toolkits.mplot3d.Axes3D
-    arm : kin.lynx.Lynxmotion
-        With full turns of theta1, theta3 and theta4 (else ``workspace_section`` raises ``ValueError``).
-    max_step : float
-        Largest angle between drawn points along an arc (rad).
-    **style
-        Passed to the line.
-
-    Examples
-    --------
-    >>> import matplotlib.figure
-    >>> from kin.lynx import Lynxmotion
-    >>> ax = matplotlib.figure.Figure().add_subplot(projection="3d")
-    >>> outline = WorkspaceOutline(ax, Lynxmotion())
-    >>> x, y, z = (np.asarray(c) for c in outline.update(np.pi / 2).get_data_3d())
-    >>> bool(np.nanmax(np.abs(x)) < 1e-9), float(np.nanmax(z)), float(np.nanmax(y))   # the plane x = 0
-    (True, 850.0, 750.0)
-    """
-
-    def __init__(self, ax: Axes3D, arm: Lynxmotion, *, max_step: float = 0.02, **style: Any) -> None:
-        section = arm.workspace_section(max_step)
-        gap = np.full((1, 2), np.nan)
-        half = np.vstack([np.vstack([arc.points(max_step), gap]) for arc in section.arcs])
-        self._rz = np.vstack([half, half * [-1.0, 1.0]])  # (r, z) on both sides of the axis
-        style = {"color": "k", "lw": 1.0, "alpha": 0.6, "label": "workspace boundary"} | style
-        self.line = line3d(ax, [], [], [], **style)
-        self.update(0.0)
-
-    def update(self, azimuth: float) -> Line3D:
-        """Put the outline in the vertical plane at ``azimuth`` (rad from the x axis); returns the line."""
-        r, z = self._rz[:, 0], self._rz[:, 1]
-        self.line.set_data_3d(r * np.cos(azimuth), r * np.sin(azimuth), z)
-        return self.line
 
 
 def workspace_views(
@@ -416,220 +299,6 @@ class Planar3RRRDrawing:
                 t.set_text(name)
                 t.xy = tuple(xy)  # pyright: ignore[reportAttributeAccessIssue] (the annotated point; no setter)
         return [self.platform, self.outline, self.actuated, self.passive, self.joints, self.centre]
-
-
-def sphere_wireframe(centre: Any, radius: float, n: int = 12) -> np.ndarray:
-    """Points of a wireframe sphere as one polyline with NaN breaks, shape (M, 3) (mm)."""
-    c = np.asarray(centre, float)
-    u = np.linspace(0, 2 * np.pi, 4 * n + 1)
-    rings = []
-    for lat in np.linspace(-np.pi / 2, np.pi / 2, n + 1)[1:-1]:  # parallels
-        rings.append(np.column_stack([np.cos(lat) * np.cos(u), np.cos(lat) * np.sin(u), np.full_like(u, np.sin(lat))]))
-    v = np.linspace(-np.pi / 2, np.pi / 2, 2 * n + 1)
-    for lon in np.linspace(0, np.pi, n // 2 + 1)[:-1]:  # meridians (full circles)
-        ring = np.column_stack([np.cos(v) * np.cos(lon), np.cos(v) * np.sin(lon), np.sin(v)])
-        rings.append(np.vstack([ring, (ring * [-1, -1, 1])[::-1]]))
-    gap = np.full((1, 3), np.nan)
-    return c + radius * np.vstack([np.vstack([r, gap]) for r in rings])
-
-
-class MinSnapDrawing:
-    """Position, velocity and acceleration against time, one axes each, a line per axis of space.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-    names : str
-        One letter per dimension (``"xyz"``).
-    units : str
-        Unit of position (``"mm"``).
-
-    Attributes
-    ----------
-    axes : list of 3 Axes
-    lines : list of 3 lists of Line2D
-        ``lines[nu][i]``: derivative ``nu`` (0 position, 1 velocity, 2 acceleration) of dimension ``i``.
-    marks : Line2D
-        The waypoints on the position axes.
-    peak_speed : float
-        The largest speed ``|p'(t)|`` among the drawn samples (mm/s).
-    """
-
-    colours = ("tab:red", "tab:green", "tab:cyan")
-
-    def __init__(self, fig: Figure, names: str = "xyz", units: str = "mm") -> None:
-        self.axes: list[Axes] = [fig.add_subplot(3, 1, i + 1) for i in range(3)]
-        self.lines: list[list[Line2D]] = [
-            [ax.plot([], [], color=c, label=n)[0] for c, n in zip(self.colours, names)] for ax in self.axes
-        ]
-        (self.marks,) = self.axes[0].plot([], [], "ks", ms=4, label="waypoints")
-        for ax, label in zip(self.axes, (f"position [{units}]", f"velocity [{units}/s]", f"acceleration [{units}/s²]")):
-            ax.set_ylabel(label, fontsize=LEGEND_PT)
-            ax.tick_params(labelsize=LEGEND_PT - 1)
-            ax.grid(True)
-        for ax in self.axes[:-1]:
-            ax.tick_params(labelbottom=False)
-        self.axes[0].legend(fontsize=LEGEND_PT, ncol=len(names) + 1, loc="upper right")
-        self.axes[-1].set_xlabel("t [s]", fontsize=LEGEND_PT)
-        self.peak_speed = float("nan")
-        self._fitted = False
-
-    @property
-    def artists(self) -> list[Line2D]:
-        """Every artist :meth:`update` moves."""
-        return [line for row in self.lines for line in row] + [self.marks]
-
-    def set_alpha(self, alpha: float) -> None:
-        """Fade the curves, e.g. while they show a trajectory that is no longer the current one."""
-        for artist in self.artists:
-            artist.set_alpha(alpha)
-
-    def update(
-        self,
-        t: np.ndarray,
-        values: Sequence[np.ndarray],
-        breaks: np.ndarray,
-        waypoints: np.ndarray,
-        *,
-        tight: bool = True,
-    ) -> bool:
-        """Draw the curves ``values[nu]`` (shape (N, D)) at times ``t`` (s) and the waypoints at ``breaks``.
-
-        A vertical limit moves only when a curve leaves its axes (then with
-        headroom, so that a drag mostly repaints the curves alone) or, with
-        ``tight``, when the curves fill less than half of it. Returns whether
-        any limit changed, i.e. whether the axes themselves must be drawn again.
-        """
-        changed = False
-        for ax, lines, data in zip(self.axes, self.lines, values):
-            for i, line in enumerate(lines):
-                line.set_data(t, data[:, i])
-            lo, hi = float(np.min(data)), float(np.max(data))
-            if ax is self.axes[0]:
-                lo, hi = min(lo, float(np.min(waypoints))), max(hi, float(np.max(waypoints)))
-            spread = hi - lo if hi > lo else max(1.0, abs(hi))
-            old = ax.get_ylim()
-            out = lo < old[0] or hi > old[1]
-            loose = tight and spread < 0.5 * (old[1] - old[0])
-            if out or loose or not self._fitted:
-                pad = (0.08 if tight or not self._fitted else 0.25) * spread
-                ax.set_ylim(lo - pad, hi + pad)
-                changed = True
-            if not np.allclose(ax.get_xlim(), (t[0], t[-1]), rtol=1e-9, atol=1e-12):
-                ax.set_xlim(t[0], t[-1])
-                changed = True
-        self._fitted = True
-        self.marks.set_data(breaks, waypoints[:, 0])
-        self.peak_speed = float(np.max(np.linalg.norm(values[1], axis=1)))
-        return changed
-
-
-class Blitter:
-    """Redraw a figure fast: repaint only its moving artists over a cached picture of everything else.
-
-    The artists are marked animated, so a full draw of the figure (a panel's
-    first picture, a rotated 3D view, ``savefig``) leaves them out; a
-    ``draw_event`` hook then caches the picture and paints the artists on
-    top, so every full draw still shows them. :meth:`blit` restores the
-    cached picture, paints the artists in their new state and hands the
-    pixels to the canvas (ipympl sends the changed pixels to the browser).
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        On an Agg-based canvas (Agg, ipympl).
-    artists : iterable of Artist
-        The artists that move; painted in this order, after everything else.
-    """
-
-    def __init__(self, fig: Figure, artists: Iterable[Artist]) -> None:
-        self.fig = fig
-        self.artists = list(artists)
-        for artist in self.artists:
-            artist.set_animated(True)
-        self._background: Any = None
-        self._key: tuple[int, int, float] | None = None
-        self.fig.canvas.mpl_connect("draw_event", self._on_draw)
-
-    def swap(self, old: Artist | None, new: Artist | None) -> None:
-        """Move ``new`` instead of ``old`` (either may be None): e.g. a legend made again for what is shown."""
-        if old is not None and old in self.artists:
-            self.artists.remove(old)
-        if new is not None:
-            new.set_animated(True)
-            self.artists.append(new)
-
-    def _canvas_key(self) -> tuple[int, int, float]:
-        w, h = self.fig.canvas.get_width_height(physical=True)
-        return int(w), int(h), float(self.fig.dpi)
-
-    def _on_draw(self, event: Event) -> None:
-        assert isinstance(event, DrawEvent)
-        canvas = self.fig.canvas
-        if isinstance(canvas, FigureCanvasAgg) and event.renderer is getattr(canvas, "renderer", None):
-            self._background = canvas.copy_from_bbox(self.fig.bbox)
-            self._key = self._canvas_key()
-        self._paint(event.renderer)
-
-    def _paint(self, renderer: Any) -> None:
-        for artist in self.artists:
-            if artist.get_visible():
-                artist.draw(renderer)
-
-    def blit(self, *, push: bool = True) -> bool:
-        """Repaint the moving artists over the cached picture; False (nothing done) if there is none yet.
-
-        With ``push`` (the default) the canvas is then told (``canvas.blit``), which is what sends the
-        picture to a browser; without, only the canvas's pixel buffer changes (for timing).
-        """
-        canvas = self.fig.canvas
-        if self._background is None or not isinstance(canvas, FigureCanvasAgg) or self._key != self._canvas_key():
-            return False
-        canvas.restore_region(self._background)
-        self._paint(canvas.get_renderer())
-        if push:
-            canvas.blit(self.fig.bbox)
-        return True
-
-
-def can_be_seen(artist: Artist) -> bool:
-    """Whether an artist shows anything: visible, not fully transparent, and (for a line) with a finite point."""
-    if not artist.get_visible() or (artist.get_alpha() == 0):
-        return False
-    if isinstance(artist, Line3D):
-        data = np.column_stack([np.asarray(c, float).ravel() for c in artist.get_data_3d()])
-    elif isinstance(artist, Line2D):
-        data = np.asarray(artist.get_xydata(), float)
-    else:
-        return True
-    return bool(data.size) and bool(np.isfinite(data).all(axis=1).any())
-
-
-def legend_labels(artists: Sequence[Artist]) -> tuple[str, ...]:
-    """The labels :func:`legend_of_visible` would list for ``artists``, in order."""
-    return tuple(str(a.get_label()) for a in artists if can_be_seen(a) and not str(a.get_label()).startswith("_"))
-
-
-def legend_of_visible(ax: Axes, artists: Sequence[Artist], **kwargs: Any) -> Legend | None:
-    """A legend that names only the artists that can be seen (visible, with data, not fully transparent).
-
-    Returns the legend, or None (and no legend) when none of ``artists`` can be seen.
-    """
-    handles = [a for a in artists if can_be_seen(a) and not str(a.get_label()).startswith("_")]
-    old = ax.get_legend()
-    if old is not None:
-        old.remove()
-    if not handles:
-        return None
-    kwargs = {"fontsize": LEGEND_PT} | kwargs
-    return ax.legend(handles=handles, **kwargs)
-
-
-def figure_png(fig: Figure, dpi: float | None = None) -> bytes:
-    """The figure as PNG bytes (a full draw: every artist, animated ones included through a :class:`Blitter`)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi if dpi is not None else fig.dpi)
-    return buf.getvalue()
 
 
 def animate_arm(arm, trajectory, frames=30, figsize=(4.2, 3.8), dpi=100, *, interval=120):
@@ -1141,36 +810,6 @@ def keyframe_arms(fig, arm, rows, *, targets=None, view=(20, -60)):
 
 # ============================================================================ velocity (issue 12)
 __all__ += ["manipulability_plane", "velocity_ellipse_points"]
-
-#: The velocity ellipse is drawn as the displacement (mm) in this time (s) at joint speeds of norm 1 rad/s.
-ELLIPSE_SECONDS = 0.25
-
-
-def velocity_ellipse_points(arm: Lynxmotion, q: Any, *, seconds: float = ELLIPSE_SECONDS, n: int = 73) -> np.ndarray:
-    """The velocity ellipse of the end of the chain in the arm's vertical plane, as points in frame {0} (mm).
-
-    The in-plane velocities ``(r_dot, z_dot)`` reachable with the pitch psi held
-    (``theta4_dot = -(theta2_dot + theta3_dot)``, as the pose's Jacobian holds it) and shoulder and
-    elbow rates of unit norm, ``|(theta2_dot, theta3_dot)| = 1`` rad/s, fill an ellipse: the image of
-    the unit circle under the (r, z) rows of :meth:`kin.lynx.Lynxmotion.jacobian` on those rates, whose
-    semi-axes are its singular values (mm/s per rad/s) along the left singular vectors. It is drawn
-    about the end of the chain, scaled by ``seconds`` (mm = mm/s x s). At a stretched or folded elbow
-    (where det J = 0) it flattens to a segment.
-
-    Returns
-    -------
-    ndarray, shape (n, 3)
-        A closed polyline (the last point is the first).
-    """
-    q = np.asarray(q, dtype=float)
-    J = arm.jacobian(q)
-    c, s = np.cos(q[0]), np.sin(q[0])
-    held = J[:, 1:3] - J[:, 3:4]  # d / d theta2, d / d theta3 with theta4 keeping psi
-    U, S, _ = np.linalg.svd(np.array([c * held[0] + s * held[1], held[2]]))  # rows r (along the plane), z
-    t = np.linspace(0.0, 2 * np.pi, n)
-    rz = (U * S) @ np.array([np.cos(t), np.sin(t)]) * seconds  # (2, n): r and z offsets (mm)
-    end = arm.fk(q)[:3]
-    return end + np.column_stack([c * rz[0], s * rz[0], rz[1]])
 
 
 def manipulability_plane(ax: Axes, arm: Lynxmotion, psi: float, *, n: int = 301) -> Any:
