@@ -6,6 +6,7 @@ kin.mdh         Craig's modified DH link transform and chain product (Eqs. 2-3),
 kin.lynx        The 5-DOF Lynxmotion arm: FK, workspace, closed-form IK (Part I).
 kin.ppoly       Piecewise polynomials in local time (the common currency of the trajectories).
 kin.trajectory  Free motion and straight lines between keyframes (Part I).
+kin.sphere      The sphere obstacle and the clearance report (Part I).
 kin.obstacles   Clearance from a sphere and paths that keep it (Part I).
 kin.parallel    The planar 3-RRR parallel robot (Part II).
 kin.minsnap     Minimum-snap trajectories (Part III).

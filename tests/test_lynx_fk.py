@@ -9,7 +9,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-import kin.lynx as lynx
+import kin.lynx.model as model
+import kin.lynx.symbolic as symbolic
 from kin.lynx import DIMENSIONS, THETA, Lynxmotion, MDHRow
 from kin.mdh import cumulative, mdh_transform
 from kin.report import TABLE3, TABLE4
@@ -71,10 +72,10 @@ def test_fk_shapes(rng):
 @pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
 def test_transforms_equal_the_link_product_across_blocks(dims, rng):
     arm = Lynxmotion(**dims)
-    n = 2 * lynx._BLOCK + 17  # three blocks, the last one partial
+    n = 2 * model._BLOCK + 17  # three blocks, the last one partial
     Q = rng.uniform(-4, 4, (n, 5))
     T = arm.transforms(Q)
-    for k in (0, 1, lynx._BLOCK - 1, lynx._BLOCK, 2 * lynx._BLOCK, n - 1):
+    for k in (0, 1, model._BLOCK - 1, model._BLOCK, 2 * model._BLOCK, n - 1):
         np.testing.assert_allclose(T[k], link_product(arm, Q[k]), atol=1e-10)
     np.testing.assert_array_equal(T[:, :, 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 5, 4)))
     np.testing.assert_allclose(T[:, -1, :3, 3], arm.fk(Q)[:, :3], atol=1e-9)
@@ -129,13 +130,19 @@ def test_symbolic_and_numeric_transforms_agree(rng):
 
 def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
     """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
-    caches = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
-    original = lynx._symbolic_rows()
+    caches = (
+        symbolic._symbolic_rows,
+        symbolic._symbolic_frames,
+        symbolic._fk_position,
+        symbolic._fk_frames,
+        symbolic._fk_end_frame,
+    )
+    original = symbolic._symbolic_rows()
     doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
     try:
         for c in caches:
             c.cache_clear()
-        monkeypatch.setattr(lynx, "_symbolic_rows", lambda: doubled)
+        monkeypatch.setattr(symbolic, "_symbolic_rows", lambda: doubled)
         arm = Lynxmotion()
         expected = [300 + 600 + 0, 0, 100 - 150]
         np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path

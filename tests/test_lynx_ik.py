@@ -6,6 +6,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+import kin.lynx.ik as lynx_ik
 from kin import Unreachable, wrap
 from kin.lynx import BRANCHES, Lynxmotion
 from kin.report import TABLE2, TABLE3
@@ -269,7 +270,7 @@ def test_single_pose_path_agrees_with_batch(dims, rng):
     arm = Lynxmotion(**dims)
     q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
     poses = arm.fk(q)
-    S, dup = arm._branches(poses)
+    S, dup = lynx_ik._branches(arm, poses)
     for k, pose in enumerate(poses):
         rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
         np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)

@@ -4,12 +4,20 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import kin.lynx as lynx
+import kin.angles as angles
+import kin.lynx.frame as frame
+import kin.lynx.symbolic as symbolic
 from kin import Unreachable
 from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
 from kin.mdh import mdh_transform
 
-CACHES = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
+CACHES = (
+    symbolic._symbolic_rows,
+    symbolic._symbolic_frames,
+    symbolic._fk_position,
+    symbolic._fk_frames,
+    symbolic._fk_end_frame,
+)
 
 
 def closed_form(q, d1, L1, L2, L3):
@@ -25,11 +33,11 @@ def test_the_derivation_rebuilt_from_scratch(rng):
         c.cache_clear()
     try:
         d1, L1, L2, L3 = DIMENSIONS
-        rows = lynx._symbolic_rows()
+        rows = symbolic._symbolic_rows()
         assert [r.n for r in rows] == [1, 2, 3, 4, 5] and [r.theta for r in rows] == list(THETA)
         assert [r.a for r in rows] == [0, 0, L1, L2, 0] and [r.d for r in rows] == [d1, 0, 0, 0, L3]
         assert [r.alpha for r in rows] == [0, sp.pi / 2, 0, 0, sp.pi / 2]
-        frames = lynx._symbolic_frames()
+        frames = symbolic._symbolic_frames()
         assert len(frames) == 5 and all(T.shape == (4, 4) for T in frames)
         assert frames[2][2, 3] == L1 * sp.sin(THETA[1]) + d1  # simplified with the sum of angles
         arm = Lynxmotion(d1=90.0, L1=310.0, L2=280.0, L3=120.0)
@@ -46,7 +54,7 @@ def test_the_derivation_rebuilt_from_scratch(rng):
             np.testing.assert_allclose(arm.transforms(q.tolist()), want, atol=1e-10)
             np.testing.assert_allclose(arm.transforms(q[None])[0], want, atol=1e-10)
             S = arm.ik_frame(want[-1])
-            assert len(S) == 4 and np.min(np.abs(lynx.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
+            assert len(S) == 4 and np.min(np.abs(angles.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
         P = arm.symbolic_position(symbolic_dimensions=True)
         assert (
             P.shape == (3, 1)
@@ -66,13 +74,13 @@ def test_the_derivation_rebuilt_from_scratch(rng):
 def test_the_residual_check_drops_solutions_that_miss_the_frame(monkeypatch, error, kept):
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = lynx._frame_branch
+    original = frame._frame_branch
 
     def off(ops, g, phi, psi, mu, u_end, z, shoulder, elbow):
         ok, (t1, t2, t3, t4, t5) = original(ops, g, phi, psi, mu, u_end, z, shoulder, elbow)
         return ok, (t1, t2 + error, t3, t4, t5)  # a kernel that misses by `error` rad
 
-    monkeypatch.setattr(lynx, "_frame_branch", off)
+    monkeypatch.setattr(frame, "_frame_branch", off)
     assert len(arm.ik_frame(T)) == kept
     S = arm.ik_frame(np.stack([T, T]))
     assert (~np.isnan(S[..., 0])).sum() == 2 * kept
@@ -133,7 +141,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
     """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = lynx._fk_end_frame
+    original = symbolic._fk_end_frame
 
     def shifted(module):
         f = original(module)
@@ -146,7 +154,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
 
         return g
 
-    monkeypatch.setattr(lynx, "_fk_end_frame", shifted)
+    monkeypatch.setattr(frame, "_fk_end_frame", shifted)
     sols = arm.ik_frame(T)
     assert len(sols) == 2 and np.all(sols[:, 2] > 0), what
     S = arm.ik_frame(np.stack([T, T, T]))

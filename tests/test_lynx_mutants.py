@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import kin
-import kin.lynx as lynx
+import kin.lynx.symbolic as symbolic
 from kin.lynx import Lynxmotion
 
 from .conftest import ARMS
@@ -23,7 +23,7 @@ from .test_lynx_velocity import central_jacobian, det_by_hand
 def test_the_symbolic_derivation_from_scratch(rng):
     # the chain, its Jacobians and det J are derived once per process (functools.cache) and then reused;
     # derived again here, with the caches emptied, they must give the same numbers
-    cached = [f for f in vars(lynx).values() if callable(getattr(f, "cache_clear", None))]
+    cached = [f for f in vars(symbolic).values() if callable(getattr(f, "cache_clear", None))]
     assert len(cached) >= 10
     for f in cached:
         f.cache_clear()

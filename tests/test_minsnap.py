@@ -16,6 +16,11 @@ import sympy as sp
 from scipy.interpolate import CubicSpline, make_interp_spline
 
 import kin.minsnap as ms
+import kin.minsnap.allocation as ms_allocation
+import kin.minsnap.cost as ms_cost
+import kin.minsnap.options as ms_options
+import kin.minsnap.problem as ms_problem
+import kin.minsnap.qp as ms_qp
 from kin.minsnap import DERIVATIVES, MinSnapTrajectory, SolveReport, allocate_times, min_snap, qp_matrices, snap_matrix
 from kin.report import TABLE2, TABLE7
 
@@ -218,7 +223,7 @@ def test_a_higher_order_gives_the_same_curve(method):
 
 def test_bubbles_are_orthonormal_in_the_cost_and_orthogonal_to_the_hermite_part():
     r, n = 4, 11
-    tab = ms._tables(r, n)
+    tab = ms_cost._tables(r, n)
     gram = snap_matrix(n)  # int_0^1 of squared snap
     np.testing.assert_allclose(tab.Bb0.T @ gram @ tab.Bb0, np.eye(n + 1 - 2 * r), atol=1e-7)
     np.testing.assert_allclose(tab.B0.T @ gram @ tab.Bb0, 0.0, atol=1e-7)
@@ -424,7 +429,7 @@ def test_keep_out_sphere():
 def test_keep_out_normals():
     offset = np.array([[2.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]])
     velocity = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-    n = ms._keep_out_normals(offset, velocity, 1.0)
+    n = ms_qp._keep_out_normals(offset, velocity, 1.0)
     np.testing.assert_allclose(n, [[1, 0, 0], [0, 0, 1], [0, 0, 1]])  # outside: radial; on the path: over
 
 
@@ -647,8 +652,8 @@ def test_cost_gradient_is_exact():
     W = TABLE2[:, :3]
     T = np.array([1.5, 2.0, 2.5, 2.0])
     for r in (3, 4, 5):
-        S = ms._scale(ms._inputs(W, T, None, None, None, r))
-        J, dJ = ms._cost_and_gradient(S)
+        S = ms_problem._scale(ms_problem._inputs(W, T, None, None, None, r))
+        J, dJ = ms_allocation._cost_and_gradient(S)
         unit = S.L**2 * S.Tref ** (1 - 2 * r)
         assert J * unit == pytest.approx(min_snap(W, T, derivative=r).cost(), rel=1e-13)
         h = 1e-6
@@ -719,9 +724,9 @@ def test_zero_length_segment_has_no_optimal_time():
 def test_falling_factorial_comes_from_ppoly():
     from kin import ppoly
 
-    assert ms.falling_factorial is ppoly.falling_factorial
+    assert ms_cost.falling_factorial is ms_qp.falling_factorial is ppoly.falling_factorial
     assert "jumps" not in vars(ms.MinSnapTrajectory) or ms.MinSnapTrajectory.jumps.__doc__.startswith("Jump")
-    assert factorial(7) == ms._ff(7, 7)
+    assert factorial(7) == ms_cost._ff(7, 7)
 
 
 def test_continuity_class():
@@ -764,7 +769,7 @@ def test_long_values_are_shortened_in_messages():
 @pytest.mark.parametrize("r, n", [(2, 3), (3, 5), (4, 7), (4, 10), (5, 9), (3, 7)])
 def test_hermite_tables_against_sympy(r, n):
     # built afresh (not from the cache) and checked against sympy's own Hermite interpolation and integrals
-    tab = ms._tables.__wrapped__(r, n)
+    tab = ms_cost._tables.__wrapped__(r, n)
     s = sp.Symbol("s")
     top = max(n, 2 * r - 1) + 1
     coeffs = sp.symbols(f"c0:{2 * r}")
@@ -779,7 +784,9 @@ def test_hermite_tables_against_sympy(r, n):
     B1 = np.array(shift * B0top, dtype=float)
     np.testing.assert_allclose(tab.B1, B1, rtol=0, atol=1e-9 * np.abs(B1).max())
     gram = sp.Matrix(
-        top, top, lambda i, j: sp.Rational(ms._ff(i, r) * ms._ff(j, r), i + j - 2 * r + 1) if i >= r and j >= r else 0
+        top,
+        top,
+        lambda i, j: sp.Rational(ms_cost._ff(i, r) * ms_cost._ff(j, r), i + j - 2 * r + 1) if i >= r and j >= r else 0,
     )  # int_0^1 of s^i s^j differentiated r times
     H = np.array(B0top.T * gram * B0top, dtype=float)
     np.testing.assert_allclose(tab.H, H, rtol=1e-14, atol=1e-12)
@@ -796,15 +803,15 @@ def test_exact_helpers():
     from fractions import Fraction as Fr
 
     A = [[Fr(2), Fr(1)], [Fr(1), Fr(3)]]
-    assert ms._inverse(A) == [[Fr(3, 5), Fr(-1, 5)], [Fr(-1, 5), Fr(2, 5)]]
-    assert ms._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]  # needs the pivot swap
-    L, d = ms._ldl([[Fr(4), Fr(2)], [Fr(2), Fr(3)]])
+    assert ms_cost._inverse(A) == [[Fr(3, 5), Fr(-1, 5)], [Fr(-1, 5), Fr(2, 5)]]
+    assert ms_cost._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]  # needs the pivot swap
+    L, d = ms_cost._ldl([[Fr(4), Fr(2)], [Fr(2), Fr(3)]])
     assert L == [[1, 0], [Fr(1, 2), 1]] and d == [4, 2]
-    assert ms._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4  # int_0^1 2 * 2 ds
-    assert ms._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6  # int 6s * 2 ds
-    assert ms._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]  # s^2 = 1 + 2(s-1) + (s-1)^2
-    assert ms._floats([[Fr(1, 4), Fr(3)]]).tolist() == [[0.25, 3.0]] and ms._floats([[]]).shape == (1, 0)
-    assert [ms._ff(j, 3) for j in range(6)] == [0, 0, 0, 6, 24, 60]
+    assert ms_cost._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4  # int_0^1 2 * 2 ds
+    assert ms_cost._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6  # int 6s * 2 ds
+    assert ms_cost._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]  # s^2 = 1 + 2(s-1) + (s-1)^2
+    assert ms_cost._floats([[Fr(1, 4), Fr(3)]]).tolist() == [[0.25, 3.0]] and ms_cost._floats([[]]).shape == (1, 0)
+    assert [ms_cost._ff(j, 3) for j in range(6)] == [0, 0, 0, 6, 24, 60]
 
 
 def test_allocation_order_and_range_boundaries():
@@ -856,7 +863,7 @@ def test_singular_kkt_is_reported(monkeypatch):
     def singular(*args, **kwargs):
         raise RuntimeError("Factor is exactly singular")
 
-    monkeypatch.setattr(ms.spla, "splu", singular)
+    monkeypatch.setattr(ms_qp.spla, "splu", singular)
     with pytest.raises(
         ValueError,
         match=r"the constraints do not determine the trajectory \(the KKT system is "
@@ -866,7 +873,7 @@ def test_singular_kkt_is_reported(monkeypatch):
 
 
 def test_kkt_backward_error_is_checked(monkeypatch):
-    monkeypatch.setattr(ms, "BACKWARD_ERROR_TOL", 1e-30)
+    monkeypatch.setattr(ms_qp, "BACKWARD_ERROR_TOL", 1e-30)
     with pytest.raises(
         ValueError,
         match=r"the KKT system of the QP was solved only to a backward error of .* "
@@ -933,16 +940,16 @@ def test_keep_out_rows_are_the_tangent_half_spaces():
     W = np.array([[0.0, 0.0, 0.0], [60.0, 20.0, 0.0], [200.0, 0.0, 10.0]])
     T = np.array([1.0, 3.0])
     centre, R = np.array([100.0, 15.0, 5.0]), 30.0
-    S = ms._scale(ms._inputs(W, T, None, None, None, 4))
-    qp = ms._qp_structure(S)
-    s = ms._samples(7)
-    vec = ms._kkt_solve(qp, ms.sps.csr_matrix((0, qp.size * 3)), np.zeros(0))[0]
+    S = ms_problem._scale(ms_problem._inputs(W, T, None, None, None, 4))
+    qp = ms_qp._qp_structure(S)
+    s = ms_qp._samples(7)
+    vec = ms_qp._kkt_solve(qp, ms_qp.sps.csr_matrix((0, qp.size * 3)), np.zeros(0))[0]
     z = vec.reshape(3, -1).T
-    rows = ms._keep_out_rows(qp, (centre, R), s, z)
+    rows = ms_qp._keep_out_rows(qp, (centre, R), s, z)
     traj = min_snap(W, T)
     times = np.concatenate([b + s * d for b, d in zip(traj.breaks[:-1], T)])
     p, v = traj(times), traj(times, 1)
-    n = ms._keep_out_normals(p - centre, v, R)
+    n = ms_qp._keep_out_normals(p - centre, v, R)
     np.testing.assert_allclose(
         (rows.A @ vec - rows.b) / rows.scale, 1 - np.sum(n * (p - centre), axis=1) / R, atol=1e-9
     )
@@ -961,15 +968,15 @@ def test_keep_out_normals_in_every_case():
         ]
     )  # inside, path tilted up: over the top, perpendicular to it
     velocity = np.array([[0, 3.0, 0], [0, 3.0, 0], [3.0, 0, 0], [1e-3, 0, 0], [0, 0, 2.0], [3.0, 0, 3.0]])
-    n = ms._keep_out_normals(offsets, velocity, 10.0)
+    n = ms_qp._keep_out_normals(offsets, velocity, 10.0)
     up = np.array([-1.0, 0.0, 1.0]) / np.sqrt(2)
     np.testing.assert_allclose(n, [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 0], up], atol=1e-12)
     off_axis = np.array([[0.0, 5e-5, 0.0]])  # 5e-5 from the line through the centre
     np.testing.assert_allclose(
-        ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]], atol=1e-12
+        ms_qp._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]], atol=1e-12
     )  # below 1e-6 R = 1e-4: on the axis
     np.testing.assert_allclose(
-        ms._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]], atol=1e-12
+        ms_qp._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]], atol=1e-12
     )  # above 1e-6 R = 1e-5: sideways
 
 
@@ -984,5 +991,5 @@ def test_more_messages():
 
 def test_values_in_messages_are_cut_after_60_characters():
     # repr of 58 x's is 60 characters with its quotes: kept; of 59, 61: cut to 57 and "..."
-    assert ms._short("x" * 58) == "'" + "x" * 58 + "'"
-    assert ms._short("x" * 59) == "'" + "x" * 56 + "..."
+    assert ms_options._short("x" * 58) == "'" + "x" * 58 + "'"
+    assert ms_options._short("x" * 59) == "'" + "x" * 56 + "..."

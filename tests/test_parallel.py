@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import kin.parallel.model as P_model
 from kin import Unreachable
-from kin import parallel as P
 from kin.parallel import CONSISTENCY_TOL, LENGTH_RANGE, MAX_ASPECT, MODES, PHI, REACH_TOL, Planar3RRR
 
 
@@ -204,12 +204,12 @@ def test_leg_on_its_base_joint_when_SA_equals_L():
 
 
 def test_theta_is_in_minus_pi_pi():
-    leg = P._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)  # atan2 rounds to -pi here
-    assert P._theta(P._MATH, leg, 1.0) == math.pi
-    assert float(P._theta(P._NUMPY, leg, 1.0)) == math.pi
-    leg = P._Leg(1.0, -1.0, -0.0, 0.0, 0.0)
-    assert P._theta(P._MATH, leg, 1.0) == math.pi
-    assert P._theta(P._MATH, P._Leg(1.0, -1.0, 1e-300, 0.0, 0.0), 1.0) == math.pi
+    leg = P_model._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)  # atan2 rounds to -pi here
+    assert P_model._theta(P_model._MATH, leg, 1.0) == math.pi
+    assert float(P_model._theta(P_model._NUMPY, leg, 1.0)) == math.pi
+    leg = P_model._Leg(1.0, -1.0, -0.0, 0.0, 0.0)
+    assert P_model._theta(P_model._MATH, leg, 1.0) == math.pi
+    assert P_model._theta(P_model._MATH, P_model._Leg(1.0, -1.0, 1e-300, 0.0, 0.0), 1.0) == math.pi
 
 
 def test_alpha_is_periodic():

@@ -13,7 +13,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, fsolve
 
-from kin import parallel as P
+import kin.parallel as P
+import kin.parallel.fk as P_fk
+import kin.parallel.ik as P_ik
+import kin.parallel.model as P_model
+import kin.parallel.robot as P_robot
 from kin.errors import SelfMotion
 from kin.parallel import FK_NEWTON_STEPS, FK_RESIDUAL_TOL, MODES, Planar3RRR
 
@@ -297,37 +301,37 @@ def test_univariate_is_a_trigonometric_polynomial_of_degree_3():
         theta = rng.uniform(-np.pi, np.pi, 3)
         s = robot.R
         E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
-        c = np.fft.rfft(P._univariate(P._SAMPLES, E, robot.r / s, robot.L / s).F) / 8
+        c = np.fft.rfft(P_fk._univariate(P_model._SAMPLES, E, robot.r / s, robot.L / s).F) / 8
         alpha = rng.uniform(-np.pi, np.pi, 50)
         series = c[0].real + 2 * sum((c[k] * np.exp(1j * k * alpha)).real for k in (1, 2, 3))
-        direct = P._univariate(np.exp(1j * alpha), E, robot.r / s, robot.L / s).F
+        direct = P_fk._univariate(np.exp(1j * alpha), E, robot.r / s, robot.L / s).F
         np.testing.assert_allclose(series, direct, rtol=1e-12, atol=1e-12 * np.abs(c).max())
-        c64 = np.fft.rfft(P._univariate(np.exp(2j * np.pi * np.arange(64) / 64), E, robot.r / s, robot.L / s).F) / 64
+        c64 = np.fft.rfft(P_fk._univariate(np.exp(2j * np.pi * np.arange(64) / 64), E, robot.r / s, robot.L / s).F) / 64
         assert np.abs(c64[4:]).max() < 1e-13 * np.abs(c64).max() < np.abs(c64[3])
 
 
 def test_companion_roots_trim_each_end_alone():
     lead = np.array([2.0, -3.0, 1.0, 0.0], dtype=complex)  # (z - 1)(z - 2), a zero leading term
-    np.testing.assert_allclose(np.sort_complex(P._companion_roots(lead)), [1.0, 2.0], atol=1e-12)
+    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(lead)), [1.0, 2.0], atol=1e-12)
     trail = np.array([0.0, 2.0, -3.0, 1.0], dtype=complex)  # z (z - 1)(z - 2): the root 0 dropped
-    np.testing.assert_allclose(np.sort_complex(P._companion_roots(trail)), [1.0, 2.0], atol=1e-12)
+    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(trail)), [1.0, 2.0], atol=1e-12)
     inner = np.array([1.0, 0.0, -1.0], dtype=complex)  # a zero inside stays
-    np.testing.assert_allclose(np.sort_complex(P._companion_roots(inner)), [-1.0, 1.0], atol=1e-12)
+    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(inner)), [-1.0, 1.0], atol=1e-12)
     # negligible means relative to the largest coefficient: 1e-14 against 1e4 is dropped, against 1 it is not
     tiny = np.array([2e4, -3e4, 1e4, 1e-14], dtype=complex)
-    assert P._companion_roots(tiny).size == 2
-    assert P._companion_roots(np.array([2.0, -3.0, 1.0, 1e-14], dtype=complex)).size == 3
+    assert P_fk._companion_roots(tiny).size == 2
+    assert P_fk._companion_roots(np.array([2.0, -3.0, 1.0, 1e-14], dtype=complex)).size == 3
 
 
 def test_companion_roots_match_numpy_and_drop_vanishing_ends(rng):
     for degree in (1, 2, 4, 6):
         c = rng.normal(size=degree + 1) + 1j * rng.normal(size=degree + 1)
-        ours = np.sort_complex(P._companion_roots(c))
+        ours = np.sort_complex(P_fk._companion_roots(c))
         theirs = np.sort_complex(np.roots(c[::-1]))
         np.testing.assert_allclose(ours, theirs, rtol=1e-9)
     c = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0.0, 1e-30], dtype=complex)  # z^2 (z - 1)(z - 2): a degree-2 core
-    np.testing.assert_allclose(np.sort_complex(P._companion_roots(c)), [1.0, 2.0], atol=1e-12)
-    assert P._companion_roots(np.array([0.0, 3.0, 0.0], dtype=complex)).size == 0
+    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(c)), [1.0, 2.0], atol=1e-12)
+    assert P_fk._companion_roots(np.array([0.0, 3.0, 0.0], dtype=complex)).size == 0
 
 
 def near_type2_singularity(robot, alpha=0.5235987755982988, mode="+-+"):  # 30 deg
@@ -356,15 +360,15 @@ def test_polish_converges_quadratically_from_a_perturbed_start():
     E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
     start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
     r, L = robot.r / s, robot.L / s
-    X, res, taken = P._polish(start, E, r, L)
+    X, res, taken = P_fk._polish(start, E, r, L)
     assert res[0] < 1e-15 and same_pose(X[0] * [s, s, 1], pose) < 1e-11
     assert 3 <= taken <= 5 < FK_NEWTON_STEPS  # stops once converged, well before the limit
-    X1, res1, taken1 = P._polish(start, E, r, L, steps=1)
-    X0, res0, taken0 = P._polish(start, E, r, L, steps=0)
+    X1, res1, taken1 = P_fk._polish(start, E, r, L, steps=1)
+    X0, res0, taken0 = P_fk._polish(start, E, r, L, steps=0)
     assert (taken0, taken1) == (0, 1)
     assert res0[0] > 1e-4 > res1[0] > 1e-12  # one step is not enough: the loop really iterates
     np.testing.assert_array_equal(X0, start)
-    Xc, resc, takenc = P._polish(X, E, r, L)  # already converged: no step at all
+    Xc, resc, takenc = P_fk._polish(X, E, r, L)  # already converged: no step at all
     assert takenc == 0 and resc[0] == res[0]
 
 
@@ -375,29 +379,29 @@ def test_polish_falls_back_to_least_squares(monkeypatch):
     s = robot._scale
     E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
     start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
-    want = P._polish(start, E, robot.r / s, robot.L / s)
+    want = P_fk._polish(start, E, robot.r / s, robot.L / s)
 
     def singular(*args, **kwargs):
         raise np.linalg.LinAlgError("Singular matrix")
 
     monkeypatch.setattr(np.linalg, "solve", singular)
-    got = P._polish(start, E, robot.r / s, robot.L / s)
+    got = P_fk._polish(start, E, robot.r / s, robot.L / s)
     np.testing.assert_allclose(got[0], want[0], atol=1e-14)
     assert got[2] == want[2] and got[1][0] < 1e-15
 
 
 def test_distinct_of_two_rows_and_of_positions():
     X = np.array([[0.1, 0.2, 0.5], [0.1, 0.2 + 0.7e-9, 0.5]])  # 0.7e-9 apart in y only: one pose
-    assert len(P._distinct(X)) == 1
-    assert len(P._distinct(X + [[0, 0, 0], [0, 0.5e-9, 0]])) == 2  # 1.2e-9 apart: two
-    assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1 + 2e-9, 0.2, 0.5]]))) == 2
-    assert len(P._distinct(np.array([[0.1, 0.2, 0.5], [0.1, 0.2, 0.5 + 2e-9]]))) == 2
-    assert len(P._distinct(X[:1])) == 1 and len(P._distinct(X[:0])) == 0
+    assert len(P_fk._distinct(X)) == 1
+    assert len(P_fk._distinct(X + [[0, 0, 0], [0, 0.5e-9, 0]])) == 2  # 1.2e-9 apart: two
+    assert len(P_fk._distinct(np.array([[0.1, 0.2, 0.5], [0.1 + 2e-9, 0.2, 0.5]]))) == 2
+    assert len(P_fk._distinct(np.array([[0.1, 0.2, 0.5], [0.1, 0.2, 0.5 + 2e-9]]))) == 2
+    assert len(P_fk._distinct(X[:1])) == 1 and len(P_fk._distinct(X[:0])) == 0
 
 
 def test_distinct_merges_only_the_same_pose():
     X = np.array([[0.1, 0.2, np.pi - 1e-12], [0.1, 0.2, -np.pi + 1e-12], [0.1, 0.2 + 1e-6, 0.5], [0.1, 0.2, 0.5]])
-    out = P._distinct(X)
+    out = P_fk._distinct(X)
     assert len(out) == 3
     np.testing.assert_array_equal(out[0], X[0])
 
@@ -461,7 +465,7 @@ def test_rotation_sample_solves_the_linear_step_at_eight_orientations(rng):
     robot = Planar3RRR()
     E = scaled_elbows(robot, rng.uniform(-np.pi, np.pi, 3))
     r, L = robot.r / robot._scale, robot.L / robot._scale
-    X = P._rotation_sample(E, r, L)
+    X = P_fk._rotation_sample(E, r, L)
     np.testing.assert_allclose(X[:, 2], np.pi * np.arange(-3, 5) / 4, atol=1e-15)
     a = r * np.exp(1j * X[:, 2])[:, None] * np.exp(1j * P.PHI) - E
     C = X[:, 0] + 1j * X[:, 1]
@@ -473,12 +477,12 @@ def test_on_continuum_tells_members_from_isolated_poses(rng):
     robot = Planar3RRR()
     E = scaled_elbows(robot, rng.uniform(-np.pi, np.pi, 3))
     r, L = robot.r / robot._scale, robot.L / robot._scale
-    sample = P._rotation_sample(E, r, L)
-    rotation = P._Continuum(False, sample, 0j)
+    sample = P_fk._rotation_sample(E, r, L)
+    rotation = P_fk._Continuum(False, sample, 0j)
     off = sample + [1e-3, -1e-3, 0.0]
-    members = P._on_continuum(rotation, np.vstack([sample, off]), E, r, L)
+    members = P_fk._on_continuum(rotation, np.vstack([sample, off]), E, r, L)
     assert members.tolist() == [True] * len(sample) + [False] * len(sample)
-    translation = P._Continuum(True, np.array([[0.1, 0.2, 0.5], [0.3, 0.1, 0.5]]), 0j)
+    translation = P_fk._Continuum(True, np.array([[0.1, 0.2, 0.5], [0.3, 0.1, 0.5]]), 0j)
     X = np.array(
         [
             [5.0, 5.0, 0.5 + 2 * np.pi],
@@ -488,7 +492,7 @@ def test_on_continuum_tells_members_from_isolated_poses(rng):
             [0.1, 0.2, 0.5 + np.pi],
         ]
     )
-    assert P._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True, False]
+    assert P_fk._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True, False]
 
 
 def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
@@ -501,7 +505,9 @@ def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
 
     theta = robot.ik(50.0, 50.0, 0.5, "+-+")
     poses = robot.fk(theta)
-    monkeypatch.setattr(P, "finite_array", no_arrays)
+    for module in (P_fk, P_ik, P_model, P_robot):  # every module that checks arrays
+        if hasattr(module, "finite_array"):
+            monkeypatch.setattr(module, "finite_array", no_arrays)
     np.testing.assert_array_equal(robot.fk(theta), poses)  # a finite float64 array of 3
     for bad in (list(theta), theta.astype(np.float32), np.append(theta, 0.0), np.array([0.0, np.nan, 1.0])):
         with pytest.raises(AssertionError, match="array path"):

@@ -8,6 +8,10 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
+import kin.trajectory.keyframes as traj_keyframes
+import kin.trajectory.options as traj_options
+import kin.trajectory.paths as traj_paths
+import kin.trajectory.task_space as task_space
 from kin import trajectory
 from kin.errors import Unreachable
 from kin.lynx import Lynxmotion
@@ -60,10 +64,10 @@ class _PowerCurve:
 def test_one_sided_derivatives_are_those_of_the_composed_polynomial(tau, law_piece, s_local):
     """p(t) = g(s(t)) with g and s polynomials: its time derivatives by composing and differentiating."""
     law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)  # breaks 0, 0.5, 2.0, 2.5 s
-    leg = trajectory._Leg(_PowerCurve(), law, 0.0)
+    leg = traj_paths._Leg(_PowerCurve(), law, 0.0)
     u = tau - law.law.breaks[law_piece]
     expected = np.array([[Polynomial(c)(s_local).deriv(k)(u) for c in _PowerCurve.coefficients] for k in range(1, 5)])
-    got = trajectory._one_sided(leg, tau, law_piece, 0)
+    got = traj_paths._one_sided(leg, tau, law_piece, 0)
     assert got.shape == (4, 5)
     np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
 
@@ -176,7 +180,7 @@ def test_times_must_increase_strictly(times, shown):
 
 
 def test_times_up_to_the_sample_limit_are_allowed(monkeypatch):
-    monkeypatch.setattr(trajectory, "MAX_SAMPLES", 3)
+    monkeypatch.setattr(traj_keyframes, "MAX_SAMPLES", 3)
     assert len(free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0]).t) == 3
     with pytest.raises(ValueError, match=r"^times holds 4 samples, above the limit of 3e\+00 per trajectory"):
         free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0, 3.0])
@@ -472,7 +476,7 @@ def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
     with pytest.raises(ValueError, match=r"^q0 must have 1 dimension\(s\), got shape \(1, 5\)"):
         straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
     edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
-    assert trajectory._joint_vector(edge, "q0").tolist() == edge
+    assert traj_options._joint_vector(edge, "q0").tolist() == edge
 
 
 def test_joint_path_names_a_first_point_out_of_reach():
@@ -522,7 +526,7 @@ _T = np.linspace(0.0, 1.0, _N)
 
 
 def _followed(velocity, acceleration, rates, accels, arm=None):
-    trajectory._motion_followed_or_refuse(arm or Lynxmotion(), _Q, _T, velocity, acceleration, rates, accels, "path")
+    task_space._motion_followed_or_refuse(arm or Lynxmotion(), _Q, _T, velocity, acceleration, rates, accels, "path")
 
 
 @pytest.mark.parametrize("miss, refused", [(5e-6, False), (2e-5, True), (1e-6, False)])
@@ -580,7 +584,7 @@ def _steps(step, qd=0.0, qdd=0.0, q1=0.0, n=3, dt=0.1):
     q[-1, 0] += step
     rates = np.full((n, 5), qd)
     accels = np.full((n, 5), qdd) if np.ndim(qdd) == 0 else np.repeat(np.asarray(qdd, float)[:, None], 5, axis=1)
-    trajectory._steps_explained_or_refuse(q, rates, accels, t, "path")
+    task_space._steps_explained_or_refuse(q, rates, accels, t, "path")
 
 
 @pytest.mark.parametrize(

@@ -121,7 +121,7 @@ def test_a_line_just_off_the_base_axis_is_refused(offset):
 
 
 def test_a_step_the_rates_cannot_explain_is_refused():
-    from kin.trajectory import _steps_explained_or_refuse
+    from kin.trajectory.task_space import _steps_explained_or_refuse
 
     t = np.array([0.0, 0.1, 0.2])
     q = np.zeros((3, 5))

@@ -1,0 +1,296 @@
+"""Inverse kinematics of end frames (4 x 4 transforms): every way to reach a frame, and its pose vector."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._check import finite_array, flag
+from ..angles import wrap_unchecked
+from ..errors import Unreachable
+from .checks import _fmt, _wrapped
+from .ik import _elbow_sign, _plane_ik, _reach_words
+from .model import _MATH, _NUMPY, BRANCHES, PLANE_TOL, RESIDUAL_FACTOR, RIGID_TOL, Float, _Geometry, _Ops
+from .symbolic import _fk_end_frame
+
+if TYPE_CHECKING:
+    from .arm import Lynxmotion
+
+_PLANE_SINE = math.sin(PLANE_TOL)
+_POSITION = [3, 7, 11]  # entries of a flattened 4 x 4 frame
+_ROTATION = [0, 1, 2, 4, 5, 6, 8, 9, 10]
+
+
+def _frame_plane(
+    ops: _Ops, tol: float, px: Any, py: Any, zx: Any, zy: Any, zz: Any, r00: Any, r01: Any, r10: Any, r11: Any
+) -> tuple[Any, Any, Any, Any, Any]:
+    """The arm's plane for end frames (origin ``p``, tool axis ``z``, rotation entries ``r``), arrays or floats.
+
+    Returns, for the front shoulder, theta1, psi, mu and the end of the chain along the plane, and
+    the sine of the angle by which the tool axis leaves the plane.
+    """
+    on_axis = ops.hypot(px, py) <= tol
+    # off the base axis the frame's origin fixes the plane; on it the tool axis does (and a vertical one: theta1 = 0)
+    phi = ops.where(on_axis, ops.where(ops.hypot(zx, zy) > PLANE_TOL, ops.atan2(zy, zx), 0.0), ops.atan2(py, px))
+    c, s = ops.cos(phi), ops.sin(phi)
+    # Rz(-theta1) R = R05(0, psi, mu): its column 2 is (sin psi, 0, -cos psi), its row 1 is (-sin mu, -cos mu, 0)
+    psi = ops.atan2(c * zx + s * zy, -zz)
+    mu = ops.atan2(s * r00 - c * r10, s * r01 - c * r11)
+    return phi, psi, mu, c * px + s * py, ops.abs(c * zy - s * zx)
+
+
+def _frame_branch(
+    ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: Any, z: Any, shoulder: str, elbow: str
+) -> tuple[Any, tuple[Any, Any, Any, Any, Any]]:
+    """One branch for end frames: whether it reaches (and is not a repeat of "up"), and the joint angles."""
+    front = shoulder == "front"
+    # the back shoulder turns the plane round: the same frame has the pose [x, y, z, -psi, mu + pi]
+    p_b, m_b, u_b = (psi, mu, u_end) if front else (-psi, mu + math.pi, -u_end)
+    ok, t2, t3, t4, single = _plane_ik(ops, g, u_b, z, p_b, _elbow_sign(shoulder, elbow))
+    if elbow == "down":
+        ok = ok & ~single if ops is _NUMPY else ok and not single
+    return ok, (phi + (0.0 if front else math.pi), t2, t3, t4, m_b)
+
+
+def _frames_in(T: ArrayLike) -> Float:
+    """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
+    F = finite_array(T, "T", ndim=(2, 3))
+    if F.shape[-2:] != (4, 4):
+        raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), got shape {F.shape}")
+    F3 = F[None] if F.ndim == 2 else F
+    if len(F3) == 0:
+        return F
+    R = F3[:, :3, :3]
+
+    def where(k: int) -> str:
+        return "T" if F.ndim == 2 else f"T[{k}]"
+
+    orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
+    det = np.linalg.det(R)
+    row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1)
+    for bad, say in (
+        (
+            orth > RIGID_TOL,
+            lambda k: f"its rotation is not orthonormal: R R^T differs from the identity by {orth[k]:.3g}",
+        ),
+        (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
+        (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
+        (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]"),
+    ):
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise ValueError(
+                f"{where(k)} is not a rigid transform: {say(k)} (tolerance kin.lynx.RIGID_TOL = {RIGID_TOL:g})"
+            )
+    return F
+
+
+def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
+    """Solutions of checked frames, their out-of-plane angle and wrist-centre distance.
+
+    Solutions (N, 4, 5) in :data:`BRANCHES` order (NaN where a branch does not reach the frame or
+    repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,).
+    """
+    g = arm._g
+    phi, psi, mu, u_end, out = _frame_plane(
+        _NUMPY,
+        g.tol,
+        F[:, 0, 3],
+        F[:, 1, 3],
+        F[:, 0, 2],
+        F[:, 1, 2],
+        F[:, 2, 2],
+        F[:, 0, 0],
+        F[:, 0, 1],
+        F[:, 1, 0],
+        F[:, 1, 1],
+    )
+    in_plane = out <= _PLANE_SINE
+    S = np.full((len(F), 4, 5), np.nan)
+    for b, (shoulder, elbow) in enumerate(BRANCHES):
+        ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
+        S[:, b] = np.where((in_plane & ok)[:, None], wrap_unchecked(np.stack(q, axis=-1)), np.nan)
+    # residual check before returning: every solution must reproduce its frame
+    flat = S.reshape(-1, 5)
+    has = np.flatnonzero(~np.isnan(flat[:, 0]))
+    if len(has):
+        end = np.stack(np.broadcast_arrays(*_fk_end_frame("numpy")(*flat[has].T, *arm.dimensions)), axis=-1)
+        flat[has[_misses(arm, end, np.repeat(F.reshape(-1, 16), 4, axis=0)[has])]] = np.nan
+    wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
+    return S, np.arcsin(np.minimum(out, 1.0)), np.linalg.norm(wrist, axis=1)
+
+
+def _frame_solutions_one(arm: Lynxmotion, F: Float) -> tuple[Float, float, float]:
+    """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""
+    g = arm._g
+    (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+    phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+    rows: list[list[float]] = []
+    if out <= _PLANE_SINE:
+        for shoulder, elbow in BRANCHES:
+            ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
+            if ok:
+                rows.append(list(q))
+    S = _wrapped(rows)
+    if len(S):
+        end = np.array([_fk_end_frame("math")(*q, *arm.dimensions) for q in S.tolist()], dtype=float)
+        S = S[~_misses(arm, end, np.broadcast_to(F.reshape(16), end.shape))]
+    wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
+    return S, math.asin(min(out, 1.0)), wrist
+
+
+def _misses(arm: Lynxmotion, end: Float, target: Float) -> NDArray[np.bool_]:
+    """Rows of end frames (m, 16) that do not reproduce their target frames (see RESIDUAL_FACTOR)."""
+    err = np.abs(end - target)
+    return (err[:, _POSITION].max(axis=1) > RESIDUAL_FACTOR * arm._g.tol) | (
+        err[:, _ROTATION].max(axis=1) > RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
+    )
+
+
+def ik_frame(arm: Lynxmotion, T: ArrayLike, *, strict: bool = False) -> Float:
+    """Every joint solution that puts frame {5} at the homogeneous transform ``T``.
+
+    A 5-DOF arm keeps its tool axis (z of frame {5}) in the vertical plane through the base
+    axis and the end of the chain; within it a generic frame is reached four ways (shoulder
+    front/back x elbow up/down). With the back shoulder the same frame has the pose vector
+    ``[x, y, z, -psi, mu + pi]``, which is why :meth:`ik_all` of one pose vector finds only
+    two of them.
+
+    Parameters
+    ----------
+    T : array_like, shape (4, 4) or (N, 4, 4)
+        Pose of frame {5} in frame {0} (mm). It must be a rigid transform: orthonormal
+        rotation, det +1, last row ``[0, 0, 0, 1]``, each to :data:`RIGID_TOL`.
+    strict : bool
+        Raise :class:`kin.Unreachable` instead of returning no solution.
+
+    Returns
+    -------
+    q : ndarray, shape (k, 5) with 0 <= k <= 4, or (N, 4, 5)
+        For one frame: the distinct solutions in :data:`BRANCHES` order, wrapped to
+        (-pi, pi]; shape (0, 5) if the orientation or the position is out of reach. For a
+        stack: every branch of every frame, NaN rows where a branch does not reach or repeats
+        the one before it (a stretched or folded elbow). Each solution reproduces ``T`` to
+        4 x :data:`REACH_RTOL` of the arm's size in position (3.4e-9 mm for the report's arm;
+        about 1e-13 mm in practice) and to the tool axis' out-of-plane angle (at most
+        :data:`PLANE_TOL`) in rotation: both are checked before returning. Degenerate
+        frames, as in :meth:`ik_all`: on the base axis with a vertical tool axis theta1 is
+        free (theta1 = 0 front, pi back).
+
+    Raises
+    ------
+    ValueError
+        If ``T`` is not a rigid transform (the message says how far off it is).
+    kin.Unreachable
+        With ``strict``, for a frame no solution reaches: by how many degrees its tool axis
+        leaves the arm's plane, or by how many mm its wrist centre is out of reach.
+
+    Examples
+    --------
+    >>> arm = Lynxmotion()
+    >>> T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
+    >>> arm.ik_frame(T).round(4)          # front up, front down, back up, back down
+    array([[ 0.3   ,  0.8   , -0.7   ,  0.2   ,  0.1   ],
+           [ 0.3   ,  0.1   ,  0.7   , -0.5   ,  0.1   ],
+           [-2.8416,  2.3416,  0.7   ,  2.9416, -3.0416],
+           [-2.8416,  3.0416, -0.7   , -2.6416, -3.0416]])
+    >>> tilted = T @ np.array([[1, 0, 0, 0], [0, 0.6, -0.8, 0], [0, 0.8, 0.6, 0], [0, 0, 0, 1]])
+    >>> arm.ik_frame(tilted).shape
+    (0, 5)
+    >>> arm.ik_frame(tilted, strict=True)
+    Traceback (most recent call last):
+    ...
+    kin.errors.Unreachable: frame T: its tool axis (z of frame {5}) leaves the arm's vertical plane by 52.7501...
+    """
+    F = _frames_in(T)
+    want_strict = flag(strict, "strict")
+    if F.ndim == 2:
+        S1, angle1, D1 = _frame_solutions_one(arm, F)
+        if want_strict and len(S1) == 0:
+            raise Unreachable(_frame_message(arm, "frame T", angle1, D1))
+        return S1
+    S, angle, D = _frame_solutions(arm, F)
+    found = (~np.isnan(S[..., 0])).any(axis=1)
+    if want_strict and not found.all():
+        k = int(np.argmin(found))
+        raise Unreachable(_frame_message(arm, f"frame T[{k}]", float(angle[k]), float(D[k])))
+    return S
+
+
+def _frame_message(arm: Lynxmotion, where: str, angle: float, D: float) -> str:
+    if angle > PLANE_TOL:
+        return (
+            f"{where}: its tool axis (z of frame {{5}}) leaves the arm's vertical plane by "
+            f"{math.degrees(angle):.6g} deg; a 5-DOF arm keeps the tool axis in the plane through the base "
+            f"axis and the end of the chain (tolerance {PLANE_TOL:g} rad), so no joint vector takes this "
+            f"orientation"
+        )
+    return f"{where}: its {_reach_words(arm, D)}"
+
+
+def pose_of_frame(arm: Lynxmotion, T: ArrayLike) -> Float:
+    """The report's pose vector ``[x, y, z, psi, mu]`` of an end frame, with the front shoulder.
+
+    With the back shoulder (theta1 + pi) the same frame has the pose
+    ``[x, y, z, -psi, mu + pi]`` (wrapped): the pose vector is joint-defined, so the two
+    shoulders need two pose vectors for one frame. ``ik(pose_of_frame(T))`` and
+    ``ik(pose_back, shoulder="back")`` both reach ``T`` (where it is within reach).
+
+    Parameters
+    ----------
+    T : array_like, shape (4, 4) or (N, 4, 4)
+        Pose of frame {5} in frame {0} (mm), a rigid transform to :data:`RIGID_TOL`.
+
+    Returns
+    -------
+    pose : ndarray, shape (5,) or (N, 5)
+        ``[x, y, z, psi, mu]`` (mm, rad; psi and mu wrapped to (-pi, pi]). For a stack, NaN
+        rows where the tool axis leaves the arm's plane. On the base axis the plane is the
+        one of the tool axis (theta1 = 0 if that is vertical too).
+
+    Raises
+    ------
+    ValueError
+        If ``T`` is not a rigid transform.
+    kin.Unreachable
+        For one frame whose tool axis leaves the arm's plane by more than :data:`PLANE_TOL`
+        (the message gives the angle in degrees): no pose vector describes it.
+
+    Examples
+    --------
+    >>> arm = Lynxmotion()
+    >>> q_back = [0.3, 2.4, 0.5, 0.2, 0.1]          # upper arm leaning back: the end is behind the base
+    >>> arm.fk(q_back).round(4).tolist()            # its pose vector
+    [-483.6567, -149.6126, 524.284, 3.1, 0.1]
+    >>> arm.pose_of_frame(arm.transforms(q_back)[-1]).round(4).tolist()   # its frame, as a front-shoulder pose
+    [-483.6567, -149.6126, 524.284, -3.1, -3.0416]
+    """
+    F = _frames_in(T)
+    tol = arm._g.tol
+    if F.ndim == 2:
+        (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+        _, psi1, mu1, _, out1 = _frame_plane(_MATH, tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+        if out1 > _PLANE_SINE:
+            raise Unreachable(
+                _frame_message(arm, "frame T", math.asin(min(out1, 1.0)), 0.0) + "; no pose vector describes it"
+            )
+        return np.array([px, py, pz, *wrap_unchecked(np.array([psi1, mu1]))])
+    _, psi, mu, _, out = _frame_plane(
+        _NUMPY,
+        tol,
+        F[:, 0, 3],
+        F[:, 1, 3],
+        F[:, 0, 2],
+        F[:, 1, 2],
+        F[:, 2, 2],
+        F[:, 0, 0],
+        F[:, 0, 1],
+        F[:, 1, 0],
+        F[:, 1, 1],
+    )
+    pose = np.column_stack([F[:, :3, 3], wrap_unchecked(psi), wrap_unchecked(mu)])
+    pose[out > _PLANE_SINE] = np.nan
+    return pose

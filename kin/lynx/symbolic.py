@@ -1,0 +1,185 @@
+"""The derivation, done once with sympy: the chain product of Table 1 (Eqs. 2-3), its Jacobians and det J.
+
+Every numeric FK and Jacobian of :mod:`kin.lynx` is :func:`sympy.lambdify`-generated from these expressions.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from functools import cache
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import sympy as sp
+from sympy.simplify.fu import TR10, TR10i
+
+from ..mdh import cumulative, mdh_transform
+from .model import _BLOCK, DIMENSIONS, THETA, THETA_DOT, Float, MDHRow, _table1
+
+if TYPE_CHECKING:
+    from .arm import Lynxmotion
+
+
+@cache
+def _symbolic_rows() -> tuple[MDHRow[sp.Expr], ...]:
+    return _table1(DIMENSIONS, sp.pi / 2, THETA)
+
+
+@cache
+def _symbolic_frames() -> tuple[sp.Matrix, ...]:
+    """Frame-0 transforms of frames {1}..{5} (Eq. 3), simplified with the sum-of-angles identities."""
+    links = [mdh_transform(r.alpha, r.a, r.theta, r.d) for r in _symbolic_rows()]
+    # joints 2, 3, 4 are parallel: TR10i folds c2 c3 - s2 s3 into cos(theta2 + theta3) (trigsimp is 60x slower)
+    return tuple(T.applyfunc(lambda e: TR10i(sp.factor_terms(e))) for T in cumulative(links))
+
+
+def _entries(frames: Sequence[sp.Matrix], rows: int = 4, column: int | None = None) -> list[Any]:
+    """Entries of matrices, row-major (or one column of their first ``rows`` rows)."""
+    cols = range(4) if column is None else [column]
+    return [T[i, j] for T in frames for i in range(rows) for j in cols]
+
+
+@cache
+def _fk_position(module: str) -> Callable[..., list[Any]]:
+    """Position of the end of the chain (Eqs. 5-6), lambdified from the symbolic T05."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:], 3, 3), modules=module, cse=True)
+
+
+@cache
+def _fk_frames(module: str) -> Callable[..., list[Any]]:
+    """All 80 entries of the five frames, row-major per frame, lambdified from the symbolic chain."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()), modules=module, cse=True)
+
+
+@cache
+def _fk_end_frame(module: str) -> Callable[..., list[Any]]:
+    """The 16 entries of T05, lambdified (the residual check of ik_frame)."""
+    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:]), modules=module, cse=True)
+
+
+# ------------------------------------------------------------------------------ velocity kinematics (sympy)
+# Differentiated from the same symbolic chain as the FK above, so the Jacobians cannot drift from Eq. 6.
+
+
+def _tidy(e: sp.Expr) -> sp.Expr:
+    return TR10i(sp.factor_terms(e))
+
+
+@cache
+def _symbolic_pose() -> sp.Matrix:
+    """The pose ``[x, y, z, psi, mu]`` of Eq. 6 in the symbols (position from T05)."""
+    t = THETA
+    return sp.Matrix([*_entries(_symbolic_frames()[-1:], 3, 3), t[1] + t[2] + t[3], t[4]])
+
+
+@cache
+def _symbolic_jacobian() -> sp.Matrix:
+    """D pose / d q, 5 x 5 (mm/rad in the position rows, 1 in the angle rows)."""
+    return _symbolic_pose().jacobian(THETA).applyfunc(_tidy)
+
+
+@cache
+def _symbolic_jacobian_dot() -> sp.Matrix:
+    """dJ/dt = sum_k (dJ / d theta_k) thetadot_k, 5 x 5 (mm/(rad s) in the position rows, 0 in the angle rows)."""
+    J: Any = _symbolic_jacobian()
+    Jd: Any = sp.zeros(5, 5)
+    for t, td in zip(THETA, THETA_DOT):
+        Jd += J.diff(t) * td
+    return Jd.applyfunc(_tidy)
+
+
+@cache
+def _symbolic_geometric_jacobian() -> sp.Matrix:
+    """Rows [v; omega] of the origin of {5} in {0}.
+
+    Column i is (z_i x (p - o_i), z_i) (modified DH: the axis of joint i is z of frame {i}, through its
+    origin).
+    """
+    frames: Any = _symbolic_frames()
+    p = frames[-1][:3, 3]
+    columns = []
+    for T in frames:
+        z, o = T[:3, 2], T[:3, 3]
+        columns.append(sp.Matrix([*z.cross(p - o), *z]))
+    return sp.Matrix.hstack(*columns).applyfunc(lambda e: _tidy(sp.expand(e)))
+
+
+@cache
+def _radial() -> sp.Expr:
+    """The signed radial distance of the end of the chain from the base axis: x of the arm turned to theta1 = 0."""
+    x: Any = _symbolic_pose()[0]
+    return x.subs(THETA[0], 0)
+
+
+@cache
+def _det_closed_form() -> sp.Expr:
+    """Det J = -L1 L2 sin(theta3) r (the factorisation :meth:`Lynxmotion.symbolic_jacobian_det` derives)."""
+    _, L1, L2, _ = DIMENSIONS
+    return -L1 * L2 * sp.sin(THETA[2]) * _radial()
+
+
+@cache
+def _det_factored() -> sp.Expr:
+    """Det J computed and factored by sympy.
+
+    The determinant of the sum-of-angles-expanded Jacobian as a polynomial in c_i = cos(theta_i),
+    s_i = sin(theta_i); its factors c_i^2 + s_i^2 (= 1) dropped; folded back into angles.
+    """
+    c, s = sp.symbols("c1:6"), sp.symbols("s1:6")
+    to_poly = {**{sp.cos(t): ci for t, ci in zip(THETA, c)}, **{sp.sin(t): si for t, si in zip(THETA, s)}}
+    back = {v: k for k, v in to_poly.items()}
+    J = _symbolic_pose().jacobian(THETA).applyfunc(lambda e: sp.expand(TR10(e)).xreplace(to_poly))
+    det: Any = sp.factor(J.det(method="berkowitz"))
+    factors: Any = sp.Mul.make_args(det)
+    unit = {si**2 + ci**2 for ci, si in zip(c, s)}
+    return sp.Mul(*[_tidy(f.xreplace(back)) for f in factors if f not in unit])
+
+
+def _lambdified(expr: sp.Matrix, module: str, rates: bool = False) -> Callable[..., list[Any]]:
+    args = (*THETA, *THETA_DOT, *DIMENSIONS) if rates else (*THETA, *DIMENSIONS)
+    entries: Any = expr
+    return sp.lambdify(args, list(entries), modules=module, cse=True)
+
+
+@cache
+def _jacobian_fn(module: str) -> Callable[..., list[Any]]:
+    return _lambdified(_symbolic_jacobian(), module)
+
+
+@cache
+def _jacobian_dot_fn(module: str) -> Callable[..., list[Any]]:
+    return _lambdified(_symbolic_jacobian_dot(), module, rates=True)
+
+
+@cache
+def _geometric_fn(module: str) -> Callable[..., list[Any]]:
+    return _lambdified(_symbolic_geometric_jacobian(), module)
+
+
+@cache
+def _det_fn(module: str) -> Callable[..., list[Any]]:
+    return _lambdified(sp.Matrix([_det_closed_form(), _radial()]), module)
+
+
+def _fill(
+    fn: Callable[..., list[Any]], columns: Sequence[Float], dims: tuple[float, ...], shape: tuple[int, ...]
+) -> Float:
+    """Entries of a lambdified matrix for a batch (columns of n values each), as one ``(n, *shape)`` array.
+
+    Written block by block (a block's temporaries stay in cache; constant entries broadcast).
+    """
+    n = len(columns[0])
+    out = np.empty((n, *shape))
+    flat = out.reshape(n, math.prod(shape))  # not -1: an empty batch has no size to infer
+    for start in range(0, n, _BLOCK):
+        block = flat[start : start + _BLOCK]
+        for k, entry in enumerate(fn(*(c[start : start + _BLOCK] for c in columns), *dims)):
+            block[:, k] = entry
+    return out
+
+
+def _numbers(arm: Lynxmotion, M: sp.Matrix, symbolic_dimensions: bool) -> sp.Matrix:
+    if symbolic_dimensions:
+        return M
+    return M.subs({s: sp.nsimplify(v) for s, v in zip(DIMENSIONS, arm.dimensions)})

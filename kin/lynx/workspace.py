@@ -1,0 +1,415 @@
+"""The workspace of the arm (report section 1.3): random clouds, the exact section and volume, the joint ranges."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._annulus import chain_loops
+from .._check import finite_array, flag, integer, positive_scalar, sample_budget
+from .._check import rng as make_rng
+from .model import _TWO_PI, ANGLE_TOL, Float, _Geometry
+
+if TYPE_CHECKING:
+    from .arm import Lynxmotion
+
+_SECTION_PROBE = 1e-7  # workspace section: an arc bounds it if points this far (x the arm's size) either side differ
+_SECTION_MERGE = 1e-12  # crossings closer than this (rad, or x the arm's size on the axis) are one
+_SECTION_JOIN = 1e-6  # loop ends closer than this (x the arm's size) are joined
+
+
+class WorkspaceSamples(NamedTuple):
+    """Random configurations within the joint ranges and the positions they reach."""
+
+    points: Float  #: (n, 3) positions of the end of the chain in frame {0} (mm)
+    q: Float  #: (n, 5) the joint samples (rad)
+
+
+class BoundaryArc(NamedTuple):
+    """A circular arc of the workspace boundary in the arm's vertical half-plane ``(r, z)``.
+
+    Traversed from ``start`` to ``stop`` (rad, measured from the +r direction, counter-clockwise
+    positive), the reachable region lies on the left.
+    """
+
+    centre: tuple[float, float]  #: (r, z) of the circle's centre (mm)
+    radius: float  #: mm
+    start: float  #: rad
+    stop: float  #: rad
+
+    def points(self, max_step: float = 0.01) -> Float:
+        """Points along the arc, shape (k, 2) as ``(r, z)`` (mm), at most ``max_step`` rad apart.
+
+        Examples
+        --------
+        >>> BoundaryArc((0.0, 100.0), 750.0, np.pi / 2, 0.0).points(np.pi / 4).round(1)
+        array([[  0. , 850. ],
+               [530.3, 630.3],
+               [750. , 100. ]])
+        """
+        step = positive_scalar(max_step, "max_step", unit="rad")
+        count = sample_budget(abs(self.stop - self.start) / step, "points along one arc (sweep / max_step)")
+        t = np.linspace(self.start, self.stop, max(count, 1) + 1)
+        return np.column_stack([self.centre[0] + self.radius * np.cos(t), self.centre[1] + self.radius * np.sin(t)])
+
+
+class AxisSegment(NamedTuple):
+    """A piece of the base axis ``r = 0`` on the boundary, from ``start`` down to ``stop`` (z, mm)."""
+
+    start: float  #: z (mm)
+    stop: float  #: z (mm), below start: the region (r > 0) lies on the left
+
+
+@dataclass(frozen=True, eq=False)
+class WorkspaceSection:
+    """The exact boundary of the reachable region in the arm's vertical half-plane ``(r >= 0, z)``.
+
+    Revolved about the base axis it is the workspace of the end of the chain (report section 1.3).
+
+    Attributes
+    ----------
+    arcs : tuple of BoundaryArc
+        The circular pieces of the boundary.
+    axis : tuple of AxisSegment
+        The pieces on the base axis (where the region touches ``r = 0``).
+    loops : tuple of ndarray, each shape (k, 2)
+        The boundary as closed polylines of ``(r, z)`` points (mm), ready to draw.
+    area : float
+        Area of the section (mm^2), exact (Green's theorem over the arcs).
+    volume : float
+        Volume of the workspace (mm^3), exact: Pappus' theorem, ``2 pi`` times the first moment of
+        the section about the base axis.
+    """
+
+    arcs: tuple[BoundaryArc, ...]
+    axis: tuple[AxisSegment, ...]
+    loops: tuple[Float, ...]
+    area: float
+    volume: float
+
+    def polyline(self) -> Float:
+        """All loops in one array of shape (M, 2) as ``(r, z)`` (mm), separated by NaN rows (one ``plot`` draws them).
+
+        Examples
+        --------
+        >>> line = Lynxmotion().workspace_section(max_step=0.1).polyline()
+        >>> line.shape, bool(np.isnan(line).any())        # one loop: no separators
+        ((42, 2), False)
+        """
+        gap = np.full((1, 2), np.nan)
+        return np.vstack([np.vstack([loop, gap]) for loop in self.loops])[:-1]
+
+
+def _in_intervals(phi: Float, intervals: Sequence[tuple[float, float]]) -> list[NDArray[np.bool_]]:
+    return [np.mod(phi - a, _TWO_PI) <= (b - a) for a, b in intervals]
+
+
+def _section_member(
+    u: Float, v: Float, L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]]
+) -> NDArray[np.bool_]:
+    """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals.
+
+    With theta3 and theta4 turning fully, the end of the chain sweeps the annulus of radii
+    |L2 - L3| .. L2 + L3 about the elbow; the point is reached iff its distance to the elbow, as
+    the elbow runs along its arc of radius L1, meets that range.
+    """
+    P = np.hypot(u, v)
+    phi = np.arctan2(v, u)
+    hit = np.zeros(np.shape(P), dtype=bool)
+    for (a, b), has_max, has_min in zip(
+        intervals, _in_intervals(phi, intervals), _in_intervals(phi + math.pi, intervals)
+    ):
+        ends = np.stack([np.cos(a - phi), np.cos(b - phi)])
+        cmax = np.where(has_max, 1.0, ends.max(axis=0))
+        cmin = np.where(has_min, -1.0, ends.min(axis=0))
+        dmin = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmax, 0.0))
+        dmax = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmin, 0.0))
+        hit |= (dmin <= rho_out) & (dmax >= rho_in)
+    return hit
+
+
+def _circle_crossings(c1: tuple[float, float], r1: float, c2: tuple[float, float], r2: float) -> list[float]:
+    """Angles on circle 1 where it meets circle 2 (none if they do not cross or coincide)."""
+    dx, dy = c2[0] - c1[0], c2[1] - c1[1]
+    d = math.hypot(dx, dy)
+    if d == 0.0 or d > r1 + r2 or d < abs(r1 - r2):
+        return []
+    base = math.atan2(dy, dx)
+    spread = math.acos(max(-1.0, min(1.0, (d * d + r1 * r1 - r2 * r2) / (2 * d * r1))))
+    return [base - spread, base + spread]
+
+
+def _arc_integrals(cu: float, rho: float, t0: float, t1: float) -> tuple[float, float]:
+    """Along an arc of centre (cu, .), radius rho: the integrals of u dv and u^2 / 2 dv (Green's theorem).
+
+    Neither depends on the height of the centre: dv = rho cos(t) dt.
+    """
+
+    def area(t: float) -> float:
+        return cu * rho * math.sin(t) + rho * rho * (t / 2 + math.sin(2 * t) / 4)
+
+    def moment(t: float) -> float:
+        s = math.sin(t)
+        return 0.5 * rho * (cu * cu * s + 2 * cu * rho * (t / 2 + math.sin(2 * t) / 4) + rho * rho * (s - s**3 / 3))
+
+    return area(t1) - area(t0), moment(t1) - moment(t0)
+
+
+def _distinct(values: Float, tol: float) -> Float:
+    """Sorted values with those within ``tol`` of the one before dropped (crossings found twice, by rounding)."""
+    v = np.sort(values)
+    return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
+
+
+def _section_circles(
+    L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]], eps: float
+) -> list[tuple[tuple[float, float], float]]:
+    """The circles that can bound the section (centre in the arm plane from the shoulder, radius), each once."""
+    circles: list[tuple[tuple[float, float], float]] = []
+    for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
+        circles.append(((0.0, 0.0), r))  # envelopes of the annuli as the elbow runs along its arc
+    if intervals[0] != (0.0, _TWO_PI):
+        for end in {x for ab in intervals for x in ab}:
+            for r in (rho_out, rho_in):  # the annuli at the ends of the theta2 range
+                circles.append(((L1 * math.cos(end), L1 * math.sin(end)), r))
+    unique: list[tuple[tuple[float, float], float]] = []
+    for c, r in circles:
+        if r > eps and not any(
+            math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps for c2, r2 in unique
+        ):
+            unique.append((c, r))
+    return unique
+
+
+def _boundary_runs(
+    c: tuple[float, float], r: float, ts: Float, member: Callable[[float, float], bool], delta: float
+) -> list[list[float]]:
+    """The pieces of one circle that bound the section: ``[t0, t1, side]`` between its cut angles ``ts``.
+
+    ``side`` is +1 where the region is inside the circle, -1 outside; neighbouring pieces on the same side
+    are merged, across the cut at angle 0 too. Only the half-plane r >= 0 counts.
+    """
+    runs: list[list[float]] = []
+    for t0, t1 in itertools.pairwise(ts.tolist()):
+        tm = 0.5 * (t0 + t1)
+        cm, sm = math.cos(tm), math.sin(tm)
+        if c[0] + r * cm <= delta:
+            continue
+        inside = member(c[0] + (r - delta) * cm, c[1] + (r - delta) * sm)
+        if inside == member(c[0] + (r + delta) * cm, c[1] + (r + delta) * sm):
+            continue
+        side = 1.0 if inside else -1.0
+        if runs and runs[-1][1] == t0 and runs[-1][2] == side:
+            runs[-1][1] = t1
+        else:
+            runs.append([t0, t1, side])
+    if len(runs) > 1 and runs[-1][1] == runs[0][0] + _TWO_PI and runs[-1][2] == runs[0][2]:
+        runs[0] = [runs[-1][0], runs[0][1] + _TWO_PI, runs[0][2]]
+        runs.pop()
+    return runs
+
+
+def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
+    L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
+    lo, hi = theta2
+    if hi - lo >= _TWO_PI - ANGLE_TOL:
+        intervals: list[tuple[float, float]] = [(0.0, _TWO_PI)]
+    else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
+        intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
+    scale = g.L1 + g.L2 + g.L3
+    eps = _SECTION_MERGE * scale
+    unique = _section_circles(L1, rho_in, rho_out, intervals, eps)
+
+    def member(u: float, v: float) -> bool:
+        return bool(_section_member(np.array(u), np.array(v), L1, rho_in, rho_out, intervals))
+
+    delta = _SECTION_PROBE * scale
+    pieces: list[Float] = []
+    arcs: list[BoundaryArc] = []
+    area = moment = 0.0
+    axis_cuts: list[float] = []
+    for i, (c, r) in enumerate(unique):
+        cuts = [t for j, (c2, r2) in enumerate(unique) if j != i for t in _circle_crossings(c, r, c2, r2)]
+        if abs(c[0]) <= r:  # crossings with the base axis u = 0
+            half = math.acos(max(-1.0, min(1.0, -c[0] / r)))
+            cuts += [half, -half]
+            axis_cuts += [c[1] + r * math.sin(half), c[1] - r * math.sin(half)]
+        ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), _SECTION_MERGE)
+        for t0, t1, side in _boundary_runs(c, r, np.append(ts, ts[0] + _TWO_PI), member, delta):
+            start, stop = (t0, t1) if side > 0 else (t1, t0)  # the region on the left
+            arc = BoundaryArc((c[0], c[1] + g.d1), r, start, stop)
+            arcs.append(arc)
+            pieces.append(arc.points(max_step))
+            da, dm = _arc_integrals(c[0], r, start, stop)
+            area, moment = area + da, moment + dm
+    cuts_z = _distinct(np.array(axis_cuts), eps).tolist()
+    spans: list[list[float]] = []
+    for z0, z1 in zip(cuts_z[:-1], cuts_z[1:]):
+        if member(delta, 0.5 * (z0 + z1)):
+            if spans and spans[-1][1] == z0:
+                spans[-1][1] = z1
+            else:
+                spans.append([z0, z1])
+    axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
+    pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
+    return WorkspaceSection(
+        arcs=tuple(arcs),
+        axis=tuple(axis),
+        loops=tuple(chain_loops(pieces, _SECTION_JOIN * scale)),
+        area=area,
+        volume=_TWO_PI * moment,
+    )
+
+
+def sample_workspace(arm: Lynxmotion, n: int, rng: Any = None, return_q: bool = False) -> Float | WorkspaceSamples:
+    """Positions of the end of the chain for ``n`` random joint vectors within the ranges.
+
+    Parameters
+    ----------
+    n : int
+        Number of samples, 0 <= n <= ``kin._check.MAX_SAMPLES`` (refused before any memory is
+        touched above it).
+    rng : int or numpy.random.Generator, optional
+        Seed or generator, for reproducible clouds.
+    return_q : bool
+        Also return the joint samples.
+
+    Returns
+    -------
+    points : ndarray, shape (n, 3)
+        Positions (mm) in frame {0}.
+    WorkspaceSamples
+        ``(points, q)`` if ``return_q``: ``q`` of shape (n, 5) uniform in each range
+        (theta5 in [-pi, pi] when unlimited).
+
+    Examples
+    --------
+    >>> pts = Lynxmotion().sample_workspace(1000, rng=0)
+    >>> pts.shape, bool(np.all(np.linalg.norm(pts - [0, 0, 100], axis=1) <= 750 + 1e-9))
+    ((1000, 3), True)
+    >>> Lynxmotion().sample_workspace(10**12)
+    Traceback (most recent call last):
+    ...
+    ValueError: this call would need 1e+12 joint samples (n), above the limit of 1e+08 (kin._check.MAX_SAMPLES)
+    """
+    count = sample_budget(integer(n, "n", minimum=0), "joint samples (n)")
+    generator = make_rng(rng)
+    want_q = flag(return_q, "return_q")
+    lim = np.array(arm.limits)
+    lo = np.where(np.isfinite(lim[:, 0]), lim[:, 0], -np.pi)
+    hi = np.where(np.isfinite(lim[:, 1]), lim[:, 1], np.pi)
+    q = lo + (hi - lo) * generator.random((count, 5))
+    pts = arm.fk(q)[:, :3]
+    return WorkspaceSamples(pts, q) if want_q else pts
+
+
+def workspace_section(arm: Lynxmotion, max_step: float = 0.01) -> WorkspaceSection:
+    r"""The exact boundary of the workspace in the arm's vertical half-plane ``(r >= 0, z)``.
+
+    With theta1, theta3 and theta4 turning fully, the end of the chain sweeps, for each
+    shoulder angle, the annulus of radii :math:`|L_2 - L_3|` and :math:`L_2 + L_3` about the
+    elbow; the elbow runs along an arc of radius :math:`L_1` about the shoulder as theta2
+    runs over its range, and a point at ``-r`` is the point at ``+r`` with theta1 + pi. The
+    boundary is therefore made of circular arcs: the envelopes (radii
+    :math:`L_1 \pm (L_2 \pm L_3)` about the shoulder) and the annuli at the ends of the
+    theta2 range. Only theta2 may be limited.
+
+    Parameters
+    ----------
+    max_step : float
+        Largest angle between the points drawn along an arc (rad).
+
+    Returns
+    -------
+    WorkspaceSection
+        Arcs, axis segments, closed loops of points, the exact area (mm^2) and volume (mm^3).
+
+    Raises
+    ------
+    ValueError
+        If theta1, theta3 or theta4 is limited to less than a full turn.
+
+    Examples
+    --------
+    >>> s = Lynxmotion().workspace_section()
+    >>> [(a.centre, a.radius) for a in s.arcs]   # 750 mm about the shoulder, L2 + L3 about the elbow at theta2 = 0
+    [((0.0, 100.0), 750.0), ((300.0, 100.0), 450.0)]
+    >>> s.axis                                   # the base axis, from the top of the ball down
+    (AxisSegment(start=850.0, stop=-235.41019662496842),)
+    >>> round(s.volume / (4 / 3 * np.pi * 750**3), 4)   # fraction of the ball of radius L1 + L2 + L3
+    0.8468
+    """
+    step = positive_scalar(max_step, "max_step", unit="rad")
+    restricted = [k for k in (0, 2, 3) if not arm._full[k]]
+    if restricted:
+        k = restricted[0]
+        lo, hi = np.degrees(arm.limits[k])
+        raise ValueError(
+            f"workspace_section needs full turns of theta1, theta3 and theta4 (only theta2 may be "
+            f"limited); theta{k + 1} is limited to [{lo:g}, {hi:g}] deg"
+        )
+    if step < 1e-6:
+        raise ValueError(f"max_step must be at least 1e-06 rad (a million points per radian), got {step:g}")
+    return _workspace_section(arm._g, arm.limits[1], step)
+
+
+def workspace_volume(arm: Lynxmotion) -> float:
+    """The exact volume of the workspace of the end of the chain (mm^3).
+
+    Pappus' theorem over :meth:`workspace_section`: :math:`2\\pi` times the first moment of
+    the section about the base axis, integrated in closed form along its arcs.
+
+    Returns
+    -------
+    float
+        mm^3.
+
+    Examples
+    --------
+    >>> f"{Lynxmotion().workspace_volume():.9e}"
+    '1.496496135e+09'
+    >>> a = Lynxmotion(L3=0.0)       # L1 = L2 = L: a quarter ball of radius 2L and half a torus-like cap
+    >>> bool(np.isclose(a.workspace_volume(), 2 * np.pi * (8 / 3 + np.pi / 2) * 300.0**3, rtol=1e-14))
+    True
+    """
+    return arm._section.volume
+
+
+def within_limits(arm: Lynxmotion, q: ArrayLike) -> bool | NDArray[np.bool_]:
+    """Whether joint vectors lie within the joint ranges.
+
+    Angles are compared modulo 2 pi with a slack of :data:`ANGLE_TOL`: a servo angle of
+    -30 deg is the same as 330 deg, so a range of 360 deg admits every angle and only
+    theta2 in [0, pi] actually restricts the arm.
+
+    Parameters
+    ----------
+    q : array_like, shape (5,) or (N, 5)
+        Joint angles (rad).
+
+    Returns
+    -------
+    bool or ndarray of bool, shape (N,)
+
+    Examples
+    --------
+    >>> arm = Lynxmotion()
+    >>> arm.within_limits([[0, 0.5, -1, 2, 0], [0, -0.3717, 0.7435, -0.3717, 0]])
+    array([ True, False])
+    """
+    inside = _in_limits(arm, finite_array(q, "q", last=5, ndim=(1, 2)))
+    return bool(inside) if inside.ndim == 0 else inside
+
+
+def _in_limits(arm: Lynxmotion, q: Float) -> NDArray[np.bool_]:
+    """:meth:`within_limits` for a checked array of shape (..., 5)."""
+    lo = arm._lo
+    a = lo + np.mod(q - lo, _TWO_PI)  # representative in [lo, lo + 2 pi)
+    ok = (a <= arm._hi + ANGLE_TOL) | (a >= lo + _TWO_PI - ANGLE_TOL) | arm._full
+    return np.all(ok, axis=-1)
