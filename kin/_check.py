@@ -87,7 +87,7 @@ def finite_array(
         raise ValueError(f"{name} must have {allowed} dimension(s), got shape {arr.shape}")
     if last is not None and (arr.ndim == 0 or arr.shape[-1] != last):
         raise ValueError(f"{name} must have {last} entries along its last axis, got shape {arr.shape}")
-    bad_entries = ~np.isfinite(arr) & ~(np.isnan(arr) if allow_nan else False)
+    bad_entries = ~np.isfinite(arr) & ~(np.isnan(arr) & allow_nan)  # with allow_nan NaN passes, inf does not
     if np.any(bad_entries):
         bad = np.argwhere(np.atleast_1d(bad_entries))[0]
         raise ValueError(f"{name} must be finite, got {np.atleast_1d(arr)[tuple(bad)]} at index {tuple(bad.tolist())}")

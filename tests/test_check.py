@@ -51,3 +51,12 @@ def test_a_bool_among_numbers_is_refused(value):
 def test_ragged_rows_are_refused():
     with pytest.raises(ValueError, match=r"^x must be a rectangular array \(rows of equal length\), got \[\[0"):
         finite_array([[0.0, 1.0], [2.0]], "x")
+
+
+def test_allow_nan_passes_nan_and_still_refuses_inf():
+    out = finite_array([1.0, np.nan, 2.0], "angle", allow_nan=True)
+    assert out.dtype == np.float64 and np.isnan(out[1]) and out[[0, 2]].tolist() == [1.0, 2.0]
+    with pytest.raises(ValueError, match=r"^angle must be finite, got -inf at index \(1, 0\)$"):
+        finite_array([[np.nan, 0.0], [-np.inf, np.nan]], "angle", allow_nan=True)
+    with pytest.raises(ValueError, match=r"^angle must be finite, got nan at index \(1,\)$"):
+        finite_array([1.0, np.nan], "angle")
