@@ -60,6 +60,7 @@ def _flag(value: object, name: str) -> bool:
 
 
 def _sphere(value: object) -> Sphere:
+    """A :class:`Sphere` from a Sphere or a ``(centre, radius)`` pair, else refused."""
     if isinstance(value, Sphere):
         return value
     if isinstance(value, (tuple, list)) and len(value) == 2:
@@ -429,33 +430,50 @@ def avoid_sphere(
     need = required_clearance(A5, B5, ball, D)
     failures = []
     for path in detour_paths(A5, B5, ball, need, directions=directions):
-        try:
-            traj = follow_path(arm, [path], timing, q0=q0, limits=limits, name="sphere avoidance")
-        except Unreachable as exc:
-            failures.append(str(exc))
+        planned = _planned(arm, path, ball, need, A5, B5, timing, q0, limits)
+        if isinstance(planned, str):
+            failures.append(planned)
             continue
-        links = link_clearance(arm, traj.q, ball.centre, ball.radius)
-        if links.min() < 0:
-            failures.append(f"a link passes {-links.min():.1f} mm inside the sphere")
-            continue
-        end = ball.clearance(traj.p)
-        waypoints = path.waypoints() if isinstance(path, _Detour) else np.vstack([A5[:3], B5[:3]])
-        report = ClearanceReport(
-            sphere=ball,
-            required=need,
-            min_end=float(end.min()),
-            min_link=float(links.min()),
-            end=end,
-            links=links,
-            waypoints=waypoints,
-            start=float(ball.clearance(A5[:3])),
-            goal=float(ball.clearance(B5[:3])),
-        )
-        return replace(traj, clearance=report)
+        return planned
     raise ValueError(
         f"no plan: none of the detours round the sphere (R = {ball.radius:g} mm, keeping {need:g} mm "
         f"with safe_distance D = {D:g} mm) can be followed by the arm (" + "; ".join(sorted(set(failures))[:3]) + ")"
     )
+
+
+def _planned(
+    arm: Lynxmotion,
+    path: PathGeometry,
+    ball: Sphere,
+    need: float,
+    A5: NDArray[np.float64],
+    B5: NDArray[np.float64],
+    timing: Timing,
+    q0: ArrayLike | None,
+    limits: bool,
+) -> Trajectory | str:
+    """One candidate path followed by the arm, with its clearance report; or why it cannot be (a message)."""
+    try:
+        traj = follow_path(arm, [path], timing, q0=q0, limits=limits, name="sphere avoidance")
+    except Unreachable as exc:
+        return str(exc)
+    links = link_clearance(arm, traj.q, ball.centre, ball.radius)
+    if links.min() < 0:
+        return f"a link passes {-links.min():.1f} mm inside the sphere"
+    end = ball.clearance(traj.p)
+    waypoints = path.waypoints() if isinstance(path, _Detour) else np.vstack([A5[:3], B5[:3]])
+    report = ClearanceReport(
+        sphere=ball,
+        required=need,
+        min_end=float(end.min()),
+        min_link=float(links.min()),
+        end=end,
+        links=links,
+        waypoints=waypoints,
+        start=float(ball.clearance(A5[:3])),
+        goal=float(ball.clearance(B5[:3])),
+    )
+    return replace(traj, clearance=report)
 
 
 def _arguments(

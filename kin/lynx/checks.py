@@ -53,6 +53,7 @@ def _wrapped(rows: list[list[float]]) -> Float:
 
 
 def _length(value: Any, name: str, *, positive: bool) -> float:
+    """A dimension (mm), finite and within MIN_LENGTH .. MAX_LENGTH (``positive``: > 0, else >= 0)."""
     out = finite_scalar(value, name, unit="mm")
     if out < 0 or (positive and out == 0):
         raise ValueError(f"{name} must be {'> 0' if positive else '>= 0'} mm, got {out:g}")
@@ -70,6 +71,7 @@ def _length(value: Any, name: str, *, positive: bool) -> float:
 
 
 def _limits(value: Any) -> tuple[tuple[float, float], ...]:
+    """Joint ranges as 5 ``(low, high)`` float pairs (rad), low <= high, finite ends where bounded."""
     what = "limits must be 5 (low, high) pairs of joint angles in rad"
     if value is None or isinstance(value, (str, bytes)):
         raise ValueError(f"{what}, got {value!r}")

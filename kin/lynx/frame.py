@@ -221,6 +221,7 @@ def ik_frame(arm: Lynxmotion, T: ArrayLike, *, strict: bool = False) -> Float:
 
 
 def _frame_message(arm: Lynxmotion, where: str, angle: float, D: float) -> str:
+    """Why no joint vector reaches a frame: its tool axis leaves the arm's plane, or its wrist centre is too far."""
     if angle > PLANE_TOL:
         return (
             f"{where}: its tool axis (z of frame {{5}}) leaves the arm's vertical plane by "

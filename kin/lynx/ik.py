@@ -106,6 +106,7 @@ def _reach_message(arm: Lynxmotion, pose: ArrayLike, shoulder: str) -> str:
 
 
 def _reach_words(arm: Lynxmotion, D: float) -> str:
+    """How far the wrist centre at distance ``D`` (mm) from the shoulder is out of reach."""
     L1, L2 = arm.L1, arm.L2
     if D > L1 + L2:
         return (
@@ -119,6 +120,7 @@ def _reach_words(arm: Lynxmotion, D: float) -> str:
 
 
 def _one_pose(pose: ArrayLike, name: str = "pose") -> list[float]:
+    """One pose of shape (5,) as five floats (the fast path when it is one), else refused."""
     one = _five(pose)
     if one is None:
         P = finite_array(pose, name, last=5)
@@ -252,19 +254,7 @@ def ik(
     valid = ~np.isnan(S[..., 0])
     if with_limits:
         valid &= _in_limits(arm, np.nan_to_num(S))
-    first = BRANCHES.index((shoulder_, elbow_))
-    if near is not None:
-        q0 = finite_array(near, "near", last=5, ndim=(1, 2))
-        q0 = np.broadcast_to(q0, P2.shape) if q0.ndim == 1 else q0
-        if q0.shape != P2.shape:
-            raise ValueError(f"near must have shape (5,) or {P2.shape}, got {q0.shape}")
-        diff = wrap_unchecked(S - q0[:, None, :])
-        pick = np.argmin(np.where(valid, np.sum(diff**2, axis=-1), np.inf), axis=1)
-        q = q0 + np.take_along_axis(diff, pick[:, None, None], axis=1)[:, 0]
-    else:
-        order = np.array([first] + [b for b in range(4) if b != first])  # named branch first
-        pick = order[np.argmax(valid[:, order], axis=1)]
-        q = np.take_along_axis(S, pick[:, None, None], axis=1)[:, 0]
+    q, pick = _chosen(S, valid, BRANCHES.index((shoulder_, elbow_)), near)
     found = valid[np.arange(len(P2)), pick]
     q = np.where(found[:, None], q, np.nan)
     if single:
@@ -274,7 +264,27 @@ def ik(
     return q
 
 
+def _chosen(S: Float, valid: NDArray[np.bool_], first: int, near: ArrayLike | None) -> tuple[Float, NDArray[np.intp]]:
+    """One solution per pose from its branches ``S`` (N, 4, 5), and the index of the branch picked (N,).
+
+    With ``near``: the valid branch nearest to it (sum of squared wrapped differences), each angle the
+    representative nearest to ``near``. Without: the first valid branch, the named one ``first`` tried first.
+    """
+    if near is not None:
+        q0 = finite_array(near, "near", last=5, ndim=(1, 2))
+        q0 = np.broadcast_to(q0, S[:, 0].shape) if q0.ndim == 1 else q0
+        if q0.shape != S[:, 0].shape:
+            raise ValueError(f"near must have shape (5,) or {S[:, 0].shape}, got {q0.shape}")
+        diff = wrap_unchecked(S - q0[:, None, :])
+        pick = np.argmin(np.where(valid, np.sum(diff**2, axis=-1), np.inf), axis=1)
+        return q0 + np.take_along_axis(diff, pick[:, None, None], axis=1)[:, 0], pick
+    order = np.array([first] + [b for b in range(4) if b != first])  # named branch first
+    pick = order[np.argmax(valid[:, order], axis=1)]
+    return np.take_along_axis(S, pick[:, None, None], axis=1)[:, 0], pick
+
+
 def _why_not(arm: Lynxmotion, pose: Float, shoulder: str, limits: bool, solutions: Float) -> str:
+    """Why ``ik`` found no solution for one pose: out of reach, or reachable only outside the joint ranges."""
     reachable = ~np.isnan(solutions[:, 0])
     if limits and reachable.any():
         deg = np.degrees(arm.limits[1])

@@ -216,6 +216,13 @@ def _boundary_runs(
 
 
 def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
+    """The exact section (report section 1.3) for the geometry ``g``, theta2 within ``theta2`` (rad).
+
+    The candidate circles (envelopes about the shoulder, annuli at the ends of the theta2 range) are cut where
+    they cross each other and the base axis; a piece bounds the section when points just inside and just
+    outside it differ in membership. Area and first moment are integrated in closed form along the arcs
+    (Green's theorem), the volume by Pappus' theorem; the pieces are chained into closed loops for drawing.
+    """
     L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
     lo, hi = theta2
     if hi - lo >= _TWO_PI - ANGLE_TOL:

@@ -21,7 +21,7 @@ from .options import (
     _derivative_order,
     _option,
 )
-from .problem import _hermite, _inputs, _scale, _Scaled, _waypoints
+from .problem import _hermite, _Inputs, _inputs, _scale, _Scaled, _waypoints
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
@@ -120,8 +120,13 @@ def _optimal_times(
     end: ArrayLike | None,
     derivative: Derivative,
 ) -> NDArray[np.float64]:
-    from scipy.optimize import minimize
+    """``method="optimal"``: the durations summing to ``total`` that minimise the cost (s), shape (M,).
 
+    The durations are a softmax of free variables, each kept within ALLOCATION_SPREAD of the others' geometric
+    mean; BFGS minimises the log of the physical cost with the exact gradient of the fast solver
+    (:func:`_cost_and_gradient`), starting from the distance-based allocation, and the gradient is checked
+    before the answer is returned.
+    """
     M = len(lengths)
     r = _derivative_order(derivative)
     if order is not None and integer(order, "order") < 2 * r - 1:
@@ -150,7 +155,12 @@ def _optimal_times(
             f"waypoints apart or use 'equal'"
         )
     first = total * lengths / lengths.sum()
-    inp = inp._replace(T=first)
+    return _log_cost_minimised(inp._replace(T=first), total, first)
+
+
+def _log_cost_minimised(inp: _Inputs, total: float, first: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The durations (s) that minimise the log of the cost, by BFGS from ``first``; refused if not converged."""
+    from scipy.optimize import minimize
 
     def durations(z: NDArray[np.float64]) -> NDArray[np.float64]:
         e = np.exp(z - z.max())

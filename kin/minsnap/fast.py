@@ -157,6 +157,7 @@ def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], i
 
 
 def _fast(inp: _Inputs, t_start: float) -> MinSnapTrajectory:
+    """``method="fast"``: the linear-time banded solve of the derivatives at the waypoints, checked (Eq. 50)."""
     S = _scale(inp)
     x, costs, steps, berr, kl = _fast_knots(S)
     c, e = _taylor(S, _hermite(S, x))

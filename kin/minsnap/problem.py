@@ -28,6 +28,7 @@ class _Inputs(NamedTuple):
 
 
 def _waypoints(waypoints: ArrayLike) -> NDArray[np.float64]:
+    """Waypoints as (M + 1, D), at least 2 and at most MAX_SEGMENTS + 1 of them."""
     W = finite_array(waypoints, "waypoints", ndim=(1, 2))
     W = W[:, None] if W.ndim == 1 else W
     if len(W) < 2:
@@ -43,6 +44,7 @@ def _waypoints(waypoints: ArrayLike) -> NDArray[np.float64]:
 
 
 def _ends(value: ArrayLike | None, name: str, D: int, r: int) -> NDArray[np.float64]:
+    """The given end derivatives 1..k (k <= r - 1) at the first or last waypoint, shape (k, D); rest by default."""
     where = "first" if name == "start" else "last"
     if value is None:
         return np.zeros((r - 1, D))
@@ -68,6 +70,7 @@ def _inputs(
     derivative: Derivative,
     prefix: str = "",
 ) -> _Inputs:
+    """The problem as given, checked: waypoints, durations, derivative r, order n and end derivatives."""
     r = _derivative_order(derivative)
     W = _waypoints(waypoints)
     M, D = len(W) - 1, W.shape[1]
@@ -134,6 +137,7 @@ def _check_range(inp: _Inputs, prefix: str = "") -> None:
 
 
 def _spread(T: NDArray[np.float64], limit: float, method: str) -> float:
+    """The ratio of the longest to the shortest duration, refused above the ratio a solver is verified to."""
     spread = float(T.max() / T.min())
     if spread > limit:
         raise ValueError(
@@ -173,6 +177,7 @@ class _Scaled:
 
 
 def _scale(inp: _Inputs) -> _Scaled:
+    """The problem in units of its shortest duration and its largest step, each knot scaled (both methods)."""
     W, T, r = inp.W, inp.T, inp.r
     M, D, q = len(T), W.shape[1], r - 1
     Tref = float(T.min())

@@ -159,6 +159,7 @@ def _evaluation(qp: _QP, nu: int, s: NDArray[np.float64]) -> tuple[_Sparse, NDAr
 
 
 def _bound(value: ArrayLike, name: str, D: int) -> NDArray[np.float64]:
+    """A speed or acceleration bound: one positive number, or one per axis, shape (D,)."""
     b = finite_array(value, name, ndim=(0, 1))
     if b.ndim == 1 and b.shape != (D,):
         raise ValueError(f"{name} must be a number or have shape ({D},), one bound per axis; got shape {b.shape}")
@@ -169,6 +170,7 @@ def _bound(value: ArrayLike, name: str, D: int) -> NDArray[np.float64]:
 
 
 def _keep_out(value: Any, D: int) -> tuple[NDArray[np.float64], float]:
+    """The keep-out sphere ``(centre, radius)``: a centre of D coordinates and a positive radius (mm)."""
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
         raise ValueError(f"keep_out must be a (centre, radius) pair, got {_short(value)}")
     centre, radius = value
@@ -376,27 +378,14 @@ def _polish(
 def _cvxpy(
     inp: _Inputs, t_start: float, max_speed: ArrayLike | None, max_accel: ArrayLike | None, keep_out: Any, samples: int
 ) -> MinSnapTrajectory:
-    D, M = inp.W.shape[1], len(inp.T)
-    bounds = [
-        (nu, _bound(value, name, D), name)
-        for nu, value, name in ((1, max_speed, "max_speed"), (2, max_accel, "max_accel"))
-        if value is not None
-    ]
-    sphere = _keep_out(keep_out, D) if keep_out is not None else None
-    tab = _tables(inp.r, inp.n)
-    unknowns = ((M + 1) * (inp.r - 1) + M * tab.Bb0.shape[1]) * D
-    if unknowns > MAX_QP_UNKNOWNS:
-        raise ValueError(
-            f"the QP would have {unknowns} unknowns ({M} segments x {D} dimensions), above the limit of "
-            f'{MAX_QP_UNKNOWNS} (kin.minsnap.MAX_QP_UNKNOWNS); use method="fast" without bounds'
-        )
-    inequality_rows = M * samples * (2 * D * len(bounds) + (sphere is not None))
-    if inequality_rows > MAX_QP_ROWS:
-        raise ValueError(
-            f"samples_per_segment = {samples} gives {inequality_rows} inequality rows, above the limit "
-            f"of {MAX_QP_ROWS} (kin.minsnap.MAX_QP_ROWS); use fewer samples per segment"
-        )
-    _check_feasibility(inp, next((b for nu, b, _ in bounds if nu == 1), None), sphere)
+    """``method="cvxpy"``: the QP in the waypoint derivatives, with bounds and a keep-out sphere (Eq. 50).
+
+    The speed and acceleration bounds at ``samples`` times per segment and the sphere (by sequential convex
+    programming) are linear inequalities in the same unknowns as the fast solver's, so the waypoints are hit
+    by construction. Clarabel's answer is polished (its active inequalities as equalities, the KKT system
+    solved directly) and checked against every inequality and condition before it is returned.
+    """
+    bounds, sphere = _qp_limits_or_refuse(inp, max_speed, max_accel, keep_out, samples)
     S = _scale(inp)
     qp = _qp_structure(S)
     s = _samples(samples)
@@ -425,13 +414,7 @@ def _cvxpy(
         vec = zp.T.ravel()
         size = _natural(S, *_taylor(S, U, bub))[:, None, None]
         solver_error = float(np.max(np.abs(U - U0) / size))
-    if ineq.A.shape[0]:
-        violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, _TINY)))
-        if violation > INEQUALITY_TOL:
-            raise ValueError(
-                f"min_snap refused the QP's answer: it violates the {', '.join(sorted(set(ineq.names)))} "
-                f"constraints by {violation:.1e} of their bound, above {INEQUALITY_TOL:.0e}"
-            )
+    _inequalities_hold_or_refuse(ineq, vec)
     c, e = _taylor(S, U, bub)
     unconstrained = not ineq.A.shape[0] and inp.n >= 2 * inp.r - 1
     return _verified(
@@ -450,6 +433,45 @@ def _cvxpy(
         solver_error=solver_error,
         rounds=rounds,
     )
+
+
+def _qp_limits_or_refuse(
+    inp: _Inputs, max_speed: ArrayLike | None, max_accel: ArrayLike | None, keep_out: Any, samples: int
+) -> tuple[list[tuple[int, NDArray[np.float64], str]], tuple[NDArray[np.float64], float] | None]:
+    """The bounds ``(derivative, bound, name)`` and the sphere, checked; refused above the QP's size limits."""
+    D, M = inp.W.shape[1], len(inp.T)
+    bounds = [
+        (nu, _bound(value, name, D), name)
+        for nu, value, name in ((1, max_speed, "max_speed"), (2, max_accel, "max_accel"))
+        if value is not None
+    ]
+    sphere = _keep_out(keep_out, D) if keep_out is not None else None
+    tab = _tables(inp.r, inp.n)
+    unknowns = ((M + 1) * (inp.r - 1) + M * tab.Bb0.shape[1]) * D
+    if unknowns > MAX_QP_UNKNOWNS:
+        raise ValueError(
+            f"the QP would have {unknowns} unknowns ({M} segments x {D} dimensions), above the limit of "
+            f'{MAX_QP_UNKNOWNS} (kin.minsnap.MAX_QP_UNKNOWNS); use method="fast" without bounds'
+        )
+    inequality_rows = M * samples * (2 * D * len(bounds) + (sphere is not None))
+    if inequality_rows > MAX_QP_ROWS:
+        raise ValueError(
+            f"samples_per_segment = {samples} gives {inequality_rows} inequality rows, above the limit "
+            f"of {MAX_QP_ROWS} (kin.minsnap.MAX_QP_ROWS); use fewer samples per segment"
+        )
+    _check_feasibility(inp, next((b for nu, b, _ in bounds if nu == 1), None), sphere)
+    return bounds, sphere
+
+
+def _inequalities_hold_or_refuse(ineq: _Inequalities, vec: NDArray[np.float64]) -> None:
+    """Refuse an answer that violates a bound or the keep-out zone at a sample by more than INEQUALITY_TOL."""
+    if ineq.A.shape[0]:
+        violation = float(np.max((ineq.A @ vec - ineq.b) / np.maximum(ineq.scale, _TINY)))
+        if violation > INEQUALITY_TOL:
+            raise ValueError(
+                f"min_snap refused the QP's answer: it violates the {', '.join(sorted(set(ineq.names)))} "
+                f"constraints by {violation:.1e} of their bound, above {INEQUALITY_TOL:.0e}"
+            )
 
 
 def _determined(

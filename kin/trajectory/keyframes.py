@@ -127,6 +127,7 @@ def sample_times(breaks: ArrayLike, dt: float) -> NDArray[np.float64]:
 
 
 def _times(times: object, breaks: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Sample times given by the caller: strictly increasing, within the motion's breaks, at most MAX_SAMPLES."""
     t = np.atleast_1d(finite_array(times, "times", ndim=(0, 1)))
     if len(t) == 0 or np.any(np.diff(t) <= 0):
         raise ValueError(f"times must hold at least one time, strictly increasing, got {t.tolist()[:6]}")

@@ -170,6 +170,35 @@ def follow_path(
     """
     arm = _arm(arm)
     timing = timing if isinstance(timing, Timing) else Timing(timing)
+    _geometries_joined_or_refuse(geometries)
+    name = _text(name, "name")
+    legs, t_end = _timed_legs(geometries, timing)
+    motion = _PathMotion(arm, legs)
+    t = _motion_samples(motion, timing, t_end)
+    poses = motion.poses(t)
+    first = poses[0]
+    start = keyframe_joints(arm, first[None], limits=limits)[0] if q0 is None else _joint_vector(q0, "q0")
+    q = joint_path(arm, poses, t, q0=start, limits=limits, name=name)
+    motion.sample_t, motion.sample_q = t, q
+    qd, qdd, pd = _rates_followed_or_refuse(arm, motion, q, t, timing, name)
+    p = arm.fk(q)[:, :3]
+    _axis_resolved_or_refuse(arm, q, p, t, name)
+    return Trajectory(
+        t=t,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        p=p,
+        keyframe_times=np.array([leg.t0 for leg in legs] + [t_end]),
+        name=name,
+        pd=pd,
+        continuity=motion.continuity,
+        motion=motion,
+    )
+
+
+def _geometries_joined_or_refuse(geometries: Sequence[PathGeometry]) -> None:
+    """Refuse anything but a non-empty sequence of path geometries, each starting where the one before ends."""
     if isinstance(geometries, (str, bytes)) or not isinstance(geometries, Sequence) or not geometries:
         raise ValueError(f"geometries must be a non-empty sequence of path geometries, got {geometries!r:.40}")
     for i, g in enumerate(geometries):
@@ -179,7 +208,10 @@ def follow_path(
     for i, (end, start) in enumerate(ends):
         if np.abs(end - start).max() > JOIN_RTOL * max(1.0, float(np.abs(end).max())):
             raise ValueError(f"geometries[{i + 1}] must start where geometries[{i}] ends: {start} != {end}")
-    name = _text(name, "name")
+
+
+def _timed_legs(geometries: Sequence[PathGeometry], timing: Timing) -> tuple[list[_Leg], float]:
+    """Each geometry with its own speed profile (Eq. 32), one after the other from ``timing.t0``; and the end time."""
     legs, t_start = [], timing.t0
     for g in geometries:
         law = timing.law(g.length)
@@ -190,19 +222,28 @@ def follow_path(
             )
         legs.append(_Leg(g, law, t_start))
         t_start = t_start + law.duration
-    motion = _PathMotion(arm, legs)
+    return legs, t_start
+
+
+def _motion_samples(motion: _PathMotion, timing: Timing, t_end: float) -> NDArray[np.float64]:
+    """The sample times of a path motion (its breaks among them), or a message that names the speed."""
     try:
-        t = sample_times(motion.breaks, timing.dt)
+        return sample_times(motion.breaks, timing.dt)
     except ValueError as exc:
         raise ValueError(
             f"at speed {timing.speed:g} mm/s (accel {timing.accel:g} mm/s^2) the motion lasts "
-            f"{t_start - timing.t0:.3g} s: {exc}"
+            f"{t_end - timing.t0:.3g} s: {exc}"
         ) from None
-    poses = motion.poses(t)
-    first = poses[0]
-    start = keyframe_joints(arm, first[None], limits=limits)[0] if q0 is None else _joint_vector(q0, "q0")
-    q = joint_path(arm, poses, t, q0=start, limits=limits, name=name)
-    motion.sample_t, motion.sample_q = t, q
+
+
+def _rates_followed_or_refuse(
+    arm: Lynxmotion, motion: _PathMotion, q: NDArray[np.float64], t: NDArray[np.float64], timing: Timing, name: str
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Joint rates and accelerations by resolved rate on the exact pose rates, and the end-effector velocity.
+
+    Checked before returning: finite, the path's own velocity and acceleration reproduced, and every step
+    between samples explained by the rates.
+    """
     with np.errstate(over="ignore", invalid="ignore"):
         rates, accels = motion.pose_rates(t), motion.pose_accelerations(t)
         qd, qdd, bias = _joint_rates(arm, q, rates, accels)
@@ -216,20 +257,7 @@ def follow_path(
     )
     _motion_followed_or_refuse(arm, q, t, pd, reached, rates[:, :3], accels[:, :3], name)
     _steps_explained_or_refuse(q, qd, qdd, t, name)
-    p = arm.fk(q)[:, :3]
-    _axis_resolved_or_refuse(arm, q, p, t, name)
-    return Trajectory(
-        t=t,
-        q=q,
-        qd=qd,
-        qdd=qdd,
-        p=p,
-        keyframe_times=np.array([leg.t0 for leg in legs] + [t_start]),
-        name=name,
-        pd=pd,
-        continuity=motion.continuity,
-        motion=motion,
-    )
+    return qd, qdd, pd
 
 
 def straight_line(
