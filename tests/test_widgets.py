@@ -371,13 +371,26 @@ def test_trajectory_samples_sent_to_the_page_are_the_arm_the_kernel_draws():
     for choice in ("free", "line"):
         panel.choice.value = choice
         traj = panel.trajectories[choice]
-        preview = panel.scene["preview"]
-        times = np.frombuffer(preview["times"], float)
-        chains = np.frombuffer(preview["layers"]["arm"]["pts"], float).reshape(len(times), -1, 3)
+        assert panel.samples["key"] == panel.scene["preview"]["key"]
+        times = np.frombuffer(panel.samples["times"], float)
+        chains = np.frombuffer(panel.samples["layers"]["arm"]["pts"], float).reshape(len(times), -1, 3)
         np.testing.assert_array_equal(times, traj.t)
         for t in np.linspace(0, traj.t[-1], 7):
             panel.sliders["t"].value = t
             np.testing.assert_array_equal(chains[traj.at(t)], panel.layer("arm"))
+
+
+def test_trajectory_samples_travel_once_per_choice_not_with_every_answer():
+    panel = make("trajectory")
+    sent = []
+    panel.observe(lambda change: sent.append(change["new"]["key"]), names="samples")
+    for t in (1.0, 2.0, 3.0):
+        page_move(panel, t=t)
+    panel.choice.value = "line"
+    page_move(panel, t=1.0)
+    assert sent == [panel.scene["preview"]["key"]] and sent[0].startswith("line:")
+    state, _, buffers = _remove_buffers({"scene": panel.scene})
+    assert sum(b.nbytes for b in buffers) < 30_000  # an answer: the arm at one instant, the path and the keyframes
 
 
 def test_trajectory_panel_shows_the_keyframe_at_its_time():

@@ -155,11 +155,11 @@ function render({ model, el }) {
       return true;
     }
     if (p.kind === "samples") {
-      const t = values[p.slider];
-      if (!Number.isFinite(t)) return false;
-      const times = floats(p.times);
+      const t = values[p.slider], data = model.get("samples") || {};
+      if (!Number.isFinite(t) || data.key !== p.key) return false;
+      const times = floats(data.times);
       const i = nearest(times, t);
-      for (const [name, spec] of Object.entries(p.layers)) {
+      for (const [name, spec] of Object.entries(data.layers)) {
         const l = layer(name), data = floats(spec.pts), k = 3 * spec.count;
         if (l) l.pts = data.subarray(i * k, (i + 1) * k);
       }

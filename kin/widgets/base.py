@@ -221,6 +221,7 @@ class Panel(anywidget.AnyWidget):
     values = traitlets.Dict().tag(sync=True)
     scene = traitlets.Dict().tag(sync=True)
     fk_js = traitlets.Unicode("").tag(sync=True)
+    samples = traitlets.Dict().tag(sync=True)  # a samples preview's data, sent when it changes (not per answer)
     hint = traitlets.Unicode(STATIC_HINT).tag(sync=True)
 
     fast_while_dragging: ClassVar[bool] = False  # True: a move still being dragged gets a fast update
@@ -370,6 +371,9 @@ class Panel(anywidget.AnyWidget):
     def _publish(self, seq: int, from_code: bool) -> None:
         values = {k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in self._values.items()}
         with self.hold_sync():
+            preview = self._preview
+            if preview is not None and preview.kind == "samples" and self.samples.get("key") != preview.key:
+                self.samples = preview.samples_state()
             self.values = values
             self.scene = {
                 "seq": seq,

@@ -132,8 +132,9 @@ class Preview:
     """What the page may draw at once, before the kernel answers (see ``panel.js``).
 
     ``kind="fk"``: the arm's chain from the FK printed by sympy (``sliders`` are theta1..theta5 in degrees, ``dims``
-    are ``d1, L1, L2, L3``); ``kind="samples"``: layer ``name`` -> ``count`` points per sample at each of ``times``;
-    ``kind="sphere"``: layer ``layer`` is ``unit`` scaled by the radius slider about the centre sliders.
+    are ``d1, L1, L2, L3``); ``kind="samples"``: layer ``name`` -> ``count`` points per sample at each of ``times``,
+    sent once per ``key`` (the panel's ``samples`` trait), not with every answer; ``kind="sphere"``: layer ``layer``
+    is ``unit`` scaled by the radius slider about the centre sliders.
     """
 
     kind: Literal["fk", "samples", "sphere"]
@@ -147,6 +148,7 @@ class Preview:
     layer: str = ""
     unit: np.ndarray | None = None
     fade: tuple[str, ...] = ()
+    key: str = ""
 
     def state(self) -> dict[str, Any]:
         """The preview as the page reads it."""
@@ -161,10 +163,8 @@ class Preview:
                 "frame_size": self.frame_size,
             }
         if self.kind == "samples":
-            times = floats(self.times if self.times is not None else [], 1)
-            layers = {name: {"pts": buffer(floats(p, 3)), "count": int(p.shape[1])} for name, p in self.samples.items()}
-            return {"kind": "samples", "slider": self.sliders[0], "times": buffer(times), "layers": layers}
-        unit = floats(self.unit if self.unit is not None else [], 3)
+            return {"kind": "samples", "slider": self.sliders[0], "key": self.key}
+        unit = floats(self.unit if self.unit is not None else [], 3)  # a sphere
         return {
             "kind": "sphere",
             "sliders": list(self.sliders),
@@ -172,3 +172,9 @@ class Preview:
             "unit": buffer(unit),
             "fade": list(self.fade),
         }
+
+    def samples_state(self) -> dict[str, Any]:
+        """The samples of a ``kind="samples"`` preview, as the page reads them (sent when ``key`` changes)."""
+        times = floats(self.times if self.times is not None else [], 1)
+        layers = {name: {"pts": buffer(floats(p, 3)), "count": int(p.shape[1])} for name, p in self.samples.items()}
+        return {"key": self.key, "times": buffer(times), "layers": layers}

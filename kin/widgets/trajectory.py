@@ -76,7 +76,8 @@ class TrajectoryPanel(Panel):
         axes = _tool_frame(T)
         samples = {"arm": _chains(T)}
         samples |= {f"tool {a}": axis for a, axis in zip("xyz", axes)}
-        return layers, Preview("samples", sliders=("t",), times=traj.t, samples=samples)
+        key = f"{next(k for k, v in self.trajectories.items() if v is traj)}:{id(traj)}"
+        return layers, Preview("samples", sliders=("t",), times=traj.t, samples=samples, key=key)
 
     def _update(self, final: bool) -> None:
         traj = self.trajectories[str(self.choice.value)]
