@@ -2,7 +2,7 @@
 
 Modules
 -------
-kin.mdh         Craig's modified DH link transform and chain product (Eqs. 2-3), and standard DH.
+kin.mdh         Craig's modified DH link transform and chain product (Eq. 2, Eq. 3), and standard DH.
 kin.lynx        The 5-DOF Lynxmotion arm: FK, workspace, closed-form IK (Part I).
 kin.ppoly       Piecewise polynomials in local time (the common currency of the trajectories).
 kin.trajectory  Free motion and straight lines between keyframes (Part I).

@@ -371,7 +371,8 @@ def avoid_sphere(
     path must leave or reach a keyframe that is closer. If the straight segment keeps it, that segment
     is the plan; otherwise the candidates of :func:`detour_paths` are tried from the shortest up until
     the arm can follow one on a single IK branch, within the ranges, with none of its links inside the
-    sphere. The trajectory records its own :class:`ClearanceReport` (with the sphere).
+    sphere. The trajectory records its own :class:`ClearanceReport` (with the sphere). Appendix D
+    instead inserts one look-ahead waypoint (:func:`kin.report.look_ahead_point`).
 
     Parameters
     ----------

@@ -8,7 +8,7 @@ Conventions (stated once, kept everywhere)
   ``(N, 5)`` for a batch.
 * Frames follow Craig's modified DH convention with the parameters of Table 1; the *end of
   the chain* is the origin of frame {5}, and its z axis is the *tool axis*.
-* Pose ``[x, y, z, psi, mu]``: the position of the end of the chain in frame {0} (Eqs. 4-5),
+* Pose ``[x, y, z, psi, mu]``: the position of the end of the chain in frame {0} (Eq. 4 and Eq. 5),
   the pitch ``psi = theta2 + theta3 + theta4`` and the roll ``mu = theta5`` (Eq. 6). The pose
   vector is **joint-defined**: the same ``psi`` with the back shoulder (theta1 + pi) points
   the tool another way. The back shoulder reaches the frame of the front-shoulder pose
@@ -25,7 +25,7 @@ Modules
 checks) and ``arm`` (the :class:`Lynxmotion` facade, whose methods call them).
 
 Derive once, compute from the derivation: the chain product of Table 1 is formed with sympy
-(:func:`kin.mdh.mdh_transform`, Eqs. 2-3), simplified with the sum-of-angles identities, and
+(:func:`kin.mdh.mdh_transform`, Eq. 2 and Eq. 3), simplified with the sum-of-angles identities, and
 every numeric FK (batch and single configuration, position and all five frames) is
 :func:`sympy.lambdify`-generated from it. The closed-form IK is one kernel written once for
 numpy arrays and for Python floats (the single-pose fast path).

@@ -134,7 +134,7 @@ class Lynxmotion:
         return fk.dh_table(self, symbolic)
 
     def fk(self, q: ArrayLike) -> Float:
-        """Forward kinematics: pose of the end of the chain (Eqs. 4-6).
+        """Forward kinematics: pose of the end of the chain (Eq. 5 and Eq. 6).
 
         See :func:`kin.lynx.fk.fk`.
         """
@@ -264,7 +264,7 @@ class Lynxmotion:
 
     # ------------------------------------------------------------------ inverse (poses)
     def ik_all(self, pose: ArrayLike) -> Float:
-        """Every inverse-kinematics solution of one pose (corrected Eqs. 8-18).
+        """Every inverse-kinematics solution of one pose (Eq. 18, corrected).
 
         See :func:`kin.lynx.ik.ik_all`.
         """
@@ -279,7 +279,7 @@ class Lynxmotion:
         near: ArrayLike | None = None,
         limits: bool = False,
     ) -> Float:
-        """One inverse-kinematics solution per pose, vectorised over a batch (corrected Eqs. 8-18).
+        """One inverse-kinematics solution per pose, vectorised over a batch (Eq. 18, corrected).
 
         See :func:`kin.lynx.ik.ik`.
         """

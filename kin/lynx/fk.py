@@ -1,4 +1,4 @@
-"""Forward kinematics of the arm: Table 1's rows, the pose of the end of the chain and the frames (Eqs. 2-6)."""
+"""Forward kinematics of the arm: Table 1's rows, the frames (Eq. 3) and the pose of the end of the chain (Eq. 6)."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ def dh_table(arm: Lynxmotion, symbolic: bool = False) -> tuple[MDHRow[float], ..
 
 
 def fk(arm: Lynxmotion, q: ArrayLike) -> Float:
-    r"""Forward kinematics: pose of the end of the chain (Eqs. 4-6).
+    r"""Forward kinematics: pose of the end of the chain (Eq. 4, Eq. 5 and Eq. 6).
 
     Parameters
     ----------

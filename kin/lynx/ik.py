@@ -1,4 +1,4 @@
-"""Inverse kinematics of poses ``[x, y, z, psi, mu]``: the closed-form kernel (corrected Eqs. 8-18) and its branches."""
+"""Inverse kinematics of poses ``[x, y, z, psi, mu]`` (Eq. 7): the closed-form kernel (Eq. 18) and its branches."""
 
 from __future__ import annotations
 
@@ -21,14 +21,18 @@ if TYPE_CHECKING:
 
 
 def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float) -> tuple[Any, Any, Any, Any, Any]:
-    """Shoulder, elbow and wrist angles in the arm's plane (corrected Eqs. 9-15), arrays or floats.
+    """Shoulder, elbow and wrist angles in the arm's plane, arrays or floats: Eq. 9 to Eq. 15, corrected.
+
+    Line by line: the wrist centre (Eq. 9, corrected), cos theta3 (Eq. 10, as ``-cos theta_C``), theta3 by
+    ``atan2`` (Eq. 11 and Eq. 12: no arccosine), the two angles of theta2 (Eq. 13) joined in one ``atan2``
+    (Eq. 14) and theta4 (Eq. 15). With ``L3 = 0`` the same lines are Eq. 19.
 
     ``u_end`` is the end of the chain along the plane direction theta1 (mm), ``z`` its height,
     ``psi`` the pitch; ``sign`` is the sign of sin(theta3). Returns ``ok`` (within reach),
     theta2, theta3, theta4, and ``single`` (elbow stretched or folded: both elbows coincide).
     """
-    # wrist centre (joint 4): the last link points along (sin psi, -cos psi) in the plane (Eq. 6), not
-    # along (cos psi, sin psi) as Eq. 9 has it
+    # Eq. 9, corrected: the wrist centre (joint 4). The last link points along (sin psi, -cos psi) in the plane
+    # (Eq. 6), not along (cos psi, sin psi) as Eq. 9 has it
     u = u_end - g.L3 * ops.sin(psi)
     v = z - g.d1 + g.L3 * ops.cos(psi)
     D = ops.hypot(u, v)
@@ -38,14 +42,15 @@ def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float
     num = ops.where(g.outer - D <= g.tol, 0.0, (g.outer - Dc) * (g.outer + Dc))
     den = ops.where(D - g.inner <= g.tol, 0.0, (Dc - g.inner) * (Dc + g.inner))
     total = num + den  # 4 L1 L2 away from the clamps; > 0 always, as MIN_LINK_RATIO keeps both links long
-    c3 = (den - num) / total
+    c3 = (den - num) / total  # Eq. 10, corrected: cos theta3 = -cos theta_C = (D^2 - L1^2 - L2^2) / (2 L1 L2)
     s3 = sign * 2.0 * ops.sqrt(num) * ops.sqrt(den) / total
-    t3 = ops.atan2(s3, c3)
-    k1, k2 = g.L1 + g.L2 * c3, g.L2 * s3
-    # atan2(v, u) - atan2(k2, k1) as one atan2; a wrist centre on the shoulder (L1 = L2) leaves theta2 free: pi/2
+    t3 = ops.atan2(s3, c3)  # Eq. 11 and Eq. 12: theta3 = pi - theta_C, by atan2 (the elbow's branch in its sign)
+    k1, k2 = g.L1 + g.L2 * c3, g.L2 * s3  # Eq. 13: tan alpha = k2 / k1, tan theta = v / u
+    # Eq. 14, corrected: atan2(v, u) - atan2(k2, k1) as one atan2 (the second angle subtracted, as in Eq. 19,
+    # where Eq. 14 adds it); a wrist centre on the shoulder (L1 = L2) leaves theta2 free: pi/2
     t2 = ops.where(D <= g.tol, _HALF_PI, ops.atan2(k1 * v - k2 * u, k1 * u + k2 * v))
     ok = (D <= g.outer + g.tol) & (D >= g.inner - g.tol)
-    return ok, t2, t3, psi - t2 - t3, (num == 0.0) | (den == 0.0)
+    return ok, t2, t3, psi - t2 - t3, (num == 0.0) | (den == 0.0)  # Eq. 15: theta4 = psi - theta2 - theta3
 
 
 #: The sign of sin(theta3) on each branch: "up" puts the elbow above the line from the shoulder to the wrist
@@ -64,10 +69,11 @@ def _solve(arm: Lynxmotion, P: Float, shoulder: str, elbow: str) -> tuple[Float,
     stretched or folded (both elbows coincide).
     """
     front = shoulder == "front"
-    x, y, z, psi, mu = P.T
-    rho = np.hypot(x, y)
+    x, y, z, psi, mu = P.T  # Eq. 7: the pose; mu is theta5 (Eq. 16)
+    rho = np.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane
     ok, t2, t3, t4, single = _plane_ik(_NUMPY, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
-    # on the base axis atan2(0, 0) = 0: theta1 := 0 with the front shoulder, pi with the back one
+    # Eq. 17: theta1 = atan2(y, x), or + pi with the back shoulder; on the base axis atan2(0, 0) = 0: theta1 := 0
+    # with the front shoulder, pi with the back one
     t1 = np.arctan2(y, x) + (0.0 if front else np.pi)
     q = wrap_unchecked(np.stack([t1, t2, t3, t4, mu], axis=-1))
     return np.where(ok[:, None], q, np.nan), ok & single
@@ -76,12 +82,12 @@ def _solve(arm: Lynxmotion, P: Float, shoulder: str, elbow: str) -> tuple[Float,
 def _solve_one(arm: Lynxmotion, p: Sequence[float], shoulder: str, elbow: str) -> tuple[list[float], bool] | None:
     """One branch for one pose of Python floats (the fast path); None if out of reach."""
     front = shoulder == "front"
-    x, y, z, psi, mu = p
-    rho = math.hypot(x, y)
+    x, y, z, psi, mu = p  # Eq. 7; mu is theta5 (Eq. 16)
+    rho = math.hypot(x, y)  # Eq. 8
     ok, t2, t3, t4, single = _plane_ik(_MATH, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     if not ok:
         return None
-    return [math.atan2(y, x) + (0.0 if front else math.pi), t2, t3, t4, mu], single
+    return [math.atan2(y, x) + (0.0 if front else math.pi), t2, t3, t4, mu], single  # Eq. 17: theta1
 
 
 def _branches(arm: Lynxmotion, P: Float) -> tuple[Float, NDArray[np.bool_]]:
@@ -131,7 +137,7 @@ def _one_pose(pose: ArrayLike, name: str = "pose") -> list[float]:
 
 
 def ik_all(arm: Lynxmotion, pose: ArrayLike) -> Float:
-    """Every inverse-kinematics solution of one pose (corrected Eqs. 8-18).
+    """Every inverse-kinematics solution of one pose: Eq. 18, corrected (Eq. 8 to Eq. 17 in :func:`_plane_ik`).
 
     Parameters
     ----------
@@ -187,7 +193,10 @@ def ik(
     near: ArrayLike | None = None,
     limits: bool = False,
 ) -> Float:
-    """One inverse-kinematics solution per pose, vectorised over a batch (corrected Eqs. 8-18).
+    """One inverse-kinematics solution per pose, vectorised over a batch: Eq. 18, corrected.
+
+    The pose is Eq. 7; the kernel :func:`_plane_ik` holds Eq. 9 to Eq. 15, :func:`_solve` Eq. 8, Eq. 16 and
+    Eq. 17. Appendix E's ``getIK``, the code behind Table 3, is :func:`kin.report.get_ik`.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""The derivation, done once with sympy: the chain product of Table 1 (Eqs. 2-3), its Jacobians and det J.
+"""The derivation, done once with sympy: the chain product of Table 1 (Eq. 2, Eq. 3), its Jacobians and det J.
 
 Every numeric FK and Jacobian of :mod:`kin.lynx` is :func:`sympy.lambdify`-generated from these expressions.
 """
@@ -42,7 +42,7 @@ def _entries(frames: Sequence[sp.Matrix], rows: int = 4, column: int | None = No
 
 @cache
 def _fk_position(module: str) -> Callable[..., list[Any]]:
-    """Position of the end of the chain (Eqs. 5-6), lambdified from the symbolic T05."""
+    """Position of the end of the chain, lambdified from the symbolic T05: Eq. 5, column 3 of T05 (Eq. 4's P_ORG)."""
     return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:], 3, 3), modules=module, cse=True)
 
 

@@ -1,4 +1,4 @@
-r"""Minimum-snap trajectories (report Part III, Eqs. 48-55).
+r"""Minimum-snap trajectories (report Part III: Eq. 48, Eq. 49, Eq. 50, and the example Eq. 51 and Eq. 55).
 
 ``M`` polynomial segments through ``M + 1`` waypoints in ``D`` dimensions, segment ``k`` of order
 ``n`` in its own local time :math:`0 \le \tau \le T_k`. The cost is the summed integral of the

@@ -1,4 +1,4 @@
-"""Minimum snap: the cost, exactly: the Hermite basis, its cost factor and the snap matrix (Eqs. 51-55)."""
+"""Minimum snap: the cost, exactly: the Hermite basis, its cost factor and the snap matrix (Eq. 51, Eq. 55)."""
 
 from __future__ import annotations
 
@@ -133,7 +133,10 @@ def snap_matrix(order: int, T: sympy.Expr, *, derivative: Derivative = 4) -> sym
 
 
 def snap_matrix(order: int, T: Any = 1.0, *, derivative: Derivative = 4) -> Any:
-    r"""Matrix ``Q`` with :math:`\int_0^T (p^{(r)})^2 dt = a^T Q a` for ``p = sum_j a_j t^j`` (Eqs. 51-55).
+    r"""Matrix ``Q`` with :math:`\int_0^T (p^{(r)})^2 dt = a^T Q a` for ``p = sum_j a_j t^j`` (Eq. 51).
+
+    The report's example: the quintic of Eq. 51, its derivatives (Eq. 52, Eq. 53, Eq. 54) and its snap
+    (Eq. 55) squared and integrated.
 
     ``Q[i, j] = i!/(i-r)! j!/(j-r)! T^(i+j-2r+1) / (i+j-2r+1)`` for ``i, j >= r``, zero elsewhere. This
     is the per-segment block of Eq. 50's ``Q``; the Hessian of the cost is ``2 Q``.
@@ -187,5 +190,5 @@ def snap_matrix(order: int, T: Any = 1.0, *, derivative: Derivative = 4) -> Any:
         )
     i = np.arange(n + 1)
     power = i[:, None] + i[None, :] - 2 * r + 1
-    f = falling_factorial(i, r)
+    f = falling_factorial(i, r)  # Eq. 55's factors i (i-1) (i-2) (i-3) for r = 4
     return np.where(power > 0, np.outer(f, f) * duration ** np.maximum(power, 0) / np.maximum(power, 1), 0.0)

@@ -53,6 +53,8 @@ def qp_matrices(
 ) -> QPMatrices:
     """The QP of Eq. 50 as the report states it, for small problems and for teaching.
 
+    Appendix H hands this QP (one segment, Table 6's constraints) to MATLAB's ``quadprog``.
+
     Unknowns ``a = [a_{0,0..n}, a_{1,0..n}, ...]``: segment ``k``'s coefficients of
     :math:`\\tau^j` in local time, ascending. The solvers of :func:`min_snap` do not use this form:
     its entries grow as :math:`T^{2n+1-2r}` and its constraint rows mix :math:`T^0` with

@@ -100,6 +100,9 @@ class SolveReport:
 class MinSnapTrajectory(PiecewisePolynomial):
     r"""A piecewise polynomial from :func:`min_snap`, evaluated from the nearer end of each segment.
 
+    Eq. 49 in local time: segment ``k`` is a polynomial in :math:`\tau = t - T_{k-1}`, not in the global
+    time ``t`` of the report (whose powers grow as :math:`t^n`).
+
     Parameters
     ----------
     normalised : array_like, shape (M, n + 1, D)

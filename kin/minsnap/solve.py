@@ -33,7 +33,10 @@ def min_snap(
     keep_out: tuple[ArrayLike, float] | None = None,
     samples_per_segment: int = 20,
 ) -> MinSnapTrajectory:
-    r"""Minimum-snap (or jerk, or crackle) piecewise polynomial through waypoints (Eqs. 48-50).
+    r"""Minimum-snap (or jerk, or crackle) piecewise polynomial through waypoints (Eq. 48).
+
+    Eq. 48 is solved as the QP of Eq. 50 (``method="cvxpy"``) or its banded optimality system
+    (``method="fast"``), each segment in its own local time (Eq. 49, where the report writes global time).
 
     Minimises :math:`\sum_k \int_0^{T_k} \lVert p_k^{(r)}(\tau) \rVert^2 d\tau` over piecewise
     polynomials of order ``n`` that pass the waypoints, have derivatives ``1..r-1`` continuous at

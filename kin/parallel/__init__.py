@@ -1,7 +1,7 @@
 r"""The planar 3-RRR parallel robot of Part II: IK, DK, exact workspace, singularities.
 
-Geometry (as in the report's code, Appendix F; its Eqs. 35-40 differ, see :mod:`kin.report`)
----------------------------------------------------------------------------------------------
+Geometry (as in the report's code, Appendix F; its Eq. 35, Eq. 36, Eq. 39 and Eq. 40 differ: :mod:`kin.report`)
+---------------------------------------------------------------------------------------------------------------
 * Base frame {B} at the centre of the base triangle; base joints
   ``B_i = R (cos phi_i, sin phi_i)`` with ``phi_i = 90, 210, 330 deg`` (:data:`PHI`).
 * Platform frame {C} at ``(X_c, Y_c)``, turned by ``alpha`` (Eq. 33); platform joints

@@ -86,7 +86,10 @@ def _unreachable(robot: Planar3RRR, x: Any, y: Any, alpha: Any) -> Unreachable:
 
 
 def ik(robot: Planar3RRR, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, mode: Mode = "+++") -> Float:
-    """Actuated angles of one working mode (corrected Eqs. 41-47), vectorised over arrays of poses.
+    """Actuated angles of one working mode (Eq. 40 and Eq. 47, corrected), vectorised over arrays of poses.
+
+    The leg equations (Eq. 41, Eq. 42, Eq. 43, Eq. 44 and Eq. 47) are solved in :func:`kin.parallel.model._leg`
+    and :func:`kin.parallel.model._theta`.
 
     ``theta_i`` is the direction of the leg vector ``P_i - B_i`` turned by ``+beta_i``
     (elbow sign ``"+"``) or ``-beta_i`` (``"-"``), with ``beta_i`` the angle at ``B_i`` of
@@ -143,7 +146,7 @@ def ik(robot: Planar3RRR, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, mode: Mo
 
 
 def ik_all(robot: Planar3RRR, x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> Float:
-    """Actuated angles of all 8 working modes of one pose (corrected Eqs. 41-47).
+    """Actuated angles of all 8 working modes of one pose (Eq. 40 and Eq. 47, corrected).
 
     Parameters
     ----------

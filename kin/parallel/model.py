@@ -123,23 +123,28 @@ class _Leg(NamedTuple):
 
 
 def _leg_vector(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> tuple[Any, Any]:
-    """``d_i = P_i - B_i`` (mm) for leg i (the corrected Eq. 39)."""
+    """``d_i = P_i - B_i`` (mm) for leg i: Eq. 34 and Eq. 39, corrected (the geometry of Appendix F)."""
     return x + (g.r * ops.cos(alpha + g.phi[i]) - g.bx[i]), y + (g.r * ops.sin(alpha + g.phi[i]) - g.by[i])
 
 
 def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
-    """Both elbow solutions of leg i, shared by the scalar and the vector paths.
+    r"""Both elbow solutions of leg i, shared by the scalar and the vector paths.
 
-    The angle beta at ``B_i`` between the leg vector and ``S_A`` (law of cosines, Eqs. 42-47
-    corrected) enters as ``2 S_A m (cos beta, sin beta)`` with the sine in factored form (accurate
-    at full stretch and fold); ``m`` is ``|d_i|`` clipped to the reachable range, so that
+    The leg closes when :math:`|d_i - S_A(\cos\theta, \sin\theta)| = L` (Eq. 41; squared, Eq. 42), that is
+    :math:`e_1 \sin\theta + e_2 \cos\theta + e_3 = 0` (Eq. 44) with :math:`e_1 = -2 d_y S_A`,
+    :math:`e_2 = -2 d_x S_A`, :math:`e_3 = |d_i|^2 + S_A^2 - L^2` (Eq. 43). Its two roots are the direction
+    of ``d_i`` turned by the angle beta at ``B_i`` (the law of cosines, :math:`\cos\beta = e_3 / (2 S_A |d_i|)`),
+    which enters as ``2 S_A m (cos beta, sin beta)``: ``k`` is :math:`e_3` and ``s`` is
+    :math:`\sqrt{e_1^2 + e_2^2 - e_3^2}`, the root of Eq. 47 corrected (it prints :math:`+ e_3^2`), in factored
+    form (accurate at full stretch and fold); ``m`` is ``|d_i|`` clipped to the reachable range, so that
     unreachable legs (masked by the callers) neither overflow nor take a square root of a negative.
     """
     dx, dy = _leg_vector(ops, g, i, x, y, alpha)
     n = ops.hypot(dx, dy)
     a, c = g.SA, g.L
     m = ops.clip(n, g.fold, g.reach)
-    k = (a - c) * (a + c) + m * m
+    k = (a - c) * (a + c) + m * m  # Eq. 43: e3 = |d|^2 + S_A^2 - L^2 (= 2 S_A m cos beta)
+    # Eq. 47, corrected: sqrt(e1^2 + e2^2 - e3^2) = 2 S_A m sin beta, as the product of its factors
     s = ops.sqrt(ops.clip((c - a + m) * (c + a - m), 0.0, math.inf)) * ops.sqrt(
         ops.clip((a + m - c) * (a + m + c), 0.0, math.inf)
     )
@@ -149,8 +154,14 @@ def _leg(ops: _Ops, g: _Geometry, i: int, x: Any, y: Any, alpha: Any) -> _Leg:
 
 
 def _theta(ops: _Ops, leg: _Leg, sign: float) -> Any:
-    """The actuated angle of one elbow sign, in (-pi, pi]: the leg direction turned by sign * beta."""
-    t = ops.atan2(leg.ky + sign * leg.sx, leg.kx - sign * leg.sy)
+    """The actuated angle of one elbow sign, in (-pi, pi]: the leg direction turned by sign * beta.
+
+    Eq. 40, corrected: theta_i is not the direction of the leg vector but that direction turned by
+    ``+-beta_i``, the two roots of Eq. 44. They come out of one ``atan2``: the tangent half-angle of Eq. 45
+    and the quadratic of Eq. 46 are not needed (its root, Eq. 47, divides by ``e3 - e2``, zero when
+    theta = pi is a root).
+    """
+    t = ops.atan2(leg.ky + sign * leg.sx, leg.kx - sign * leg.sy)  # Eq. 44: the root of this elbow sign
     return ops.select(t <= -math.pi, t + 2.0 * math.pi, t)  # -pi (from -0.0 or a tiny negative y) is pi
 
 

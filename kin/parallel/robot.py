@@ -103,7 +103,7 @@ class Planar3RRR:
     # ------------------------------------------------------------------------------------------ geometry
     @property
     def base_joints(self) -> Float:
-        """Base joints :math:`B_i` in {B}, shape (3, 2) (mm).
+        """Base joints :math:`B_i` in {B}, shape (3, 2) (mm): Eq. 38.
 
         Examples
         --------
@@ -115,13 +115,13 @@ class Planar3RRR:
     def platform_joints(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> Float:
         """Platform joints :math:`P_i = C + r(\\cos(\\alpha + \\varphi_i), \\sin(\\alpha + \\varphi_i))` in {B} (mm).
 
-        The geometry of Appendix F (the report's Eqs. 35-36 put :math:`P_1` at ``alpha`` instead
-        of ``alpha + 90 deg``).
+        Eq. 34 and Eq. 35 with the rotation of Eq. 37, in the geometry of Appendix F: the report's Eq. 35
+        and Eq. 36 put :math:`P_1` at ``alpha`` instead of ``alpha + 90 deg``.
 
         Parameters
         ----------
         x, y : array_like
-            Centre :math:`(X_c, Y_c)` of the platform (mm).
+            Centre :math:`(X_c, Y_c)` of the platform (mm): with ``alpha`` the pose of Eq. 33.
         alpha : array_like
             Orientation of the platform (rad). The three broadcast together to a shape (...).
 
@@ -135,11 +135,11 @@ class Planar3RRR:
         [[0.0, 130.0], [-112.583, -65.0], [112.583, -65.0]]
         """
         x, y, alpha = self._pose(x, y, alpha)
-        ang = alpha[..., None] + PHI
+        ang = alpha[..., None] + PHI  # Eq. 36, corrected: phi_i = alpha + PHI[i]
         return np.stack([x[..., None] + self.r * np.cos(ang), y[..., None] + self.r * np.sin(ang)], axis=-1)
 
     def elbows(self, theta: ArrayLike) -> Float:
-        """Elbow joints :math:`E_i = B_i + S_A (\\cos\\theta_i, \\sin\\theta_i)` (mm).
+        """Elbow joints :math:`E_i = B_i + S_A (\\cos\\theta_i, \\sin\\theta_i)` (mm): the first link of Eq. 41.
 
         Parameters
         ----------
@@ -230,14 +230,14 @@ class Planar3RRR:
         return ik.reachable(self, x, y, alpha)
 
     def ik(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, mode: Mode = "+++") -> Float:
-        """Actuated angles of one working mode (corrected Eqs. 41-47), vectorised over arrays of poses.
+        """Actuated angles of one working mode (Eq. 40 and Eq. 47, corrected), vectorised over arrays of poses.
 
         See :func:`kin.parallel.ik.ik`.
         """
         return ik.ik(self, x, y, alpha, mode)
 
     def ik_all(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> Float:
-        """Actuated angles of all 8 working modes of one pose (corrected Eqs. 41-47).
+        """Actuated angles of all 8 working modes of one pose (Eq. 40 and Eq. 47, corrected).
 
         See :func:`kin.parallel.ik.ik_all`.
         """

@@ -1,4 +1,4 @@
-"""Velocity kinematics of the 3-RRR robot: the Jacobians A and B (Eqs. 42-47) and its singularities."""
+"""Velocity kinematics of the 3-RRR robot: the Jacobians A and B (Eq. 41 differentiated) and its singularities."""
 
 from __future__ import annotations
 

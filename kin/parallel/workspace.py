@@ -68,7 +68,8 @@ def workspace_boundary(robot: Planar3RRR, alpha: float, points_per_radian: float
     """The boundary of the constant-orientation workspace as closed polygons, for plotting.
 
     The exact arcs of :meth:`workspace_area`, sampled. Outer boundaries run counter-clockwise,
-    holes clockwise (the shoelace sum over all loops is the area).
+    holes clockwise (the shoelace sum over all loops is the area). Appendix G instead keeps the grid
+    points whose angles are real (:func:`kin.report.appendix_g_points`).
 
     Parameters
     ----------

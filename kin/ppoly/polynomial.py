@@ -66,7 +66,8 @@ def falling_factorial(j: ArrayLike, r: int) -> NDArray[np.float64]:
     r"""The falling factorial :math:`j (j-1) \cdots (j-r+1) = j! / (j-r)!`, and 0 where ``j < r``.
 
     It is the factor by which differentiating :math:`\tau^j` ``r`` times scales the coefficient,
-    :math:`\frac{d^r}{d\tau^r}\tau^j = \frac{j!}{(j-r)!}\tau^{j-r}`.
+    :math:`\frac{d^r}{d\tau^r}\tau^j = \frac{j!}{(j-r)!}\tau^{j-r}`: the factors of the report's
+    derivatives of a quintic, Eq. 52 (``r = 1``), Eq. 53 (2), Eq. 54 (3) and Eq. 55 (4).
 
     Parameters
     ----------

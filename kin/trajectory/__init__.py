@@ -6,7 +6,7 @@ Every generator returns a :class:`Trajectory`: sample times ``t`` in seconds, jo
 Behind the samples each trajectory keeps its exact :class:`Motion`, so that its figures (path length,
 peak joint speed, integrals of squared derivatives) do not depend on the time step ``dt``.
 
-* :func:`free_motion`: a cubic (Eqs. 22-30) or quintic per joint and segment, at rest at every
+* :func:`free_motion`: a cubic (Eq. 22) or quintic per joint and segment, at rest at every
   keyframe, a :class:`kin.ppoly.PiecewisePolynomial`.
 * :func:`straight_line`: the end effector moves along the segments between keyframes (Eq. 31),
   arriving at each keyframe exactly at ``length / speed`` (Eq. 32 as intended) with a constant speed,

@@ -1,4 +1,4 @@
-"""Trajectories in joint space: cubic and quintic free motion (Eqs. 22-30) and joint paths."""
+"""Trajectories in joint space: cubic (Eq. 22) and quintic free motion, and joint paths."""
 
 from __future__ import annotations
 
@@ -27,13 +27,17 @@ def free_motion(
     t0: float = 0.0,
     times: ArrayLike | None = None,
 ) -> Trajectory:
-    r"""Joint-space motion through keyframes, at rest at each one (Eqs. 22-30).
+    r"""Joint-space motion through keyframes, at rest at each one: the cubic of Eq. 22, or a quintic.
 
-    Per joint and segment of duration :math:`T`, ``kind="cubic"`` solves Eqs. 24-26:
+    Per joint and segment of duration :math:`T`, ``kind="cubic"`` is Eq. 22 with the velocity of Eq. 23,
+    and solves the conditions Eq. 24, Eq. 25 and Eq. 26:
     :math:`\theta(\tau) = \theta_0 + \Delta\,(3s^2 - 2s^3)`, :math:`s = \tau / T`, i.e. coefficients
     :math:`[p_3, p_2, p_1, p_0] = [-2\Delta/T^3, 3\Delta/T^2, 0, \theta_0]` (the report's ``getCoeff``
     is this with :math:`T = 2` written in: see :func:`kin.report.get_coeff`); ``kind="quintic"`` also has
-    zero acceleration at the keyframes: :math:`\theta_0 + \Delta\,(10s^3 - 15s^4 + 6s^5)`.
+    zero acceleration at the keyframes: :math:`\theta_0 + \Delta\,(10s^3 - 15s^4 + 6s^5)`. The example
+    below is the report's worked example, Eq. 27, Eq. 28, Eq. 29 and Eq. 30: :math:`p_{2,1}` from K0 to K1.
+    Appendix B's free motion is this cubic, sampled every 0.01 s (its velocity plot is not:
+    :func:`kin.report.appendix_b_velocity`).
 
     Parameters
     ----------
@@ -78,9 +82,9 @@ def free_motion(
     delta = np.diff(Q, axis=0)  # (M, 5)
     Tc = T[:, None]
     c = np.zeros((len(T), 6 if kind == "quintic" else 4, 5))
-    c[:, 0] = Q[:-1]
+    c[:, 0] = Q[:-1]  # Eq. 24: each segment starts at its keyframe
     with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
-        if kind == "cubic":
+        if kind == "cubic":  # Eq. 25 and Eq. 26: the next keyframe at T, at rest at both ends (p1 = 0)
             c[:, 2], c[:, 3] = 3 * delta / Tc**2, -2 * delta / Tc**3
         else:
             c[:, 3], c[:, 4], c[:, 5] = 10 * delta / Tc**3, -15 * delta / Tc**4, 6 * delta / Tc**5
@@ -92,7 +96,7 @@ def free_motion(
     spline = PiecewisePolynomial(c, T, t0=t0)
     t = sample_times(spline.breaks, dt) if times is None else _times(times, spline.breaks)
     try:
-        q, qd, qdd = spline(t), spline(t, 1), spline(t, 2)
+        q, qd, qdd = spline(t), spline(t, 1), spline(t, 2)  # Eq. 22 and its derivatives (Eq. 23)
     except ValueError:
         raise ValueError(too_fast) from None
     motion = _SplineMotion(arm, spline)

@@ -25,6 +25,8 @@ def keyframe_joints(
 ) -> NDArray[np.float64]:
     """Check a task (Eq. 21: every keyframe in the workspace) and return the joint vector of every keyframe.
 
+    Each keyframe is a state vector ``[x, y, z, psi, mu]`` (Eq. 20).
+
     Parameters
     ----------
     arm : kin.lynx.Lynxmotion

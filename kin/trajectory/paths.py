@@ -80,7 +80,7 @@ class Line:
                 f"start and end are at the same position ({self.length:.3g} mm apart): a straight "
                 f"segment of zero length has no direction or duration"
             )
-        self.direction = step / self.length  # d pose / ds: unit in position
+        self.direction = step / self.length  # Eq. 31: d pose / ds, unit in position
         self.joints = np.empty(0)
 
     def pose(self, s: NDArray[np.float64]) -> NDArray[np.float64]:

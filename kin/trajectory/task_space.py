@@ -1,4 +1,4 @@
-"""Trajectories in task space: straight lines (Eqs. 31-32) and any path geometry, followed by the IK."""
+"""Trajectories in task space: straight lines (Eq. 31, Eq. 32) and any path geometry, followed by the IK."""
 
 from __future__ import annotations
 
@@ -272,7 +272,7 @@ def straight_line(
     q0: ArrayLike | None = None,
     limits: bool = True,
 ) -> Trajectory:
-    r"""The end effector on straight segments between keyframes (Eqs. 31-32, corrected timing).
+    r"""The end effector on straight segments between keyframes (Eq. 31; Eq. 32 with corrected timing).
 
     Segment :math:`i` of length :math:`\ell_i = \lVert K_{i+1} - K_i \rVert` takes :math:`\ell_i / v`
     seconds with the constant profile, so every keyframe is reached exactly at the time the report's

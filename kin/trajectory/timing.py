@@ -124,7 +124,7 @@ class SpeedProfile:
         a = v / DEFAULT_RAMP_TIME if self.accel is None else positive_scalar(self.accel, "accel", unit="mm/s^2")
         with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
             if self.profile == "constant":
-                coefficients, T = [[[0.0], [v]]], [length / v]
+                coefficients, T = [[[0.0], [v]]], [length / v]  # Eq. 32 as intended: the leg's length over v
                 peak, ramp = v, 0.0
             elif length >= v * (v / a):  # accelerate, cruise, decelerate
                 ramp = v / a
