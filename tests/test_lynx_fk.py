@@ -380,3 +380,17 @@ def test_fk_bad_input(bad, match):
 def test_bad_flags(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
+
+
+def test_transforms_of_one_configuration_given_in_another_dtype(rng):
+    arm = Lynxmotion()
+    q = rng.uniform(-1, 1, 5).astype(np.float32)
+    T = arm.transforms(q)
+    assert T.shape == (5, 4, 4)
+    np.testing.assert_allclose(T, link_product(arm, q.astype(float)), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["fk", "transforms", "jacobian", "geometric_jacobian"])
+def test_a_bool_in_one_configuration_is_refused_by_the_fast_path_too(method):
+    with pytest.raises(ValueError, match="q must be numeric, not boolean"):
+        getattr(Lynxmotion(), method)([True, 0.0, 0.0, 0.0, 0.0])

@@ -8,6 +8,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+import kin
 from kin import Unreachable, wrap
 from kin.lynx import BRANCHES, PLANE_TOL, RIGID_TOL, Lynxmotion
 
@@ -244,3 +245,42 @@ def test_rigid_tolerance_is_stated_in_the_message_and_batches_name_the_frame():
     with pytest.raises(ValueError, match="strict must be True or False"):
         arm.ik_frame(T, strict="yes")
     assert arm.ik_frame(np.zeros((0, 4, 4))).shape == (0, 4, 5)
+
+
+def _far(arm, q, scale):
+    """The end frame of q with its position scaled (same vertical plane, tool axis still in it)."""
+    T = arm.transforms(q)[-1].copy()
+    T[:3, 3] *= scale
+    return T
+
+
+def test_strict_ik_frame_of_a_stack_names_the_frame_and_its_wrist_distance():
+    arm = Lynxmotion()
+    good, far = arm.transforms([0.4, 0.9, -0.8, 0.3, 0.2])[-1], _far(arm, [0.4, 0.9, -0.8, 0.3, 0.2], 3.0)
+    wrist = far[:3, 3] - arm.L3 * far[:3, 2] - [0.0, 0.0, arm.d1]  # the wrist centre, by hand
+    beyond = float(np.linalg.norm(wrist)) - (arm.L1 + arm.L2)
+    with pytest.raises(kin.Unreachable, match=rf"frame T\[1\]: its wrist centre is {beyond:.6g} mm beyond"):
+        arm.ik_frame(np.stack([good, far]), strict=True)
+    with pytest.raises(kin.Unreachable, match=rf"frame T: its wrist centre is {beyond:.6g} mm beyond"):
+        arm.ik_frame(far, strict=True)
+
+
+def test_a_tool_axis_normal_to_the_plane_up_to_rounding_is_90_degrees_out():
+    # z of the frame is the plane's normal (0, 1, 0) lengthened by 3e-10 (within RIGID_TOL): the sine
+    # of its angle to the plane is 1 + 3e-10, which must read as 90 deg, not arcsin's NaN
+    T = np.array([[1.0, 0.0, 0.0, 200.0], [0.0, 0.0, 1.0 + 3e-10, 0.0], [0.0, -1.0, 0.0, 100.0], [0, 0, 0, 1]])
+    arm = Lynxmotion()
+    message = r"leaves the arm's vertical plane by 90 deg"
+    with pytest.raises(kin.Unreachable, match=rf"frame T: its tool axis \(z of frame \{{5\}}\) {message}"):
+        arm.ik_frame(T, strict=True)
+    with pytest.raises(kin.Unreachable, match=rf"frame T\[0\]: its tool axis \(z of frame \{{5\}}\) {message}"):
+        arm.ik_frame(T[None], strict=True)
+    with pytest.raises(ValueError, match=message):
+        arm.pose_of_frame(T)
+
+
+def test_the_stack_check_names_the_frame_that_is_not_rigid():
+    T = np.stack([np.eye(4), np.eye(4)])
+    T[1, 3, 2] = 1e-3
+    with pytest.raises(ValueError, match=r"T\[1\] is not a rigid transform: its last row is \[0, 0, 0\.001, 1\]"):
+        Lynxmotion().ik_frame(T)

@@ -6,6 +6,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+import kin
 import kin.lynx.ik as lynx_ik
 from kin import Unreachable, wrap
 from kin.lynx import BRANCHES, Lynxmotion
@@ -353,3 +354,26 @@ def test_single_calls_wrap_minus_pi_to_pi():
     assert q[4] == pytest.approx(-np.pi / 2)
     inside = [400.0, 0.0, 200.0, 0.0, 0.1]
     assert arm.ik(inside)[4] == 0.1  # in range: bit for bit
+
+
+def test_ik_of_one_pose_in_another_dtype_names_the_reach():
+    # a float32 pose skips the fast path; out of reach it must say by how much, as the fast path does
+    pose = np.array([900.0, 0.0, 100.0, 0.0, 0.0], dtype=np.float32)
+    with pytest.raises(kin.Unreachable, match=r"pose \[900, 0, 100, 0, 0\]: wrist centre is 312.414 mm beyond"):
+        Lynxmotion().ik(pose)
+
+
+def test_ik_near_of_three_dimensions_is_refused():
+    with pytest.raises(ValueError, match=r"near must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        Lynxmotion().ik([400.0, 0.0, 100.0, 0.0, 0.0], near=np.zeros((2, 2, 5)))
+
+
+@pytest.mark.parametrize("name", ["L1", "L2"])
+def test_a_link_too_short_for_the_arm_is_named_with_the_arm_size(name):
+    # d1 + L1 + L2 + L3 = 100 + 300 + 1e-9 + 150 mm; the message names the link and that sum
+    with pytest.raises(
+        ValueError,
+        match=rf"^{name} = 1e-09 mm is too short beside the arm's size d1 \+ L1 \+ L2 "
+        r"\+ L3 = 550 mm: L1 and L2 must each be at least 1e-09 of it",
+    ):
+        Lynxmotion(**{name: 1e-9})

@@ -214,3 +214,14 @@ def test_q0_keeps_its_theta1_where_the_path_starts_on_the_base_axis():
         np.testing.assert_allclose(q[0], q0, atol=1e-12)
         np.testing.assert_allclose(q[:, 0], 2.0, atol=1e-12)
         np.testing.assert_allclose(arm.fk(q)[:, :3], path[:, :3], atol=1e-9)
+
+
+def test_a_path_that_starts_on_the_base_axis_takes_theta1_from_its_first_sample_off_it():
+    # without q0 the samples on the axis (theta1 free) take the theta1 of the first sample after them
+    # (atan2(10, 0) = pi/2), not of a later one; the path then turns towards +x
+    arm = Lynxmotion()
+    xy = [(0, 0)] * 3 + [(0, 10), (10, 10), (30, 10)]
+    P = np.array([[x, y, 400.0, 0.0, 0.0] for x, y in xy], dtype=float)
+    q = arm.ik_path(P)
+    expected = [math.pi / 2] * 4 + [math.atan2(10, 10), math.atan2(10, 30)]
+    np.testing.assert_allclose(q[:, 0], expected, rtol=0, atol=1e-12)

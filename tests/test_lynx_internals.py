@@ -11,6 +11,10 @@ from kin import Unreachable
 from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
 from kin.mdh import mdh_transform
 
+from .conftest import ARMS
+from .test_lynx_fk import link_product
+from .test_lynx_velocity import central_jacobian, det_by_hand
+
 CACHES = (
     symbolic._symbolic_rows,
     symbolic._symbolic_frames,
@@ -223,3 +227,28 @@ def test_path_starts_on_the_first_branch_that_reaches_its_first_sample():
     q = arm.ik_path([only_back, everyone])
     np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)  # back / up: the first valid
     assert np.isfinite(q).all()
+
+
+def test_the_symbolic_derivation_from_scratch(rng):
+    # the chain, its Jacobians and det J are derived once per process (functools.cache) and then reused;
+    # derived again here, with the caches emptied, they must give the same numbers
+    cached = [f for f in vars(symbolic).values() if callable(getattr(f, "cache_clear", None))]
+    assert len(cached) >= 10
+    for f in cached:
+        f.cache_clear()
+    arm = Lynxmotion(**ARMS["L1!=L2"])
+    q, qd = rng.uniform(-np.pi, np.pi, (40, 5)), rng.normal(size=(40, 5))
+    np.testing.assert_allclose(arm.fk(q)[:, :3], closed_form(q, *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.fk(q[0])[:3], closed_form(q[0], *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.transforms(q[0]), link_product(arm, q[0]), rtol=0, atol=1e-9)
+    J = arm.jacobian(q)
+    np.testing.assert_allclose(J, central_jacobian(arm, q), rtol=0, atol=1e-5)
+    np.testing.assert_allclose(arm.jacobian(q[0]), J[0], rtol=0, atol=1e-12)
+    h = 1e-6
+    fd = (arm.jacobian(q + h * qd) - arm.jacobian(q - h * qd)) / (2 * h)
+    np.testing.assert_allclose(arm.jacobian_dot(q, qd), fd, rtol=0, atol=1e-6 * np.abs(fd).max())
+    np.testing.assert_allclose(arm.geometric_jacobian(q)[:, :3], J[:, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.geometric_jacobian(q[0])[:3], J[0, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.manipulability(q), np.abs(det_by_hand(arm, q)), rtol=1e-9, atol=1e-6)
+    pose = arm.fk(q[1])
+    assert np.abs(arm.fk(arm.ik(pose)) - pose).max() <= 1e-9

@@ -5,6 +5,7 @@ Expected values come from outside the code under test: central differences of ``
 """
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -325,3 +326,89 @@ def test_jacobian_dot_refuses_mismatched_shapes_and_overflow():
         arm.jacobian_dot(np.zeros(5), np.zeros((1, 5)))
     with pytest.raises(ValueError, match="qd up to 1e.306 rad/s makes Jdot overflow"):
         arm.jacobian_dot([0.3, 0.8, -0.7, 0.2, 0.1], [1e306, -1e306, 1e306, 1e306, 0])
+
+
+def test_geometric_jacobian_of_one_configuration_given_in_another_dtype(rng):
+    # a float32 or integer vector skips the fast path of one configuration: the batch path must still
+    # return one (6, 5) matrix
+    arm = Lynxmotion()
+    q = rng.uniform(-1, 1, 5).astype(np.float32)
+    J = arm.geometric_jacobian(q)
+    assert J.shape == (6, 5)
+    np.testing.assert_allclose(J, arm.geometric_jacobian(q.astype(float)), rtol=0, atol=1e-12)
+    assert arm.geometric_jacobian(np.zeros(5, dtype=int)).shape == (6, 5)
+
+
+def _on_axis_by(arm, t2, t3, r):
+    """theta4 that puts the end of the chain at radial distance r (mm), the elbow bent by t3."""
+    return math.asin((r - arm.L1 * math.cos(t2) - arm.L2 * math.cos(t2 + t3)) / arm.L3) - t2 - t3
+
+
+def test_singularity_tolerances_are_inclusive_and_scaled_by_the_reach():
+    arm = Lynxmotion()  # reach L1 + L2 + L3 = 750 mm
+    # exactly singular in floating point, tol = 0: |sin theta3| <= 0 and |r| <= 0 hold, < would not
+    assert arm.singularity([0.3, 0.8, 0.0, 0.2, 0.1], tol=0.0) == "elbow stretched"
+    assert Lynxmotion(L1=300.0, L2=300.0).singularity([0.0, 0.0, math.pi, -math.pi, 0.0], tol=0.0) == (
+        "on the base axis"
+    )  # r = L1 - L2 + L3 sin(0) = 0 exactly
+    # r = 0.5 um from the axis: within tol (750 mm) = 0.75 um at tol = 1e-6; not within tol (450 mm)
+    # = 0.45 um, nor tol / (750 mm)
+    q = [0.0, 1.2, 0.9, _on_axis_by(arm, 1.2, 0.9, 5e-4), 0.0]
+    assert det_by_hand(arm, np.array(q)) == pytest.approx(-300 * 300 * math.sin(0.9) * 5e-4, rel=1e-6)
+    assert arm.singularity(q, tol=1e-6) == "on the base axis"
+    assert arm.singularity(q, tol=6e-7) is None
+
+
+def test_jacobian_dot_overflow_is_refused_without_a_floating_point_warning():
+    arm = Lynxmotion()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="qd up to 1e.306 rad/s makes Jdot overflow"):
+            arm.jacobian_dot([0.3, 0.8, -0.7, 0.2, 0.1], [1e306, -1e306, 1e306, 1e306, 0])
+
+
+def test_ik_refuses_a_pose_stack_of_three_dimensions():
+    with pytest.raises(ValueError, match=r"pose must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        Lynxmotion().ik(np.zeros((2, 2, 5)))
+
+
+@pytest.mark.parametrize("lam, damped", [(1e-3, 1), (10.0, 5)])
+def test_damped_joint_rates_follow_the_stated_formula(lam, damped):
+    # near the stretched elbow one normalised singular value is below a damping of 1e-3 (all five below 10):
+    # the damped least-squares formula of the docstring, written out here with the position rows divided by
+    # the reach
+    arm = Lynxmotion(**ARMS["L1!=L2"])
+    q = np.array([0.2, 0.3, 1e-7, -0.3, 0.4])
+    xd = np.array([10.0, -4.0, 7.0, 0.3, -0.2])
+    S = np.diag([1 / 730.0] * 3 + [1.0, 1.0])  # reach L1 + L2 + L3 = 250 + 400 + 80 mm
+    U, s, Vt = np.linalg.svd(S @ arm.jacobian(q))
+    assert np.sum(s < lam) == damped
+    expected = Vt.T @ (s / np.maximum(s, lam) ** 2 * (U.T @ (S @ xd)))
+    np.testing.assert_allclose(arm.joint_rates(q, xd, damping=lam), expected, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize(
+    "q, xd, match",
+    [
+        (np.zeros(4), np.zeros(4), r"q must have 5 entries along its last axis, got shape \(4,\)"),
+        (np.zeros((2, 2, 5)), np.zeros(5), r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"),
+        (np.zeros(5), np.zeros(4), r"xd must have 5 entries along its last axis, got shape \(4,\)"),
+        (np.zeros(5), np.zeros((2, 2, 5)), r"xd must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"),
+    ],
+)
+def test_joint_rates_check_each_argument(q, xd, match):
+    with pytest.raises(ValueError, match=match):
+        Lynxmotion().joint_rates(q, xd)
+
+
+@pytest.mark.parametrize("method", ["jacobian", "geometric_jacobian", "manipulability", "singularity"])
+def test_a_stack_of_three_dimensions_is_refused(method):
+    with pytest.raises(ValueError, match=r"q must have 1 or 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        getattr(Lynxmotion(), method)(np.zeros((2, 2, 5)))
+
+
+def test_joint_rates_overflow_is_refused_without_a_floating_point_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="makes the joint rates overflow with damping"):
+            Lynxmotion().joint_rates([0.0, 0.3, 1e-12, -0.3, 0.0], [1e300, 0, 0, 0, 0], damping=1e-300)

@@ -180,3 +180,9 @@ def test_only_theta2_may_be_limited():
         Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (0, 0))).workspace_volume()
         == Lynxmotion().workspace_volume()
     )
+
+
+def test_boundary_arc_points_name_the_unit_of_max_step():
+    arc = Lynxmotion().workspace_section().arcs[0]
+    with pytest.raises(ValueError, match=r"max_step must be positive, got -1 rad"):
+        arc.points(max_step=-1.0)

@@ -3,15 +3,16 @@
 import copy
 import math
 import time
+import warnings
 
 import numpy as np
 import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-import kin.trajectory as trajectory
-from kin import Unreachable
+from kin import Unreachable, trajectory
 from kin.lynx import Lynxmotion
+from kin.ppoly import PiecewisePolynomial
 from kin.report import TABLE2
 from kin.trajectory import (
     Line,
@@ -747,3 +748,270 @@ def test_defaults(arm, q_keys):
         r"reachable outside the joint ranges$",
     ):
         joint_path(arm, TABLE2[:1], [0.0], q0=keyframe_joints(arm, TABLE2[:1], limits=False, elbow="down")[0])
+
+
+ARM = Lynxmotion(L3=0.0)
+
+
+def test_comparison_table_header_and_smooth_row():
+    table = comparison_table({"line one": straight_line(ARM, TABLE2[:2], 50.0)}).splitlines()
+    assert table[0] == (
+        "plan                         duration [s]  path [mm]  peak joint speed [rad/s]   ∫ jerk² dt [rad²/s⁵] continuity"
+    )
+    assert table[1].endswith("0.004335        C^∞")  # one segment at constant speed: smooth
+    assert len(table) == 2  # no infinite figure, no note
+
+
+def test_comparison_table_marks_each_reason_once():
+    cubic = free_motion(ARM, keyframe_joints(ARM, TABLE2))
+    table = comparison_table({"cubic": cubic, "again": cubic, "line": straight_line(ARM, TABLE2, 50.0)})
+    rows = table.splitlines()
+    assert rows[1].endswith("∞*        C^1") and rows[2].endswith("∞*        C^1")
+    assert rows[3].endswith("∞**        C^0")
+    assert rows[4].startswith("* the acceleration jumps (continuity C^1)")
+    assert rows[5].startswith("** the velocity jumps (continuity C^0)")
+    assert len(rows) == 6
+
+
+def test_line_length_is_the_distance_in_position_only():
+    line = Line([0, 0, 0, 0, 0], [30, 40, 0, 1, 2])  # the wrist angles do not count
+    assert line.length == 50.0
+    assert line.direction.tolist() == [0.6, 0.8, 0.0, 0.02, 0.04]
+
+
+def test_line_pose_is_clamped_to_its_ends_exactly():
+    a, b = [7.1, 270.3, -213.5, 269.2, -112.9], [-46.0, 196.6, -54.5, 29.8, -283.5]
+    line = Line(a, b)  # start + length * direction misses b's psi by 1e-14 in floating point
+    assert line.pose(np.array([line.length])).tolist() == [b]
+    assert line.pose(np.array([line.length + 5.0, -5.0])).tolist() == [b, a]
+
+
+def test_line_of_exactly_the_minimum_length_is_refused():
+    with pytest.raises(ValueError, match=r"at the same position \(1e-09 mm apart\)"):
+        Line([0, 0, 0, 0, 0], [trajectory.MIN_LENGTH, 0, 0, 0, 0])
+
+
+def test_line_derivatives_take_a_scalar_and_refuse_a_matrix():
+    line = Line([0, 0, 0, 0, 0], [3, 4, 0, 0, 0])
+    d = line.derivatives(2.0, 0)
+    assert d.shape == (1, 4, 5) and d[0, 0].tolist() == [0.6, 0.8, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"^s must have 0 or 1 dimension\(s\), got shape \(1, 1\)"):
+        line.derivatives(np.array([[2.0]]), 0)
+
+
+Q3 = keyframe_joints(ARM, TABLE2[:3])
+
+
+def test_free_motion_takes_angles_of_exactly_the_largest_size():
+    q = np.zeros((2, 5))
+    q[:, 0] = trajectory.MAX_JOINT_ANGLE
+    q[1, 4] = 0.5
+    traj = free_motion(ARM, q, 2.0)
+    assert traj.q[0, 0] == trajectory.MAX_JOINT_ANGLE and traj.q[-1, 4] == 0.5
+
+
+def test_quintic_spline_is_of_degree_five():
+    traj = free_motion(ARM, Q3, 2.0, kind="quintic")
+    assert traj.spline.coefficients.shape == (2, 6, 5)
+
+
+def _one_joint_move(delta=1.0, joint=0):
+    q0 = keyframe_joints(ARM, TABLE2[:1])[0]
+    q1 = q0.copy()
+    q1[joint] += delta
+    return free_motion(ARM, [q0, q1], 2.0)
+
+
+def test_free_motion_figures_are_exact():
+    """A cubic over T = 2 s by 1 rad: peak speed 1.5/T, integral of the squared jerk (12/T^3)^2 T."""
+    traj = _one_joint_move()
+    assert traj.peak_joint_speed() == 0.75  # not the peak acceleration 6/T^2 = 1.5
+    assert traj.squared_jerk() == 4.5  # exact from the polynomial (a Chebyshev fit misses by 1e-14)
+
+
+def test_free_motion_task_integral_is_of_the_position_only():
+    """Turning theta2 alone moves the tip on a circle of radius R: |p'|^2 = R^2 theta2'^2 (psi turns too)."""
+    delta = 0.5
+    traj = _one_joint_move(delta, joint=1)
+    chord = np.linalg.norm(traj.p[-1] - traj.p[0])
+    radius = chord / (2 * math.sin(delta / 2))
+    # integral of theta2'^2 for the cubic: 36 delta^2 / T^2 * T * integral_0^1 (s - s^2)^2 ds = 1.2 delta^2 / T
+    expected = radius**2 * 1.2 * delta**2 / 2.0
+    assert traj.integral_of_squared(1, "task") == pytest.approx(expected, rel=1e-10)
+
+
+def _samples(t, q=None, p=None):
+    n = len(t)
+    q = np.zeros((n, 5)) if q is None else q
+    p = np.zeros((n, 3)) if p is None else p
+    return Trajectory(t=t, q=q, qd=np.zeros((n, 5)), qdd=np.zeros((n, 5)), p=p, keyframe_times=[t[0], t[-1]])
+
+
+@pytest.mark.parametrize("time, index", [(-1.0, 0), (0.0, 0), (0.4, 0), (0.6, 1), (1.0, 1), (5.0, 1)])
+def test_at_with_two_samples(time, index):
+    assert _samples([0.0, 1.0]).at(time) == index
+
+
+def test_at_a_tie_takes_the_earlier_sample():
+    traj = _samples([0.0, 1.0, 2.0])
+    assert [traj.at(x) for x in (0.5, 1.5, 1.6)] == [0, 1, 2]
+
+
+def test_to_csv_writes_ten_significant_digits(tmp_path):
+    q = np.array([[1.5e-12, 0.1, 0.2, 0.3, 0.4], [1 / 3, 0, 0, 0, 0]])
+    p = np.array([[100.0, 200.0, 300.0], [1e20, 0, 0]])
+    path = str(tmp_path / "t.csv")  # a plain string
+    _samples([0.0, 0.5], q, p).to_csv(path)
+    lines = open(path).read().splitlines()
+    assert lines[0] == "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,theta5_rad,x_mm,y_mm,z_mm"
+    assert lines[1:] == ["0,1.5e-12,0.1,0.2,0.3,0.4,100,200,300", "0.5,0.3333333333,0,0,0,0,1e+20,0,0"]
+
+
+def test_summary_holds_a_float_jerk_and_an_integer_continuity():
+    s = TrajectorySummary("still", 1.0, 0.0, 0.0, 0, 2.0)  # a zero squared jerk is allowed
+    assert type(s.squared_jerk) is float and s.squared_jerk == 0.0
+    assert type(s.continuity) is int and s.continuity == 2
+    assert s.why_infinite == ""
+
+
+class _JumpingMotion:
+    """A motion whose position jumps at t = 1 s (continuity -1), as a user's own Motion may."""
+
+    breaks = np.array([0.0, 1.0, 2.0])
+    continuity = -1
+    joint_spline = PiecewisePolynomial(np.zeros((2, 1, 5)), [1.0, 1.0])
+    task_spline = None
+    length = None
+
+    def joint_fit(self):
+        raise AssertionError("not needed")
+
+    def task_fit(self):
+        raise AssertionError("not needed")
+
+
+def test_a_jumping_position_has_an_infinite_squared_velocity():
+    traj = _samples([0.0, 1.0, 2.0])
+    traj.motion = _JumpingMotion()
+    assert traj.integral_of_squared(1) == math.inf
+    assert traj.integral_of_squared(0) == 0.0
+
+
+OUT_OF_RANGE = [-400.0, 0.0, -250.0, 0.0, 0.0]  # reachable, but only with theta2 outside [0, 180] deg
+
+
+def test_straight_line_keeps_the_joint_ranges_by_default():
+    with pytest.raises(Unreachable, match=r"keyframe K1 cannot be reached: .*no solution lies within the joint ranges"):
+        straight_line(ARM, [[-400.0, 0.0, -150.0, 0.0, 0.0], OUT_OF_RANGE], 50.0)
+
+
+def test_straight_line_without_ranges_takes_keyframes_outside_them():
+    traj = straight_line(ARM, [[-400.0, 0.0, -150.0, 0.0, 0.0], OUT_OF_RANGE], 50.0, limits=False)
+    np.testing.assert_allclose(traj.p[-1], OUT_OF_RANGE[:3], atol=1e-9)
+
+
+def test_straight_line_starts_on_the_branch_of_q0():
+    down = keyframe_joints(ARM, TABLE2[:1], elbow="down", limits=False)[0]
+    traj = straight_line(ARM, TABLE2[:2], 50.0, q0=down, limits=False)
+    np.testing.assert_allclose(traj.q[0], down, atol=1e-9)
+    up = straight_line(ARM, TABLE2[:2], 50.0, limits=False)
+    assert np.abs(up.q[0] - down).max() > 0.1  # the default branch is another
+    # the exact motion behind the samples (its figures' source) stays on that branch between the samples
+    np.testing.assert_allclose(traj.motion.joint_fit()(traj.t), traj.q, atol=1e-9)
+
+
+def test_straight_line_of_huge_keyframes_is_refused_without_a_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(Unreachable, match=r"^keyframe K0 cannot be reached: the point \(1e\+308, 0, 0\) mm"):
+            straight_line(ARM, [[1e308, 0, 0, 0, 0], [-1e308, 0, 0, 0, 0]], 50.0)
+
+
+class _UnflaggedLine(Line):
+    """A straight segment that does not declare itself polynomial: its task figures come from a fit."""
+
+    polynomial = False
+
+
+def test_task_integral_of_a_fitted_path_is_of_the_position_only():
+    """At constant speed v along a line of length L: integral of |p'|^2 = v^2 L / v, the wrist turning or not."""
+    a, b = TABLE2[0].copy(), TABLE2[1].copy()
+    b[3] = 0.5  # psi turns by 0.5 rad along the way
+    line = _UnflaggedLine(a, b)
+    traj = follow_path(ARM, [line], Timing(50.0))
+    assert traj.motion.task_spline is None  # the fit is used
+    assert traj.integral_of_squared(1, "task") == pytest.approx(50.0 * line.length, rel=1e-9)
+
+
+def test_timing_holds_floats():
+    timing = Timing(50, dt=1, t0=2)
+    assert [type(x) for x in (timing.speed, timing.dt, timing.t0)] == [float, float, float]
+    assert (timing.speed, timing.dt, timing.t0) == (50.0, 1.0, 2.0)
+
+
+def test_time_at_takes_a_number_and_the_ends_within_their_slack():
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)  # corners at 0.5 s (12.5 mm) and 2 s (87.5 mm)
+    assert law.time_at(12.5).tolist() == [0.5]
+    assert law.time_at([-trajectory.MIN_LENGTH]).tolist() == [0.0]  # just before the start: the start
+    big = SpeedProfile(1e6, 50.0)
+    assert big.time_at([1e6 + 5e-7]).tolist() == [big.duration]  # within BREAK_RTOL of the length
+
+
+def test_time_at_slow_speeds_and_accelerations_below_one():
+    """Speeds and accelerations below 1 (mm/s, mm/s^2) are as good as any: tau = s / v, and sqrt(2 s / a)."""
+    assert SpeedProfile(10.0, 0.5).time_at([5.0]).tolist() == [10.0]
+    slow = SpeedProfile(10.0, 1.0, "trapezoid", accel=0.5)  # 2 s ramps to 1 mm/s, 1 mm each
+    np.testing.assert_allclose(slow.time_at([0.25, 1.0, 5.5]), [1.0, 2.0, 6.5], rtol=1e-15)
+    slower = SpeedProfile(10.0, 0.5, "trapezoid", accel=0.25)  # ramps of 2 s (0.5 mm), 18 s of cruise
+    np.testing.assert_allclose(slower.time_at([9.875]), [21.0], rtol=1e-15)  # 1 s into the last ramp
+
+
+def test_speed_profile_fields_hold_the_resolved_values():
+    law = SpeedProfile(100, 10.0, "trapezoid")  # accel defaults to speed / DEFAULT_RAMP_TIME = 20 mm/s^2
+    assert law.accel == 20.0 and type(law.length) is float and law.length == 100.0
+    # a cruise of 0.25 s (shorter than a second): ramps of 0.5 s, so 0.5 + 0.25 + 0.5 s in all
+    short = SpeedProfile(10.0 * 0.5 + 10.0 * 0.25, 10.0, "trapezoid", accel=20.0)
+    assert short.duration == pytest.approx(1.25, rel=1e-15)
+    assert float(short.law(np.array([1.25]))[0, 0]) == pytest.approx(7.5, rel=1e-15)
+
+
+def test_keyframe_joints_take_the_elbow_asked_for():
+    down = keyframe_joints(ARM, TABLE2, elbow="down", limits=False)
+    for k, pose in enumerate(TABLE2):
+        np.testing.assert_allclose(down[k], ARM.ik(pose, elbow="down", limits=False), rtol=0, atol=1e-12)
+    assert not np.allclose(down, keyframe_joints(ARM, TABLE2, limits=False))
+
+
+def test_shapes_are_refused_where_they_enter():
+    import dataclasses
+
+    line = straight_line(ARM, TABLE2, 50.0)
+    with pytest.raises(ValueError, match=r"pd must have 3 entries along its last axis, got shape \(\d+, 2\)"):
+        dataclasses.replace(line, pd=line.pd[:, :2])
+    with pytest.raises(ValueError, match=r"pd must have 2 dimension\(s\), got shape \(1, \d+, 3\)"):
+        dataclasses.replace(line, pd=line.pd[None])
+    with pytest.raises(ValueError, match=r"q must have 2 dimension\(s\), got shape \(1, \d+, 5\)"):
+        dataclasses.replace(line, q=line.q[None])
+    with pytest.raises(ValueError, match=r"keyframes must have 2 dimension\(s\), got shape \(2, 2, 5\)"):
+        straight_line(ARM, np.zeros((2, 2, 5)), 50.0)
+
+
+def test_the_task_spline_of_a_line_starts_at_t0():
+    # the exact spline of the positions is placed in time: started at t0 = 5 s it gives the samples' p and pd
+    line = straight_line(ARM, TABLE2, Timing(50.0, "trapezoid", t0=5.0))
+    spline = line.motion.task_spline
+    assert spline.breaks[0] == 5.0
+    np.testing.assert_allclose(spline(line.t), line.p, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(spline(line.t, 1), line.pd, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("offset, through", [(6e-10, True), (9e-10, False)])
+def test_a_line_within_the_reach_tolerance_of_the_axis_goes_through_it(offset, through):
+    # the chord's distance from the axis is compared with REACH_RTOL (1e-12) of d1 + L1 + L2 + L3 = 850 mm,
+    # 8.5e-10 mm: a line 6e-10 mm off counts as through the axis, one 9e-10 mm off does not
+    keys = [[-311, offset, 300, 0, 0], [300, offset, 300, 0, 0]]
+    if through:
+        assert len(straight_line(Lynxmotion(), keys, 50.0).t) == 246
+    else:
+        with pytest.raises(Unreachable, match=r"passes 9e-10 mm from the base axis, not through it"):
+            straight_line(Lynxmotion(), keys, 50.0)

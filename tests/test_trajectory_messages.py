@@ -13,8 +13,9 @@ import pytest
 
 import kin.obstacles as obstacles
 import kin.ppoly as ppoly
-import kin.trajectory as trajectory
-from kin import Unreachable
+import kin.trajectory.keyframes as traj_keyframes
+import kin.trajectory.options as traj_options
+from kin import Unreachable, trajectory
 from kin.lynx import Lynxmotion
 from kin.obstacles import (
     ClearanceReport,
@@ -715,3 +716,109 @@ def test_refusal_message(name, call, exc, message):
 @pytest.mark.parametrize("module", [trajectory, obstacles, ppoly])
 def test_public_names_exist(module):
     assert module.__all__ and all(hasattr(module, name) for name in module.__all__)
+
+
+ARM = Lynxmotion(L3=0.0)
+
+
+@pytest.mark.parametrize("which", ["start", "end"])
+def test_line_refuses_a_matrix_of_poses(which):
+    poses = {"start": [0, 0, 0, 0, 0], "end": [10, 0, 0, 0, 0]}
+    poses[which] = [poses[which]]
+    with pytest.raises(ValueError, match=rf"^{which} must have 1 dimension\(s\), got shape \(1, 5\)"):
+        Line(poses["start"], poses["end"])
+
+
+def test_line_refuses_wrist_angles_too_far_apart():
+    with pytest.raises(
+        ValueError, match=r"too far apart for floating point: \[0\. 0\. 0\.\] and \[10\.  0\.  0\.\] mm"
+    ):
+        Line([0, 0, 0, 1e308, 0], [10, 0, 0, -1e308, 0])
+
+
+def test_line_refuses_positions_too_far_apart_naming_the_positions():
+    start, end = np.array([1e308, 0, 0, 7, 0]), np.array([-1e308, 0, 0, 9, 0])
+    message = f"start and end are too far apart for floating point: {start[:3]} and {end[:3]} mm"
+    with pytest.raises(ValueError, match=f"^{re.escape(message)}$"):
+        Line(start, end)
+
+
+Q3 = keyframe_joints(ARM, TABLE2[:3])
+
+
+def test_times_may_be_one_number():
+    traj = free_motion(ARM, Q3, 2.0, times=1.0)
+    assert traj.t.tolist() == [1.0] and traj.q.shape == (1, 5)
+
+
+def test_times_reach_the_end_of_the_last_segment():
+    traj = free_motion(ARM, Q3, 2.0, times=[0.0, 3.0, 4.0])
+    np.testing.assert_allclose(traj.q[[0, 2]], Q3[[0, 2]], atol=1e-15)
+
+
+def test_times_refuse_a_matrix():
+    with pytest.raises(ValueError, match=r"^times must have 0 or 1 dimension\(s\), got shape \(1, 2\)"):
+        free_motion(ARM, Q3, 2.0, times=[[0.0, 1.0]])
+
+
+@pytest.mark.parametrize(
+    "times, shown",
+    [
+        ([1.0, 0.5], "[1.0, 0.5]"),
+        ([1.0, 1.0], "[1.0, 1.0]"),  # strictly
+        ([4.0, 3.5, 3.0, 2.5, 2.0, 1.5, 1.0, 0.5], "[4.0, 3.5, 3.0, 2.5, 2.0, 1.5]"),  # the first six
+    ],
+)
+def test_times_must_increase_strictly(times, shown):
+    with pytest.raises(ValueError, match=f"at least one time, strictly increasing, got {re.escape(shown)}$"):
+        free_motion(ARM, Q3, 2.0, times=times)
+
+
+def test_times_up_to_the_sample_limit_are_allowed(monkeypatch):
+    monkeypatch.setattr(traj_keyframes, "MAX_SAMPLES", 3)
+    assert len(free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0]).t) == 3
+    with pytest.raises(ValueError, match=r"^times holds 4 samples, above the limit of 3e\+00 per trajectory"):
+        free_motion(ARM, Q3, 2.0, times=[0.0, 1.0, 2.0, 3.0])
+
+
+def _samples(t, q=None, p=None):
+    n = len(t)
+    q = np.zeros((n, 5)) if q is None else q
+    p = np.zeros((n, 3)) if p is None else p
+    return Trajectory(t=t, q=q, qd=np.zeros((n, 5)), qdd=np.zeros((n, 5)), p=p, keyframe_times=[t[0], t[-1]])
+
+
+def test_to_csv_refuses_an_empty_name():
+    with pytest.raises(ValueError, match=r"^path must be a file name or path, got ''"):
+        _samples([0.0, 1.0]).to_csv("")
+
+
+def test_straight_line_refuses_keyframes_exactly_the_minimum_length_apart():
+    with pytest.raises(ValueError, match=r"^keyframes K0 and K1 are at the same position"):
+        straight_line(ARM, [[0, 0, 0, 0, 0], [0, 0, trajectory.MIN_LENGTH, 0, 0]], 50.0)
+
+
+def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
+    with pytest.raises(ValueError, match=r"^q0 must have 1 dimension\(s\), got shape \(1, 5\)"):
+        straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
+    edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
+    assert traj_options._joint_vector(edge, "q0").tolist() == edge
+
+
+def test_joint_path_names_a_first_point_out_of_reach():
+    with pytest.raises(
+        Unreachable, match=r"^path: the point \(900\.0, 0\.0, 200\.0\) mm at t = 0\.000 s cannot be reached$"
+    ):
+        trajectory.joint_path(Lynxmotion(), [[900, 0, 200, 0, 0]], [0.0])
+
+
+def test_joint_path_writes_a_coordinate_of_a_million_mm_in_short():
+    with pytest.raises(Unreachable, match=r"^path: the point \(1e\+06, -999999\.9, 0\.0\) mm at t = 2\.000 s cannot"):
+        trajectory.joint_path(Lynxmotion(), [[400, 0, 200, 0, 0], [1e6, -999999.9, 0, 0, 0]], [1.0, 2.0])
+
+
+@pytest.mark.parametrize("s", [[-1.0], [101.0], [101.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0]])
+def test_time_at_refuses_arc_lengths_off_the_leg_showing_five(s):
+    law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)
+    with pytest.raises(ValueError, match=rf"^s must lie within the leg \[0, 100\] mm, got {re.escape(str(s[:5]))}$"):
+        law.time_at(s)
