@@ -7,7 +7,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: setup lab test unit doctest nbval browser html bench notebooks lint clean mutants
+.PHONY: setup lab test unit slow doctest nbval browser html bench notebooks lint clean mutants
 
 ## setup: create .venv and install the pinned environment and kin (editable)
 setup: $(STAMP)
@@ -23,16 +23,21 @@ lab: setup
 	$(BIN)/python tools/lab_settings.py
 	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
-## test: lint, unit and property tests, docstring examples, notebooks (nbval, strict), browser tests
-test: setup lint unit doctest nbval browser
+## test: lint, unit and property tests, the slow tests, docstring examples, notebooks (nbval, strict), browser tests
+test: setup lint unit slow doctest nbval browser
 
 lint: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/pyright kin
 
+## unit: the unit and property tests without the slow ones (a couple of minutes)
 unit: setup
-	$(BIN)/python -m pytest tests -q
+	$(BIN)/python -m pytest tests -q -m "not slow"
+
+## slow: the slow tests: the exercises built and graded, the table of bad inputs
+slow: setup
+	$(BIN)/python -m pytest tests -q -m slow
 
 doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q

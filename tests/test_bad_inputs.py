@@ -33,6 +33,7 @@ def test_every_topic_lists_entries():
     assert all(e.kwargs for e in ENTRIES)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("entry, arg, bad", CASES, ids=[f"{e.name}-{a}-{b}" for e, a, b in CASES])
 def test_bad_value(entry, arg, bad):
     kwargs = dict(entry.kwargs, **{arg: BAD_VALUES[bad]})

@@ -343,6 +343,7 @@ def _questions(nb_path: Path) -> list[str]:
     return sorted(json.loads(nb_path.read_text())["metadata"]["otter"]["tests"])
 
 
+@pytest.mark.slow  # builds or grades the exercises
 def test_one_master_per_topic_with_enough_questions(built):
     assert sorted(name.split("_", 1)[1] for name in MASTERS) == sorted(TOPICS)
     counts = {name: len(_questions(ex.solutions)) for name, ex in built.items()}
@@ -350,6 +351,7 @@ def test_one_master_per_topic_with_enough_questions(built):
     assert sum(counts.values()) >= 12, counts
 
 
+@pytest.mark.slow  # builds or grades the exercises
 @pytest.mark.parametrize("name", MASTERS)
 def test_assign_writes_student_notebook_and_autograder(built, name):
     ex = built[name]
@@ -386,6 +388,7 @@ def _solution_lines(master: Path) -> list[str]:
     return [line for line in lines if len(line) > 8]
 
 
+@pytest.mark.slow  # builds or grades the exercises
 @pytest.mark.parametrize("name", MASTERS)
 def test_student_notebook_holds_no_solution(built, name):
     solution = _solution_lines(MASTERS[name])
@@ -403,6 +406,7 @@ def test_student_notebook_holds_no_solution(built, name):
     assert "SOLUTION" not in student and "BEGIN TESTS" not in student
 
 
+@pytest.mark.slow  # builds or grades the exercises
 @pytest.mark.parametrize("name", MASTERS)
 def test_solutions_earn_full_marks(graded, name):
     results = graded[name, "solutions"]
@@ -410,6 +414,7 @@ def test_solutions_earn_full_marks(graded, name):
     assert all(r.score == r.possible for r in results.values()), tool.feedback(results)
 
 
+@pytest.mark.slow  # builds or grades the exercises
 @pytest.mark.parametrize("name", MASTERS)
 def test_untouched_student_notebook_earns_nothing(built, graded, name):
     results = graded[name, "student"]
@@ -418,6 +423,7 @@ def test_untouched_student_notebook_earns_nothing(built, graded, name):
     assert not scored, f"an untouched notebook scores on {scored}:\n{tool.feedback(results)}"
 
 
+@pytest.mark.slow  # builds or grades the exercises
 @pytest.mark.parametrize("mistake", MISTAKES, ids=[f"{m.master[:4]}-{m.question}-{m.label}" for m in MISTAKES])
 def test_report_mistake_fails_with_its_hint(graded, mistake):
     k = next(i for i, r in enumerate(_rounds(mistake.master)) if mistake in r)

@@ -9,8 +9,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-import kin.lynx.model as model
-import kin.lynx.symbolic as symbolic
 from kin.lynx import DIMENSIONS, THETA, Lynxmotion, MDHRow
 from kin.mdh import cumulative, mdh_transform
 from kin.report import TABLE3, TABLE4
@@ -69,18 +67,6 @@ def test_fk_shapes(rng):
     assert arm.transforms(np.zeros((0, 5))).shape == (0, 5, 4, 4)
 
 
-@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
-def test_transforms_equal_the_link_product_across_blocks(dims, rng):
-    arm = Lynxmotion(**dims)
-    n = 2 * model._BLOCK + 17  # three blocks, the last one partial
-    Q = rng.uniform(-4, 4, (n, 5))
-    T = arm.transforms(Q)
-    for k in (0, 1, model._BLOCK - 1, model._BLOCK, 2 * model._BLOCK, n - 1):
-        np.testing.assert_allclose(T[k], link_product(arm, Q[k]), atol=1e-10)
-    np.testing.assert_array_equal(T[:, :, 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 5, 4)))
-    np.testing.assert_allclose(T[:, -1, :3, 3], arm.fk(Q)[:, :3], atol=1e-9)
-
-
 def test_table4_reproduced_from_table3():
     arm = Lynxmotion(L3=0.0)
     np.testing.assert_allclose(arm.fk(TABLE3).round(4), TABLE4, atol=1e-12)
@@ -126,34 +112,6 @@ def test_symbolic_and_numeric_transforms_agree(rng):
     subs = dict(zip(THETA, q)) | dict(zip(DIMENSIONS, arm.dimensions))
     for k, T in enumerate(arm.symbolic_transforms(symbolic_dimensions=True)):
         np.testing.assert_allclose(np.array(T.subs(subs), dtype=float), arm.transforms(q)[k], atol=1e-9)
-
-
-def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
-    """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
-    caches = (
-        symbolic._symbolic_rows,
-        symbolic._symbolic_frames,
-        symbolic._fk_position,
-        symbolic._fk_frames,
-        symbolic._fk_end_frame,
-    )
-    original = symbolic._symbolic_rows()
-    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
-    try:
-        for c in caches:
-            c.cache_clear()
-        monkeypatch.setattr(symbolic, "_symbolic_rows", lambda: doubled)
-        arm = Lynxmotion()
-        expected = [300 + 600 + 0, 0, 100 - 150]
-        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path
-        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
-        np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
-        np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
-    finally:
-        monkeypatch.undo()
-        for c in caches:
-            c.cache_clear()
-    np.testing.assert_allclose(Lynxmotion().fk([0.0] * 5)[:3], [600, 0, -50], atol=1e-12)
 
 
 def test_dh_table_symbolic_rows_are_table1():

@@ -7,7 +7,6 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import kin
-import kin.lynx.ik as lynx_ik
 from kin import Unreachable, wrap
 from kin.lynx import BRANCHES, Lynxmotion
 from kin.report import TABLE2, TABLE3
@@ -264,24 +263,6 @@ def test_half_angle_elbow_keeps_its_digits(dims, ends, delta):
     for q in (arm.ik(pose, elbow="down"), arm.ik(pose[None], elbow="down")[0]):
         assert q[2] > 0
         assert abs(q[2] - float(exact)) <= 1e-14 * float(exact), (q[2], float(exact))
-
-
-@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
-def test_single_pose_path_agrees_with_batch(dims, rng):
-    arm = Lynxmotion(**dims)
-    q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
-    poses = arm.fk(q)
-    S, dup = lynx_ik._branches(arm, poses)
-    for k, pose in enumerate(poses):
-        rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
-        np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)
-        np.testing.assert_allclose(arm.ik_all(pose.tolist()), rows, atol=1e-12)
-        for b, (s, e) in enumerate(BRANCHES):
-            if np.isnan(S[k, b, 0]):
-                with pytest.raises(Unreachable, match=f"{s} shoulder"):
-                    arm.ik(pose, elbow=e, shoulder=s)
-            else:
-                np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)
 
 
 def test_branch_signs_and_order():

@@ -6,9 +6,11 @@ import sympy as sp
 
 import kin.angles as angles
 import kin.lynx.frame as frame
+import kin.lynx.ik as lynx_ik
+import kin.lynx.model as model
 import kin.lynx.symbolic as symbolic
-from kin import Unreachable
-from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
+from kin import Unreachable, wrap
+from kin.lynx import BRANCHES, DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
 from kin.mdh import mdh_transform
 
 from .conftest import ARMS
@@ -252,3 +254,61 @@ def test_the_symbolic_derivation_from_scratch(rng):
     np.testing.assert_allclose(arm.manipulability(q), np.abs(det_by_hand(arm, q)), rtol=1e-9, atol=1e-6)
     pose = arm.fk(q[1])
     assert np.abs(arm.fk(arm.ik(pose)) - pose).max() <= 1e-9
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_transforms_equal_the_link_product_across_blocks(dims, rng):
+    arm = Lynxmotion(**dims)
+    n = 2 * model._BLOCK + 17  # three blocks, the last one partial
+    Q = rng.uniform(-4, 4, (n, 5))
+    T = arm.transforms(Q)
+    for k in (0, 1, model._BLOCK - 1, model._BLOCK, 2 * model._BLOCK, n - 1):
+        np.testing.assert_allclose(T[k], link_product(arm, Q[k]), atol=1e-10)
+    np.testing.assert_array_equal(T[:, :, 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 5, 4)))
+    np.testing.assert_allclose(T[:, -1, :3, 3], arm.fk(Q)[:, :3], atol=1e-9)
+
+
+def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
+    """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
+    caches = (
+        symbolic._symbolic_rows,
+        symbolic._symbolic_frames,
+        symbolic._fk_position,
+        symbolic._fk_frames,
+        symbolic._fk_end_frame,
+    )
+    original = symbolic._symbolic_rows()
+    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
+    try:
+        for c in caches:
+            c.cache_clear()
+        monkeypatch.setattr(symbolic, "_symbolic_rows", lambda: doubled)
+        arm = Lynxmotion()
+        expected = [300 + 600 + 0, 0, 100 - 150]
+        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path
+        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
+        np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
+    finally:
+        monkeypatch.undo()
+        for c in caches:
+            c.cache_clear()
+    np.testing.assert_allclose(Lynxmotion().fk([0.0] * 5)[:3], [600, 0, -50], atol=1e-12)
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_single_pose_path_agrees_with_batch(dims, rng):
+    arm = Lynxmotion(**dims)
+    q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
+    poses = arm.fk(q)
+    S, dup = lynx_ik._branches(arm, poses)
+    for k, pose in enumerate(poses):
+        rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
+        np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)
+        np.testing.assert_allclose(arm.ik_all(pose.tolist()), rows, atol=1e-12)
+        for b, (s, e) in enumerate(BRANCHES):
+            if np.isnan(S[k, b, 0]):
+                with pytest.raises(Unreachable, match=f"{s} shoulder"):
+                    arm.ik(pose, elbow=e, shoulder=s)
+            else:
+                np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)

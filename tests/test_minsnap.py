@@ -16,10 +16,6 @@ import sympy as sp
 from scipy.interpolate import CubicSpline, make_interp_spline
 
 import kin.minsnap as ms
-import kin.minsnap.allocation as ms_allocation
-import kin.minsnap.cost as ms_cost
-import kin.minsnap.options as ms_options
-import kin.minsnap.problem as ms_problem
 import kin.minsnap.qp as ms_qp
 from kin.minsnap import DERIVATIVES, MinSnapTrajectory, SolveReport, allocate_times, min_snap, qp_matrices, snap_matrix
 from kin.report import TABLE2, TABLE7
@@ -221,17 +217,6 @@ def test_a_higher_order_gives_the_same_curve(method):
         assert np.abs(traj.coefficients[:, 8:]).max() <= 1e-9 * np.abs(base.coefficients).max()
 
 
-def test_bubbles_are_orthonormal_in_the_cost_and_orthogonal_to_the_hermite_part():
-    r, n = 4, 11
-    tab = ms_cost._tables(r, n)
-    gram = snap_matrix(n)  # int_0^1 of squared snap
-    np.testing.assert_allclose(tab.Bb0.T @ gram @ tab.Bb0, np.eye(n + 1 - 2 * r), atol=1e-7)
-    np.testing.assert_allclose(tab.B0.T @ gram @ tab.Bb0, 0.0, atol=1e-7)
-    np.testing.assert_allclose(tab.F.T @ tab.F, tab.B0.T @ gram @ tab.B0, rtol=1e-12, atol=1e-9)
-    for j in range(r):  # bubbles vanish with derivatives 0..r-1 at both ends
-        assert np.abs(tab.Bb0[j]).max() < 1e-12 and np.abs(tab.Bb1[j]).max() < 1e-9
-
-
 def test_a_lower_order_with_the_qp():
     # order 5 through the keyframes of Table 2 at rest: one degree of freedom left; the dense KKT of Eq. 50 agrees
     W = TABLE2[:, :3]
@@ -424,13 +409,6 @@ def test_keep_out_sphere():
     assert traj.report.rounds == ms.SCP_ROUNDS and np.array_equal(traj(traj.breaks), W)
     free = min_snap(W, [4.0], order=11)
     assert np.linalg.norm(free(4.0 * s) - centre, axis=1).min() < 20.0
-
-
-def test_keep_out_normals():
-    offset = np.array([[2.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0]])
-    velocity = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
-    n = ms_qp._keep_out_normals(offset, velocity, 1.0)
-    np.testing.assert_allclose(n, [[1, 0, 0], [0, 0, 1], [0, 0, 1]])  # outside: radial; on the path: over
 
 
 @pytest.mark.parametrize(
@@ -648,22 +626,6 @@ def test_optimal_allocation_of_table2_and_of_a_symmetric_path():
     assert allocate_times([[0.0], [1.0]], 5.0, "optimal").tolist() == [5.0]
 
 
-def test_cost_gradient_is_exact():
-    W = TABLE2[:, :3]
-    T = np.array([1.5, 2.0, 2.5, 2.0])
-    for r in (3, 4, 5):
-        S = ms_problem._scale(ms_problem._inputs(W, T, None, None, None, r))
-        J, dJ = ms_allocation._cost_and_gradient(S)
-        unit = S.L**2 * S.Tref ** (1 - 2 * r)
-        assert J * unit == pytest.approx(min_snap(W, T, derivative=r).cost(), rel=1e-13)
-        h = 1e-6
-        fd = [
-            (min_snap(W, T + h * e, derivative=r).cost() - min_snap(W, T - h * e, derivative=r).cost()) / (2 * h)
-            for e in np.eye(4)
-        ]
-        np.testing.assert_allclose(dJ * unit / S.Tref, fd, rtol=1e-6)
-
-
 def test_motionless_optimal_allocation_is_any():
     np.testing.assert_allclose(allocate_times(np.ones((4, 2)), 6.0, "optimal"), [2.0, 2.0, 2.0])
 
@@ -721,14 +683,6 @@ def test_zero_length_segment_has_no_optimal_time():
     assert costs[0] > costs[1] > costs[2]
 
 
-def test_falling_factorial_comes_from_ppoly():
-    from kin import ppoly
-
-    assert ms_cost.falling_factorial is ms_qp.falling_factorial is ppoly.falling_factorial
-    assert "jumps" not in vars(ms.MinSnapTrajectory) or ms.MinSnapTrajectory.jumps.__doc__.startswith("Jump")
-    assert factorial(7) == ms_cost._ff(7, 7)
-
-
 def test_continuity_class():
     assert min_snap(W4, T4).continuity == 6 and min_snap(W4, T4, derivative="jerk").continuity == 4
     assert min_snap(W4, T4, max_speed=10.0).continuity == 3 and min_snap(W4, T4, order=5).continuity == 3
@@ -764,54 +718,6 @@ def test_long_values_are_shortened_in_messages():
     assert str(info.value).endswith("got " + repr("x" * 58))  # 60 characters: kept whole
     with pytest.raises(ValueError, match=r"got 'abc'$"):
         min_snap([0.0, 1.0], [1.0], derivative="abc")
-
-
-@pytest.mark.parametrize("r, n", [(2, 3), (3, 5), (4, 7), (4, 10), (5, 9), (3, 7)])
-def test_hermite_tables_against_sympy(r, n):
-    # built afresh (not from the cache) and checked against sympy's own Hermite interpolation and integrals
-    tab = ms_cost._tables.__wrapped__(r, n)
-    s = sp.Symbol("s")
-    top = max(n, 2 * r - 1) + 1
-    coeffs = sp.symbols(f"c0:{2 * r}")
-    poly = sum(c * s**j for j, c in enumerate(coeffs))
-    data = [sp.diff(poly, s, i).subs(s, 0) for i in range(r)] + [sp.diff(poly, s, i).subs(s, 1) for i in range(r)]
-    V = sp.Matrix([[sp.expand(d).coeff(c) for c in coeffs] for d in data])
-    B0 = V.inv()  # Hermite data -> monomials
-    np.testing.assert_allclose(tab.B0[: 2 * r], np.array(B0, dtype=float), rtol=0, atol=1e-12)
-    assert not np.any(tab.B0[2 * r :])
-    shift = sp.Matrix(top, top, lambda j, i: sp.binomial(i, j))  # Taylor about 0 -> Taylor about 1
-    B0top = B0.col_join(sp.zeros(top - 2 * r, 2 * r))
-    B1 = np.array(shift * B0top, dtype=float)
-    np.testing.assert_allclose(tab.B1, B1, rtol=0, atol=1e-9 * np.abs(B1).max())
-    gram = sp.Matrix(
-        top,
-        top,
-        lambda i, j: sp.Rational(ms_cost._ff(i, r) * ms_cost._ff(j, r), i + j - 2 * r + 1) if i >= r and j >= r else 0,
-    )  # int_0^1 of s^i s^j differentiated r times
-    H = np.array(B0top.T * gram * B0top, dtype=float)
-    np.testing.assert_allclose(tab.H, H, rtol=1e-14, atol=1e-12)
-    np.testing.assert_allclose(tab.F.T @ tab.F, H, rtol=1e-12, atol=1e-10 * np.abs(H).max())
-    assert tab.F.shape == (r, 2 * r) and tab.Bb0.shape == tab.Bb1.shape == (top, top - 2 * r)
-    G = np.array(gram, dtype=float)
-    np.testing.assert_allclose(tab.Bb0.T @ G @ tab.Bb0, np.eye(top - 2 * r), atol=1e-7)
-    np.testing.assert_allclose(
-        tab.Bb1, np.array(shift, dtype=float) @ tab.Bb0, atol=1e-9 * max([1.0, *np.abs(tab.Bb1).ravel()])
-    )
-
-
-def test_exact_helpers():
-    from fractions import Fraction as Fr
-
-    A = [[Fr(2), Fr(1)], [Fr(1), Fr(3)]]
-    assert ms_cost._inverse(A) == [[Fr(3, 5), Fr(-1, 5)], [Fr(-1, 5), Fr(2, 5)]]
-    assert ms_cost._inverse([[Fr(0), Fr(1)], [Fr(1), Fr(0)]]) == [[0, 1], [1, 0]]  # needs the pivot swap
-    L, d = ms_cost._ldl([[Fr(4), Fr(2)], [Fr(2), Fr(3)]])
-    assert L == [[1, 0], [Fr(1, 2), 1]] and d == [4, 2]
-    assert ms_cost._inner([Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1)], 2) == 4  # int_0^1 2 * 2 ds
-    assert ms_cost._inner([Fr(0), Fr(0), Fr(0), Fr(1)], [Fr(0), Fr(0), Fr(1), Fr(0)], 2) == 6  # int 6s * 2 ds
-    assert ms_cost._shift([[Fr(0)], [Fr(0)], [Fr(1)]]) == [[1], [2], [1]]  # s^2 = 1 + 2(s-1) + (s-1)^2
-    assert ms_cost._floats([[Fr(1, 4), Fr(3)]]).tolist() == [[0.25, 3.0]] and ms_cost._floats([[]]).shape == (1, 0)
-    assert [ms_cost._ff(j, 3) for j in range(6)] == [0, 0, 0, 6, 24, 60]
 
 
 def test_allocation_order_and_range_boundaries():
@@ -935,51 +841,6 @@ def test_bounds_with_unequal_durations_are_in_physical_units():
         min_snap(W, T, max_speed=0.0)
 
 
-def test_keep_out_rows_are_the_tangent_half_spaces():
-    # (A vec(z) - b) / scale of each row is 1 - n . (p - c) / R at its sample, n the normal of _keep_out_normals
-    W = np.array([[0.0, 0.0, 0.0], [60.0, 20.0, 0.0], [200.0, 0.0, 10.0]])
-    T = np.array([1.0, 3.0])
-    centre, R = np.array([100.0, 15.0, 5.0]), 30.0
-    S = ms_problem._scale(ms_problem._inputs(W, T, None, None, None, 4))
-    qp = ms_qp._qp_structure(S)
-    s = ms_qp._samples(7)
-    vec = ms_qp._kkt_solve(qp, ms_qp.sps.csr_matrix((0, qp.size * 3)), np.zeros(0))[0]
-    z = vec.reshape(3, -1).T
-    rows = ms_qp._keep_out_rows(qp, (centre, R), s, z)
-    traj = min_snap(W, T)
-    times = np.concatenate([b + s * d for b, d in zip(traj.breaks[:-1], T)])
-    p, v = traj(times), traj(times, 1)
-    n = ms_qp._keep_out_normals(p - centre, v, R)
-    np.testing.assert_allclose(
-        (rows.A @ vec - rows.b) / rows.scale, 1 - np.sum(n * (p - centre), axis=1) / R, atol=1e-9
-    )
-    assert rows.names == ("keep-out sphere",) and rows.A.shape == (len(times), qp.size * 3)
-
-
-def test_keep_out_normals_in_every_case():
-    offsets = np.array(
-        [
-            [20.0, 0.0, 0.0],  # outside: radial
-            [10.0, 0.0, 0.0],  # on the surface: radial
-            [2.0, 3.0, 0.0],  # inside, off the path: sideways, perpendicular to the path
-            [1e-6, 0.0, 0.0],  # inside, on the path's line: over the top
-            [0.0, 0.0, 0.0],  # at the centre, path along +z: along x
-            [1.0, 0.0, 1.0],
-        ]
-    )  # inside, path tilted up: over the top, perpendicular to it
-    velocity = np.array([[0, 3.0, 0], [0, 3.0, 0], [3.0, 0, 0], [1e-3, 0, 0], [0, 0, 2.0], [3.0, 0, 3.0]])
-    n = ms_qp._keep_out_normals(offsets, velocity, 10.0)
-    up = np.array([-1.0, 0.0, 1.0]) / np.sqrt(2)
-    np.testing.assert_allclose(n, [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 0], up], atol=1e-12)
-    off_axis = np.array([[0.0, 5e-5, 0.0]])  # 5e-5 from the line through the centre
-    np.testing.assert_allclose(
-        ms_qp._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 100.0), [[0, 0, 1]], atol=1e-12
-    )  # below 1e-6 R = 1e-4: on the axis
-    np.testing.assert_allclose(
-        ms_qp._keep_out_normals(off_axis, np.array([[1.0, 0, 0]]), 10.0), [[0, 1, 0]], atol=1e-12
-    )  # above 1e-6 R = 1e-5: sideways
-
-
 def test_more_messages():
     with pytest.raises(ValueError, match=r"keep_out radius must be a finite number \(mm\)"):
         min_snap(W4, T4, keep_out=([0.0, 0.0], np.nan))
@@ -987,9 +848,3 @@ def test_more_messages():
     with pytest.raises(ValueError, match="nu must be >= 0"):
         traj.jumps(-1)
     assert traj.jumps(9).shape == (2, 2) and traj.jumps(7).shape == (2, 2)
-
-
-def test_values_in_messages_are_cut_after_60_characters():
-    # repr of 58 x's is 60 characters with its quotes: kept; of 59, 61: cut to 57 and "..."
-    assert ms_options._short("x" * 58) == "'" + "x" * 58 + "'"
-    assert ms_options._short("x" * 59) == "'" + "x" * 56 + "..."

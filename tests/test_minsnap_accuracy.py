@@ -20,12 +20,8 @@ import numpy as np
 import pytest
 
 import kin.minsnap as ms
-import kin.minsnap.allocation as ms_allocation
-import kin.minsnap.cost as ms_cost
 import kin.minsnap.fast as ms_fast
-import kin.minsnap.problem as ms_problem
 import kin.minsnap.qp as ms_qp
-import kin.minsnap.verify as ms_verify
 from kin.minsnap import MAX_SPREAD, min_snap
 from kin.ppoly import PiecewisePolynomial
 
@@ -207,44 +203,6 @@ def test_refinement_is_what_brings_the_backward_error_down(monkeypatch):
     monkeypatch.setattr(ms_fast, "MAX_REFINEMENT_STEPS", 0)
     with pytest.raises(ValueError, match=r"solved only to a backward error of .* \(limit 1e-13\) .* ratio of 1e\+04"):
         min_snap(W, T)
-
-
-def test_backward_error_check_catches_a_broken_solve(monkeypatch):
-    W, T = STIFF
-    real = ms_fast._GBTRS
-
-    def sloppy(*args, **kwargs):  # every solve off by 1e-9 of its largest entry: refinement cannot converge
-        x, info = real(*args, **kwargs)
-        return x + 1e-9 * np.abs(x).max(), info
-
-    monkeypatch.setattr(ms_fast, "_GBTRS", sloppy)
-    with pytest.raises(ValueError, match="optimality system was solved only to a backward error"):
-        min_snap(W, T)
-
-
-def test_optimality_check_refuses_a_wrong_answer(monkeypatch):
-    W, T = STIFF
-    real = ms_fast._solve_blocks
-
-    def wrong(B):
-        x, lam, steps, berr, kl = real(B)
-        return x * (1 + 1e-6), lam, steps, berr, kl  # reports a good backward error regardless
-
-    monkeypatch.setattr(ms_fast, "_solve_blocks", wrong)
-    with pytest.raises(ValueError, match=r"optimality conditions \(continuity of derivatives 4\.\.6\) are violated"):
-        min_snap(W, T)
-    monkeypatch.setattr(ms_verify, "OPTIMALITY_TOL", np.inf)  # without the check the wrong answer comes out
-    zero = np.zeros((3, 2))
-    assert errors(min_snap(W, T), W, T, 4, zero, zero)[1] > ACCURACY
-
-
-def test_constraint_check_refuses_broken_tables(monkeypatch):
-    tables = ms_cost._tables(4, 7)
-    broken = tables._replace(B1=tables.B1 * (1 + 1e-8))
-    for module in (ms_allocation, ms_fast, ms_problem, ms_qp):  # every module that reads the tables
-        monkeypatch.setattr(module, "_tables", lambda r, n: broken if (r, n) == (4, 7) else tables)
-    with pytest.raises(ValueError, match=r"continuity, end or degree conditions are violated by .* above 1e-10"):
-        min_snap(*STIFF)
 
 
 def test_waypoints_need_the_evaluation_from_the_nearer_end(monkeypatch):

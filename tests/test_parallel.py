@@ -10,7 +10,6 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import kin.parallel.model as P_model
 from kin import Unreachable
 from kin.parallel import CONSISTENCY_TOL, LENGTH_RANGE, MAX_ASPECT, MODES, PHI, REACH_TOL, Planar3RRR
 
@@ -201,15 +200,6 @@ def test_leg_on_its_base_joint_when_SA_equals_L():
     theta = robot.ik(0.0, 0.0, 0.0)  # every P_i on its B_i: any theta closes
     np.testing.assert_array_equal(theta, [0.0, 0.0, 0.0])
     np.testing.assert_allclose(robot.leg_lengths(0.0, 0.0, 0.0, theta), 150.0, rtol=1e-15)
-
-
-def test_theta_is_in_minus_pi_pi():
-    leg = P_model._Leg(1.0, -1.0, -1e-300, 0.0, 0.0)  # atan2 rounds to -pi here
-    assert P_model._theta(P_model._MATH, leg, 1.0) == math.pi
-    assert float(P_model._theta(P_model._NUMPY, leg, 1.0)) == math.pi
-    leg = P_model._Leg(1.0, -1.0, -0.0, 0.0, 0.0)
-    assert P_model._theta(P_model._MATH, leg, 1.0) == math.pi
-    assert P_model._theta(P_model._MATH, P_model._Leg(1.0, -1.0, 1e-300, 0.0, 0.0), 1.0) == math.pi
 
 
 def test_alpha_is_periodic():

@@ -4,12 +4,16 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 
+import kin.trajectory.options as traj_options
 import kin.trajectory.paths as traj_paths
 import kin.trajectory.task_space as task_space
-from kin.errors import Unreachable
+from kin import Unreachable, trajectory
 from kin.lynx import Lynxmotion
+from kin.report import TABLE2
 from kin.trajectory import (
     SpeedProfile,
+    keyframe_joints,
+    straight_line,
 )
 
 
@@ -135,3 +139,25 @@ def test_a_step_is_explained_by_the_rates_either_side(kwargs, refused):
             _steps(**kwargs)
     else:
         _steps(**kwargs)
+
+
+ARM = Lynxmotion(L3=0.0)
+
+
+def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
+    with pytest.raises(ValueError, match=r"^q0 must have 1 dimension\(s\), got shape \(1, 5\)"):
+        straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
+    edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
+    assert traj_options._joint_vector(edge, "q0").tolist() == edge
+
+
+def test_a_step_the_rates_cannot_explain_is_refused():
+    from kin.trajectory.task_space import _steps_explained_or_refuse
+
+    t = np.array([0.0, 0.1, 0.2])
+    q = np.zeros((3, 5))
+    q[2, 0] = 1.0  # a turn of 57 deg in 0.1 s at zero rate
+    with pytest.raises(ValueError, match=r"theta1 must turn by 57.3 deg between t = 0.1 s and 0.2 s"):
+        _steps_explained_or_refuse(q, np.zeros((3, 5)), np.zeros((3, 5)), t, "path")
+    q[2, 0] = 0.09  # 0.9 rad/s on average: the rates explain it
+    _steps_explained_or_refuse(q, np.full((3, 5), 0.9), np.zeros((3, 5)), t, "path")

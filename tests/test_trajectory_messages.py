@@ -14,7 +14,6 @@ import pytest
 import kin.obstacles as obstacles
 import kin.ppoly as ppoly
 import kin.trajectory.keyframes as traj_keyframes
-import kin.trajectory.options as traj_options
 from kin import Unreachable, trajectory
 from kin.lynx import Lynxmotion
 from kin.obstacles import (
@@ -796,13 +795,6 @@ def test_to_csv_refuses_an_empty_name():
 def test_straight_line_refuses_keyframes_exactly_the_minimum_length_apart():
     with pytest.raises(ValueError, match=r"^keyframes K0 and K1 are at the same position"):
         straight_line(ARM, [[0, 0, 0, 0, 0], [0, 0, trajectory.MIN_LENGTH, 0, 0]], 50.0)
-
-
-def test_q0_is_one_joint_vector_with_angles_up_to_the_largest_size():
-    with pytest.raises(ValueError, match=r"^q0 must have 1 dimension\(s\), got shape \(1, 5\)"):
-        straight_line(ARM, TABLE2[:2], 50.0, q0=[keyframe_joints(ARM, TABLE2[:1])[0]])
-    edge = [trajectory.MAX_JOINT_ANGLE, 0, 0, 0, -trajectory.MAX_JOINT_ANGLE]
-    assert traj_options._joint_vector(edge, "q0").tolist() == edge
 
 
 def test_joint_path_names_a_first_point_out_of_reach():

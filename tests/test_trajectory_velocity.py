@@ -130,18 +130,6 @@ def test_a_line_just_off_the_base_axis_is_refused(offset):
     np.testing.assert_allclose(far.pd[1:-1], np.tile([50.0, 0.0, 0.0], (len(far.t) - 2, 1)), atol=1e-9)
 
 
-def test_a_step_the_rates_cannot_explain_is_refused():
-    from kin.trajectory.task_space import _steps_explained_or_refuse
-
-    t = np.array([0.0, 0.1, 0.2])
-    q = np.zeros((3, 5))
-    q[2, 0] = 1.0  # a turn of 57 deg in 0.1 s at zero rate
-    with pytest.raises(ValueError, match=r"theta1 must turn by 57.3 deg between t = 0.1 s and 0.2 s"):
-        _steps_explained_or_refuse(q, np.zeros((3, 5)), np.zeros((3, 5)), t, "path")
-    q[2, 0] = 0.09  # 0.9 rad/s on average: the rates explain it
-    _steps_explained_or_refuse(q, np.full((3, 5), 0.9), np.zeros((3, 5)), t, "path")
-
-
 def _axis_message(t0, t1, swing_rad, start, end, miss=0.5):
     return (
         f"straight line (constant, 50 mm/s): between t = {t0:.6g} s and {t1:.6g} s the end of the chain passes "
