@@ -141,6 +141,11 @@ def format_table(results: list[ModuleResult]) -> str:
     return "\n".join(lines)
 
 
+def _in(module: str, wanted: set[str]) -> bool:
+    """Whether ``module`` is one of ``wanted`` or inside one of them (a package)."""
+    return any(module == w or module.startswith(w + ".") for w in wanted)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n", 1)[0])
     parser.add_argument("--mutants-dir", type=Path, default=Path("mutants"), help="mutmut's output (default mutants/)")
@@ -170,7 +175,8 @@ def main(argv: list[str] | None = None) -> int:
     wanted = {m.rstrip("*").rstrip(".") for m in args.module}
     equivalent = equivalent_names(args.equivalent)
     results = [summarise(meta, args.mutants_dir, equivalent) for meta in metas]
-    results = [r for r in results if (r.module in wanted if wanted else r.tested)]
+    # a package names its modules too: kin.minsnap is kin.minsnap.fast, kin.minsnap.qp, ...
+    results = [r for r in results if (_in(r.module, wanted) if wanted else r.tested)]
     if not results:
         print("No tested mutants for the modules asked for.", file=sys.stderr)
         return 1
