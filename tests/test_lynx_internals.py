@@ -6,10 +6,16 @@ import sympy as sp
 
 import kin.angles as angles
 import kin.lynx.frame as frame
+import kin.lynx.ik as lynx_ik
+import kin.lynx.model as model
 import kin.lynx.symbolic as symbolic
-from kin import Unreachable
-from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
+from kin import Unreachable, wrap
+from kin.lynx import BRANCHES, DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
 from kin.mdh import mdh_transform
+
+from .conftest import ARMS
+from .test_lynx_fk import link_product
+from .test_lynx_velocity import central_jacobian, det_by_hand
 
 CACHES = (
     symbolic._symbolic_rows,
@@ -223,3 +229,86 @@ def test_path_starts_on_the_first_branch_that_reaches_its_first_sample():
     q = arm.ik_path([only_back, everyone])
     np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)  # back / up: the first valid
     assert np.isfinite(q).all()
+
+
+def test_the_symbolic_derivation_from_scratch(rng):
+    # the chain, its Jacobians and det J are derived once per process (functools.cache) and then reused;
+    # derived again here, with the caches emptied, they must give the same numbers
+    cached = [f for f in vars(symbolic).values() if callable(getattr(f, "cache_clear", None))]
+    assert len(cached) >= 10
+    for f in cached:
+        f.cache_clear()
+    arm = Lynxmotion(**ARMS["L1!=L2"])
+    q, qd = rng.uniform(-np.pi, np.pi, (40, 5)), rng.normal(size=(40, 5))
+    np.testing.assert_allclose(arm.fk(q)[:, :3], closed_form(q, *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.fk(q[0])[:3], closed_form(q[0], *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.transforms(q[0]), link_product(arm, q[0]), rtol=0, atol=1e-9)
+    J = arm.jacobian(q)
+    np.testing.assert_allclose(J, central_jacobian(arm, q), rtol=0, atol=1e-5)
+    np.testing.assert_allclose(arm.jacobian(q[0]), J[0], rtol=0, atol=1e-12)
+    h = 1e-6
+    fd = (arm.jacobian(q + h * qd) - arm.jacobian(q - h * qd)) / (2 * h)
+    np.testing.assert_allclose(arm.jacobian_dot(q, qd), fd, rtol=0, atol=1e-6 * np.abs(fd).max())
+    np.testing.assert_allclose(arm.geometric_jacobian(q)[:, :3], J[:, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.geometric_jacobian(q[0])[:3], J[0, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.manipulability(q), np.abs(det_by_hand(arm, q)), rtol=1e-9, atol=1e-6)
+    pose = arm.fk(q[1])
+    assert np.abs(arm.fk(arm.ik(pose)) - pose).max() <= 1e-9
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_transforms_equal_the_link_product_across_blocks(dims, rng):
+    arm = Lynxmotion(**dims)
+    n = 2 * model._BLOCK + 17  # three blocks, the last one partial
+    Q = rng.uniform(-4, 4, (n, 5))
+    T = arm.transforms(Q)
+    for k in (0, 1, model._BLOCK - 1, model._BLOCK, 2 * model._BLOCK, n - 1):
+        np.testing.assert_allclose(T[k], link_product(arm, Q[k]), atol=1e-10)
+    np.testing.assert_array_equal(T[:, :, 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 5, 4)))
+    np.testing.assert_allclose(T[:, -1, :3, 3], arm.fk(Q)[:, :3], atol=1e-9)
+
+
+def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
+    """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
+    caches = (
+        symbolic._symbolic_rows,
+        symbolic._symbolic_frames,
+        symbolic._fk_position,
+        symbolic._fk_frames,
+        symbolic._fk_end_frame,
+    )
+    original = symbolic._symbolic_rows()
+    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
+    try:
+        for c in caches:
+            c.cache_clear()
+        monkeypatch.setattr(symbolic, "_symbolic_rows", lambda: doubled)
+        arm = Lynxmotion()
+        expected = [300 + 600 + 0, 0, 100 - 150]
+        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path
+        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
+        np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
+    finally:
+        monkeypatch.undo()
+        for c in caches:
+            c.cache_clear()
+    np.testing.assert_allclose(Lynxmotion().fk([0.0] * 5)[:3], [600, 0, -50], atol=1e-12)
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_single_pose_path_agrees_with_batch(dims, rng):
+    arm = Lynxmotion(**dims)
+    q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
+    poses = arm.fk(q)
+    S, dup = lynx_ik._branches(arm, poses)
+    for k, pose in enumerate(poses):
+        rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
+        np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)
+        np.testing.assert_allclose(arm.ik_all(pose.tolist()), rows, atol=1e-12)
+        for b, (s, e) in enumerate(BRANCHES):
+            if np.isnan(S[k, b, 0]):
+                with pytest.raises(Unreachable, match=f"{s} shoulder"):
+                    arm.ik(pose, elbow=e, shoulder=s)
+            else:
+                np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)
