@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Literal, overload
@@ -308,3 +309,13 @@ class Lynxmotion:
         See :func:`kin.lynx.frame.pose_of_frame`.
         """
         return frame.pose_of_frame(self, T)
+
+    # ------------------------------------------------------------------ other tools
+    def to_urdf(self, path: str | os.PathLike[str] | None = None) -> str:
+        """The arm as a URDF text (metres, radians; joints theta1..theta5 as in kin), also written to ``path``.
+
+        See :func:`kin.urdf.to_urdf`.
+        """
+        from ..urdf import to_urdf  # here: kin.urdf imports kin.lynx
+
+        return to_urdf(self, path)
