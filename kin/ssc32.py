@@ -444,6 +444,8 @@ def commands(
         if t is not None:
             raise ValueError("t must be None for a Trajectory: its samples are resampled at rate (Hz)")
         times, Q = resample(q, rate)
+    elif t is None:
+        raise ValueError(f"q must be a Trajectory, or joint samples with their times t; got q = {q!r:.40} and no t")
     else:
         times = _times(t)
         Q = _angles(q, times)
