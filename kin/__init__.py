@@ -10,6 +10,8 @@ kin.sphere      The sphere obstacle and the clearance report (Part I).
 kin.obstacles   Clearance from a sphere and paths that keep it (Part I).
 kin.parallel    The planar 3-RRR parallel robot (Part II).
 kin.minsnap     Minimum-snap trajectories (Part III).
+kin.urdf        The arm as a URDF (metres, radians), for other robotics tools.
+kin.ssc32       Trajectories as Lynxmotion SSC-32 servo commands, and the serial line to the arm.
 kin.report      The report's tables and formulas as printed, for comparison.
 kin.angles      Angle conventions (``wrap``).
 kin.plotting, kin.widgets  Drawings and slider panels for the notebooks (need matplotlib, ipywidgets).

@@ -285,11 +285,12 @@ class JointSamples(NamedTuple):
 def resample(traj: Trajectory, rate: float = RATE) -> JointSamples:
     """Joint samples of a trajectory at ``rate`` samples per second, every keyframe time among them.
 
-    The times are :func:`kin.trajectory.sample_times` of the trajectory's span and keyframes with
-    spacing at most ``1 / rate``, rounded to whole milliseconds (the controller's unit, so that the
-    moves add up to the trajectory's duration). The angles are the trajectory's exact motion there
-    (its joint fit, to rounding accuracy); a trajectory built from samples only is interpolated
-    linearly between them.
+    The samples are at :func:`kin.trajectory.sample_times` of the trajectory's span and keyframes,
+    with spacing at most ``1 / rate``: the angles are the trajectory's exact motion there (its joint
+    fit, to rounding accuracy), so the arm passes through every keyframe; a trajectory built from
+    samples only is interpolated linearly between them. The times are reported rounded to whole
+    milliseconds, the controller's unit, so that the moves add up to the trajectory's duration:
+    a sample is early or late by at most 0.5 ms, never off the path.
 
     Parameters
     ----------
@@ -327,8 +328,10 @@ def resample(traj: Trajectory, rate: float = RATE) -> JointSamples:
     if len(traj.t) < 2:
         raise ValueError(f"traj has one sample (t = {t0:g} s): there is no move to resample")
     breaks = np.unique(np.clip(np.concatenate([[t0], traj.keyframe_times, [t1]]), t0, t1))
-    t = np.unique(np.rint(1000.0 * sample_times(breaks, 1.0 / rate))) / 1000.0
-    at = np.clip(t, t0, t1)  # a millisecond's rounding may step outside the motion
+    exact = sample_times(breaks, 1.0 / rate)
+    # the angles at the exact times (the arm passes through every keyframe), reported on the controller's clock
+    ms, first = np.unique(np.rint(1000.0 * exact), return_index=True)
+    t, at = ms / 1000.0, exact[first]
     if traj.motion is not None:
         q = traj.motion.joint_fit()(at)
     else:

@@ -11,3 +11,12 @@ def test_maths_modules_need_no_plotting():
         "assert not bad, bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_bridges_to_the_arm_need_no_serial_port_library_or_urdf_library():
+    code = (
+        "import sys, kin.urdf, kin.ssc32; "
+        "bad = [m for m in ('matplotlib', 'serial', 'yourdfpy', 'trimesh') if m in sys.modules]; "
+        "assert not bad, bad"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -106,7 +106,8 @@ def test_no_dead_links(path):
     assert dead_links(path) == []
 
 
-@pytest.mark.parametrize("path", sorted(NOTEBOOKS.glob("0[1-9]_*.ipynb")), ids=lambda p: p.stem)
+# the course notebooks 01-05 (as tests/test_notebook_course.py); 06, on the real arm, has no exercise notebook
+@pytest.mark.parametrize("path", sorted(NOTEBOOKS.glob("0[1-5]_*.ipynb")), ids=lambda p: p.stem)
 def test_each_notebook_links_to_its_exercise_master(path):
     master = f"exercises/ex{path.stem}.ipynb"
     assert master in [t for _, t in links(path)], f"{path.name} does not link to {master}"

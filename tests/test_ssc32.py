@@ -181,7 +181,7 @@ def test_a_trajectory_is_resampled_on_whole_milliseconds_through_its_keyframes()
     assert np.abs(s.q - FREE.spline(s.t)).max() < 1e-12  # the exact motion, not the samples
     odd = resample(FREE, rate=3.0)  # 2 s / 0.333 s: 6 moves a segment, each 333 or 334 ms
     ms = np.rint(odd.t * 1000).astype(int)
-    assert np.array_equal(odd.t * 1000, ms) and set(np.diff(ms)) == {333, 334}
+    assert np.allclose(odd.t * 1000, ms, rtol=0, atol=1e-9) and set(np.diff(ms)) == {333, 334}
     assert set(FREE.keyframe_times * 1000) <= set(ms)
 
 
@@ -196,10 +196,18 @@ def test_commands_of_a_trajectory_are_those_of_its_resampled_joints():
         commands(FREE.q, FREE.t)
 
 
-def test_a_cartesian_path_is_resampled_on_its_ik_path():
-    line = straight_line(ARM, TABLE2, 50.0)
+def test_a_cartesian_path_is_resampled_on_its_path_through_every_keyframe():
+    line = straight_line(ARM, TABLE2, 50.0)  # keyframes at 4.35889894 s, ...: not on whole milliseconds
     s = resample(line, 10.0)
-    assert np.allclose(ARM.fk(s.q)[:, :3], line.motion.poses(np.clip(s.t, 0, line.t[-1]))[:, :3], atol=1e-9)
+    P = ARM.fk(s.q)[:, :3]
+    on_segment = [
+        np.linalg.norm(np.cross(P - a, b - a), axis=1) / np.linalg.norm(b - a)
+        for a, b in zip(TABLE2[:-1, :3], TABLE2[1:, :3])
+    ]
+    assert np.min(on_segment, axis=0).max() < 1e-9  # every sample on one of the lines
+    for key, when in zip(TABLE2[:, :3], line.keyframe_times):  # every keyframe reached exactly, at its time to 0.5 ms
+        k = int(np.argmin(np.linalg.norm(P - key, axis=1)))
+        assert np.linalg.norm(P[k] - key) < 1e-9 and abs(s.t[k] - when) <= 0.0005
 
 
 def test_a_trajectory_of_samples_only_is_interpolated():
