@@ -15,7 +15,7 @@ from kin.ssc32 import AL5D, Calibration, commands, resample, send
 from kin.trajectory import free_motion
 from kin.urdf import to_urdf
 
-from .badinput import Entry
+from .badinput import BAD_VALUES, Entry
 
 ARM = Lynxmotion()
 Q = np.array([[0.0, 1.5, -1.5, 0.0, 0.0], [0.1, 1.4, -1.3, 0.2, 0.1]])
@@ -70,29 +70,7 @@ ENTRIES = [
         lambda q, t, cal, rate, start_ms: commands(q, t, cal, rate=rate, start_ms=start_ms),
         {"q": Q, "t": [0.0, 0.5], "cal": AL5D, "rate": 20.0, "start_ms": 2000},
         # rate is used only for a Trajectory; start_ms None leaves out the start line
-        allowed={
-            "rate": {
-                "nan",
-                "inf",
-                "-inf",
-                "None",
-                "True",
-                "string",
-                "wrong shape",
-                "3-D",
-                "object",
-                "nan array",
-                "complex",
-                "ragged",
-                "huge",
-                "tiny",
-                "negative",
-                "zero",
-                "empty",
-                "bool inside",
-            },
-            "start_ms": {"None"},
-        },
+        allowed={"rate": set(BAD_VALUES), "start_ms": {"None"}},
         names={"q": JOINT_NAMES, "t": ("times",)},
         check=lines_ok,
     ),
