@@ -5,11 +5,8 @@ import sys
 
 
 def imports_none_of(modules, forbidden):
-    code = (
-        f"import sys, {', '.join(modules)}; "
-        f"bad = [m for m in {forbidden!r} if m in sys.modules]; "
-        "assert not bad, bad"
-    )
+    check = f"bad = [m for m in {forbidden!r} if m in sys.modules]; assert not bad, bad"
+    code = f"import sys, {', '.join(modules)}; {check}"
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
