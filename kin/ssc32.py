@@ -243,6 +243,11 @@ class Calibration:
         -------
         ndarray of int64, shape (..., 5)
             Rounded half to even, as Python's ``round``.
+
+        Examples
+        --------
+        >>> AL5D.pulses([[0.0, 1.5708, -1.5708, 0.0, 0.0], [0.5, 0.0, -0.5, 0.25, -0.1]]).tolist()
+        [[1500, 1500, 1500, 1500, 1500], [1818, 500, 818, 1659, 1436]]
         """
         Q = finite_array(q, "q", last=5)
         return np.rint(np.asarray(self.zero_us) + np.asarray(self.us_per_rad) * Q).astype(np.int64)
@@ -505,7 +510,8 @@ def send(
         Lines from :func:`commands`, each checked before anything is sent.
     port : str, os.PathLike or file object
         A serial port (``"/dev/ttyUSB0"``, ``"COM3"``), opened with pyserial at ``baudrate``, 8N1;
-        or an open file (text or binary), which gets the lines as they would go down the wire.
+        or an open file, which gets the lines as they would go down the wire: ``str`` for a text
+        file (an ``io.TextIOBase``), ASCII ``bytes`` for anything else with a ``write`` method.
     baudrate : int
         The controller's baud rate (the SSC-32's jumpers; 115200 by default).
     dry_run : bool

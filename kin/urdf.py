@@ -33,9 +33,9 @@ from .mdh import mdh_transform
 
 __all__ = ["EFFORT", "LINK_RADIUS", "VELOCITY", "to_urdf"]
 
-#: URDF limits need an effort (N m): the stall torque of an HS-805BB, the AL5D's largest servo, rounded up.
+#: URDF limits need an effort (N m): about the stall torque of a large hobby servo (HS-805BB: 2.4 N m at 6 V).
 EFFORT = 2.5
-#: URDF limits need a velocity (rad/s): about 60 deg per 0.19 s, the HS-485HB's no-load speed at 4.8 V.
+#: URDF limits need a velocity (rad/s): a standard hobby servo's no-load speed (HS-485HB: 60 deg in 0.17-0.20 s).
 VELOCITY = 5.5
 #: Radius of the links' cylinders, as a fraction of the reach ``L1 + L2 + L3`` (visual only).
 LINK_RADIUS = 0.03
