@@ -366,3 +366,11 @@ def test_constants():
     assert ssc32.PULSE_RANGE == (500, 2500) and ssc32.CHANNELS == 32
     assert ssc32.MIN_MOVE_MS == 20 and ssc32.MAX_MOVE_MS == 65535
     assert ssc32.US_PER_RAD * math.pi / 2 == pytest.approx(1000.0)
+
+
+@pytest.mark.parametrize("module", ["kin.ssc32", "kin.urdf"])
+def test_public_names_exist(module):
+    import importlib
+
+    mod = importlib.import_module(module)
+    assert mod.__all__ and all(hasattr(mod, name) for name in mod.__all__)
