@@ -15,7 +15,7 @@ so joint ``thetaN`` of the URDF has the origin of row N (with the joint angle at
 
 Units are the URDF's: metres and radians (kin's millimetres / 1000). The origins are evaluated
 from the exact (sympy) rows of Table 1, so a twist of 90 deg gives exact zeros and ones, and every
-number is written with 17 significant digits (a float survives the round trip unchanged).
+number is written as its shortest exact text (Python's repr: a float survives the round trip unchanged).
 """
 
 from __future__ import annotations
