@@ -23,13 +23,16 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import sympy as sp
 
-from .lynx import ANGLE_TOL, DIMENSIONS, Lynxmotion
+from .lynx.model import ANGLE_TOL, DIMENSIONS
 from .mdh import mdh_transform
+
+if TYPE_CHECKING:  # Lynxmotion.to_urdf imports this module
+    from .lynx.arm import Lynxmotion
 
 __all__ = ["EFFORT", "LINK_RADIUS", "VELOCITY", "to_urdf"]
 
@@ -171,7 +174,7 @@ def to_urdf(arm: Lynxmotion, path: str | os.PathLike[str] | None = None) -> str:
     >>> re.findall(r'<origin xyz="([^"]*)" rpy="([^"]*)"/>\n    <axis', text)[4]   # theta5: d5 = L3 = 0.15 m
     ('0.0 -0.15 0.0', '1.5707963267948966 0.0 0.0')
     """
-    if not isinstance(arm, Lynxmotion):
+    if not (callable(getattr(arm, "dh_table", None)) and isinstance(getattr(arm, "limits", None), tuple)):
         raise ValueError(f"arm must be a kin.lynx.Lynxmotion, got {arm!r:.60}")
     target = None if path is None else _path(path)
     origins = _origins(arm)

@@ -316,6 +316,6 @@ class Lynxmotion:
 
         See :func:`kin.urdf.to_urdf`.
         """
-        from ..urdf import to_urdf  # here: kin.urdf imports kin.lynx
+        from ..urdf import to_urdf  # here, not at the top: only this method needs it
 
         return to_urdf(self, path)
