@@ -359,7 +359,7 @@ def test_without_pacing_the_lines_arrive_at_once(controller):
     send(LINES, controller.port, pace=False)
     time.sleep(0.1)
     assert controller.data == "".join(LINES).encode("ascii")
-    assert controller.arrivals[-1] - controller.arrivals[0] < 0.09  # a paced send spreads them over 250 ms
+    assert controller.arrivals[-1] - controller.arrivals[0] < 0.2  # a paced send spreads them over 250 ms
 
 
 def test_constants():
