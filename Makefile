@@ -35,7 +35,7 @@ lint: setup
 unit: setup
 	$(BIN)/python -m pytest tests -q -m "not slow"
 
-## slow: the slow tests: the exercises built and graded, the table of bad inputs
+## slow: the slow tests: the exercises built and graded, the table of bad inputs, Monte Carlo and symbolic checks
 slow: setup
 	$(BIN)/python -m pytest tests -q -m slow
 

@@ -144,6 +144,7 @@ def test_det_against_the_closed_form(name, rng):
     assert np.all(m >= 0)
 
 
+@pytest.mark.slow  # sympy factors the 5 x 5 determinant
 def test_det_factors_into_radial_distance_times_L1_L2_sin_theta3():
     arm = Lynxmotion()
     derived = arm.symbolic_jacobian_det(symbolic_dimensions=True)  # sympy's factorisation of det J

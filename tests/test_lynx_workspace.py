@@ -56,6 +56,7 @@ def test_fk_cloud_lies_inside_the_exact_section(dims):
     assert ok.mean() > 0.999
 
 
+@pytest.mark.slow  # a Monte Carlo estimate per shape
 @pytest.mark.parametrize("dims", SHAPES.values(), ids=SHAPES.keys())
 def test_volume_against_monte_carlo_with_an_ik_oracle(dims):
     arm = Lynxmotion(**dims)
