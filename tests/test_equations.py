@@ -99,7 +99,7 @@ def test_no_equation_range_in_the_labels():
     ranges = [
         f"{p.relative_to(ROOT)}: {m.group(0)}"
         for p in (ROOT / "kin").rglob("*.py")
-        if "report" not in p.relative_to(ROOT / "kin").parts and p.name not in ("widgets.py", "plotting.py")
+        if "report" not in p.relative_to(ROOT / "kin").parts
         for m in re.finditer(r"Eqs?\. ?\d+ ?[-–] ?\d+", p.read_text())
     ]
     assert not ranges, ranges

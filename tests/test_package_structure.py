@@ -15,12 +15,10 @@ assert _spec is not None and _spec.loader is not None
 sizes = importlib.util.module_from_spec(_spec)
 sys.modules[_spec.name] = sizes  # its NamedTuple needs its module
 _spec.loader.exec_module(sizes)
-#: Files another piece of work is rewriting (the panels drawn in the browser, issue 25): measured once it lands.
-PENDING = ("widgets.py", "plotting.py")
 
 
 def test_files_classes_and_functions_are_within_their_limits():
-    bad, functions = sizes.over([str(KIN)], [str(KIN / name) for name in PENDING])
+    bad, functions = sizes.over([str(KIN)])
     assert functions, "nothing was measured"
     assert not bad, "\n".join(f"{s.path}:{s.line} {s.kind} {s.name} has {s.lines} lines, above {s.limit}" for s in bad)
 
