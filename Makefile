@@ -34,11 +34,11 @@ lint: setup
 
 ## unit: the unit and property tests without the slow ones (a couple of minutes)
 unit: setup
-	$(BIN)/python -m pytest tests -q -m "not slow"
+	$(BIN)/python -m pytest tests -q -m "not slow" -n auto
 
 ## slow: the slow tests: the exercises built and graded, the table of bad inputs, Monte Carlo and symbolic checks
 slow: setup
-	$(BIN)/python -m pytest tests -q -m slow
+	$(BIN)/python -m pytest tests -q -m slow -n auto
 
 doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q
