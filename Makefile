@@ -7,7 +7,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 export MPLBACKEND := Agg
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: setup lab test unit slow doctest nbval browser html bench notebooks lint clean mutants js js-check
+.PHONY: setup lab app test unit slow doctest nbval browser html bench notebooks lint clean mutants js js-check
 
 ## setup: create .venv and install the pinned environment and kin (editable)
 setup: $(STAMP)
@@ -22,6 +22,12 @@ $(STAMP): environment.txt pyproject.toml
 lab: setup
 	$(BIN)/python tools/lab_settings.py
 	$(BIN)/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
+
+## app: the lecture app: the notebooks' panels as Voila pages on http://127.0.0.1:8866/ (PORT=...), one page a
+## notebook (app/*.ipynb) and a listing page; everything it loads comes from this server (tools/lecture_app.py)
+PORT ?= 8866
+app: setup
+	$(BIN)/python tools/lecture_app.py --port $(PORT)
 
 ## test: lint, the page bundle up to date, unit and property tests, the slow tests, docstring examples, notebooks
 ## (nbval, strict), browser tests

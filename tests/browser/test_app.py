@@ -1,0 +1,160 @@
+"""The lecture app (``make app``) in Chromium: every page renders its panels, offline, with a clean console.
+
+A Voila server of the app (``tools/lecture_app.py``) runs on a free loopback port for
+the module and is stopped after it. Each page of the app is opened with every
+request to a host other than 127.0.0.1 aborted (and recorded), then:
+
+1. each panel is drawn in the page (``div.kin-panel-root`` with its canvases);
+2. a key press on a slider's track changes the drawn data (``root.kin.stats.hash``),
+   and the kernel answers (a reply arrives and the message line changes);
+3. the console holds no error and the page raised none, and no request or
+   websocket went to a host other than 127.0.0.1.
+
+The listing page links every page. A page load time (navigation to every
+panel drawn) is printed for the record, not asserted.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+from . import lab
+
+sys.path.insert(0, str(lab.ROOT / "tools"))
+import lecture_app  # (tools/ is not a package)
+
+pytestmark = pytest.mark.browser
+
+# Each page, and the panels it must draw, in order.
+PAGES = {
+    "01_forward_kinematics": 1,
+    "02_inverse_kinematics": 2,
+    "03_trajectories": 2,
+    "04_parallel_robot": 1,
+    "05_minimum_snap": 1,
+}
+LOCAL = "127.0.0.1"
+
+# Per panel: the drawn data's hash, the message line and the kernel's replies, for before and after a key press.
+PANEL_STATE = """root => ({hash: root.kin.stats.hash, replies: root.kin.stats.replies,
+                         message: root.querySelector('.kin-message').textContent,
+                         canvases: root.querySelectorAll('canvas.kin-canvas').length})"""
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind((LOCAL, 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def app_url():
+    """A running Voila server of the app, stopped (with its kernels) after the module."""
+    if not lab.chromium_path().exists():
+        message = f"the browser tests need Chromium at {lab.chromium_path()}"
+        if os.environ.get("CI"):
+            pytest.fail(message + "; in CI a missing browser is a failure", pytrace=False)
+        pytest.skip(message)
+    port = _free_port()
+    with tempfile.TemporaryDirectory(prefix="kin-app-") as runtime:
+        env = lecture_app.environment() | {"JUPYTER_RUNTIME_DIR": runtime}
+        log = open(Path(runtime) / "voila.log", "w")
+        proc = subprocess.Popen(lecture_app.command(port), env=env, stdout=log, stderr=subprocess.STDOUT, cwd=runtime)
+        url = f"http://{LOCAL}:{port}"
+        try:
+            deadline = time.monotonic() + 90
+            while True:
+                try:
+                    with urllib.request.urlopen(url + "/", timeout=2) as response:
+                        if response.status == 200:
+                            break
+                except OSError:
+                    pass
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    raise RuntimeError(f"Voila did not start; its log:\n{(Path(runtime) / 'voila.log').read_text()}")
+                time.sleep(0.3)
+            yield url
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+            log.close()
+
+
+@pytest.fixture
+def offline_page(browser):
+    """A page that aborts every request to another host and records it, its console errors and page errors."""
+    context = browser.new_context(viewport=lab.VIEWPORT)
+    page = context.new_page()
+    page.set_default_timeout(120_000)
+    page.kin_errors, page.kin_foreign = [], []
+
+    def route(r):
+        if urlparse(r.request.url).hostname == LOCAL:
+            r.continue_()
+        else:
+            page.kin_foreign.append(r.request.url)
+            r.abort()
+
+    context.route(lambda url: urlparse(url).scheme in ("http", "https"), route)
+    page.on("console", lambda m: page.kin_errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda exc: page.kin_errors.append(str(exc)))
+    page.on("websocket", lambda ws: None if urlparse(ws.url).hostname == LOCAL else page.kin_foreign.append(ws.url))
+    try:
+        yield page
+    finally:
+        context.close()
+
+
+def test_listing_links_every_page(app_url, offline_page):
+    offline_page.goto(app_url + "/")
+    links = offline_page.locator("a").evaluate_all("as => as.map(a => a.getAttribute('href'))")
+    assert links == [f"/voila/render/{name}.ipynb" for name in PAGES], links
+    assert not offline_page.kin_errors and not offline_page.kin_foreign, (
+        offline_page.kin_errors,
+        offline_page.kin_foreign,
+    )
+
+
+@pytest.mark.parametrize("name", list(PAGES))
+def test_page_draws_its_panels_and_the_kernel_answers(app_url, offline_page, name):
+    page = offline_page
+    start = time.monotonic()
+    page.goto(f"{app_url}/voila/render/{name}.ipynb")
+    roots = page.locator("div.kin-panel-root")
+    page.wait_for_function(
+        "n => [...document.querySelectorAll('div.kin-panel-root')].filter(r => r.kin"
+        " && r.querySelector('canvas.kin-canvas')).length === n",
+        arg=PAGES[name],
+        polling=200,
+    )
+    print(f"\n{name}: every panel drawn {time.monotonic() - start:.1f} s after navigation")
+    assert roots.count() == PAGES[name]
+    for k in range(PAGES[name]):
+        root = roots.nth(k)
+        before = root.evaluate(PANEL_STATE)
+        assert before["canvases"] >= 1, f"{name} panel {k} has no canvas"
+        track = root.locator("input.kin-track").first
+        track.focus()
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function(
+            "([root, n]) => root.kin.stats.replies > n", arg=[root.element_handle(), before["replies"]], polling=100
+        )
+        after = root.evaluate(PANEL_STATE)
+        assert after["hash"] != before["hash"], f"{name} panel {k}: the key press did not change the drawing"
+        assert after["message"] != before["message"], f"{name} panel {k}: the kernel's answer left the message"
+    assert not page.kin_errors, f"{name}: errors in the console: {page.kin_errors}"
+    assert not page.kin_foreign, f"{name}: requests to other hosts: {page.kin_foreign}"
