@@ -55,12 +55,10 @@ nbval: setup
 browser: setup
 	$(BIN)/python -m pytest tests/browser -q
 
-## html: execute every notebook headless and write static HTML to build/html/
+## html: execute every notebook headless and write static HTML to build/html/ that works offline, opened from disk:
+## each panel as the picture of its last state, MathJax copied beside the pages (tools/static_html.py)
 html: setup
-	mkdir -p build/html
-	$(BIN)/jupyter nbconvert --to html --execute --output-dir build/html \
-	    --NbConvertBase.display_data_priority='["text/html","image/svg+xml","image/png","text/latex","text/markdown","text/plain"]' \
-	    $(NOTEBOOKS)
+	$(BIN)/python tools/static_html.py --output-dir build/html $(NOTEBOOKS)
 
 ## notebooks: re-run every notebook in a fresh kernel and save it with its outputs (restart-and-run-all)
 notebooks: setup

@@ -1,0 +1,87 @@
+"""``make html`` opened from disk with the network off: every panel shows its last state, equations are typeset.
+
+One notebook's HTML is built (``tools/static_html.py``, what ``make html`` runs for
+every notebook) into a temporary folder and opened from ``file://`` in
+Chromium with every request that is not to a local file aborted and recorded.
+Then each panel's static fallback is there (its SVG and the line saying to run
+the cell), MathJax typeset the equations (from the folder beside the page),
+the console holds no error and nothing was asked of another host.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+from kin.widgets import STATIC_HINT
+
+from . import lab
+
+sys.path.insert(0, str(lab.ROOT / "tools"))
+import static_html  # (tools/ is not a package)
+
+pytestmark = pytest.mark.browser
+
+NOTEBOOK = "01_forward_kinematics"  # one ArmPanel and many equations; every notebook takes ~3 min
+PANELS = 1
+
+STATIC_PANELS = """() => [...document.querySelectorAll('.kin-static')].map(p => ({
+  svg: p.querySelectorAll('svg').length, paths: p.querySelectorAll('svg polyline, svg path, svg line').length,
+  hint: (p.querySelector('.kin-hint') || {}).textContent || ''}))"""
+TYPESET = """() => ({typeset: document.querySelectorAll('.MathJax, mjx-container, .MathJax_Display').length,
+                    errors: document.querySelectorAll('.MathJax_Error, merror').length,
+                    raw: [...document.querySelectorAll('.jp-MarkdownOutput')].filter(e => /\\$\\$|\\\\\\(/.test(e.textContent)).length})"""
+
+
+@pytest.fixture(scope="module")
+def html_page(tmp_path_factory) -> Path:
+    if not lab.chromium_path().exists():
+        message = f"the browser tests need Chromium at {lab.chromium_path()}"
+        if os.environ.get("CI"):
+            pytest.fail(message + "; in CI a missing browser is a failure", pytrace=False)
+        pytest.skip(message)
+    out = tmp_path_factory.mktemp("html")
+    static_html.build([lab.ROOT / "notebooks" / f"{NOTEBOOK}.ipynb"], out)
+    return out / f"{NOTEBOOK}.html"
+
+
+def test_html_offline_shows_panels_and_typeset_equations(browser, html_page):
+    context = browser.new_context(viewport=lab.VIEWPORT)
+    page = context.new_page()
+    errors: list[str] = []
+    foreign: list[str] = []
+
+    def route(r):
+        if urlparse(r.request.url).scheme in ("file", "data"):
+            r.continue_()
+        else:
+            foreign.append(r.request.url)
+            r.abort()
+
+    context.route("**/*", route)
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    try:
+        page.goto(html_page.as_uri())
+        page.wait_for_function(
+            "() => window.MathJax && MathJax.Hub && MathJax.Hub.queue.pending === 0"
+            " && document.querySelectorAll('.MathJax, .MathJax_Display').length > 0",
+            timeout=120_000,
+            polling=250,
+        )
+        panels = page.evaluate(STATIC_PANELS)
+        math = page.evaluate(TYPESET)
+        page.screenshot(path=str(html_page.with_suffix(".png")))
+    finally:
+        context.close()
+    assert len(panels) == PANELS, panels
+    for k, panel in enumerate(panels):
+        assert panel["svg"] == 1 and panel["paths"] > 0, f"panel {k} has no picture: {panel}"
+        assert STATIC_HINT in panel["hint"], f"panel {k} lacks the line to run the cell: {panel}"
+    assert math["typeset"] > 0 and math["errors"] == 0, math
+    assert not errors, f"errors in the console: {errors}"
+    assert not foreign, f"requests to other hosts: {foreign}"
