@@ -33,8 +33,11 @@ def mathjax_folder() -> Path:
     return Path(jupyter_server_mathjax.__file__).parent / "static"
 
 
-def command(notebooks: list[Path], output_dir: Path) -> list[str]:
-    """The nbconvert command line that executes ``notebooks`` and writes their offline HTML into ``output_dir``."""
+def command(notebooks: list[Path], output_dir: Path, *, execute: bool = True) -> list[str]:
+    """The nbconvert command line that executes ``notebooks`` and writes their offline HTML into ``output_dir``.
+
+    With ``execute=False`` the notebooks' saved outputs are converted as they are.
+    """
     return [
         sys.executable,
         "-m",
@@ -42,7 +45,7 @@ def command(notebooks: list[Path], output_dir: Path) -> list[str]:
         "nbconvert",
         "--to",
         "html",
-        "--execute",
+        *(["--execute"] if execute else []),
         f"--TemplateExporter.extra_template_basedirs={TEMPLATES}",
         "--template",
         "kin_html",
@@ -54,11 +57,11 @@ def command(notebooks: list[Path], output_dir: Path) -> list[str]:
     ]
 
 
-def build(notebooks: list[Path], output_dir: Path) -> None:
+def build(notebooks: list[Path], output_dir: Path, *, execute: bool = True) -> None:
     """Write ``output_dir/<name>.html`` for each notebook, and MathJax beside them."""
     output_dir.mkdir(parents=True, exist_ok=True)
     shutil.copytree(mathjax_folder(), output_dir / "mathjax", dirs_exist_ok=True)
-    subprocess.run(command(notebooks, output_dir), check=True)
+    subprocess.run(command(notebooks, output_dir, execute=execute), check=True)
 
 
 def main() -> None:
