@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -40,6 +39,11 @@ def command(port: int = PORT) -> list[str]:
         "--VoilaConfiguration.template=kin",
         "--VoilaConfiguration.classic_tree=True",
         *(f"--VoilaConfiguration.extension_allowlist={name}" for name in EXTENSIONS),
+        # a closed page leaves its kernel running (Voila does not shut it down): stop kernels idle for 10 minutes
+        # with no page connected (a page still open keeps its kernel however long it is idle)
+        "--MappingKernelManager.cull_idle_timeout=600",
+        "--MappingKernelManager.cull_interval=60",
+        "--MappingKernelManager.cull_connected=False",
     ]
 
 
@@ -57,10 +61,8 @@ def main() -> None:
     parser.add_argument("--port", type=int, default=PORT)
     port = parser.parse_args().port
     print(f"kin's lecture app: http://127.0.0.1:{port}/ (Ctrl-C stops it)", flush=True)
-    try:
-        subprocess.run(command(port), env=environment(), check=False)
-    except KeyboardInterrupt:
-        pass
+    args = command(port)
+    os.execve(args[0], args, environment())  # Voila itself, so that a signal that stops this stops the server
 
 
 if __name__ == "__main__":

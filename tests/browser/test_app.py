@@ -10,7 +10,8 @@ request to a host other than 127.0.0.1 aborted (and recorded), then:
 3. the console holds no error and the page raised none, and no request or
    websocket went to a host other than 127.0.0.1.
 
-The listing page links every page. A page load time (navigation to every
+The listing page links every page, and the server stops the kernels of pages
+closed for 10 minutes (its log says so). A page load time (navigation to every
 panel drawn) is printed for the record, not asserted.
 """
 
@@ -23,6 +24,7 @@ import sys
 import tempfile
 import time
 import urllib.request
+from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -57,8 +59,14 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@dataclass(frozen=True)
+class Server:
+    url: str
+    log: Path
+
+
 @pytest.fixture(scope="module")
-def app_url():
+def app_server():
     """A running Voila server of the app, stopped (with its kernels) after the module."""
     if not lab.chromium_path().exists():
         message = f"the browser tests need Chromium at {lab.chromium_path()}"
@@ -68,7 +76,8 @@ def app_url():
     port = _free_port()
     with tempfile.TemporaryDirectory(prefix="kin-app-") as runtime:
         env = lecture_app.environment() | {"JUPYTER_RUNTIME_DIR": runtime}
-        log = open(Path(runtime) / "voila.log", "w")
+        log_path = Path(runtime) / "voila.log"
+        log = open(log_path, "w")
         proc = subprocess.Popen(lecture_app.command(port), env=env, stdout=log, stderr=subprocess.STDOUT, cwd=runtime)
         url = f"http://{LOCAL}:{port}"
         try:
@@ -81,9 +90,9 @@ def app_url():
                 except OSError:
                     pass
                 if proc.poll() is not None or time.monotonic() > deadline:
-                    raise RuntimeError(f"Voila did not start; its log:\n{(Path(runtime) / 'voila.log').read_text()}")
+                    raise RuntimeError(f"Voila did not start; its log:\n{log_path.read_text()}")
                 time.sleep(0.3)
-            yield url
+            yield Server(url, log_path)
         finally:
             proc.terminate()
             try:
@@ -119,8 +128,8 @@ def offline_page(browser):
         context.close()
 
 
-def test_listing_links_every_page(app_url, offline_page):
-    offline_page.goto(app_url + "/")
+def test_listing_links_every_page(app_server, offline_page):
+    offline_page.goto(app_server.url + "/")
     links = offline_page.locator("a").evaluate_all("as => as.map(a => a.getAttribute('href'))")
     assert links == [f"/voila/render/{name}.ipynb" for name in PAGES], links
     assert not offline_page.kin_errors and not offline_page.kin_foreign, (
@@ -130,10 +139,10 @@ def test_listing_links_every_page(app_url, offline_page):
 
 
 @pytest.mark.parametrize("name", list(PAGES))
-def test_page_draws_its_panels_and_the_kernel_answers(app_url, offline_page, name):
+def test_page_draws_its_panels_and_the_kernel_answers(app_server, offline_page, name):
     page = offline_page
     start = time.monotonic()
-    page.goto(f"{app_url}/voila/render/{name}.ipynb")
+    page.goto(f"{app_server.url}/voila/render/{name}.ipynb")
     roots = page.locator("div.kin-panel-root")
     page.wait_for_function(
         "n => [...document.querySelectorAll('div.kin-panel-root')].filter(r => r.kin"
@@ -158,3 +167,10 @@ def test_page_draws_its_panels_and_the_kernel_answers(app_url, offline_page, nam
         assert after["message"] != before["message"], f"{name} panel {k}: the kernel's answer left the message"
     assert not page.kin_errors, f"{name}: errors in the console: {page.kin_errors}"
     assert not page.kin_foreign, f"{name}: requests to other hosts: {page.kin_foreign}"
+
+
+def test_server_stops_the_kernels_of_closed_pages(app_server, offline_page):
+    # the server starts its culler with the first kernel: open a page
+    offline_page.goto(f"{app_server.url}/voila/render/04_parallel_robot.ipynb")
+    offline_page.wait_for_selector("div.kin-panel-root canvas.kin-canvas")
+    assert "Culling kernels with idle durations > 600 seconds" in app_server.log.read_text()
