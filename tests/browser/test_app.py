@@ -7,6 +7,8 @@ request to a host other than 127.0.0.1 aborted (and recorded), then:
 1. each panel is drawn in the page (``div.kin-panel-root`` with its canvases);
 2. a key press on a slider's track changes the drawn data (``root.kin.stats.hash``),
    and the kernel answers (a reply arrives and the message line changes);
+   reset brings back the first drawing; dragging a 3-D view turns it (a paint)
+   with no message to the kernel; play advances a trajectory's time;
 3. the console holds no error and the page raised none, and no request or
    websocket went to a host other than 127.0.0.1.
 
@@ -48,9 +50,12 @@ PAGES = {
 LOCAL = "127.0.0.1"
 
 # Per panel: the drawn data's hash, the message line and the kernel's replies, for before and after a key press.
-PANEL_STATE = """root => ({hash: root.kin.stats.hash, replies: root.kin.stats.replies,
+PANEL_STATE = """root => ({hash: root.kin.stats.hash, replies: root.kin.stats.replies, sent: root.kin.stats.sent,
+                         paints: root.kin.stats.paints, values: JSON.stringify(root.kin.values()),
                          message: root.querySelector('.kin-message').textContent,
-                         canvases: root.querySelectorAll('canvas.kin-canvas').length})"""
+                         canvases: root.querySelectorAll('canvas.kin-canvas').length,
+                         views3d: (root.kin.scene().views || []).map((v, i) => v.kind === '3d' ? i : -1).filter(i => i >= 0)})"""
+REPLIED = "([root, n]) => root.kin.stats.replies > n"
 
 
 def _free_port() -> int:
@@ -154,19 +159,64 @@ def test_page_draws_its_panels_and_the_kernel_answers(app_server, offline_page, 
     assert roots.count() == PAGES[name]
     for k in range(PAGES[name]):
         root = roots.nth(k)
-        before = root.evaluate(PANEL_STATE)
-        assert before["canvases"] >= 1, f"{name} panel {k} has no canvas"
-        track = root.locator("input.kin-track").first
-        track.focus()
-        page.keyboard.press("ArrowRight")
-        page.wait_for_function(
-            "([root, n]) => root.kin.stats.replies > n", arg=[root.element_handle(), before["replies"]], polling=100
-        )
-        after = root.evaluate(PANEL_STATE)
-        assert after["hash"] != before["hash"], f"{name} panel {k}: the key press did not change the drawing"
-        assert after["message"] != before["message"], f"{name} panel {k}: the kernel's answer left the message"
+        what = f"{name} panel {k}"
+        first = root.evaluate(PANEL_STATE)
+        assert first["canvases"] >= 1, f"{what} has no canvas"
+        key_press(page, root, first, what)
+        reset(page, root, first, what)
+        orbit(page, root, what)
+        if root.locator("button.kin-button", has_text="play").is_visible():
+            play(page, root, what)
     assert not page.kin_errors, f"{name}: errors in the console: {page.kin_errors}"
     assert not page.kin_foreign, f"{name}: requests to other hosts: {page.kin_foreign}"
+
+
+def key_press(page, root, before, what):
+    """ArrowRight on the first slider's track: the drawing changes and the kernel's answer changes the message."""
+    root.locator("input.kin-track").first.focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function(REPLIED, arg=[root.element_handle(), before["replies"]], polling=100)
+    after = root.evaluate(PANEL_STATE)
+    assert after["hash"] != before["hash"], f"{what}: the key press did not change the drawing"
+    assert after["message"] != before["message"], f"{what}: the kernel's answer left the message"
+
+
+def reset(page, root, first, what):
+    """The reset button: the kernel puts every control back, and the page draws the first state again."""
+    replies = root.evaluate(PANEL_STATE)["replies"]
+    root.locator("button.kin-button", has_text="reset").click()
+    page.wait_for_function(REPLIED, arg=[root.element_handle(), replies], polling=100)
+    after = root.evaluate(PANEL_STATE)
+    assert (after["hash"], after["values"]) == (first["hash"], first["values"]), f"{what}: reset"
+
+
+def orbit(page, root, what):
+    """A drag on each 3-D view repaints it, and sends nothing to the kernel."""
+    before = root.evaluate(PANEL_STATE)
+    for i in before["views3d"]:
+        canvas = root.locator("canvas.kin-canvas").nth(i)
+        canvas.scroll_into_view_if_needed()
+        box = canvas.bounding_box()
+        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+        page.mouse.move(x, y)
+        page.mouse.down()
+        for step in range(1, 6):
+            page.mouse.move(x + 12 * step, y + 4 * step)
+        page.mouse.up()
+    after = root.evaluate(PANEL_STATE)
+    assert after["paints"] >= before["paints"] + len(before["views3d"]), f"{what}: the 3-D view did not turn"
+    assert after["sent"] == before["sent"], f"{what}: turning the view sent a message to the kernel"
+
+
+def play(page, root, what):
+    """Play advances the time slider and the drawing, in the page; a second click pauses."""
+    before = root.evaluate(PANEL_STATE)
+    button = root.locator("button.kin-button", has_text="play")
+    button.click()
+    page.wait_for_timeout(600)
+    root.locator("button.kin-button", has_text="pause").click()
+    after = root.evaluate(PANEL_STATE)
+    assert after["hash"] != before["hash"] and after["values"] != before["values"], f"{what}: play"
 
 
 def test_server_stops_the_kernels_of_closed_pages(app_server, offline_page):
