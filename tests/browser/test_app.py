@@ -80,7 +80,7 @@ def app_server():
         pytest.skip(message)
     port = _free_port()
     with tempfile.TemporaryDirectory(prefix="kin-app-") as runtime:
-        env = lecture_app.environment() | {"JUPYTER_RUNTIME_DIR": runtime}
+        env = lecture_app.environment() | {"JUPYTER_RUNTIME_DIR": runtime, "TMPDIR": runtime}  # its files go too
         log_path = Path(runtime) / "voila.log"
         log = open(log_path, "w")
         proc = subprocess.Popen(lecture_app.command(port), env=env, stdout=log, stderr=subprocess.STDOUT, cwd=runtime)
