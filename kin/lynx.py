@@ -34,7 +34,6 @@ tool axis may leave the arm's plane), :data:`MAX_LENGTH`, :data:`MIN_LENGTH` and
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -49,6 +48,7 @@ from sympy.simplify.fu import TR10, TR10i
 from ._annulus import chain_loops
 from ._check import finite_array, finite_scalar, flag, integer, option, positive_scalar, sample_budget
 from ._check import rng as make_rng
+from ._section import section
 from .angles import wrap_unchecked
 from .errors import Unreachable
 from .mdh import cumulative, mdh_transform
@@ -125,8 +125,6 @@ _SINGULARITY_NAMES = np.array(
 #: The residual check of ik_frame accepts a solution whose end frame is within this many times the reach
 #: tolerance (position) and PLANE_TOL + RIGID_TOL (rotation entries) of the requested frame.
 RESIDUAL_FACTOR = 4.0
-_SECTION_PROBE = 1e-7  # workspace section: an arc bounds it if points this far (x the arm's size) either side differ
-_SECTION_MERGE = 1e-12  # crossings closer than this (rad, or x the arm's size on the axis) are one
 _SECTION_JOIN = 1e-6  # loop ends closer than this (x the arm's size) are joined
 
 _TWO_PI = 2.0 * math.pi
@@ -615,164 +613,17 @@ def _frame_branch(
 # ------------------------------------------------------------------------------ the workspace section
 
 
-def _in_intervals(phi: Float, intervals: Sequence[tuple[float, float]]) -> list[NDArray[np.bool_]]:
-    return [np.mod(phi - a, _TWO_PI) <= (b - a) for a, b in intervals]
-
-
-def _section_member(
-    u: Float, v: Float, L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]]
-) -> NDArray[np.bool_]:
-    """Exactly: is the point (u, v) of the arm plane (v from the shoulder) reached with theta2 in the intervals.
-
-    With theta3 and theta4 turning fully, the end of the chain sweeps the annulus of radii
-    |L2 - L3| .. L2 + L3 about the elbow; the point is reached iff its distance to the elbow, as
-    the elbow runs along its arc of radius L1, meets that range.
-    """
-    P = np.hypot(u, v)
-    phi = np.arctan2(v, u)
-    hit = np.zeros(np.shape(P), dtype=bool)
-    for (a, b), has_max, has_min in zip(
-        intervals, _in_intervals(phi, intervals), _in_intervals(phi + math.pi, intervals)
-    ):
-        ends = np.stack([np.cos(a - phi), np.cos(b - phi)])
-        cmax = np.where(has_max, 1.0, ends.max(axis=0))
-        cmin = np.where(has_min, -1.0, ends.min(axis=0))
-        dmin = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmax, 0.0))
-        dmax = np.sqrt(np.maximum(P * P + L1 * L1 - 2 * L1 * P * cmin, 0.0))
-        hit |= (dmin <= rho_out) & (dmax >= rho_in)
-    return hit
-
-
-def _circle_crossings(c1: tuple[float, float], r1: float, c2: tuple[float, float], r2: float) -> list[float]:
-    """Angles on circle 1 where it meets circle 2 (none if they do not cross or coincide)."""
-    dx, dy = c2[0] - c1[0], c2[1] - c1[1]
-    d = math.hypot(dx, dy)
-    if d == 0.0 or d > r1 + r2 or d < abs(r1 - r2):
-        return []
-    base = math.atan2(dy, dx)
-    spread = math.acos(max(-1.0, min(1.0, (d * d + r1 * r1 - r2 * r2) / (2 * d * r1))))
-    return [base - spread, base + spread]
-
-
-def _arc_integrals(cu: float, rho: float, t0: float, t1: float) -> tuple[float, float]:
-    """Along an arc of centre (cu, .), radius rho: the integrals of u dv and u^2 / 2 dv (Green's theorem).
-
-    Neither depends on the height of the centre: dv = rho cos(t) dt.
-    """
-
-    def area(t: float) -> float:
-        return cu * rho * math.sin(t) + rho * rho * (t / 2 + math.sin(2 * t) / 4)
-
-    def moment(t: float) -> float:
-        s = math.sin(t)
-        return 0.5 * rho * (cu * cu * s + 2 * cu * rho * (t / 2 + math.sin(2 * t) / 4) + rho * rho * (s - s**3 / 3))
-
-    return area(t1) - area(t0), moment(t1) - moment(t0)
-
-
-def _distinct(values: Float, tol: float) -> Float:
-    """Sorted values with those within ``tol`` of the one before dropped (crossings found twice, by rounding)."""
-    v = np.sort(values)
-    return v[np.concatenate([[True], np.diff(v) > tol])] if len(v) else v
-
-
-def _section_circles(
-    L1: float, rho_in: float, rho_out: float, intervals: Sequence[tuple[float, float]], eps: float
-) -> list[tuple[tuple[float, float], float]]:
-    """The circles that can bound the section (centre in the arm plane from the shoulder, radius), each once."""
-    circles: list[tuple[tuple[float, float], float]] = []
-    for r in (L1 + rho_out, abs(L1 - rho_out), L1 + rho_in, abs(L1 - rho_in)):
-        circles.append(((0.0, 0.0), r))  # envelopes of the annuli as the elbow runs along its arc
-    if intervals[0] != (0.0, _TWO_PI):
-        for end in {x for ab in intervals for x in ab}:
-            for r in (rho_out, rho_in):  # the annuli at the ends of the theta2 range
-                circles.append(((L1 * math.cos(end), L1 * math.sin(end)), r))
-    unique: list[tuple[tuple[float, float], float]] = []
-    for c, r in circles:
-        if r > eps and not any(
-            math.hypot(c[0] - c2[0], c[1] - c2[1]) <= eps and abs(r - r2) <= eps for c2, r2 in unique
-        ):
-            unique.append((c, r))
-    return unique
-
-
-def _boundary_runs(
-    c: tuple[float, float], r: float, ts: Float, member: Callable[[float, float], bool], delta: float
-) -> list[list[float]]:
-    """The pieces of one circle that bound the section: ``[t0, t1, side]`` between its cut angles ``ts``.
-
-    ``side`` is +1 where the region is inside the circle, -1 outside; neighbouring pieces on the same side
-    are merged, across the cut at angle 0 too. Only the half-plane r >= 0 counts.
-    """
-    runs: list[list[float]] = []
-    for t0, t1 in itertools.pairwise(ts.tolist()):
-        tm = 0.5 * (t0 + t1)
-        cm, sm = math.cos(tm), math.sin(tm)
-        if c[0] + r * cm <= delta:
-            continue
-        inside = member(c[0] + (r - delta) * cm, c[1] + (r - delta) * sm)
-        if inside == member(c[0] + (r + delta) * cm, c[1] + (r + delta) * sm):
-            continue
-        side = 1.0 if inside else -1.0
-        if runs and runs[-1][1] == t0 and runs[-1][2] == side:
-            runs[-1][1] = t1
-        else:
-            runs.append([t0, t1, side])
-    if len(runs) > 1 and runs[-1][1] == runs[0][0] + _TWO_PI and runs[-1][2] == runs[0][2]:
-        runs[0] = [runs[-1][0], runs[0][1] + _TWO_PI, runs[0][2]]
-        runs.pop()
-    return runs
-
-
 def _workspace_section(g: _Geometry, theta2: tuple[float, float], max_step: float) -> WorkspaceSection:
-    L1, rho_in, rho_out = g.L1, abs(g.L2 - g.L3), g.L2 + g.L3
-    lo, hi = theta2
-    if hi - lo >= _TWO_PI - ANGLE_TOL:
-        intervals: list[tuple[float, float]] = [(0.0, _TWO_PI)]
-    else:  # a point at -r is the point at +r with theta1 + pi: theta2 runs over its range and its mirror image
-        intervals = [(lo, hi), (math.pi - hi, math.pi - lo)]
-    scale = g.L1 + g.L2 + g.L3
-    eps = _SECTION_MERGE * scale
-    unique = _section_circles(L1, rho_in, rho_out, intervals, eps)
-
-    def member(u: float, v: float) -> bool:
-        return bool(_section_member(np.array(u), np.array(v), L1, rho_in, rho_out, intervals))
-
-    delta = _SECTION_PROBE * scale
-    pieces: list[Float] = []
-    arcs: list[BoundaryArc] = []
-    area = moment = 0.0
-    axis_cuts: list[float] = []
-    for i, (c, r) in enumerate(unique):
-        cuts = [t for j, (c2, r2) in enumerate(unique) if j != i for t in _circle_crossings(c, r, c2, r2)]
-        if abs(c[0]) <= r:  # crossings with the base axis u = 0
-            half = math.acos(max(-1.0, min(1.0, -c[0] / r)))
-            cuts += [half, -half]
-            axis_cuts += [c[1] + r * math.sin(half), c[1] - r * math.sin(half)]
-        ts = _distinct(np.mod(np.array(cuts + [0.0]), _TWO_PI), _SECTION_MERGE)
-        for t0, t1, side in _boundary_runs(c, r, np.append(ts, ts[0] + _TWO_PI), member, delta):
-            start, stop = (t0, t1) if side > 0 else (t1, t0)  # the region on the left
-            arc = BoundaryArc((c[0], c[1] + g.d1), r, start, stop)
-            arcs.append(arc)
-            pieces.append(arc.points(max_step))
-            da, dm = _arc_integrals(c[0], r, start, stop)
-            area, moment = area + da, moment + dm
-    cuts_z = _distinct(np.array(axis_cuts), eps).tolist()
-    spans: list[list[float]] = []
-    for z0, z1 in zip(cuts_z[:-1], cuts_z[1:]):
-        if member(delta, 0.5 * (z0 + z1)):
-            if spans and spans[-1][1] == z0:
-                spans[-1][1] = z1
-            else:
-                spans.append([z0, z1])
-    axis = [AxisSegment(z1 + g.d1, z0 + g.d1) for z0, z1 in spans]  # downwards: r > 0 on the left
-    pieces += [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
+    s = section(g.L1, g.L2, g.L3, theta2)
+    arcs = [BoundaryArc((a.cu, a.cv + g.d1), a.radius, a.start, a.stop) for a in s.arcs]
+    axis = [AxisSegment(top + g.d1, bottom + g.d1) for top, bottom in s.axis]
+    pieces = [a.points(max_step) for a in arcs] + [np.array([[0.0, a.start], [0.0, a.stop]]) for a in axis]
     return WorkspaceSection(
         arcs=tuple(arcs),
         axis=tuple(axis),
-        loops=tuple(chain_loops(pieces, _SECTION_JOIN * scale)),
-        area=area,
-        volume=_TWO_PI * moment,
+        loops=tuple(chain_loops(pieces, _SECTION_JOIN * (g.L1 + g.L2 + g.L3))),
+        area=s.area,
+        volume=_TWO_PI * s.moment,
     )
 
 
@@ -1417,7 +1268,11 @@ class Lynxmotion:
         runs over its range, and a point at ``-r`` is the point at ``+r`` with theta1 + pi. The
         boundary is therefore made of circular arcs: the envelopes (radii
         :math:`L_1 \pm (L_2 \pm L_3)` about the shoulder) and the annuli at the ends of the
-        theta2 range. Only theta2 may be limited.
+        theta2 range. Only theta2 may be limited, to any interval. Each circle is cut where another
+        crosses it and where an envelope touches an end annulus, and a piece is kept where the
+        points either side of it differ in reach (``kin._section``); area and volume are exact to
+        rounding, or to a relative 1e-8 of ``(L1 + L2 + L3)^2`` and ``^3`` for a section with a
+        feature thinner than 1e-9 of that size.
 
         Parameters
         ----------
@@ -1440,7 +1295,7 @@ class Lynxmotion:
         >>> [(a.centre, a.radius) for a in s.arcs]   # 750 mm about the shoulder, L2 + L3 about the elbow at theta2 = 0
         [((0.0, 100.0), 750.0), ((300.0, 100.0), 450.0)]
         >>> s.axis                                   # the base axis, from the top of the ball down
-        (AxisSegment(start=850.0, stop=-235.41019662496842),)
+        (AxisSegment(start=850.0, stop=-235.41019662496848),)
         >>> round(s.volume / (4 / 3 * np.pi * 750**3), 4)   # fraction of the ball of radius L1 + L2 + L3
         0.8468
         """
