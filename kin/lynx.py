@@ -59,6 +59,7 @@ __all__ = [
     "DAMPING",
     "DIMENSIONS",
     "MAX_LENGTH",
+    "MAX_NEAR_ANGLE",
     "MIN_LENGTH",
     "MIN_LINK_RATIO",
     "PLANE_TOL",
@@ -110,6 +111,11 @@ MAX_LENGTH = 1e100
 MIN_LENGTH = 1e-100
 #: L1 and L2 must each be at least this fraction of d1 + L1 + L2 + L3, or the elbow angle is lost to rounding.
 MIN_LINK_RATIO = 1e-9
+#: Largest angle (rad, in size) of ``near`` in :meth:`Lynxmotion.ik` and ``q0`` in ``ik_path``: a solution is
+#: ``near`` plus a wrapped difference, rounded to ``|q| 2^-53`` per joint, and four joints move the end of the
+#: chain by up to the arm's size each, so beyond 1e3 rad the rounding (``4e3 x 2^-53 = 4.4e-13`` of the size)
+#: would approach :data:`REACH_RTOL`.
+MAX_NEAR_ANGLE = 1e3
 #: Damping of :meth:`Lynxmotion.joint_rates` (dimensionless, on the Jacobian whose position rows are divided by
 #: the reach L1 + L2 + L3): singular values at or above it are inverted exactly, smaller ones damped.
 DAMPING = 1e-6
@@ -524,6 +530,19 @@ def _limits(value: Any) -> tuple[tuple[float, float], ...]:
             f"{what} with low <= high and finite ends where bounded: theta{k + 1} has ({lim[k, 0]:g}, {lim[k, 1]:g})"
         )
     return tuple((float(lo), float(hi)) for lo, hi in lim)
+
+
+def _near(value: Any, name: str, ndim: tuple[int, ...]) -> Float:
+    """A checked starting joint vector: finite, shape (5,) (or (N, 5)), angles at most MAX_NEAR_ANGLE in size."""
+    q = finite_array(value, name, last=5, ndim=ndim)
+    big = float(np.abs(q).max(initial=0.0))
+    if big > MAX_NEAR_ANGLE:
+        raise ValueError(
+            f"{name} must hold angles of at most {MAX_NEAR_ANGLE:g} rad in size, got {big:g} rad: the solution "
+            f"is {name} plus a difference, and beyond that its rounding misses the pose by more than the "
+            f"reach tolerance"
+        )
+    return q
 
 
 def _fmt(values: ArrayLike) -> str:
@@ -1507,7 +1526,8 @@ class Lynxmotion:
         near : array_like, shape (5,) or (N, 5), optional
             Previous joint vector(s). If given, the solution nearest to it (sum of squared
             wrapped angle differences) is returned instead of the named branch, with each angle
-            the representative nearest to ``near`` so that a path has no 2 pi jumps.
+            the representative nearest to ``near`` so that a path has no 2 pi jumps. Angles up to
+            :data:`MAX_NEAR_ANGLE` in size.
         limits : bool
             Only accept solutions within the joint ranges: the named branch if it is within
             them, otherwise the first of :data:`BRANCHES` that is (with ``near``: the nearest
@@ -1525,7 +1545,8 @@ class Lynxmotion:
             For a single pose that cannot be reached (the message says by how many mm), or has no
             solution within the joint ranges.
         ValueError
-            For NaN, inf, a wrong shape or an unknown branch name.
+            For NaN, inf, a wrong shape, an unknown branch name or a ``near`` beyond
+            :data:`MAX_NEAR_ANGLE`.
 
         Examples
         --------
@@ -1562,7 +1583,7 @@ class Lynxmotion:
             valid &= self._in_limits(np.nan_to_num(S))
         first = BRANCHES.index((shoulder_, elbow_))
         if near is not None:
-            q0 = finite_array(near, "near", last=5, ndim=(1, 2))
+            q0 = _near(near, "near", (1, 2))
             q0 = np.broadcast_to(q0, P2.shape) if q0.ndim == 1 else q0
             if q0.shape != P2.shape:
                 raise ValueError(f"near must have shape (5,) or {P2.shape}, got {q0.shape}")
@@ -1611,7 +1632,7 @@ class Lynxmotion:
         poses : array_like, shape (N, 5)
             Poses along the path (mm, rad).
         q0 : array_like, shape (5,), optional
-            Joint vector the path starts from.
+            Joint vector the path starts from, angles up to :data:`MAX_NEAR_ANGLE` in size.
         elbow, shoulder : str
             Starting branch when ``q0`` is not given.
 
@@ -1635,7 +1656,7 @@ class Lynxmotion:
         elbow_ = option(elbow, "elbow", ("up", "down"))
         shoulder_ = option(shoulder, "shoulder", ("front", "back"))
         P = finite_array(poses, "poses", last=5, ndim=(2,))
-        start_q = None if q0 is None else finite_array(q0, "q0", last=5, ndim=(1,))
+        start_q = None if q0 is None else _near(q0, "q0", (1,))
         out = np.full(P.shape, np.nan)
         S, _ = self._branches(P)
         valid = ~np.isnan(S[..., 0])
