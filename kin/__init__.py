@@ -19,7 +19,7 @@ Units: millimetres and radians everywhere.
 from importlib.metadata import PackageNotFoundError, version
 
 from .angles import wrap
-from .errors import SelfMotion, Unreachable
+from .errors import DampedWarning, SelfMotion, Unreachable
 from .lynx import Lynxmotion
 from .minsnap import MinSnapTrajectory, allocate_times, min_snap
 from .obstacles import ClearanceReport, Sphere, avoid_sphere
@@ -29,6 +29,7 @@ from .trajectory import Trajectory, free_motion, keyframe_joints, straight_line
 
 __all__ = [
     "ClearanceReport",
+    "DampedWarning",
     "Lynxmotion",
     "MinSnapTrajectory",
     "PiecewisePolynomial",

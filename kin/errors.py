@@ -36,3 +36,15 @@ class SelfMotion(ValueError):
 
 
 __all__ += ["SelfMotion"]
+
+
+class DampedWarning(UserWarning):
+    """Joint rates were damped near a singularity: they do not meet the requested rate exactly.
+
+    Issued by :meth:`kin.lynx.Lynxmotion.joint_rates` where a scaled singular value of the Jacobian is
+    below the damping (with the default damping: exactly where :meth:`kin.lynx.Lynxmotion.singularity`
+    names a singularity). Turn it into an error with ``warnings.simplefilter("error", kin.DampedWarning)``.
+    """
+
+
+__all__ += ["DampedWarning"]

@@ -35,6 +35,7 @@ tool axis may leave the arm's plane), :data:`MAX_LENGTH`, :data:`MIN_LENGTH` and
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cache, cached_property
@@ -45,12 +46,13 @@ import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 from sympy.simplify.fu import TR10, TR10i
 
+from . import _rates
 from ._annulus import chain_loops
 from ._check import finite_array, finite_scalar, flag, integer, option, positive_scalar, sample_budget
 from ._check import rng as make_rng
 from ._section import section
 from .angles import wrap_unchecked
-from .errors import Unreachable
+from .errors import DampedWarning, Unreachable
 from .mdh import cumulative, mdh_transform
 
 __all__ = [
@@ -60,6 +62,7 @@ __all__ = [
     "DIMENSIONS",
     "MAX_LENGTH",
     "MAX_NEAR_ANGLE",
+    "MAX_NEAR_ROLL",
     "MIN_LENGTH",
     "MIN_LINK_RATIO",
     "PLANE_TOL",
@@ -111,17 +114,24 @@ MAX_LENGTH = 1e100
 MIN_LENGTH = 1e-100
 #: L1 and L2 must each be at least this fraction of d1 + L1 + L2 + L3, or the elbow angle is lost to rounding.
 MIN_LINK_RATIO = 1e-9
-#: Largest angle (rad, in size) of ``near`` in :meth:`Lynxmotion.ik` and ``q0`` in ``ik_path``: a solution is
-#: ``near`` plus a wrapped difference, rounded to ``|q| 2^-53`` per joint, and four joints move the end of the
-#: chain by up to the arm's size each, so beyond 1e3 rad the rounding (``4e3 x 2^-53 = 4.4e-13`` of the size)
-#: would approach :data:`REACH_RTOL`.
+#: Largest theta1..theta4 (rad, in size) of ``near`` in :meth:`Lynxmotion.ik` and ``q0`` in ``ik_path``: a
+#: solution is ``near`` plus a wrapped difference, rounded to ``|q| 2^-53`` per joint, and four joints move the
+#: end of the chain by up to the arm's size each, so beyond 1e3 rad the rounding (``4e3 x 2^-53 = 4.4e-13`` of
+#: the size) would approach :data:`REACH_RTOL`.
 MAX_NEAR_ANGLE = 1e3
-#: Damping of :meth:`Lynxmotion.joint_rates` (dimensionless, on the Jacobian whose position rows are divided by
-#: the reach L1 + L2 + L3): singular values at or above it are inverted exactly, smaller ones damped.
-DAMPING = 1e-6
-#: Default tolerance of :meth:`Lynxmotion.singularity`: ``|sin theta3|`` and the radial distance of the end of the
-#: chain (relative to L1 + L2 + L3) at or below it are singular.
+#: Largest theta5 of ``near`` and ``q0`` (rad, in size): the roll moves only ``mu``, whose rounding
+#: (``1e6 x 2^-53 = 1.1e-10`` rad) stays within :data:`ANGLE_TOL`.
+MAX_NEAR_ROLL = 1e6
+#: The one singularity threshold, on the singular values of the Jacobian whose position rows are divided by the
+#: reach L1 + L2 + L3 (``kin._rates``): the distance of the end of the chain from the base axis over the reach,
+#: and the smallest singular value of the arm-plane block, ``L1 L2 |sin theta3| / (L1 + L2 + L3)^2`` over the
+#: product of the other two. At or below it :meth:`Lynxmotion.singularity` names a singularity and
+#: :meth:`Lynxmotion.joint_rates` damps; above it the rates are exact, with a relative error of at most about
+#: ``2.5 eps / 1e-9 = 5.5e-7`` (the condition number, the largest singular value being below 2.5, times rounding).
 SINGULAR_TOL = 1e-9
+#: Default damping of :meth:`Lynxmotion.joint_rates`: the singularity threshold itself, and its smallest value (a
+#: smaller one would invert exactly what :meth:`Lynxmotion.singularity` calls singular).
+DAMPING = SINGULAR_TOL
 #: The names :meth:`Lynxmotion.singularity` gives, in the order it joins them.
 SINGULARITIES = ("elbow stretched", "elbow folded", "on the base axis")
 _SINGULARITY_NAMES = np.array(
@@ -429,7 +439,8 @@ def _geometric_fn(module: str) -> Callable[..., list[Any]]:
 
 @cache
 def _det_fn(module: str) -> Callable[..., list[Any]]:
-    return _lambdified(sp.Matrix([_det_closed_form(), _radial()]), module)
+    # det J, the signed radial distance and the elbow's factor det J / r = -L1 L2 sin(theta3)
+    return _lambdified(sp.Matrix([_det_closed_form(), _radial(), sp.cancel(_det_closed_form() / _radial())]), module)
 
 
 def _fill(
@@ -533,15 +544,15 @@ def _limits(value: Any) -> tuple[tuple[float, float], ...]:
 
 
 def _near(value: Any, name: str, ndim: tuple[int, ...]) -> Float:
-    """A checked starting joint vector: finite, shape (5,) (or (N, 5)), angles at most MAX_NEAR_ANGLE in size."""
+    """A checked starting joint vector, shape (5,) (or (N, 5)): finite, within MAX_NEAR_ANGLE and MAX_NEAR_ROLL."""
     q = finite_array(value, name, last=5, ndim=ndim)
-    big = float(np.abs(q).max(initial=0.0))
-    if big > MAX_NEAR_ANGLE:
-        raise ValueError(
-            f"{name} must hold angles of at most {MAX_NEAR_ANGLE:g} rad in size, got {big:g} rad: the solution "
-            f"is {name} plus a difference, and beyond that its rounding misses the pose by more than the "
-            f"reach tolerance"
-        )
+    for joints, limit, what in ((slice(0, 4), MAX_NEAR_ANGLE, "theta1..theta4"), (4, MAX_NEAR_ROLL, "theta5")):
+        big = float(np.abs(q[..., joints]).max(initial=0.0))
+        if big > limit:
+            raise ValueError(
+                f"{name} must hold {what} of at most {limit:g} rad in size, got {big:g} rad: the solution is "
+                f"{name} plus a difference, and beyond that its rounding misses the pose by more than the tolerance"
+            )
     return q
 
 
@@ -1049,8 +1060,13 @@ class Lynxmotion:
 
     def _det_and_radial(self, q: ArrayLike) -> tuple[Float, Float, Float, bool]:
         Q, single = self._batch(q)
-        det, r = _fill(_det_fn("numpy"), list(Q.T), self.dimensions, (2,)).T
+        det, r, _ = _fill(_det_fn("numpy"), list(Q.T), self.dimensions, (3,)).T
         return det, r, Q, single
+
+    def _blocks(self, Q: Float) -> _rates.Blocks:
+        """The scaled Jacobian of a checked batch (N, 5), split in the arm's plane (``kin._rates``)."""
+        elbow = _fill(_det_fn("numpy"), list(Q.T), self.dimensions, (3,))[:, 2]
+        return _rates.blocks(self.jacobian(Q), Q[:, 0], elbow, self.L1 + self.L2 + self.L3)
 
     def manipulability(self, q: ArrayLike) -> float | Float:
         r"""Manipulability :math:`|\det J| = L_1 L_2\,|\sin\theta_3|\,|r|` of the analytic Jacobian (mm^3).
@@ -1095,8 +1111,11 @@ class Lynxmotion:
         q : array_like, shape (5,) or (N, 5)
             Joint angles (rad).
         tol : float
-            The elbow is singular when :math:`|\sin\theta_3| \le` ``tol``, the end on the axis when
-            :math:`|r| \le` ``tol`` (L1 + L2 + L3). Default :data:`SINGULAR_TOL`.
+            The end is on the axis when :math:`|r| \le` ``tol`` (L1 + L2 + L3), the elbow is singular when
+            the smallest singular value of the arm-plane block of the scaled Jacobian,
+            :math:`L_1 L_2 |\sin\theta_3| / ((L_1 + L_2 + L_3)^2 \sigma_1 \sigma_2)`, is at most ``tol``
+            (``kin._rates``): the two numbers :meth:`joint_rates` damps below its ``damping``. Default
+            :data:`SINGULAR_TOL`.
 
         Returns
         -------
@@ -1113,10 +1132,10 @@ class Lynxmotion:
         array(['elbow stretched', 'elbow folded', 'elbow stretched and on the base axis'], dtype=object)
         """
         tol = positive_scalar(tol, "tol", allow_zero=True)
-        _, r, Q, single = self._det_and_radial(q)
-        s3, c3 = np.sin(Q[:, 2]), np.cos(Q[:, 2])
-        elbow = np.abs(s3) <= tol
-        flags = [elbow & (c3 > 0), elbow & (c3 <= 0), np.abs(r) <= tol * (self.L1 + self.L2 + self.L3)]
+        Q, single = self._batch(q)
+        b = self._blocks(Q)
+        elbow, c3 = b.s[:, 2] <= tol, np.cos(Q[:, 2])
+        flags = [elbow & (c3 > 0), elbow & (c3 <= 0), np.abs(b.radial) <= tol]
         code = flags[0] * 1 + flags[1] * 2 + flags[2] * 4  # bits of SINGULARITIES: one table lookup, no loop
         names = _SINGULARITY_NAMES[code]
         return names[0] if single else names
@@ -1130,7 +1149,10 @@ class Lynxmotion:
         :math:`\sigma \ge \lambda` (exact) and :math:`g = \sigma / \lambda^2` below (damped least
         squares with :math:`\lambda_i^2 = \lambda^2 - \sigma_i^2`: continuous at :math:`\lambda`, bounded
         by :math:`1/\lambda`, zero at a singularity). A rate the arm can produce at a singularity
-        (``xd`` in the range of J) is still met exactly, with the least joint motion.
+        (``xd`` in the range of J) is still met exactly, with the least joint motion. The singular
+        values are those :meth:`singularity` reads (``kin._rates``): with the default damping a
+        configuration is damped exactly where :meth:`singularity` names one, and a
+        :class:`kin.DampedWarning` says so whenever damping acted.
 
         Parameters
         ----------
@@ -1139,7 +1161,8 @@ class Lynxmotion:
         xd : array_like, shape (5,) or (N, 5)
             Pose rate ``[xdot, ydot, zdot, psidot, mudot]`` (mm/s, rad/s); broadcast against ``q``.
         damping : float
-            :math:`\lambda` above, > 0 (dimensionless). Default :data:`DAMPING`.
+            :math:`\lambda` above (dimensionless), at least :data:`SINGULAR_TOL`. Default
+            :data:`DAMPING` (= :data:`SINGULAR_TOL`).
 
         Returns
         -------
@@ -1149,7 +1172,13 @@ class Lynxmotion:
         Raises
         ------
         ValueError
-            For shapes that do not broadcast, or rates so large that the joint rates overflow.
+            For shapes that do not broadcast, a damping below :data:`SINGULAR_TOL`, or rates so large
+            that the joint rates overflow.
+
+        Warns
+        -----
+        kin.DampedWarning
+            Where a scaled singular value is below the damping: those rates are damped, not exact.
 
         Examples
         --------
@@ -1158,29 +1187,45 @@ class Lynxmotion:
         >>> qd = arm.joint_rates(q, [10.0, 0, 0, 0, 0])         # 10 mm/s along x, pitch and roll held
         >>> (arm.jacobian(q) @ qd).round(12) + 0.0
         array([10.,  0.,  0.,  0.,  0.])
-        >>> stretched = Lynxmotion(L3=0.0).joint_rates([0, 0, 0, 0, 0], [10.0, 0, 0, 0, 0])  # no rate moves it along x
+        >>> import warnings
+        >>> with warnings.catch_warnings(record=True) as caught:   # no rate moves the stretched arm along x
+        ...     stretched = Lynxmotion(L3=0.0).joint_rates([0, 0, 0, 0, 0], [10.0, 0, 0, 0, 0])
         >>> stretched.round(4) + 0.0                   # damped: bounded, not 10 / 0
         array([0., 0., 0., 0., 0.])
+        >>> print(caught[0].message)  # doctest: +ELLIPSIS
+        joint_rates damped 1 of 1 configuration(s): ... at row 0, where the arm is elbow stretched); ...
         """
         Q = finite_array(q, "q", last=5, ndim=(1, 2))
         X = finite_array(xd, "xd", last=5, ndim=(1, 2))
         lam = positive_scalar(damping, "damping")
+        if lam < SINGULAR_TOL:
+            raise ValueError(
+                f"damping must be at least SINGULAR_TOL = {SINGULAR_TOL:g} (below it joint_rates would invert "
+                f"exactly what singularity() calls singular), got {lam:g}"
+            )
         try:
             shape = np.broadcast_shapes(Q.shape, X.shape)
         except ValueError:
             raise ValueError(f"q and xd must have shapes that broadcast, got {Q.shape} and {X.shape}") from None
         Q2, X2 = np.broadcast_to(Q, shape).reshape(-1, 5), np.broadcast_to(X, shape).reshape(-1, 5)
-        scale = np.array([1.0, 1.0, 1.0, self.L1 + self.L2 + self.L3, self.L1 + self.L2 + self.L3])
-        scale = scale / scale[3]  # position rows / reach, angle rows 1
-        J = self.jacobian(Q2) * scale[:, None]
-        U, s, Vt = np.linalg.svd(J)
+        b = self._blocks(Q2)
         with np.errstate(over="ignore", invalid="ignore"):
-            b = np.einsum("nji,nj->ni", U, X2 * scale)
-            big = np.maximum(s, lam)
-            qd = np.einsum("nij,ni->nj", Vt, (s / big) / big * b)
+            qd = _rates.resolve(b, X2, self.L1 + self.L2 + self.L3, lam)
         if not np.all(np.isfinite(qd)):
             raise ValueError(
                 f"xd up to {np.abs(X).max():g} (mm/s, rad/s) makes the joint rates overflow with damping {lam:g}"
+            )
+        sigma = _rates.smallest(b)
+        damped = sigma < lam
+        if damped.any():
+            k = int(np.argmax(damped))
+            where = self.singularity(Q2[k], tol=lam) or "below the damping in every direction"
+            warnings.warn(
+                f"joint_rates damped {int(damped.sum())} of {len(damped)} configuration(s): a scaled singular value "
+                f"below the damping {lam:g} (the smallest, {sigma[k]:.3g}, at row {k}, where the arm is {where}); "
+                f"those rates do not meet xd exactly",
+                DampedWarning,
+                stacklevel=2,
             )
         return qd.reshape(shape)
 
@@ -1527,7 +1572,7 @@ class Lynxmotion:
             Previous joint vector(s). If given, the solution nearest to it (sum of squared
             wrapped angle differences) is returned instead of the named branch, with each angle
             the representative nearest to ``near`` so that a path has no 2 pi jumps. Angles up to
-            :data:`MAX_NEAR_ANGLE` in size.
+            :data:`MAX_NEAR_ANGLE` in size (theta5: :data:`MAX_NEAR_ROLL`).
         limits : bool
             Only accept solutions within the joint ranges: the named branch if it is within
             them, otherwise the first of :data:`BRANCHES` that is (with ``near``: the nearest
@@ -1546,7 +1591,7 @@ class Lynxmotion:
             solution within the joint ranges.
         ValueError
             For NaN, inf, a wrong shape, an unknown branch name or a ``near`` beyond
-            :data:`MAX_NEAR_ANGLE`.
+            :data:`MAX_NEAR_ANGLE` (theta5: :data:`MAX_NEAR_ROLL`).
 
         Examples
         --------
@@ -1632,7 +1677,8 @@ class Lynxmotion:
         poses : array_like, shape (N, 5)
             Poses along the path (mm, rad).
         q0 : array_like, shape (5,), optional
-            Joint vector the path starts from, angles up to :data:`MAX_NEAR_ANGLE` in size.
+            Joint vector the path starts from, angles up to :data:`MAX_NEAR_ANGLE` in size (theta5:
+            :data:`MAX_NEAR_ROLL`).
         elbow, shoulder : str
             Starting branch when ``q0`` is not given.
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal, NamedTuple, Protocol, runtime_checkable
@@ -38,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._check import durations as _durations
 from ._check import finite_array, finite_scalar, integer, option, positive_scalar
-from .errors import Unreachable
+from .errors import DampedWarning, Unreachable
 from .lynx import REACH_RTOL, Lynxmotion
 from .ppoly import JUMP_RTOL, PiecewiseChebyshev, PiecewisePolynomial
 
@@ -1393,9 +1394,11 @@ def _joint_rates(
     the caller's message.
     """
     try:
-        qd = arm.joint_rates(q, rates)
-        bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
-        qdd = arm.joint_rates(q, accels - bias)
+        with warnings.catch_warnings():  # damped rows are the caller's to refuse, with its own message
+            warnings.simplefilter("ignore", DampedWarning)
+            qd = arm.joint_rates(q, rates)
+            bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
+            qdd = arm.joint_rates(q, accels - bias)
     except ValueError:
         inf = np.full_like(q, np.inf)
         return inf, inf, inf

@@ -356,7 +356,7 @@ def test_single_calls_wrap_minus_pi_to_pi():
 
 def test_a_far_near_still_reproduces_the_pose_and_a_farther_one_is_refused():
     # the solution is near + a wrapped difference: up to MAX_NEAR_ANGLE its rounding stays within the reach tolerance
-    from kin.lynx import MAX_NEAR_ANGLE, REACH_RTOL
+    from kin.lynx import ANGLE_TOL, MAX_NEAR_ANGLE, MAX_NEAR_ROLL, REACH_RTOL
 
     arm = Lynxmotion()
     rng = np.random.default_rng(4)
@@ -364,17 +364,19 @@ def test_a_far_near_still_reproduces_the_pose_and_a_farther_one_is_refused():
     q[:, 1] = rng.uniform(0.1, 3.0, 2000)
     poses = arm.fk(q)
     tol = REACH_RTOL * (arm.d1 + arm.L1 + arm.L2 + arm.L3)
+    limit = np.array([MAX_NEAR_ANGLE] * 4 + [MAX_NEAR_ROLL])
     for sign in (1.0, -1.0):
-        near = sign * (MAX_NEAR_ANGLE - rng.uniform(0.0, 4.0, (2000, 5)))
+        near = sign * (limit - rng.uniform(0.0, 4.0, (2000, 5)))
         solved = arm.ik(poses, near=near)
         assert np.abs(arm.fk(solved)[:, :3] - poses[:, :3]).max() <= tol
+        assert np.abs(wrap(arm.fk(solved)[:, 3:] - poses[:, 3:])).max() <= ANGLE_TOL
         assert np.all(np.abs(solved - near) <= np.pi + 1e-9)  # the representative nearest to near
-    path = arm.ik_path(poses[:50], q0=np.full(5, -MAX_NEAR_ANGLE))
+    path = arm.ik_path(poses[:50], q0=-limit)
     assert np.abs(arm.fk(path)[:, :3] - poses[:50, :3]).max() <= tol
-    for big in (1.0001 * MAX_NEAR_ANGLE, 1e6, 1e16):
-        with pytest.raises(ValueError, match=r"near must hold angles of at most 1000 rad in size, got"):
-            arm.ik(poses[0], near=[0.0, 0.0, big, 0.0, 0.0])
-        with pytest.raises(ValueError, match=r"near must hold angles of at most 1000 rad"):
-            arm.ik(poses[:2], near=np.full((2, 5), -big))
-        with pytest.raises(ValueError, match=r"q0 must hold angles of at most 1000 rad"):
-            arm.ik_path(poses[:2], q0=np.full(5, big))
+    for big in (1.0001, 1e3, 1e13):
+        with pytest.raises(ValueError, match=r"near must hold theta1..theta4 of at most 1000 rad in size, got"):
+            arm.ik(poses[0], near=[0.0, 0.0, big * MAX_NEAR_ANGLE, 0.0, 0.0])
+        with pytest.raises(ValueError, match=r"near must hold theta5 of at most 1e\+06 rad in size, got"):
+            arm.ik(poses[:2], near=np.full((2, 5), [0, 0, 0, 0, -big * MAX_NEAR_ROLL]))
+        with pytest.raises(ValueError, match=r"q0 must hold theta1..theta4 of at most 1000 rad"):
+            arm.ik_path(poses[:2], q0=np.full(5, big * MAX_NEAR_ANGLE))

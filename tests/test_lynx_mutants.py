@@ -13,6 +13,7 @@ import pytest
 
 import kin
 import kin.lynx as lynx
+from kin import DampedWarning
 from kin.lynx import Lynxmotion
 
 from .conftest import ARMS
@@ -148,7 +149,8 @@ def test_damped_joint_rates_follow_the_stated_formula(lam, damped):
     U, s, Vt = np.linalg.svd(S @ arm.jacobian(q))
     assert np.sum(s < lam) == damped
     expected = Vt.T @ (s / np.maximum(s, lam) ** 2 * (U.T @ (S @ xd)))
-    np.testing.assert_allclose(arm.joint_rates(q, xd, damping=lam), expected, rtol=1e-9, atol=0)
+    with pytest.warns(DampedWarning, match=f"below the damping {lam:g}"):
+        np.testing.assert_allclose(arm.joint_rates(q, xd, damping=lam), expected, rtol=1e-9, atol=0)
 
 
 @pytest.mark.parametrize(
@@ -175,7 +177,7 @@ def test_joint_rates_overflow_is_refused_without_a_floating_point_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match="makes the joint rates overflow with damping"):
-            Lynxmotion().joint_rates([0.0, 0.3, 1e-12, -0.3, 0.0], [1e300, 0, 0, 0, 0], damping=1e-300)
+            Lynxmotion().joint_rates([0.0, 0.3, 1e-6, -0.3, 0.0], [1e305, 0, 0, 0, 0])
 
 
 @pytest.mark.parametrize("method", ["fk", "transforms", "jacobian", "geometric_jacobian"])

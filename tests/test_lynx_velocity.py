@@ -5,6 +5,7 @@ Expected values come from outside the code under test: central differences of ``
 """
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -12,7 +13,8 @@ import sympy as sp
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from kin.lynx import DAMPING, DIMENSIONS, SINGULARITIES, THETA, Lynxmotion
+from kin import DampedWarning
+from kin.lynx import DAMPING, DIMENSIONS, SINGULAR_TOL, SINGULARITIES, THETA, Lynxmotion
 
 from .conftest import ARMS
 
@@ -262,10 +264,12 @@ def test_joint_rates_shapes_and_broadcasting(rng):
 def test_joint_rates_damped_at_a_singularity():
     arm = Lynxmotion(L3=0.0)
     home = np.zeros(5)  # stretched along x
-    out = arm.joint_rates(home, [10.0, 0, 0, 0, 0])  # along the stretched arm: out of J's range
+    with pytest.warns(DampedWarning, match=r"damped 1 of 1 configuration\(s\).* where the arm is elbow stretched"):
+        out = arm.joint_rates(home, [10.0, 0, 0, 0, 0])  # along the stretched arm: out of J's range
     assert np.abs(out).max() < 1e-4
     # a rate in J's range is still met, with the least joint motion: along z by the shoulder
-    qd = arm.joint_rates(home, [0, 0, 60.0, 0, 0])
+    with pytest.warns(DampedWarning):
+        qd = arm.joint_rates(home, [0, 0, 60.0, 0, 0])
     np.testing.assert_allclose(arm.jacobian(home) @ qd, [0, 0, 60, 0, 0], atol=1e-9)
     # near the singularity: exact while the smallest normalised singular value is at least the damping, bounded below
     reach = arm.L1 + arm.L2
@@ -273,19 +277,66 @@ def test_joint_rates_damped_at_a_singularity():
         q = np.array([0.0, 0.3, t3, -0.3, 0.0])
         sigma = np.linalg.svd(arm.jacobian(q) / [[reach], [reach], [reach], [1], [1]], compute_uv=False).min()
         assert (sigma >= DAMPING) == exact
-        qd = arm.joint_rates(q, [10.0, 0, 0, 0, 0])
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            qd = arm.joint_rates(q, [10.0, 0, 0, 0, 0])
+        assert [w.category for w in caught] == ([] if exact else [DampedWarning])
         if exact:
             np.testing.assert_allclose(arm.jacobian(q) @ qd, [10, 0, 0, 0, 0], atol=1e-7)
         else:
             assert np.abs(qd).max() <= 10.0 / reach / DAMPING * 1.01  # bounded by 1 / damping
-    lighter = arm.joint_rates([0.0, 0.3, 1e-3, -0.3, 0.0], [10.0, 0, 0, 0, 0], damping=0.1)
+    with pytest.warns(DampedWarning, match="below the damping 0.1"):
+        lighter = arm.joint_rates([0.0, 0.3, 1e-3, -0.3, 0.0], [10.0, 0, 0, 0, 0], damping=0.1)
     heavier = arm.joint_rates([0.0, 0.3, 1e-3, -0.3, 0.0], [10.0, 0, 0, 0, 0])
     assert np.abs(lighter).max() < 0.01 * np.abs(heavier).max()  # more damping, smaller rates
 
 
 def test_joint_rates_refuse_overflow():
     with pytest.raises(ValueError, match="makes the joint rates overflow with damping"):
-        Lynxmotion().joint_rates([0.0, 0.3, 1e-12, -0.3, 0.0], [1e300, 0, 0, 0, 0], damping=1e-300)
+        Lynxmotion().joint_rates([0.0, 0.3, 1e-6, -0.3, 0.0], [1e305, 0, 0, 0, 0])
+
+
+@pytest.mark.parametrize("damping", [1e-300, 5e-324, 0.99e-9])
+def test_joint_rates_refuse_a_damping_below_the_singularity_threshold(damping):
+    with pytest.raises(ValueError, match=r"damping must be at least SINGULAR_TOL = 1e-09 .* got [0-9.e-]+$"):
+        Lynxmotion().joint_rates([0.0, 0.3, 0.5, -0.3, 0.0], [10.0, 0, 0, 0, 0], damping=damping)
+    assert DAMPING == SINGULAR_TOL
+
+
+@pytest.mark.parametrize("t3", [3e-6, 1e-6, 1e-7, 1e-8, 5e-9, 1e-9, 1e-10, 0.0])
+def test_joint_rates_damp_exactly_where_singularity_names_one(t3):
+    # issue 23: singularity said regular while joint_rates missed the rate by 49 % without a word
+    arm = Lynxmotion()
+    q = np.array([0.3, 0.8, t3, 0.2, 0.1])
+    xd = np.array([10.0, 0, 0, 0, 0])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        qd = arm.joint_rates(q, xd)
+    damped = [w for w in caught if w.category is DampedWarning]
+    assert len(damped) == (arm.singularity(q) is not None)
+    if not damped:  # regular: the rate is met (to the condition number times rounding)
+        sigma = np.linalg.svd(arm.jacobian(q) / [[750], [750], [750], [1], [1]], compute_uv=False)
+        np.testing.assert_allclose(arm.jacobian(q) @ qd, xd, atol=1e-6 * 10 + 1e-15 * 10 / sigma.min())
+    # and for a batch: one warning counting the damped rows
+    Q = np.array([[0.3, 0.8, t, 0.2, 0.1] for t in (0.5, t3, 0.0)])
+    with pytest.warns(DampedWarning, match=rf"damped {1 + bool(damped)} of 3 configuration"):
+        arm.joint_rates(Q, xd)
+
+
+def test_singular_values_of_the_blocks_are_those_of_the_scaled_jacobian(rng):
+    # the tangential entry, the arm-plane block (smallest from the closed-form determinant) and the roll
+    from kin import _rates
+
+    for dims in ARMS.values():
+        arm = Lynxmotion(**dims)
+        reach = arm.L1 + arm.L2 + arm.L3
+        q = random_q(rng, 50)
+        b = arm._blocks(q)
+        S = np.diag([1 / reach] * 3 + [1.0, 1.0])
+        full = np.linalg.svd(S @ arm.jacobian(q), compute_uv=False)
+        mine = np.sort(np.column_stack([np.abs(b.radial), b.s, np.ones(50)]), axis=1)[:, ::-1]
+        np.testing.assert_allclose(mine, full, rtol=1e-9, atol=1e-14)
+        np.testing.assert_allclose(_rates.smallest(b), full[:, -1], rtol=1e-9, atol=1e-14)
 
 
 # ------------------------------------------------------------------------------------ Appendix B as printed
