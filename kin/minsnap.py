@@ -595,8 +595,13 @@ class MinSnapTrajectory(PiecewisePolynomial):
     def integral_of_squared(self, nu: int) -> float:
         r"""Exact :math:`\sum_k \int_0^{T_k} \lVert p_k^{(\nu)} \rVert^2 d\tau`, summed over dimensions.
 
-        Computed in normalised time, each half of a segment from the expansion about its nearer end.
-        The trajectory is continuous in derivatives up to ``2 r - 2``, so for ``nu <= 2 r - 1`` this
+        For the minimised derivative ``nu = r`` this is :meth:`cost`, from the solver's own rows
+        (accurate to rounding where a segment's cost is far below its size, which the coefficients,
+        correct to rounding of that size, cannot resolve). For another ``nu`` it is computed in
+        normalised time, each half of a segment from the expansion about its nearer end: the exact
+        integral of the stored coefficients, so its error is theirs (1e-9 of each segment's scale
+        ``(S_k nu! / T_k^nu)^2 T_k``, see the module notes), not a fraction of the value. The
+        trajectory is continuous in derivatives up to ``2 r - 2``, so for ``nu <= 2 r - 1`` this
         is the whole integral (no impulses at the waypoints).
 
         Examples
@@ -606,6 +611,11 @@ class MinSnapTrajectory(PiecewisePolynomial):
         100800.0
         """
         nu = integer(nu, "nu", minimum=0)
+        if nu == self.derivative and self.segment_costs is not None:
+            return self.cost()
+        return self._coefficient_integral(nu)
+
+    def _coefficient_integral(self, nu: int) -> float:
         if nu > self.order:
             return 0.0
         f = falling_factorial(np.arange(nu, self.order + 1), nu)[None, :, None]
@@ -622,7 +632,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
 
         The solver's own value where it has one (:attr:`segment_costs`, from the rows of its least
         squares, accurate to rounding even where a short segment is nearly of degree ``< r`` and its
-        cost is far below its size), else :meth:`integral_of_squared` of derivative ``r``.
+        cost is far below its size), else the integral of the coefficients' derivative ``r``.
         Units: (waypoint units)^2 / s^(2r - 1), e.g. mm^2/s^7 for the snap.
 
         Examples
@@ -632,7 +642,7 @@ class MinSnapTrajectory(PiecewisePolynomial):
         """
         if self.segment_costs is not None:
             return float(np.sum(self.segment_costs))
-        return self.integral_of_squared(self.derivative)
+        return self._coefficient_integral(self.derivative)
 
     def snap_cost(self) -> float:
         r"""The snap integral :math:`\sum_k \int_0^{T_k} \lVert p_k^{(4)} \rVert^2 d\tau` (Eq. 48), whatever r is.

@@ -260,8 +260,21 @@ def test_cost_comes_from_the_solver_rows():
     J = cost(C, Tq, 4)
     traj = min_snap(W, T)
     assert abs(traj.cost() - J) <= 1e-12 * J
-    assert abs(traj.integral_of_squared(4) - J) > 1e-3 * J
-    assert traj.snap_cost() == traj.cost() and len(traj.segment_costs) == 3
+    assert abs(traj._coefficient_integral(4) - J) > 1e-3 * J
+    assert traj.integral_of_squared(4) == traj.snap_cost() == traj.cost() and len(traj.segment_costs) == 3
+
+
+def test_integral_of_squared_of_the_minimised_derivative_is_the_cost():
+    # issue 23: 8.2e-9 relative for 10 segments of 1 s .. 1e4 s, where the cost was right to 2e-16; these
+    # orders of the same durations lose 1.2e-9, 4.5e-10 and 2.6e-10 to integrating the coefficients
+    for seed in (1798, 967, 65):
+        rng = np.random.default_rng(seed)
+        T, W = rng.permutation(np.logspace(0.0, 4.0, 10)), rng.normal(0.0, 100.0, (11, 3))
+        zero = np.zeros((3, 3))
+        C, Tq = exact(W, T, 4, zero, zero)
+        J = cost(C, Tq, 4)
+        traj = min_snap(W, T)
+        assert abs(traj.integral_of_squared(4) - J) <= 1e-12 * J, (seed, traj.integral_of_squared(4) / J - 1)
 
 
 def test_many_segments_need_the_band():
