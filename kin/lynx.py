@@ -491,6 +491,19 @@ def _five(value: object) -> list[float] | None:
     return values  # type: ignore[return-value]
 
 
+def _joint_array(value: Any, name: str) -> Float:
+    """Checked joint vectors (5,) or (N, 5): finite, and so is the pitch theta2 + theta3 + theta4 and its parts."""
+    Q = finite_array(value, name, last=5, ndim=(1, 2))
+    with np.errstate(over="ignore"):
+        pitch = np.abs(Q[..., 1:4]).sum(axis=-1)
+    if not np.all(np.isfinite(pitch)):
+        raise ValueError(
+            f"{name} must keep |theta2| + |theta3| + |theta4| finite (the pitch psi is their sum), got "
+            f"{_fmt(Q.reshape(-1, 5)[int(np.argmax(~np.isfinite(pitch.reshape(-1))))])} rad"
+        )
+    return Q
+
+
 def _wrapped(rows: list[list[float]]) -> Float:
     """Rows of angles as an array, wrapped to (-pi, pi].
 
@@ -819,7 +832,7 @@ class Lynxmotion:
         if one is not None:
             x, y, z = _fk_position("math")(*one, *self.dimensions)
             return np.array([x, y, z, one[1] + one[2] + one[3], one[4]], dtype=float)
-        Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        Q = _joint_array(q, "q")
         t = Q.T
         out = np.empty(Q.shape)
         x, y, z = _fk_position("numpy")(*t, *self.dimensions)
@@ -866,7 +879,7 @@ class Lynxmotion:
         one = _five(q)
         if one is not None:
             return np.array(_fk_frames("math")(*one, *self.dimensions), dtype=float).reshape(5, 4, 4)
-        Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        Q = _joint_array(q, "q")
         if Q.ndim == 1:
             return self.transforms(Q[None])[0]
         frames = _fk_frames("numpy")
@@ -951,7 +964,7 @@ class Lynxmotion:
 
     # ------------------------------------------------------------------ velocity kinematics
     def _batch(self, q: ArrayLike, name: str = "q") -> tuple[Float, bool]:
-        Q = finite_array(q, name, last=5, ndim=(1, 2))
+        Q = _joint_array(q, name)
         return (Q[None], True) if Q.ndim == 1 else (Q, False)
 
     def jacobian(self, q: ArrayLike) -> Float:
@@ -1195,7 +1208,7 @@ class Lynxmotion:
         >>> print(caught[0].message)  # doctest: +ELLIPSIS
         joint_rates damped 1 of 1 configuration(s): ... at row 0, where the arm is elbow stretched); ...
         """
-        Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        Q = _joint_array(q, "q")
         X = finite_array(xd, "xd", last=5, ndim=(1, 2))
         lam = positive_scalar(damping, "damping")
         if lam < SINGULAR_TOL:
@@ -1423,7 +1436,7 @@ class Lynxmotion:
         >>> arm.within_limits([[0, 0.5, -1, 2, 0], [0, -0.3717, 0.7435, -0.3717, 0]])
         array([ True, False])
         """
-        inside = self._in_limits(finite_array(q, "q", last=5, ndim=(1, 2)))
+        inside = self._in_limits(_joint_array(q, "q"))
         return bool(inside) if inside.ndim == 0 else inside
 
     def _in_limits(self, q: Float) -> NDArray[np.bool_]:
@@ -1443,9 +1456,10 @@ class Lynxmotion:
         front = shoulder == "front"
         x, y, z, psi, mu = P.T
         rho = np.hypot(x, y)
-        ok, t2, t3, t4, single = _plane_ik(
-            _NUMPY, self._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow)
-        )
+        with np.errstate(over="ignore", invalid="ignore"):  # a pose far out of reach overflows, and is NaN below
+            ok, t2, t3, t4, single = _plane_ik(
+                _NUMPY, self._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow)
+            )
         # on the base axis atan2(0, 0) = 0: theta1 := 0 with the front shoulder, pi with the back one
         t1 = np.arctan2(y, x) + (0.0 if front else np.pi)
         q = wrap_unchecked(np.stack([t1, t2, t3, t4, mu], axis=-1))
@@ -1779,16 +1793,17 @@ class Lynxmotion:
         def where(k: int) -> str:
             return "T" if F.ndim == 2 else f"T[{k}]"
 
-        orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
-        det = np.linalg.det(R)
+        with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf or NaN, refused below
+            orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
+            det = np.linalg.det(R)
         row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1)
         for bad, say in (
             (
-                orth > RIGID_TOL,
+                ~(orth <= RIGID_TOL),  # NaN is not orthonormal either
                 lambda k: f"its rotation is not orthonormal: R R^T differs from the identity by {orth[k]:.3g}",
             ),
             (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
-            (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
+            (~(np.abs(det - 1.0) <= RIGID_TOL), lambda k: f"det R = {det[k]:.12g}, not 1"),
             (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]"),
         ):
             if bad.any():
@@ -1821,7 +1836,8 @@ class Lynxmotion:
         in_plane = out <= _PLANE_SINE
         S = np.full((len(F), 4, 5), np.nan)
         for b, (shoulder, elbow) in enumerate(BRANCHES):
-            ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
+            with np.errstate(over="ignore", invalid="ignore"):  # a frame far out of reach overflows: NaN below
+                ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
             S[:, b] = np.where((in_plane & ok)[:, None], wrap_unchecked(np.stack(q, axis=-1)), np.nan)
         # residual check before returning: every solution must reproduce its frame
         flat = S.reshape(-1, 5)
@@ -1830,7 +1846,7 @@ class Lynxmotion:
             end = np.stack(np.broadcast_arrays(*_fk_end_frame("numpy")(*flat[has].T, *self.dimensions)), axis=-1)
             flat[has[self._misses(end, np.repeat(F.reshape(-1, 16), 4, axis=0)[has])]] = np.nan
         wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
-        return S, np.arcsin(np.minimum(out, 1.0)), np.linalg.norm(wrist, axis=1)
+        return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 
     def _frame_solutions_one(self, F: Float) -> tuple[Float, float, float]:
         """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""

@@ -259,7 +259,8 @@ def cumulative(transforms: Any) -> list[sp.Matrix] | NDArray[np.float64]:
     Raises
     ------
     ValueError
-        For an empty chain, a wrong shape, or entries that are not finite numbers.
+        For an empty chain, a wrong shape, entries that are not finite numbers, or a product that
+        overflows.
 
     Examples
     --------
@@ -275,8 +276,14 @@ def cumulative(transforms: Any) -> list[sp.Matrix] | NDArray[np.float64]:
             out.append(out[-1] * T)
         return out
     frames = _numeric_links(transforms).copy()  # finite_array may hand back the caller's array
-    for i in range(1, frames.shape[-3]):  # over the links (a handful), not over the batch
-        frames[..., i, :, :] = frames[..., i - 1, :, :] @ frames[..., i, :, :]
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: the product is refused below
+        for i in range(1, frames.shape[-3]):  # over the links (a handful), not over the batch
+            frames[..., i, :, :] = frames[..., i - 1, :, :] @ frames[..., i, :, :]
+    if not np.all(np.isfinite(frames)):
+        raise ValueError(
+            f"transforms with entries up to {np.abs(transforms).max():g} make the chain product overflow "
+            f"the floating-point range"
+        )
     return frames
 
 

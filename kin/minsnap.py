@@ -1861,7 +1861,14 @@ def allocate_times(
     if total <= 0:
         raise ValueError(f"total time must be positive, got {total:g} s")
     M = len(W) - 1
-    lengths = np.linalg.norm(np.diff(W, axis=0), axis=1)
+    with np.errstate(over="ignore"):  # steps beyond the floating-point range are refused here
+        lengths = np.hypot.reduce(np.diff(W, axis=0), axis=1)
+    if not np.all(np.isfinite(lengths)):
+        raise ValueError(
+            f"waypoints up to {np.abs(W).max():g} apart make the segment lengths overflow the floating-point range"
+        )
+    if total * ALLOCATION_SPREAD > np.finfo(float).max:
+        raise ValueError(f"total must be at most {np.finfo(float).max / ALLOCATION_SPREAD:g} s, got {total:g} s")
     if method == "equal" or M == 1:
         out = np.full(M, total / M)
         if method == "optimal":

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ._check import finite_array, finite_scalar, integer, positive_scalar
 from .errors import Unreachable
-from .lynx import Lynxmotion
+from .lynx import MAX_LENGTH, Lynxmotion
 from .trajectory import MIN_LENGTH, Line, PathGeometry, Timing, Trajectory, follow_path, keyframe_joints
 
 __all__ = [
@@ -426,6 +426,11 @@ def detour_paths(
     need = positive_scalar(clearance, "clearance", unit="mm", allow_zero=True)
     directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
     A, B, c = A5[:3], B5[:3], ball.centre
+    for name, point in (("start", A), ("goal", B), ("sphere centre", c)):
+        if np.abs(point).max() > MAX_LENGTH:  # beyond, the distances between them overflow
+            raise ValueError(
+                f"{name} must lie within {MAX_LENGTH:g} mm of the origin in each coordinate, got {point.tolist()}"
+            )
     L = float(np.linalg.norm(B - A))
     if L <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
@@ -559,9 +564,9 @@ def avoid_sphere(
     A5 = finite_array(start, "start", last=5, ndim=(1,))
     B5 = finite_array(goal, "goal", last=5, ndim=(1,))
     directions = integer(directions, "directions", minimum=1, maximum=MAX_DIRECTIONS)
+    keyframe_joints(arm, np.vstack([A5, B5]), limits=_flag(limits, "limits"))  # name an end out of reach first
     if np.linalg.norm(B5[:3] - A5[:3]) <= MIN_LENGTH:
         raise ValueError("start and goal are at the same position: there is nothing to plan")
-    keyframe_joints(arm, np.vstack([A5, B5]), limits=_flag(limits, "limits"))  # name an end out of reach first
     need = required_clearance(A5, B5, ball, D)
     failures = []
     for path in detour_paths(A5, B5, ball, need, directions=directions):

@@ -824,7 +824,8 @@ class Planar3RRR:
                 f"theta of shape {theta.shape} does not match poses (x, y, alpha) of shape {x.shape}"
             ) from exc
         x, y, alpha = (np.broadcast_to(v, shape) for v in (x, y, alpha))
-        A, B, n = self._jacobians(x, y, alpha, theta)
+        with np.errstate(over="ignore", invalid="ignore"):  # a pose far off overflows, and its legs do not close
+            A, B, n = self._jacobians(x, y, alpha, theta)
         gap = np.abs(np.hypot(n[..., 0], n[..., 1]) - self.L)
         limit = CONSISTENCY_TOL * (self.SA + self.L)
         if np.any(gap > limit):

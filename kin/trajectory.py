@@ -492,16 +492,17 @@ def _one_sided(leg: _Leg, tau: float, law_piece: int, geo_piece: int) -> NDArray
     """
     k = np.array([law_piece])
     t = np.array([min(max(tau - leg.law.law.breaks[law_piece], 0.0), leg.law.law.durations[law_piece])])
-    s0, s1, s2, s3, s4 = (float(leg.law.law.segment_values(k, t, nu)[0, 0]) for nu in range(5))
+    s0, s1, s2, s3, s4 = (leg.law.law.segment_values(k, t, nu)[0, 0] for nu in range(5))  # float64: inf, not raise
     g1, g2, g3, g4 = leg.geometry.derivatives(np.array([s0]), np.array([geo_piece], dtype=np.intp))[0]
-    return np.array(
-        [
-            g1 * s1,
-            g2 * s1**2 + g1 * s2,
-            g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
-            g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4,
-        ]
-    )
+    with np.errstate(over="ignore", invalid="ignore"):  # a motion too fast for floating point is refused later
+        return np.array(
+            [
+                g1 * s1,
+                g2 * s1**2 + g1 * s2,
+                g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
+                g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4,
+            ]
+        )
 
 
 @runtime_checkable
@@ -1216,8 +1217,12 @@ def _times(times: object, breaks: NDArray[np.float64]) -> NDArray[np.float64]:
     return t
 
 
-def _finite_or_refuse(arrays: Sequence[NDArray[np.float64]], why: str) -> None:
-    if not all(np.all(np.isfinite(a)) for a in arrays):
+#: Largest rate or acceleration entry a motion may have: the checks after it square and sum them (norms, speed^2).
+_SQUARE_LIMIT = 1e150
+
+
+def _finite_or_refuse(arrays: Sequence[NDArray[np.float64]], why: str, limit: float = math.inf) -> None:
+    if not all(np.all(np.abs(a) <= limit) for a in arrays):  # NaN fails too
         raise ValueError(why)
 
 
@@ -1601,9 +1606,10 @@ def follow_path(
         pd = np.einsum("nij,nj->ni", J, qd)
         reached = np.einsum("nij,nj->ni", J, qdd) + bias[:, :3]
     _finite_or_refuse(
-        [qd, qdd, pd],
+        [qd, qdd, pd, reached, rates, accels],
         f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
         f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow",
+        _SQUARE_LIMIT,
     )
     _motion_followed_or_refuse(arm, q, t, pd, reached, rates[:, :3], accels[:, :3], name)
     _steps_explained_or_refuse(q, qd, qdd, t, name)
