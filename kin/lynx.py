@@ -892,6 +892,42 @@ class Lynxmotion:
                 block[:, k] = entry
         return out
 
+    def tool_frame(self, q: ArrayLike) -> Float:
+        """The end frame {5} alone, :math:`{}^0_5T` (Eq. 3): ``transforms(q)[..., -1, :, :]`` without the other four.
+
+        Lambdified from the same symbolic chain as :meth:`transforms` (only its 16 entries of T05),
+        written block by block into one preallocated array.
+
+        Parameters
+        ----------
+        q : array_like, shape (5,) or (N, 5)
+            Joint angles (rad).
+
+        Returns
+        -------
+        T : ndarray, shape (4, 4) or (N, 4, 4)
+            The pose of frame {5} in frame {0} (mm).
+
+        Examples
+        --------
+        >>> arm = Lynxmotion()
+        >>> arm.tool_frame([0, 0, 0, 0, 0]).round(9) + 0.0
+        array([[  1.,   0.,   0., 600.],
+               [  0.,  -1.,   0.,   0.],
+               [  0.,   0.,  -1., -50.],
+               [  0.,   0.,   0.,   1.]])
+        >>> Q = np.random.default_rng(0).uniform(-3, 3, (4, 5))
+        >>> float(np.abs(arm.tool_frame(Q) - arm.transforms(Q)[:, -1]).max()) < 1e-12   # the same entries
+        True
+        """
+        one = _five(q)
+        if one is not None:
+            return np.array(_fk_end_frame("math")(*one, *self.dimensions), dtype=float).reshape(4, 4)
+        Q = _joint_array(q, "q")
+        if Q.ndim == 1:
+            return self.tool_frame(Q[None])[0]
+        return _fill(_fk_end_frame("numpy"), list(Q.T), self.dimensions, (4, 4))
+
     def symbolic_fk(self, symbolic_dimensions: bool = False) -> sp.Matrix:
         r"""The symbolic end transform :math:`{}^0_5T` (Eq. 3) as a sympy matrix.
 

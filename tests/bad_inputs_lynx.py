@@ -44,6 +44,8 @@ ENTRIES = [
     Entry("Lynxmotion.fk", lambda q: ARM.fk(q), {"q": Q}),
     Entry("Lynxmotion.fk (batch)", lambda q: ARM.fk(q), {"q": [Q, Q]}),
     Entry("Lynxmotion.transforms", lambda q: ARM.transforms(q), {"q": Q}),
+    Entry("Lynxmotion.tool_frame", lambda q: ARM.tool_frame(q), {"q": Q}),
+    Entry("Lynxmotion.tool_frame (batch)", lambda q: ARM.tool_frame(q), {"q": [Q, Q]}),
     Entry(
         "Lynxmotion.symbolic_fk",
         lambda symbolic_dimensions: ARM.symbolic_fk(symbolic_dimensions),

@@ -373,3 +373,18 @@ def test_fk_bad_input(bad, match):
 def test_bad_flags(call, match):
     with pytest.raises(ValueError, match=match):
         call(Lynxmotion())
+
+
+def test_tool_frame_is_the_last_of_the_transforms(rng):
+    for dims in ARMS.values():
+        arm = Lynxmotion(**dims)
+        Q = rng.uniform(-np.pi, np.pi, (5000, 5))
+        T = arm.tool_frame(Q)
+        assert T.shape == (5000, 4, 4)
+        np.testing.assert_allclose(T, arm.transforms(Q)[:, -1], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(T[:, :3, 3], arm.fk(Q)[:, :3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame(Q[7]), T[7], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame(Q[7].tolist()), T[7], rtol=0, atol=1e-12)
+        assert arm.tool_frame(Q[:0]).shape == (0, 4, 4)
+    with pytest.raises(ValueError, match="q must have 5 entries"):
+        Lynxmotion().tool_frame([0.0, 0.0])

@@ -60,6 +60,30 @@ def closed_form_jacobian(q, L1=L1, L2=L2, L3=L3):
     return J
 
 
+def closed_form_tool_frame(q, d1=D1, L1=L1, L2=L2, L3=L3):
+    """Hand-written numpy closed form of T05 (the product of Table 1, simplified by hand)."""
+    t1, t2, t3, t4, t5 = q.T
+    t23 = t2 + t3
+    t234 = t23 + t4
+    c1, s1, c5, s5, c234, s234 = np.cos(t1), np.sin(t1), np.cos(t5), np.sin(t5), np.cos(t234), np.sin(t234)
+    r = L1 * np.cos(t2) + L2 * np.cos(t23) + L3 * s234
+    T = np.zeros((len(q), 4, 4))
+    T[:, 0, 0] = s1 * s5 + c1 * c5 * c234
+    T[:, 0, 1] = s1 * c5 - s5 * c1 * c234
+    T[:, 0, 2] = s234 * c1
+    T[:, 0, 3] = r * c1
+    T[:, 1, 0] = s1 * c5 * c234 - s5 * c1
+    T[:, 1, 1] = -s1 * s5 * c234 - c1 * c5
+    T[:, 1, 2] = s1 * s234
+    T[:, 1, 3] = r * s1
+    T[:, 2, 0] = s234 * c5
+    T[:, 2, 1] = -s5 * s234
+    T[:, 2, 2] = -c234
+    T[:, 2, 3] = d1 + L1 * np.sin(t2) + L2 * np.sin(t23) - L3 * c234
+    T[:, 3, 3] = 1.0
+    return T
+
+
 def math_fk(q):
     """Plain-Python closed form of one pose (the baseline of fk's single call)."""
     t1, t2, t3, t4, t5 = q
@@ -152,6 +176,18 @@ def run():
         )
     )
     del T
+    t_end, T = best_time(arm.tool_frame, q, repeats=3)
+    t_end_ref, T_ref = best_time(closed_form_tool_frame, q, repeats=3)
+    assert np.abs(T - T_ref).max() < 1e-9
+    rows.append(
+        (
+            "tool_frame, 1e6 configurations (N, 4, 4)",
+            f"{t_end / N * 1e6:.2f} us/config",
+            f"{t_end / t_end_ref:.2f}x numpy closed form",
+            "<= 1.2x",
+        )
+    )
+    del T, T_ref
 
     t_jac, J = best_time(arm.jacobian, q, repeats=3)
     t_jac_ref, J_ref = best_time(closed_form_jacobian, q, repeats=3)
