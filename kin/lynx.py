@@ -504,6 +504,29 @@ def _joint_array(value: Any, name: str) -> Float:
     return Q
 
 
+def _wrap_one(a: float) -> float:
+    """:func:`kin.angles.wrap_unchecked` of one Python float, bit for bit (Python's % is numpy's mod for floats)."""
+    if -math.pi < a <= math.pi:
+        return a
+    out = math.pi - (math.pi - a) % _TWO_PI
+    return out + _TWO_PI if out <= -math.pi else out
+
+
+def _rigid_one(rows: list[list[float]]) -> bool:
+    """Whether one 4 x 4 frame (nested lists of floats) is finite and rigid to RIGID_TOL, on Python floats."""
+    (a, b, c, _), (d, e, f, _), (g, h, i, _), last = rows
+    if not math.isfinite(sum(rows[0]) + sum(rows[1]) + sum(rows[2]) + sum(last)):
+        return False
+    gram = (a * a + b * b + c * c - 1.0, d * d + e * e + f * f - 1.0, g * g + h * h + i * i - 1.0)
+    cross = (a * d + b * e + c * f, a * g + b * h + c * i, d * g + e * h + f * i)
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    return (
+        max(map(abs, gram + cross)) <= RIGID_TOL
+        and abs(det - 1.0) <= RIGID_TOL
+        and max(abs(last[0]), abs(last[1]), abs(last[2]), abs(last[3] - 1.0)) <= RIGID_TOL
+    )
+
+
 def _wrapped(rows: list[list[float]]) -> Float:
     """Rows of angles as an array, wrapped to (-pi, pi].
 
@@ -1816,6 +1839,8 @@ class Lynxmotion:
     # ------------------------------------------------------------------ inverse (frames)
     def _frames_in(self, T: ArrayLike) -> Float:
         """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
+        if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64 and _rigid_one(T.tolist()):
+            return T  # one frame that passes: checked on Python floats (a frame that fails gets the full message)
         F = finite_array(T, "T", ndim=(2, 3))
         if F.shape[-2:] != (4, 4):
             raise ValueError(
@@ -1887,18 +1912,36 @@ class Lynxmotion:
     def _frame_solutions_one(self, F: Float) -> tuple[Float, float, float]:
         """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""
         g = self._g
-        (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = F.tolist()
         phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
         rows: list[list[float]] = []
         if out <= _PLANE_SINE:
+            fk, dims = _fk_end_frame("math"), self.dimensions
+            position, rotation = RESIDUAL_FACTOR * g.tol, RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
             for shoulder, elbow in BRANCHES:
                 ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
-                if ok:
-                    rows.append(list(q))
-        S = _wrapped(rows)
-        if len(S):
-            end = np.array([_fk_end_frame("math")(*q, *self.dimensions) for q in S.tolist()], dtype=float)
-            S = S[~self._misses(end, np.broadcast_to(F.reshape(16), end.shape))]
+                if not ok:
+                    continue
+                q = [_wrap_one(v) for v in q]
+                # the residual check of _misses, on Python floats: the solution must reproduce the frame
+                e00, e01, e02, e03, e10, e11, e12, e13, e20, e21, e22, e23, *_ = fk(*q, *dims)
+                if (
+                    max(abs(e03 - px), abs(e13 - py), abs(e23 - pz)) <= position
+                    and max(
+                        abs(e00 - r00),
+                        abs(e01 - r01),
+                        abs(e02 - r02),
+                        abs(e10 - r10),
+                        abs(e11 - r11),
+                        abs(e12 - r12),
+                        abs(e20 - r20),
+                        abs(e21 - r21),
+                        abs(e22 - r22),
+                    )
+                    <= rotation
+                ):
+                    rows.append(q)
+        S = np.array(rows, dtype=float).reshape(len(rows), 5)
         wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
         return S, math.asin(min(out, 1.0)), wrist
 
