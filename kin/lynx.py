@@ -327,6 +327,12 @@ def _fk_position(module: str) -> Callable[..., list[Any]]:
 
 
 @cache
+def _fk_pose(module: str) -> Callable[..., list[Any]]:
+    """The pose [x, y, z, psi, mu] (Eq. 6), lambdified from the symbolic T05 (the single-call fast path)."""
+    return sp.lambdify((*THETA, *DIMENSIONS), list(_symbolic_pose()), modules=module, cse=True)
+
+
+@cache
 def _fk_frames(module: str) -> Callable[..., list[Any]]:
     """All 80 entries of the five frames, row-major per frame, lambdified from the symbolic chain."""
     return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()), modules=module, cse=True)
@@ -470,6 +476,10 @@ def _five(value: object) -> list[float] | None:
     check (:func:`kin._check.finite_array`), which accepts or refuses it with a message.
     """
     kind = type(value)
+    if kind is list and len(value) == 5:  # type: ignore[arg-type]
+        a, b, c, d, e = value  # type: ignore[misc]
+        if type(a) is float and type(b) is float and type(c) is float and type(d) is float and type(e) is float:
+            return value if math.isfinite(a + b + c + d + e) else None  # type: ignore[return-value]
     if kind is np.ndarray:
         arr: NDArray[Any] = value  # type: ignore[assignment]
         if arr.shape != (5,) or arr.dtype != np.float64:
@@ -767,12 +777,14 @@ class Lynxmotion:
         lim = np.array(limits)
         full = (lim[:, 1] - lim[:, 0]) >= _TWO_PI - ANGLE_TOL
         object.__setattr__(self, "_g", _Geometry(d1, L1, L2, L3, L1 + L2, abs(L1 - L2), REACH_RTOL * size))
+        object.__setattr__(self, "_dims", (d1, L1, L2, L3))
         object.__setattr__(self, "_full", full)
         object.__setattr__(self, "_lo", np.where(full, 0.0, lim[:, 0]))
         object.__setattr__(self, "_hi", np.where(full, np.inf, lim[:, 1]))
 
     # private caches set in __post_init__ (not dataclass fields: equality and hashing use the fields)
     _g: _Geometry = field(init=False, repr=False, compare=False)
+    _dims: tuple[float, float, float, float] = field(init=False, repr=False, compare=False)
     _full: NDArray[np.bool_] = field(init=False, repr=False, compare=False)
     _lo: Float = field(init=False, repr=False, compare=False)
     _hi: Float = field(init=False, repr=False, compare=False)
@@ -853,8 +865,7 @@ class Lynxmotion:
         """
         one = _five(q)
         if one is not None:
-            x, y, z = _fk_position("math")(*one, *self.dimensions)
-            return np.array([x, y, z, one[1] + one[2] + one[3], one[4]], dtype=float)
+            return np.array(_fk_pose("math")(*one, *self._dims))  # five floats: a float64 array
         Q = _joint_array(q, "q")
         t = Q.T
         out = np.empty(Q.shape)

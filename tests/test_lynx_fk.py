@@ -129,7 +129,15 @@ def test_symbolic_and_numeric_transforms_agree(rng):
 
 def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
     """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
-    caches = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
+    caches = (
+        lynx._symbolic_rows,
+        lynx._symbolic_frames,
+        lynx._symbolic_pose,
+        lynx._fk_position,
+        lynx._fk_pose,
+        lynx._fk_frames,
+        lynx._fk_end_frame,
+    )
     original = lynx._symbolic_rows()
     doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
     try:
@@ -142,6 +150,8 @@ def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
         np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
         np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
         np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame([0.0] * 5)[:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame(np.zeros((2, 5)))[:, :3, 3], [expected] * 2, atol=1e-12)
     finally:
         monkeypatch.undo()
         for c in caches:

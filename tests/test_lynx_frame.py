@@ -244,3 +244,28 @@ def test_rigid_tolerance_is_stated_in_the_message_and_batches_name_the_frame():
     with pytest.raises(ValueError, match="strict must be True or False"):
         arm.ik_frame(T, strict="yes")
     assert arm.ik_frame(np.zeros((0, 4, 4))).shape == (0, 4, 5)
+
+
+def test_the_single_frame_path_wraps_and_checks_as_the_batch_does():
+    import math
+
+    from kin.angles import wrap_unchecked
+    from kin.lynx import _rigid_one, _wrap_one
+
+    rng = np.random.default_rng(8)
+    x = np.concatenate([rng.uniform(-50, 50, 5000), [math.pi, -math.pi, 3 * math.pi, -3 * math.pi, 1e-300, -1e-17]])
+    x = np.concatenate([x, np.nextafter(x, np.inf), np.nextafter(x, -np.inf)])
+    assert np.array_equal(np.array([_wrap_one(v) for v in x.tolist()]), wrap_unchecked(x))
+    arm = Lynxmotion()
+    Q = rng.uniform(-np.pi, np.pi, (200, 5))
+    T = arm.transforms(Q)[:, -1]
+    assert all(_rigid_one(F.tolist()) for F in T)
+    for F in T[:50]:
+        np.testing.assert_array_equal(
+            arm.ik_frame(F), arm.ik_frame(F[None])[0][~np.isnan(arm.ik_frame(F[None])[0, :, 0])]
+        )
+    bent = T[0].copy()
+    bent[0, 0] += 1e-6
+    assert not _rigid_one(bent.tolist())
+    with pytest.raises(ValueError, match="not a rigid transform"):
+        arm.ik_frame(bent)
