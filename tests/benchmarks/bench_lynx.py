@@ -144,7 +144,7 @@ def run():
     pose1 = arm.fk(q1).tolist()
     frame1 = arm.transforms(q1)[-1]
     for label, fn, ref, arg, target in [
-        ("fk(q), one configuration", arm.fk, math_fk, q1, "<= 10x"),
+        ("fk(q), one configuration", arm.fk, math_fk, q1, "<= 2.5x"),
         ("ik(pose), one pose", arm.ik, math_ik, pose1, "<= 20x"),
         ("ik_all(pose), one pose", arm.ik_all, math_ik_all, pose1, "<= 25x"),
     ]:
@@ -152,9 +152,14 @@ def run():
         rows.append((label, f"{t_kin * 1e6:.2f} us", f"{t_kin / t_ref:.1f}x plain math ({t_ref * 1e6:.2f} us)", target))
     t_tf1 = per_call(arm.transforms, q1)
     rows.append(("transforms(q), one configuration", f"{t_tf1 * 1e6:.2f} us", "", ""))
-    t_frame = per_call(arm.ik_frame, frame1, number=500)
+    t_frame, t_ref = paired(arm.ik_frame, lambda _: math_fk(q1), frame1, number=500)
     rows.append(
-        ("ik_frame(T), one frame (4 solutions, checked)", f"{t_frame * 1e6:.0f} us", "per slider move", "<< 100 ms")
+        (
+            "ik_frame(T), one frame (4 solutions, checked)",
+            f"{t_frame * 1e6:.1f} us",
+            f"{t_frame / t_ref:.0f}x plain math fk ({t_ref * 1e6:.2f} us)",
+            "<= 30 us, <= 20x",
+        )
     )
     t_pof = per_call(arm.pose_of_frame, frame1, number=500)
     rows.append(("pose_of_frame(T), one frame", f"{t_pof * 1e6:.0f} us", "", ""))
@@ -172,7 +177,7 @@ def run():
             "transforms, 1e6 configurations (N, 5, 4, 4)",
             f"{t_tf / N * 1e6:.2f} us/config",
             f"{t_tf / t_kin:.1f}x fk in this run",
-            "<= 1.0 us, <= 8x",
+            "<= 1.0 us, <= 4x",
         )
     )
     del T
