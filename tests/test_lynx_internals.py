@@ -4,12 +4,26 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import kin.lynx as lynx
-from kin import Unreachable
-from kin.lynx import DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
+import kin.angles as angles
+import kin.lynx.frame as frame
+import kin.lynx.ik as lynx_ik
+import kin.lynx.model as model
+import kin.lynx.symbolic as symbolic
+from kin import Unreachable, wrap
+from kin.lynx import BRANCHES, DIMENSIONS, THETA, Lynxmotion, WorkspaceSection
 from kin.mdh import mdh_transform
 
-CACHES = (lynx._symbolic_rows, lynx._symbolic_frames, lynx._fk_position, lynx._fk_frames, lynx._fk_end_frame)
+from .conftest import ARMS
+from .test_lynx_fk import link_product
+from .test_lynx_velocity import central_jacobian, det_by_hand
+
+CACHES = (
+    symbolic._symbolic_rows,
+    symbolic._symbolic_frames,
+    symbolic._fk_position,
+    symbolic._fk_frames,
+    symbolic._fk_end_frame,
+)
 
 
 def closed_form(q, d1, L1, L2, L3):
@@ -25,11 +39,11 @@ def test_the_derivation_rebuilt_from_scratch(rng):
         c.cache_clear()
     try:
         d1, L1, L2, L3 = DIMENSIONS
-        rows = lynx._symbolic_rows()
+        rows = symbolic._symbolic_rows()
         assert [r.n for r in rows] == [1, 2, 3, 4, 5] and [r.theta for r in rows] == list(THETA)
         assert [r.a for r in rows] == [0, 0, L1, L2, 0] and [r.d for r in rows] == [d1, 0, 0, 0, L3]
         assert [r.alpha for r in rows] == [0, sp.pi / 2, 0, 0, sp.pi / 2]
-        frames = lynx._symbolic_frames()
+        frames = symbolic._symbolic_frames()
         assert len(frames) == 5 and all(T.shape == (4, 4) for T in frames)
         assert frames[2][2, 3] == L1 * sp.sin(THETA[1]) + d1  # simplified with the sum of angles
         arm = Lynxmotion(d1=90.0, L1=310.0, L2=280.0, L3=120.0)
@@ -46,7 +60,7 @@ def test_the_derivation_rebuilt_from_scratch(rng):
             np.testing.assert_allclose(arm.transforms(q.tolist()), want, atol=1e-10)
             np.testing.assert_allclose(arm.transforms(q[None])[0], want, atol=1e-10)
             S = arm.ik_frame(want[-1])
-            assert len(S) == 4 and np.min(np.abs(lynx.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
+            assert len(S) == 4 and np.min(np.abs(angles.wrap_unchecked(S - q)).max(axis=1)) < 1e-6
         P = arm.symbolic_position(symbolic_dimensions=True)
         assert (
             P.shape == (3, 1)
@@ -66,13 +80,13 @@ def test_the_derivation_rebuilt_from_scratch(rng):
 def test_the_residual_check_drops_solutions_that_miss_the_frame(monkeypatch, error, kept):
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = lynx._frame_branch
+    original = frame._frame_branch
 
     def off(ops, g, phi, psi, mu, u_end, z, shoulder, elbow):
         ok, (t1, t2, t3, t4, t5) = original(ops, g, phi, psi, mu, u_end, z, shoulder, elbow)
         return ok, (t1, t2 + error, t3, t4, t5)  # a kernel that misses by `error` rad
 
-    monkeypatch.setattr(lynx, "_frame_branch", off)
+    monkeypatch.setattr(frame, "_frame_branch", off)
     assert len(arm.ik_frame(T)) == kept
     S = arm.ik_frame(np.stack([T, T]))
     assert (~np.isnan(S[..., 0])).sum() == 2 * kept
@@ -133,7 +147,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
     """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = lynx._fk_end_frame
+    original = symbolic._fk_end_frame
 
     def shifted(module):
         f = original(module)
@@ -146,7 +160,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
 
         return g
 
-    monkeypatch.setattr(lynx, "_fk_end_frame", shifted)
+    monkeypatch.setattr(frame, "_fk_end_frame", shifted)
     sols = arm.ik_frame(T)
     assert len(sols) == 2 and np.all(sols[:, 2] > 0), what
     S = arm.ik_frame(np.stack([T, T, T]))
@@ -215,3 +229,90 @@ def test_path_starts_on_the_first_branch_that_reaches_its_first_sample():
     q = arm.ik_path([only_back, everyone])
     np.testing.assert_allclose(q[0], arm.ik(only_back, shoulder="back"), atol=1e-12)  # back / up: the first valid
     assert np.isfinite(q).all()
+
+
+def test_the_symbolic_derivation_from_scratch(rng):
+    # the chain, its Jacobians and det J are derived once per process (functools.cache) and then reused;
+    # derived again here, with the caches emptied, they must give the same numbers
+    cached = [f for f in vars(symbolic).values() if callable(getattr(f, "cache_clear", None))]
+    assert len(cached) >= 10
+    for f in cached:
+        f.cache_clear()
+    arm = Lynxmotion(**ARMS["L1!=L2"])
+    q, qd = rng.uniform(-np.pi, np.pi, (40, 5)), rng.normal(size=(40, 5))
+    np.testing.assert_allclose(arm.fk(q)[:, :3], closed_form(q, *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.fk(q[0])[:3], closed_form(q[0], *arm.dimensions), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.transforms(q[0]), link_product(arm, q[0]), rtol=0, atol=1e-9)
+    J = arm.jacobian(q)
+    np.testing.assert_allclose(J, central_jacobian(arm, q), rtol=0, atol=1e-5)
+    np.testing.assert_allclose(arm.jacobian(q[0]), J[0], rtol=0, atol=1e-12)
+    h = 1e-6
+    fd = (arm.jacobian(q + h * qd) - arm.jacobian(q - h * qd)) / (2 * h)
+    np.testing.assert_allclose(arm.jacobian_dot(q, qd), fd, rtol=0, atol=1e-6 * np.abs(fd).max())
+    np.testing.assert_allclose(arm.geometric_jacobian(q)[:, :3], J[:, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.geometric_jacobian(q[0])[:3], J[0, :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(arm.manipulability(q), np.abs(det_by_hand(arm, q)), rtol=1e-9, atol=1e-6)
+    pose = arm.fk(q[1])
+    assert np.abs(arm.fk(arm.ik(pose)) - pose).max() <= 1e-9
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_transforms_equal_the_link_product_across_blocks(dims, rng):
+    arm = Lynxmotion(**dims)
+    n = 2 * model._BLOCK + 17  # three blocks, the last one partial
+    Q = rng.uniform(-4, 4, (n, 5))
+    T = arm.transforms(Q)
+    for k in (0, 1, model._BLOCK - 1, model._BLOCK, 2 * model._BLOCK, n - 1):
+        np.testing.assert_allclose(T[k], link_product(arm, Q[k]), atol=1e-10)
+    np.testing.assert_array_equal(T[:, :, 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (n, 5, 4)))
+    np.testing.assert_allclose(T[:, -1, :3, 3], arm.fk(Q)[:, :3], atol=1e-9)
+
+
+def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
+    """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
+    caches = (
+        symbolic._symbolic_rows,
+        symbolic._symbolic_frames,
+        symbolic._symbolic_pose,
+        symbolic._fk_position,
+        symbolic._fk_pose,
+        symbolic._fk_frames,
+        symbolic._fk_end_frame,
+    )
+    original = symbolic._symbolic_rows()
+    doubled = tuple(r._replace(a=2 * r.a) if r.n == 4 else r for r in original)  # a_3 = 2 L2
+    try:
+        for c in caches:
+            c.cache_clear()
+        monkeypatch.setattr(symbolic, "_symbolic_rows", lambda: doubled)
+        arm = Lynxmotion()
+        expected = [300 + 600 + 0, 0, 100 - 150]
+        np.testing.assert_allclose(arm.fk([0.0, 0.0, 0.0, 0.0, 0.0])[:3], expected, atol=1e-12)  # math path
+        np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
+        np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame([0.0] * 5)[:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame(np.zeros((2, 5)))[:, :3, 3], [expected] * 2, atol=1e-12)
+    finally:
+        monkeypatch.undo()
+        for c in caches:
+            c.cache_clear()
+    np.testing.assert_allclose(Lynxmotion().fk([0.0] * 5)[:3], [600, 0, -50], atol=1e-12)
+
+
+@pytest.mark.parametrize("dims", ARMS.values(), ids=ARMS.keys())
+def test_single_pose_path_agrees_with_batch(dims, rng):
+    arm = Lynxmotion(**dims)
+    q = wrap(rng.uniform(-np.pi, np.pi, (300, 5)))
+    poses = arm.fk(q)
+    S, dup = lynx_ik._branches(arm, poses)
+    for k, pose in enumerate(poses):
+        rows = S[k][~np.isnan(S[k, :, 0]) & ~dup[k]]
+        np.testing.assert_allclose(arm.ik_all(pose), rows, atol=1e-12)
+        np.testing.assert_allclose(arm.ik_all(pose.tolist()), rows, atol=1e-12)
+        for b, (s, e) in enumerate(BRANCHES):
+            if np.isnan(S[k, b, 0]):
+                with pytest.raises(Unreachable, match=f"{s} shoulder"):
+                    arm.ik(pose, elbow=e, shoulder=s)
+            else:
+                np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)
