@@ -85,3 +85,29 @@ def test_plans_round_a_sphere_from_far_away_are_refused():
         detour_paths(start, goal, ball, 75.0)
     with pytest.raises(Unreachable, match=r"keyframe K0 cannot be reached: the point \(1e\+308, 125, 200\) mm"):
         avoid_sphere(Lynxmotion(), start, goal, ball, 100.0, 20.0)
+
+
+def min_snap_case(**bounds):
+    from kin import min_snap
+
+    W, T = np.array([[0.0, 0.0], [30.0, 10.0], [50.0, 40.0]]), [1.0, 2.0]
+    return min_snap(W, T, 9, keep_out=([10.0, 10.0], 1.0), samples_per_segment=10, **bounds)
+
+
+@pytest.mark.parametrize("bound", [1e12, 1e16, 1e300, 1e308])
+def test_a_bound_too_loose_to_bind_gives_the_unbounded_answer(bound):
+    # 1e16 mm/s gave a 30x costlier trajectory (Clarabel's scaling broke on the row), 1e12 a solver failure,
+    # 1e308 an overflow warning
+    free = min_snap_case().cost()
+    assert min_snap_case(max_speed=bound, max_accel=1000.0).cost() == pytest.approx(free, rel=1e-9)
+    assert min_snap_case(max_accel=bound).cost() == pytest.approx(free, rel=1e-9)
+
+
+def test_a_left_out_row_that_binds_is_solved_with(monkeypatch):
+    import kin.minsnap.qp as qp
+
+    tight = min_snap_case(max_speed=50.0)
+    assert tight.cost() > 1.01 * min_snap_case().cost()  # the bound binds
+    monkeypatch.setattr(qp, "LOOSE_BOUND", 0.0)  # every row left out first: the answer breaks them all
+    again = min_snap_case(max_speed=50.0)
+    assert again.cost() == pytest.approx(tight.cost(), rel=1e-9)

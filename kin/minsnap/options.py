@@ -78,6 +78,12 @@ FEASIBILITY_SLACK = 1e-12
 #: An inequality is satisfied if its violation is at most this, relative to its bound.
 INEQUALITY_TOL = 1e-7
 
+#: A speed or acceleration bound row whose right-hand side (nondimensional, the row scaled to a largest entry of
+#: 1) is above this is left out of the QP: so loose a row cannot bind a trajectory of the waypoints' scale, and
+#: Clarabel's scaling breaks on it (a bound of 1e16 mm/s gave a 30x costlier answer). It is checked afterwards,
+#: and the QP solved with it if it binds after all.
+LOOSE_BOUND = 1e6
+
 #: An inequality is taken as active for polishing when its slack is below this (relative) ...
 ACTIVE_SLACK = 1e-6
 

@@ -24,6 +24,7 @@ from .options import (
     INEQUALITY_TOL,
     KEEP_OUT_ON_AXIS,
     KEEP_OUT_VERTICAL,
+    LOOSE_BOUND,
     MAX_QP_ROWS,
     MAX_QP_UNKNOWNS,
     MAX_REFINEMENT_STEPS,
@@ -217,13 +218,15 @@ def _bound_rows(qp: _QP, bounds: list[tuple[int, NDArray[np.float64], str]], s: 
     mats, rhs, names, scales = [], [], [], []
     for nu, b, name in bounds:
         E, e0 = _evaluation(qp, nu, s)
-        bn = b * S.Tref**nu / S.L  # the bound in nondimensional units
+        with np.errstate(over="ignore"):  # a bound beyond the floating-point range: an infinite row, left out
+            bn = b * S.Tref**nu / S.L  # the bound in nondimensional units
         big = np.maximum(abs(E).max(axis=1).toarray().ravel(), _TINY)
         Es = sps.diags(1.0 / big) @ E
         for sign in (1.0, -1.0):
             mats.append(_stack_dims(sign * Es, D))
-            rhs.append(((bn[None, :] - sign * e0) / big[:, None]).T.ravel())
-            scales.append(np.repeat(bn, len(big)) / np.tile(big, D))
+            with np.errstate(over="ignore", invalid="ignore"):
+                rhs.append(((bn[None, :] - sign * e0) / big[:, None]).T.ravel())
+                scales.append(np.repeat(bn, len(big)) / np.tile(big, D))
             names.append(name)
     if not mats:
         return _Inequalities(sps.csr_matrix((0, qp.size * D)), np.zeros(0), (), np.zeros(0))
@@ -391,12 +394,14 @@ def _cvxpy(
     s = _samples(samples)
     if qp.size == 0:  # the conditions leave nothing free: one trajectory, feasible or not
         return _determined(qp, bounds, sphere, s, t_start)
-    ineq = _bound_rows(qp, bounds, s)
-    rounds = 0
-    if sphere is None:
-        z, duals, status = _solve_qp(qp, ineq)
-    else:
-        z, duals, status, ineq, rounds = _sequential_convex(qp, ineq, sphere, s)
+    every = _bound_rows(qp, bounds, s)
+    every = _rows(every, every.b < np.inf)  # a bound beyond the floating-point range binds nothing
+    loose = every.b > LOOSE_BOUND  # rows that far from binding only spoil the solver's scaling: left out
+    z, duals, status, ineq, rounds = _solve_bounded(qp, _rows(every, ~loose), sphere, s)
+    left_out = _rows(every, loose)  # checked below with the others
+    if np.any(left_out.A @ z.T.ravel() > left_out.b):  # one binds after all: solve with every row
+        z, duals, status, ineq, rounds = _solve_bounded(qp, every, sphere, s)
+        left_out = _rows(every, np.zeros(len(loose), dtype=bool))
     polished = _polish(qp, ineq, z, duals)
     U0, b0 = qp.unpack(z)
     vec = z.T.ravel()
@@ -414,7 +419,7 @@ def _cvxpy(
         vec = zp.T.ravel()
         size = _natural(S, *_taylor(S, U, bub))[:, None, None]
         solver_error = float(np.max(np.abs(U - U0) / size))
-    _inequalities_hold_or_refuse(ineq, vec)
+    _inequalities_hold_or_refuse(_join(ineq, left_out), vec)
     c, e = _taylor(S, U, bub)
     unconstrained = not ineq.A.shape[0] and inp.n >= 2 * inp.r - 1
     return _verified(
@@ -433,6 +438,20 @@ def _cvxpy(
         solver_error=solver_error,
         rounds=rounds,
     )
+
+
+def _rows(ineq: _Inequalities, keep: NDArray[np.bool_]) -> _Inequalities:
+    return _Inequalities(ineq.A[keep], ineq.b[keep], ineq.names, ineq.scale[keep])
+
+
+def _solve_bounded(
+    qp: _QP, ineq: _Inequalities, sphere: tuple[NDArray[np.float64], float] | None, s: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], str, _Inequalities, int]:
+    """Clarabel on the bound rows, and on the keep-out sphere by sequential convex programming."""
+    if sphere is None:
+        z, duals, status = _solve_qp(qp, ineq)
+        return z, duals, status, ineq, 0
+    return _sequential_convex(qp, ineq, sphere, s)
 
 
 def _qp_limits_or_refuse(
