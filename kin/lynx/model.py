@@ -57,7 +57,8 @@ MAX_NEAR_ROLL = 1e6
 #: and the smallest singular value of the arm-plane block, ``L1 L2 |sin theta3| / (L1 + L2 + L3)^2`` over the
 #: product of the other two. At or below it :meth:`Lynxmotion.singularity` names a singularity and
 #: :meth:`Lynxmotion.joint_rates` damps; above it the rates are exact, with a relative error of at most about
-#: ``2.5 eps / 1e-9 = 5.5e-7`` (the condition number, the largest singular value being below 2.5, times rounding).
+#: ``3 eps / 1e-9 = 6.7e-7`` (the condition number times rounding; the largest singular value is at most the
+#: Frobenius norm: each joint's column moves the end by at most the reach, and psi and mu add 4, so below 3).
 SINGULAR_TOL = 1e-9
 #: Default damping of :meth:`Lynxmotion.joint_rates`: the singularity threshold itself, and its smallest value (a
 #: smaller one would invert exactly what :meth:`Lynxmotion.singularity` calls singular).
