@@ -83,6 +83,7 @@ def close_enough(exact, estimate, sigma, scale):
     return abs(exact - estimate) <= SIGMAS * sigma + 1e-12 * scale
 
 
+@pytest.mark.slow  # a Monte Carlo estimate per arm (about 5 s)
 def test_volume_and_area_of_120_random_arms_against_monte_carlo():
     rng = np.random.default_rng(2023)
     bad = []
@@ -119,6 +120,7 @@ ISSUE = {  # the arms of the issue, with the volumes its Monte Carlo and Pappus 
 }
 
 
+@pytest.mark.slow  # 1e6 Monte Carlo samples each
 @pytest.mark.parametrize(("dims", "theta2", "quoted"), ISSUE.values(), ids=ISSUE.keys())
 def test_the_arms_of_the_issue(dims, theta2, quoted):
     arm = arm_with(theta2, **dims)
