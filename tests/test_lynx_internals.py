@@ -273,7 +273,9 @@ def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
     caches = (
         symbolic._symbolic_rows,
         symbolic._symbolic_frames,
+        symbolic._symbolic_pose,
         symbolic._fk_position,
+        symbolic._fk_pose,
         symbolic._fk_frames,
         symbolic._fk_end_frame,
     )
@@ -289,6 +291,8 @@ def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
         np.testing.assert_allclose(arm.fk(np.zeros((2, 5)))[:, :3], [expected] * 2, atol=1e-12)  # numpy path
         np.testing.assert_allclose(arm.transforms([0.0] * 5)[-1][:3, 3], expected, atol=1e-12)
         np.testing.assert_allclose(arm.transforms(np.zeros((2, 5)))[:, -1, :3, 3], [expected] * 2, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame([0.0] * 5)[:3, 3], expected, atol=1e-12)
+        np.testing.assert_allclose(arm.tool_frame(np.zeros((2, 5)))[:, :3, 3], [expected] * 2, atol=1e-12)
     finally:
         monkeypatch.undo()
         for c in caches:

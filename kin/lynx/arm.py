@@ -100,12 +100,14 @@ class Lynxmotion:
         lim = np.array(limits)
         full = (lim[:, 1] - lim[:, 0]) >= _TWO_PI - ANGLE_TOL
         object.__setattr__(self, "_g", _Geometry(d1, L1, L2, L3, L1 + L2, abs(L1 - L2), REACH_RTOL * size))
+        object.__setattr__(self, "_dims", (d1, L1, L2, L3))
         object.__setattr__(self, "_full", full)
         object.__setattr__(self, "_lo", np.where(full, 0.0, lim[:, 0]))
         object.__setattr__(self, "_hi", np.where(full, np.inf, lim[:, 1]))
 
     # private caches set in __post_init__ (not dataclass fields: equality and hashing use the fields)
     _g: _Geometry = field(init=False, repr=False, compare=False)
+    _dims: tuple[float, float, float, float] = field(init=False, repr=False, compare=False)
     _full: NDArray[np.bool_] = field(init=False, repr=False, compare=False)
     _lo: Float = field(init=False, repr=False, compare=False)
     _hi: Float = field(init=False, repr=False, compare=False)
@@ -147,6 +149,13 @@ class Lynxmotion:
         See :func:`kin.lynx.fk.transforms`.
         """
         return fk.transforms(self, q)
+
+    def tool_frame(self, q: ArrayLike) -> Float:
+        """The end frame {5} alone, :math:`{}^0_5T` (Eq. 3), batch or one configuration.
+
+        See :func:`kin.lynx.fk.tool_frame`.
+        """
+        return fk.tool_frame(self, q)
 
     def symbolic_fk(self, symbolic_dimensions: bool = False) -> sp.Matrix:
         """The symbolic end transform :math:`{}^0_5T` (Eq. 3) as a sympy matrix.
@@ -190,6 +199,10 @@ class Lynxmotion:
         See :func:`kin.lynx.velocity.geometric_jacobian`.
         """
         return velocity.geometric_jacobian(self, q)
+
+    def _blocks(self, Q: Float) -> Any:
+        """The scaled Jacobian of a checked batch (N, 5), split in the arm's plane (``kin._rates``)."""
+        return velocity._blocks(self, Q)
 
     def manipulability(self, q: ArrayLike) -> float | Float:
         r"""Manipulability :math:`|\det J| = L_1 L_2\,|\sin\theta_3|\,|r|` of the analytic Jacobian (mm^3).

@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._check import finite_scalar
+from .._check import finite_array, finite_scalar
 from ..angles import wrap_unchecked
-from .model import _INT_LIMIT, _TWO_PI, MAX_LENGTH, MIN_LENGTH, Float
+from .model import _INT_LIMIT, _TWO_PI, MAX_LENGTH, MAX_NEAR_ANGLE, MAX_NEAR_ROLL, MIN_LENGTH, RIGID_TOL, Float
 
 
 def _five(value: object) -> list[float] | None:
@@ -20,6 +20,10 @@ def _five(value: object) -> list[float] | None:
     check (:func:`kin._check.finite_array`), which accepts or refuses it with a message.
     """
     kind = type(value)
+    if kind is list and len(value) == 5:  # type: ignore[arg-type]
+        a, b, c, d, e = value  # type: ignore[misc]
+        if type(a) is float and type(b) is float and type(c) is float and type(d) is float and type(e) is float:
+            return value if math.isfinite(a + b + c + d + e) else None  # type: ignore[return-value]
     if kind is np.ndarray:
         arr: NDArray[Any] = value  # type: ignore[assignment]
         if arr.shape != (5,) or arr.dtype != np.float64:
@@ -39,6 +43,42 @@ def _five(value: object) -> list[float] | None:
     if not math.isfinite(a + b + c + d + e):  # inf or NaN anywhere (or an overflowing sum: the full check decides)
         return None
     return values  # type: ignore[return-value]
+
+
+def _joint_array(value: Any, name: str) -> Float:
+    """Checked joint vectors (5,) or (N, 5): finite, and so is the pitch theta2 + theta3 + theta4 and its parts."""
+    Q = finite_array(value, name, last=5, ndim=(1, 2))
+    with np.errstate(over="ignore"):
+        pitch = np.abs(Q[..., 1:4]).sum(axis=-1)
+    if not np.all(np.isfinite(pitch)):
+        raise ValueError(
+            f"{name} must keep |theta2| + |theta3| + |theta4| finite (the pitch psi is their sum), got "
+            f"{_fmt(Q.reshape(-1, 5)[int(np.argmax(~np.isfinite(pitch.reshape(-1))))])} rad"
+        )
+    return Q
+
+
+def _wrap_one(a: float) -> float:
+    """:func:`kin.angles.wrap_unchecked` of one Python float, bit for bit (Python's % is numpy's mod for floats)."""
+    if -math.pi < a <= math.pi:
+        return a
+    out = math.pi - (math.pi - a) % _TWO_PI
+    return out + _TWO_PI if out <= -math.pi else out
+
+
+def _rigid_one(rows: list[list[float]]) -> bool:
+    """Whether one 4 x 4 frame (nested lists of floats) is finite and rigid to RIGID_TOL, on Python floats."""
+    (a, b, c, _), (d, e, f, _), (g, h, i, _), last = rows
+    if not math.isfinite(sum(rows[0]) + sum(rows[1]) + sum(rows[2]) + sum(last)):
+        return False
+    gram = (a * a + b * b + c * c - 1.0, d * d + e * e + f * f - 1.0, g * g + h * h + i * i - 1.0)
+    cross = (a * d + b * e + c * f, a * g + b * h + c * i, d * g + e * h + f * i)
+    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+    return (
+        max(map(abs, gram + cross)) <= RIGID_TOL
+        and abs(det - 1.0) <= RIGID_TOL
+        and max(abs(last[0]), abs(last[1]), abs(last[2]), abs(last[3] - 1.0)) <= RIGID_TOL
+    )
 
 
 def _wrapped(rows: list[list[float]]) -> Float:
@@ -93,6 +133,19 @@ def _limits(value: Any) -> tuple[tuple[float, float], ...]:
             f"{what} with low <= high and finite ends where bounded: theta{k + 1} has ({lim[k, 0]:g}, {lim[k, 1]:g})"
         )
     return tuple((float(lo), float(hi)) for lo, hi in lim)
+
+
+def _near(value: Any, name: str, ndim: tuple[int, ...]) -> Float:
+    """A checked starting joint vector, shape (5,) (or (N, 5)): finite, within MAX_NEAR_ANGLE and MAX_NEAR_ROLL."""
+    q = finite_array(value, name, last=5, ndim=ndim)
+    for joints, limit, what in ((slice(0, 4), MAX_NEAR_ANGLE, "theta1..theta4"), (4, MAX_NEAR_ROLL, "theta5")):
+        big = float(np.abs(q[..., joints]).max(initial=0.0))
+        if big > limit:
+            raise ValueError(
+                f"{name} must hold {what} of at most {limit:g} rad in size, got {big:g} rad: the solution is "
+                f"{name} plus a difference, and beyond that its rounding misses the pose by more than the tolerance"
+            )
+    return q
 
 
 def _fmt(values: ArrayLike) -> str:

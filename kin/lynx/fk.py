@@ -8,10 +8,20 @@ import numpy as np
 import sympy as sp
 from numpy.typing import ArrayLike
 
-from .._check import finite_array, flag
-from .checks import _five
+from .._check import flag
+from .checks import _five, _joint_array
 from .model import _BLOCK, _HALF_PI, Float, MDHRow, _table1
-from .symbolic import _entries, _fk_frames, _fk_position, _numbers, _symbolic_frames, _symbolic_rows
+from .symbolic import (
+    _entries,
+    _fill,
+    _fk_end_frame,
+    _fk_frames,
+    _fk_pose,
+    _fk_position,
+    _numbers,
+    _symbolic_frames,
+    _symbolic_rows,
+)
 
 if TYPE_CHECKING:
     from .arm import Lynxmotion
@@ -77,9 +87,8 @@ def fk(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        x, y, z = _fk_position("math")(*one, *arm.dimensions)
-        return np.array([x, y, z, one[1] + one[2] + one[3], one[4]], dtype=float)
-    Q = finite_array(q, "q", last=5, ndim=(1, 2))
+        return np.array(_fk_pose("math")(*one, *arm._dims))  # five floats: a float64 array
+    Q = _joint_array(q, "q")
     t = Q.T
     out = np.empty(Q.shape)
     x, y, z = _fk_position("numpy")(*t, *arm.dimensions)
@@ -127,7 +136,7 @@ def transforms(arm: Lynxmotion, q: ArrayLike) -> Float:
     one = _five(q)
     if one is not None:
         return np.array(_fk_frames("math")(*one, *arm.dimensions), dtype=float).reshape(5, 4, 4)
-    Q = finite_array(q, "q", last=5, ndim=(1, 2))
+    Q = _joint_array(q, "q")
     if Q.ndim == 1:
         return arm.transforms(Q[None])[0]
     frames = _fk_frames("numpy")
@@ -139,6 +148,43 @@ def transforms(arm: Lynxmotion, q: ArrayLike) -> Float:
         for k, entry in enumerate(frames(*Q[start : start + _BLOCK].T, *arm.dimensions)):
             block[:, k] = entry
     return out
+
+
+def tool_frame(arm: Lynxmotion, q: ArrayLike) -> Float:
+    """The end frame {5} alone, :math:`{}^0_5T` (Eq. 3): ``transforms(q)[..., -1, :, :]`` without the other four.
+
+    Lambdified from the same symbolic chain as :meth:`transforms` (only its 16 entries of T05),
+    written block by block into one preallocated array.
+
+    Parameters
+    ----------
+    q : array_like, shape (5,) or (N, 5)
+        Joint angles (rad).
+
+    Returns
+    -------
+    T : ndarray, shape (4, 4) or (N, 4, 4)
+        The pose of frame {5} in frame {0} (mm).
+
+    Examples
+    --------
+    >>> arm = Lynxmotion()
+    >>> arm.tool_frame([0, 0, 0, 0, 0]).round(9) + 0.0
+    array([[  1.,   0.,   0., 600.],
+           [  0.,  -1.,   0.,   0.],
+           [  0.,   0.,  -1., -50.],
+           [  0.,   0.,   0.,   1.]])
+    >>> Q = np.random.default_rng(0).uniform(-3, 3, (4, 5))
+    >>> float(np.abs(arm.tool_frame(Q) - arm.transforms(Q)[:, -1]).max()) < 1e-12   # the same entries
+    True
+    """
+    one = _five(q)
+    if one is not None:
+        return np.array(_fk_end_frame("math")(*one, *arm.dimensions), dtype=float).reshape(4, 4)
+    Q = _joint_array(q, "q")
+    if Q.ndim == 1:
+        return arm.tool_frame(Q[None])[0]
+    return _fill(_fk_end_frame("numpy"), list(Q.T), arm.dimensions, (4, 4))
 
 
 def symbolic_fk(arm: Lynxmotion, symbolic_dimensions: bool = False) -> sp.Matrix:

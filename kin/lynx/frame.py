@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._check import finite_array, flag
 from ..angles import wrap_unchecked
 from ..errors import Unreachable
-from .checks import _fmt, _wrapped
+from .checks import _fmt, _rigid_one, _wrap_one
 from .ik import _elbow_sign, _plane_ik, _reach_words
 from .model import _MATH, _NUMPY, BRANCHES, PLANE_TOL, RESIDUAL_FACTOR, RIGID_TOL, Float, _Geometry, _Ops
 from .symbolic import _fk_end_frame
@@ -57,6 +57,8 @@ def _frame_branch(
 
 def _frames_in(T: ArrayLike) -> Float:
     """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64 and _rigid_one(T.tolist()):
+        return T  # one frame that passes: checked on Python floats (a frame that fails gets the full message)
     F = finite_array(T, "T", ndim=(2, 3))
     if F.shape[-2:] != (4, 4):
         raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), got shape {F.shape}")
@@ -68,16 +70,17 @@ def _frames_in(T: ArrayLike) -> Float:
     def where(k: int) -> str:
         return "T" if F.ndim == 2 else f"T[{k}]"
 
-    orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
-    det = np.linalg.det(R)
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: inf or NaN, refused below
+        orth = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2))
+        det = np.linalg.det(R)
     row = np.abs(F3[:, 3] - [0.0, 0.0, 0.0, 1.0]).max(axis=1)
     for bad, say in (
         (
-            orth > RIGID_TOL,
+            ~(orth <= RIGID_TOL),  # NaN is not orthonormal either
             lambda k: f"its rotation is not orthonormal: R R^T differs from the identity by {orth[k]:.3g}",
         ),
         (det < 0, lambda k: f"its rotation is a reflection (det R = {det[k]:.6g})"),
-        (np.abs(det - 1.0) > RIGID_TOL, lambda k: f"det R = {det[k]:.12g}, not 1"),
+        (~(np.abs(det - 1.0) <= RIGID_TOL), lambda k: f"det R = {det[k]:.12g}, not 1"),
         (row > RIGID_TOL, lambda k: f"its last row is {_fmt(F3[k, 3])}, not [0, 0, 0, 1]"),
     ):
         if bad.any():
@@ -111,7 +114,8 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
     in_plane = out <= _PLANE_SINE
     S = np.full((len(F), 4, 5), np.nan)
     for b, (shoulder, elbow) in enumerate(BRANCHES):
-        ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
+        with np.errstate(over="ignore", invalid="ignore"):  # a frame far out of reach overflows: NaN below
+            ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
         S[:, b] = np.where((in_plane & ok)[:, None], wrap_unchecked(np.stack(q, axis=-1)), np.nan)
     # residual check before returning: every solution must reproduce its frame
     flat = S.reshape(-1, 5)
@@ -120,24 +124,42 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
         end = np.stack(np.broadcast_arrays(*_fk_end_frame("numpy")(*flat[has].T, *arm.dimensions)), axis=-1)
         flat[has[_misses(arm, end, np.repeat(F.reshape(-1, 16), 4, axis=0)[has])]] = np.nan
     wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
-    return S, np.arcsin(np.minimum(out, 1.0)), np.linalg.norm(wrist, axis=1)
+    return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 
 
 def _frame_solutions_one(arm: Lynxmotion, F: Float) -> tuple[Float, float, float]:
     """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""
     g = arm._g
-    (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = F.tolist()
+    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = F.tolist()
     phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
     rows: list[list[float]] = []
     if out <= _PLANE_SINE:
+        fk, dims = _fk_end_frame("math"), arm.dimensions
+        position, rotation = RESIDUAL_FACTOR * g.tol, RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
         for shoulder, elbow in BRANCHES:
             ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
-            if ok:
-                rows.append(list(q))
-    S = _wrapped(rows)
-    if len(S):
-        end = np.array([_fk_end_frame("math")(*q, *arm.dimensions) for q in S.tolist()], dtype=float)
-        S = S[~_misses(arm, end, np.broadcast_to(F.reshape(16), end.shape))]
+            if not ok:
+                continue
+            q = [_wrap_one(v) for v in q]
+            # the residual check of _misses, on Python floats: the solution must reproduce the frame
+            e00, e01, e02, e03, e10, e11, e12, e13, e20, e21, e22, e23, *_ = fk(*q, *dims)
+            if (
+                max(abs(e03 - px), abs(e13 - py), abs(e23 - pz)) <= position
+                and max(
+                    abs(e00 - r00),
+                    abs(e01 - r01),
+                    abs(e02 - r02),
+                    abs(e10 - r10),
+                    abs(e11 - r11),
+                    abs(e12 - r12),
+                    abs(e20 - r20),
+                    abs(e21 - r21),
+                    abs(e22 - r22),
+                )
+                <= rotation
+            ):
+                rows.append(q)
+    S = np.array(rows, dtype=float).reshape(len(rows), 5)
     wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
     return S, math.asin(min(out, 1.0)), wrist
 

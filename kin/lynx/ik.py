@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from .._check import finite_array, flag, option
 from ..angles import wrap_unchecked
 from ..errors import Unreachable
-from .checks import _five, _fmt, _wrapped
+from .checks import _five, _fmt, _near, _wrapped
 from .model import _HALF_PI, _MATH, _NUMPY, BRANCHES, Elbow, Float, Shoulder, _Geometry, _Ops
 from .workspace import _in_limits
 
@@ -71,7 +71,8 @@ def _solve(arm: Lynxmotion, P: Float, shoulder: str, elbow: str) -> tuple[Float,
     front = shoulder == "front"
     x, y, z, psi, mu = P.T  # Eq. 7: the pose; mu is theta5 (Eq. 16)
     rho = np.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane
-    ok, t2, t3, t4, single = _plane_ik(_NUMPY, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
+    with np.errstate(over="ignore", invalid="ignore"):  # a pose far out of reach overflows, and is NaN below
+        ok, t2, t3, t4, single = _plane_ik(_NUMPY, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     # Eq. 17: theta1 = atan2(y, x), or + pi with the back shoulder; on the base axis atan2(0, 0) = 0: theta1 := 0
     # with the front shoulder, pi with the back one
     t1 = np.arctan2(y, x) + (0.0 if front else np.pi)
@@ -210,7 +211,8 @@ def ik(
     near : array_like, shape (5,) or (N, 5), optional
         Previous joint vector(s). If given, the solution nearest to it (sum of squared
         wrapped angle differences) is returned instead of the named branch, with each angle
-        the representative nearest to ``near`` so that a path has no 2 pi jumps.
+        the representative nearest to ``near`` so that a path has no 2 pi jumps. Angles up to
+        :data:`MAX_NEAR_ANGLE` in size (theta5: :data:`MAX_NEAR_ROLL`).
     limits : bool
         Only accept solutions within the joint ranges: the named branch if it is within
         them, otherwise the first of :data:`BRANCHES` that is (with ``near``: the nearest
@@ -228,7 +230,8 @@ def ik(
         For a single pose that cannot be reached (the message says by how many mm), or has no
         solution within the joint ranges.
     ValueError
-        For NaN, inf, a wrong shape or an unknown branch name.
+        For NaN, inf, a wrong shape, an unknown branch name or a ``near`` beyond
+        :data:`MAX_NEAR_ANGLE` (theta5: :data:`MAX_NEAR_ROLL`).
 
     Examples
     --------
@@ -280,7 +283,7 @@ def _chosen(S: Float, valid: NDArray[np.bool_], first: int, near: ArrayLike | No
     representative nearest to ``near``. Without: the first valid branch, the named one ``first`` tried first.
     """
     if near is not None:
-        q0 = finite_array(near, "near", last=5, ndim=(1, 2))
+        q0 = _near(near, "near", (1, 2))
         q0 = np.broadcast_to(q0, S[:, 0].shape) if q0.ndim == 1 else q0
         if q0.shape != S[:, 0].shape:
             raise ValueError(f"near must have shape (5,) or {S[:, 0].shape}, got {q0.shape}")

@@ -44,12 +44,25 @@ MAX_LENGTH = 1e100
 MIN_LENGTH = 1e-100
 #: L1 and L2 must each be at least this fraction of d1 + L1 + L2 + L3, or the elbow angle is lost to rounding.
 MIN_LINK_RATIO = 1e-9
-#: Damping of :meth:`Lynxmotion.joint_rates` (dimensionless, on the Jacobian whose position rows are divided by
-#: the reach L1 + L2 + L3): singular values at or above it are inverted exactly, smaller ones damped.
-DAMPING = 1e-6
-#: Default tolerance of :meth:`Lynxmotion.singularity`: ``|sin theta3|`` and the radial distance of the end of the
-#: chain (relative to L1 + L2 + L3) at or below it are singular.
+#: Largest theta1..theta4 (rad, in size) of ``near`` in :meth:`Lynxmotion.ik` and ``q0`` in ``ik_path``: a
+#: solution is ``near`` plus a wrapped difference, rounded to ``|q| 2^-53`` per joint, and four joints move the
+#: end of the chain by up to the arm's size each, so beyond 1e3 rad the rounding (``4e3 x 2^-53 = 4.4e-13`` of
+#: the size) would approach :data:`REACH_RTOL`.
+MAX_NEAR_ANGLE = 1e3
+#: Largest theta5 of ``near`` and ``q0`` (rad, in size): the roll moves only ``mu``, whose rounding
+#: (``1e6 x 2^-53 = 1.1e-10`` rad) stays within :data:`ANGLE_TOL`.
+MAX_NEAR_ROLL = 1e6
+#: The one singularity threshold, on the singular values of the Jacobian whose position rows are divided by the
+#: reach L1 + L2 + L3 (``kin._rates``): the distance of the end of the chain from the base axis over the reach,
+#: and the smallest singular value of the arm-plane block, ``L1 L2 |sin theta3| / (L1 + L2 + L3)^2`` over the
+#: product of the other two. At or below it :meth:`Lynxmotion.singularity` names a singularity and
+#: :meth:`Lynxmotion.joint_rates` damps; above it the rates are exact, with a relative error of at most about
+#: ``3 eps / 1e-9 = 6.7e-7`` (the condition number times rounding; the largest singular value is at most the
+#: Frobenius norm: each joint's column moves the end by at most the reach, and psi and mu add 4, so below 3).
 SINGULAR_TOL = 1e-9
+#: Default damping of :meth:`Lynxmotion.joint_rates`: the singularity threshold itself, and its smallest value (a
+#: smaller one would invert exactly what :meth:`Lynxmotion.singularity` calls singular).
+DAMPING = SINGULAR_TOL
 #: The names :meth:`Lynxmotion.singularity` gives, in the order it joins them.
 SINGULARITIES = ("elbow stretched", "elbow folded", "on the base axis")
 

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._check import finite_array, option
 from ..angles import wrap_unchecked
+from .checks import _near
 from .ik import _branches
 from .model import _TWO_PI, BRANCHES, Elbow, Float, Shoulder
 
@@ -35,7 +36,8 @@ def ik_path(
     poses : array_like, shape (N, 5)
         Poses along the path (mm, rad).
     q0 : array_like, shape (5,), optional
-        Joint vector the path starts from.
+        Joint vector the path starts from, angles up to :data:`MAX_NEAR_ANGLE` in size (theta5:
+        :data:`MAX_NEAR_ROLL`).
     elbow, shoulder : str
         Starting branch when ``q0`` is not given.
 
@@ -59,7 +61,7 @@ def ik_path(
     elbow_ = option(elbow, "elbow", ("up", "down"))
     shoulder_ = option(shoulder, "shoulder", ("front", "back"))
     P = finite_array(poses, "poses", last=5, ndim=(2,))
-    start_q = None if q0 is None else finite_array(q0, "q0", last=5, ndim=(1,))
+    start_q = None if q0 is None else _near(q0, "q0", (1,))
     out = np.full(P.shape, np.nan)
     S, _ = _branches(arm, P)
     valid = ~np.isnan(S[..., 0])

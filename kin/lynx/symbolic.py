@@ -47,6 +47,13 @@ def _fk_position(module: str) -> Callable[..., list[Any]]:
 
 
 @cache
+def _fk_pose(module: str) -> Callable[..., list[Any]]:
+    """The pose [x, y, z, psi, mu] (Eq. 6), lambdified from the symbolic T05 (the single-call fast path)."""
+    pose: Any = _symbolic_pose()
+    return sp.lambdify((*THETA, *DIMENSIONS), list(pose), modules=module, cse=True)
+
+
+@cache
 def _fk_frames(module: str) -> Callable[..., list[Any]]:
     """All 80 entries of the five frames, row-major per frame, lambdified from the symbolic chain."""
     return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()), modules=module, cse=True)
@@ -159,7 +166,8 @@ def _geometric_fn(module: str) -> Callable[..., list[Any]]:
 
 @cache
 def _det_fn(module: str) -> Callable[..., list[Any]]:
-    return _lambdified(sp.Matrix([_det_closed_form(), _radial()]), module)
+    # det J, the signed radial distance and the elbow's factor det J / r = -L1 L2 sin(theta3)
+    return _lambdified(sp.Matrix([_det_closed_form(), _radial(), sp.cancel(_det_closed_form() / _radial())]), module)
 
 
 def _fill(

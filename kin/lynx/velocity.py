@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
+from .. import _rates
 from .._check import finite_array, flag, positive_scalar
-from .checks import _five
+from ..errors import DampedWarning
+from .checks import _five, _joint_array
 from .model import DAMPING, SINGULAR_TOL, SINGULARITIES, Float
 from .symbolic import (
     _det_factored,
@@ -31,7 +34,7 @@ _SINGULARITY_NAMES = np.array(
 
 
 def _batch(q: ArrayLike, name: str = "q") -> tuple[Float, bool]:
-    Q = finite_array(q, name, last=5, ndim=(1, 2))
+    Q = _joint_array(q, name)
     return (Q[None], True) if Q.ndim == 1 else (Q, False)
 
 
@@ -144,8 +147,14 @@ def geometric_jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
 
 def _det_and_radial(arm: Lynxmotion, q: ArrayLike) -> tuple[Float, Float, Float, bool]:
     Q, single = _batch(q)
-    det, r = _fill(_det_fn("numpy"), list(Q.T), arm.dimensions, (2,)).T
+    det, r, _ = _fill(_det_fn("numpy"), list(Q.T), arm.dimensions, (3,)).T
     return det, r, Q, single
+
+
+def _blocks(arm: Lynxmotion, Q: Float) -> _rates.Blocks:
+    """The scaled Jacobian of a checked batch (N, 5), split in the arm's plane (``kin._rates``)."""
+    elbow = _fill(_det_fn("numpy"), list(Q.T), arm.dimensions, (3,))[:, 2]
+    return _rates.blocks(jacobian(arm, Q), Q[:, 0], elbow, arm.L1 + arm.L2 + arm.L3)
 
 
 def manipulability(arm: Lynxmotion, q: ArrayLike) -> float | Float:
@@ -192,8 +201,11 @@ def singularity(arm: Lynxmotion, q: ArrayLike, tol: float = SINGULAR_TOL) -> str
     q : array_like, shape (5,) or (N, 5)
         Joint angles (rad).
     tol : float
-        The elbow is singular when :math:`|\sin\theta_3| \le` ``tol``, the end on the axis when
-        :math:`|r| \le` ``tol`` (L1 + L2 + L3). Default :data:`SINGULAR_TOL`.
+        The end is on the axis when :math:`|r| \le` ``tol`` (L1 + L2 + L3), the elbow is singular when
+        the smallest singular value of the arm-plane block of the scaled Jacobian,
+        :math:`L_1 L_2 |\sin\theta_3| / ((L_1 + L_2 + L_3)^2 \sigma_1 \sigma_2)`, is at most ``tol``
+        (``kin._rates``): the two numbers :meth:`joint_rates` damps below its ``damping``. Default
+        :data:`SINGULAR_TOL`.
 
     Returns
     -------
@@ -210,10 +222,10 @@ def singularity(arm: Lynxmotion, q: ArrayLike, tol: float = SINGULAR_TOL) -> str
     array(['elbow stretched', 'elbow folded', 'elbow stretched and on the base axis'], dtype=object)
     """
     tol = positive_scalar(tol, "tol", allow_zero=True)
-    _, r, Q, single = _det_and_radial(arm, q)
-    s3, c3 = np.sin(Q[:, 2]), np.cos(Q[:, 2])
-    elbow = np.abs(s3) <= tol
-    flags = [elbow & (c3 > 0), elbow & (c3 <= 0), np.abs(r) <= tol * (arm.L1 + arm.L2 + arm.L3)]
+    Q, single = _batch(q)
+    b = _blocks(arm, Q)
+    elbow, c3 = b.s[:, 2] <= tol, np.cos(Q[:, 2])
+    flags = [elbow & (c3 > 0), elbow & (c3 <= 0), np.abs(b.radial) <= tol]
     code = flags[0] * 1 + flags[1] * 2 + flags[2] * 4  # bits of SINGULARITIES: one table lookup, no loop
     names = _SINGULARITY_NAMES[code]
     return names[0] if single else names
@@ -228,7 +240,10 @@ def joint_rates(arm: Lynxmotion, q: ArrayLike, xd: ArrayLike, damping: float = D
     :math:`\sigma \ge \lambda` (exact) and :math:`g = \sigma / \lambda^2` below (damped least
     squares with :math:`\lambda_i^2 = \lambda^2 - \sigma_i^2`: continuous at :math:`\lambda`, bounded
     by :math:`1/\lambda`, zero at a singularity). A rate the arm can produce at a singularity
-    (``xd`` in the range of J) is still met exactly, with the least joint motion.
+    (``xd`` in the range of J) is still met exactly, with the least joint motion. The singular
+    values are those :meth:`singularity` reads (``kin._rates``): with the default damping a
+    configuration is damped exactly where :meth:`singularity` names one, and a
+    :class:`kin.DampedWarning` says so whenever damping acted.
 
     Parameters
     ----------
@@ -237,7 +252,8 @@ def joint_rates(arm: Lynxmotion, q: ArrayLike, xd: ArrayLike, damping: float = D
     xd : array_like, shape (5,) or (N, 5)
         Pose rate ``[xdot, ydot, zdot, psidot, mudot]`` (mm/s, rad/s); broadcast against ``q``.
     damping : float
-        :math:`\lambda` above, > 0 (dimensionless). Default :data:`DAMPING`.
+        :math:`\lambda` above (dimensionless), at least :data:`SINGULAR_TOL`. Default
+        :data:`DAMPING` (= :data:`SINGULAR_TOL`).
 
     Returns
     -------
@@ -247,7 +263,13 @@ def joint_rates(arm: Lynxmotion, q: ArrayLike, xd: ArrayLike, damping: float = D
     Raises
     ------
     ValueError
-        For shapes that do not broadcast, or rates so large that the joint rates overflow.
+        For shapes that do not broadcast, a damping below :data:`SINGULAR_TOL`, or rates so large
+        that the joint rates overflow.
+
+    Warns
+    -----
+    kin.DampedWarning
+        Where a scaled singular value is below the damping: those rates are damped, not exact.
 
     Examples
     --------
@@ -256,29 +278,45 @@ def joint_rates(arm: Lynxmotion, q: ArrayLike, xd: ArrayLike, damping: float = D
     >>> qd = arm.joint_rates(q, [10.0, 0, 0, 0, 0])         # 10 mm/s along x, pitch and roll held
     >>> (arm.jacobian(q) @ qd).round(12) + 0.0
     array([10.,  0.,  0.,  0.,  0.])
-    >>> stretched = Lynxmotion(L3=0.0).joint_rates([0, 0, 0, 0, 0], [10.0, 0, 0, 0, 0])  # no rate moves it along x
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:   # no rate moves the stretched arm along x
+    ...     stretched = Lynxmotion(L3=0.0).joint_rates([0, 0, 0, 0, 0], [10.0, 0, 0, 0, 0])
     >>> stretched.round(4) + 0.0                   # damped: bounded, not 10 / 0
     array([0., 0., 0., 0., 0.])
+    >>> print(caught[0].message)  # doctest: +ELLIPSIS
+    joint_rates damped 1 of 1 configuration(s): ... at row 0, where the arm is elbow stretched); ...
     """
-    Q = finite_array(q, "q", last=5, ndim=(1, 2))
+    Q = _joint_array(q, "q")
     X = finite_array(xd, "xd", last=5, ndim=(1, 2))
     lam = positive_scalar(damping, "damping")
+    if lam < SINGULAR_TOL:
+        raise ValueError(
+            f"damping must be at least SINGULAR_TOL = {SINGULAR_TOL:g} (below it joint_rates would invert "
+            f"exactly what singularity() calls singular), got {lam:g}"
+        )
     try:
         shape = np.broadcast_shapes(Q.shape, X.shape)
     except ValueError:
         raise ValueError(f"q and xd must have shapes that broadcast, got {Q.shape} and {X.shape}") from None
     Q2, X2 = np.broadcast_to(Q, shape).reshape(-1, 5), np.broadcast_to(X, shape).reshape(-1, 5)
-    scale = np.array([1.0, 1.0, 1.0, arm.L1 + arm.L2 + arm.L3, arm.L1 + arm.L2 + arm.L3])
-    scale = scale / scale[3]  # position rows / reach, angle rows 1
-    J = arm.jacobian(Q2) * scale[:, None]
-    U, s, Vt = np.linalg.svd(J)
+    b = _blocks(arm, Q2)
     with np.errstate(over="ignore", invalid="ignore"):
-        b = np.einsum("nji,nj->ni", U, X2 * scale)
-        big = np.maximum(s, lam)
-        qd = np.einsum("nij,ni->nj", Vt, (s / big) / big * b)
+        qd = _rates.resolve(b, X2, arm.L1 + arm.L2 + arm.L3, lam)
     if not np.all(np.isfinite(qd)):
         raise ValueError(
             f"xd up to {np.abs(X).max():g} (mm/s, rad/s) makes the joint rates overflow with damping {lam:g}"
+        )
+    sigma = _rates.smallest(b)
+    damped = sigma < lam
+    if damped.any():
+        k = int(np.argmax(damped))
+        where = singularity(arm, Q2[k], tol=lam) or "below the damping in every direction"
+        warnings.warn(
+            f"joint_rates damped {int(damped.sum())} of {len(damped)} configuration(s): a scaled singular value "
+            f"below the damping {lam:g} (the smallest, {sigma[k]:.3g}, at row {k}, where the arm is {where}); "
+            f"those rates do not meet xd exactly",
+            DampedWarning,
+            stacklevel=3,  # the caller of Lynxmotion.joint_rates
         )
     return qd.reshape(shape)
 

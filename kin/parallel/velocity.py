@@ -68,7 +68,8 @@ def jacobians(robot: Planar3RRR, x: ArrayLike, y: ArrayLike, alpha: ArrayLike, t
     except ValueError as exc:
         raise ValueError(f"theta of shape {theta.shape} does not match poses (x, y, alpha) of shape {x.shape}") from exc
     x, y, alpha = (np.broadcast_to(v, shape) for v in (x, y, alpha))
-    A, B, n = _jacobians(robot, x, y, alpha, theta)
+    with np.errstate(over="ignore", invalid="ignore"):  # a pose far off overflows, and its legs do not close
+        A, B, n = _jacobians(robot, x, y, alpha, theta)
     gap = np.abs(np.hypot(n[..., 0], n[..., 1]) - robot.L)
     limit = CONSISTENCY_TOL * (robot.SA + robot.L)
     if np.any(gap > limit):

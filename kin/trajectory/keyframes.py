@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Literal
 
@@ -142,6 +143,10 @@ def _times(times: object, breaks: NDArray[np.float64]) -> NDArray[np.float64]:
     return t
 
 
-def _finite_or_refuse(arrays: Sequence[NDArray[np.float64]], why: str) -> None:
-    if not all(np.all(np.isfinite(a)) for a in arrays):
+#: Largest rate or acceleration entry a motion may have: the checks after it square and sum them (norms, speed^2).
+_SQUARE_LIMIT = 1e150
+
+
+def _finite_or_refuse(arrays: Sequence[NDArray[np.float64]], why: str, limit: float = math.inf) -> None:
+    if not all(np.all(np.abs(a) <= limit) for a in arrays):  # NaN fails too
         raise ValueError(why)

@@ -135,16 +135,17 @@ def _one_sided(leg: _Leg, tau: float, law_piece: int, geo_piece: int) -> NDArray
     """
     k = np.array([law_piece])
     t = np.array([min(max(tau - leg.law.law.breaks[law_piece], 0.0), leg.law.law.durations[law_piece])])
-    s0, s1, s2, s3, s4 = (float(leg.law.law.segment_values(k, t, nu)[0, 0]) for nu in range(5))
+    s0, s1, s2, s3, s4 = (leg.law.law.segment_values(k, t, nu)[0, 0] for nu in range(5))  # float64: inf, not raise
     g1, g2, g3, g4 = leg.geometry.derivatives(np.array([s0]), np.array([geo_piece], dtype=np.intp))[0]
-    return np.array(
-        [
-            g1 * s1,
-            g2 * s1**2 + g1 * s2,
-            g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
-            g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4,
-        ]
-    )
+    with np.errstate(over="ignore", invalid="ignore"):  # a motion too fast for floating point is refused later
+        return np.array(
+            [
+                g1 * s1,
+                g2 * s1**2 + g1 * s2,
+                g3 * s1**3 + 3 * g2 * s1 * s2 + g1 * s3,
+                g4 * s1**4 + 6 * g3 * s1**2 * s2 + g2 * (3 * s2**2 + 4 * s1 * s3) + g1 * s4,
+            ]
+        )
 
 
 @runtime_checkable

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import DampedWarning
 from ..lynx import Lynxmotion
 
 
@@ -19,9 +22,11 @@ def _joint_rates(
     the caller's message.
     """
     try:
-        qd = arm.joint_rates(q, rates)
-        bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
-        qdd = arm.joint_rates(q, accels - bias)
+        with warnings.catch_warnings():  # damped rows are the caller's to refuse, with its own message
+            warnings.simplefilter("ignore", DampedWarning)
+            qd = arm.joint_rates(q, rates)
+            bias = np.einsum("nij,nj->ni", arm.jacobian_dot(q, qd), qd)
+            qdd = arm.joint_rates(q, accels - bias)
     except ValueError:
         inf = np.full_like(q, np.inf)
         return inf, inf, inf

@@ -12,7 +12,7 @@ from ..errors import Unreachable
 from ..lynx import REACH_RTOL, Lynxmotion
 from .container import Trajectory
 from .joint_space import joint_path
-from .keyframes import _finite_or_refuse, keyframe_joints, sample_times
+from .keyframes import _SQUARE_LIMIT, _finite_or_refuse, keyframe_joints, sample_times
 from .options import JOIN_RTOL, MIN_LENGTH, RATE_RTOL, Profile, _arm, _joint_vector, _keyframe_array, _norms, _text
 from .paths import Line, PathGeometry, _Leg, _PathMotion
 from .rates import _joint_rates
@@ -251,9 +251,10 @@ def _rates_followed_or_refuse(
         pd = np.einsum("nij,nj->ni", J, qd)
         reached = np.einsum("nij,nj->ni", J, qdd) + bias[:, :3]
     _finite_or_refuse(
-        [qd, qdd, pd],
+        [qd, qdd, pd, reached, rates, accels],
         f"the motion is too fast for floating point: speed {timing.speed:g} mm/s and "
         f"accel {timing.accel:g} mm/s^2 make the joint accelerations overflow",
+        _SQUARE_LIMIT,
     )
     _motion_followed_or_refuse(arm, q, t, pd, reached, rates[:, :3], accels[:, :3], name)
     _steps_explained_or_refuse(q, qd, qdd, t, name)
