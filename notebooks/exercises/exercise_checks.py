@@ -1,0 +1,177 @@
+"""What the exercise checks share: comparisons bound at import, and ways to tell the student's own work from kin's.
+
+Each exercise notebook imports this module in its first cell, before any of the student's code runs (the grading
+tool imports it again ahead of the submission's cells), so the comparison functions below are the real numpy
+ones even if a notebook rebinds ``np.allclose`` later. It holds no answer: the checks of each question live in the
+exercise's autograder, the public ones also in the student notebook.
+
+``own(fn, forbidden)`` calls the student's ``fn`` with kin's implementation of that same step switched off: each
+forbidden function's code is swapped for one that raises ``WriteItYourself`` (caught here and turned into
+feedback), so the step cannot be reached through any name. ``borrowed(fn, forbidden)`` is the static side: the
+kin objects that ``fn`` (or a function of the student's that it calls) names.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dis
+import os
+import sys
+import types
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+
+# bound once, here: a notebook that rebinds np.allclose & co. afterwards changes nothing below
+allclose = np.allclose
+isclose = np.isclose
+array_equal = np.array_equal
+asarray = np.asarray
+default_rng = np.random.default_rng
+_urandom = os.urandom
+
+
+class WriteItYourself(BaseException):  # noqa: N818 - a BaseException, so a student's ``except Exception`` passes it on
+    """Raised by a kin function that a check has switched off while it runs the student's code."""
+
+
+def fresh_rng() -> np.random.Generator:
+    """A generator seeded anew on every call (the hidden checks draw inputs no one has seen)."""
+    return default_rng(int.from_bytes(_urandom(8), "little"))
+
+
+def _target(obj: Any) -> Any:
+    """The plain function behind a method, property or bound method (what ``own`` switches off)."""
+    if isinstance(obj, property):
+        obj = obj.fget
+    return getattr(obj, "__func__", obj)
+
+
+def _label(obj: Any) -> str:
+    f = _target(obj)
+    return f"kin's {getattr(f, '__qualname__', repr(f))}"
+
+
+def _stub(*args, **kwargs):
+    raise __import__("exercise_checks").WriteItYourself(__import__("sys")._getframe(0).f_code.co_qualname)
+
+
+@contextlib.contextmanager
+def switched_off(forbidden: tuple[Any, ...]) -> Iterator[None]:
+    """Make every function in ``forbidden`` raise ``WriteItYourself`` while the block runs (its code is swapped)."""
+    saved = []
+    try:
+        for obj in forbidden:
+            f = _target(obj)
+            code = f.__code__
+            if code.co_freevars:  # a closure cannot take the stub's code; not one of kin's public steps
+                continue
+            f.__code__ = _stub.__code__.replace(co_name=code.co_name, co_qualname=code.co_qualname)
+            saved.append((f, code))
+        yield
+    finally:
+        for f, code in saved:
+            f.__code__ = code
+
+
+def _kin_instance(value: Any) -> bool:
+    return type(value).__module__.split(".")[0] == "kin" and not isinstance(value, type | types.FunctionType)
+
+
+def _names(code: types.CodeType) -> Iterator[tuple[str, bool]]:
+    """The global and attribute names a code object and its nested ones use; True for an ``import`` of a module."""
+    for ins in dis.get_instructions(code):
+        if ins.opname == "IMPORT_NAME":
+            yield str(ins.argval), True
+        elif ins.opname in ("LOAD_GLOBAL", "LOAD_NAME", "LOAD_ATTR", "LOAD_METHOD", "IMPORT_FROM"):
+            yield str(ins.argval), False
+    for const in code.co_consts:
+        if isinstance(const, types.CodeType):
+            yield from _names(const)
+
+
+def borrowed(fn: Any, forbidden: tuple[Any, ...], seen: set[int] | None = None) -> list[str]:
+    """What of kin the student's ``fn`` names: kin's arm or robot objects, or a function in ``forbidden``.
+
+    Follows the student's own functions that ``fn`` calls by name (those defined in the notebook), and the
+    defaults and closure of each.
+    """
+    seen = set() if seen is None else seen
+    if not isinstance(fn, types.FunctionType) or id(fn) in seen:
+        return []
+    seen.add(id(fn))
+    targets = {id(_target(f)): _label(f) for f in forbidden}
+    names = {_target(f).__name__ for f in forbidden}
+    found: list[str] = []
+    values = list(fn.__defaults__ or ()) + [c.cell_contents for c in fn.__closure__ or () if _has(c)]
+    for name, is_import in _names(fn.__code__):
+        if is_import and name.split(".")[0] == "kin":
+            found.append(f"an import of {name}")
+        elif not is_import and name in fn.__globals__:
+            values.append(fn.__globals__[name])
+        elif not is_import and name in names:
+            found.append(f"the name {name}")
+    for value in values:
+        if id(_target(value)) in targets:
+            found.append(targets[id(_target(value))])
+        elif _kin_instance(value):
+            found.append(f"kin's {type(value).__name__} object")
+        elif isinstance(value, types.ModuleType) and value.__name__.split(".")[0] == "kin":
+            hits = [targets[id(_target(getattr(value, n)))] for n, _ in _names(fn.__code__) if hasattr(value, n)
+                    and id(_target(getattr(value, n))) in targets]
+            found += hits
+        elif isinstance(value, types.FunctionType) and value.__module__ == fn.__module__:
+            found += borrowed(value, forbidden, seen)
+    return sorted(set(found))
+
+
+def _has(cell: Any) -> bool:
+    try:
+        cell.cell_contents  # noqa: B018 - an empty cell raises
+    except ValueError:
+        return False
+    return True
+
+
+def own(fn: Callable[..., Any], name: str, forbidden: tuple[Any, ...] = ()) -> Callable[..., Any]:
+    """``fn`` as the checks call it: refused if it names kin's own step, run with that step switched off.
+
+    Raises ``AssertionError`` (the student's feedback) if ``fn`` is not a function, names one of ``forbidden``
+    or kin's arm or robot, or reaches one of ``forbidden`` while it runs.
+    """
+    if not callable(fn):
+        raise AssertionError(f"{name} is not a function yet: run the cell that defines it.")
+    module = str(getattr(_target(fn), "__module__", "") or "")
+    uses = [f"kin's {getattr(fn, '__qualname__', name)} itself"] if module.split(".")[0] == "kin" else []
+    uses += borrowed(fn, forbidden)
+    if uses:
+        raise AssertionError(
+            f"{name} uses {', '.join(uses)}: this question asks you to write that step yourself, so an answer "
+            "that calls kin for it earns nothing. Use kin only to check your result, outside the function.")
+
+    def call(*args, **kwargs):
+        with switched_off(forbidden):
+            try:
+                return fn(*args, **kwargs)
+            except WriteItYourself as exc:
+                raise AssertionError(
+                    f"{name} called kin's {exc.args[0]} while the check ran it: this question asks you to write "
+                    "that step yourself, so an answer that calls kin for it earns nothing.") from None
+
+    return call
+
+
+def value(name: str, got: Any, recomputed: Callable[[], Any], *, atol: float = 1e-9) -> None:
+    """Check that the value ``got`` is what the student's own functions give (``recomputed``, run under ``own``)."""
+    again = recomputed()
+    if not allclose(asarray(got, dtype=float), asarray(again, dtype=float), atol=atol):
+        raise AssertionError(f"{name} is not what your own functions give: compute it with them, do not type it in.")
+
+
+def quiet() -> contextlib.AbstractContextManager[Any]:
+    """Silence numpy's floating-point warnings while a student's function runs on awkward inputs."""
+    return np.errstate(all="ignore")
+
+
+sys.modules.setdefault("exercise_checks", sys.modules[__name__])
