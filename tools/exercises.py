@@ -47,8 +47,17 @@ BUILD = ROOT / "build" / "exercises"
 HELPER = "exercise_checks.py"  # the checks' shared module, next to every exercise notebook
 TIMEOUT = 120.0  # s per submission
 # what a handout holds: kin, its set-up, the course notebooks and the student exercises (git-tracked files only)
-HANDOUT = ("kin/", "notebooks/", "tools/lab_settings.py", "Makefile", "environment.txt", "pyproject.toml",
-           "README.md", "LICENSE", "TEACHING.md")
+HANDOUT = (
+    "kin/",
+    "notebooks/",
+    "tools/lab_settings.py",
+    "Makefile",
+    "environment.txt",
+    "pyproject.toml",
+    "README.md",
+    "LICENSE",
+    "TEACHING.md",
+)
 
 
 class Built(NamedTuple):
@@ -184,8 +193,10 @@ def points(ex: Built) -> dict[str, float]:
 
     with zipfile.ZipFile(ex.autograder) as z:
         tests = {Path(n).stem: z.read(n).decode() for n in z.namelist() if re.fullmatch(r"tests/[^/]+\.py", n)}
-    return {q: float(sum(tc.points for tc in ExceptionTestFile.from_string(src).test_cases))
-            for q, src in sorted(tests.items())}
+    return {
+        q: float(sum(tc.points for tc in ExceptionTestFile.from_string(src).test_cases))
+        for q, src in sorted(tests.items())
+    }
 
 
 class Submission(NamedTuple):
@@ -199,8 +210,11 @@ def _submissions(paths: list[str]) -> list[Submission]:
     found = []
     for p in map(Path, paths):
         if p.is_dir():
-            found += [Submission(q, q.relative_to(p).as_posix()) for q in sorted(p.rglob("*.ipynb"))
-                      if not any(part.startswith(".") for part in q.relative_to(p).parts)]
+            found += [
+                Submission(q, q.relative_to(p).as_posix())
+                for q in sorted(p.rglob("*.ipynb"))
+                if not any(part.startswith(".") for part in q.relative_to(p).parts)
+            ]
         elif p.suffix == ".ipynb" and p.is_file():
             found.append(Submission(p, p.name))
         else:
@@ -281,8 +295,10 @@ def grade_all(ex: Built, subs: list[Submission], out: Path, *, timeout: float = 
                 sub = pending.pop(0)
                 scratch = Path(tempfile.mkdtemp(dir=scratch_root))
                 result = scratch / "result.json"
-                p = fork.Process(target=_worker, args=(str(sub.path.resolve()), str(ex.autograder.resolve()), ex.name,
-                                                       str(scratch), str(result)))
+                p = fork.Process(
+                    target=_worker,
+                    args=(str(sub.path.resolve()), str(ex.autograder.resolve()), ex.name, str(scratch), str(result)),
+                )
                 p.start()
                 running[sub] = (p, time.monotonic(), result)
             time.sleep(0.05)
@@ -295,9 +311,13 @@ def grade_all(ex: Built, subs: list[Submission], out: Path, *, timeout: float = 
                     status, results = f"timeout: stopped after {timeout:g} s", {}
                 elif result.exists():
                     got = json.loads(result.read_text(encoding="utf-8"))
-                    status, results = got["status"], {q: QuestionResult(r["score"], r["possible"],
-                                                                        tuple(r["messages"]))
-                                                      for q, r in got["results"].items()}
+                    status, results = (
+                        got["status"],
+                        {
+                            q: QuestionResult(r["score"], r["possible"], tuple(r["messages"]))
+                            for q, r in got["results"].items()
+                        },
+                    )
                 else:
                     status, results = f"crashed: the grading process ended with exit code {p.exitcode}", {}
                 del running[sub]
@@ -305,21 +325,37 @@ def grade_all(ex: Built, subs: list[Submission], out: Path, *, timeout: float = 
     return table
 
 
-def _record(table: Path, fields: list[str], out: Path, sub: Submission, status: str,
-            results: dict[str, QuestionResult], questions: dict[str, float], elapsed: float, taken: set[str]) -> None:
+def _record(
+    table: Path,
+    fields: list[str],
+    out: Path,
+    sub: Submission,
+    status: str,
+    results: dict[str, QuestionResult],
+    questions: dict[str, float],
+    elapsed: float,
+    taken: set[str],
+) -> None:
     """Append one submission's row to ``scores.csv`` and write its feedback file."""
     full = {q: results.get(q, QuestionResult(0.0, possible, ())) for q, possible in questions.items()}
     text = feedback(full)
     if status != "ok":
-        text = (f"Grading did not finish ({status}): every question it did not reach scores 0. Run your notebook "
-                "with Kernel > Restart & Run All: it must finish without errors and without waiting for input.\n"
-                + text)
+        text = (
+            f"Grading did not finish ({status}): every question it did not reach scores 0. Run your notebook "
+            "with Kernel > Restart & Run All: it must finish without errors and without waiting for input.\n" + text
+        )
     name = _slug(sub.label, taken)
     (out / name).write_text(text + "\n", encoding="utf-8")
     total = sum(r.score for r in full.values())
-    row = {"submission": sub.label, "status": status, **{q: f"{r.score:g}" for q, r in full.items()},
-           "total": f"{total:g}", "possible": f"{sum(questions.values()):g}", "seconds": f"{elapsed:.1f}",
-           "feedback": name}
+    row = {
+        "submission": sub.label,
+        "status": status,
+        **{q: f"{r.score:g}" for q, r in full.items()},
+        "total": f"{total:g}",
+        "possible": f"{sum(questions.values()):g}",
+        "seconds": f"{elapsed:.1f}",
+        "feedback": name,
+    }
     with open(table, "a", newline="", encoding="utf-8") as f:
         csv.DictWriter(f, fieldnames=fields).writerow(row)
     print(f"{sub.label}: {total:g} / {sum(questions.values()):g} ({status}, {elapsed:.1f} s)", flush=True)

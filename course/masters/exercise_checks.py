@@ -32,7 +32,7 @@ default_rng = np.random.default_rng
 _urandom = os.urandom
 
 
-class WriteItYourself(BaseException):  # noqa: N818 - a BaseException, so a student's ``except Exception`` passes it on
+class WriteItYourself(BaseException):  # a BaseException: a student's ``except Exception`` passes it on
     """Raised by a kin function that a check has switched off while it runs the student's code."""
 
 
@@ -53,7 +53,7 @@ def _label(obj: Any) -> str:
     return f"kin's {getattr(f, '__qualname__', repr(f))}"
 
 
-def _stub(*args, **kwargs):
+def _stub(*args, **kwargs):  # noqa: ARG001 - takes whatever the switched-off function took
     raise __import__("exercise_checks").WriteItYourself(__import__("sys")._getframe(0).f_code.co_qualname)
 
 
@@ -79,20 +79,34 @@ def _kin_instance(value: Any) -> bool:
     return type(value).__module__.split(".")[0] == "kin" and not isinstance(value, type | types.FunctionType)
 
 
-def _names(code: types.CodeType) -> Iterator[tuple[str, bool]]:
-    """The global and attribute names a code object and its nested ones use; True for an ``import`` of a module."""
+def _kin_module(value: Any) -> bool:
+    return isinstance(value, types.ModuleType) and value.__name__.split(".")[0] == "kin"
+
+
+def _kin_function(value: Any) -> bool:
+    return callable(value) and str(getattr(value, "__module__", "") or "").split(".")[0] == "kin"
+
+
+def _names(code: types.CodeType) -> Iterator[tuple[str, str]]:
+    """The names a code object and its nested ones use: ("import", module), ("global", name) or ("attr", name)."""
+    kinds = {
+        "IMPORT_NAME": "import",
+        "LOAD_GLOBAL": "global",
+        "LOAD_NAME": "global",
+        "IMPORT_FROM": "attr",
+        "LOAD_ATTR": "attr",
+        "LOAD_METHOD": "attr",
+    }
     for ins in dis.get_instructions(code):
-        if ins.opname == "IMPORT_NAME":
-            yield str(ins.argval), True
-        elif ins.opname in ("LOAD_GLOBAL", "LOAD_NAME", "LOAD_ATTR", "LOAD_METHOD", "IMPORT_FROM"):
-            yield str(ins.argval), False
+        if ins.opname in kinds:
+            yield kinds[ins.opname], str(ins.argval)
     for const in code.co_consts:
         if isinstance(const, types.CodeType):
             yield from _names(const)
 
 
 def borrowed(fn: Any, forbidden: tuple[Any, ...], seen: set[int] | None = None) -> list[str]:
-    """What of kin the student's ``fn`` names: kin's arm or robot objects, or a function in ``forbidden``.
+    """What of kin the student's ``fn`` names: a function in ``forbidden``, directly or as a method of a kin object.
 
     Follows the student's own functions that ``fn`` calls by name (those defined in the notebook), and the
     defaults and closure of each.
@@ -105,22 +119,27 @@ def borrowed(fn: Any, forbidden: tuple[Any, ...], seen: set[int] | None = None) 
     names = {_target(f).__name__ for f in forbidden}
     found: list[str] = []
     values = list(fn.__defaults__ or ()) + [c.cell_contents for c in fn.__closure__ or () if _has(c)]
-    for name, is_import in _names(fn.__code__):
-        if is_import and name.split(".")[0] == "kin":
+    used = list(_names(fn.__code__))
+    attrs = {name for kind, name in used if kind == "attr"}
+    for kind, name in used:
+        if kind == "import" and name.split(".")[0] == "kin":
             found.append(f"an import of {name}")
-        elif not is_import and name in fn.__globals__:
+        elif kind == "global" and name in fn.__globals__:
             values.append(fn.__globals__[name])
-        elif not is_import and name in names:
-            found.append(f"the name {name}")
+    kin_values = [v for v in values if _kin_instance(v) or _kin_module(v) or _kin_function(v)]
+    if kin_values or any(kind == "import" and name.split(".")[0] == "kin" for kind, name in used):
+        found += [f"kin's {name}" for name in sorted(names & attrs)]  # e.g. a.ik() on a kin object made inside
     for value in values:
         if id(_target(value)) in targets:
             found.append(targets[id(_target(value))])
-        elif _kin_instance(value):
-            found.append(f"kin's {type(value).__name__} object")
-        elif isinstance(value, types.ModuleType) and value.__name__.split(".")[0] == "kin":
-            hits = [targets[id(_target(getattr(value, n)))] for n, _ in _names(fn.__code__) if hasattr(value, n)
-                    and id(_target(getattr(value, n))) in targets]
-            found += hits
+        elif _kin_instance(value) and names & attrs:
+            found.append(f"kin's {type(value).__name__} object for {', '.join(sorted(names & attrs))}")
+        elif _kin_module(value):
+            found += [
+                targets[id(_target(getattr(value, n)))]
+                for n in attrs
+                if hasattr(value, n) and id(_target(getattr(value, n))) in targets
+            ]
         elif isinstance(value, types.FunctionType) and value.__module__ == fn.__module__:
             found += borrowed(value, forbidden, seen)
     return sorted(set(found))
@@ -148,7 +167,8 @@ def own(fn: Callable[..., Any], name: str, forbidden: tuple[Any, ...] = ()) -> C
     if uses:
         raise AssertionError(
             f"{name} uses {', '.join(uses)}: this question asks you to write that step yourself, so an answer "
-            "that calls kin for it earns nothing. Use kin only to check your result, outside the function.")
+            "that calls kin for it earns nothing. Use kin only to check your result, outside the function."
+        )
 
     def call(*args, **kwargs):
         with switched_off(forbidden):
@@ -157,7 +177,8 @@ def own(fn: Callable[..., Any], name: str, forbidden: tuple[Any, ...] = ()) -> C
             except WriteItYourself as exc:
                 raise AssertionError(
                     f"{name} called kin's {exc.args[0]} while the check ran it: this question asks you to write "
-                    "that step yourself, so an answer that calls kin for it earns nothing.") from None
+                    "that step yourself, so an answer that calls kin for it earns nothing."
+                ) from None
 
     return call
 
