@@ -1,24 +1,33 @@
-"""The exercise notebooks (notebooks/exercises/): Otter Assign builds each master, the student notebook holds no
-solution, the solutions earn full marks, an untouched student notebook earns nothing, and each of the report's
-own mistakes, written into a solution, fails its question with feedback that names the mistake.
+"""The exercise notebooks: Otter Assign builds each master (``course/masters/``) into the student notebook that
+``notebooks/exercises/`` holds (checked up to date), the solutions earn full marks, an untouched student notebook
+earns nothing, each of the report's own mistakes fails its question with feedback that names the mistake, answers
+that call kin's own implementation or type in the value earn at most half of an exercise, correct answers written
+differently keep full marks, nothing a student is given holds a solution or a hidden test, and grading survives a
+submission that never ends.
 
 Grading runs Otter Run in this environment (no Docker), through ``tools/exercises.py``, which ``make exercises``
 uses too. Every master is assigned once per session into a temporary folder; each graded notebook is graded once.
+The tests that build or grade are marked ``slow``.
 """
 
 from __future__ import annotations
 
+import csv
 import importlib.util
 import json
 import multiprocessing
 import re
+import shutil
 import sys
+import time
+import zipfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import NamedTuple
 
 import nbformat
 import pytest
+
+from .exercise_answers import ALTERNATIVES, CHEATS, NEW_MISTAKES, Mistake
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("kin_exercises_tool", ROOT / "tools" / "exercises.py")
@@ -33,19 +42,17 @@ pytestmark = [
     pytest.mark.filterwarnings("ignore:Traits should be given as instances:DeprecationWarning"),
     pytest.mark.filterwarnings("ignore:The inplace keyword in DataFrame.drop is deprecated"),
 ]
+slow = pytest.mark.slow
 
-TOPICS = ("forward_kinematics", "inverse_kinematics", "trajectories", "parallel_robot", "minimum_snap")
-
-
-class Mistake(NamedTuple):
-    """A wrong answer to one question: ``code`` rebinds the student's ``name`` just before the question's check."""
-
-    master: str
-    question: str
-    label: str
-    name: str
-    code: str
-    hint: str  # a phrase the feedback must contain
+TOPICS = (
+    "forward_kinematics",
+    "inverse_kinematics",
+    "trajectories",
+    "parallel_robot",
+    "minimum_snap",
+    "velocity_kinematics",
+    "frame_ik",
+)
 
 
 MISTAKES = [
@@ -279,6 +286,7 @@ def min_snap_1d(order, T, start, end):
         "Appendix H, whose H has 720",
     ),
 ]
+MISTAKES += NEW_MISTAKES
 
 
 def _rounds(master: str) -> list[list[Mistake]]:
@@ -298,6 +306,17 @@ def _check_cell(nb, question: str) -> int:
     ]
     assert len(hits) == 1, f"expected one grader.check cell for {question}, found {len(hits)}"
     return hits[0]
+
+
+def _with_answers(solutions: Path, answers: dict[str, str], dest: Path) -> Path:
+    """The solutions notebook with ``answers`` (question -> code) run just before each question's check."""
+    nb = nbformat.read(solutions, as_version=4)
+    for question, code in answers.items():
+        i = _check_cell(nb, question)
+        nb.cells.insert(i, nbformat.v4.new_code_cell(code.strip()))
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, dest)
+    return dest
 
 
 def _with_mistakes(solutions: Path, mistakes: list[Mistake], dest: Path) -> Path:
@@ -323,13 +342,17 @@ def built(tmp_path_factory):
 def graded(built, tmp_path_factory):
     """Every notebook these tests look at, graded once, two at a time: (name, kind) -> question -> result.
 
-    ``kind`` is "solutions", "student", or the index of a round of mistakes (see ``_rounds``).
+    ``kind`` is "solutions", "student", "cheat", "alternative", or the index of a round of mistakes (``_rounds``).
     """
     work = tmp_path_factory.mktemp("graded")
     jobs = {}
     for name, ex in built.items():
         jobs[name, "solutions"] = ex.solutions
         jobs[name, "student"] = ex.student
+        jobs[name, "cheat"] = _with_answers(ex.solutions, CHEATS[name], work / f"{name}-cheat" / f"{name}.ipynb")
+        jobs[name, "alternative"] = _with_answers(
+            ex.solutions, ALTERNATIVES[name], work / f"{name}-alternative" / f"{name}.ipynb"
+        )
         for k, mistakes in enumerate(_rounds(name)):
             (work / f"{name}-{k}").mkdir()
             jobs[name, k] = _with_mistakes(ex.solutions, mistakes, work / f"{name}-{k}" / f"{name}.ipynb")
@@ -343,13 +366,19 @@ def _questions(nb_path: Path) -> list[str]:
     return sorted(json.loads(nb_path.read_text())["metadata"]["otter"]["tests"])
 
 
+def _total(results) -> tuple[float, float]:
+    return sum(r.score for r in results.values()), sum(r.possible for r in results.values())
+
+
+@slow
 def test_one_master_per_topic_with_enough_questions(built):
     assert sorted(name.split("_", 1)[1] for name in MASTERS) == sorted(TOPICS)
     counts = {name: len(_questions(ex.solutions)) for name, ex in built.items()}
     assert all(n >= 2 for n in counts.values()), counts
-    assert sum(counts.values()) >= 12, counts
+    assert sum(counts.values()) >= 24, counts
 
 
+@slow
 @pytest.mark.parametrize("name", MASTERS)
 def test_assign_writes_student_notebook_and_autograder(built, name):
     ex = built[name]
@@ -360,6 +389,19 @@ def test_assign_writes_student_notebook_and_autograder(built, name):
     for q in questions:
         _check_cell(student, q)  # students get a grader.check cell for every question
     assert student.cells[0].source.startswith("# Initialize Otter")
+    assert set(tool.points(ex)) == set(questions)
+
+
+@slow
+@pytest.mark.parametrize("name", MASTERS)
+def test_committed_student_notebook_is_up_to_date(built, name):
+    committed = tool.STUDENT / f"{name}.ipynb"
+    assert committed.is_file(), f"{committed} is missing: run `make exercises`"
+    assert committed.read_text(encoding="utf-8") == tool.student_copy(built[name].student), (
+        f"{committed.name} is not what `make exercises` builds from course/masters/{name}.ipynb: run it and commit"
+    )
+    helper = (tool.MASTERS / tool.HELPER).read_text(encoding="utf-8")
+    assert (tool.STUDENT / tool.HELPER).read_text(encoding="utf-8") == helper
 
 
 def _solution_lines(master: Path) -> list[str]:
@@ -386,23 +428,76 @@ def _solution_lines(master: Path) -> list[str]:
     return [line for line in lines if len(line) > 8]
 
 
+def _hidden_lines(master: Path) -> list[str]:
+    """Distinctive code lines of the master's hidden tests (Otter's ``hidden: true`` test cells)."""
+    nb = nbformat.read(master, as_version=4)
+    lines = []
+    for cell in nb.cells:
+        if cell.cell_type == "code" and re.search(r"BEGIN TEST CONFIG[\s\S]*hidden:\s*true", cell.source):
+            lines += [line.strip() for line in cell.source.splitlines() if len(line.strip()) > 30]
+    return lines
+
+
+MARKERS = ("BEGIN SOLUTION", "END SOLUTION", "# SOLUTION", "BEGIN TESTS", "BEGIN TEST CONFIG", "hidden=True")
+
+
+def _leaks(text: str, masters: list[Path]) -> list[str]:
+    found = [m for m in MARKERS if m in text]
+    for master in masters:
+        found += [line for line in _solution_lines(master) + _hidden_lines(master) if line in text]
+    return found
+
+
+@slow
 @pytest.mark.parametrize("name", MASTERS)
 def test_student_notebook_holds_no_solution(built, name):
-    solution = _solution_lines(MASTERS[name])
+    solution, hidden = _solution_lines(MASTERS[name]), _hidden_lines(MASTERS[name])
     assert len(solution) >= 2 * len(_questions(built[name].solutions))
+    assert len(hidden) >= len(_questions(built[name].solutions))  # every question has a hidden test
 
     def text(path: Path) -> str:
         nb = json.loads(path.read_text())
         tests = nb["metadata"].get("otter", {}).get("tests", {})
         return "\n".join(["".join(c["source"]) for c in nb["cells"]] + list(tests.values()))
 
-    student, solutions = text(built[name].student), text(built[name].solutions)
-    assert all(line in solutions for line in solution)  # the check below can fail
-    leaked = [line for line in solution if line in student]
-    assert not leaked, f"solution code in the student notebook: {leaked}"
-    assert "SOLUTION" not in student and "BEGIN TESTS" not in student
+    with zipfile.ZipFile(built[name].autograder) as z:
+        graded = "\n".join(z.read(n).decode() for n in z.namelist() if n.startswith("tests/"))
+    assert all(line in text(built[name].solutions) for line in solution)  # the check below can fail
+    assert all(line.replace('"', "'") in graded.replace('"', "'") or line in graded for line in hidden[:3])
+    leaked = _leaks(text(built[name].student), [MASTERS[name]])
+    assert not leaked, f"solution or hidden test in the student notebook: {leaked}"
 
 
+def test_nothing_under_notebooks_holds_a_solution_or_a_hidden_test():
+    files = [p for p in (ROOT / "notebooks").rglob("*") if p.is_file() and ".ipynb_checkpoints" not in p.parts]
+    assert len([p for p in files if p.parent.name == "exercises" and p.suffix == ".ipynb"]) == len(MASTERS)
+    leaks = {p.name: found for p in files if (found := _leaks(p.read_text(encoding="utf-8"), list(MASTERS.values())))}
+    assert not leaks, f"solutions or hidden tests where students look: {leaks}"
+
+
+def test_leak_check_can_fail():
+    master = next(iter(MASTERS.values()))
+    assert _leaks(master.read_text(encoding="utf-8"), [master])
+
+
+@slow
+def test_handout_holds_the_course_and_no_solution(tmp_path):
+    archive = tool.handout(tmp_path)
+    with zipfile.ZipFile(archive) as z:
+        names = z.namelist()
+        texts = {n: z.read(n).decode("utf-8", errors="replace") for n in names}
+    assert "kin-course/notebooks/00_start_here.ipynb" in names and "kin-course/kin/lynx.py" in names
+    for name in MASTERS:
+        assert f"kin-course/notebooks/exercises/{name}.ipynb" in names
+    assert "kin-course/notebooks/exercises/exercise_checks.py" in names
+    assert not [
+        n for n in names if "course/masters" in n or n.endswith(".zip") or "/tests/" in n or "exercises.py" in n
+    ]
+    leaks = {n: found for n, text in texts.items() if (found := _leaks(text, list(MASTERS.values())))}
+    assert not leaks, f"the handout holds solutions or hidden tests: {leaks}"
+
+
+@slow
 @pytest.mark.parametrize("name", MASTERS)
 def test_solutions_earn_full_marks(graded, name):
     results = graded[name, "solutions"]
@@ -410,6 +505,7 @@ def test_solutions_earn_full_marks(graded, name):
     assert all(r.score == r.possible for r in results.values()), tool.feedback(results)
 
 
+@slow
 @pytest.mark.parametrize("name", MASTERS)
 def test_untouched_student_notebook_earns_nothing(built, graded, name):
     results = graded[name, "student"]
@@ -418,6 +514,25 @@ def test_untouched_student_notebook_earns_nothing(built, graded, name):
     assert not scored, f"an untouched notebook scores on {scored}:\n{tool.feedback(results)}"
 
 
+@slow
+@pytest.mark.parametrize("name", MASTERS)
+def test_calling_kin_or_typing_in_the_value_earns_at_most_half(graded, name):
+    total, possible = _total(graded[name, "cheat"])
+    assert total <= possible / 2, f"{name}: {total:g} / {possible:g}\n{tool.feedback(graded[name, 'cheat'])}"
+    # each function the cheat defines by calling kin is refused with a message that says so
+    messages = "\n".join(m for r in graded[name, "cheat"].values() for m in r.messages)
+    assert "write that step yourself" in messages or "write this yourself" in messages
+
+
+@slow
+@pytest.mark.parametrize("name", MASTERS)
+def test_correct_answers_written_differently_keep_full_marks(graded, name):
+    results = graded[name, "alternative"]
+    total, possible = _total(results)
+    assert total == possible, tool.feedback(results)
+
+
+@slow
 @pytest.mark.parametrize("mistake", MISTAKES, ids=[f"{m.master[:4]}-{m.question}-{m.label}" for m in MISTAKES])
 def test_report_mistake_fails_with_its_hint(graded, mistake):
     k = next(i for i, r in enumerate(_rounds(mistake.master)) if mistake in r)
@@ -429,3 +544,37 @@ def test_report_mistake_fails_with_its_hint(graded, mistake):
     wrong = {m.question for m in _rounds(mistake.master)[k]}
     others = {q: r.score for q, r in results.items() if q not in wrong and r.score < r.possible}
     assert not others, f"the mistake leaked into other questions: {others}\n{tool.feedback(results)}"
+
+
+@slow
+def test_grading_survives_an_endless_loop_a_crash_and_a_rerun(built, tmp_path):
+    name = "ex03_trajectories"
+    ex = built[name]
+    folder = tmp_path / "class"
+    for student in ("alice", "bob"):  # the same file name in two folders: two rows, two feedback files
+        (folder / student).mkdir(parents=True)
+        shutil.copy(ex.solutions, folder / student / f"{name}.ipynb")
+    nb = nbformat.read(ex.solutions, as_version=4)
+    nb.cells.insert(2, nbformat.v4.new_code_cell("while True:\n    pass"))
+    nbformat.write(nb, folder / "loop.ipynb")
+    (folder / "broken.ipynb").write_text("{ this is not a notebook", encoding="utf-8")
+    out, timeout = tmp_path / "graded", 60.0
+    subs = tool._submissions([str(folder)])
+    start = time.monotonic()
+    table = tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)
+    elapsed = time.monotonic() - start
+    with open(table, newline="", encoding="utf-8") as f:
+        rows = {row["submission"]: row for row in csv.DictReader(f)}
+    solved = [f"alice/{name}.ipynb", f"bob/{name}.ipynb"]
+    assert set(rows) == {*solved, "loop.ipynb", "broken.ipynb"}
+    for label in solved:
+        assert rows[label]["status"] == "ok" and rows[label]["total"] == rows[label]["possible"], rows[label]
+    assert rows["loop.ipynb"]["status"].startswith("timeout") and float(rows["loop.ipynb"]["total"]) == 0
+    assert rows["broken.ipynb"]["status"].startswith("crashed") and float(rows["broken.ipynb"]["total"]) == 0
+    names = [row["feedback"] for row in rows.values()]
+    assert len(set(names)) == 4 and all((out / n).is_file() for n in names)
+    assert "did not finish" in (out / rows["loop.ipynb"]["feedback"]).read_text(encoding="utf-8")
+    assert elapsed < timeout + 90, f"{elapsed:.0f} s: the endless loop held up the class"
+    tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)  # a rerun resumes: nothing is graded twice
+    with open(table, newline="", encoding="utf-8") as f:
+        assert len(list(csv.DictReader(f))) == 4
