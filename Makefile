@@ -74,11 +74,18 @@ mutants-report:
 clean:
 	rm -rf build .pytest_cache .hypothesis .ruff_cache mutants
 
-## exercises: Otter Assign every exercise master (notebooks/exercises/) into build/exercises/<name>/: the student
-## notebook to hand out in student/, the solutions and the autograder zip in autograder/ (the solutions are graded)
+## exercises: Otter Assign every exercise master (course/masters/) into build/exercises/<name>/ (the solutions and
+## the autograder zip in autograder/; the solutions are graded) and write each student notebook, with the checks'
+## helper, to notebooks/exercises/, where the course links point (commit them)
 .PHONY: exercises
 exercises: setup
 	$(BIN)/python tools/exercises.py build
+
+## handout: build/handout/kin-course.zip, what a teacher gives out: kin, the course notebooks and the student
+## exercises, no master and no autograder (git-tracked files only: commit the student notebooks first)
+.PHONY: handout
+handout: setup
+	$(BIN)/python tools/exercises.py handout
 
 ## bench-browser: only the panels in JupyterLab and Chromium (key press to frame, frames per second while dragging,
 ## release to final frame). KIN_BENCH_BASELINE=<checkout> measures another checkout; KIN_BENCH_NOTEBOOKS=01,05 limits

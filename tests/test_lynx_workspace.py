@@ -108,7 +108,7 @@ def test_report_arm_section_and_fraction_of_the_ball():
 
     assert math.isclose(arm.workspace_volume(), 2 * math.pi * (quarter + F(b) - F(a0)), rel_tol=1e-13)
     fraction = arm.workspace_volume() / (4 / 3 * math.pi * 750.0**3)
-    assert 0.84 < fraction < 0.85  # "almost a full ball": 85 %
+    assert 0.84 < fraction < 0.85  # what Fig. 3 suggests, "almost a full ball": 85 %
 
 
 @pytest.mark.parametrize("dims", SHAPES.values(), ids=SHAPES.keys())

@@ -149,22 +149,51 @@ class QuestionResult(NamedTuple):
     messages: tuple[str, ...]  # the feedback of its failed checks, as the student sees it
 
 
-# run ahead of the submission's own cells: the checks' comparisons are bound before any student code
+# run ahead of the submission's own cells: the checks' comparisons are bound before any student code, and with a
+# cell limit an alarm stops a cell that runs past it (the cells after it, and their checks, still run)
 _PRELUDE = "import exercise_checks  # inserted by the grader, ahead of the submission's cells"
+_WATCHDOG = """
+def _kin_watchdog(limit, notes):
+    import signal
+
+    def expire(signum, frame):
+        with open(notes, "a", encoding="utf-8") as f:
+            f.write(f"a cell ran for more than {limit:g} s and was stopped\\n")
+        raise TimeoutError(f"this cell ran for more than {limit:g} s: the grader stopped it")
+
+    signal.signal(signal.SIGALRM, expire)
+    get_ipython().events.register("pre_run_cell", lambda info: signal.setitimer(signal.ITIMER_REAL, limit))
+    get_ipython().events.register("post_run_cell", lambda result: signal.setitimer(signal.ITIMER_REAL, 0))
 
 
-def grade(submission: Path, autograder: Path, name: str | None = None) -> dict[str, QuestionResult]:
+_kin_watchdog({limit!r}, {notes!r})
+del _kin_watchdog
+"""
+
+
+def grade(
+    submission: Path,
+    autograder: Path,
+    name: str | None = None,
+    *,
+    cell_limit: float | None = None,
+    notes: Path | None = None,
+) -> dict[str, QuestionResult]:
     """Grade one notebook with Otter Run (no container), in this process's environment: question -> result.
 
     The submission is graded as a copy named after the exercise (``name``, or the submission's own name), with
-    the checks' helper imported ahead of its cells.
+    the checks' helper imported ahead of its cells. With ``cell_limit`` (s), a cell that runs longer is stopped
+    and a line saying so is appended to ``notes``.
     """
     import nbformat
     from otter.api import grade_submission
 
     with tempfile.TemporaryDirectory() as tmp:
         nb = nbformat.read(submission, as_version=4)
-        nb.cells.insert(0, nbformat.v4.new_code_cell(_PRELUDE))
+        prelude = _PRELUDE
+        if cell_limit is not None:
+            prelude += "\n" + _WATCHDOG.format(limit=float(cell_limit), notes=str(notes or Path(tmp) / "notes.txt"))
+        nb.cells.insert(0, nbformat.v4.new_code_cell(prelude))
         copy = Path(tmp) / f"{name or submission.stem}.ipynb"
         nbformat.write(nb, copy)
         results = grade_submission(str(copy), str(autograder), quiet=True)
@@ -224,7 +253,7 @@ def _submissions(paths: list[str]) -> list[Submission]:
     return found
 
 
-def _worker(path: str, autograder: str, name: str, scratch: str, result: str) -> None:
+def _worker(path: Path, autograder: Path, name: str, scratch: Path, result: Path, cell_limit: float) -> None:
     """Grade one submission in this (forked) process, from a fresh working directory and HOME."""
     home, work = Path(scratch, "home"), Path(scratch, "work")
     home.mkdir()
@@ -233,12 +262,15 @@ def _worker(path: str, autograder: str, name: str, scratch: str, result: str) ->
     os.environ.pop("JUPYTER_CONFIG_DIR", None)
     tempfile.tempdir = str(work)
     os.chdir(work)
+    notes = Path(scratch, "notes.txt")
     try:
-        out = {q: r._asdict() for q, r in grade(Path(path), Path(autograder), name).items()}
-        status = "ok"
+        graded = grade(path, autograder, name, cell_limit=cell_limit, notes=notes)
+        out = {q: r._asdict() for q, r in graded.items()}
+        stopped = len(notes.read_text(encoding="utf-8").splitlines()) if notes.exists() else 0
+        status = f"ok, {stopped} cell(s) stopped after {cell_limit:g} s" if stopped else "ok"
     except Exception as exc:  # a notebook that cannot be read or run is a crashed submission, not a crashed class
         out, status = {}, f"crashed: {type(exc).__name__}: {str(exc)[:300]}"
-    Path(result).write_text(json.dumps({"status": status, "results": out}), encoding="utf-8")
+    result.write_text(json.dumps({"status": status, "results": out}), encoding="utf-8")
 
 
 def _kill(process: multiprocessing.Process) -> None:
@@ -297,7 +329,7 @@ def grade_all(ex: Built, subs: list[Submission], out: Path, *, timeout: float = 
                 result = scratch / "result.json"
                 p = fork.Process(
                     target=_worker,
-                    args=(str(sub.path.resolve()), str(ex.autograder.resolve()), ex.name, str(scratch), str(result)),
+                    args=(sub.path.resolve(), ex.autograder.resolve(), ex.name, scratch, result, timeout / 2),
                 )
                 p.start()
                 running[sub] = (p, time.monotonic(), result)
@@ -339,7 +371,13 @@ def _record(
     """Append one submission's row to ``scores.csv`` and write its feedback file."""
     full = {q: results.get(q, QuestionResult(0.0, possible, ())) for q, possible in questions.items()}
     text = feedback(full)
-    if status != "ok":
+    if status.startswith("ok,"):
+        text = (
+            f"One of your cells ran for more than {status.split('after ')[-1]} and was stopped by the "
+            "grader; the checks after it ran without what it should have done. Run your notebook with Kernel > "
+            "Restart & Run All before handing it in: it must finish in a few seconds per cell.\n" + text
+        )
+    elif status != "ok":
         text = (
             f"Grading did not finish ({status}): every question it did not reach scores 0. Run your notebook "
             "with Kernel > Restart & Run All: it must finish without errors and without waiting for input.\n" + text
