@@ -252,7 +252,7 @@ def mdh_link(alpha, a, theta, d):
     return sp.Matrix([[ct, -st, 0, a], [st * ca, ct * ca, -sa, -sa * d], [st * sa, ct * sa, ca, ca * d], [0, 0, 0, 1]])
 """,
         "q2": "import functools\nT05 = functools.reduce(lambda A, B: A @ B, [mdh_link(*row) for row in table1])",
-        "q3": "psi_distal = sp.atan2(sp.sin(theta2 + theta3 + theta4), sp.cos(theta2 + theta3 + theta4))",
+        "q3": "psi_distal = sp.atan2(sp.sin(theta2 + theta3 + theta4), sp.cos(theta2 + theta3 + theta4))",  # the same angle
     },
     "ex02_inverse_kinematics": {
         "q1": """

@@ -12,6 +12,7 @@ The tests that build or grade are marked ``slow``.
 
 from __future__ import annotations
 
+import ast
 import csv
 import importlib.util
 import json
@@ -428,50 +429,94 @@ def _solution_lines(master: Path) -> list[str]:
     return [line for line in lines if len(line) > 8]
 
 
-def _hidden_lines(master: Path) -> list[str]:
-    """Distinctive code lines of the master's hidden tests (Otter's ``hidden: true`` test cells)."""
-    nb = nbformat.read(master, as_version=4)
-    lines = []
-    for cell in nb.cells:
-        if cell.cell_type == "code" and re.search(r"BEGIN TEST CONFIG[\s\S]*hidden:\s*true", cell.source):
-            lines += [line.strip() for line in cell.source.splitlines() if len(line.strip()) > 30]
-    return lines
+def _lines(text: str) -> set[str]:
+    return {line.strip() for line in text.splitlines() if len(line.strip()) > 30}
+
+
+def _hidden_lines(master: Path, autograder: Path | None = None) -> list[str]:
+    """Code lines that only the master's hidden tests have (Otter's ``hidden: true`` cells), as written and, with
+    ``autograder``, as Otter writes them into the autograder's test files."""
+    cells = [c.source for c in nbformat.read(master, as_version=4).cells if c.cell_type == "code"]
+    hidden = [c for c in cells if re.search(r"BEGIN TEST CONFIG[\s\S]*hidden:\s*true", c)]
+    public = [c for c in cells if c not in hidden]
+    found = set().union(*map(_lines, hidden))
+    if autograder is not None:
+        with zipfile.ZipFile(autograder) as z:
+            files = [z.read(n).decode() for n in z.namelist() if re.fullmatch(r"tests/[^/]+\.py", n)]
+        parts = {True: set(), False: set()}
+        for text in files:
+            for node in ast.parse(text).body:
+                if isinstance(node, ast.FunctionDef) and node.decorator_list:
+                    is_hidden = "hidden=True" in ast.unparse(node.decorator_list[0])
+                    segment = ast.get_source_segment(text, node) or ""
+                    parts[is_hidden] |= _lines(segment)
+                    public += [] if is_hidden else [segment]
+        found |= parts[True]
+    shared = "\n".join(public)  # lines the public checks have too (imports, the forbidden functions) are no secret
+    return sorted(line for line in found if line not in shared)
 
 
 MARKERS = ("BEGIN SOLUTION", "END SOLUTION", "# SOLUTION", "BEGIN TESTS", "BEGIN TEST CONFIG", "hidden=True")
 
 
-def _leaks(text: str, masters: list[Path]) -> list[str]:
+def _given(master: Path) -> str:
+    """The code every student gets: the master's code cells outside its solution and test blocks."""
+    given, block = [], None
+    for cell in nbformat.read(master, as_version=4).cells:
+        if cell.cell_type == "raw" and cell.source.strip() in ("# BEGIN SOLUTION", "# BEGIN TESTS"):
+            block = cell.source.strip()
+        elif cell.cell_type == "raw" and cell.source.strip() in ("# END SOLUTION", "# END TESTS"):
+            block = None
+        elif cell.cell_type == "code" and block is None:
+            given.append(cell.source)
+    return "\n".join(given)
+
+
+def _leaks(text: str, masters: list[Path], built: dict | None = None, *, solutions: bool = True) -> list[str]:
+    """Solution markers, hidden-test lines and (with ``solutions``) solution lines of ``masters`` found in ``text``.
+
+    The course notebooks teach what the exercises ask, some in the same words (a reference IK in notebook 02), by
+    design (TEACHING.md lists them): they are checked for markers and hidden tests only, with ``solutions=False``.
+    """
     found = [m for m in MARKERS if m in text]
     for master in masters:
-        found += [line for line in _solution_lines(master) + _hidden_lines(master) if line in text]
+        autograder = built[master.stem].autograder if built else None
+        secret = _hidden_lines(master, autograder) + (_solution_lines(master) if solutions else [])
+        found += [line for line in secret if len(line) > 12 and line in text and line not in _given(master)]
     return found
+
+
+def _student_facing(path: str) -> bool:
+    """Whether a file of the course is one the exercises are answered in (not a course notebook)."""
+    return "exercises/" in path or not path.endswith(".ipynb")
 
 
 @slow
 @pytest.mark.parametrize("name", MASTERS)
 def test_student_notebook_holds_no_solution(built, name):
-    solution, hidden = _solution_lines(MASTERS[name]), _hidden_lines(MASTERS[name])
+    solution, hidden = _solution_lines(MASTERS[name]), _hidden_lines(MASTERS[name], built[name].autograder)
     assert len(solution) >= 2 * len(_questions(built[name].solutions))
-    assert len(hidden) >= len(_questions(built[name].solutions))  # every question has a hidden test
+    assert len(hidden) >= 2 * len(_questions(built[name].solutions))  # every question has hidden tests
 
     def text(path: Path) -> str:
         nb = json.loads(path.read_text())
         tests = nb["metadata"].get("otter", {}).get("tests", {})
         return "\n".join(["".join(c["source"]) for c in nb["cells"]] + list(tests.values()))
 
-    with zipfile.ZipFile(built[name].autograder) as z:
-        graded = "\n".join(z.read(n).decode() for n in z.namelist() if n.startswith("tests/"))
     assert all(line in text(built[name].solutions) for line in solution)  # the check below can fail
-    assert all(line.replace('"', "'") in graded.replace('"', "'") or line in graded for line in hidden[:3])
-    leaked = _leaks(text(built[name].student), [MASTERS[name]])
+    leaked = _leaks(text(built[name].student), [MASTERS[name]], built)
     assert not leaked, f"solution or hidden test in the student notebook: {leaked}"
 
 
 def test_nothing_under_notebooks_holds_a_solution_or_a_hidden_test():
     files = [p for p in (ROOT / "notebooks").rglob("*") if p.is_file() and ".ipynb_checkpoints" not in p.parts]
     assert len([p for p in files if p.parent.name == "exercises" and p.suffix == ".ipynb"]) == len(MASTERS)
-    leaks = {p.name: found for p in files if (found := _leaks(p.read_text(encoding="utf-8"), list(MASTERS.values())))}
+    masters = list(MASTERS.values())
+    leaks = {
+        p.name: leak
+        for p in files
+        if (leak := _leaks(p.read_text("utf-8"), masters, solutions=_student_facing(str(p))))
+    }
     assert not leaks, f"solutions or hidden tests where students look: {leaks}"
 
 
@@ -481,7 +526,7 @@ def test_leak_check_can_fail():
 
 
 @slow
-def test_handout_holds_the_course_and_no_solution(tmp_path):
+def test_handout_holds_the_course_and_no_solution(built, tmp_path):
     archive = tool.handout(tmp_path)
     with zipfile.ZipFile(archive) as z:
         names = z.namelist()
@@ -493,7 +538,9 @@ def test_handout_holds_the_course_and_no_solution(tmp_path):
     assert not [
         n for n in names if "course/masters" in n or n.endswith(".zip") or "/tests/" in n or "exercises.py" in n
     ]
-    leaks = {n: found for n, text in texts.items() if (found := _leaks(text, list(MASTERS.values())))}
+    course = {n: t for n, t in texts.items() if n.startswith(("kin-course/notebooks/", "kin-course/README"))}
+    masters = list(MASTERS.values())
+    leaks = {n: leak for n, t in course.items() if (leak := _leaks(t, masters, built, solutions=_student_facing(n)))}
     assert not leaks, f"the handout holds solutions or hidden tests: {leaks}"
 
 
@@ -547,16 +594,21 @@ def test_report_mistake_fails_with_its_hint(graded, mistake):
 
 
 @slow
-def test_grading_survives_an_endless_loop_a_crash_and_a_rerun(built, tmp_path):
+def test_grading_survives_endless_loops_a_crash_and_a_rerun(built, tmp_path):
     name = "ex03_trajectories"
     ex = built[name]
     folder = tmp_path / "class"
     for student in ("alice", "bob"):  # the same file name in two folders: two rows, two feedback files
         (folder / student).mkdir(parents=True)
         shutil.copy(ex.solutions, folder / student / f"{name}.ipynb")
-    nb = nbformat.read(ex.solutions, as_version=4)
-    nb.cells.insert(2, nbformat.v4.new_code_cell("while True:\n    pass"))
-    nbformat.write(nb, folder / "loop.ipynb")
+    loops = {  # one the cell limit stops, one that turns the alarm off and must be killed
+        "loop.ipynb": "while True:\n    pass",
+        "stubborn.ipynb": "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\nwhile True:\n    pass",
+    }
+    for file, code in loops.items():
+        nb = nbformat.read(ex.solutions, as_version=4)
+        nb.cells.insert(2, nbformat.v4.new_code_cell(code))
+        nbformat.write(nb, folder / file)
     (folder / "broken.ipynb").write_text("{ this is not a notebook", encoding="utf-8")
     out, timeout = tmp_path / "graded", 60.0
     subs = tool._submissions([str(folder)])
@@ -566,15 +618,17 @@ def test_grading_survives_an_endless_loop_a_crash_and_a_rerun(built, tmp_path):
     with open(table, newline="", encoding="utf-8") as f:
         rows = {row["submission"]: row for row in csv.DictReader(f)}
     solved = [f"alice/{name}.ipynb", f"bob/{name}.ipynb"]
-    assert set(rows) == {*solved, "loop.ipynb", "broken.ipynb"}
-    for label in solved:
-        assert rows[label]["status"] == "ok" and rows[label]["total"] == rows[label]["possible"], rows[label]
-    assert rows["loop.ipynb"]["status"].startswith("timeout") and float(rows["loop.ipynb"]["total"]) == 0
+    assert set(rows) == {*solved, *loops, "broken.ipynb"}
+    for label in [*solved, "loop.ipynb"]:  # the stopped cell only wasted time: the answers after it count
+        assert rows[label]["status"].startswith("ok") and rows[label]["total"] == rows[label]["possible"], rows[label]
+    assert "1 cell(s) stopped" in rows["loop.ipynb"]["status"]
+    assert rows["stubborn.ipynb"]["status"].startswith("timeout") and float(rows["stubborn.ipynb"]["total"]) == 0
     assert rows["broken.ipynb"]["status"].startswith("crashed") and float(rows["broken.ipynb"]["total"]) == 0
     names = [row["feedback"] for row in rows.values()]
-    assert len(set(names)) == 4 and all((out / n).is_file() for n in names)
-    assert "did not finish" in (out / rows["loop.ipynb"]["feedback"]).read_text(encoding="utf-8")
-    assert elapsed < timeout + 90, f"{elapsed:.0f} s: the endless loop held up the class"
+    assert len(set(names)) == 5 and all((out / n).is_file() for n in names)
+    assert "did not finish" in (out / rows["stubborn.ipynb"]["feedback"]).read_text(encoding="utf-8")
+    assert "was stopped" in (out / rows["loop.ipynb"]["feedback"]).read_text(encoding="utf-8")
+    assert elapsed < 2 * timeout + 60, f"{elapsed:.0f} s: the endless loops held up the class"
     tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)  # a rerun resumes: nothing is graded twice
     with open(table, newline="", encoding="utf-8") as f:
-        assert len(list(csv.DictReader(f))) == 4
+        assert len(list(csv.DictReader(f))) == 5

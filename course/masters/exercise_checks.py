@@ -60,18 +60,17 @@ def _stub(*args, **kwargs):  # noqa: ARG001 - takes whatever the switched-off fu
 @contextlib.contextmanager
 def switched_off(forbidden: tuple[Any, ...]) -> Iterator[None]:
     """Make every function in ``forbidden`` raise ``WriteItYourself`` while the block runs (its code is swapped)."""
-    saved = []
+    saved: list[tuple[Any, types.CodeType]] = []
     try:
-        for obj in forbidden:
-            f = _target(obj)
+        for f in {id(_target(obj)): _target(obj) for obj in forbidden}.values():  # one swap per function
             code = f.__code__
-            if code.co_freevars:  # a closure cannot take the stub's code; not one of kin's public steps
-                continue
+            if code.co_freevars or code.co_filename == _stub.__code__.co_filename:
+                continue  # a closure cannot take the stub's code; a stub is already off
             f.__code__ = _stub.__code__.replace(co_name=code.co_name, co_qualname=code.co_qualname)
             saved.append((f, code))
         yield
     finally:
-        for f, code in saved:
+        for f, code in reversed(saved):
             f.__code__ = code
 
 
@@ -181,18 +180,6 @@ def own(fn: Callable[..., Any], name: str, forbidden: tuple[Any, ...] = ()) -> C
                 ) from None
 
     return call
-
-
-def value(name: str, got: Any, recomputed: Callable[[], Any], *, atol: float = 1e-9) -> None:
-    """Check that the value ``got`` is what the student's own functions give (``recomputed``, run under ``own``)."""
-    again = recomputed()
-    if not allclose(asarray(got, dtype=float), asarray(again, dtype=float), atol=atol):
-        raise AssertionError(f"{name} is not what your own functions give: compute it with them, do not type it in.")
-
-
-def quiet() -> contextlib.AbstractContextManager[Any]:
-    """Silence numpy's floating-point warnings while a student's function runs on awkward inputs."""
-    return np.errstate(all="ignore")
 
 
 sys.modules.setdefault("exercise_checks", sys.modules[__name__])
