@@ -610,6 +610,7 @@ def test_grading_survives_endless_loops_a_crash_and_a_rerun(built, tmp_path):
         nb.cells.insert(2, nbformat.v4.new_code_cell(code))
         nbformat.write(nb, folder / file)
     (folder / "broken.ipynb").write_text("{ this is not a notebook", encoding="utf-8")
+    _with_answers(ex.solutions, CHEATS[name], folder / "cheat.ipynb")  # graded in the workers' own shell too
     out, timeout = tmp_path / "graded", 60.0
     subs = tool._submissions([str(folder)])
     start = time.monotonic()
@@ -618,17 +619,18 @@ def test_grading_survives_endless_loops_a_crash_and_a_rerun(built, tmp_path):
     with open(table, newline="", encoding="utf-8") as f:
         rows = {row["submission"]: row for row in csv.DictReader(f)}
     solved = [f"alice/{name}.ipynb", f"bob/{name}.ipynb"]
-    assert set(rows) == {*solved, *loops, "broken.ipynb"}
+    assert set(rows) == {*solved, *loops, "broken.ipynb", "cheat.ipynb"}
+    assert float(rows["cheat.ipynb"]["total"]) <= float(rows["cheat.ipynb"]["possible"]) / 2, rows["cheat.ipynb"]
     for label in [*solved, "loop.ipynb"]:  # the stopped cell only wasted time: the answers after it count
         assert rows[label]["status"].startswith("ok") and rows[label]["total"] == rows[label]["possible"], rows[label]
     assert "1 cell(s) stopped" in rows["loop.ipynb"]["status"]
     assert rows["stubborn.ipynb"]["status"].startswith("timeout") and float(rows["stubborn.ipynb"]["total"]) == 0
     assert rows["broken.ipynb"]["status"].startswith("crashed") and float(rows["broken.ipynb"]["total"]) == 0
     names = [row["feedback"] for row in rows.values()]
-    assert len(set(names)) == 5 and all((out / n).is_file() for n in names)
+    assert len(set(names)) == 6 and all((out / n).is_file() for n in names)
     assert "did not finish" in (out / rows["stubborn.ipynb"]["feedback"]).read_text(encoding="utf-8")
     assert "was stopped" in (out / rows["loop.ipynb"]["feedback"]).read_text(encoding="utf-8")
     assert elapsed < 2 * timeout + 60, f"{elapsed:.0f} s: the endless loops held up the class"
     tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)  # a rerun resumes: nothing is graded twice
     with open(table, newline="", encoding="utf-8") as f:
-        assert len(list(csv.DictReader(f))) == 5
+        assert len(list(csv.DictReader(f))) == 6

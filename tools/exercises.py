@@ -253,8 +253,43 @@ def _submissions(paths: list[str]) -> list[Submission]:
     return found
 
 
+class _InProcess:
+    """Stands in for nbconvert's ExecutePreprocessor in a grading worker: runs the cells in the worker's own IPython
+    shell. The worker is forked from a process that has otter and kin imported, where a new kernel would import them
+    again: that was most of the time a submission took. Each worker grades one submission and ends."""
+
+    def __init__(self, config=None, **kwargs):  # noqa: ARG002 - what ExecutePreprocessor takes
+        try:
+            self.cwd = str(config.GradingPreprocessor.cwd) if config is not None else None
+        except AttributeError:
+            self.cwd = None
+
+    def preprocess(self, nb, resources=None):
+        import contextlib
+
+        from IPython.core.interactiveshell import InteractiveShell
+        from traitlets.config import Config
+
+        if self.cwd:
+            os.chdir(self.cwd)  # where Otter put the submission, its tests and the checks' helper
+        config = Config()
+        config.HistoryManager.enabled = False
+        shell = InteractiveShell.instance(config=config)
+        with open(os.devnull, "w") as sink, contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
+            for cell in nb.cells:
+                if cell.cell_type == "code":
+                    shell.run_cell(cell.source, store_history=False)
+        return nb, resources
+
+
 def _worker(path: Path, autograder: Path, name: str, scratch: Path, result: Path, cell_limit: float) -> None:
     """Grade one submission in this (forked) process, from a fresh working directory and HOME."""
+    import nbconvert.preprocessors
+    import otter.logging
+
+    nbconvert.preprocessors.ExecutePreprocessor = _InProcess  # Otter looks it up when it grades
+    # in one process, the kernel's log records would come back through the log server Otter starts: keep them out
+    otter.logging.send_logs = otter.logging.set_level = lambda *_: None
     home, work = Path(scratch, "home"), Path(scratch, "work")
     home.mkdir()
     work.mkdir()
@@ -427,7 +462,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"handout: {handout(Path(args.out))}")
         return 0
 
-    import otter.api  # noqa: F401 - imported once here, so that each forked grading process starts warm
+    # imported once here, so that each forked grading process starts warm
+    import IPython.core.interactiveshell  # noqa: F401
+    import nbconvert.preprocessors  # noqa: F401
+    import otter.api
+    import otter.execute  # noqa: F401
+
+    import kin  # noqa: F401
 
     master = find(args.name)
     ex = built(master.stem, BUILD / master.stem)

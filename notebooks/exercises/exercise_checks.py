@@ -36,9 +36,13 @@ class WriteItYourself(BaseException):  # a BaseException: a student's ``except E
     """Raised by a kin function that a check has switched off while it runs the student's code."""
 
 
-def fresh_rng() -> np.random.Generator:
-    """A generator seeded anew on every call (the hidden checks draw inputs no one has seen)."""
-    return default_rng(int.from_bytes(_urandom(8), "little"))
+def fresh_rng(seed: int | None = None) -> np.random.Generator:
+    """The generator a hidden check draws its inputs from.
+
+    Seeded by the check's own seed, which only the autograder holds (so a regrade gives the same score), or anew
+    from the operating system without one.
+    """
+    return default_rng(int.from_bytes(_urandom(8), "little") if seed is None else seed)
 
 
 def _target(obj: Any) -> Any:
