@@ -56,7 +56,6 @@ HANDOUT = (
     "pyproject.toml",
     "README.md",
     "LICENSE",
-    "TEACHING.md",
 )
 
 
