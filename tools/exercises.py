@@ -37,6 +37,7 @@ import sys
 import tempfile
 import time
 import zipfile
+from multiprocessing.process import BaseProcess
 from pathlib import Path
 from typing import NamedTuple
 
@@ -198,7 +199,7 @@ def grade(
         results = grade_submission(str(copy), str(autograder), quiet=True)
     return {
         question: QuestionResult(
-            float(r.score), float(r.possible), tuple(tc.message for tc in r.test_case_results if not tc.passed)
+            float(r.score), float(r.possible), tuple(str(tc.message) for tc in r.test_case_results if not tc.passed)
         )
         for question, r in results.results.items()
     }
@@ -222,7 +223,7 @@ def points(ex: Built) -> dict[str, float]:
     with zipfile.ZipFile(ex.autograder) as z:
         tests = {Path(n).stem: z.read(n).decode() for n in z.namelist() if re.fullmatch(r"tests/[^/]+\.py", n)}
     return {
-        q: float(sum(tc.points for tc in ExceptionTestFile.from_string(src).test_cases))
+        q: float(sum(tc.points or 0 for tc in ExceptionTestFile.from_string(src).test_cases))
         for q, src in sorted(tests.items())
     }
 
@@ -307,7 +308,7 @@ def _worker(path: Path, autograder: Path, name: str, scratch: Path, result: Path
     result.write_text(json.dumps({"status": status, "results": out}), encoding="utf-8")
 
 
-def _kill(process: multiprocessing.Process) -> None:
+def _kill(process: BaseProcess) -> None:
     """End a worker that ran past its time, and what it started (the notebook's kernel), by their ids."""
     import psutil
 
@@ -354,7 +355,7 @@ def grade_all(ex: Built, subs: list[Submission], out: Path, *, timeout: float = 
     if len(pending) < len(subs):
         print(f"{len(subs) - len(pending)} submissions already in {table}: skipped")
     fork = multiprocessing.get_context("fork")
-    running: dict[Submission, tuple[multiprocessing.Process, float, Path]] = {}
+    running: dict[Submission, tuple[BaseProcess, float, Path]] = {}
     with tempfile.TemporaryDirectory(prefix="kin-grading-") as scratch_root:
         while pending or running:
             while pending and len(running) < jobs:
@@ -434,7 +435,7 @@ def _record(
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     b = sub.add_parser("build", help="otter assign every master (or the named ones); publish the student notebooks")
     b.add_argument("names", nargs="*", help="exercise names or prefixes (default: all)")
