@@ -56,6 +56,7 @@ def test_fk_cloud_lies_inside_the_exact_section(dims):
     assert ok.mean() > 0.999
 
 
+@pytest.mark.slow  # a Monte Carlo estimate per shape
 @pytest.mark.parametrize("dims", SHAPES.values(), ids=SHAPES.keys())
 def test_volume_against_monte_carlo_with_an_ik_oracle(dims):
     arm = Lynxmotion(**dims)
@@ -180,3 +181,9 @@ def test_only_theta2_may_be_limited():
         Lynxmotion(limits=((0, 7), (0, np.pi), (0, 7), (0, 7), (0, 0))).workspace_volume()
         == Lynxmotion().workspace_volume()
     )
+
+
+def test_boundary_arc_points_name_the_unit_of_max_step():
+    arc = Lynxmotion().workspace_section().arcs[0]
+    with pytest.raises(ValueError, match=r"max_step must be positive, got -1 rad"):
+        arc.points(max_step=-1.0)
