@@ -531,7 +531,7 @@ def test_handout_holds_the_course_and_no_solution(built, tmp_path):
     with zipfile.ZipFile(archive) as z:
         names = z.namelist()
         texts = {n: z.read(n).decode("utf-8", errors="replace") for n in names}
-    assert "kin-course/notebooks/00_start_here.ipynb" in names and "kin-course/kin/lynx.py" in names
+    assert "kin-course/notebooks/00_start_here.ipynb" in names and "kin-course/kin/__init__.py" in names
     for name in MASTERS:
         assert f"kin-course/notebooks/exercises/{name}.ipynb" in names
     assert "kin-course/notebooks/exercises/exercise_checks.py" in names
