@@ -42,9 +42,10 @@ lint: setup
 unit: setup
 	$(BIN)/python -m pytest tests -q -m "not slow" -n auto
 
-## slow: the slow tests: the exercises built and graded, the table of bad inputs, Monte Carlo and symbolic checks
+## slow: the slow tests: the exercises built and graded, the table of bad inputs (a test file per worker, so that
+## the exercises are built once), Monte Carlo and symbolic checks
 slow: setup
-	$(BIN)/python -m pytest tests -q -m slow -n auto
+	$(BIN)/python -m pytest tests -q -m slow -n auto --dist loadfile
 
 doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q
