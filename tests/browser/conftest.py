@@ -24,7 +24,7 @@ def _require_chromium():
 
 @pytest.fixture(scope="session")
 def lab_server():
-    """A running JupyterLab over a copy of the notebooks."""
+    """A running JupyterLab over a copy of the notebooks, shared by every browser test."""
     _require_chromium()
     with lab.LabServer() as server:
         yield server
@@ -39,15 +39,10 @@ def browser():
 
 @pytest.fixture
 def page(browser):
-    """A fresh page at 1440 x 900 that records every frame the panels' canvases paint."""
-    context = browser.new_context(viewport=lab.VIEWPORT)
-    pg = context.new_page()
-    pg.set_default_timeout(60_000)
-    pg.add_init_script(lab.PROBE)
-    errors = []
-    pg.on("pageerror", lambda exc: errors.append(str(exc)))
-    pg.kin_page_errors = errors
+    """A fresh page at 1440 x 900 that stamps key presses and records page errors, console errors and the
+    messages sent to the kernel (``page.kin_watch``)."""
+    pg = lab.new_page(browser)
     try:
         yield pg
     finally:
-        context.close()
+        pg.context.close()
