@@ -28,7 +28,7 @@ import traitlets
 from IPython import get_ipython
 
 from .scene import Layer, Preview, View
-from .svg import scene_svg
+from .svg import scene_svg, svg_image
 
 __all__ = ["STATIC_HINT", "Choice", "Message", "Panel", "Slider", "live_panels"]
 
@@ -411,7 +411,7 @@ class Panel(anywidget.AnyWidget):
         text = html.escape(self.message.value)
         return (
             f"<div class='kin-static'><p class='kin-hint' style='{style};display:inline-block'>{html.escape(name)}: "
-            f"a picture only - {STATIC_HINT}.</p><br>{self.svg()}"
+            f"a picture only - {STATIC_HINT}.</p><br>{svg_image(self.svg())}"
             f"<pre style='font-size:12px;white-space:pre-wrap'>{text}</pre></div>"
         )
 

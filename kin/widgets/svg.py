@@ -8,6 +8,7 @@ notebook viewer is the panel's last state.
 
 from __future__ import annotations
 
+import base64
 import html
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -16,7 +17,7 @@ import numpy as np
 
 from .scene import Layer, View
 
-__all__ = ["scene_svg"]
+__all__ = ["scene_svg", "svg_image"]
 
 Project = Callable[[np.ndarray], np.ndarray]
 
@@ -163,3 +164,18 @@ def scene_svg(views: Sequence[View]) -> str:
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{max(y - 4, 0)}" '
         f'font-family="sans-serif">{"".join(parts)}</svg>'
     )
+
+
+def svg_image(svg: str) -> str:
+    """An ``<img>`` element showing ``svg`` from a data URL.
+
+    JupyterLab's sanitizer removes an inline ``<svg>`` from the HTML of an untrusted notebook (a fresh clone)
+    and keeps an image, so the static picture travels as one.
+
+    Examples
+    --------
+    >>> svg_image("<svg/>")
+    '<img alt="the panel as a picture" src="data:image/svg+xml;base64,PHN2Zy8+">'
+    """
+    data = base64.b64encode(svg.encode()).decode("ascii")
+    return f'<img alt="the panel as a picture" src="data:image/svg+xml;base64,{data}">'
