@@ -245,7 +245,7 @@ PROBE = """(() => {
   document.addEventListener('mouseup', () => window.__kinUps.push(performance.now()), true);
   document.addEventListener('pointermove', () => { window.__kinMoves += 1; }, true);
   const LAYER = {fk: p => p.chain, samples: () => 'arm', sphere: p => p.layer};
-  window.__kinRecordOf = root => (root.closest('.jp-OutputArea-output') || root).__kinRec;
+  window.__kinRecordOf = root => { window.__kinRecord(root); return (root.closest('.jp-OutputArea-output') || root).__kinRec; };
   window.__kinRecord = root => {
     const kin = root.kin;
     if (!kin || kin.stats.__kinRecorded) { return; }
@@ -663,6 +663,7 @@ class Drag:
     seconds: float  # from the first input event to the release (page clock)
     inputs: int  # input events dispatched
     paints: int  # paints in that time
+    answers: int  # of which paints of the kernel's answers (the others: the page's own, on an input event)
     after: int  # paints after the release
     release_to_final: float  # ms from the release to the first paint of the final picture
     release_to_last: float  # ms from the release to the last paint (the kernel's answer)
@@ -674,7 +675,8 @@ class Drag:
 
     @property
     def per_input(self) -> float:
-        return self.paints / self.inputs if self.inputs else float("nan")
+        """The page's own paints per input event (the kernel's answers not counted)."""
+        return (self.paints - self.answers) / self.inputs if self.inputs else float("nan")
 
 
 # A drag of a range input, driven inside the page at `rate` input events per second (as a hand on a track
@@ -709,13 +711,15 @@ def measure_drag(page: Any, panel: PanelView, name: str, seconds: float = 1.0, r
     span = max(2, round(rate_hz * seconds / 2))  # a new value at every event
     quiet(page, panel)
     dir_ = direction(panel, name, span)
-    n0 = panel.count()
+    n0, r0 = panel.count(), panel.stats()["replies"]
     t_start, t_up, inputs, shown = page.evaluate(
         DRAG, [panel.track(name).element_handle(), span, seconds, rate_hz, dir_, 3]
     )
     quiet(page, panel, rest_ms=600)
     p = panel.paints(n0)
     during = [t for t in p.t if t_start <= t <= t_up]
+    replies = [r0, *p.replies]
+    answers = sum(1 for i, t in enumerate(p.t) if t_start <= t <= t_up and replies[i + 1] > replies[i])
     after = [(t, h, la) for t, h, la in zip(p.t, p.h, p.layer) if t > t_up]
     if panel.preview:  # the final picture of what the page previews (the kernel adds the rest later)
         final = [t for t, _, la in after if la == p.layer[-1]]
@@ -727,6 +731,7 @@ def measure_drag(page: Any, panel: PanelView, name: str, seconds: float = 1.0, r
         (t_up - t_start) / 1e3,
         inputs,
         len(during),
+        answers,
         len(after),
         (final[0] - t_up) if final else float("nan"),
         (after[-1][0] - t_up) if after else 0.0,

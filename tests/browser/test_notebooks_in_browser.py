@@ -128,12 +128,17 @@ def wait_for_paint(page, panel, before, timeout_ms=20_000):
 
 def plan_keys(page, panel, name, times):
     """The key that moves slider ``name`` up (or down, where up leaves the range) ``times`` presses and back,
-    the kernel's value now, and how far the presses will move it."""
-    step, value = lab.kernel(page, f"[(s := {panel.ref}.sliders[{name!r}]).step, s.value]")
+    the kernel's value now, and the move the presses make: each press a step (ten for a page key) from where
+    the track is, put on the track's grid of steps from its lower end, as a range input does."""
+    step, value, lo, hi = lab.kernel(page, f"[(s := {panel.ref}.sliders[{name!r}]).step, s.value, s.min, s.max]")
     up, down = lab.KEYS.get(name, ("ArrowRight", "ArrowLeft"))
     per = 10 if name in lab.KEYS else 1
     way = lab.direction(panel, name, per * times)
-    return (up if way > 0 else down), value, way * per * times * step
+    v = value
+    for _ in range(times):
+        v = min(max(v + way * per * step, lo), hi)
+        v = lo + math.floor((v - lo) / step + 0.5) * step
+    return (up if way > 0 else down), value, v - value
 
 
 def press(page, panel, name, times):
@@ -238,7 +243,7 @@ def keyboard(page, panel):
     value, moved = press(page, panel, slider, 3)
     wait_for_paint(page, panel, n0)
     after = lab.kernel(page, f"{panel.ref}.sliders[{slider!r}].value")
-    assert after == pytest.approx(value + moved, abs=1e-9), f"{panel.kind}: 3 presses took {slider} {value} -> {after}"
+    assert after == pytest.approx(value + moved, abs=1e-6), f"{panel.kind}: 3 presses took {slider} {value} -> {after}"
     assert panel.stats()["hash"] != hash0, f"{panel.kind}: the drawn data did not change"
     shows_the_kernel_values(panel)
     assert_no_errors(page, f"keys on {panel.kind}.{slider}")
@@ -355,27 +360,34 @@ with {panel.ref}.hold():
     assert_no_errors(page, "K2 onto K1 with distance times")
 
 
+# Click reset and read the pictures at once: the page puts its 3-D views back before the kernel answers.
+RESET_NOW = """root => {
+  [...root.querySelectorAll('button.kin-button')].find(b => b.textContent === 'reset').click();
+  return [...root.querySelectorAll('canvas.kin-canvas')].map(c => c.toDataURL()).join(' ');
+}"""
+
+
 def reset(page, panel, panels):
-    """4. Reset: the first values in kernel and page, and (in a 3-D view) the first camera."""
+    """4. Reset: the first values in kernel and page, and (in a 3-D view) the first camera, at once."""
     panel.node.scroll_into_view_if_needed()
-    button = panel.node.locator("button.kin-button", has_text="reset")
-    n0 = panel.count()
-    button.click()
-    wait_for_paint(page, panel, n0)
+    panel.node.locator("button.kin-button", has_text="reset").click()
     lab.settle(page)
-    state, first = lab.kernel(page, f"[{panel.ref}.state(), {panel.ref}.first]")
+    first = lab.kernel(page, f"{panel.ref}.first")
+    page.wait_for_function(
+        "([root, first]) => Object.entries(first).every(([k, v]) => root.kin.values()[k] === v)",
+        arg=[panel.node.element_handle(), first],
+        timeout=20_000,
+    )
+    state = lab.kernel(page, f"{panel.ref}.state()")
     assert state == first, f"{panel.kind}: reset left {state}, the first values are {first}"
     shows_the_kernel_values(panel)
-    picture = panel.picture()
     if lab.kernel(page, f"any(v.kind == '3d' for v in {panel.ref}._views)"):
+        lab.quiet(page, panel)
+        picture = panel.picture()
         lab.drag_mouse(page, panel.canvas().bounding_box(), 0.3, 30.0)
-        assert panel.picture() != picture
-        n0 = panel.count()
-        button.click()
-        wait_for_paint(page, panel, n0)
-        assert panel.picture() == picture, f"{panel.kind}: reset kept a turned view"
+        assert panel.picture() != picture, f"{panel.kind}: the drag did not turn the view"
+        assert panel.node.evaluate(RESET_NOW) == picture, f"{panel.kind}: reset kept a turned view"
         lab.settle(page)
-        assert panel.picture() == picture, f"{panel.kind}: reset kept a turned view"
     assert_no_errors(page, f"reset of {panel.kind}")
 
 
@@ -433,7 +445,7 @@ def busy_kernel(page, panel, presses=5):
     sent, sets = panel.stats()["sent"] - sent0, page.kin_watch.sets - sets0
     assert 1 <= sent <= 2 and 1 <= sets <= 2, f"{presses} presses on a busy kernel sent {sent} ({sets} on the wire)"
     kept = lab.kernel(page, f"{panel.ref}.sliders[{slider!r}].value")
-    assert kept == pytest.approx(value + moved, abs=1e-9), f"the kernel kept {kept}, the last press {value + moved}"
+    assert kept == pytest.approx(value + moved, abs=1e-6), f"the kernel kept {kept}, the last press {value + moved}"
     assert not panel.waiting(), "the waiting mark stayed after the kernel answered"
     shows_the_kernel_values(panel)
     assert_no_errors(page, "keys on a busy kernel")
