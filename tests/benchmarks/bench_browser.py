@@ -33,7 +33,7 @@ import statistics
 from contextlib import ExitStack
 from pathlib import Path
 
-from tests.browser import lab, lab_png
+from tests.browser import lab, lab_png, measure
 
 NOTEBOOKS = [
     "01_forward_kinematics",
@@ -60,7 +60,7 @@ def ms(values: list[float]) -> tuple[float, float]:
     """Median and p90 (ms), NaN for none."""
     if not values:
         return float("nan"), float("nan")
-    return statistics.median(values), lab.percentile(values, 0.9)
+    return statistics.median(values), measure.percentile(values, 0.9)
 
 
 class Session:
@@ -88,11 +88,11 @@ def keys(session, panel, presses):
     if session.old:
         got = lab_png.measure_keys(session.page, panel, slider_of(panel), presses)
         return got.times, got.times, got.missed, load()
-    got = lab.measure_keys(session.page, panel, slider_of(panel), presses)
+    got = measure.measure_keys(session.page, panel, slider_of(panel), presses)
     return got.times, got.kernel, got.missed, load()
 
 
-def measure(browser, server, baseline, name, presses):
+def measure_notebook(browser, server, baseline, name, presses):
     """Rows for every panel of one notebook."""
     rows = []
     with ExitStack() as stack:
@@ -166,7 +166,7 @@ def measure_panel(new, panel, old, then, name, presses):
 
 
 def drag_rows(new, panel, old, then, label, rate, kernel_ms):
-    drag = lab.measure_drag(new.page, panel, slider_of(panel), 1.0, rate)
+    drag = measure.measure_drag(new.page, panel, slider_of(panel), 1.0, rate)
     la = load()
     compute = lab.kernel(new.page, f"{panel.ref}.last_redraw_ms")
     end = "ends on the value let go" if drag.final_ok else "STALE END"
@@ -205,7 +205,7 @@ def drag_rows(new, panel, old, then, label, rate, kernel_ms):
 
 
 def orbit_rows(new, panel, old, then, label):
-    orbit = lab.measure_orbit(new.page, panel, seconds=1.0, rate_hz=30.0)
+    orbit = measure.measure_orbit(new.page, panel, seconds=1.0, rate_hz=30.0)
     ok = orbit.paints >= 0.9 * orbit.moves and orbit.comm == 0 and orbit.sent == 0
     rows = [
         (
@@ -227,7 +227,7 @@ def png_orbit(old, panel, label):
     panel.node.scroll_into_view_if_needed()
     lab_png.quiet(page, panel)
     n0, c0, m0 = len(panel.frames()), page.kin_watch.comm, page.evaluate("window.__kinMoves")
-    seconds, _ = lab.drag_mouse(page, panel.canvas().bounding_box(), 1.0, 30.0)
+    seconds, _ = measure.drag_mouse(page, panel.canvas().bounding_box(), 1.0, 30.0)
     moves = page.evaluate("window.__kinMoves") - m0
     comm = page.kin_watch.comm - c0
     lab_png.quiet(page, panel)
@@ -263,6 +263,6 @@ def run():
             old = stack.enter_context(lab.LabServer(notebooks=Path(baseline) / "notebooks", python_path=baseline))
         browser = stack.enter_context(lab.chromium())
         for name in notebooks:
-            rows += measure(browser, server, old, name, presses)
+            rows += measure_notebook(browser, server, old, name, presses)
     rows.append(("browser: at the end", f"load {load():.1f}", "", ""))
     return rows

@@ -12,7 +12,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from .lab import Latency, kernel, kernel_run, wait_idle
+from .lab import kernel, kernel_run, wait_idle
+from .measure import Latency
 
 # ============================================================================ in the page
 # Every frame a panel's canvas paints (ipympl draws each received picture onto the view's canvas with

@@ -39,7 +39,7 @@ import pytest
 
 from kin.widgets import STATIC_HINT
 
-from . import lab
+from . import lab, measure
 
 
 @dataclass(frozen=True)
@@ -131,9 +131,9 @@ def plan_keys(page, panel, name, times):
     the kernel's value now, and the move the presses make: each press a step (ten for a page key) from where
     the track is, put on the track's grid of steps from its lower end, as a range input does."""
     step, value, lo, hi = lab.kernel(page, f"[(s := {panel.ref}.sliders[{name!r}]).step, s.value, s.min, s.max]")
-    up, down = lab.KEYS.get(name, ("ArrowRight", "ArrowLeft"))
-    per = 10 if name in lab.KEYS else 1
-    way = lab.direction(panel, name, per * times)
+    up, down = measure.KEYS.get(name, ("ArrowRight", "ArrowLeft"))
+    per = 10 if name in measure.KEYS else 1
+    way = measure.direction(panel, name, per * times)
     v = value
     for _ in range(times):
         v = min(max(v + way * per * step, lo), hi)
@@ -266,9 +266,9 @@ def preview_is_the_kernels(page, panel):
     """4. What the page draws at once on a key press is what the kernel then sends (1e-9 mm)."""
     slider = {"fk": "theta2", "samples": "t", "sphere": "cy"}[panel.preview]
     layer = lab.PREVIEW_LAYER[panel.preview]
-    per = 10 if slider in lab.KEYS else 1
-    up, down = lab.KEYS.get(slider, ("ArrowRight", "ArrowLeft"))
-    key = up if lab.direction(panel, slider, per) > 0 else down
+    per = 10 if slider in measure.KEYS else 1
+    up, down = measure.KEYS.get(slider, ("ArrowRight", "ArrowLeft"))
+    key = up if measure.direction(panel, slider, per) > 0 else down
     lab.quiet(page, panel)
     n0 = panel.count()
     got = panel.node.evaluate(PREVIEW_NOW, [panel.names.index(slider), key, layer])
@@ -308,7 +308,7 @@ def page_fk_is_the_kernels(page, panel, panels):
 
 def orbit_and_zoom(page, panel):
     """4. Turning and zooming the 3-D view: the picture changes, and the kernel hears nothing."""
-    orbit = lab.measure_orbit(page, panel, seconds=0.6)
+    orbit = measure.measure_orbit(page, panel, seconds=0.6)
     assert orbit.turned and orbit.zoomed, f"{panel.kind}: turning or zooming left the picture: {orbit}"
     assert orbit.paints >= 1 and orbit.zoom_paints >= 1, f"{panel.kind}: {orbit}"
     assert orbit.sent == 0 and orbit.comm == 0, f"{panel.kind}: turning sent the kernel messages: {orbit}"
@@ -384,7 +384,7 @@ def reset(page, panel, panels):
     if lab.kernel(page, f"any(v.kind == '3d' for v in {panel.ref}._views)"):
         lab.quiet(page, panel)
         picture = panel.picture()
-        lab.drag_mouse(page, panel.canvas().bounding_box(), 0.3, 30.0)
+        measure.drag_mouse(page, panel.canvas().bounding_box(), 0.3, 30.0)
         assert panel.picture() != picture, f"{panel.kind}: the drag did not turn the view"
         assert panel.node.evaluate(RESET_NOW) == picture, f"{panel.kind}: reset kept a turned view"
         lab.settle(page)
@@ -431,9 +431,11 @@ def busy_kernel(page, panel, presses=5):
     lab.kernel_start(page, busy_cell(page, 3.0))
     page.wait_for_timeout(300)  # the cell has started (it holds the GIL: not even its "busy" status comes out)
     panel.track(slider).focus()
+    n0, dropped0 = panel.count(), panel.stats()["dropped"]
     for _ in range(presses):
         page.keyboard.press(key)
         page.wait_for_timeout(60)
+    t_last = page.evaluate("window.__kinKeys[window.__kinKeys.length - 1]")
     page.wait_for_function(
         "root => getComputedStyle(root.querySelector('.kin-waiting')).display === 'block'",
         arg=panel.node.element_handle(),
@@ -447,6 +449,11 @@ def busy_kernel(page, panel, presses=5):
     kept = lab.kernel(page, f"{panel.ref}.sliders[{slider!r}].value")
     assert kept == pytest.approx(value + moved, abs=1e-6), f"the kernel kept {kept}, the last press {value + moved}"
     assert not panel.waiting(), "the waiting mark stayed after the kernel answered"
+    if panel.preview:  # the answer to the first press comes after the last: it must not take the picture back
+        p = panel.paints(n0)
+        shown = [h for t, h in zip(p.t, p.layer) if t > t_last]
+        assert shown and all(h == p.layer[-1] for h in shown), f"{panel.kind}: a late answer was drawn: {shown}"
+        assert panel.stats()["dropped"] > dropped0, f"{panel.kind}: no late answer was dropped"
     shows_the_kernel_values(panel)
     assert_no_errors(page, "keys on a busy kernel")
 
