@@ -10,10 +10,14 @@ headless Chromium under Playwright: ``KIN_CHROMIUM`` names the executable
 (default ``/usr/bin/chromium``; the GitHub workflow sets Google Chrome's path).
 
 The page helpers drive a notebook as a student does (open it, Run All, press
-keys on a slider, drag it, click reset and play, save and reopen) and read
-what happened: the frames each panel's canvas painted (an init script wraps
-``drawImage``), the kernel's view of a panel (``user_expressions``), and
-JupyterLab's log console.
+keys on a slider, drag it, turn a 3-D view, click reset and play, save and
+reopen) and read what happened: each panel's own record of its paints
+(``root.kin.stats``: when, and a hash of the data drawn), the messages the
+page sent to the kernel (``stats.sent`` and the websocket frames, counted by
+:class:`Watch`), the kernel's view of a panel (``user_expressions``), and
+JupyterLab's log console. :mod:`.measure` times key presses, drags and
+orbits from that record; the PNG panels of an older checkout keep their own
+probes in :mod:`.lab_png` (the benchmark's baseline).
 """
 
 from __future__ import annotations
@@ -23,7 +27,6 @@ import json
 import os
 import shutil
 import socket
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -227,21 +230,40 @@ def chromium():
 
 
 # ============================================================================ in the page
-# Every frame a panel's canvas paints (ipympl draws each received picture onto the view's canvas with
-# drawImage), and the time of every key press and mouse release, all in the page's clock (ms).
+# In every page: the time of every key press, mouse release and pointer move (page clock, ms), and a record of
+# every paint of every panel, kept on the panel's output (which outlives its view: JupyterLab draws an output
+# anew when the kernel updates its display) beside root.kin.stats (which the page trims): the paint's time, the
+# hash of all drawn data, the kernel's replies so far (a paint that follows a new reply is the kernel's) and a
+# hash of the layer the page previews. The page pushes each paint's time into stats.times after it has drawn
+# and set stats.hash, so the record is taken there. window.__kinViews counts the views recorded.
 PROBE = """(() => {
-  const draw = CanvasRenderingContext2D.prototype.drawImage;
-  CanvasRenderingContext2D.prototype.drawImage = function (...args) {
-    const c = this.canvas;
-    if (c && c.isConnected && c.parentElement && c.parentElement.classList.contains('jupyter-matplotlib-canvas-div')) {
-      (c.__kinFrames = c.__kinFrames || []).push(performance.now());
-    }
-    return draw.apply(this, args);
-  };
   window.__kinKeys = [];
   window.__kinUps = [];
+  window.__kinMoves = 0;
+  window.__kinViews = 0;
   document.addEventListener('keydown', () => window.__kinKeys.push(performance.now()), true);
   document.addEventListener('mouseup', () => window.__kinUps.push(performance.now()), true);
+  document.addEventListener('pointermove', () => { window.__kinMoves += 1; }, true);
+  const LAYER = {fk: p => p.chain, samples: () => 'arm', sphere: p => p.layer};
+  window.__kinRecordOf = root => { window.__kinRecord(root); return (root.closest('.jp-OutputArea-output') || root).__kinRec; };
+  window.__kinRecord = root => {
+    const kin = root.kin;
+    if (!kin || kin.stats.__kinRecorded) { return; }
+    kin.stats.__kinRecorded = true;
+    window.__kinViews += 1;
+    const out = root.closest('.jp-OutputArea-output') || root;
+    const rec = out.__kinRec = out.__kinRec || {t: [], h: [], replies: [], layer: []};
+    const stats = kin.stats;
+    stats.times.push = function (...items) {
+      const p = kin.scene().preview, l = p && LAYER[p.kind] ? kin.layer(LAYER[p.kind](p)) : null;
+      let h = 0;
+      if (l) { for (let i = 0; i < l.pts.length; i++) { h = (h * 31 + (Math.round(l.pts[i] * 1e6) | 0)) | 0; } }
+      rec.t.push(items[0]); rec.h.push(stats.hash); rec.replies.push(stats.replies); rec.layer.push(h);
+      return Array.prototype.push.apply(this, items);
+    };
+  };
+  const scan = () => document.querySelectorAll('.kin-panel-root').forEach(root => window.__kinRecord(root));
+  new MutationObserver(() => { scan(); queueMicrotask(scan); }).observe(document, {childList: true, subtree: true});
 })();"""
 
 KERNEL_IDLE = """() => {
@@ -266,7 +288,14 @@ KERNEL_RUN = """async (code) => {
   return reply.content.status === 'ok' ? '' : reply.content.ename + ': ' + reply.content.evalue;
 }"""
 
-# The cells' outputs that hold a panel: tag each with data-kin-panel="k" and return the widget model ids.
+# Start code on the notebook's kernel and return at once (a long cell: the kernel is busy meanwhile).
+KERNEL_START = """(code) => {
+  const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+  kernel.requestExecute({code, silent: false, store_history: false});
+  return true;
+}"""
+
+# The model ids of the panels' outputs (a div.kin-panel-root inside a widget output), in the notebook's order.
 TAG_PANELS = """() => {
   const nb = window.jupyterapp.shell.currentWidget.content;
   const found = [];
@@ -276,12 +305,18 @@ TAG_PANELS = """() => {
     for (let j = 0; j < model.length; j++) {
       const data = model.get(j).data['application/vnd.jupyter.widget-view+json'];
       const child = cell.outputArea.widgets[j];
-      if (!data || !child || !child.node.querySelector('.widget-slider')) { continue; }
-      child.node.setAttribute('data-kin-panel', String(found.length));
+      const root = child && child.node.querySelector('.kin-panel-root');
+      if (!data || !root || !root.kin) { continue; }
+      window.__kinRecord(root);
       found.push(data.model_id);
     }
   });
   return found;
+}"""
+
+READ_RECORD = """([root, n]) => {
+  const r = window.__kinRecordOf(root);
+  return {t: r.t.slice(n), h: r.h.slice(n), replies: r.replies.slice(n), layer: r.layer.slice(n), n: r.t.length};
 }"""
 
 LOG_ENTRIES = """(level) => {
@@ -295,6 +330,53 @@ LOG_ENTRIES = """(level) => {
   }
   return out;
 }"""
+
+
+class Watch:
+    """What a page sends its kernels (comm messages on the websockets) and every error it reports.
+
+    ``errors`` collects Playwright's page errors and the console's error messages; ``comm`` counts the
+    ``comm_msg`` frames the page sent (each 'set', 'reset' and 'hello' of a panel is one), ``sets`` the 'set'
+    messages among them; ``updates`` counts the ``update_display_data`` messages received (each draws a panel's
+    output anew).
+    """
+
+    def __init__(self, page: Any) -> None:
+        self.errors: list[str] = []
+        self.comm = 0
+        self.sets = 0
+        self.updates = 0
+        page.on("pageerror", lambda exc: self.errors.append(f"page error: {exc}"))
+        page.on("console", self._console)
+        page.on("websocket", self._socket)
+
+    def _console(self, message: Any) -> None:
+        if message.type == "error":
+            self.errors.append(f"console: {message.text}"[:500])
+
+    def _socket(self, ws: Any) -> None:
+        ws.on("framesent", self._frame)
+        ws.on("framereceived", self._received)
+
+    def _received(self, payload: Any) -> None:
+        data = payload if isinstance(payload, bytes) else str(payload).encode()
+        self.updates += b"update_display_data" in data
+
+    def _frame(self, payload: Any) -> None:
+        data = payload if isinstance(payload, bytes) else str(payload).encode()
+        if b"comm_msg" in data:
+            self.comm += 1
+            self.sets += b'"kind":"set"' in data
+
+
+def new_page(browser: Any) -> Any:
+    """A page at 1440 x 900 with :data:`PROBE` and a :class:`Watch` (``page.kin_watch``)."""
+    context = browser.new_context(viewport=VIEWPORT)
+    page = context.new_page()
+    page.set_default_timeout(60_000)
+    page.add_init_script(PROBE)
+    page.kin_watch = Watch(page)
+    return page
 
 
 def open_notebook(page: Any, url: str, name: str, *, reset: bool = True) -> None:
@@ -347,6 +429,11 @@ def kernel_run(page: Any, code: str) -> None:
         raise AssertionError(f"kernel code failed: {error}\n{code}")
 
 
+def kernel_start(page: Any, code: str) -> None:
+    """Start ``code`` on the notebook's kernel without waiting for it (it keeps the kernel busy)."""
+    page.evaluate(KERNEL_START, code)
+
+
 def kernel(page: Any, expr: str) -> Any:
     """The value of a Python expression in the notebook's kernel, passed through JSON."""
     reply = page.evaluate(KERNEL_EXPR, f"_kin_json.dumps({expr})")
@@ -364,182 +451,132 @@ def log_errors(page: Any) -> list[dict[str, str]]:
     return [e for e in log_entries(page) if e["level"] in ("error", "critical") or e["type"] == "error"]
 
 
+# the layer each kind of preview draws at once (see Preview in kin/widgets/scene.py)
+PREVIEW_LAYER = {"fk": "arm", "samples": "arm", "sphere": "obstacle"}
+
+
+@dataclass
+class Paints:
+    """A panel's paints since some moment: time (page clock, ms), data hash, replies so far, previewed layer's hash."""
+
+    t: list[float]
+    h: list[int]
+    replies: list[int]
+    layer: list[int]
+
+
 @dataclass
 class PanelView:
-    """One panel on the page: its output node, its index, and where the kernel keeps it (``_kin_p[index]``)."""
+    """One panel on the page (``div.kin-panel-root``), its index, and where the kernel keeps it (``_kin_p[index]``)."""
 
     page: Any
     index: int
     model_id: str
     kind: str = ""
     names: list[str] = field(default_factory=list)
+    preview: str | None = None  # "fk", "samples", "sphere": what the page draws at once; None: the kernel only
 
     @property
     def node(self) -> Any:
-        return self.page.locator(f"[data-kin-panel='{self.index}']")
+        """The panel's view (its newest, if JupyterLab has drawn the output anew)."""
+        return self.page.locator(".jp-OutputArea-output .kin-panel-root").nth(self.index)
 
     @property
     def ref(self) -> str:
         return f"_kin_p[{self.index}]"
 
-    def slider(self, name: str) -> Any:
-        """The track (noUiSlider) of the slider ``name``."""
-        return self.node.locator(".widget-slider").nth(self.names.index(name))
-
-    def handle(self, name: str) -> Any:
-        return self.slider(name).locator(".noUi-handle")
+    def track(self, name: str) -> Any:
+        """The range input of the slider ``name``."""
+        return self.node.locator("input.kin-track").nth(self.names.index(name))
 
     def box(self, name: str) -> Any:
-        return self.node.locator(".kin-slider").nth(self.names.index(name)).locator("input")
+        """The number box of the slider ``name``."""
+        return self.node.locator("input.kin-box").nth(self.names.index(name))
 
-    def canvas(self) -> Any:
-        return self.node.locator(".jupyter-matplotlib-canvas-div canvas").first
+    def canvas(self, k: int = 0) -> Any:
+        return self.node.locator("canvas.kin-canvas").nth(k)
 
-    def frames(self) -> list[float]:
-        return self.canvas().evaluate("c => c.__kinFrames ? c.__kinFrames.slice() : []")
+    def js(self, body: str, arg: Any = None) -> Any:
+        """Evaluate ``(root, arg) => body`` on the panel's root (``root.kin`` is the page's panel)."""
+        return self.node.evaluate(f"(root, arg) => {body}", arg)
+
+    def stats(self) -> dict[str, Any]:
+        return self.js("({...root.kin.stats, times: undefined, hashes: undefined})")
+
+    def values(self) -> dict[str, Any]:
+        return self.js("root.kin.values()")
+
+    def count(self) -> int:
+        """Paints recorded so far."""
+        return self.js("window.__kinRecordOf(root).t.length")
+
+    def paints(self, since: int = 0) -> Paints:
+        """The paints recorded from the ``since``-th on."""
+        r = self.page.evaluate(READ_RECORD, [self.node.element_handle(), since])
+        return Paints(r["t"], r["h"], r["replies"], r["layer"])
+
+    def picture(self) -> str:
+        """Every canvas of the panel as data URLs, joined: equal strings, equal pictures."""
+        return self.js("[...root.querySelectorAll('canvas.kin-canvas')].map(c => c.toDataURL()).join(' ')")
+
+    def waiting(self) -> bool:
+        """Whether the "waiting for the kernel" mark shows."""
+        return self.js("getComputedStyle(root.querySelector('.kin-waiting')).display !== 'none'")
+
+    def now(self) -> float:
+        return self.page.evaluate("performance.now()")
 
 
 def find_panels(page: Any) -> list[PanelView]:
-    """Every panel in the notebook, in order, each bound in the kernel as ``_kin_p[k]``."""
+    """Every panel in the notebook, in order, each bound in the kernel as ``_kin_p[k]`` (by its model id)."""
     ids = page.evaluate(TAG_PANELS)
     kernel_run(
         page,
         f"_kin_ids = {ids!r}\n"
-        "_kin_all = [o for o in _kin_gc.get_objects() if isinstance(o, _kin_widgets.Panel)]\n"
-        "_kin_p = {k: next(o for o in _kin_all if getattr(getattr(o, 'widget', None), 'model_id', None)"
-        " == mid) for k, mid in enumerate(_kin_ids)}\n"
-        "del _kin_all",
+        "_kin_live = _kin_widgets.live_panels().values()\n"
+        "_kin_p = {k: next(p for p in _kin_live if p.model_id == mid) for k, mid in enumerate(_kin_ids)}\n"
+        "del _kin_live",
     )
     views = []
     for k, mid in enumerate(ids):
         view = PanelView(page, k, mid)
-        view.kind = kernel(page, f"type(_kin_p[{k}]).__name__")
-        view.names = kernel(page, f"list(_kin_p[{k}].sliders)")
+        view.kind, view.names, view.preview = kernel(
+            page,
+            f"[type(_kin_p[{k}]).__name__, list(_kin_p[{k}].sliders), getattr(_kin_p[{k}]._preview, 'kind', None)]",
+        )
         views.append(view)
+    page.kin_views = (page.evaluate("window.__kinViews"), page.kin_watch.updates)
     return views
 
 
+def settle(page: Any) -> None:
+    """Wait for the kernel to be idle and for every output it updated since :func:`find_panels` to be drawn anew.
+
+    After a cell, and after every comm message, the kernel's hook puts each panel changed from code (by a cell,
+    or by reset) into its displayed static picture too, and JupyterLab then draws that output anew: a new view.
+    """
+    wait_idle(page)
+    page.evaluate("1")  # the websocket frames received so far are counted by now
+    views, updates = page.kin_views
+    page.wait_for_function("n => window.__kinViews >= n", arg=views + page.kin_watch.updates - updates)
+
+
+def in_kernel(page: Any, code: str) -> None:
+    """Run ``code`` in the kernel, as a cell that changes panels does, and wait for the views it draws anew."""
+    kernel_run(page, code)
+    settle(page)
+
+
 def quiet(page: Any, panel: PanelView, rest_ms: float = 400.0, timeout_ms: float = 30_000.0) -> None:
-    """Wait until the kernel is idle, the panel has no work waiting and its canvas has painted nothing for ``rest_ms``."""
+    """Wait until the kernel is idle, the panel waits for no answer and has painted nothing for ``rest_ms``."""
     wait_idle(page)
     start = time.monotonic()
     while (time.monotonic() - start) * 1e3 < timeout_ms:
-        settled = kernel(page, f"getattr({panel.ref}, 'settled', True)")  # a baseline's panels: always
-        frames = panel.frames()
-        now = page.evaluate("performance.now()")
-        if settled and (not frames or now - frames[-1] >= rest_ms):
+        last, now, waiting = page.evaluate(
+            """root => { const t = window.__kinRecordOf(root).t; return [t.length ? t[t.length - 1] : -1e9, performance.now(),
+                         getComputedStyle(root.querySelector('.kin-waiting')).display !== 'none']; }""",
+            panel.node.element_handle(),
+        )
+        if not waiting and now - last >= rest_ms and page.evaluate(KERNEL_IDLE):
             return
-        page.wait_for_timeout(100)
-
-
-def percentile(values: list[float], q: float) -> float:
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))]
-
-
-@dataclass
-class Latency:
-    """Key press on a slider handle to the next painted frame of the panel's canvas (ms)."""
-
-    times: list[float]
-    missed: int
-
-    @property
-    def median(self) -> float:
-        return statistics.median(self.times) if self.times else float("nan")
-
-    @property
-    def p90(self) -> float:
-        return percentile(self.times, 0.9) if self.times else float("nan")
-
-
-def measure_keys(page: Any, panel: PanelView, name: str, presses: int = 20, timeout_ms: float = 5000.0) -> Latency:
-    """Press ArrowRight / ArrowLeft alternately on the handle of slider ``name``, one press at a time."""
-    panel.node.scroll_into_view_if_needed()
-    handle = panel.handle(name)
-    handle.focus()
-    times, missed = [], 0
-    for k in range(presses):
-        quiet(page, panel, rest_ms=250)
-        n0 = len(panel.frames())
-        page.keyboard.press("ArrowRight" if k % 2 == 0 else "ArrowLeft")
-        t0 = page.evaluate("window.__kinKeys[window.__kinKeys.length - 1]")
-        try:
-            page.wait_for_function(
-                "([c, n]) => (c.__kinFrames || []).length > n",
-                arg=[panel.canvas().element_handle(), n0],
-                timeout=timeout_ms,
-                polling="raf",
-            )
-        except Exception:
-            missed += 1
-            continue
-        first = [f for f in panel.frames()[n0:] if f >= t0]
-        if first:
-            times.append(first[0] - t0)
-        else:
-            missed += 1
-    quiet(page, panel)
-    return Latency(times, missed)
-
-
-@dataclass
-class Drag:
-    """A continuous mouse drag of a slider handle."""
-
-    seconds: float  # from the first move to the release (page clock)
-    frames: int  # frames painted in that time
-    after: int  # frames painted after the release
-    release_to_final: float  # ms from the release to the last frame
-    final_ok: bool  # the kernel ended on the value the handle shows
-
-    @property
-    def fps(self) -> float:
-        return self.frames / self.seconds if self.seconds > 0 else float("nan")
-
-
-# A mouse drag of a noUiSlider handle, driven inside the page at ``rate`` moves per second: mouse down on the
-# handle, moves out by ``span`` px and back over ``seconds``, release. (Playwright's mouse.move waits for the
-# renderer to acknowledge each move; on a loaded machine that caps the input at ~25 moves/s, below a real mouse.)
-DRAG = """async ([handle, span, seconds, rate]) => {
-  const r = handle.getBoundingClientRect();
-  const x0 = r.x + r.width / 2, y = r.y + r.height / 2;
-  const at = (x, buttons) => ({bubbles: true, cancelable: true, composed: true, view: window, clientX: x, clientY: y,
-                               screenX: x, screenY: y, button: 0, buttons});
-  handle.dispatchEvent(new MouseEvent('mousedown', at(x0, 1)));
-  const start = performance.now();
-  await new Promise(resolve => {
-    const step = () => {
-      const t = (performance.now() - start) / (1000 * seconds);
-      if (t >= 1) { resolve(); return; }
-      const dx = span * (t <= 0.5 ? 2 * t : 2 - 2 * t);
-      handle.dispatchEvent(new MouseEvent('mousemove', at(x0 + dx, 1)));
-      setTimeout(step, 1000 / rate);
-    };
-    step();
-  });
-  handle.dispatchEvent(new MouseEvent('mousemove', at(x0 + 3, 1)));
-  const up = performance.now();
-  handle.dispatchEvent(new MouseEvent('mouseup', at(x0 + 3, 0)));
-  return [start, up];
-}"""
-
-
-def measure_drag(
-    page: Any, panel: PanelView, name: str, seconds: float = 2.0, span_px: float = 60.0, rate_hz: float = 60.0
-) -> Drag:
-    """Drag the handle of slider ``name`` right and back by ``span_px`` for ``seconds`` at ``rate_hz`` moves/s."""
-    panel.node.scroll_into_view_if_needed()
-    quiet(page, panel)
-    n0 = len(panel.frames())
-    t_start, t_up = page.evaluate(DRAG, [panel.handle(name).element_handle(), span_px, seconds, rate_hz])
-    quiet(page, panel, rest_ms=600)
-    frames = panel.frames()[n0:]
-    during = [f for f in frames if t_start <= f <= t_up]
-    after = [f for f in frames if f > t_up]
-    shown = float(panel.handle(name).get_attribute("aria-valuenow") or "nan")
-    slider = f"{panel.ref}.sliders[{name!r}]"
-    kept = kernel(page, f"getattr(getattr({slider}, 'track', {slider}), 'value')")  # a baseline's FloatSlider: value
-    return Drag(
-        (t_up - t_start) / 1e3, len(during), len(after), (after[-1] - t_up) if after else 0.0, abs(kept - shown) < 1e-6
-    )
+        page.wait_for_timeout(50)
