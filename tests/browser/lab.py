@@ -255,6 +255,10 @@ PROBE = """(() => {
     const rec = out.__kinRec = out.__kinRec || {t: [], h: [], replies: [], layer: []};
     const stats = kin.stats;
     stats.times.push = function (...items) {
+      if (!root.isConnected) {  // a view JupyterLab has taken off the page (its output drawn anew)
+        window.__kinDetachedPaints = (window.__kinDetachedPaints || 0) + 1;
+        return Array.prototype.push.apply(this, items);
+      }
       const p = kin.scene().preview, l = p && LAYER[p.kind] ? kin.layer(LAYER[p.kind](p)) : null;
       let h = 0;
       if (l) { for (let i = 0; i < l.pts.length; i++) { h = (h * 31 + (Math.round(l.pts[i] * 1e6) | 0)) | 0; } }
