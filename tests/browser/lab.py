@@ -233,7 +233,8 @@ def chromium():
 # In every page: the time of every key press, mouse release and pointer move (page clock, ms), and a record of
 # every paint of every panel, kept on the panel's output (which outlives its view: JupyterLab draws an output
 # anew when the kernel updates its display) beside root.kin.stats (which the page trims): the paint's time, the
-# hash of all drawn data, the kernel's replies so far (a paint that follows a new reply is the kernel's) and a
+# hash of all drawn data, the kernel's replies drawn so far (replies less those dropped as older than what is
+# drawn: a paint that follows a new one is the kernel's answer) and a
 # hash of the layer the page previews. The page pushes each paint's time into stats.times after it has drawn
 # and set stats.hash, so the record is taken there. window.__kinViews counts the views recorded.
 PROBE = """(() => {
@@ -262,7 +263,7 @@ PROBE = """(() => {
       const p = kin.scene().preview, l = p && LAYER[p.kind] ? kin.layer(LAYER[p.kind](p)) : null;
       let h = 0;
       if (l) { for (let i = 0; i < l.pts.length; i++) { h = (h * 31 + (Math.round(l.pts[i] * 1e6) | 0)) | 0; } }
-      rec.t.push(items[0]); rec.h.push(stats.hash); rec.replies.push(stats.replies); rec.layer.push(h);
+      rec.t.push(items[0]); rec.h.push(stats.hash); rec.replies.push(stats.replies - stats.dropped); rec.layer.push(h);
       return Array.prototype.push.apply(this, items);
     };
   };
@@ -461,7 +462,8 @@ PREVIEW_LAYER = {"fk": "arm", "samples": "arm", "sphere": "obstacle"}
 
 @dataclass
 class Paints:
-    """A panel's paints since some moment: time (page clock, ms), data hash, replies so far, previewed layer's hash."""
+    """A panel's paints since some moment: time (page clock, ms), data hash, replies drawn so far, the previewed
+    layer's hash."""
 
     t: list[float]
     h: list[int]

@@ -64,7 +64,7 @@ def measure_keys(
     for k in range(presses):
         quiet(page, panel, rest_ms=rest_ms)
         n0 = panel.count()
-        h0, r0 = panel.js("[root.kin.stats.hash, root.kin.stats.replies]")
+        h0, r0 = panel.js("[root.kin.stats.hash, root.kin.stats.replies - root.kin.stats.dropped]")
         page.keyboard.press(up if (k % 2 == 0) == (first > 0) else down)
         t0 = page.evaluate("window.__kinKeys[window.__kinKeys.length - 1]")
         try:
@@ -146,7 +146,7 @@ def measure_drag(page: Any, panel: PanelView, name: str, seconds: float = 1.0, r
     span = max(2, round(rate_hz * seconds / 2))  # a new value at every event
     quiet(page, panel)
     dir_ = direction(panel, name, span)
-    n0, r0 = panel.count(), panel.stats()["replies"]
+    n0, r0 = panel.count(), panel.js("root.kin.stats.replies - root.kin.stats.dropped")
     t_start, t_up, inputs, shown = page.evaluate(
         DRAG, [panel.track(name).element_handle(), span, seconds, rate_hz, dir_, 3]
     )
