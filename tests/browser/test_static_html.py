@@ -31,9 +31,15 @@ pytestmark = pytest.mark.browser
 NOTEBOOK = "01_forward_kinematics"  # one ArmPanel and many equations; every notebook takes ~3 min
 PANELS = 1
 
-STATIC_PANELS = """() => [...document.querySelectorAll('.kin-static')].map(p => ({
-  svg: p.querySelectorAll('svg').length, paths: p.querySelectorAll('svg polyline, svg path, svg line').length,
-  hint: (p.querySelector('.kin-hint') || {}).textContent || ''}))"""
+# The static picture is an SVG image from a data URL (JupyterLab's sanitizer removes inline SVG): decode and parse it
+STATIC_PANELS = """() => [...document.querySelectorAll('.kin-static')].map(p => {
+  const img = p.querySelector('img[src^="data:image/svg+xml;base64,"]');
+  const text = img ? new TextDecoder().decode(Uint8Array.from(atob(img.src.split(',')[1]), c => c.charCodeAt(0))) : '';
+  const doc = img ? new DOMParser().parseFromString(text, 'image/svg+xml') : null;
+  return {svg: doc ? doc.querySelectorAll('svg').length : 0,
+          paths: doc ? doc.querySelectorAll('polyline, path, line').length : 0,
+          drawn: img ? img.naturalWidth : 0, hint: (p.querySelector('.kin-hint') || {}).textContent || ''};
+})"""
 TYPESET = """() => ({typeset: document.querySelectorAll('.MathJax, mjx-container, .MathJax_Display').length,
                     errors: document.querySelectorAll('.MathJax_Error, merror').length,
                     raw: [...document.querySelectorAll('.jp-MarkdownOutput')].filter(e => /\\$\\$|\\\\\\(/.test(e.textContent)).length})"""
@@ -103,7 +109,7 @@ def test_html_offline_shows_panels_and_typeset_equations(browser, html_page):
     panels, math, errors, foreign = open_offline(browser, html_page)
     assert len(panels) == PANELS, panels
     for k, panel in enumerate(panels):
-        assert panel["svg"] == 1 and panel["paths"] > 0, f"panel {k} has no picture: {panel}"
+        assert panel["svg"] == 1 and panel["paths"] > 0 and panel["drawn"] > 0, f"panel {k} has no picture: {panel}"
         assert STATIC_HINT in panel["hint"], f"panel {k} lacks the line to run the cell: {panel}"
     assert math["typeset"] > 0 and math["errors"] == 0, math
     assert not errors, f"errors in the console: {errors}"
