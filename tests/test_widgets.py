@@ -470,3 +470,23 @@ def test_the_panels_import_no_plotting():
     code = "import sys, kin.widgets; bad = [m for m in ('matplotlib', 'ipympl') if m in sys.modules]; print(bad)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[]"
+
+
+def test_only_a_cells_change_redraws_the_static_picture():
+    """A move or a reset from the page must not redraw the output (that would replace the page's view)."""
+    panel = make("arm")
+    updates = []
+
+    class Handle:
+        def update(self, bundle, raw=False):
+            updates.append(bundle)
+
+    panel._display, panel._static_stale = Handle(), False  # as _ipython_display_ leaves a panel just shown
+    page_move(panel, theta2=70.0)
+    panel._on_msg(panel, {"kind": "reset"}, [])
+    panel.update_static()  # what IPython's post_execute does after every comm message
+    assert updates == []
+    panel.sliders["theta2"].value = 80.0  # a cell's change
+    panel.update_static()
+    panel.update_static()  # once per change
+    assert len(updates) == 1 and STATIC_HINT in updates[0]["text/html"]

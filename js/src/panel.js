@@ -302,15 +302,15 @@ function render({ model, el }) {
     }, { passive: false });
   }
 
-  model.on("change:scene", onScene);
-  model.on("change:controls", onControls);
-  model.on("change:fk_js", compileFk);
-  model.on("msg:custom", (msg) => { if (msg && msg.kind === "hello") { setWaiting(false); clearTimeout(waitTimer); } });
+  const onHello = (msg) => { if (msg && msg.kind === "hello") { setWaiting(false); clearTimeout(waitTimer); } };
+  // every listener is taken off when the view goes (JupyterLab replaces a view when its output is redrawn)
+  const listeners = [["change:scene", onScene], ["change:controls", onControls], ["change:fk_js", compileFk],
+    ["msg:custom", onHello], ["change:scene", showPlay]];
 
   buildAll();
   buildViews();
   showPlay();
-  model.on("change:scene", showPlay);
+  for (const [name, callback] of listeners) model.on(name, callback);
   paint();
   // a saved notebook reopened without a kernel, or a kernel still busy: say so until it answers
   try { model.send({ kind: "hello" }); } catch (err) { /* no kernel */ }
@@ -320,7 +320,11 @@ function render({ model, el }) {
     stats, model, values: () => values, scene: () => scene, layer: (name) => layer(name),
     paint, fkChain: (q) => (fk ? fkChain(fk, q, scene.preview.dims, scene.preview.frame_size) : null),
   };
-  return () => { clearInterval(playTimer); clearTimeout(waitTimer); };
+  return () => {
+    clearInterval(playTimer);
+    clearTimeout(waitTimer);
+    for (const [name, callback] of listeners) model.off(name, callback);
+  };
 }
 
 export default { render };

@@ -242,6 +242,7 @@ class Panel(anywidget.AnyWidget):
         self._holding = 0
         self._dirty = False
         self._static_stale = False
+        self._in_msg = False
         self._display: Any = None
         self._first: dict[str, Any] = {}
         self.on_msg(self._on_msg)
@@ -327,6 +328,7 @@ class Panel(anywidget.AnyWidget):
 
     # ------------------------------------------------------------------ the link to the page
     def _on_msg(self, _widget: Any, content: Any, _buffers: Any) -> None:
+        self._in_msg = True  # a move or a reset from the page: the static picture is not redrawn for it
         try:
             kind = content.get("kind") if isinstance(content, dict) else None
             if kind == "hello":
@@ -345,6 +347,8 @@ class Panel(anywidget.AnyWidget):
         except Exception as exc:  # a callback never raises: the panel says what went wrong
             self._say(f"The panel could not take that value: {type(exc).__name__}: {exc}", error=True)
             self._publish(self._seq, from_code=True)
+        finally:
+            self._in_msg = False
 
     def _refresh(self, *, final: bool, seq: int | None = None, from_code: bool) -> None:
         start = time.perf_counter()
@@ -365,7 +369,9 @@ class Panel(anywidget.AnyWidget):
             self._seq += 1
             seq = self._seq
         self._publish(seq, from_code)
-        self._static_stale = self._static_stale or from_code
+        # a change made by a cell redraws the static picture after the cell (IPython runs post_execute after every
+        # comm message too, and redrawing the output replaces the page's view: not for the page's own moves)
+        self._static_stale = self._static_stale or (from_code and not self._in_msg)
         self.last_redraw_ms = 1e3 * (time.perf_counter() - start)
 
     def _publish(self, seq: int, from_code: bool) -> None:
