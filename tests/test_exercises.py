@@ -3,7 +3,7 @@
 earns nothing, each of the report's own mistakes fails its question with feedback that names the mistake, answers
 that call kin's own implementation or type in the value earn at most half of an exercise, correct answers written
 differently keep full marks, nothing a student is given holds a solution or a hidden test, and grading survives a
-submission that never ends.
+submission that never ends (tests/test_grading_a_class.py).
 
 Grading runs Otter Run in this environment (no Docker), through ``tools/exercises.py``, which ``make exercises``
 uses too. Every master is assigned once per session into a temporary folder; each graded notebook is graded once.
@@ -13,14 +13,9 @@ The tests that build or grade are marked ``slow``.
 from __future__ import annotations
 
 import ast
-import csv
-import importlib.util
 import json
 import multiprocessing
 import re
-import shutil
-import sys
-import time
 import zipfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -29,13 +24,7 @@ import nbformat
 import pytest
 
 from .exercise_answers import ALTERNATIVES, CHEATS, NEW_MISTAKES, Mistake
-
-ROOT = Path(__file__).resolve().parents[1]
-_spec = importlib.util.spec_from_file_location("kin_exercises_tool", ROOT / "tools" / "exercises.py")
-assert _spec is not None and _spec.loader is not None
-tool = importlib.util.module_from_spec(_spec)
-sys.modules[_spec.name] = tool  # the grading workers find tool.grade by name
-_spec.loader.exec_module(tool)
+from .exercise_tool import ROOT, check_cell, tool, with_answers
 
 MASTERS = {m.stem: m for m in tool.masters()}
 # otter's traitlets configuration warns on import; it is not ours to fix
@@ -301,30 +290,11 @@ def _rounds(master: str) -> list[list[Mistake]]:
     return rounds
 
 
-def _check_cell(nb, question: str) -> int:
-    hits = [
-        i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.source.strip() == f'grader.check("{question}")'
-    ]
-    assert len(hits) == 1, f"expected one grader.check cell for {question}, found {len(hits)}"
-    return hits[0]
-
-
-def _with_answers(solutions: Path, answers: dict[str, str], dest: Path) -> Path:
-    """The solutions notebook with ``answers`` (question -> code) run just before each question's check."""
-    nb = nbformat.read(solutions, as_version=4)
-    for question, code in answers.items():
-        i = _check_cell(nb, question)
-        nb.cells.insert(i, nbformat.v4.new_code_cell(code.strip()))
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, dest)
-    return dest
-
-
 def _with_mistakes(solutions: Path, mistakes: list[Mistake], dest: Path) -> Path:
     """The solutions notebook with each mistake in place for its own check only (restored right after it)."""
     nb = nbformat.read(solutions, as_version=4)
     for m in mistakes:
-        i = _check_cell(nb, m.question)
+        i = check_cell(nb, m.question)
         wrong = nbformat.v4.new_code_cell(f"_saved_{m.name} = {m.name}\n" + m.code.strip())
         restore = nbformat.v4.new_code_cell(f"{m.name} = _saved_{m.name}")
         nb.cells[i : i + 1] = [wrong, nb.cells[i], restore]
@@ -350,8 +320,8 @@ def graded(built, tmp_path_factory):
     for name, ex in built.items():
         jobs[name, "solutions"] = ex.solutions
         jobs[name, "student"] = ex.student
-        jobs[name, "cheat"] = _with_answers(ex.solutions, CHEATS[name], work / f"{name}-cheat" / f"{name}.ipynb")
-        jobs[name, "alternative"] = _with_answers(
+        jobs[name, "cheat"] = with_answers(ex.solutions, CHEATS[name], work / f"{name}-cheat" / f"{name}.ipynb")
+        jobs[name, "alternative"] = with_answers(
             ex.solutions, ALTERNATIVES[name], work / f"{name}-alternative" / f"{name}.ipynb"
         )
         for k, mistakes in enumerate(_rounds(name)):
@@ -388,7 +358,7 @@ def test_assign_writes_student_notebook_and_autograder(built, name):
     questions = _questions(ex.solutions)
     assert _questions(ex.student) == questions
     for q in questions:
-        _check_cell(student, q)  # students get a grader.check cell for every question
+        check_cell(student, q)  # students get a grader.check cell for every question
     assert student.cells[0].source.startswith("# Initialize Otter")
     assert set(tool.points(ex)) == set(questions)
 
@@ -591,46 +561,3 @@ def test_report_mistake_fails_with_its_hint(graded, mistake):
     wrong = {m.question for m in _rounds(mistake.master)[k]}
     others = {q: r.score for q, r in results.items() if q not in wrong and r.score < r.possible}
     assert not others, f"the mistake leaked into other questions: {others}\n{tool.feedback(results)}"
-
-
-@slow
-def test_grading_survives_endless_loops_a_crash_and_a_rerun(built, tmp_path):
-    name = "ex03_trajectories"
-    ex = built[name]
-    folder = tmp_path / "class"
-    for student in ("alice", "bob"):  # the same file name in two folders: two rows, two feedback files
-        (folder / student).mkdir(parents=True)
-        shutil.copy(ex.solutions, folder / student / f"{name}.ipynb")
-    loops = {  # one the cell limit stops, one that turns the alarm off and must be killed
-        "loop.ipynb": "while True:\n    pass",
-        "stubborn.ipynb": "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\nwhile True:\n    pass",
-    }
-    for file, code in loops.items():
-        nb = nbformat.read(ex.solutions, as_version=4)
-        nb.cells.insert(2, nbformat.v4.new_code_cell(code))
-        nbformat.write(nb, folder / file)
-    (folder / "broken.ipynb").write_text("{ this is not a notebook", encoding="utf-8")
-    _with_answers(ex.solutions, CHEATS[name], folder / "cheat.ipynb")  # graded in the workers' own shell too
-    out, timeout = tmp_path / "graded", 60.0
-    subs = tool._submissions([str(folder)])
-    start = time.monotonic()
-    table = tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)
-    elapsed = time.monotonic() - start
-    with open(table, newline="", encoding="utf-8") as f:
-        rows = {row["submission"]: row for row in csv.DictReader(f)}
-    solved = [f"alice/{name}.ipynb", f"bob/{name}.ipynb"]
-    assert set(rows) == {*solved, *loops, "broken.ipynb", "cheat.ipynb"}
-    assert float(rows["cheat.ipynb"]["total"]) <= float(rows["cheat.ipynb"]["possible"]) / 2, rows["cheat.ipynb"]
-    for label in [*solved, "loop.ipynb"]:  # the stopped cell only wasted time: the answers after it count
-        assert rows[label]["status"].startswith("ok") and rows[label]["total"] == rows[label]["possible"], rows[label]
-    assert "1 cell(s) stopped" in rows["loop.ipynb"]["status"]
-    assert rows["stubborn.ipynb"]["status"].startswith("timeout") and float(rows["stubborn.ipynb"]["total"]) == 0
-    assert rows["broken.ipynb"]["status"].startswith("crashed") and float(rows["broken.ipynb"]["total"]) == 0
-    names = [row["feedback"] for row in rows.values()]
-    assert len(set(names)) == 6 and all((out / n).is_file() for n in names)
-    assert "did not finish" in (out / rows["stubborn.ipynb"]["feedback"]).read_text(encoding="utf-8")
-    assert "was stopped" in (out / rows["loop.ipynb"]["feedback"]).read_text(encoding="utf-8")
-    assert elapsed < 2 * timeout + 60, f"{elapsed:.0f} s: the endless loops held up the class"
-    tool.grade_all(ex, subs, out, timeout=timeout, jobs=2)  # a rerun resumes: nothing is graded twice
-    with open(table, newline="", encoding="utf-8") as f:
-        assert len(list(csv.DictReader(f))) == 6
