@@ -50,8 +50,10 @@ slow: setup
 doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q
 
+## nbval: every notebook's saved outputs against a fresh run (strict), a notebook per worker
 nbval: setup
-	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg $(NOTEBOOKS) -q
+	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg $(NOTEBOOKS) -q \
+	    -n auto --dist loadfile
 
 browser: setup
 	$(BIN)/python -m pytest tests/browser -q

@@ -1,8 +1,9 @@
 """Every notebook in JupyterLab, as a student meets it: opened fresh, Run All, sliders, a busy kernel, save and reopen.
 
 The panels are drawn in the page (``kin/widgets``, ``js/src``). Each notebook is
-first re-run headless in the server's copy (what ``make notebooks`` commits,
-with this checkout's panels), then:
+opened as committed (``make notebooks`` saves its outputs; nbval checks them and
+tests/test_notebook_saved_state.py that their saved panels carry this
+checkout's bundle, so nothing is run twice here), then:
 
 1. opened fresh (untrusted, as after a clone): each panel is its static picture
    (HTML with an SVG) with the line "run this cell (or Run All) to use the
@@ -162,7 +163,6 @@ def test_notebook_panels_in_jupyterlab(page, lab_server, name):
 
 
 def check_notebook(page, server, name, expect):
-    server.execute(name)
     opened_fresh(page, server, name, expect)
     panels = run_all(page, name, expect)
     layout(page, name, panels)
