@@ -12,10 +12,15 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 ## setup: create .venv and install the pinned environment and kin (editable)
 setup: $(STAMP)
 
+# uv (a pinned wheel from the package index) installs the ~190 pinned packages in about 10 s where pip takes two
+# minutes; where uv cannot reach the index (a proxy or mirror set up for pip only), pip does the same install
+UV_VERSION := 0.13.15
+PIP := $(BIN)/python -m pip install --quiet --disable-pip-version-check
+UV  := $(BIN)/uv pip install --quiet --python $(BIN)/python
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PIP) uv==$(UV_VERSION) && $(UV) -r environment.txt || $(PIP) -r environment.txt
+	$(PIP) --no-deps --no-build-isolation -e .
 	touch $@
 
 ## lab: start JupyterLab on the notebooks (the main job), with the settings the panels need (tools/lab_settings.py)
