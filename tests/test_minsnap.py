@@ -235,7 +235,7 @@ def test_derivative_names_and_numbers():
     assert DERIVATIVES == {"acceleration": 2, "jerk": 3, "snap": 4, "crackle": 5}
     for name, r in DERIVATIVES.items():
         traj = min_snap(W4, T4, derivative=name)
-        assert traj.derivative == r and traj.order == 2 * r - 1 and traj.report.bandwidth == 2 * r - 2
+        assert traj.derivative == r and traj.order == 2 * r - 1 and traj.report.bandwidth == 2 * r - 3
         assert traj.cost() == pytest.approx(min_snap(W4, T4, derivative=np.int64(r)).cost(), rel=1e-14)
         assert traj.cost() == pytest.approx(traj.integral_of_squared(r), rel=1e-12)
     ends = np.zeros((2, 2))  # the same end conditions for both
@@ -320,7 +320,7 @@ def test_trajectory_constructor_checks_its_input():
 def test_solve_report_is_typed_and_checked():
     report = min_snap(W4, T4).report
     assert dataclasses.is_dataclass(report) and report.method == "fast" and report.status == "optimal"
-    assert report.bandwidth == 6 and report.rounds == 0 and not report.polished and report.solver_error is None
+    assert report.bandwidth == 5 and report.rounds == 0 and not report.polished and report.solver_error is None
     assert 0 < report.solve_time < 10 and report.spread == 2.0
     with pytest.raises(dataclasses.FrozenInstanceError):
         report.status = "x"  # type: ignore[misc]

@@ -97,6 +97,50 @@ def test_refinement_is_what_brings_the_backward_error_down(monkeypatch):
         min_snap(W, T)
 
 
+def test_no_pivoting_where_the_normal_equations_suffice():
+    # durations within a factor of 100: the banded Cholesky factor of the normal equations (half-width 2r - 3),
+    # refined on the augmented system; without it the pivoted LU (half-width 2r - 2) would answer
+    rng = np.random.default_rng(23)
+    for r in (2, 3, 4, 5):
+        W, T = rng.normal(0.0, 100.0, (7, 2)), rng.uniform(0.5, 50.0, 6)
+        traj = min_snap(W, T, derivative=r)
+        assert traj.report.bandwidth == 2 * r - 3, r
+        zero = np.zeros((r - 1, 2))
+        assert max(errors(traj, W, T, r, zero, zero)) <= ACCURACY
+
+
+def test_ill_spread_durations_fall_back_to_the_pivoted_lu(monkeypatch):
+    # a short segment between two 1e4 times longer ones: cond(H) ~ 5e13, refinement with the Cholesky
+    # factor shrinks the backward error by only 0.02 a step, so the augmented system's LU takes over
+    W, T = STIFF
+    traj = min_snap(W, T)
+    assert traj.report.bandwidth == 6 and traj.report.refinement_steps == 1
+    zero = np.zeros((3, 2))
+    assert max(errors(traj, W, T, 4, zero, zero)) <= ACCURACY
+    stiffer = np.array([MAX_SPREAD, 1.0, MAX_SPREAD])  # cond(H) ~ 2e16: the normal equations diverge
+    assert max(errors(min_snap(W, stiffer), W, stiffer, 4, zero, zero)) <= ACCURACY
+    monkeypatch.setattr(ms_fast, "_augmented_solver", ms_fast._normal_solver)  # no fallback
+    with pytest.raises(ValueError, match=r"solved only to a backward error of .* ratio of 1e\+06"):
+        min_snap(W, stiffer)
+
+
+def test_refinement_only_when_the_first_backward_error_asks(monkeypatch):
+    calls = []
+    real = ms_fast._PBTRS
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(ms_fast, "_PBTRS", counted)
+    jerk = min_snap([0.0, 1.0, 3.0], [1.0, 2.0], derivative="jerk")  # the first solve is within 8 eps already
+    assert jerk.report.refinement_steps == 0 and len(calls) == 1
+    assert jerk.report.backward_error <= ms_fast.REFINEMENT_TARGET
+    calls.clear()
+    snap = min_snap([0.0, 1.0, 3.0], [1.0, 2.0])  # the first solve misses it: one step
+    assert snap.report.refinement_steps == 1 and len(calls) == 2 and snap.report.bandwidth == 5
+
+
 def test_waypoints_need_the_evaluation_from_the_nearer_end(monkeypatch):
     W = np.array([[0.0], [100.0], [250.0]])
     T = np.array([1.0, 1e6])  # the long segment swings ~1e20 mm away: Horner from tau = 0 loses it
@@ -135,13 +179,13 @@ def test_integral_of_squared_of_the_minimised_derivative_is_the_cost():
 
 
 def test_many_segments_need_the_band():
-    # a dense KKT matrix for 20 000 segments would need 150 GB; the band needs 20 MB
+    # a dense KKT matrix for 20 000 segments would need 150 GB; the band of the normal equations 3 MB
     rng = np.random.default_rng(4)
     M = 20_000
     W = rng.normal(0.0, 100.0, (M + 1, 3))
     T = np.exp(rng.uniform(np.log(0.1), np.log(10.0), M))
     traj = min_snap(W, T)
-    assert traj.report.bandwidth == 6 and traj.report.backward_error <= 1e-15
+    assert traj.report.bandwidth == 5 and traj.report.backward_error <= 1e-15
     assert np.array_equal(traj(traj.breaks), W)
     scale = np.maximum(
         np.abs(traj.normalised).max(axis=(1, 2))[:-1] / T[:-1] ** 6,

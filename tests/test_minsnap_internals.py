@@ -172,13 +172,14 @@ STIFF = (np.array([[0.0, 10.0], [80.0, -40.0], [120.0, 30.0], [60.0, 90.0]]), np
 
 def test_backward_error_check_catches_a_broken_solve(monkeypatch):
     W, T = STIFF
-    real = ms_fast._GBTRS
+    for name in ("_GBTRS", "_PBTRS"):  # both factors: the normal equations' and the pivoted LU's
+        real = getattr(ms_fast, name)
 
-    def sloppy(*args, **kwargs):  # every solve off by 1e-9 of its largest entry: refinement cannot converge
-        x, info = real(*args, **kwargs)
-        return x + 1e-9 * np.abs(x).max(), info
+        def sloppy(*args, real=real, **kwargs):  # every solve off by 1e-9 of its largest entry: no convergence
+            x, info = real(*args, **kwargs)
+            return x + 1e-9 * np.abs(x).max(), info
 
-    monkeypatch.setattr(ms_fast, "_GBTRS", sloppy)
+        monkeypatch.setattr(ms_fast, name, sloppy)
     with pytest.raises(ValueError, match="optimality system was solved only to a backward error"):
         min_snap(W, T)
 

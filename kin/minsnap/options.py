@@ -114,7 +114,7 @@ _TINY = 1e-300
 
 #: Internal sparse matrices (scipy's own annotations are unions of formats that pyright cannot narrow).
 _Sparse = Any
-_GBTRF, _GBTRS = get_lapack_funcs(("gbtrf", "gbtrs"), dtype=np.float64)
+_GBTRF, _GBTRS, _PBTRF, _PBTRS = get_lapack_funcs(("gbtrf", "gbtrs", "pbtrf", "pbtrs"), dtype=np.float64)
 
 
 def _short(value: Any) -> str:

@@ -47,7 +47,9 @@ class SolveReport:
     solve_time : float
         Wall time of the call (s).
     bandwidth : int or None
-        Half-width of the fast solver's band (``2r - 2``).
+        Half-width of the fast solver's band: ``2r - 3`` for the Cholesky factor of the normal equations,
+        ``2r - 2`` where the durations made them too ill-conditioned and the augmented system's pivoted LU
+        was used.
     polished : bool
         cvxpy: whether the QP solver's answer was polished by a direct KKT solve.
     solver_error : float or None

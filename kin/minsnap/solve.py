@@ -93,7 +93,7 @@ def min_snap(
     [3.0, -7.0, 4.0, 0.0, 1.0, 0.0]
     >>> fast = min_snap([[0, 0], [1, 2], [3, 1]], [1.0, 2.0])     # order 7, rest at both ends
     >>> fast.coefficients.shape, fast.report.method, fast.report.bandwidth
-    ((2, 8, 2), 'fast', 6)
+    ((2, 8, 2), 'fast', 5)
     >>> min_snap([0.0, 1.0, 3.0], [1/300, 1.0], derivative="jerk").order
     5
     """

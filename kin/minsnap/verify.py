@@ -27,14 +27,21 @@ def _natural(S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64]) -> NDAr
 def _knot_mismatch(
     S: _Scaled, c: NDArray[np.float64], e: NDArray[np.float64], orders: range, size: NDArray[np.float64]
 ) -> float:
-    """Largest relative jump of the given derivative orders at the interior knots."""
+    """Largest relative jump of the given derivative orders at the interior knots.
+
+    Both the jump and its natural scale are multiplied by the later segment's ``Tb^nu``, so only the
+    ratio of the durations is raised to a power (and the arrays are a few temporaries, at 1e4 segments
+    the largest cost of the check).
+    """
     if len(S.Tn) < 2 or len(orders) == 0:
         return 0.0
-    nu = np.array(list(orders))[None, :, None]
-    Ta, Tb = S.Tn[:-1, None, None], S.Tn[1:, None, None]
-    jump = c[1:, nu[0, :, 0]] / Tb**nu - e[:-1, nu[0, :, 0]] / Ta**nu
-    natural = np.maximum(size[:-1, None, None] / Ta**nu, size[1:, None, None] / Tb**nu)
-    return float(np.max(np.abs(jump) / natural))
+    lo, hi = orders.start, orders.stop
+    ratio = (S.Tn[1:] / S.Tn[:-1])[:, None, None] ** np.arange(lo, hi)[None, :, None]  # (Tb / Ta)^nu
+    jump = e[:-1, lo:hi] * ratio
+    np.subtract(c[1:, lo:hi], jump, out=jump)
+    np.abs(jump, out=jump)
+    jump /= np.maximum(size[:-1, None, None] * ratio, size[1:, None, None])
+    return float(jump.max())
 
 
 def _residuals(

@@ -5,10 +5,16 @@ the same optimum by another banded solve) and cvxpy/Clarabel on the same problem
 against the exact rational reference of ``tests/test_minsnap_accuracy.py``.
 """
 
+import ctypes
+import glob
+import os
+import time
 import warnings
+from contextlib import contextmanager
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
+from scipy.linalg import solve_banded
 
 from kin.minsnap import allocate_times, min_snap
 from kin.report import TABLE2
@@ -26,6 +32,78 @@ def scipy_spline(W, T):
     x = np.concatenate([[0.0], np.cumsum(T)])
     rest = [(i, np.zeros(W.shape[1])) for i in (1, 2, 3)]
     return make_interp_spline(x, W, k=7, bc_type=(rest, rest))
+
+
+@contextmanager
+def one_blas_thread():
+    """numpy's and scipy's OpenBLAS on one thread (the issue's protocol: one core), restored afterwards.
+
+    CPU time counts every thread, and OpenBLAS threads that wait for a core on a loaded machine spin.
+    """
+    import numpy
+    import scipy
+
+    libs = []
+    for package in (numpy, scipy):
+        where = os.path.join(os.path.dirname(os.path.dirname(package.__file__)), f"{package.__name__}.libs")
+        for path in glob.glob(os.path.join(where, "libscipy_openblas*.so*")):
+            lib = ctypes.CDLL(path)
+            for suffix in ("64_", "_64_", ""):
+                get = getattr(lib, f"scipy_openblas_get_num_threads{suffix}", None)
+                put = getattr(lib, f"scipy_openblas_set_num_threads{suffix}", None)
+                if get is not None and put is not None:
+                    libs.append((put, get()))
+                    put(1)
+                    break
+    try:
+        yield len(libs)
+    finally:
+        for put, threads in libs:
+            put(threads)
+
+
+def cpu_time(fn, *args, repeats=7, **kwargs):
+    """Best CPU time (s) of this process over ``repeats`` calls: a shared machine's waits do not count."""
+    best = np.inf
+    for _ in range(repeats):
+        start = time.process_time()
+        fn(*args, **kwargs)
+        best = min(best, time.process_time() - start)
+    return best
+
+
+def floor_rows(rng):
+    """min_snap (fast) against the physical floor: one banded solve of 4 unknowns per knot and dimension.
+
+    The floor is scipy's ``solve_banded`` (LAPACK gbsv) of a random diagonally dominant matrix with
+    half-bandwidth 7 and 12 (M + 1) unknowns for 3-D problems, timed in the same process; both in CPU time.
+    """
+    rows = []
+    with one_blas_thread() as found:
+        rows += _floor_rows(rng, found)
+    return rows
+
+
+def _floor_rows(rng, found):
+    rows = []
+    note = "" if found else " (BLAS threads not set)"
+    for M, target in ((1000, 5.0), (10_000, 3.0)):
+        W, T = rng.normal(0, 100, (M + 1, 3)), rng.uniform(0.5, 2.0, M)
+        N = 12 * (M + 1)
+        band = rng.uniform(-1.0, 1.0, (15, N))
+        band[7] += 16.0
+        rhs = rng.normal(size=N)
+        t_floor = cpu_time(solve_banded, (7, 7), band, rhs)
+        t = cpu_time(min_snap, W, T, method="fast")
+        rows.append(
+            (
+                f"fast, 3-D, M = {M}, CPU time",
+                f"{t * 1e3:.2f} ms",
+                f"{t / t_floor:.2f}x the banded floor ({t_floor * 1e3:.2f} ms){note}",
+                f"<= {target:g}x floor",
+            )
+        )
+    return rows
 
 
 def timing_rows(rng):
@@ -104,4 +182,4 @@ def accuracy_rows():
 
 def run():
     rng = np.random.default_rng(0)
-    return timing_rows(rng) + accuracy_rows()
+    return floor_rows(rng) + timing_rows(rng) + accuracy_rows()
