@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 import kin.parallel as P
 import kin.parallel.fk as P_fk
@@ -158,3 +159,21 @@ def test_on_continuum_tells_members_from_isolated_poses(rng):
         ]
     )
     assert P_fk._on_continuum(translation, X, E, r, L).tolist() == [True, False, False, True, False]
+
+
+def test_distinct_skips_the_pairwise_comparison_when_the_orientations_are_apart(monkeypatch):
+    X = np.array([[0.1, 0.2, -3.0], [0.1, 0.2, 0.5], [0.1, 0.2, 0.5 + 2.5e-9], [5.0, 0.2, 3.1]])
+    assert len(P_fk._distinct(X)) == 4  # 2.5e-9 rad apart: beyond twice FK_SAME_POSE_TOL, no pair compared
+
+    def boom(*args):
+        raise AssertionError("compared pairwise")
+
+    monkeypatch.setattr(P_fk.np, "hypot", boom)
+    np.testing.assert_array_equal(P_fk._distinct(X), X)
+    close = X.copy()
+    close[2, 2] = 0.5 + 1.5e-9  # within twice the tolerance of its neighbour: the pairs are compared
+    with pytest.raises(AssertionError, match="compared pairwise"):
+        P_fk._distinct(close)
+    wrapped = np.array([[0.1, 0.2, np.pi - 0.5e-9], [0.1, 0.2, -np.pi + 0.5e-9]])  # 1e-9 apart across +-pi
+    with pytest.raises(AssertionError, match="compared pairwise"):
+        P_fk._distinct(wrapped)

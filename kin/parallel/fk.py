@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import cmath
-from typing import TYPE_CHECKING, Any, NamedTuple, cast
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import get_lapack_funcs
 
 from .. import _annulus
 from ..angles import wrap_unchecked
@@ -91,7 +92,9 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
 
 def _to_poses(robot: Planar3RRR, X: Float) -> Float:
     """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
-    X = np.column_stack([X[:, :2], wrap_unchecked(X[:, 2])])
+    a = X[:, 2]
+    if not ((a > -np.pi) & (a <= np.pi)).all():  # Newton's steps may cross +-pi
+        X = np.column_stack([X[:, :2], wrap_unchecked(a)])
     X = _distinct(X[np.argsort(X[:, 2])])
     X[:, :2] *= robot._scale
     return X
@@ -169,7 +172,7 @@ def _regular(D: NDArray[np.complex128], det: Float, L: float, tol: float) -> NDA
     The rows are measured against at least ``(2 L)^2``: rows much shorter than the circles' radius
     mean two nearly coinciding circles, which the linear step cannot separate either.
     """
-    rows = np.maximum(np.max((D * D.conj()).real, axis=1), 4 * L * L)
+    rows = np.maximum((D * D.conj()).real.max(axis=1), 4 * L * L)
     return np.abs(det) > tol * rows
 
 
@@ -180,7 +183,7 @@ def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex
     lower degree does not produce roots at infinity (or at zero).
     """
     size = np.abs(coefficients)
-    small = 8 * np.finfo(float).eps * size.max()
+    small = _EIGHT_EPS * size.max()
     c = coefficients
     if not (size[0] > small and size[-1] > small):
         live = np.nonzero(size > small)[0]
@@ -188,9 +191,19 @@ def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex
     degree = len(c) - 1
     if degree < 1:
         return np.empty(0, dtype=complex)
-    M = np.eye(degree, k=-1, dtype=complex)
-    M[:, -1] = -c[:-1] / c[-1]
-    return cast(NDArray[np.complex128], np.linalg.eigvals(M))
+    M = np.eye(degree, k=-1, dtype=complex) if degree != 6 else _COMPANION6.copy()
+    M[:, -1] = c[:-1] * (-1.0 / c[-1])
+    if np.isfinite(M).all():  # LAPACK's geev as numpy calls it, without numpy's checks around it
+        roots, _, _, info = _ZGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)
+        if info == 0:
+            return roots
+    fallback: NDArray[np.complex128] = np.linalg.eigvals(M)  # numpy's own errors for what geev refuses
+    return fallback
+
+
+_EIGHT_EPS = 8 * np.finfo(float).eps
+(_ZGEEV,) = get_lapack_funcs(("geev",), dtype=np.complex128)
+_COMPANION6 = np.eye(6, k=-1, dtype=complex)  # the sextic's, copied rather than built for every call
 
 
 def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Float, _Continuum | None]:
@@ -212,19 +225,22 @@ def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Floa
     q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]  # = e^{i alpha} where circles i and j coincide
     alpha = np.array([cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL])
     continuum: _Continuum | None = None
-    if np.max(np.abs(c)) <= FK_ZERO_TOL * np.max(uni.size):  # F vanishes identically
+    if np.abs(c).max() <= FK_ZERO_TOL * uni.size.max():  # F vanishes identically
         if np.any(_regular(uni.D, uni.det, L, FK_ZERO_TOL)):
             continuum = _Continuum(False, _rotation_sample(E, r, L), 0j)
         # else the linear step is singular for every alpha: solutions only where two circles coincide
     else:
         roots = _companion_roots(np.concatenate([c[3:0:-1].conj(), c[:4]]))  # z^3 F(z), lowest power first
-        alpha = np.concatenate([np.angle(roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL]), alpha])
+        on_circle = np.angle(roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL])
+        alpha = np.concatenate([on_circle, alpha]) if len(alpha) else on_circle
     z = np.exp(1j * alpha)
     at = _univariate(z, E, r, L)
     regular = _regular(at.D, at.det, L, FK_RANK_TOL)
     if regular.all():
         C = at.adj / at.det
-        return np.column_stack([C.real, C.imag, alpha]), continuum
+        X = np.empty((len(alpha), 3))
+        X[:, 0], X[:, 1], X[:, 2] = C.real, C.imag, alpha
+        return X, continuum
     C = at.adj[regular] / at.det[regular]
     rows = [np.column_stack([C.real, C.imag, alpha[regular]])]
     for k in np.nonzero(~regular)[0]:  # the few rank-deficient candidates
@@ -272,16 +288,18 @@ def _polish(
     """
     J = np.empty((len(X), 3, 3))
     rU = r * _U
+    tol = _CONVERGED * (1.0 + L)
 
     def evaluate(X: Float) -> tuple[Any, Any, Float, Float]:  # p, w (complex), |w|, largest error
         p = np.exp(1j * X[:, 2])[:, None] * rU  # P_i - C
-        w = (X[:, 0] + 1j * X[:, 1])[:, None] + (p - E)  # P_i - E_i
+        w = p + (X[:, 0] + 1j * X[:, 1])[:, None]
+        w -= E  # P_i - E_i
         m = np.abs(w)
-        return p, w, m, np.max(np.abs(m - L), axis=1)
+        return p, w, m, np.abs(m - L).max(axis=1)
 
     p, w, m, best_res = evaluate(X)
     best, taken = X, 0
-    while taken < steps and not np.all(best_res <= _CONVERGED * (1.0 + L)):
+    while taken < steps and not (best_res <= tol).all():
         J[..., 0], J[..., 1], J[..., 2] = w.real, w.imag, -(w.conj() * p).imag  # half of dg_i / d(x, y, alpha)
         half_g = 0.5 * (m - L) * (m + L)
         try:
@@ -291,7 +309,10 @@ def _polish(
         taken += 1
         p, w, m, res = evaluate(X)
         better = res < best_res  # a step to inf or NaN has a NaN residual, never better: the best iterate stays
-        best, best_res = np.where(better[:, None], X, best), np.where(better, res, best_res)
+        if better.all():
+            best, best_res = X, res
+        else:
+            best, best_res = np.where(better[:, None], X, best), np.where(better, res, best_res)
     return best, best_res, taken
 
 
@@ -299,9 +320,13 @@ def _distinct(X: Float) -> Float:
     """One row per pose (scaled units).
 
     Rows closer than FK_SAME_POSE_TOL (position, and the chord of the angle) are one assembly mode;
-    the first of them is kept.
+    the first of them is kept. Where every two orientations are farther apart than twice that (the
+    usual case: the gaps of the sorted angles tell), no pair needs comparing.
     """
     if len(X) < 2:
+        return X
+    a = np.sort(X[:, 2])
+    if min((a[1:] - a[:-1]).min(), 2 * np.pi - (a[-1] - a[0])) > 2 * FK_SAME_POSE_TOL:
         return X
     position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])
     chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))  # |e^{i a} - e^{i b}|

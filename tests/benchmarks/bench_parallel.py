@@ -72,7 +72,7 @@ def single_calls(robot):
             "Planar3RRR.fk, one set of angles",
             f"{t_fk * 1e6:.0f} us",
             f"{len(sols)} modes; fsolve, 1 mode: {t_fsolve * 1e6:.0f} us",
-            "<= 300 us",
+            "<= 150 us",
         ),
     ]
 
