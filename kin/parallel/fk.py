@@ -197,8 +197,7 @@ def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex
         roots, _, _, info = _ZGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)
         if info == 0:
             return roots
-    fallback: NDArray[np.complex128] = np.linalg.eigvals(M)  # numpy's own errors for what geev refuses
-    return fallback
+    return np.linalg.eigvals(M).astype(complex)  # numpy's own errors for what geev refuses
 
 
 _EIGHT_EPS = 8 * np.finfo(float).eps
