@@ -18,11 +18,13 @@ from .test_lynx_fk import link_product
 from .test_lynx_velocity import central_jacobian, det_by_hand
 
 CACHES = (
+    symbolic._SINGLE,
     symbolic._symbolic_rows,
     symbolic._symbolic_frames,
     symbolic._fk_position,
     symbolic._fk_frames,
     symbolic._fk_end_frame,
+    symbolic._frame_residual,
 )
 
 
@@ -147,20 +149,20 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
     """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = symbolic._fk_end_frame
+    original = symbolic._frame_residual
 
     def shifted(module):
         f = original(module)
 
         def g(*args):
-            out = list(f(*args))
-            t3 = args[2]
-            out[entry] = out[entry] + (np.where(t3 < 0, 1e-6, 0.0) if module == "numpy" else (1e-6 if t3 < 0 else 0.0))
-            return out
+            position, rotation = f(*args)
+            t3 = args[0][2] if module == "math" else args[2]
+            off = np.where(t3 < 0, 1e-6, 0.0) if module == "numpy" else (1e-6 if t3 < 0 else 0.0)
+            return [position + off, rotation] if what == "position" else [position, rotation + off]
 
         return g
 
-    monkeypatch.setattr(frame, "_fk_end_frame", shifted)
+    monkeypatch.setattr(frame, "_frame_residual", shifted)
     sols = arm.ik_frame(T)
     assert len(sols) == 2 and np.all(sols[:, 2] > 0), what
     S = arm.ik_frame(np.stack([T, T, T]))
@@ -271,6 +273,7 @@ def test_transforms_equal_the_link_product_across_blocks(dims, rng):
 def test_fk_is_generated_from_the_symbolic_chain(monkeypatch):
     """Change one row of the symbolic table: every numeric path must follow (no hand-typed copy anywhere)."""
     caches = (
+        symbolic._SINGLE,
         symbolic._symbolic_rows,
         symbolic._symbolic_frames,
         symbolic._symbolic_pose,

@@ -12,11 +12,11 @@ from .._check import flag
 from .checks import _five, _joint_array
 from .model import _BLOCK, _HALF_PI, Float, MDHRow, _table1
 from .symbolic import (
+    _SINGLE,
     _entries,
     _fill,
     _fk_end_frame,
     _fk_frames,
-    _fk_pose,
     _fk_position,
     _numbers,
     _symbolic_frames,
@@ -87,7 +87,7 @@ def fk(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        return np.array(_fk_pose("math")(*one, *arm._dims))  # five floats: a float64 array
+        return np.array(_SINGLE.pose(one, arm._dims))  # five floats: a float64 array
     Q = _joint_array(q, "q")
     t = Q.T
     out = np.empty(Q.shape)
@@ -135,7 +135,7 @@ def transforms(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        return np.array(_fk_frames("math")(*one, *arm.dimensions), dtype=float).reshape(5, 4, 4)
+        return np.fromiter(_fk_frames("math")(one, arm._dims), float, 80).reshape(5, 4, 4)
     Q = _joint_array(q, "q")
     if Q.ndim == 1:
         return arm.transforms(Q[None])[0]
@@ -180,7 +180,7 @@ def tool_frame(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        return np.array(_fk_end_frame("math")(*one, *arm.dimensions), dtype=float).reshape(4, 4)
+        return np.fromiter(_fk_end_frame("math")(one, arm._dims), float, 16).reshape(4, 4)
     Q = _joint_array(q, "q")
     if Q.ndim == 1:
         return arm.tool_frame(Q[None])[0]

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from .._check import finite_array, flag
 from ..angles import wrap_unchecked
@@ -14,14 +14,12 @@ from ..errors import Unreachable
 from .checks import _fmt, _rigid_one, _wrap_one
 from .ik import _elbow_sign, _plane_ik, _reach_words
 from .model import _MATH, _NUMPY, BRANCHES, PLANE_TOL, RESIDUAL_FACTOR, RIGID_TOL, Float, _Geometry, _Ops
-from .symbolic import _fk_end_frame
+from .symbolic import _frame_residual
 
 if TYPE_CHECKING:
     from .arm import Lynxmotion
 
 _PLANE_SINE = math.sin(PLANE_TOL)
-_POSITION = [3, 7, 11]  # entries of a flattened 4 x 4 frame
-_ROTATION = [0, 1, 2, 4, 5, 6, 8, 9, 10]
 
 
 def _frame_plane(
@@ -57,8 +55,8 @@ def _frame_branch(
 
 def _frames_in(T: ArrayLike) -> Float:
     """``T`` as an array (4, 4) or (N, 4, 4) of checked rigid transforms (RIGID_TOL)."""
-    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64 and _rigid_one(T.tolist()):
-        return T  # one frame that passes: checked on Python floats (a frame that fails gets the full message)
+    if _one_frame(T) is not None:
+        return T  # type: ignore[return-value]  # a float64 array, as _one_frame checked
     F = finite_array(T, "T", ndim=(2, 3))
     if F.shape[-2:] != (4, 4):
         raise ValueError(f"T must be a 4 x 4 homogeneous transform or a stack of them (N, 4, 4), got shape {F.shape}")
@@ -91,6 +89,15 @@ def _frames_in(T: ArrayLike) -> Float:
     return F
 
 
+def _one_frame(T: ArrayLike) -> list[list[float]] | None:
+    """The rows of one float64 frame (4, 4) that is rigid, checked on Python floats; None for anything else."""
+    if type(T) is np.ndarray and T.shape == (4, 4) and T.dtype == np.float64:
+        rows: list[list[float]] = T.tolist()
+        if _rigid_one(rows):
+            return rows
+    return None  # a frame that fails gets the full check and its message
+
+
 def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
     """Solutions of checked frames, their out-of-plane angle and wrist-centre distance.
 
@@ -121,55 +128,41 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
     flat = S.reshape(-1, 5)
     has = np.flatnonzero(~np.isnan(flat[:, 0]))
     if len(has):
-        end = np.stack(np.broadcast_arrays(*_fk_end_frame("numpy")(*flat[has].T, *arm.dimensions)), axis=-1)
-        flat[has[_misses(arm, end, np.repeat(F.reshape(-1, 16), 4, axis=0)[has])]] = np.nan
+        target = np.repeat(F[:, :3].reshape(-1, 12), 4, axis=0)[has].T
+        position, rotation = _frame_residual("numpy")(*flat[has].T, *arm.dimensions, *target)
+        flat[has[(position > _position_tol(arm)) | (rotation > _ROTATION_TOL)]] = np.nan
     wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
     return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 
 
-def _frame_solutions_one(arm: Lynxmotion, F: Float) -> tuple[Float, float, float]:
-    """:meth:`_frame_solutions` for one checked frame (4, 4), on Python floats: solutions (k, 5)."""
+def _frame_solutions_one(arm: Lynxmotion, rows: list[list[float]]) -> tuple[Float, float, float]:
+    """:meth:`_frame_solutions` for one checked frame (its rows as lists), on Python floats: solutions (k, 5)."""
     g = arm._g
-    (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = F.tolist()
+    (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = rows
     phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
-    rows: list[list[float]] = []
+    found: list[list[float]] = []
     if out <= _PLANE_SINE:
-        fk, dims = _fk_end_frame("math"), arm.dimensions
-        position, rotation = RESIDUAL_FACTOR * g.tol, RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
+        residual, dims, target = _frame_residual("math"), arm._dims, rows[0] + rows[1] + rows[2]
+        position = _position_tol(arm)
         for shoulder, elbow in BRANCHES:
             ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
             if not ok:
                 continue
-            q = [_wrap_one(v) for v in q]
-            # the residual check of _misses, on Python floats: the solution must reproduce the frame
-            e00, e01, e02, e03, e10, e11, e12, e13, e20, e21, e22, e23, *_ = fk(*q, *dims)
-            if (
-                max(abs(e03 - px), abs(e13 - py), abs(e23 - pz)) <= position
-                and max(
-                    abs(e00 - r00),
-                    abs(e01 - r01),
-                    abs(e02 - r02),
-                    abs(e10 - r10),
-                    abs(e11 - r11),
-                    abs(e12 - r12),
-                    abs(e20 - r20),
-                    abs(e21 - r21),
-                    abs(e22 - r22),
-                )
-                <= rotation
-            ):
-                rows.append(q)
-    S = np.array(rows, dtype=float).reshape(len(rows), 5)
+            q = list(q) if -math.pi < min(q) and max(q) <= math.pi else [_wrap_one(v) for v in q]
+            error, turn = residual(q, dims, target)  # the check of the batch, from the same derivation
+            if error <= position and turn <= _ROTATION_TOL:
+                found.append(q)
+    S = np.array(found).reshape(len(found), 5)
     wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
     return S, math.asin(min(out, 1.0)), wrist
 
 
-def _misses(arm: Lynxmotion, end: Float, target: Float) -> NDArray[np.bool_]:
-    """Rows of end frames (m, 16) that do not reproduce their target frames (see RESIDUAL_FACTOR)."""
-    err = np.abs(end - target)
-    return (err[:, _POSITION].max(axis=1) > RESIDUAL_FACTOR * arm._g.tol) | (
-        err[:, _ROTATION].max(axis=1) > RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
-    )
+#: A solution reproduces its frame to these (RESIDUAL_FACTOR): rotation entries, and position (times the arm's size).
+_ROTATION_TOL = RESIDUAL_FACTOR * (PLANE_TOL + RIGID_TOL)
+
+
+def _position_tol(arm: Lynxmotion) -> float:
+    return RESIDUAL_FACTOR * arm._g.tol
 
 
 def ik_frame(arm: Lynxmotion, T: ArrayLike, *, strict: bool = False) -> Float:
@@ -227,10 +220,13 @@ def ik_frame(arm: Lynxmotion, T: ArrayLike, *, strict: bool = False) -> Float:
     ...
     kin.errors.Unreachable: frame T: its tool axis (z of frame {5}) leaves the arm's vertical plane by 52.7501...
     """
-    F = _frames_in(T)
-    want_strict = flag(strict, "strict")
+    rows = _one_frame(T)  # one rigid float64 frame: checked on Python floats, no array work
+    F = _frames_in(T) if rows is None else np.empty((0, 4, 4))
     if F.ndim == 2:
-        S1, angle1, D1 = _frame_solutions_one(arm, F)
+        rows = cast("list[list[float]]", F.tolist())
+    want_strict = flag(strict, "strict")
+    if rows is not None:
+        S1, angle1, D1 = _frame_solutions_one(arm, rows)
         if want_strict and len(S1) == 0:
             raise Unreachable(_frame_message(arm, "frame T", angle1, D1))
         return S1

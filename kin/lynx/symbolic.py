@@ -40,29 +40,65 @@ def _entries(frames: Sequence[sp.Matrix], rows: int = 4, column: int | None = No
     return [T[i, j] for T in frames for i in range(rows) for j in cols]
 
 
+def _printed(entries: Sequence[Any], module: str, rates: bool = False) -> Callable[..., list[Any]]:
+    """Entries as a function of the angles (and rates) and the dimensions, printed once by lambdify (cse).
+
+    ``module="numpy"``: ``f(theta1, .., theta5, [thetadot1, ..,] d1, L1, L2, L3)`` on columns of a batch.
+    ``module="math"``, the single-call kernel: ``f(q, [qd,] dims)`` with the sequences unpacked inside,
+    constants printed as floats (``0.0``, not ``0``), so that the call returns floats only, which numpy
+    turns into an array fastest.
+    """
+    if module == "math":
+        args: tuple[Any, ...] = (THETA, THETA_DOT, DIMENSIONS) if rates else (THETA, DIMENSIONS)
+        entries = [sp.Float(e) if e.is_number else e for e in entries]
+    else:
+        args = (*THETA, *THETA_DOT, *DIMENSIONS) if rates else (*THETA, *DIMENSIONS)
+    return sp.lambdify(args, list(entries), modules=module, cse=True)
+
+
 @cache
 def _fk_position(module: str) -> Callable[..., list[Any]]:
     """Position of the end of the chain, lambdified from the symbolic T05: Eq. 5, column 3 of T05 (Eq. 4's P_ORG)."""
-    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:], 3, 3), modules=module, cse=True)
+    return _printed(_entries(_symbolic_frames()[-1:], 3, 3), module)
 
 
 @cache
 def _fk_pose(module: str) -> Callable[..., list[Any]]:
     """The pose [x, y, z, psi, mu] (Eq. 6), lambdified from the symbolic T05 (the single-call fast path)."""
     pose: Any = _symbolic_pose()
-    return sp.lambdify((*THETA, *DIMENSIONS), list(pose), modules=module, cse=True)
+    return _printed(list(pose), module)
 
 
 @cache
 def _fk_frames(module: str) -> Callable[..., list[Any]]:
     """All 80 entries of the five frames, row-major per frame, lambdified from the symbolic chain."""
-    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()), modules=module, cse=True)
+    return _printed(_entries(_symbolic_frames()), module)
 
 
 @cache
 def _fk_end_frame(module: str) -> Callable[..., list[Any]]:
     """The 16 entries of T05, lambdified (the residual check of ik_frame)."""
-    return sp.lambdify((*THETA, *DIMENSIONS), _entries(_symbolic_frames()[-1:]), modules=module, cse=True)
+    return _printed(_entries(_symbolic_frames()[-1:]), module)
+
+
+#: The first three rows of a target frame, row-major (the residual check of ik_frame).
+_TARGET = sp.symbols("t00 t01 t02 t03 t10 t11 t12 t13 t20 t21 t22 t23")
+
+
+@cache
+def _frame_residual(module: str) -> Callable[..., list[Any]]:
+    """The largest position error (mm) and rotation-entry error of T05(q) against a target frame, lambdified.
+
+    ``[max_i |T05[i, 3] - t_i3|, max_ij |T05[i, j] - t_ij|]``: ik_frame's check that a solution
+    reproduces its frame, one derivation for one frame (``f(q, dims, target)``, math) and for a batch
+    (columns, numpy).
+    """
+    T: Any = _symbolic_frames()[-1]
+    t = sp.Matrix(3, 4, _TARGET)
+    position = sp.Max(*[sp.Abs(T[i, 3] - t[i, 3]) for i in range(3)], evaluate=False)
+    rotation = sp.Max(*[sp.Abs(T[i, j] - t[i, j]) for i in range(3) for j in range(3)], evaluate=False)
+    args = (THETA, DIMENSIONS, _TARGET) if module == "math" else (*THETA, *DIMENSIONS, *_TARGET)
+    return sp.lambdify(args, [position, rotation], modules=module, cse=True)
 
 
 # ------------------------------------------------------------------------------ velocity kinematics (sympy)
@@ -109,7 +145,9 @@ def _symbolic_geometric_jacobian() -> sp.Matrix:
     for T in frames:
         z, o = T[:3, 2], T[:3, 3]
         columns.append(sp.Matrix([*z.cross(p - o), *z]))
-    return sp.Matrix.hstack(*columns).applyfunc(lambda e: _tidy(sp.expand(e)))
+    c1, s1 = sp.cos(THETA[0]), sp.sin(THETA[0])
+    # the cross products leave cos^2 theta1 + sin^2 theta1 in the z row: folded to 1 before printing
+    return sp.Matrix.hstack(*columns).applyfunc(lambda e: _tidy(sp.expand(sp.expand(e).subs(c1**2, 1 - s1**2))))
 
 
 @cache
@@ -144,9 +182,8 @@ def _det_factored() -> sp.Expr:
 
 
 def _lambdified(expr: sp.Matrix, module: str, rates: bool = False) -> Callable[..., list[Any]]:
-    args = (*THETA, *THETA_DOT, *DIMENSIONS) if rates else (*THETA, *DIMENSIONS)
     entries: Any = expr
-    return sp.lambdify(args, list(entries), modules=module, cse=True)
+    return _printed(list(entries), module, rates)
 
 
 @cache
@@ -168,6 +205,33 @@ def _geometric_fn(module: str) -> Callable[..., list[Any]]:
 def _det_fn(module: str) -> Callable[..., list[Any]]:
     # det J, the signed radial distance and the elbow's factor det J / r = -L1 L2 sin(theta3)
     return _lambdified(sp.Matrix([_det_closed_form(), _radial(), sp.cancel(_det_closed_form() / _radial())]), module)
+
+
+class _SingleKernels:
+    """The single-call (``module="math"``) kernels as plain attributes, each lambdified on first use.
+
+    A single fk is a few hundred nanoseconds of arithmetic; the functools.cache call that finds its
+    kernel would add 5% to it. ``cache_clear`` forgets them, as the caches of the derivation forget theirs.
+    """
+
+    pose: Callable[..., list[float]]
+    jacobian: Callable[..., list[float]]
+    geometric: Callable[..., list[float]]
+
+    def __getattr__(self, name: str) -> Callable[..., list[float]]:
+        sources = {"pose": _fk_pose, "jacobian": _jacobian_fn, "geometric": _geometric_fn}
+        if name not in sources:
+            raise AttributeError(name)
+        kernel = sources[name]("math")
+        setattr(self, name, kernel)
+        return kernel
+
+    @classmethod
+    def cache_clear(cls) -> None:
+        vars(_SINGLE).clear()
+
+
+_SINGLE = _SingleKernels()
 
 
 def _fill(

@@ -15,6 +15,7 @@ from ..errors import DampedWarning
 from .checks import _five, _joint_array
 from .model import DAMPING, SINGULAR_TOL, SINGULARITIES, Float
 from .symbolic import (
+    _SINGLE,
     _det_factored,
     _det_fn,
     _fill,
@@ -67,7 +68,7 @@ def jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        return np.array(_jacobian_fn("math")(*one, *arm.dimensions), dtype=float).reshape(5, 5)
+        return np.fromiter(_SINGLE.jacobian(one, arm._dims), float, 25).reshape(5, 5)  # floats only
     Q, single = _batch(q)
     J = _fill(_jacobian_fn("numpy"), list(Q.T), arm.dimensions, (5, 5))
     return J[0] if single else J
@@ -139,7 +140,7 @@ def geometric_jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     one = _five(q)
     if one is not None:
-        return np.array(_geometric_fn("math")(*one, *arm.dimensions), dtype=float).reshape(6, 5)
+        return np.fromiter(_SINGLE.geometric(one, arm._dims), float, 30).reshape(6, 5)
     Q, single = _batch(q)
     J = _fill(_geometric_fn("numpy"), list(Q.T), arm.dimensions, (6, 5))
     return J[0] if single else J
