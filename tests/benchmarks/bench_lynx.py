@@ -5,6 +5,7 @@ same run; batches with a hand-written numpy closed form. Figures, not assertions
 """
 
 import math
+import time
 import timeit
 
 import numpy as np
@@ -121,16 +122,16 @@ def math_ik_all(p):
 
 
 def per_call(fn, *args, number=2000, repeat=7):
-    """Best time of one call (s)."""
-    return min(timeit.repeat(lambda: fn(*args), number=number, repeat=repeat)) / number
+    """Best CPU time of one call (s): the time this process ran, so waiting for a core on a shared machine does not count."""
+    return min(timeit.repeat(lambda: fn(*args), number=number, repeat=repeat, timer=time.process_time)) / number
 
 
 def paired(fn, ref, arg, number=2000, repeat=15):
-    """Best time of one call of ``fn`` and of ``ref`` (s), timed in alternation so that load hits both alike."""
+    """Best CPU time of one call of ``fn`` and of ``ref`` (s), timed in alternation so that load hits both alike."""
     best_fn = best_ref = math.inf
     for _ in range(repeat):
-        best_fn = min(best_fn, timeit.timeit(lambda: fn(arg), number=number) / number)
-        best_ref = min(best_ref, timeit.timeit(lambda: ref(arg), number=number) / number)
+        best_fn = min(best_fn, timeit.timeit(lambda: fn(arg), number=number, timer=time.process_time) / number)
+        best_ref = min(best_ref, timeit.timeit(lambda: ref(arg), number=number, timer=time.process_time) / number)
     return best_fn, best_ref
 
 
@@ -145,6 +146,8 @@ def run():
     frame1 = arm.transforms(q1)[-1]
     for label, fn, ref, arg, target in [
         ("fk(q), one configuration", arm.fk, math_fk, q1, "<= 2.5x"),
+        ("jacobian(q), one configuration (5, 5)", arm.jacobian, math_fk, q1, "<= 1.25x plain fk"),
+        ("geometric_jacobian(q), one configuration (6, 5)", arm.geometric_jacobian, math_fk, q1, "<= 1.25x plain fk"),
         ("ik(pose), one pose", arm.ik, math_ik, pose1, "<= 20x"),
         ("ik_all(pose), one pose", arm.ik_all, math_ik_all, pose1, "<= 25x"),
     ]:
