@@ -28,6 +28,12 @@ def _mutmut_durations() -> dict[str, float]:
 
 
 def pytest_collection_modifyitems(config, items):
+    # make mutants collects the doctests of the mutated modules, where mutmut keeps a copy of each function (and
+    # its docstring) per mutant: only the doctests of the real names run, once
+    copies = [item for item in items if "__mutmut_" in item.nodeid]
+    if copies:
+        items[:] = [item for item in items if "__mutmut_" not in item.nodeid]
+        config.hook.pytest_deselected(items=copies)
     # make mutants: mutmut passes a mutant's tests in arbitrary order and stops at the first failure (-x), so
     # the fastest first: a mutant the 5000-case bad-input table does not see is killed before that table runs
     if "__mutmut_" in os.environ.get("MUTANT_UNDER_TEST", ""):

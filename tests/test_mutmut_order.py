@@ -28,3 +28,17 @@ def test_outside_mutmut_the_order_is_kept(monkeypatch):
     items = _items("a", "b")
     conftest.pytest_collection_modifyitems(None, items)
     assert [i.nodeid for i in items] == ["a", "b"]
+
+
+def test_the_copies_of_a_docstring_mutmut_makes_are_dropped():
+    deselected = []
+    config = SimpleNamespace(hook=SimpleNamespace(pytest_deselected=lambda items: deselected.extend(items)))
+    items = _items(
+        "kin/sphere.py::kin.sphere.Sphere",
+        "kin/sphere.py::kin.sphere.x_sphere_clearance__mutmut_3",
+        "kin/sphere.py::kin.sphere.x_sphere_clearance__mutmut_orig",
+        "tests/test_a.py::test_b",
+    )
+    conftest.pytest_collection_modifyitems(config, items)
+    assert [i.nodeid for i in items] == ["kin/sphere.py::kin.sphere.Sphere", "tests/test_a.py::test_b"]
+    assert [i.nodeid.rsplit("__", 1)[1] for i in deselected] == ["mutmut_3", "mutmut_orig"]
