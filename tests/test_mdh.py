@@ -1,5 +1,7 @@
 """The MDH link transform (Eq. 2) and the chain product (Eq. 3)."""
 
+import warnings
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -208,3 +210,14 @@ def test_chain_of_one_link_and_batches():
     np.testing.assert_allclose(chain(links)[2], links[2, 0] @ links[2, 1] @ links[2, 2], atol=1e-14)
     assert not np.shares_memory(frames, links)  # the input is not overwritten
     assert chain([sp.eye(4)]) == sp.eye(4) and cumulative((sp.eye(4), sp.eye(4))) == [sp.eye(4), sp.eye(4)]
+
+
+def test_a_chain_whose_overflow_meets_a_zero_is_refused_without_a_warning():
+    # the second product multiplies the first one's inf by the third link's zeros: NaN, numpy's "invalid"
+    links = np.tile(np.eye(4), (3, 1, 1))
+    links[:, 0, 0] = 1e200
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for product in (chain, cumulative):
+            with pytest.raises(ValueError, match="make the chain product overflow"):
+                product(links)
