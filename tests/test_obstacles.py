@@ -8,6 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
+from kin.errors import Unreachable
 from kin.lynx import Lynxmotion
 from kin.obstacles import (
     MAX_DIRECTIONS,
@@ -550,3 +551,46 @@ def test_a_link_of_zero_length_is_a_point():
     clearance = link_clearance(arm, q, centre, 20.0)
     assert clearance.shape == (1, 4)
     assert clearance[0, 3] == pytest.approx(30.0, abs=1e-9)
+
+
+def test_a_plan_is_named_and_keeps_to_the_joint_ranges_unless_told_not_to():
+    # theta1 of the start, atan(250 / 500) = 0.46 rad, is outside (-0.2, 0.3): the start itself is refused
+    narrow = Lynxmotion(L3=0.0, limits=((-0.2, 0.3),) + ((-math.pi, math.pi),) * 4)
+    with pytest.raises(Unreachable, match=r"keyframe K0 cannot be reached: pose \[500, 250, 100, 0, 0\] is reachable"):
+        quiet(avoid_sphere, narrow, START, GOAL, BALL, 100.0, Timing(40.0))
+    plan = quiet(avoid_sphere, narrow, START, GOAL, BALL, 100.0, Timing(40.0), limits=False)
+    assert plan.name == "sphere avoidance"
+    assert plan.q[0, 0] == pytest.approx(math.atan2(250.0, 500.0), abs=1e-9)
+
+
+def test_no_plan_says_why_each_detour_failed(arm):
+    # the one plane tried goes round the far side of the sphere, beyond the arm's reach of 600 mm
+    A, B, ball = np.array([560.0, -100, 100, 0, 0]), np.array([560.0, 100, 100, 0, 0]), Sphere([545.0, 0, 100], 60.0)
+    with pytest.raises(
+        ValueError, match=r"by the arm \(sphere avoidance: the point \([^)]+\) mm at t = [0-9.]+ s cannot be reached\)$"
+    ):
+        quiet(avoid_sphere, arm, A, B, ball, 10.0, Timing(50.0, dt=0.1), directions=1)
+    # a sphere round the shoulder: the upper arm passes through its centre, 50 mm below its surface
+    with pytest.raises(ValueError, match=r"by the arm \(a link passes 50\.0 mm inside the sphere\)$"):
+        quiet(avoid_sphere, arm, [300, 300, 100, 0, 0], [300, -300, 100, 0, 0], Sphere([0, 0, 100], 50.0), 100.0, 20.0)
+
+
+def test_a_link_may_come_as_close_as_the_end_effector():
+    # with L3 = 0 the wrist link is the end effector's point: on the arc it keeps exactly D = 0.5 mm
+    plan = avoid_sphere(Lynxmotion(L3=0.0), START, GOAL, BALL, 0.5, Timing(40.0))
+    assert plan.clearance.min_link == pytest.approx(0.5, abs=1e-9)
+    assert plan.clearance.min_end == pytest.approx(0.5, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "directions, match", [(0, "directions must be >= 1, got 0"), (361, "directions must be <= 360")]
+)
+def test_directions_are_checked_before_the_keyframes(arm, directions, match):
+    far = [900.0, 250.0, 100.0, 0, 0]  # beyond the arm's reach
+    with pytest.raises(ValueError, match=match):
+        avoid_sphere(arm, far, GOAL, BALL, 100.0, Timing(40.0), directions=directions)
+
+
+def test_start_and_goal_are_single_poses(arm):
+    with pytest.raises(ValueError, match=r"start must have 1 dimension\(s\), got shape \(1, 5\)"):
+        avoid_sphere(arm, [START], GOAL, BALL, 100.0, Timing(40.0))
