@@ -594,3 +594,38 @@ def test_directions_are_checked_before_the_keyframes(arm, directions, match):
 def test_start_and_goal_are_single_poses(arm):
     with pytest.raises(ValueError, match=r"start must have 1 dimension\(s\), got shape \(1, 5\)"):
         avoid_sphere(arm, [START], GOAL, BALL, 100.0, Timing(40.0))
+
+
+def test_no_plan_names_three_of_the_reasons():
+    # theta2 kept within 0.02 rad of the ends' value: every detour leaves that range somewhere else
+    arm = Lynxmotion(L3=0.0)
+    A, B, ball = np.array([560.0, -100, 100, 0, 0]), np.array([560.0, 100, 100, 0, 0]), Sphere([545.0, 0, 100], 60.0)
+    t2 = float(arm.ik(A)[1])
+    full = (0.0, 2 * math.pi)
+    narrow = Lynxmotion(L3=0.0, limits=(full, (t2 - 0.02, t2 + 0.02), full, full, (-math.inf, math.inf)))
+    with pytest.raises(ValueError, match="no plan") as caught:
+        quiet(avoid_sphere, narrow, A, B, ball, 10.0, Timing(50.0, dt=0.1))
+    reasons = str(caught.value).split("can be followed by the arm (", 1)[1].removesuffix(")").split("; ")
+    assert len(reasons) == 3 and len(set(reasons)) == 3
+    assert all(r.startswith("sphere avoidance: the point") for r in reasons)
+    assert reasons == sorted(reasons)
+
+
+@pytest.mark.parametrize(
+    "start, timing, match",
+    [
+        ([900.0, 250.0, 100.0, 0, 0], -1.0, "speed must be positive, got -1 mm/s"),  # before the keyframes
+        ([500.0, 125.0, 100.0, 0, 0], 40.0, "same position"),  # before the start's clearance: it is inside
+    ],
+)
+def test_the_timing_and_a_start_at_the_goal_are_refused_first(arm, start, timing, match):
+    goal = [500.0, 125.0, 100.0, 0, 0] if match == "same position" else GOAL
+    with pytest.raises(ValueError, match=match):
+        avoid_sphere(arm, start, goal, BALL, 100.0, timing)
+
+
+def test_the_earlier_form_takes_the_speed_as_a_keyword(arm):
+    old = quiet(avoid_sphere, arm, _S, _G, _BALL.centre, 50.0, 100.0, speed=40.0, dt=0.2)
+    new = quiet(avoid_sphere, arm, _S, _G, _BALL, 100.0, Timing(40.0, dt=0.2))
+    np.testing.assert_allclose(old.p, new.p, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(old.t, new.t, rtol=0, atol=1e-12)
