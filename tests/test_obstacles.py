@@ -629,3 +629,18 @@ def test_the_earlier_form_takes_the_speed_as_a_keyword(arm):
     new = quiet(avoid_sphere, arm, _S, _G, _BALL, 100.0, Timing(40.0, dt=0.2))
     np.testing.assert_allclose(old.p, new.p, rtol=0, atol=1e-12)
     np.testing.assert_allclose(old.t, new.t, rtol=0, atol=1e-12)
+
+
+def test_every_detour_runs_on_the_inflated_ball_where_its_plane_cuts_it():
+    # the segment passes 99.9999 mm from the centre, inside rho = 100 mm: the planes at a quarter turn
+    # cut the ball 99.9999 mm off its centre, in a circle of radius 0.14 mm; the arc of each detour lies on
+    # the circle its plane cuts from the inflated ball, so it keeps exactly the clearance asked for
+    A, B = np.array([300.0, -150, 100, 0, 0]), np.array([300.0, 150, 100, 0, 0])
+    ball = Sphere([300.0 + 99.9999, 0, 100], 60.0)
+    paths = detour_paths(A, B, ball, 40.0, directions=4)
+    assert len(paths) == 4
+    for path in paths:
+        (j,) = [k for k, kind in enumerate(path.kinds) if kind == "arc"]
+        s = path.starts[j] + path.lengths[j] * np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+        np.testing.assert_allclose(ball.clearance(path.pose(s)[:, :3]), 40.0, rtol=0, atol=1e-9)
+        assert ball.clearance(path.pose(np.linspace(0, path.length, 2001))[:, :3]).min() >= 40.0 - 1e-9
