@@ -644,3 +644,38 @@ def test_every_detour_runs_on_the_inflated_ball_where_its_plane_cuts_it():
         s = path.starts[j] + path.lengths[j] * np.array([0.0, 0.25, 0.5, 0.75, 1.0])
         np.testing.assert_allclose(ball.clearance(path.pose(s)[:, :3]), 40.0, rtol=0, atol=1e-9)
         assert ball.clearance(path.pose(np.linspace(0, path.length, 2001))[:, :3]).min() >= 40.0 - 1e-9
+
+
+@pytest.mark.parametrize(
+    "centre, R, need, on_ball, other",
+    [
+        (
+            [-68.10731340036313, 115.37148137136171, -78.72206828334201],
+            41.744852263645605,
+            6.702084862358237,
+            [-84.3272343746953, 72.00611734150726, -92.98618700955834],
+            [-102.16397526623413, 275.2808760562503, 45.680356144214485],
+        ),
+        (
+            [127.8506876477108, 73.31476240130286, 114.83877662192043],
+            23.413138131409468,
+            40.1182080567265,
+            [106.24003827486298, 111.20410342821197, 68.64776430667459],
+            [124.34498185752452, -144.88027425785248, 59.99083455507796],
+        ),
+    ],
+)
+def test_a_detour_from_or_to_a_point_on_the_inflated_ball(centre, R, need, on_ball, other):
+    # required_clearance's min(D, start's, goal's): an end keeps exactly the clearance, so it lies on the
+    # inflated ball, and r / dA of its tangent can round to just above 1
+    ball = Sphere(centre, R)
+    assert ball.clearance(on_ball) == pytest.approx(need, abs=1e-9)
+    for A, B in ((on_ball, other), (other, on_ball)):
+        A5, B5 = np.r_[A, 0.0, 0.0], np.r_[B, 0.0, 0.0]
+        paths = detour_paths(A5, B5, ball, need, directions=12)
+        assert len(paths) == 12
+        for path in paths:
+            assert path.length > np.linalg.norm(B5[:3] - A5[:3])
+            pose = path.pose(np.linspace(0, path.length, 2001))
+            np.testing.assert_allclose(pose[[0, -1]], [A5, B5], rtol=0, atol=1e-9)
+            assert np.all(np.isfinite(pose)) and ball.clearance(pose[:, :3]).min() >= need - 1e-9
