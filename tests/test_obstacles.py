@@ -679,3 +679,20 @@ def test_a_detour_from_or_to_a_point_on_the_inflated_ball(centre, R, need, on_ba
             pose = path.pose(np.linspace(0, path.length, 2001))
             np.testing.assert_allclose(pose[[0, -1]], [A5, B5], rtol=0, atol=1e-9)
             assert np.all(np.isfinite(pose)) and ball.clearance(pose[:, :3]).min() >= need - 1e-9
+
+
+def test_detour_paths_names_the_point_too_far_and_the_end_too_close():
+    far, origin = 2e100, [0.0, 0.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"^goal must lie within 1e\+100 mm of the origin"):
+        detour_paths(origin, [far, 0, 0, 0, 0], BALL, 10.0)
+    with pytest.raises(ValueError, match=r"^sphere centre must lie within 1e\+100 mm of the origin"):
+        detour_paths(origin, GOAL, Sphere([far, 0, 0], 1.0), 10.0)
+    with pytest.raises(ValueError, match=r"clearance 30 mm is more than the goal keeps \(-25 mm from the sphere\)"):
+        detour_paths(START, [500.0, 100.0, 100.0, 0, 0], BALL, 30.0)
+
+
+def test_detour_paths_limits_are_inclusive():
+    (line,) = detour_paths([0.0] * 5, [1e100, 0, 0, 0, 0], BALL, 10.0)  # a coordinate of exactly MAX_LENGTH
+    assert isinstance(line, Line) and line.length == 1e100
+    with pytest.raises(ValueError, match="start and goal are at the same position"):  # exactly MIN_LENGTH apart
+        detour_paths([0.0] * 5, [1e-9, 0, 0, 0, 0], BALL, 10.0)
