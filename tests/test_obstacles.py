@@ -8,6 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
+from kin.errors import Unreachable
 from kin.lynx import Lynxmotion
 from kin.obstacles import (
     MAX_DIRECTIONS,
@@ -550,3 +551,148 @@ def test_a_link_of_zero_length_is_a_point():
     clearance = link_clearance(arm, q, centre, 20.0)
     assert clearance.shape == (1, 4)
     assert clearance[0, 3] == pytest.approx(30.0, abs=1e-9)
+
+
+def test_a_plan_is_named_and_keeps_to_the_joint_ranges_unless_told_not_to():
+    # theta1 of the start, atan(250 / 500) = 0.46 rad, is outside (-0.2, 0.3): the start itself is refused
+    narrow = Lynxmotion(L3=0.0, limits=((-0.2, 0.3),) + ((-math.pi, math.pi),) * 4)
+    with pytest.raises(Unreachable, match=r"keyframe K0 cannot be reached: pose \[500, 250, 100, 0, 0\] is reachable"):
+        quiet(avoid_sphere, narrow, START, GOAL, BALL, 100.0, Timing(40.0))
+    plan = quiet(avoid_sphere, narrow, START, GOAL, BALL, 100.0, Timing(40.0), limits=False)
+    assert plan.name == "sphere avoidance"
+    assert plan.q[0, 0] == pytest.approx(math.atan2(250.0, 500.0), abs=1e-9)
+
+
+def test_no_plan_says_why_each_detour_failed(arm):
+    # the one plane tried goes round the far side of the sphere, beyond the arm's reach of 600 mm
+    A, B, ball = np.array([560.0, -100, 100, 0, 0]), np.array([560.0, 100, 100, 0, 0]), Sphere([545.0, 0, 100], 60.0)
+    with pytest.raises(
+        ValueError, match=r"by the arm \(sphere avoidance: the point \([^)]+\) mm at t = [0-9.]+ s cannot be reached\)$"
+    ):
+        quiet(avoid_sphere, arm, A, B, ball, 10.0, Timing(50.0, dt=0.1), directions=1)
+    # a sphere round the shoulder: the upper arm passes through its centre, 50 mm below its surface
+    with pytest.raises(ValueError, match=r"by the arm \(a link passes 50\.0 mm inside the sphere\)$"):
+        quiet(avoid_sphere, arm, [300, 300, 100, 0, 0], [300, -300, 100, 0, 0], Sphere([0, 0, 100], 50.0), 100.0, 20.0)
+
+
+def test_a_link_may_come_as_close_as_the_end_effector():
+    # with L3 = 0 the wrist link is the end effector's point: on the arc it keeps exactly D = 0.5 mm
+    plan = avoid_sphere(Lynxmotion(L3=0.0), START, GOAL, BALL, 0.5, Timing(40.0))
+    assert plan.clearance.min_link == pytest.approx(0.5, abs=1e-9)
+    assert plan.clearance.min_end == pytest.approx(0.5, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "directions, match", [(0, "directions must be >= 1, got 0"), (361, "directions must be <= 360")]
+)
+def test_directions_are_checked_before_the_keyframes(arm, directions, match):
+    far = [900.0, 250.0, 100.0, 0, 0]  # beyond the arm's reach
+    with pytest.raises(ValueError, match=match):
+        avoid_sphere(arm, far, GOAL, BALL, 100.0, Timing(40.0), directions=directions)
+
+
+def test_start_and_goal_are_single_poses(arm):
+    with pytest.raises(ValueError, match=r"start must have 1 dimension\(s\), got shape \(1, 5\)"):
+        avoid_sphere(arm, [START], GOAL, BALL, 100.0, Timing(40.0))
+
+
+def test_no_plan_names_three_of_the_reasons():
+    # theta2 kept within 0.02 rad of the ends' value: every detour leaves that range somewhere else
+    arm = Lynxmotion(L3=0.0)
+    A, B, ball = np.array([560.0, -100, 100, 0, 0]), np.array([560.0, 100, 100, 0, 0]), Sphere([545.0, 0, 100], 60.0)
+    t2 = float(arm.ik(A)[1])
+    full = (0.0, 2 * math.pi)
+    narrow = Lynxmotion(L3=0.0, limits=(full, (t2 - 0.02, t2 + 0.02), full, full, (-math.inf, math.inf)))
+    with pytest.raises(ValueError, match="no plan") as caught:
+        quiet(avoid_sphere, narrow, A, B, ball, 10.0, Timing(50.0, dt=0.1))
+    reasons = str(caught.value).split("can be followed by the arm (", 1)[1].removesuffix(")").split("; ")
+    assert len(reasons) == 3 and len(set(reasons)) == 3
+    assert all(r.startswith("sphere avoidance: the point") for r in reasons)
+    assert reasons == sorted(reasons)
+
+
+@pytest.mark.parametrize(
+    "start, timing, match",
+    [
+        ([900.0, 250.0, 100.0, 0, 0], -1.0, "speed must be positive, got -1 mm/s"),  # before the keyframes
+        ([500.0, 125.0, 100.0, 0, 0], 40.0, "same position"),  # before the start's clearance: it is inside
+    ],
+)
+def test_the_timing_and_a_start_at_the_goal_are_refused_first(arm, start, timing, match):
+    goal = [500.0, 125.0, 100.0, 0, 0] if match == "same position" else GOAL
+    with pytest.raises(ValueError, match=match):
+        avoid_sphere(arm, start, goal, BALL, 100.0, timing)
+
+
+def test_the_earlier_form_takes_the_speed_as_a_keyword(arm):
+    old = quiet(avoid_sphere, arm, _S, _G, _BALL.centre, 50.0, 100.0, speed=40.0, dt=0.2)
+    new = quiet(avoid_sphere, arm, _S, _G, _BALL, 100.0, Timing(40.0, dt=0.2))
+    np.testing.assert_allclose(old.p, new.p, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(old.t, new.t, rtol=0, atol=1e-12)
+
+
+def test_every_detour_runs_on_the_inflated_ball_where_its_plane_cuts_it():
+    # the segment passes 99.9999 mm from the centre, inside rho = 100 mm: the planes at a quarter turn
+    # cut the ball 99.9999 mm off its centre, in a circle of radius 0.14 mm; the arc of each detour lies on
+    # the circle its plane cuts from the inflated ball, so it keeps exactly the clearance asked for
+    A, B = np.array([300.0, -150, 100, 0, 0]), np.array([300.0, 150, 100, 0, 0])
+    ball = Sphere([300.0 + 99.9999, 0, 100], 60.0)
+    paths = detour_paths(A, B, ball, 40.0, directions=4)
+    assert len(paths) == 4
+    for path in paths:
+        (j,) = [k for k, kind in enumerate(path.kinds) if kind == "arc"]
+        s = path.starts[j] + path.lengths[j] * np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+        np.testing.assert_allclose(ball.clearance(path.pose(s)[:, :3]), 40.0, rtol=0, atol=1e-9)
+        assert ball.clearance(path.pose(np.linspace(0, path.length, 2001))[:, :3]).min() >= 40.0 - 1e-9
+
+
+@pytest.mark.parametrize(
+    "centre, R, need, on_ball, other",
+    [
+        (
+            [-68.10731340036313, 115.37148137136171, -78.72206828334201],
+            41.744852263645605,
+            6.702084862358237,
+            [-84.3272343746953, 72.00611734150726, -92.98618700955834],
+            [-102.16397526623413, 275.2808760562503, 45.680356144214485],
+        ),
+        (
+            [127.8506876477108, 73.31476240130286, 114.83877662192043],
+            23.413138131409468,
+            40.1182080567265,
+            [106.24003827486298, 111.20410342821197, 68.64776430667459],
+            [124.34498185752452, -144.88027425785248, 59.99083455507796],
+        ),
+    ],
+)
+def test_a_detour_from_or_to_a_point_on_the_inflated_ball(centre, R, need, on_ball, other):
+    # required_clearance's min(D, start's, goal's): an end keeps exactly the clearance, so it lies on the
+    # inflated ball, and r / dA of its tangent can round to just above 1
+    ball = Sphere(centre, R)
+    assert ball.clearance(on_ball) == pytest.approx(need, abs=1e-9)
+    for A, B in ((on_ball, other), (other, on_ball)):
+        A5, B5 = np.r_[A, 0.0, 0.0], np.r_[B, 0.0, 0.0]
+        paths = detour_paths(A5, B5, ball, need, directions=12)
+        assert len(paths) == 12
+        for path in paths:
+            assert path.length > np.linalg.norm(B5[:3] - A5[:3])
+            pose = path.pose(np.linspace(0, path.length, 2001))
+            np.testing.assert_allclose(pose[[0, -1]], [A5, B5], rtol=0, atol=1e-9)
+            assert np.all(np.isfinite(pose)) and ball.clearance(pose[:, :3]).min() >= need - 1e-9
+
+
+def test_detour_paths_names_the_point_too_far_and_the_end_too_close():
+    far, origin = 2e100, [0.0, 0.0, 0.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match=r"^goal must lie within 1e\+100 mm of the origin"):
+        detour_paths(origin, [far, 0, 0, 0, 0], BALL, 10.0)
+    with pytest.raises(ValueError, match=r"^sphere centre must lie within 1e\+100 mm of the origin"):
+        detour_paths(origin, GOAL, Sphere([far, 0, 0], 1.0), 10.0)
+    with pytest.raises(ValueError, match=r"clearance 30 mm is more than the goal keeps \(-25 mm from the sphere\)"):
+        detour_paths(START, [500.0, 100.0, 100.0, 0, 0], BALL, 30.0)
+
+
+def test_detour_paths_limits_are_inclusive():
+    (line,) = detour_paths([0.0] * 5, [1e100, 0, 0, 0, 0], BALL, 10.0)  # a coordinate of exactly MAX_LENGTH
+    assert isinstance(line, Line) and line.length == 1e100
+    with pytest.raises(ValueError, match="start and goal are at the same position"):  # exactly MIN_LENGTH apart
+        detour_paths([0.0] * 5, [1e-9, 0, 0, 0, 0], BALL, 10.0)
