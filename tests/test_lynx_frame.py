@@ -300,10 +300,10 @@ def test_the_single_frame_path_wraps_and_checks_as_the_batch_does():
     Q = rng.uniform(-np.pi, np.pi, (200, 5))
     T = arm.transforms(Q)[:, -1]
     assert all(_rigid_one(F.tolist()) for F in T)
-    for F in T[:50]:
-        np.testing.assert_array_equal(
-            arm.ik_frame(F), arm.ik_frame(F[None])[0][~np.isnan(arm.ik_frame(F[None])[0, :, 0])]
-        )
+    for F in T[:50]:  # the single frame's kernel is printed by sympy, which orders sums and products its own way:
+        # the same solutions, the same branches kept, equal to rounding (5.7e-14 rad at worst over 2000 frames)
+        batch = arm.ik_frame(F[None])[0]
+        np.testing.assert_allclose(arm.ik_frame(F), batch[~np.isnan(batch[:, 0])], rtol=0, atol=1e-12)
     bent = T[0].copy()
     bent[0, 0] += 1e-6
     assert not _rigid_one(bent.tolist())

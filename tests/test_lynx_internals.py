@@ -25,6 +25,7 @@ CACHES = (
     symbolic._fk_frames,
     symbolic._fk_end_frame,
     symbolic._frame_residual,
+    frame._frame_kernel,
 )
 
 
@@ -89,12 +90,17 @@ def test_the_residual_check_drops_solutions_that_miss_the_frame(monkeypatch, err
         return ok, (t1, t2 + error, t3, t4, t5)  # a kernel that misses by `error` rad
 
     monkeypatch.setattr(frame, "_frame_branch", off)
-    assert len(arm.ik_frame(T)) == kept
-    S = arm.ik_frame(np.stack([T, T]))
-    assert (~np.isnan(S[..., 0])).sum() == 2 * kept
-    if kept == 0:
-        with pytest.raises(Unreachable):
-            arm.ik_frame(T, strict=True)
+    frame._frame_kernel.cache_clear()  # the one-frame kernel is printed from _frame_branch: print it again
+    try:
+        assert len(arm.ik_frame(T)) == kept
+        S = arm.ik_frame(np.stack([T, T]))
+        assert (~np.isnan(S[..., 0])).sum() == 2 * kept
+        if kept == 0:
+            with pytest.raises(Unreachable):
+                arm.ik_frame(T, strict=True)
+    finally:
+        monkeypatch.undo()
+        frame._frame_kernel.cache_clear()
 
 
 def test_batch_strict_message_names_the_frame_and_the_distance():
@@ -149,20 +155,31 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
     """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    original = symbolic._frame_residual
+    residual, kernel = symbolic._frame_residual, frame._frame_kernel
 
-    def shifted(module):
-        f = original(module)
+    def shifted():  # the batch's check
+        f = residual()
 
         def g(*args):
             position, rotation = f(*args)
-            t3 = args[0][2] if module == "math" else args[2]
-            off = np.where(t3 < 0, 1e-6, 0.0) if module == "numpy" else (1e-6 if t3 < 0 else 0.0)
+            off = np.where(args[2] < 0, 1e-6, 0.0)
             return [position + off, rotation] if what == "position" else [position, rotation + off]
 
         return g
 
+    def shifted_one():  # the one-frame kernel's check
+        f = kernel()
+
+        def g(*args):
+            out = list(f(*args))
+            for k in range(1, 33, 8):  # per branch: reaches, theta1..theta5, position and rotation errors
+                out[k + (6 if what == "position" else 7)] += 1e-6 if out[k + 3] < 0 else 0.0
+            return out
+
+        return g
+
     monkeypatch.setattr(frame, "_frame_residual", shifted)
+    monkeypatch.setattr(frame, "_frame_kernel", shifted_one)
     sols = arm.ik_frame(T)
     assert len(sols) == 2 and np.all(sols[:, 2] > 0), what
     S = arm.ik_frame(np.stack([T, T, T]))
@@ -319,3 +336,17 @@ def test_single_pose_path_agrees_with_batch(dims, rng):
                     arm.ik(pose, elbow=e, shoulder=s)
             else:
                 np.testing.assert_allclose(arm.ik(pose, elbow=e, shoulder=s), S[k, b], atol=1e-12)
+
+
+def test_the_one_frame_kernel_prints_floats_exactly():
+    # sympy's own printer gives 15 digits (pi as 3.14159265358979, 3.2e-15 off); the kernel's constants round-trip
+    import math
+
+    printer = frame._ExactPrinter({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True})
+    for x in (math.pi, 0.5 * math.pi, 1e-9, 0.1):
+        assert float(printer.doprint(sp.Float(x))) == x
+    assert float(sp.pycode(sp.Float(math.pi))) != math.pi  # what the default would print
+    import inspect
+
+    source = inspect.getsource(frame._frame_kernel())
+    assert repr(math.pi) in source and repr(0.5 * math.pi) in source

@@ -3,18 +3,35 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from functools import cache
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+import sympy as sp
 from numpy.typing import ArrayLike
+from sympy.printing.pycode import PythonCodePrinter
 
 from .._check import finite_array, flag
 from ..angles import wrap_unchecked
 from ..errors import Unreachable
 from .checks import _fmt, _rigid_one, _wrap_one
 from .ik import _elbow_sign, _plane_ik, _reach_words
-from .model import _MATH, _NUMPY, BRANCHES, PLANE_TOL, RESIDUAL_FACTOR, RIGID_TOL, Float, _Geometry, _Ops
-from .symbolic import _frame_residual
+from .model import (
+    _MATH,
+    _NUMPY,
+    BRANCHES,
+    DIMENSIONS,
+    PLANE_TOL,
+    RESIDUAL_FACTOR,
+    RIGID_TOL,
+    THETA,
+    Float,
+    _Geometry,
+    _Ops,
+    _pick,
+)
+from .symbolic import _TARGET, _frame_residual, _residual_of, _symbolic_frames
 
 if TYPE_CHECKING:
     from .arm import Lynxmotion
@@ -49,7 +66,7 @@ def _frame_branch(
     p_b, m_b, u_b = (psi, mu, u_end) if front else (-psi, mu + math.pi, -u_end)
     ok, t2, t3, t4, single = _plane_ik(ops, g, u_b, z, p_b, _elbow_sign(shoulder, elbow))
     if elbow == "down":
-        ok = ok & ~single if ops is _NUMPY else ok and not single
+        ok = ok and not single if ops is _MATH else ok & ~single
     return ok, (phi + (0.0 if front else math.pi), t2, t3, t4, m_b)
 
 
@@ -129,32 +146,104 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
     has = np.flatnonzero(~np.isnan(flat[:, 0]))
     if len(has):
         target = np.repeat(F[:, :3].reshape(-1, 12), 4, axis=0)[has].T
-        position, rotation = _frame_residual("numpy")(*flat[has].T, *arm.dimensions, *target)
+        position, rotation = _frame_residual()(*flat[has].T, *arm.dimensions, *target)
         flat[has[(position > _position_tol(arm)) | (rotation > _ROTATION_TOL)]] = np.nan
     wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
     return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 
 
 def _frame_solutions_one(arm: Lynxmotion, rows: list[list[float]]) -> tuple[Float, float, float]:
-    """:meth:`_frame_solutions` for one checked frame (its rows as lists), on Python floats: solutions (k, 5)."""
+    """:meth:`_frame_solutions` for one checked frame (its rows as lists), on Python floats: solutions (k, 5).
+
+    One call of the printed kernel gives the plane, all four branches and their residuals.
+    """
     g = arm._g
-    (r00, r01, r02, px), (r10, r11, r12, py), (_, _, r22, pz), _ = rows
-    phi, psi, mu, u_end, out = _frame_plane(_MATH, g.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+    (_, _, r02, px), (_, _, r12, py), (_, _, r22, pz), _ = rows
+    out, *branches = _frame_kernel()(rows[0] + rows[1] + rows[2], g)
     found: list[list[float]] = []
     if out <= _PLANE_SINE:
-        residual, dims, target = _frame_residual("math"), arm._dims, rows[0] + rows[1] + rows[2]
         position = _position_tol(arm)
-        for shoulder, elbow in BRANCHES:
-            ok, q = _frame_branch(_MATH, g, phi, psi, mu, u_end, pz, shoulder, elbow)
-            if not ok:
-                continue
-            q = list(q) if -math.pi < min(q) and max(q) <= math.pi else [_wrap_one(v) for v in q]
-            error, turn = residual(q, dims, target)  # the check of the batch, from the same derivation
-            if error <= position and turn <= _ROTATION_TOL:
-                found.append(q)
+        for k in range(0, 32, 8):  # per branch: reaches, theta1..theta5 (wrapped), position and rotation errors
+            if branches[k] and branches[k + 6] <= position and branches[k + 7] <= _ROTATION_TOL:
+                found.append(branches[k + 1 : k + 6])
     S = np.array(found).reshape(len(found), 5)
     wrist = math.dist((px - g.L3 * r02, py - g.L3 * r12, pz - g.L3 * r22), (0.0, 0.0, g.d1))
     return S, math.asin(min(out, 1.0)), wrist
+
+
+def _real(name: str) -> Any:
+    return sp.Function(name, real=True)
+
+
+#: The IK steps on sympy expressions: the same _frame_plane, _frame_branch and _plane_ik lines build the kernel of
+#: one frame. Each operation stays an unevaluated function, printed as the float operation it stands for.
+_SYMBOLIC = _Ops(
+    _real("hypot"),
+    sp.sin,
+    sp.cos,
+    sp.sqrt,
+    _real("atan2"),
+    _real("where"),
+    _real("maximum"),
+    _real("minimum"),
+    _real("absolute"),
+)
+_PRINTED = {
+    "hypot": math.hypot,
+    "atan2": math.atan2,
+    "where": _pick,
+    "maximum": max,
+    "minimum": min,
+    "absolute": abs,
+    "wrapped": _wrap_one,
+    "math": math,
+}
+
+
+class _ExactPrinter(PythonCodePrinter):
+    """Python code with every float printed exactly (``repr``: pi is 3.141592653589793, not 3.14159265358979)."""
+
+    def _print_Float(self, expr: sp.Float) -> str:
+        return repr(float(expr))
+
+
+@cache
+def _frame_kernel() -> Callable[..., list[Any]]:
+    """One frame's plane, four branches and residual checks as one printed function ``f(target, g)``.
+
+    ``target`` are the first three rows of the frame (12 floats), ``g`` the arm's :class:`_Geometry`. It
+    returns the out-of-plane sine, then per branch (BRANCHES order): whether it reaches (and is not a
+    repeat), theta1..theta5 wrapped, and the largest position and rotation-entry errors of T05 at them
+    against the frame. Built by running the IK steps on symbols (the lines the batch runs on arrays) and
+    the symbolic T05 (the chain of fk); common subexpressions are shared in two stages (the angles, then
+    the residuals in terms of them), which keeps the printing under a second.
+    """
+    G: Any = _Geometry(*cast(Any, (*DIMENSIONS, *sp.symbols("outer inner tol", positive=True))))
+    r00, r01, r02, px, r10, r11, r12, py, _, _, r22, pz = _TARGET
+    phi, psi, mu, u_end, out = _frame_plane(_SYMBOLIC, G.tol, px, py, r02, r12, r22, r00, r01, r10, r11)
+    T: Any = _symbolic_frames()[-1]
+    reach, angles, errors, joints = [], [], [], []
+    for b, (shoulder, elbow) in enumerate(BRANCHES):
+        ok, q = _frame_branch(_SYMBOLIC, G, phi, psi, mu, u_end, pz, shoulder, elbow)
+        Q = sp.symbols(f"q{b}_1:6", real=True)
+        reach.append(ok)
+        angles += [_real("wrapped")(v) for v in q]
+        joints.append(Q)
+        errors += _residual_of(T.xreplace(dict(zip(THETA, Q))), _real("maximum"), _real("absolute"))
+
+    def staged(_: Any) -> tuple[list[tuple[Any, Any]], list[Any]]:
+        shared, (o, *rest) = sp.cse([out, *reach, *angles])
+        defs = [(s, e) for Q, k in zip(joints, range(4)) for s, e in zip(Q, rest[4 + 5 * k : 9 + 5 * k])]
+        shared2, err = cast(Any, sp.cse(errors, symbols=sp.numbered_symbols("y")))
+        result = [o]
+        for k, Q in enumerate(joints):
+            result += [rest[k], *Q, err[2 * k], err[2 * k + 1]]
+        return [*shared, *defs, *shared2], result
+
+    outputs = [out, *[x for k, Q in enumerate(joints) for x in (reach[k], *Q, *errors[2 * k : 2 * k + 2])]]
+    printer = _ExactPrinter({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True})
+    lambdify: Any = sp.lambdify  # cse may be a function (its stubs say bool)
+    return lambdify((_TARGET, G), outputs, modules=[_PRINTED, "math"], cse=staged, printer=printer)
 
 
 #: A solution reproduces its frame to these (RESIDUAL_FACTOR): rotation entries, and position (times the arm's size).

@@ -82,23 +82,29 @@ def _fk_end_frame(module: str) -> Callable[..., list[Any]]:
 
 
 #: The first three rows of a target frame, row-major (the residual check of ik_frame).
-_TARGET = sp.symbols("t00 t01 t02 t03 t10 t11 t12 t13 t20 t21 t22 t23")
+_TARGET = sp.symbols("t00 t01 t02 t03 t10 t11 t12 t13 t20 t21 t22 t23", real=True)
+
+
+def _residual_of(T: Any, largest: Callable[..., Any], absolute: Callable[..., Any]) -> list[Any]:
+    """``[max_i |T[i, 3] - t_i3|, max_ij |T[i, j] - t_ij|]``: position and rotation-entry errors against ``_TARGET``."""
+    t = sp.Matrix(3, 4, _TARGET)
+    return [
+        largest(*[absolute(T[i, 3] - t[i, 3]) for i in range(3)]),
+        largest(*[absolute(T[i, j] - t[i, j]) for i in range(3) for j in range(3)]),
+    ]
 
 
 @cache
-def _frame_residual(module: str) -> Callable[..., list[Any]]:
-    """The largest position error (mm) and rotation-entry error of T05(q) against a target frame, lambdified.
+def _frame_residual() -> Callable[..., list[Any]]:
+    """The largest position error (mm) and rotation-entry error of T05(q) against target frames, for a batch.
 
-    ``[max_i |T05[i, 3] - t_i3|, max_ij |T05[i, j] - t_ij|]``: ik_frame's check that a solution
-    reproduces its frame, one derivation for one frame (``f(q, dims, target)``, math) and for a batch
-    (columns, numpy).
+    ik_frame's check that each solution reproduces its frame (columns, numpy); the one-frame kernel of
+    :mod:`kin.lynx.frame` prints the same :func:`_residual_of`.
     """
-    T: Any = _symbolic_frames()[-1]
-    t = sp.Matrix(3, 4, _TARGET)
-    position = sp.Max(*[sp.Abs(T[i, 3] - t[i, 3]) for i in range(3)], evaluate=False)
-    rotation = sp.Max(*[sp.Abs(T[i, j] - t[i, j]) for i in range(3) for j in range(3)], evaluate=False)
-    args = (THETA, DIMENSIONS, _TARGET) if module == "math" else (*THETA, *DIMENSIONS, *_TARGET)
-    return sp.lambdify(args, [position, rotation], modules=module, cse=True)
+    errors = _residual_of(
+        _symbolic_frames()[-1], lambda *a: sp.Max(*a, evaluate=False), lambda e: sp.Abs(e, evaluate=False)
+    )
+    return sp.lambdify((*THETA, *DIMENSIONS, *_TARGET), errors, modules="numpy", cse=True)
 
 
 # ------------------------------------------------------------------------------ velocity kinematics (sympy)
