@@ -78,10 +78,8 @@ def floor_rows(rng):
     The floor is scipy's ``solve_banded`` (LAPACK gbsv) of a random diagonally dominant matrix with
     half-bandwidth 7 and 12 (M + 1) unknowns for 3-D problems, timed in the same process; both in CPU time.
     """
-    rows = []
     with one_blas_thread() as found:
-        rows += _floor_rows(rng, found)
-    return rows
+        return _floor_rows(rng, found)
 
 
 def _floor_rows(rng, found):
@@ -182,4 +180,6 @@ def accuracy_rows():
 
 def run():
     rng = np.random.default_rng(0)
-    return floor_rows(rng) + timing_rows(rng) + accuracy_rows()
+    rows = floor_rows(rng)
+    with one_blas_thread():  # the wall times too, on one core as the issue measures them
+        return rows + timing_rows(rng) + accuracy_rows()
