@@ -119,7 +119,12 @@ def test_ill_spread_durations_fall_back_to_the_pivoted_lu(monkeypatch):
     assert max(errors(traj, W, T, 4, zero, zero)) <= ACCURACY
     stiffer = np.array([MAX_SPREAD, 1.0, MAX_SPREAD])  # cond(H) ~ 2e16: the normal equations diverge
     assert max(errors(min_snap(W, stiffer), W, stiffer, 4, zero, zero)) <= ACCURACY
-    monkeypatch.setattr(ms_fast, "_augmented_solver", ms_fast._normal_solver)  # no fallback
+    no_fallback = ms_fast._normal_solver  # the "fallback" is the normal equations again
+
+    def normal_again(B):
+        return no_fallback(B, np.empty((len(B.value), *B.c.shape)))
+
+    monkeypatch.setattr(ms_fast, "_augmented_solver", normal_again)
     with pytest.raises(ValueError, match=r"solved only to a backward error of .* ratio of 1e\+06"):
         min_snap(W, stiffer)
 
