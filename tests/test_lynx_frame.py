@@ -309,3 +309,21 @@ def test_the_single_frame_path_wraps_and_checks_as_the_batch_does():
     assert not _rigid_one(bent.tolist())
     with pytest.raises(ValueError, match="not a rigid transform"):
         arm.ik_frame(bent)
+
+
+@pytest.mark.parametrize("dims", list(ARMS.values()), ids=list(ARMS))
+def test_the_one_frame_kernel_agrees_with_the_batch_on_degenerate_frames(dims):
+    # the single frame's printed kernel against the batch's arrays where branches merge or theta1 comes from the
+    # tool axis: stretched and folded elbows, the arm straight up (on the base axis, tool vertical), psi = 0
+    arm, rng = Lynxmotion(**dims), np.random.default_rng(3)
+    Q = rng.uniform(-np.pi, np.pi, (120, 5))
+    Q[0::4, 2], Q[1::4, 2] = 0.0, np.pi
+    Q[2::4, 1:4] = [np.pi / 2, 0.0, 0.0]
+    Q[3::4, 3] = -Q[3::4, 1] - Q[3::4, 2]
+    T = arm.transforms(Q)[:, -1]
+    S = arm.ik_frame(T)
+    for k in range(len(T)):
+        one, rows = arm.ik_frame(T[k]), S[k][~np.isnan(S[k, :, 0])]
+        assert one.shape == rows.shape, k
+        np.testing.assert_allclose(np.abs(wrap(one - rows)), 0.0, atol=1e-12)
+        assert len(rows) >= 1
