@@ -1,7 +1,7 @@
 """The panels, headless: what the kernel computes and sends the page, and that no callback raises.
 
-The page side (js/src) is tested where Node.js is on the machine: the FK it previews and the sample it scrubs to
-are run in Node and compared with the kernel's. The browser tests (tests/browser) drive the real page.
+The page side (js/src) is tested where Node.js is on the machine: the FK and the 3-RRR legs it previews and the
+sample it scrubs to are run in Node and compared with the kernel's. The browser tests (tests/browser) drive the real page.
 """
 
 import json
@@ -18,7 +18,8 @@ import pytest
 from ipywidgets.widgets.widget import _remove_buffers
 
 from kin.lynx import Lynxmotion
-from kin.parallel import Planar3RRR
+from kin.parallel import MODES, Planar3RRR
+from kin.parallel.symbolic import geometry_values
 from kin.report import TABLE2
 from kin.shapes import sphere_wireframe
 from kin.trajectory import free_motion, keyframe_joints, straight_line
@@ -32,7 +33,7 @@ from kin.widgets import (
     TrajectoryPanel,
     live_panels,
 )
-from kin.widgets.fk_js import fk_javascript
+from kin.widgets.fk_js import fk_javascript, legs_javascript
 
 ROOT = Path(__file__).resolve().parents[1]
 NAMES = ["arm", "ik", "parallel", "trajectory", "obstacle", "minsnap"]
@@ -238,7 +239,7 @@ def test_the_scene_travels_as_json_with_binary_points(name, panels):
     assert buffers and all(isinstance(b, memoryview) for b in buffers)
     assert len(text) < 20_000, "geometry goes in binary buffers, not in the JSON text"
     for path, buf in zip(buffer_paths, buffers):
-        assert path[-1] in ("pts", "times", "unit") and buf.nbytes % 8 == 0
+        assert (path[-1] in ("pts", "times", "unit") or path[-2] == "rows") and buf.nbytes % 8 == 0
 
 
 def test_the_page_hears_of_nothing_it_does_not_draw(panels):
@@ -426,6 +427,100 @@ def test_the_pages_fk_preview_equals_the_kernels_fk_to_1e_9_mm(dims):
     page = np.array(_node(script)).reshape(50, 6, 3)
     T = arm.transforms(Q)
     np.testing.assert_allclose(page[:, 1:], T[:, :, :3, 3], rtol=0, atol=1e-9)
+
+
+def _legs_cases(robot, n=60, seed=11):
+    """Random poses over the robot's reach and beyond (some unreachable), a random working mode each, and poses
+    with a leg at full stretch (within the reach tolerance)."""
+    rng = np.random.default_rng(seed)
+    span = robot.R + robot.SA + robot.L
+    poses = np.column_stack([rng.uniform(-span, span, (n, 2)) * 0.6, rng.uniform(-np.pi, np.pi, n)])
+    poses[: n // 2, :2] *= 0.3  # half of them near the centre, where the legs reach
+    stretched = []
+    for alpha in (0.0, 0.4):  # leg 1 straight: P_1 on the circle of radius S_A + L about B_1, a little inside
+        B, u = robot.base_joints[0], np.array([np.cos(alpha + np.pi / 2), np.sin(alpha + np.pi / 2)])
+        C = B + (robot.SA + robot.L) * (1 - 1e-15) * np.array([0.0, -1.0]) - robot.r * u
+        stretched.append([C[0], C[1], alpha])
+    poses = np.vstack([poses, stretched])
+    modes = [MODES[k] for k in rng.integers(0, 8, len(poses))]
+    return poses, modes
+
+
+@needs_node
+@pytest.mark.parametrize(
+    "dims", [(170.0, 130.0, 290.0, 130.0), (100.0, 250.0, 300.0, 60.0), (1e3, 999.0, 2e3, 10.0), (0.5, 0.4, 0.8, 0.3)]
+)
+def test_the_pages_legs_preview_equals_the_kernels_ik_to_1e_9_mm(dims):
+    robot = Planar3RRR(*dims)
+    poses, modes = _legs_cases(robot)
+    signs = [[1 if c == "+" else -1 for c in m] for m in modes]
+    script = (
+        "import { legsLayers } from './src/panel.js';\n"
+        f"const legs = {legs_javascript()};\n"
+        f"const cases = {json.dumps(poses.tolist())}, signs = {json.dumps(signs)};\n"
+        f"const g = {json.dumps(list(geometry_values(robot)))};\n"
+        "console.log(JSON.stringify(cases.map((p, k) => { const o = legsLayers(legs, p, signs[k], g);\n"
+        "  return [o.reaches, o.theta, Array.from(o.layers.joints), Array.from(o.layers.S_A)]; })));"
+    )
+    got = _node(script)
+    reach = robot.reachable(poses[:, 0], poses[:, 1], poses[:, 2])
+    assert [g[0] for g in got] == reach.tolist()
+    assert 0 < reach.sum() < len(poses) and reach[-2:].all()
+    nan = np.full((3, 2), np.nan)
+    for k, ((ok, theta, joints, links), (x, y, alpha), mode) in enumerate(zip(got, poses, modes)):
+        if not ok:
+            continue
+        # at full stretch theta_i is the root of a square root near zero: a rounding of |P_i - B_i| (1e-16
+        # relative) moves it by about 1e-8 relative, in the page as in numpy; elsewhere they agree to rounding
+        tol, angle_tol = (1e-9, 1e-12) if k < len(poses) - 2 else (1e-7, 1e-7)
+        want = robot.ik(x, y, alpha, mode)
+        turn = np.angle(np.exp(1j * (np.array(theta) - want)))  # (-pi, pi] both: the same angle, to rounding
+        np.testing.assert_allclose(turn, 0.0, rtol=0, atol=angle_tol)
+        P, E, B = robot.platform_joints(x, y, alpha), robot.elbows(want), robot.base_joints
+        np.testing.assert_allclose(np.reshape(joints, (9, 2)), np.vstack([B, E, P]), rtol=0, atol=tol * max(dims))
+        sa = np.stack([B, E, nan], axis=1).reshape(-1, 2)
+        np.testing.assert_allclose(np.array(links, float).reshape(9, 2), sa, rtol=0, atol=tol * max(dims))
+
+
+def test_the_parallel_panel_sends_the_page_its_legs_preview():
+    panel = make("parallel")
+    preview = panel.scene["preview"]
+    assert preview["kind"] == "legs" and panel.fk_js == legs_javascript()
+    assert preview["dims"] == list(geometry_values(panel.robot)) and preview["mode"] in panel.choices
+    assert preview["degrees"] == [name == "alpha" for name in preview["sliders"]]
+    assert all(name in panel.sliders for name in preview["sliders"])
+    panel.layer(preview["layer"])  # a layer the kernel draws
+
+
+@pytest.mark.parametrize("derivative", ["jerk", "snap", "crackle"])
+def test_the_minsnap_preview_moves_the_curves_as_the_kernels_solve_does(derivative):
+    # what the page computes from the "linear" preview (js/src/panel.js): the sent curve plus the offset times a row
+    panel = make("minsnap")
+    panel.derivative.value = derivative
+    preview, at = panel._preview, panel.state()
+    assert preview.kind == "linear" and preview.at == at
+    names = {t[0] for t in preview.terms}
+    sent = {name: panel.layer(name) for name in names}
+    move = {"x": 35.0, "y": -20.0, "z": 5.0}
+    with panel.hold():
+        for key, d in move.items():
+            panel.sliders[key].value = at[key] + d
+    for name, base in sent.items():
+        page = base.copy()
+        for layer, slider, row in preview.terms:
+            if layer == name:
+                page[:, 1] += move[slider] * preview.rows[row]
+        scale = max(1.0, float(np.abs(page).max()))
+        np.testing.assert_allclose(page, panel.layer(name), rtol=0, atol=1e-12 * scale, err_msg=name)
+
+
+def test_the_minsnap_panel_previews_only_where_the_curves_are_linear_in_the_waypoint():
+    panel = make("minsnap")
+    panel.allocation.value = "distance"  # the durations follow the waypoints: the kernel only
+    assert panel._preview is None and panel.scene["preview"] is None
+    panel.allocation.value = "equal"
+    assert panel.scene["preview"]["kind"] == "linear"
+    assert set(panel.scene["preview"]["at"]) == {"total", "x", "y", "z", "derivative", "allocation"}
 
 
 @needs_node

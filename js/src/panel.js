@@ -1,16 +1,18 @@
 // kin's panels, page side (an anywidget ES module). The kernel computes with kin and sends geometry (the
 // `scene` trait: views of layers of points, binary where large); the page owns the controls, draws, turns
-// and zooms the 3-D views without a message, and previews what it can compute itself: the arm's chain
-// from a function printed by sympy from the same derivation as kin's FK (`fk_js`), samples the kernel sent
-// ahead (a trajectory's every instant), or a sphere moved by its sliders. A move is sent as one message
-// tagged with a sequence number; while one is unanswered, later moves are coalesced into the latest, and an
-// answer older than what is drawn is not drawn.
+// and zooms the 3-D views without a message, and previews what it can compute itself: the arm's chain and
+// the 3-RRR legs from functions printed by sympy from kin's own derivations (`fk_js`), curves linear in a
+// slider (a min-snap trajectory's in its waypoint), samples the kernel sent ahead (a trajectory's every
+// instant), or a sphere moved by its sliders. A move is sent as one message tagged with a sequence number;
+// while one is unanswered (two, while the kernel answers a drag), later moves are coalesced into the latest,
+// and an answer older than what is drawn is not drawn.
 
 import { buildControls } from "./controls.js";
 import { camera3d, draw2d, draw3d } from "./views.js";
 
 const WAIT_MS = 400;  // an answer later than this shows the "waiting for the kernel" mark
 const PLAY_MS = 50;
+const PIPELINE_MS = 250;  // an answer this recent: a second move may be on its way (see canSend)
 
 function floats(value) {
   if (value instanceof Float64Array) return value;
@@ -60,6 +62,27 @@ export function fkChain(fk, q, dims, size) {
   return { chain, axes };
 }
 
+/** The 3-RRR legs of pose [x, y, alpha] (mm, rad) in one working mode, from the IK printed by sympy: the angles,
+ * whether every leg reaches, and the points of the layers the kernel draws (platform closed, the links S_A and L
+ * broken by NaN rows, the joints B, E, P, the centre). */
+export function legsLayers(legs, pose, signs, dims) {
+  const e = legs(pose[0], pose[1], pose[2], signs[0], signs[1], signs[2], ...dims);
+  const B = [[dims[3], dims[6]], [dims[4], dims[7]], [dims[5], dims[8]]];
+  const P = [0, 1, 2].map((i) => [e[6 + 2 * i], e[7 + 2 * i]]);
+  const E = [0, 1, 2].map((i) => [e[12 + 2 * i], e[13 + 2 * i]]);
+  const gap = [NaN, NaN];
+  return {
+    theta: e.slice(0, 3), reaches: e[3] === 1 && e[4] === 1 && e[5] === 1,
+    layers: {
+      platform: Float64Array.from([...P, P[0]].flat()),
+      S_A: Float64Array.from([0, 1, 2].flatMap((i) => [B[i], E[i], gap]).flat()),
+      L: Float64Array.from([0, 1, 2].flatMap((i) => [E[i], P[i], gap]).flat()),
+      joints: Float64Array.from([...B, ...E, ...P].flat()),
+      centre: Float64Array.from([pose[0], pose[1]]),
+    },
+  };
+}
+
 function render({ model, el }) {
   const root = document.createElement("div");
   root.className = "kin-panel-root";
@@ -90,7 +113,7 @@ function render({ model, el }) {
   let cameras = [];
   let localSeq = scene.seq || 0;   // the latest change made in the page
   let shownSeq = scene.seq || 0;   // the change what is drawn shows
-  let sentSeq = -1, inFlight = false, pending = null, sentAt = 0, waitTimer = null;
+  let flight = [], pending = null, answeredAt = -Infinity, waitTimer = null;  // flight: the moves sent, unanswered
   let fk = null;
   let playTimer = null;
   const stats = { paints: 0, sent: 0, replies: 0, dropped: 0, hash: 0, times: [], hashes: [] };
@@ -140,6 +163,10 @@ function render({ model, el }) {
     for (const group of layers) for (const l of group) if (l.name === name) return l;
     return null;
   };
+  const sent = (name) => {  // a layer's points as the kernel sent them (a preview draws new arrays, not in them)
+    for (const view of scene.views || []) for (const l of view.layers || []) if (l.name === name) return floats(l.pts);
+    return null;
+  };
 
   // ---------------------------------------------------------------- previews (the page computes)
   const preview = () => {
@@ -152,6 +179,37 @@ function render({ model, el }) {
       const links = layer(p.chain);
       if (links) links.pts = chain;
       p.frames.forEach((name, k) => { const l = layer(name); if (l) l.pts = axes[k]; });
+      return true;
+    }
+    if (p.kind === "legs" && fk) {
+      const pose = p.sliders.map((name, k) => ((p.degrees[k] ? Math.PI / 180 : 1) * values[name]));
+      const mode = values[p.mode];
+      if (!pose.every(Number.isFinite) || typeof mode !== "string" || mode.length !== 3) return false;
+      const got = legsLayers(fk, pose, [...mode].map((c) => (c === "+" ? 1 : -1)), p.dims);
+      if (!got.reaches) return false;  // out of reach: the kernel says which leg fails and by how much
+      for (const [name, pts] of Object.entries(got.layers)) {
+        const l = layer(name);
+        if (l) { l.pts = pts; l.alpha = 1; }  // a pose the legs reach is drawn opaque (the kernel fades the others)
+      }
+      return true;
+    }
+    if (p.kind === "linear") {
+      const moved = new Set(p.terms.map((t) => t[1]));
+      for (const [name, v] of Object.entries(p.at)) if (!moved.has(name) && values[name] !== v) return false;
+      const sums = new Map();
+      for (const [name, slider, row] of p.terms) {
+        const d = values[slider] - p.at[slider];
+        if (!Number.isFinite(d)) return false;
+        if (!sums.has(name)) sums.set(name, []);
+        if (d !== 0) sums.get(name).push([d, floats(p.rows[row])]);
+      }
+      for (const [name, terms] of sums) {
+        const l = layer(name), base = sent(name);
+        if (!l || !base) continue;
+        const out = Float64Array.from(base);
+        for (const [d, b] of terms) for (let k = 0; k < b.length; k++) out[2 * k + 1] += d * b[k];
+        l.pts = out;
+      }
       return true;
     }
     if (p.kind === "samples") {
@@ -183,20 +241,22 @@ function render({ model, el }) {
     mark.textContent = on ? `waiting for the kernel: ${model.get("hint")}` : "";
     mark.style.display = on ? "block" : "none";
   };
+  // A kernel that answered a moment ago is answering a drag: one more move may travel while it computes (on a
+  // loaded machine the round trip, not the kernel, sets the paints per second). One that has been silent may be
+  // busy: moves wait for its answer, coalesced into the latest.
+  const canSend = () => flight.length === 0 || (flight.length < 2 && performance.now() - answeredAt < PIPELINE_MS);
   const send = (final) => {
-    inFlight = true;
-    sentSeq = localSeq;
-    sentAt = performance.now();
+    flight.push(localSeq);
     stats.sent += 1;
     try {
       model.send({ kind: "set", seq: localSeq, values: sanitized(values), final });
     } catch (err) {
-      inFlight = false;
+      flight.pop();
       setWaiting(true);
       return;
     }
     clearTimeout(waitTimer);
-    waitTimer = setTimeout(() => { if (inFlight) setWaiting(true); }, WAIT_MS);
+    waitTimer = setTimeout(() => { if (flight.length) setWaiting(true); }, WAIT_MS);
   };
   const sanitized = (v) => Object.fromEntries(Object.entries(v).map(([k, x]) => [k, typeof x === "number" && !Number.isFinite(x) ? null : x]));
 
@@ -204,17 +264,17 @@ function render({ model, el }) {
     values[name] = value;
     localSeq = Math.max(localSeq, shownSeq) + 1;
     if (preview()) { shownSeq = localSeq; paint(); }
-    if (inFlight) pending = { final: (pending && pending.final) || final };
-    else send(final);
+    if (canSend()) send(final);
+    else pending = { final: (pending && pending.final) || final };
   };
 
   const onScene = () => {
     const next = model.get("scene") || {};
     stats.replies += 1;
-    if (inFlight && next.seq >= sentSeq) {
-      inFlight = false;
-      setWaiting(false);
-      clearTimeout(waitTimer);
+    if (flight.length && next.seq >= flight[0]) {
+      flight = flight.filter((seq) => seq > next.seq);
+      answeredAt = performance.now();
+      if (!flight.length) { setWaiting(false); clearTimeout(waitTimer); }
     }
     localSeq = Math.max(localSeq, next.seq);
     if (next.seq >= shownSeq || next.from_code) {
@@ -229,7 +289,7 @@ function render({ model, el }) {
     } else {
       stats.dropped += 1;
     }
-    if (pending && !inFlight) { const p = pending; pending = null; send(p.final); }
+    if (pending && canSend()) { const p = pending; pending = null; send(p.final); }
   };
 
   // ---------------------------------------------------------------- controls
@@ -319,6 +379,7 @@ function render({ model, el }) {
   root.kin = {
     stats, model, values: () => values, scene: () => scene, layer: (name) => layer(name),
     paint, fkChain: (q) => (fk ? fkChain(fk, q, scene.preview.dims, scene.preview.frame_size) : null),
+    legs: (pose, signs) => (fk ? legsLayers(fk, pose, signs, scene.preview.dims) : null),
   };
   return () => {
     clearInterval(playTimer);

@@ -1,4 +1,8 @@
-"""The arm's forward kinematics printed as JavaScript from the same sympy chain as :meth:`kin.lynx.Lynxmotion.fk`.
+"""What the page computes itself, printed as JavaScript by sympy from kin's own derivations.
+
+The arm's forward kinematics, from the same sympy chain as :meth:`kin.lynx.Lynxmotion.fk`;
+the 3-RRR legs of a pose, from the numeric IK's own formulas run on symbols
+(:mod:`kin.parallel.symbolic`).
 
 The page of an arm panel draws the chain at once while a slider moves (the
 kernel's answer then replaces it). Its formula is not a second copy written by
@@ -13,9 +17,32 @@ from __future__ import annotations
 from functools import cache
 
 import sympy as sp
-from sympy.printing.jscode import jscode
+from sympy.printing.jscode import JavascriptCodePrinter
 
-__all__ = ["fk_javascript"]
+__all__ = ["fk_javascript", "legs_javascript"]
+
+
+class _Printer(JavascriptCodePrinter):
+    """sympy's JavaScript printer, with every float printed to the last bit and kin's two helper functions."""
+
+    def _print_Float(self, expr: sp.Float) -> str:
+        return repr(float(expr))
+
+    def _print_hypot(self, expr: sp.Expr) -> str:
+        return f"Math.hypot({', '.join(self._print(a) for a in expr.args)})"
+
+    def _print_select(self, expr: sp.Expr) -> str:
+        c, a, b = (self._print(e) for e in expr.args)
+        return f"(({c}) ? ({a}) : ({b}))"
+
+
+def _function(args: tuple[sp.Symbol, ...], entries: list[sp.Expr]) -> str:
+    """``(args) => [entries]`` in JavaScript, common subexpressions taken out first."""
+    printer = _Printer()
+    shared, (reduced,) = sp.cse(sp.Matrix(entries), symbols=sp.numbered_symbols("c"))
+    lines = [f"  const {name} = {printer.doprint(expr)!s};" for name, expr in shared]
+    values = ", ".join(str(printer.doprint(e)) for e in reduced)
+    return f"({', '.join(str(a) for a in args)}) => {{\n" + "\n".join(lines) + f"\n  return [{values}];\n}}"
 
 
 @cache
@@ -40,8 +67,26 @@ def fk_javascript() -> str:
     for T in frames:
         entries += [T[i, 3] for i in range(3)]
         entries += [T[i, k] for k in range(3) for i in range(3)]
-    shared, (reduced,) = sp.cse(sp.Matrix(entries), symbols=sp.numbered_symbols("c"))
-    args = ", ".join(str(s) for s in (*THETA, *DIMENSIONS))
-    lines = [f"  const {name} = {jscode(expr)!s};" for name, expr in shared]
-    values = ", ".join(str(jscode(e)) for e in reduced)
-    return f"({args}) => {{\n" + "\n".join(lines) + f"\n  return [{values}];\n}}"
+    return _function((*THETA, *DIMENSIONS), entries)
+
+
+@cache
+def legs_javascript() -> str:
+    """JavaScript source of ``(x, y, alpha, s1, s2, s3, S_A, L, r, bx1..3, by1..3, phi1..3, reach, fold, tol) => [18]``.
+
+    The pose (mm, mm, rad), the elbow sign of each leg (+1 or -1), then the numbers of
+    :func:`kin.parallel.symbolic.geometry_values`. It returns theta_1..3 (rad, as
+    :meth:`kin.parallel.Planar3RRR.ik`), 1 or 0 for each leg that reaches or not, then the platform joints
+    P_1..3 and the elbows E_1..3 (mm) as x, y pairs (:class:`kin.parallel.symbolic.LegsExpressions`).
+
+    Examples
+    --------
+    >>> src = legs_javascript()
+    >>> src.startswith("(x, y, alpha, s1, s2, s3, S_A, L, r, bx1, bx2, bx3, by1, by2, by3, phi1, phi2, phi3, reach,")
+    True
+    >>> "Math.hypot(" in src and "Math.atan2(" in src
+    True
+    """
+    from ..parallel.symbolic import GEOMETRY, POSE, SIGNS, legs_expressions
+
+    return _function((*POSE, *SIGNS, *GEOMETRY), legs_expressions().flat())

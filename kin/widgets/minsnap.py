@@ -13,7 +13,7 @@ from ..lynx import Lynxmotion
 from ..minsnap import MinSnapTrajectory, allocate_times, min_snap
 from ..trajectory import joint_path
 from .base import Panel
-from .scene import Layer, View
+from .scene import Layer, Preview, View
 
 __all__ = ["MINIMISED", "MinSnapPanel", "Minimised"]
 
@@ -46,7 +46,10 @@ class MinSnapPanel(Panel):
     for a value set from code); a path that leaves the workspace is reported.
     While a slider is dragged, the "optimal" allocation keeps the last optimal
     proportions (the optimisation takes longer than a frame); it is redone on
-    release.
+    release. With equal segment times the page draws a waypoint's move at once:
+    for fixed durations the optimum is linear in the waypoints, so the curves
+    move by the offset times the trajectory through a unit waypoint, which the
+    kernel sends with every answer (its answer then replaces the preview).
 
     Examples
     --------
@@ -85,6 +88,7 @@ class MinSnapPanel(Panel):
         self.trajectory: MinSnapTrajectory | None = None
         self.peak_speed = float("nan")
         self._proportions: np.ndarray | None = None
+        self._unit: tuple[Any, np.ndarray] | None = None
         self._finish()
 
     def minimised(self) -> Minimised:
@@ -150,6 +154,7 @@ class MinSnapPanel(Panel):
         values = [traj(t, nu) for nu in range(3)]
         self.peak_speed = float(np.max(np.linalg.norm(values[1], axis=1)))
         self._views = self._charts(t, values, traj.breaks, W)
+        self._preview = self._linear(T, t) if self.allocation.value == "equal" else None
         text = (
             f"durations {np.array2string(T, precision=2)} s"
             + (" (optimal on release)" if provisional else "")
@@ -158,6 +163,33 @@ class MinSnapPanel(Panel):
         )
         check, bad = self._ik_check(traj, t, final)
         self._say(text + check, error=bad)
+
+    def _unit_curves(self, T: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Position, velocity, acceleration at ``t`` (shape (3, n)) through a unit moving waypoint, zero elsewhere.
+
+        For these durations, what a unit move of that waypoint adds to every curve.
+        """
+        key = (tuple(T), self.minimised(), len(t))
+        if self._unit is None or self._unit[0] != key:
+            E = np.zeros((len(self.waypoints), 1))
+            E[self.moving] = 1.0
+            unit = min_snap(E, T, method="fast", derivative=self.minimised())
+            self._unit = (key, np.stack([unit(t, nu)[:, 0] for nu in range(3)]))
+        return self._unit[1]
+
+    def _linear(self, T: np.ndarray, t: np.ndarray) -> Preview:
+        """The page's preview of a waypoint's move: every curve and the waypoint's marks, linear in its sliders."""
+        rows = [*self._unit_curves(T, t)]
+        marks = len(self.waypoints)
+        terms = []
+        for j, key in enumerate(self.names):
+            terms += [(f"{name} {key}", key, nu) for nu, (name, _) in enumerate(CHARTS)]
+            mark = np.zeros(marks * len(self.names))
+            mark[j * marks + self.moving] = 1.0  # the marks are axis by axis, waypoint by waypoint
+            terms.append(("waypoints", key, len(rows)))
+            rows.append(mark)
+        first = f"position {self.names[0]}"
+        return Preview("linear", terms=tuple(terms), rows=tuple(rows), at=self.state(), layer=first)
 
     def _ik_check(self, traj: MinSnapTrajectory, t: np.ndarray, final: bool) -> tuple[str, bool]:
         """Whether the arm can follow the path (on release: the IK at every drawn sample), and if it cannot."""

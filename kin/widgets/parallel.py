@@ -9,15 +9,22 @@ import numpy as np
 
 from ..errors import Unreachable
 from ..parallel import MODES, Planar3RRR
+from ..parallel.symbolic import geometry_values
 from ..shapes import joined
 from .base import Panel
-from .scene import Layer, View
+from .fk_js import legs_javascript
+from .scene import Layer, Preview, View
 
 __all__ = ["ParallelPanel"]
 
 
 class ParallelPanel(Panel):
     """Pose sliders (alpha, X_c, Y_c) and the working mode of the planar 3-RRR robot.
+
+    The page draws the legs at once from the IK printed by sympy
+    (:func:`kin.widgets.fk_js.legs_javascript`); the kernel's answer adds the
+    workspace of the new orientation and the message (an unreachable pose waits
+    for it: it says which leg fails).
 
     The exact workspace boundary for the current orientation is drawn; an
     unreachable pose says which leg fails and by how much; a pose close to a
@@ -49,6 +56,10 @@ class ParallelPanel(Panel):
         self.mode = self._choice("mode", "working mode", MODES, mode, kind="dropdown")
         self._boundary: tuple[float, np.ndarray] | None = None
         self._mechanism: list[Layer] = []
+        self.fk_js = legs_javascript()
+        self._preview = Preview(
+            "legs", sliders=("x", "y", "alpha"), mode="mode", dims=geometry_values(robot), layer="joints"
+        )
         self._finish()
 
     def pose(self) -> tuple[float, float, float]:

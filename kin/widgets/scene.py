@@ -132,12 +132,18 @@ class Preview:
     """What the page may draw at once, before the kernel answers (see ``panel.js``).
 
     ``kind="fk"``: the arm's chain from the FK printed by sympy (``sliders`` are theta1..theta5 in degrees, ``dims``
-    are ``d1, L1, L2, L3``); ``kind="samples"``: layer ``name`` -> ``count`` points per sample at each of ``times``,
-    sent once per ``key`` (the panel's ``samples`` trait), not with every answer; ``kind="sphere"``: layer ``layer``
-    is ``unit`` scaled by the radius slider about the centre sliders.
+    are ``d1, L1, L2, L3``); ``kind="legs"``: the 3-RRR legs from the IK printed by sympy (``sliders`` are x, y
+    (mm) and alpha (deg), ``mode`` the working mode's control, ``dims`` the robot's numbers of
+    :func:`kin.parallel.symbolic.geometry_values`; ``layer`` is the layer the page draws them in for certain, the
+    others follow); ``kind="linear"``: each of ``terms`` ``(layer, slider, row)`` adds (the slider's value less its
+    value in ``at``) times ``rows[row]`` to the second coordinate of the layer's points as the kernel sent them
+    (curves linear in the sliders: a min-snap trajectory's in its waypoints, for fixed durations), while every
+    other value in ``at`` is unchanged; ``kind="samples"``: layer ``name`` -> ``count`` points per sample at each of
+    ``times``, sent once per ``key`` (the panel's ``samples`` trait), not with every answer; ``kind="sphere"``:
+    layer ``layer`` is ``unit`` scaled by the radius slider about the centre sliders.
     """
 
-    kind: Literal["fk", "samples", "sphere"]
+    kind: Literal["fk", "legs", "linear", "samples", "sphere"]
     sliders: tuple[str, ...] = ()
     dims: tuple[float, ...] = ()
     chain: str = "arm"
@@ -149,6 +155,10 @@ class Preview:
     unit: np.ndarray | None = None
     fade: tuple[str, ...] = ()
     key: str = ""
+    mode: str = ""
+    terms: tuple[tuple[str, str, int], ...] = ()
+    rows: tuple[np.ndarray, ...] = ()
+    at: dict[str, Any] = field(default_factory=dict)
 
     def state(self) -> dict[str, Any]:
         """The preview as the page reads it."""
@@ -161,6 +171,23 @@ class Preview:
                 "chain": self.chain,
                 "frames": list(self.frames),
                 "frame_size": self.frame_size,
+            }
+        if self.kind == "legs":
+            return {
+                "kind": "legs",
+                "sliders": list(self.sliders),
+                "degrees": [name == "alpha" for name in self.sliders],
+                "mode": self.mode,
+                "dims": list(self.dims),
+                "layer": self.layer,
+            }
+        if self.kind == "linear":
+            return {
+                "kind": "linear",
+                "terms": [list(t) for t in self.terms],
+                "rows": [buffer(floats(r, 1)) for r in self.rows],
+                "at": dict(self.at),
+                "layer": self.layer,
             }
         if self.kind == "samples":
             return {"kind": "samples", "slider": self.sliders[0], "key": self.key}

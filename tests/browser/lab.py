@@ -245,7 +245,7 @@ PROBE = """(() => {
   document.addEventListener('keydown', () => window.__kinKeys.push(performance.now()), true);
   document.addEventListener('mouseup', () => window.__kinUps.push(performance.now()), true);
   document.addEventListener('pointermove', () => { window.__kinMoves += 1; }, true);
-  const LAYER = {fk: p => p.chain, samples: () => 'arm', sphere: p => p.layer};
+  const LAYER = {fk: p => p.chain, legs: p => p.layer, linear: p => p.layer, samples: () => 'arm', sphere: p => p.layer};
   window.__kinRecordOf = root => { window.__kinRecord(root); return (root.closest('.jp-OutputArea-output') || root).__kinRec; };
   window.__kinRecord = root => {
     const kin = root.kin;
@@ -457,7 +457,7 @@ def log_errors(page: Any) -> list[dict[str, str]]:
 
 
 # the layer each kind of preview draws at once (see Preview in kin/widgets/scene.py)
-PREVIEW_LAYER = {"fk": "arm", "samples": "arm", "sphere": "obstacle"}
+PREVIEW_LAYER = {"fk": "arm", "legs": "joints", "linear": "position x", "samples": "arm", "sphere": "obstacle"}
 
 
 @dataclass
@@ -480,7 +480,9 @@ class PanelView:
     model_id: str
     kind: str = ""
     names: list[str] = field(default_factory=list)
-    preview: str | None = None  # "fk", "samples", "sphere": what the page draws at once; None: the kernel only
+    preview: str | None = (
+        None  # "fk", "legs", "linear", "samples", "sphere": what the page draws at once; None: the kernel only
+    )
 
     @property
     def node(self) -> Any:
