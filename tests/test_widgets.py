@@ -17,7 +17,9 @@ import numpy as np
 import pytest
 from ipywidgets.widgets.widget import _remove_buffers
 
+from kin.errors import Unreachable
 from kin.lynx import Lynxmotion
+from kin.lynx.ik import _ELBOW_SIGN
 from kin.parallel import MODES, Planar3RRR
 from kin.parallel.symbolic import geometry_values
 from kin.report import TABLE2
@@ -33,7 +35,7 @@ from kin.widgets import (
     TrajectoryPanel,
     live_panels,
 )
-from kin.widgets.fk_js import fk_javascript, legs_javascript
+from kin.widgets.fk_js import fk_javascript, ik_javascript, legs_javascript
 
 ROOT = Path(__file__).resolve().parents[1]
 NAMES = ["arm", "ik", "parallel", "trajectory", "obstacle", "minsnap"]
@@ -427,6 +429,54 @@ def test_the_pages_fk_preview_equals_the_kernels_fk_to_1e_9_mm(dims):
     page = np.array(_node(script)).reshape(50, 6, 3)
     T = arm.transforms(Q)
     np.testing.assert_allclose(page[:, 1:], T[:, :, :3, 3], rtol=0, atol=1e-9)
+
+
+@needs_node
+@pytest.mark.parametrize("dims", [(100.0, 300.0, 300.0, 150.0), (80.0, 200.0, 350.0, 0.0), (50.0, 250.0, 250.0, 100.0)])
+def test_the_pages_ik_preview_equals_the_kernels_arm_to_1e_9_mm(dims):
+    arm = Lynxmotion(*dims)
+    rng = np.random.default_rng(9)
+    reach = arm.L1 + arm.L2 + arm.L3
+    poses = np.column_stack([rng.uniform(-reach, reach, (80, 3)), rng.uniform(-np.pi, np.pi, (80, 2))])
+    poses[:, 2] += arm.d1
+    branches = [("front", "up"), ("front", "down"), ("back", "up"), ("back", "down")]
+    picks = [branches[k] for k in rng.integers(0, 4, len(poses))]
+    g = arm._g
+    script = (
+        "import { ikChain } from './src/panel.js';\n"
+        f"const ik = {ik_javascript()};\n"
+        f"const cases = {json.dumps(poses.tolist())};\n"
+        f"const branch = {json.dumps([[1 if s == 'front' else -1, _ELBOW_SIGN[s, e]] for s, e in picks])};\n"
+        f"const g = {json.dumps([g.d1, g.L1, g.L2, g.L3, g.outer, g.inner, g.tol])};\n"
+        "console.log(JSON.stringify(cases.map((p, k) => { const o = ikChain(ik, p, branch[k][0], branch[k][1], g, 60);\n"
+        "  return [o.reaches, Array.from(o.chain), Array.from(o.axes[2])]; })));"
+    )
+    got = _node(script)
+    reached = 0
+    for (ok, chain, z_axes), pose, (shoulder, elbow) in zip(got, poses, picks):
+        try:
+            q = arm.ik(pose, elbow=elbow, shoulder=shoulder)
+        except Unreachable:
+            assert not ok, f"the page reaches {pose} ({shoulder}, {elbow}), the kernel does not"
+            continue
+        assert ok, f"the kernel reaches {pose} ({shoulder}, {elbow}), the page does not"
+        reached += 1
+        T = arm.transforms(q)
+        np.testing.assert_allclose(np.reshape(chain, (6, 3))[1:], T[:, :3, 3], rtol=0, atol=1e-9)
+        z = np.array(z_axes, float).reshape(5, 3, 3)[:, 1]
+        np.testing.assert_allclose(z, T[:, :3, 3] + 60 * T[:, :3, 2], rtol=0, atol=1e-9)
+    assert 20 < reached < len(poses)
+
+
+def test_the_ik_panel_sends_the_page_its_preview():
+    panel = make("ik")
+    preview = panel.scene["preview"]
+    assert preview["kind"] == "ik" and panel.fk_js == ik_javascript()
+    assert preview["signs"] == {f"{s} {e}": v for (s, e), v in _ELBOW_SIGN.items()}
+    assert preview["degrees"] == [False, False, False, True, True] and preview["sliders"] == list("xyz") + ["psi", "mu"]
+    assert {preview["shoulder"], preview["elbow"]} <= set(panel.choices)
+    for name in (preview["chain"], preview["target"], *preview["frames"]):
+        panel.layer(name)
 
 
 def _legs_cases(robot, n=60, seed=11):

@@ -46,11 +46,15 @@ export function nearest(times, t) {
 
 /** Chain points (6 x 3) and frame axes of the arm at joint angles q (rad), from the printed FK. */
 export function fkChain(fk, q, dims, size) {
-  const e = fk(q[0], q[1], q[2], q[3], q[4], dims[0], dims[1], dims[2], dims[3]);
+  return chainOf(fk(q[0], q[1], q[2], q[3], q[4], dims[0], dims[1], dims[2], dims[3]), 0, size);
+}
+
+/** The chain and frame axes from the printed FK's 60 numbers, found in e from index `at` on. */
+function chainOf(e, at, size) {
   const chain = new Float64Array(18);
   const axes = [new Float64Array(45), new Float64Array(45), new Float64Array(45)];
   for (let f = 0; f < 5; f++) {
-    const o = 12 * f;
+    const o = at + 12 * f;
     chain.set([e[o], e[o + 1], e[o + 2]], 3 * (f + 1));
     for (let k = 0; k < 3; k++) {
       const a = axes[k], j = 9 * f;
@@ -60,6 +64,13 @@ export function fkChain(fk, q, dims, size) {
     }
   }
   return { chain, axes };
+}
+
+/** The arm reaching pose [x, y, z, psi, mu] (mm, rad) on one branch, from the IK composed with the FK printed by
+ * sympy: whether the wrist centre is within reach, the joint angles, the chain and the frame axes. */
+export function ikChain(ik, pose, front, sign, dims, size) {
+  const e = ik(...pose, front, sign, ...dims);
+  return { reaches: e[0] === 1, q: e.slice(1, 6), ...chainOf(e, 6, size) };
 }
 
 /** The 3-RRR legs of pose [x, y, alpha] (mm, rad) in one working mode, from the IK printed by sympy: the angles,
@@ -179,6 +190,19 @@ function render({ model, el }) {
       const links = layer(p.chain);
       if (links) links.pts = chain;
       p.frames.forEach((name, k) => { const l = layer(name); if (l) l.pts = axes[k]; });
+      return true;
+    }
+    if (p.kind === "ik" && fk) {
+      const pose = p.sliders.map((name, k) => ((p.degrees[k] ? Math.PI / 180 : 1) * values[name]));
+      const branch = `${values[p.shoulder]} ${values[p.elbow]}`;
+      if (!pose.every(Number.isFinite) || !(branch in p.signs)) return false;
+      const got = ikChain(fk, pose, values[p.shoulder] === "front" ? 1 : -1, p.signs[branch], p.dims, p.frame_size);
+      if (!got.reaches) return false;  // out of reach: the kernel says by how much
+      const drawn = [[p.chain, got.chain], ...p.frames.map((name, k) => [name, got.axes[k]]), [p.target, pose.slice(0, 3)]];
+      for (const [name, pts] of drawn) {
+        const l = layer(name);
+        if (l) { l.pts = Float64Array.from(pts); l.alpha = 1; }  // a pose within reach is drawn opaque
+      }
       return true;
     }
     if (p.kind === "legs" && fk) {
@@ -380,6 +404,7 @@ function render({ model, el }) {
     stats, model, values: () => values, scene: () => scene, layer: (name) => layer(name),
     paint, fkChain: (q) => (fk ? fkChain(fk, q, scene.preview.dims, scene.preview.frame_size) : null),
     legs: (pose, signs) => (fk ? legsLayers(fk, pose, signs, scene.preview.dims) : null),
+    ikChain: (pose, front, sign) => (fk ? ikChain(fk, pose, front, sign, scene.preview.dims, scene.preview.frame_size) : null),
   };
   return () => {
     clearInterval(playTimer);

@@ -1,6 +1,6 @@
 """What the page computes itself, printed as JavaScript by sympy from kin's own derivations.
 
-The arm's forward kinematics, from the same sympy chain as :meth:`kin.lynx.Lynxmotion.fk`;
+The arm's forward kinematics, from the same sympy chain as :meth:`kin.lynx.Lynxmotion.fk`, alone and after its IK;
 the 3-RRR legs of a pose, from the numeric IK's own formulas run on symbols
 (:mod:`kin.parallel.symbolic`).
 
@@ -15,11 +15,12 @@ that the page's chain equals the kernel's to 1e-9 mm.
 from __future__ import annotations
 
 from functools import cache
+from typing import Any
 
 import sympy as sp
 from sympy.printing.jscode import JavascriptCodePrinter
 
-__all__ = ["fk_javascript", "legs_javascript"]
+__all__ = ["fk_javascript", "ik_javascript", "legs_javascript"]
 
 
 class _Printer(JavascriptCodePrinter):
@@ -36,7 +37,7 @@ class _Printer(JavascriptCodePrinter):
         return f"(({c}) ? ({a}) : ({b}))"
 
 
-def _function(args: tuple[sp.Symbol, ...], entries: list[sp.Expr]) -> str:
+def _function(args: tuple[sp.Symbol, ...], entries: list[Any]) -> str:
     """``(args) => [entries]`` in JavaScript, common subexpressions taken out first."""
     printer = _Printer()
     shared, (reduced,) = sp.cse(sp.Matrix(entries), symbols=sp.numbered_symbols("c"))
@@ -90,3 +91,44 @@ def legs_javascript() -> str:
     from ..parallel.symbolic import GEOMETRY, POSE, SIGNS, legs_expressions
 
     return _function((*POSE, *SIGNS, *GEOMETRY), legs_expressions().flat())
+
+
+@cache
+def ik_javascript() -> str:
+    """JavaScript source of the arm's IK of one branch composed with its FK: a pose in, the chain drawn out.
+
+    ``(x, y, z, psi, mu, front, sign, d1, L1, L2, L3, outer, inner, tol) => [66 numbers]``: the pose (mm, rad),
+    ``front`` +1 for the front shoulder and -1 for the back one, ``sign`` the branch's sign of sin(theta3)
+    (``kin.lynx.ik._ELBOW_SIGN``), the arm's dimensions with ``L1 + L2``, ``|L1 - L2|`` and the reach tolerance
+    (mm). It returns 1 or 0 (the wrist centre within reach or not), theta1..theta5 (rad, as
+    :meth:`kin.lynx.Lynxmotion.ik` before its wrap), then the 60 numbers of :func:`fk_javascript` at them. The
+    IK is kin's own (``kin.lynx.ik._plane_ik``, Eq. 9 to Eq. 15 and Eq. 17) run on sympy symbols.
+
+    Examples
+    --------
+    >>> src = ik_javascript()
+    >>> src.startswith("(x, y, z, psi, mu, front, sign, d1, L1, L2, L3, outer, inner, tol) => {")
+    True
+    """
+    from ..lynx import DIMENSIONS, THETA, Lynxmotion
+    from ..lynx.ik import _plane_ik
+    from ..lynx.model import _Geometry, _Ops
+    from ..parallel.symbolic import hypot, select
+
+    x, y, z, psi, mu = sp.symbols("x y z psi mu", real=True)
+    front, sign = sp.symbols("front sign", real=True)
+    outer, inner, tol = sp.symbols("outer inner tol", nonnegative=True)
+    d1, L1, L2, L3 = DIMENSIONS
+    ops = _Ops(hypot, sp.sin, sp.cos, sp.sqrt, sp.atan2, select, sp.Max, sp.Min, sp.Abs)
+    g = _Geometry(d1, L1, L2, L3, outer, inner, tol)  # type: ignore[arg-type]
+    ok, t2, t3, t4, _ = _plane_ik(ops, g, front * hypot(x, y), z, psi, sign)  # type: ignore[arg-type]
+    t1 = sp.atan2(y, x) + sp.pi * (1 - front) / 2  # Eq. 17: + pi with the back shoulder
+    q = {THETA[0]: t1, THETA[1]: t2, THETA[2]: t3, THETA[3]: t4, THETA[4]: mu}
+    entries = []
+    for T in Lynxmotion().symbolic_transforms(symbolic_dimensions=True):
+        entries += [T[i, 3] for i in range(3)]
+        entries += [T[i, k] for k in range(3) for i in range(3)]
+    chain = [e.xreplace(q) for e in entries]
+    return _function(
+        (x, y, z, psi, mu, front, sign, *DIMENSIONS, outer, inner, tol), [select(ok, 1, 0), *q.values(), *chain]
+    )

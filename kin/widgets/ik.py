@@ -9,11 +9,13 @@ import numpy as np
 
 from ..angles import wrap
 from ..errors import Unreachable
-from ..lynx import Lynxmotion
+from ..lynx import BRANCHES, Lynxmotion
+from ..lynx.ik import _ELBOW_SIGN
 from ..shapes import wrist_reach
 from .arm import _outline, arm_view, outline_layer
 from .base import Panel, arm_layers
-from .scene import Layer
+from .fk_js import ik_javascript
+from .scene import Layer, Preview
 
 __all__ = ["IKPanel"]
 
@@ -35,6 +37,11 @@ GHOSTS: tuple[dict[str, Any], ...] = (
 
 class IKPanel(Panel):
     """Target sliders (x, y, z, psi, mu) and branch selectors; the arm follows the chosen solution.
+
+    The page draws the arm at once from kin's IK and FK printed by sympy
+    (:func:`kin.widgets.fk_js.ik_javascript`); the kernel's answer adds the
+    wrist's reach, the ghosts and the message (an unreachable target waits for
+    it: it says by how much).
 
     The reach of the wrist centre (circles of radius L1 + L2 and, when it is
     not zero, |L1 - L2| about the shoulder, in the arm's vertical plane) is
@@ -92,6 +99,16 @@ class IKPanel(Panel):
             else "needs full turns of theta1, theta3 and theta4",
         )
         self._q: np.ndarray | None = None
+        self.fk_js = ik_javascript()
+        g = arm._g
+        self._preview = Preview(
+            "ik",
+            sliders=("x", "y", "z", "psi", "mu"),
+            dims=(g.d1, g.L1, g.L2, g.L3, g.outer, g.inner, g.tol),
+            frames=("frame x", "frame y", "frame z"),
+            signs={f"{s} {e}": _ELBOW_SIGN[s, e] for s, e in BRANCHES},
+            layer="target",
+        )
         self._finish(caption="drag the view to turn it, scroll to zoom")
 
     def pose(self) -> np.ndarray:

@@ -135,7 +135,11 @@ class Preview:
     are ``d1, L1, L2, L3``); ``kind="legs"``: the 3-RRR legs from the IK printed by sympy (``sliders`` are x, y
     (mm) and alpha (deg), ``mode`` the working mode's control, ``dims`` the robot's numbers of
     :func:`kin.parallel.symbolic.geometry_values`; ``layer`` is the layer the page draws them in for certain, the
-    others follow); ``kind="linear"``: each of ``terms`` ``(layer, slider, row)`` adds (the slider's value less its
+    others follow); ``kind="ik"``: the arm reaching the target, from the IK composed with the FK, printed by sympy
+    (``sliders`` are x, y, z (mm), psi and mu (deg); ``shoulder`` and ``elbow`` the branch's controls, ``signs``
+    the sign of sin(theta3) of each branch, ``dims`` ``d1, L1, L2, L3, L1 + L2, |L1 - L2|`` and the reach
+    tolerance; layer ``chain``, the ``frames`` and the ``layer`` of the target are drawn);
+    ``kind="linear"``: each of ``terms`` ``(layer, slider, row)`` adds (the slider's value less its
     value in ``at``) times ``rows[row]`` to the second coordinate of the layer's points as the kernel sent them
     (curves linear in the sliders: a min-snap trajectory's in its waypoints, for fixed durations), while every
     other value in ``at`` is unchanged; ``kind="samples"``: layer ``name`` -> ``count`` points per sample at each of
@@ -143,7 +147,7 @@ class Preview:
     layer ``layer`` is ``unit`` scaled by the radius slider about the centre sliders.
     """
 
-    kind: Literal["fk", "legs", "linear", "samples", "sphere"]
+    kind: Literal["fk", "ik", "legs", "linear", "samples", "sphere"]
     sliders: tuple[str, ...] = ()
     dims: tuple[float, ...] = ()
     chain: str = "arm"
@@ -156,6 +160,8 @@ class Preview:
     fade: tuple[str, ...] = ()
     key: str = ""
     mode: str = ""
+    branch: tuple[str, str] = ("shoulder", "elbow")
+    signs: dict[str, float] = field(default_factory=dict)
     terms: tuple[tuple[str, str, int], ...] = ()
     rows: tuple[np.ndarray, ...] = ()
     at: dict[str, Any] = field(default_factory=dict)
@@ -171,6 +177,21 @@ class Preview:
                 "chain": self.chain,
                 "frames": list(self.frames),
                 "frame_size": self.frame_size,
+            }
+        if self.kind == "ik":
+            return {
+                "kind": "ik",
+                "sliders": list(self.sliders),
+                "degrees": [name in ("psi", "mu") for name in self.sliders],
+                "shoulder": self.branch[0],
+                "elbow": self.branch[1],
+                "signs": dict(self.signs),
+                "dims": list(self.dims),
+                "chain": self.chain,
+                "frames": list(self.frames),
+                "frame_size": self.frame_size,
+                "target": self.layer,
+                "layer": self.chain,
             }
         if self.kind == "legs":
             return {

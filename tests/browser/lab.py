@@ -77,6 +77,10 @@ c.LabApp.app_settings_dir = {app_settings!r}
 c.LabApp.expose_app_in_browser = True
 c.LabApp.news_url = None
 c.LabApp.check_for_updates_class = "jupyterlab.NeverCheckForUpdate"
+c.JupyterNotebookApp.workspaces_dir = {workspaces!r}
+c.JupyterNotebookApp.user_settings_dir = {settings!r}
+c.JupyterNotebookApp.app_settings_dir = {app_settings!r}
+c.JupyterNotebookApp.expose_app_in_browser = True
 """
 
 # Render every cell (JupyterLab 4 only renders the visible ones by default) and skip the news prompt.
@@ -245,7 +249,7 @@ PROBE = """(() => {
   document.addEventListener('keydown', () => window.__kinKeys.push(performance.now()), true);
   document.addEventListener('mouseup', () => window.__kinUps.push(performance.now()), true);
   document.addEventListener('pointermove', () => { window.__kinMoves += 1; }, true);
-  const LAYER = {fk: p => p.chain, legs: p => p.layer, linear: p => p.layer, samples: () => 'arm', sphere: p => p.layer};
+  const LAYER = {fk: p => p.chain, ik: p => p.chain, legs: p => p.layer, linear: p => p.layer, samples: () => 'arm', sphere: p => p.layer};
   window.__kinRecordOf = root => { window.__kinRecord(root); return (root.closest('.jp-OutputArea-output') || root).__kinRec; };
   window.__kinRecord = root => {
     const kin = root.kin;
@@ -396,6 +400,18 @@ def open_notebook(page: Any, url: str, name: str, *, reset: bool = True) -> None
     page.evaluate(LOG_ENTRIES, "debug")  # keep every message the kernel sends outside a cell
 
 
+def open_in_notebook7(page: Any, url: str, name: str) -> None:
+    """Open ``notebooks/name.ipynb`` in Notebook 7's own page (``/notebooks/...``, the same server) and wait for
+    its kernel."""
+    page.goto(f"{url}/notebooks/notebooks/{name}.ipynb")
+    page.wait_for_function(
+        "window.jupyterapp !== undefined && window.jupyterapp.shell.currentWidget"
+        " && window.jupyterapp.shell.currentWidget.context !== undefined"
+    )
+    page.wait_for_selector(".jp-NotebookPanel .jp-Cell", state="attached")
+    page.wait_for_function(KERNEL_IDLE, timeout=120_000, polling=250)
+
+
 def shutdown_kernels(server: LabServer) -> None:
     """Stop every kernel session of the server, as closing the notebook (or coming back another day) does."""
     with urllib.request.urlopen(f"{server.url}/api/sessions") as response:
@@ -457,7 +473,14 @@ def log_errors(page: Any) -> list[dict[str, str]]:
 
 
 # the layer each kind of preview draws at once (see Preview in kin/widgets/scene.py)
-PREVIEW_LAYER = {"fk": "arm", "legs": "joints", "linear": "position x", "samples": "arm", "sphere": "obstacle"}
+PREVIEW_LAYER = {
+    "fk": "arm",
+    "ik": "arm",
+    "legs": "joints",
+    "linear": "position x",
+    "samples": "arm",
+    "sphere": "obstacle",
+}
 
 
 @dataclass

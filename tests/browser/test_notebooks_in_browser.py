@@ -264,7 +264,7 @@ def as_floats(values):
 
 def preview_is_the_kernels(page, panel):
     """4. What the page draws at once on a key press is what the kernel then sends (1e-9 mm)."""
-    slider = {"fk": "theta2", "legs": "alpha", "linear": "x", "samples": "t", "sphere": "cy"}[panel.preview]
+    slider = {"fk": "theta2", "ik": "x", "legs": "alpha", "linear": "x", "samples": "t", "sphere": "cy"}[panel.preview]
     layer = lab.PREVIEW_LAYER[panel.preview]
     per = 10 if slider in measure.KEYS else 1
     up, down = measure.KEYS.get(slider, ("ArrowRight", "ArrowLeft"))
