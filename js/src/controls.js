@@ -129,5 +129,8 @@ export function buildControls(parent, specs, onChange) {
     made[spec.name] = make(spec, onChange);
     parent.append(made[spec.name].el);
   }
+  // on every control itself, not only on the panel's root: Notebook 7's shortcut matcher stops at the first
+  // element its selector matches (the focused control, ":focus" in command mode) before it looks further up
+  for (const el of parent.querySelectorAll("input, select, button")) el.setAttribute("data-lm-suppress-shortcuts", "true");
   return made;
 }

@@ -3,7 +3,9 @@
 The kernel computes with :mod:`kin` and sends geometry; the page (an anywidget,
 ``static/panel.js``, bundled from ``js/src`` by ``make js``) draws it, turns and
 zooms the 3-D views by itself, and previews what it can compute at once (the
-arm's chain from the FK printed by sympy, a trajectory's samples, a sphere).
+arm's chain from the FK printed by sympy, the arm reaching a target from the
+IK printed the same way, the 3-RRR legs, a min-snap waypoint's move, a
+trajectory's samples, a sphere).
 Angles are in degrees on the slider labels only; everything passed to
 :mod:`kin` is in radians and millimetres.
 
@@ -12,7 +14,7 @@ One file per panel: :mod:`.arm` (:class:`ArmPanel`), :mod:`.ik` (:class:`IKPanel
 (:class:`TrajectoryPanel`, :class:`ObstaclePanel`), :mod:`.minsnap`
 (:class:`MinSnapPanel`); :mod:`.base` holds what they share, :mod:`.scene`
 what travels to the page, :mod:`.svg` the static picture, :mod:`.fk_js` the
-printed FK.
+functions printed by sympy.
 """
 
 from .arm import ArmPanel

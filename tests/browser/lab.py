@@ -77,10 +77,28 @@ c.LabApp.app_settings_dir = {app_settings!r}
 c.LabApp.expose_app_in_browser = True
 c.LabApp.news_url = None
 c.LabApp.check_for_updates_class = "jupyterlab.NeverCheckForUpdate"
-c.JupyterNotebookApp.workspaces_dir = {workspaces!r}
-c.JupyterNotebookApp.user_settings_dir = {settings!r}
-c.JupyterNotebookApp.app_settings_dir = {app_settings!r}
 c.JupyterNotebookApp.expose_app_in_browser = True
+
+
+def _kin_static_paths():
+    # jupyter_server caches where a static file was found by its name alone, for every static handler: once
+    # Notebook 7 (/static/notebook/) served a font, JupyterLab's request for the same hashed name (/static/lab/)
+    # finds Notebook 7's path, outside its root, and gets a 403. A cached path outside the roots is looked up again.
+    from jupyter_server.base.handlers import FileFindHandler
+
+    found = FileFindHandler.get_absolute_path.__func__
+
+    def get_absolute_path(cls, roots, path):
+        cached = cls._static_paths.get(path)
+        if cached and not any(cached.startswith(root) for root in roots):
+            with cls._lock:
+                cls._static_paths.pop(path, None)
+        return found(cls, roots, path)
+
+    FileFindHandler.get_absolute_path = classmethod(get_absolute_path)
+
+
+_kin_static_paths()
 """
 
 # Render every cell (JupyterLab 4 only renders the visible ones by default) and skip the news prompt.

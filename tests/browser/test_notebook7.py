@@ -14,9 +14,16 @@ from . import lab, measure
 
 @pytest.mark.browser
 def test_a_notebook_runs_and_its_panel_answers_in_notebook_7(page, lab_server):
+    # Notebook 7.6.6 itself reports errors on its pages in this environment ("Cannot convert undefined or null to
+    # object" and "reading 'schema'", from its own bundle), with or without a panel: the errors of its file
+    # browser and of a notebook without a panel are what the panels' notebook may have, and no more
     page.goto(f"{lab_server.url}/tree/notebooks")
     page.locator(".jp-DirListing-item", has_text="01_forward_kinematics").first.wait_for(timeout=60_000)
     assert "/lab" not in page.url, f"Notebook 7's file browser sent the page to {page.url}"
+    lab.open_in_notebook7(page, lab_server.url, "00_start_here")
+    page.wait_for_timeout(1000)
+    known = set(page.kin_watch.errors)
+    page.kin_watch.errors.clear()
     lab.open_in_notebook7(page, lab_server.url, "01_forward_kinematics")
     assert "/notebooks/" in page.url and page.locator("#jp-top-panel, #top-panel-wrapper").count() >= 1
     lab.run_all(page)
@@ -31,5 +38,5 @@ def test_a_notebook_runs_and_its_panel_answers_in_notebook_7(page, lab_server):
     assert keys.median < 100, f"key to paint in Notebook 7: {keys.times} ms (the page previews the chain)"
     kept = lab.kernel(page, f"{arm.ref}.sliders['theta2'].value")
     assert kept == pytest.approx(start + way, abs=1e-9) and arm.values()["theta2"] == pytest.approx(kept, abs=1e-9)
-    assert not page.kin_watch.errors, page.kin_watch.errors
+    assert set(page.kin_watch.errors) <= known, f"errors beyond Notebook 7's own ({known}): {page.kin_watch.errors}"
     print(f"Notebook 7: key to paint {keys.times} ms")

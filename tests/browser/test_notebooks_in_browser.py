@@ -12,12 +12,14 @@ with this checkout's panels), then:
 3. laid out for 1440 x 900: no horizontal scrolling, tracks of >= 250 px, no
    clipped label; screenshots in ``build/screenshots/``;
 4. a slider moved with the keyboard changes the drawn data and the kernel's
-   value; where the page previews (the arm's chain from the printed FK, a
-   trajectory's samples, the obstacle's sphere) the preview drawn before the
-   kernel answers is the kernel's answer, and the page's FK equals the
-   kernel's to 1e-9 mm at several joint angles; the 3-D views turn (drag) and
-   zoom (wheel) with no message to the kernel; the toggles change the figure;
-   a value typed into a box that cannot be reached shows the panel's message;
+   value; where the page previews (the arm's chain from the printed FK, the
+   arm reaching a target from the printed IK, the 3-RRR legs, a min-snap
+   waypoint's move, a trajectory's samples, the obstacle's sphere) the preview
+   drawn before the kernel answers is the kernel's answer (to 1e-9 mm), and
+   the page's FK equals the kernel's to 1e-9 mm at several joint angles; the
+   3-D views turn (drag) and zoom (wheel) with no message to the kernel; the
+   toggles change the figure; a value typed into a box that cannot be reached
+   shows the panel's message;
    reset brings back the first values and view; play advances the time;
 5. a busy kernel (a long cell computing in C): the waiting mark shows, the key
    presses made meanwhile reach the kernel as at most two messages, and the
