@@ -564,10 +564,30 @@ def test_the_minsnap_preview_moves_the_curves_as_the_kernels_solve_does(derivati
         np.testing.assert_allclose(page, panel.layer(name), rtol=0, atol=1e-12 * scale, err_msg=name)
 
 
+def test_with_the_optimal_allocation_the_minsnap_preview_is_the_kernels_drag():
+    panel = make("minsnap")
+    panel.allocation.value = "optimal"
+    preview, at = panel._preview, panel.state()
+    sent = {name: panel.layer(name) for name in {t[0] for t in preview.terms}}
+    page_move(panel, final=False, x=at["x"] + 40.0)  # a drag keeps the proportions: linear in the waypoint
+    for name, base in sent.items():
+        page = base.copy()
+        for layer, slider, row in preview.terms:
+            if layer == name and slider == "x":
+                page[:, 1] += 40.0 * preview.rows[row]
+        scale = max(1.0, float(np.abs(page).max()))
+        np.testing.assert_allclose(page, panel.layer(name), rtol=0, atol=1e-12 * scale, err_msg=name)
+    dragged = panel.layer("position x")
+    page_move(panel, final=True, x=at["x"] + 40.0)  # the release optimises the proportions again
+    assert np.abs(panel.layer("position x") - dragged).max() > 1e-3
+
+
 def test_the_minsnap_panel_previews_only_where_the_curves_are_linear_in_the_waypoint():
     panel = make("minsnap")
     panel.allocation.value = "distance"  # the durations follow the waypoints: the kernel only
     assert panel._preview is None and panel.scene["preview"] is None
+    panel.allocation.value = "optimal"
+    assert panel.scene["preview"]["kind"] == "linear"
     panel.allocation.value = "equal"
     assert panel.scene["preview"]["kind"] == "linear"
     assert set(panel.scene["preview"]["at"]) == {"total", "x", "y", "z", "derivative", "allocation"}

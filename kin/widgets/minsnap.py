@@ -46,10 +46,13 @@ class MinSnapPanel(Panel):
     for a value set from code); a path that leaves the workspace is reported.
     While a slider is dragged, the "optimal" allocation keeps the last optimal
     proportions (the optimisation takes longer than a frame); it is redone on
-    release. With equal segment times the page draws a waypoint's move at once:
-    for fixed durations the optimum is linear in the waypoints, so the curves
-    move by the offset times the trajectory through a unit waypoint, which the
-    kernel sends with every answer (its answer then replaces the preview).
+    release. The page draws a waypoint's move at once: for fixed durations the
+    optimum is linear in the waypoints, so the curves move by the offset times
+    the trajectory through a unit waypoint, which the kernel sends with every
+    answer (its answer then replaces the preview). With equal segment times
+    that is the kernel's answer; with the optimal allocation it is the answer
+    while dragging (the last optimal proportions), and the kernel's answer to a
+    key press or a release has the proportions optimised again.
 
     Examples
     --------
@@ -154,7 +157,9 @@ class MinSnapPanel(Panel):
         values = [traj(t, nu) for nu in range(3)]
         self.peak_speed = float(np.max(np.linalg.norm(values[1], axis=1)))
         self._views = self._charts(t, values, traj.breaks, W)
-        self._preview = self._linear(T, t) if self.allocation.value == "equal" else None
+        # the durations do not follow the waypoint with equal or optimal allocation (the page keeps the last optimal
+        # proportions, as a drag does here; a key press or a release optimises them again); with "distance" they do
+        self._preview = self._linear(T, t) if self.allocation.value in ("equal", "optimal") else None
         text = (
             f"durations {np.array2string(T, precision=2)} s"
             + (" (optimal on release)" if provisional else "")

@@ -170,7 +170,12 @@ def check_notebook(page, server, name, expect):
     layout(page, name, panels)
     for panel in panels:
         keyboard(page, panel)
-        if panel.preview:
+        if panel.preview == "linear":  # exact with equal segment times (optimal: the drag's proportions)
+            allocation = lab.kernel(page, f"{panel.ref}.allocation.value")
+            lab.in_kernel(page, f"{panel.ref}.allocation.value = 'equal'")
+            preview_is_the_kernels(page, panel)
+            lab.in_kernel(page, f"{panel.ref}.allocation.value = {allocation!r}")
+        elif panel.preview:
             preview_is_the_kernels(page, panel)
         if panel.preview == "fk":
             page_fk_is_the_kernels(page, panel, panels)
