@@ -13,12 +13,14 @@ checkout's bundle, so nothing is run twice here), then:
 3. laid out for 1440 x 900: no horizontal scrolling, tracks of >= 250 px, no
    clipped label; screenshots in ``build/screenshots/``;
 4. a slider moved with the keyboard changes the drawn data and the kernel's
-   value; where the page previews (the arm's chain from the printed FK, a
-   trajectory's samples, the obstacle's sphere) the preview drawn before the
-   kernel answers is the kernel's answer, and the page's FK equals the
-   kernel's to 1e-9 mm at several joint angles; the 3-D views turn (drag) and
-   zoom (wheel) with no message to the kernel; the toggles change the figure;
-   a value typed into a box that cannot be reached shows the panel's message;
+   value; where the page previews (the arm's chain from the printed FK, the
+   arm reaching a target from the printed IK, the 3-RRR legs, a min-snap
+   waypoint's move, a trajectory's samples, the obstacle's sphere) the preview
+   drawn before the kernel answers is the kernel's answer (to 1e-9 mm), and
+   the page's FK equals the kernel's to 1e-9 mm at several joint angles; the
+   3-D views turn (drag) and zoom (wheel) with no message to the kernel; the
+   toggles change the figure; a value typed into a box that cannot be reached
+   shows the panel's message;
    reset brings back the first values and view; play advances the time;
 5. a busy kernel (a long cell computing in C): the waiting mark shows, the key
    presses made meanwhile reach the kernel as at most two messages, and the
@@ -168,7 +170,12 @@ def check_notebook(page, server, name, expect):
     layout(page, name, panels)
     for panel in panels:
         keyboard(page, panel)
-        if panel.preview:
+        if panel.preview == "linear":  # exact with equal segment times (optimal: the drag's proportions)
+            allocation = lab.kernel(page, f"{panel.ref}.allocation.value")
+            lab.in_kernel(page, f"{panel.ref}.allocation.value = 'equal'")
+            preview_is_the_kernels(page, panel)
+            lab.in_kernel(page, f"{panel.ref}.allocation.value = {allocation!r}")
+        elif panel.preview:
             preview_is_the_kernels(page, panel)
         if panel.preview == "fk":
             page_fk_is_the_kernels(page, panel, panels)
@@ -264,7 +271,7 @@ def as_floats(values):
 
 def preview_is_the_kernels(page, panel):
     """4. What the page draws at once on a key press is what the kernel then sends (1e-9 mm)."""
-    slider = {"fk": "theta2", "samples": "t", "sphere": "cy"}[panel.preview]
+    slider = {"fk": "theta2", "ik": "x", "legs": "alpha", "linear": "x", "samples": "t", "sphere": "cy"}[panel.preview]
     layer = lab.PREVIEW_LAYER[panel.preview]
     per = 10 if slider in measure.KEYS else 1
     up, down = measure.KEYS.get(slider, ("ArrowRight", "ArrowLeft"))
