@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from functools import cache
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import sympy as sp
@@ -261,3 +261,55 @@ def _numbers(arm: Lynxmotion, M: sp.Matrix, symbolic_dimensions: bool) -> sp.Mat
     if symbolic_dimensions:
         return M
     return M.subs({s: sp.nsimplify(v) for s, v in zip(DIMENSIONS, arm.dimensions)})
+
+
+class IKChainExpressions(NamedTuple):
+    """One IK branch composed with the FK, as sympy expressions: what the page's IK preview evaluates.
+
+    Attributes
+    ----------
+    arguments : tuple of symbols
+        ``x, y, z, psi, mu, front, sign, d1, L1, L2, L3, outer, inner, tol``: the pose (mm, rad), ``front`` +1 for
+        the front shoulder and -1 for the back one, ``sign`` the branch's sign of sin(theta3), the dimensions (mm)
+        with ``L1 + L2``, ``|L1 - L2|`` and the reach tolerance (mm).
+    entries : list of 66 expressions
+        1 or 0 (the wrist centre within reach or not), theta1..theta5 (rad, before :meth:`Lynxmotion.ik`'s wrap),
+        then for each frame {1}..{5} its origin (mm) and its rotation column by column.
+    """
+
+    arguments: tuple[Any, ...]
+    entries: list[Any]
+
+
+@cache
+def ik_chain_expressions() -> IKChainExpressions:
+    """Kin's own plane IK (``kin.lynx.ik._plane_ik``) run on sympy symbols and composed with the symbolic frames.
+
+    Eq. 9, Eq. 10, Eq. 11, Eq. 12, Eq. 13, Eq. 14 and Eq. 15 give theta2..theta4 in the arm's plane, Eq. 17
+    theta1 (+ pi with the back shoulder); the frames are those of Eq. 3, with the dimensions as symbols.
+
+    Examples
+    --------
+    >>> chain = ik_chain_expressions()
+    >>> len(chain.arguments), len(chain.entries)
+    (14, 66)
+    """
+    from ..sympy_ops import hypot, select
+    from .ik import _plane_ik
+    from .model import _Geometry, _Ops
+
+    x, y, z, psi, mu = sp.symbols("x y z psi mu", real=True)
+    front, sign = sp.symbols("front sign", real=True)
+    outer, inner, tol = sp.symbols("outer inner tol", nonnegative=True)
+    d1, L1, L2, L3 = DIMENSIONS
+    ops = _Ops(hypot, sp.sin, sp.cos, sp.sqrt, sp.atan2, select, sp.Max, sp.Min, sp.Abs)
+    g = _Geometry(d1, L1, L2, L3, outer, inner, tol)  # type: ignore[arg-type]
+    ok, t2, t3, t4, _ = _plane_ik(ops, g, front * hypot(x, y), z, psi, sign)  # type: ignore[arg-type]
+    t1 = sp.atan2(y, x) + sp.pi * (1 - front) / 2  # Eq. 17: + pi with the back shoulder
+    q = {THETA[0]: t1, THETA[1]: t2, THETA[2]: t3, THETA[3]: t4, THETA[4]: mu}
+    entries = []
+    for T in _symbolic_frames():
+        entries += [T[i, 3] for i in range(3)] + [T[i, k] for k in range(3) for i in range(3)]
+    chain = [e.xreplace(q) for e in entries]
+    arguments = (x, y, z, psi, mu, front, sign, *DIMENSIONS, outer, inner, tol)
+    return IKChainExpressions(arguments, [select(ok, 1, 0), *q.values(), *chain])

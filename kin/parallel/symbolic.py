@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 
 import sympy as sp
 
+from ..sympy_ops import hypot, select
 from .model import _Geometry, _leg, _Ops, _reaches, _theta
 
 __all__ = ["GEOMETRY", "POSE", "SIGNS", "LegsExpressions", "geometry_values", "legs_expressions"]
@@ -34,25 +35,6 @@ _REACH, _FOLD, _TOL = sp.symbols("reach fold tol", nonnegative=True)
 #: The robot's constants, in the order :func:`geometry_values` gives them: S_A, L, r (mm), the base joints'
 #: x and y (mm), the platform joints' angles phi_i (rad), S_A + L, |S_A - L| and the reach tolerance (mm).
 GEOMETRY = (_SA, _L, _r, *_BX, *_BY, *_PHI, _REACH, _FOLD, _TOL)
-
-
-class hypot(sp.Function):
-    """``sqrt(a**2 + b**2)`` kept whole: ``Math.hypot`` in the page and ``math.hypot`` lambdified (no overflow)."""
-
-    def _eval_is_extended_real(self) -> bool:
-        return True
-
-    def _eval_is_extended_nonnegative(self) -> bool:
-        return True
-
-
-class select(sp.Function):
-    """``a if c else b``, kept whole (a Piecewise would be folded into its neighbours): printed as ``c ? a : b``."""
-
-    nargs = 3
-
-    def _eval_is_extended_real(self) -> bool:
-        return True
 
 
 _SYMPY = _Ops(

@@ -102,7 +102,7 @@ def ik_javascript() -> str:
     (``kin.lynx.ik._ELBOW_SIGN``), the arm's dimensions with ``L1 + L2``, ``|L1 - L2|`` and the reach tolerance
     (mm). It returns 1 or 0 (the wrist centre within reach or not), theta1..theta5 (rad, as
     :meth:`kin.lynx.Lynxmotion.ik` before its wrap), then the 60 numbers of :func:`fk_javascript` at them. The
-    IK is kin's own (``kin.lynx.ik._plane_ik``, Eq. 9 to Eq. 15 and Eq. 17) run on sympy symbols.
+    IK is kin's own run on sympy symbols (:func:`kin.lynx.symbolic.ik_chain_expressions`).
 
     Examples
     --------
@@ -110,25 +110,7 @@ def ik_javascript() -> str:
     >>> src.startswith("(x, y, z, psi, mu, front, sign, d1, L1, L2, L3, outer, inner, tol) => {")
     True
     """
-    from ..lynx import DIMENSIONS, THETA, Lynxmotion
-    from ..lynx.ik import _plane_ik
-    from ..lynx.model import _Geometry, _Ops
-    from ..parallel.symbolic import hypot, select
+    from ..lynx.symbolic import ik_chain_expressions
 
-    x, y, z, psi, mu = sp.symbols("x y z psi mu", real=True)
-    front, sign = sp.symbols("front sign", real=True)
-    outer, inner, tol = sp.symbols("outer inner tol", nonnegative=True)
-    d1, L1, L2, L3 = DIMENSIONS
-    ops = _Ops(hypot, sp.sin, sp.cos, sp.sqrt, sp.atan2, select, sp.Max, sp.Min, sp.Abs)
-    g = _Geometry(d1, L1, L2, L3, outer, inner, tol)  # type: ignore[arg-type]
-    ok, t2, t3, t4, _ = _plane_ik(ops, g, front * hypot(x, y), z, psi, sign)  # type: ignore[arg-type]
-    t1 = sp.atan2(y, x) + sp.pi * (1 - front) / 2  # Eq. 17: + pi with the back shoulder
-    q = {THETA[0]: t1, THETA[1]: t2, THETA[2]: t3, THETA[3]: t4, THETA[4]: mu}
-    entries = []
-    for T in Lynxmotion().symbolic_transforms(symbolic_dimensions=True):
-        entries += [T[i, 3] for i in range(3)]
-        entries += [T[i, k] for k in range(3) for i in range(3)]
-    chain = [e.xreplace(q) for e in entries]
-    return _function(
-        (x, y, z, psi, mu, front, sign, *DIMENSIONS, outer, inner, tol), [select(ok, 1, 0), *q.values(), *chain]
-    )
+    chain = ik_chain_expressions()
+    return _function(chain.arguments, chain.entries)
