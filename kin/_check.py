@@ -65,10 +65,7 @@ def finite_array(
         raise ValueError(f"{name} must be a rectangular array (rows of equal length), got {_short(value)}") from exc
     if raw.dtype == bool or raw.dtype.kind in "cUSOVMm":
         if raw.dtype.kind == "O":
-            try:
-                arr = raw.astype(float)
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{name} must be numeric, got {_short(value)}") from exc
+            arr = _object_floats(raw, value, name)
             if any(isinstance(v, (bool, np.bool_)) for v in raw.ravel()):
                 raise ValueError(f"{name} must be numeric, not boolean, got {_short(value)}")
             raw = arr
@@ -92,6 +89,16 @@ def finite_array(
         bad = np.argwhere(np.atleast_1d(bad_entries))[0]
         raise ValueError(f"{name} must be finite, got {np.atleast_1d(arr)[tuple(bad)]} at index {tuple(bad.tolist())}")
     return arr
+
+
+def _object_floats(raw: NDArray[Any], value: Any, name: str) -> NDArray[np.float64]:
+    """An object array as floats, or the ValueError that says why it is none."""
+    try:
+        return raw.astype(float)
+    except OverflowError as exc:  # a Python int beyond the float range, e.g. 10**400
+        raise ValueError(f"{name} must be finite, got an integer beyond +-1.8e308 in {_short(value)}") from exc
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numeric, got {_short(value)}") from exc
 
 
 def _has_bool(value: Any, depth: int = 0) -> bool:

@@ -1,0 +1,527 @@
+"""Hostile fuzzing of the single-call fast paths against the batch paths and independent references.
+
+The one-frame kernel of ``Lynxmotion.ik_frame``, the printed single-call ``fk`` / ``jacobian`` /
+``geometric_jacobian``, ``Planar3RRR.fk``'s shortcut in ``_distinct`` and the fast min-snap solver
+(banded Cholesky, pivoted LU fallback). Seeded numpy, no RuntimeWarning allowed.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+import kin.minsnap.fast as ms_fast
+import kin.parallel.fk as pfk
+from kin import Lynxmotion, Unreachable
+from kin.errors import SelfMotion
+from kin.minsnap import min_snap
+from kin.parallel import Planar3RRR
+from kin.parallel.model import FK_SAME_POSE_TOL
+from tests.minsnap_reference import ACCURACY, errors
+
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
+
+ARMS = {
+    "report": Lynxmotion(),
+    "L3=0": Lynxmotion(L3=0.0),
+    "d1=0": Lynxmotion(d1=0.0),
+    "L1=L2+L3": Lynxmotion(L1=450.0, L2=300.0, L3=150.0),
+    "L1<L2": Lynxmotion(L1=200.0, L2=300.0, L3=100.0),
+    "long wrist": Lynxmotion(L1=300.0, L2=100.0, L3=400.0),
+    "tiny": Lynxmotion(d1=1e-3, L1=1e-3, L2=2e-3, L3=1e-3),
+    "huge": Lynxmotion(d1=1e6, L1=3e6, L2=2e6, L3=1e6),
+    "limits": Lynxmotion(limits=((0.0, 1.0), (0.0, 1.0), (-1.0, 0.0), (0.0, 0.5), (-1.0, 1.0))),
+}
+
+
+def _angle_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest difference of angles modulo 2 pi (pi and -pi + 1 ulp are neighbours, not 2 pi apart)."""
+    return float(np.abs(np.angle(np.exp(1j * (a - b)))).max(initial=0.0))
+
+
+def _batch_rows(arm: Lynxmotion, T: np.ndarray) -> np.ndarray:
+    S = arm.ik_frame(T[None])
+    assert S.shape == (1, 4, 5)
+    return S[0][~np.isnan(S[0, :, 0])]
+
+
+def _frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> list[tuple[str, np.ndarray]]:
+    """Random and degenerate frames of ``arm``: from random joints, elbows stretched or folded, straight up,
+    vertical tool on the base axis, just out of reach, far away."""
+    out = []
+    for k in range(n):
+        q = rng.uniform(-np.pi, np.pi, 5)
+        kind = ("random", "stretched", "folded", "up", "axis", "out", "far", "pi")[k % 8]
+        if kind in ("stretched", "out"):
+            q[2] = 0.0
+        elif kind == "folded":
+            q[2] = np.pi
+        elif kind == "up":
+            q[1:3] = np.pi / 2, 0.0
+        elif kind == "pi":
+            q = rng.choice([0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2], 5)
+        T = arm.tool_frame(q).copy()
+        if kind == "axis":  # the tool axis vertical, up or down, on the base axis
+            c, s = math.cos(q[4]), math.sin(q[4])
+            flip = rng.choice([1.0, -1.0])
+            T[:3, :3] = [[c, -s * flip, 0.0], [s, c * flip, 0.0], [0.0, 0.0, flip]]
+            T[:2, 3] = 0.0
+        elif kind == "out":  # the wrist centre moved 1e-6 of the arm's size beyond its reach
+            w = T[:3, 3] - arm.L3 * T[:3, 2] - [0.0, 0.0, arm.d1]
+            T[:3, 3] += w / np.linalg.norm(w) * 1e-6 * sum(arm.dimensions)
+        elif kind == "far":
+            T[:3, 3] *= 10.0 ** rng.uniform(1, 150)
+        out.append((kind, T))
+    return out
+
+
+# ------------------------------------------------------------------------------------------ 1. ik_frame
+@pytest.mark.parametrize("name", list(ARMS))
+def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
+    arm = ARMS[name]
+    rng = np.random.default_rng(len(name))
+    size = sum(arm.dimensions)
+    counts = set()
+    for kind, T in _frames(arm, rng, 400):
+        one, batch = arm.ik_frame(T), _batch_rows(arm, T)
+        assert one.dtype == np.float64 and one.ndim == 2 and one.shape[1] == 5
+        assert one.shape == batch.shape, (kind, T.tolist(), one, batch)
+        assert np.isfinite(one).all()
+        assert ((one > -np.pi) & (one <= np.pi)).all()
+        # L1 = L2 with a folded elbow leaves theta2 free: the rounding of the two paths picks different ones
+        if not (kind == "folded" and arm.L1 == arm.L2):
+            assert _angle_gap(one, batch) <= 1e-9, (kind, T.tolist(), one, batch)
+        for q in one:  # an FK round trip of every solution: the frame itself, not only the other path's numbers
+            E = arm.tool_frame(q)
+            assert np.abs(E[:3, 3] - T[:3, 3]).max() <= 1e-9 * size
+            assert np.abs(E[:3, :3] - T[:3, :3]).max() <= 1e-8
+        if kind == "out":
+            assert len(one) == 0
+        counts.add(len(one))
+    assert {0, 2, 4} <= counts  # out of reach, stretched / folded, generic: every case was met
+
+
+def test_one_frame_stack_and_list_agree():
+    arm = Lynxmotion()
+    rng = np.random.default_rng(3)
+    T = arm.tool_frame(rng.uniform(-3, 3, (6, 5)))
+    S = arm.ik_frame(T)
+    for k in range(6):
+        rows = S[k][~np.isnan(S[k, :, 0])]
+        one = arm.ik_frame(T[k])  # the kernel's rounding is not the batch's (see the xfails below)
+        assert one.shape == rows.shape and _angle_gap(one, rows) <= 1e-12
+        np.testing.assert_array_equal(arm.ik_frame(T[k].tolist()), one)  # a list takes the checked path
+        np.testing.assert_array_equal(arm.ik_frame(np.asfortranarray(T[k])), one)
+
+
+def _strict_error(arm, T):
+    with pytest.raises(Unreachable) as one:
+        arm.ik_frame(T, strict=True)
+    with pytest.raises(Unreachable) as batch:
+        arm.ik_frame(T[None], strict=True)
+    assert str(batch.value) == str(one.value).replace("frame T:", "frame T[0]:", 1)
+    return str(one.value)
+
+
+def test_strict_messages_of_one_frame_and_of_the_batch_are_the_same():
+    arm = Lynxmotion()
+    T = arm.tool_frame([0.0, 0.0, 0.0, 0.0, 0.0]).copy()
+    T[0, 3] += 1e-6
+    assert "1e-06 mm beyond the reach L1 + L2 = 600 mm" in _strict_error(arm, T)
+    T = arm.tool_frame([0.3, 0.8, -0.7, 0.2, 0.1]) @ np.array(
+        [[1, 0, 0, 0], [0, 0.6, -0.8, 0], [0, 0.8, 0.6, 0], [0, 0, 0, 1.0]]
+    )
+    assert "leaves the arm's vertical plane by 52.75" in _strict_error(arm, T)
+    Lx = Lynxmotion(L1=200.0, L2=300.0, L3=100.0)  # a wrist centre too close to the shoulder
+    T = Lx.tool_frame([0.2, 0.5, 0.0, 0.0, 0.0]).copy()
+    T[:3, 3] = [0.0, 0.0, Lx.d1] + Lx.L3 * T[:3, 2] + [10.0, 0.0, 0.0]
+    T[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    T[:3, 3] = [10.0, 0.0, Lx.d1 - Lx.L3]
+    assert "closer than |L1 - L2| = 100 mm" in _strict_error(Lx, T)
+
+
+def _bad_frames():
+    T = Lynxmotion().tool_frame([0.1, 0.2, 0.3, 0.4, 0.5])
+    out = {}
+    for name, (i, j), v in (
+        ("nan", (0, 3), np.nan),
+        ("inf", (1, 1), np.inf),
+        ("-inf", (2, 3), -np.inf),
+        ("huge rotation", (0, 0), 1e308),
+        ("off the last row", (3, 0), 1e-3),
+        ("last entry", (3, 3), 1.0 + 1e-6),
+    ):
+        B = T.copy()
+        B[i, j] = v
+        out[name] = B
+    B = T.copy()
+    B[:3, :3] *= 1 + 1e-8
+    out["scaled"] = B
+    B = T.copy()
+    B[:3, 0] *= -1
+    out["reflection"] = B
+    B = T.copy()
+    B[:3, :3] = B[:3, :3] @ np.array([[1.0, 1e-6, 0], [0, 1.0, 0], [0, 0, 1.0]])
+    out["sheared"] = B
+    return out
+
+
+@pytest.mark.parametrize("name", list(_bad_frames()))
+def test_bad_frames_get_the_batch_message(name):
+    arm = Lynxmotion()
+    T = _bad_frames()[name]
+    with pytest.raises(ValueError) as one:
+        arm.ik_frame(T)
+    with pytest.raises(ValueError) as batch:
+        arm.ik_frame(T[None])
+    assert not isinstance(one.value, Unreachable)
+    a, b = str(one.value), str(batch.value)
+    assert re.sub(r"\(0, (\d, \d)\)", r"(\1)", b.replace("T[0]", "T")) == a
+    assert re.search(r"\d", a), a  # names the value
+    if "rigid" in a:
+        assert "RIGID_TOL = 1e-09" in a  # and the limit
+
+
+def test_huge_and_tiny_positions_are_no_solution_not_nan():
+    arm = Lynxmotion()
+    R = arm.tool_frame([0.0, 0.3, 0.2, 0.1, 0.5])
+    for p in ([1e308, 0.0, 0.0], [1e154, 1e154, 1e154], [-1e300, 1e300, -1e300], [1e-310, 0.0, 5e-324]):
+        T = R.copy()
+        T[:3, 3] = p
+        one, batch = arm.ik_frame(T), _batch_rows(arm, T)
+        assert one.shape == batch.shape and np.isfinite(one).all()
+
+
+# One-frame kernel vs batch: the kernel is printed from the same lines, but its arithmetic is not the batch's
+# (math.hypot vs np.hypot differ by one ulp for 0.6% of arguments; sympy reorders sums of three terms), so
+# where a threshold is met to the last bit the two paths take different branches.
+_ON_AXIS = [
+    [0.8008395892334133, -0.5846729271378783, 0.12966696028087912, -8.387054548863241e-10],
+    [-0.4066036196540939, -0.6897899784889404, -0.5990519861083977, -1.381056115584164e-10],
+    [0.4396924479686304, 0.4270214910847605, -0.7901412515184237, -21.312449392942995],
+    [0.0, 0.0, 0.0, 1.0],
+]
+_AT_REACH = [
+    [-0.5425708521077565, -0.7943691759338529, 0.27311990547968934, 259.17741419808095],
+    [-0.6303688377846223, 0.599939374789316, 0.4926539098875287, 467.5044326592277],
+    [-0.5552044657539487, 0.09513337428881667, -0.8262551919977849, 372.8723682584539],
+    [0.0, 0.0, 0.0, 1.0],
+]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="one-frame kernel and batch decide thresholds on different roundings: on the base axis at "
+    "hypot(px, py) = tol (math.hypot 8.500000000000001e-10 > tol, np.hypot 8.5e-10 <= tol) the kernel finds 0 "
+    "solutions, the batch 4; at the reach limit D = L1 + L2 + tol the kernel 2, the batch 0",
+)
+@pytest.mark.parametrize("frame", [_ON_AXIS, _AT_REACH], ids=["on-axis", "at-reach"])
+def test_threshold_frames_get_the_same_count(frame):
+    arm = Lynxmotion()
+    T = np.array(frame)
+    assert len(arm.ik_frame(T)) == len(_batch_rows(arm, T))
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="with L1 = L2 and the elbow folded to 1e-11 rad theta2 is ill-conditioned: the kernel's and the "
+    "batch's roundings give theta2 2.8e-5 rad apart (both reproduce the frame)",
+)
+def test_nearly_folded_elbow_gives_the_batch_values():
+    arm = Lynxmotion()
+    q = [-1.8529268437301454, -0.15723874989468767, 3.1415926535864296, -1.7274695951895418, -1.9123090960012326]
+    T = arm.tool_frame(q)
+    assert _angle_gap(arm.ik_frame(T), _batch_rows(arm, T)) <= 1e-9
+
+
+# ------------------------------------------------------------------------------------------ 2. fk, Jacobians
+_SINGLE = ("fk", "jacobian", "geometric_jacobian", "tool_frame", "transforms")
+
+
+@pytest.mark.parametrize("name", ["report", "L3=0", "d1=0", "tiny", "huge"])
+def test_single_calls_equal_the_batch_bit_for_bit(name):
+    arm = ARMS[name]
+    rng = np.random.default_rng(7)
+    Q = np.concatenate([rng.uniform(-10, 10, (150, 5)), rng.choice([0.0, np.pi, -np.pi, np.pi / 2], (50, 5))])
+    Q[::7] *= 100.0
+    for fn in _SINGLE:
+        f = getattr(arm, fn)
+        B = f(Q)
+        for q, b in zip(Q, B):
+            for form in (q, q.tolist(), tuple(q), list(map(np.float64, q))):
+                a = f(form)
+                assert a.dtype == np.float64 and a.shape == b.shape
+                np.testing.assert_array_equal(a, b)
+
+
+def _numerical_jacobians(arm, q, h=1e-6):
+    E = np.eye(5) * h
+    J = np.stack([(arm.fk(q + e) - arm.fk(q - e)) / (2 * h) for e in E], axis=1)
+    R = arm.tool_frame(q)[:3, :3]
+    cols = []
+    for e in E:
+        A, B = arm.tool_frame(q + e), arm.tool_frame(q - e)
+        W = (A[:3, :3] - B[:3, :3]) / (2 * h) @ R.T  # the angular velocity's skew matrix
+        cols.append([*(A[:3, 3] - B[:3, 3]) / (2 * h), W[2, 1], W[0, 2], W[1, 0]])
+    return J, np.array(cols).T
+
+
+@pytest.mark.parametrize("name", ["report", "L3=0", "d1=0", "L1<L2"])
+def test_single_jacobians_match_finite_differences(name):
+    arm = ARMS[name]
+    size = sum(arm.dimensions)
+    rng = np.random.default_rng(11)
+    for q in np.concatenate(
+        [rng.uniform(-np.pi, np.pi, (40, 5)), [[0.0, 0.0, 0.0, 0.0, 0.0], [0, np.pi / 2, 0, 0, 0]]]
+    ):
+        J, G = _numerical_jacobians(arm, q)
+        Ja, Ga = arm.jacobian(q), arm.geometric_jacobian(q)
+        assert np.abs(Ja[:3] - J[:3]).max() <= 1e-7 * size and np.abs(Ja[3:] - J[3:]).max() <= 1e-8
+        assert np.abs(Ga[:3] - G[:3]).max() <= 1e-7 * size and np.abs(Ga[3:] - G[3:]).max() <= 1e-8
+
+
+_BAD_Q = {
+    "short": [0.1] * 4,
+    "long": [0.1] * 6,
+    "nan": [0.1, math.nan, 0.0, 0.0, 0.0],
+    "inf": [math.inf, 0.0, 0.0, 0.0, 0.0],
+    "pitch overflow": [0.0, 1e308, 1e308, 0.0, 0.0],
+    "int beyond float": [10**400, 0, 0, 0, 0],
+    "negative int beyond float": [0, 0, -(10**400), 0, 0],
+    "bool": [True, 0.0, 0.0, 0.0, 0.0],
+    "0-d": np.array(0.5),
+    "scalar": 0.5,
+    "3-d": np.zeros((1, 2, 5)),
+    "strings": ["1", "2", "3", "4", "5"],
+    "None": None,
+    "complex": [1j, 0, 0, 0, 0],
+    "empty": [],
+}
+
+
+@pytest.mark.parametrize("fn", _SINGLE)
+@pytest.mark.parametrize("bad", list(_BAD_Q))
+def test_bad_single_inputs_get_the_batch_message(fn, bad):
+    arm = Lynxmotion()
+    f = getattr(arm, fn)
+    q = _BAD_Q[bad]
+    with pytest.raises(ValueError) as one:
+        f(q)
+    msg = str(one.value)
+    assert msg.startswith("q must"), msg
+    if isinstance(q, list) and len(q) and bad not in ("strings", "complex"):  # the same row in a batch
+        with pytest.raises(ValueError) as batch:
+            f([q])
+        assert str(batch.value).split(", got")[0] == msg.split(", got")[0]  # the same words, another index
+
+
+@pytest.mark.parametrize("q", [[1e308, 0.0, 0.0, 0.0, -1e308], [1e300] * 5, [2**60, 0, 0, 0, 0]])
+def test_huge_finite_angles_give_finite_results(q):
+    arm = Lynxmotion()
+    for fn in _SINGLE:
+        a = getattr(arm, fn)(q)
+        assert np.isfinite(a).all()
+        np.testing.assert_array_equal(a, getattr(arm, fn)([q])[0])
+
+
+# ------------------------------------------------------------------------------------------ 3. Planar3RRR.fk
+def _pairwise_distinct(X):
+    """The pairwise comparison of every two poses, which the shortcut of ``_distinct`` skips."""
+    if len(X) < 2:
+        return X
+    position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])
+    chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))
+    same = (position <= FK_SAME_POSE_TOL) & (chord <= FK_SAME_POSE_TOL)
+    return X[~np.any(np.tril(same, k=-1), axis=1)]
+
+
+def _both(robot, theta, monkeypatch):
+    fast = robot.fk(theta)
+    with monkeypatch.context() as m:
+        m.setattr(pfk, "_distinct", _pairwise_distinct)
+        reference = robot.fk(theta)
+    return fast, reference
+
+
+ROBOTS = {
+    "table5": Planar3RRR(),
+    "r=100": Planar3RRR(r=100.0),
+    "other": Planar3RRR(SA=100.0, L=200.0, R=250.0, r=80.0),
+    "tiny": Planar3RRR(SA=1e-3, L=1.3e-3, R=2.9e-3, r=1.3e-3),
+}
+
+
+def _check_poses(robot, theta, P):
+    assert ((P[:, 2] > -np.pi) & (P[:, 2] <= np.pi)).all() and (np.diff(P[:, 2]) >= 0).all()
+    if len(P):
+        legs = robot.leg_lengths(P[:, 0], P[:, 1], P[:, 2], np.broadcast_to(theta, (len(P), 3)))
+        assert np.abs(legs - robot.L).max() <= 1e-9 * robot._scale
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_parallel_fk_equals_the_pairwise_path_and_round_trips(name, monkeypatch):
+    robot = ROBOTS[name]
+    rng = np.random.default_rng(len(name))
+    counts = set()
+    for k in range(150):
+        truth = None
+        if k % 2:
+            theta = rng.uniform(-np.pi, np.pi, 3)
+        else:
+            x, y = rng.uniform(-0.5, 0.5, 2) * robot.R
+            a = rng.choice([rng.uniform(-np.pi, np.pi), np.pi, np.pi - 1e-12, -np.pi + 1e-12, 0.0])
+            if not robot.reachable(x, y, a):
+                continue
+            modes = robot.ik_all(x, y, a)
+            modes = modes[~np.isnan(modes[:, 0])]
+            theta, truth = modes[rng.integers(len(modes))], (x, y, a)
+        try:
+            P, R = _both(robot, theta, monkeypatch)
+        except SelfMotion:
+            continue
+        np.testing.assert_array_equal(P, R)
+        _check_poses(robot, theta, P)
+        counts.add(len(P))
+        if truth is not None:  # the IK round trip: the pose the angles came from is among the assembly modes
+            gap = np.hypot(P[:, 0] - truth[0], P[:, 1] - truth[1]) / robot._scale
+            assert (gap + np.abs(np.angle(np.exp(1j * (P[:, 2] - truth[2]))))).min() <= 1e-7
+    assert {0, 2} <= counts
+
+
+def test_parallel_fk_near_merging_assembly_modes(monkeypatch):
+    """Bisect between angles with different numbers of assembly modes: two modes merge, their orientations
+    come closer than FK_SAME_POSE_TOL and the pairwise comparison must run."""
+    robot = Planar3RRR()
+    rng = np.random.default_rng(2)
+    closest, done = np.inf, 0
+    while done < 12:
+        a, b = rng.uniform(-np.pi, np.pi, (2, 3))
+        na = len(robot.fk(a))
+        if na == len(robot.fk(b)):
+            continue
+        done += 1
+        for _ in range(55):
+            m = 0.5 * (a + b)
+            P, R = _both(robot, m, monkeypatch)
+            np.testing.assert_array_equal(P, R)
+            _check_poses(robot, m, P)
+            if len(P) > 1:
+                closest = min(closest, float(np.diff(P[:, 2]).min()))
+            a, b = (m, b) if len(P) == na else (a, m)
+    assert closest < 2 * FK_SAME_POSE_TOL  # the shortcut was declined at least once
+
+
+# ------------------------------------------------------------------------------------------ 4. min_snap fast
+def _durations(rng, pattern, M, spread):
+    if pattern == "random":
+        T = np.exp(rng.uniform(0.0, np.log(spread), M))
+    elif pattern == "one short":
+        T = np.ones(M)
+        T[rng.integers(M)] = 1.0 / spread
+    elif pattern == "one long":
+        T = np.ones(M)
+        T[rng.integers(M)] = spread
+    elif pattern == "near duplicates":
+        T = 1.0 + rng.integers(-3, 4, M) * 2.0**-52
+    else:  # two values, each with a relative jitter of 1e-12
+        T = np.where(rng.random(M) < 0.5, 1.0, spread) * (1.0 + 1e-12 * rng.standard_normal(M))
+    return T * rng.uniform(0.01, 100.0)
+
+
+def _check_min_snap(rng, r, M, T, D=None):
+    D = D or int(rng.integers(1, 3))
+    W = rng.normal(0.0, 100.0, (M + 1, D))
+    k0, k1 = int(rng.integers(0, r)), int(rng.integers(0, r))
+    if M + 1 + k0 + k1 <= r:  # else a polynomial of degree < r fits: zero cost
+        k0 = r - 1
+    v0, v1 = rng.normal(0.0, 30.0, (k0, D)), rng.normal(0.0, 30.0, (k1, D))
+    traj = min_snap(W, T, start=v0, end=v1, derivative=r, method="fast")
+    assert np.array_equal(traj(traj.breaks), W)  # the waypoints, exactly
+    p, d, j, c = errors(traj, W, T, r, v0, v1)
+    assert max(p, d, j, c) <= ACCURACY, (r, M, T.tolist(), (p, d, j, c))
+    return traj
+
+
+PATTERNS = ("random", "one short", "one long", "near duplicates", "two values")
+
+
+@pytest.mark.parametrize("pattern", PATTERNS)
+def test_fast_min_snap_equals_the_exact_reference(pattern):
+    rng = np.random.default_rng([len(pattern), 1])
+    for k in range(6):
+        r = (2, 3, 4)[k % 3]
+        M = int(rng.choice([1, 2, 3, 5, 8, 13]))
+        spread = 10.0 ** rng.uniform(0.0, 6.0)
+        _check_min_snap(rng, r, M, _durations(rng, pattern, M, spread))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("pattern", PATTERNS)
+def test_fast_min_snap_equals_the_exact_reference_long(pattern):
+    rng = np.random.default_rng([len(pattern), 2])
+    for k in range(6):
+        r = (2, 3, 4, 5)[k % 4]
+        M = int(rng.choice([20, 50, 100, 200]))
+        spread = 10.0 ** rng.uniform(0.0, 6.0)
+        if r == 5 and spread > 1e3:
+            continue  # the crackle beyond 1e3: see the xfail below
+        _check_min_snap(rng, r, M, _durations(rng, pattern, M, spread))
+
+
+@pytest.mark.parametrize("r", [4, 5])
+def test_both_sides_of_the_cholesky_to_lu_switch(r, monkeypatch):
+    """Bisect the spread of one short segment to where the normal equations give way to the LU; both sides
+    agree with the exact reference, and forcing the LU (or forbidding it) changes nothing beyond ACCURACY."""
+    rng = np.random.default_rng(r)
+    W = rng.normal(0.0, 100.0, (6, 2))
+    z = np.zeros((r - 1, 2))
+
+    def solve(s):
+        return min_snap(W, [1.0, 1.0, 1.0 / s, 1.0, 1.0], start=z, end=z, derivative=r, method="fast")
+
+    lo, hi = 1.0, 1e6
+    assert solve(lo).report.bandwidth == 2 * r - 3 and solve(hi).report.bandwidth == 2 * r - 2
+    for _ in range(60):
+        m = math.sqrt(lo * hi)
+        lo, hi = (m, hi) if solve(m).report.bandwidth == 2 * r - 3 else (lo, m)
+    assert hi / lo < 1 + 1e-12
+    for s in (lo, hi):
+        T = np.array([1.0, 1.0, 1.0 / s, 1.0, 1.0])
+        traj = solve(s)
+        assert max(errors(traj, W, T, r, z, z)) <= ACCURACY
+        with monkeypatch.context() as m:
+            m.setattr(ms_fast, "_normal_solver", lambda B, work: None)  # the LU alone
+            lu = solve(s)
+        assert lu.report.bandwidth == 2 * r - 2
+        assert max(errors(lu, W, T, r, z, z)) <= ACCURACY
+        assert np.array_equal(lu(lu.breaks), W)
+
+
+# Derivatives of the crackle (r = 5) with durations of 1 s and 9.6e4 s, jumbled, 30 segments: the fast solver
+# is 6.6e-9 off the exact optimum in the derivatives (cvxpy 2.0e-9), both beyond ACCURACY = 1e-9, while the
+# report says "optimal" with a backward error of 8.5e-16. Waypoints are exact and the cost is right to 7e-16.
+# fmt: off
+_CRACKLE_W = [[-68.94974573528611, 133.19413685305602], [-124.9162651675905, -15.059799836040494], [34.69527857023623, -10.444706906656219], [-80.22875453678814, -86.83891967525209], [42.53944258208237, -103.0480450166701], [64.62427057150406, -152.4148363645292], [-55.49830967166842, 3.630602236974604], [-125.21519434446158, 65.20108635265922], [-1.853881330950251, -103.60736815895426], [-151.88882297503955, -156.55893713726405], [5.103394513032868, -115.68301070665343], [-136.4879600732452, -23.12259354922106], [227.75005248530337, 27.75403612334572], [76.29188335006009, 21.271834626863832], [78.29821661085862, -134.3088650464953], [-43.05119701925849, 26.13508456100389], [-1.7916816054972757, -19.199322011209137], [-66.58760797429369, -25.83831027042033], [-77.41978238913315, -242.1833014859781], [-119.45084417055867, 47.56529388744398], [155.70779556716278, 181.3580171323687], [9.675174368870822, 89.33836234441344], [90.79779107107238, -69.22591838680748], [-169.79398304606042, 3.0887319354812974], [-176.22009972405382, -31.99296129548269], [60.81170867893684, -142.00694881000024], [3.229538393163682, 124.00181153090652], [36.15124740209637, 52.23217007496789], [90.6740413816745, 173.29630721311798], [15.14230817231868, 122.95008614331246], [-6.416921633742404, -54.61688154334842]]
+_CRACKLE_V0 = [[-18.17438543975013, -17.193876472996966], [-18.232218913267403, -68.862725865995]]
+_CRACKLE_V1 = [[3.1649843298178992, -37.91506075786404], [-3.218073620048322, 43.499063414544835]]
+_CRACKLE_T = [1.0000000000001161, 1.000000000000804, 0.9999999999994958, 1.000000000000358, 96336.00837769244, 0.9999999999987502, 96336.00837766941, 96336.00837762162, 0.999999999998096, 96336.0083777448, 96336.00837761763, 96336.00837757037, 0.9999999999996226, 1.0000000000001381, 96336.00837779776, 96336.00837763649, 96336.008377698, 1.0000000000013736, 1.0000000000005336, 1.0000000000010685, 0.9999999999995235, 96336.00837772676, 0.999999999999942, 96336.00837775599, 0.9999999999989965, 96336.00837757738, 96336.0083777747, 96336.0083776336, 96336.00837761791, 1.0000000000000775]
+# fmt: on
+
+
+@pytest.mark.slow  # 9 s: the exact reference of 30 crackle segments
+@pytest.mark.xfail(
+    strict=True,
+    reason="min-snap derivative error beyond ACCURACY for the crackle (r=5) at spread 9.6e4 "
+    "(fast 6.6e-9, cvxpy 2.0e-9) with status 'optimal'",
+)
+def test_crackle_with_jumbled_long_and_short_segments_meets_the_accuracy():
+    W, T = np.array(_CRACKLE_W), np.array(_CRACKLE_T)
+    v0, v1 = np.array(_CRACKLE_V0), np.array(_CRACKLE_V1)
+    traj = min_snap(W, T, start=v0, end=v1, derivative=5, method="fast")
+    assert np.array_equal(traj(traj.breaks), W) and traj.report.status == "optimal"
+    p, d, j, c = errors(traj, W, T, 5, v0, v1)
+    assert p <= ACCURACY and j <= ACCURACY and c <= ACCURACY  # positions, jumps and cost are right
+    assert d <= ACCURACY  # the derivatives are not
