@@ -464,7 +464,7 @@ def test_fast_min_snap_equals_the_exact_reference_long(pattern):
     rng = np.random.default_rng([len(pattern), 2])
     for k in range(6):
         r = (2, 3, 4, 5)[k % 4]
-        M = int(rng.choice([20, 50, 100, 200]))
+        M = int(rng.choice([20, 30, 40]))  # the exact reference of 200 segments takes minutes and GBs
         spread = 10.0 ** rng.uniform(0.0, 6.0)
         if r == 5 and spread > 1e3:
             continue  # the crackle beyond 1e3: see the xfail below
@@ -498,6 +498,20 @@ def test_both_sides_of_the_cholesky_to_lu_switch(r, monkeypatch):
         assert lu.report.bandwidth == 2 * r - 2
         assert max(errors(lu, W, T, r, z, z)) <= ACCURACY
         assert np.array_equal(lu(lu.breaks), W)
+
+
+def test_two_hundred_segments_hit_their_waypoints_and_match_the_lu(monkeypatch):
+    rng = np.random.default_rng(200)
+    for pattern in PATTERNS:
+        T = _durations(rng, pattern, 200, 1e3)
+        W = rng.normal(0.0, 100.0, (201, 2))
+        z = np.zeros((3, 2))
+        traj = min_snap(W, T, start=z, end=z, method="fast")
+        with monkeypatch.context() as m:
+            m.setattr(ms_fast, "_normal_solver", lambda B, work: None)
+            lu = min_snap(W, T, start=z, end=z, method="fast")
+        assert np.array_equal(traj(traj.breaks), W) and np.array_equal(lu(lu.breaks), W)
+        assert abs(traj.cost() - lu.cost()) <= ACCURACY * lu.cost()
 
 
 # Derivatives of the crackle (r = 5) with durations of 1 s and 9.6e4 s, jumbled, 30 segments: the fast solver
