@@ -696,3 +696,37 @@ def test_detour_paths_limits_are_inclusive():
     assert isinstance(line, Line) and line.length == 1e100
     with pytest.raises(ValueError, match="start and goal are at the same position"):  # exactly MIN_LENGTH apart
         detour_paths([0.0] * 5, [1e-9, 0, 0, 0, 0], BALL, 10.0)
+
+
+@pytest.mark.parametrize("centre", [[-5.0, 9.0, 0.0], [105.0, 9.0, 0.0]])
+def test_a_segment_whose_line_alone_meets_the_inflated_ball_is_kept(centre):
+    # the line through start and goal passes 9 mm from the centre, but behind the start or beyond the goal:
+    # the segment itself keeps 10.3 mm > rho = 10 mm
+    (only,) = detour_paths([0.0] * 5, [100.0, 0, 0, 0, 0], Sphere(centre, 5.0), 5.0)
+    assert isinstance(only, Line)
+
+
+def test_a_segment_that_dips_into_the_ball_just_after_its_start_is_detoured():
+    # the start is on the inflated ball (rho = 10 mm), the centre 0.5 mm along the segment from it: the
+    # segment passes sqrt(100 - 0.25) mm = 9.987 mm from the centre, inside rho
+    ball = Sphere([0.5, math.sqrt(100.0 - 0.25), 0.0], 5.0)
+    paths = detour_paths([0.0] * 5, [100.0, 0, 0, 0, 0], ball, 5.0, directions=4)
+    assert len(paths) == 4 and not any(isinstance(p, Line) for p in paths)
+    for path in paths:
+        assert ball.clearance(path.pose(np.linspace(0, path.length, 4001))[:, :3]).min() >= 5.0 - 1e-9
+
+
+@pytest.mark.parametrize(
+    "start, goal, centre, R, need, middle",
+    [
+        # a line through the centre, not vertical: the first plane is horizontal (u x z), towards the base
+        ([500.0, 250, 100], [500.0, 0, 100], [500.0, 125, 100], 50.0, 75.0, [375.0, 125, 100]),
+        # a line 20 mm off the centre: the first plane holds the centre, the path on the near side
+        ([500.0, 250, 100], [500.0, 0, 100], [520.0, 125, 100], 50.0, 25.0, [445.0, 125, 100]),
+        # a vertical line through the centre: the first plane is u x x
+        ([400.0, 0, -100], [400.0, 0, 400], [400.0, 0, 150], 50.0, 20.0, [400.0, 70, 150]),
+    ],
+)
+def test_the_first_detour_plane(start, goal, centre, R, need, middle):
+    (path,) = detour_paths(np.r_[start, 0, 0], np.r_[goal, 0, 0], Sphere(centre, R), need, directions=1)
+    np.testing.assert_allclose(path.pose(np.array([path.length / 2]))[0, :3], middle, rtol=0, atol=1e-9)
