@@ -730,3 +730,8 @@ def test_a_segment_that_dips_into_the_ball_just_after_its_start_is_detoured():
 def test_the_first_detour_plane(start, goal, centre, R, need, middle):
     (path,) = detour_paths(np.r_[start, 0, 0], np.r_[goal, 0, 0], Sphere(centre, R), need, directions=1)
     np.testing.assert_allclose(path.pose(np.array([path.length / 2]))[0, :3], middle, rtol=0, atol=1e-9)
+
+
+def test_link_clearance_takes_one_centre(arm):
+    with pytest.raises(ValueError, match=r"centre must have 1 dimension\(s\), got shape \(1, 3\)"):
+        link_clearance(arm, [0.0] * 5, [[300.0, 0, 200]], 50.0)
