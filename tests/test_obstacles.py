@@ -735,3 +735,24 @@ def test_the_first_detour_plane(start, goal, centre, R, need, middle):
 def test_link_clearance_takes_one_centre(arm):
     with pytest.raises(ValueError, match=r"centre must have 1 dimension\(s\), got shape \(1, 3\)"):
         link_clearance(arm, [0.0] * 5, [[300.0, 0, 200]], 50.0)
+
+
+@pytest.mark.parametrize("L3", [150.0, 0.5])
+def test_the_wrist_link_runs_from_the_wrist_centre_to_the_end(rng, L3):
+    # the wrist centre is where the same arm with L3 = 0 ends: a sphere centred beside the middle of the wrist
+    # link, offset d normal to it, is d - R from that link (a link under 1 mm long included)
+    arm, wrist_arm = Lynxmotion(L3=L3), Lynxmotion(L3=0.0)
+    for q in rng.uniform(-np.pi, np.pi, (10, 5)):
+        wrist, end = wrist_arm.fk(q)[:3], arm.fk(q)[:3]
+        normal = np.cross(end - wrist, rng.normal(size=3))
+        centre = (wrist + end) / 2 + 0.1 * L3 * normal / np.linalg.norm(normal)
+        assert link_clearance(arm, q, centre, 0.01)[0, 3] == pytest.approx(0.1 * L3 - 0.01, rel=1e-9, abs=1e-9)
+
+
+def test_link_clearance_from_a_centre_at_the_edge_of_floating_point(arm):
+    # (c - a) . ab overflows, and its terms of opposite sign make it NaN: the segment's end is then nearest
+    q = [-math.pi / 4, 1.0, -1.0, 0.5, 0.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = link_clearance(arm, q, [1e308, 1e308, 0.0], 1.0)
+    assert np.all(np.isfinite(got)) and got.min() == pytest.approx(math.sqrt(2) * 1e308, rel=1e-12)
