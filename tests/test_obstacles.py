@@ -721,6 +721,8 @@ def test_a_segment_that_dips_into_the_ball_just_after_its_start_is_detoured():
     [
         # a line through the centre, not vertical: the first plane is horizontal (u x z), towards the base
         ([500.0, 250, 100], [500.0, 0, 100], [500.0, 125, 100], 50.0, 75.0, [375.0, 125, 100]),
+        # the same along x: u x z is -y
+        ([400.0, 100, 100], [600.0, 100, 100], [500.0, 100, 100], 30.0, 20.0, [500.0, 50, 100]),
         # a line 20 mm off the centre: the first plane holds the centre, the path on the near side
         ([500.0, 250, 100], [500.0, 0, 100], [520.0, 125, 100], 50.0, 25.0, [445.0, 125, 100]),
         # a vertical line through the centre: the first plane is u x x
