@@ -15,6 +15,8 @@ other      no tests cover the mutant, skipped, suspicious, segfault, caught by t
 killed%    killed / tested
 expl%      (killed + survivors listed in tests/MUTANTS.md as equivalent) / tested
 
+``--markdown`` prints the same table as Markdown, with the date and the load averages, for tests/MUTANTS.md.
+
 The exit-code table mirrors ``mutmut.stats.status_by_exit_code`` (mutmut 3.8), so this script needs
 neither mutmut nor the project installed.
 """
@@ -22,7 +24,9 @@ neither mutmut nor the project installed.
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
+import os
 import re
 import signal
 import sys
@@ -127,17 +131,54 @@ def equivalent_names(path: Path) -> set[str]:
     return set(MUTANT_NAME.findall(path.read_text()))
 
 
+def with_package_totals(results: list[ModuleResult]) -> list[ModuleResult]:
+    """The results, each package's modules followed by a row ``kin.pkg (all)`` that sums them."""
+    out: list[ModuleResult] = []
+    by_package: dict[str, list[ModuleResult]] = {}
+    for r in results:
+        package = r.module.rsplit(".", 1)[0] if r.module.count(".") >= 2 else r.module
+        by_package.setdefault(package, []).append(r)
+    for package, rows in by_package.items():
+        out.extend(rows)
+        if len(rows) > 1:
+            total = ModuleResult(f"{package} (all)")
+            for r in rows:
+                for name in ("total", "tested", "killed", "survived", "timeout", "other"):
+                    setattr(total, name, getattr(total, name) + getattr(r, name))
+                total.explained += r.explained
+            out.append(total)
+    return out
+
+
 def format_table(results: list[ModuleResult]) -> str:
     header = (
-        f"{'module':<16} {'total':>6} {'tested':>6} {'killed':>6} {'surv':>5} {'tmout':>5} {'other':>5} "
+        f"{'module':<26} {'total':>6} {'tested':>6} {'killed':>6} {'surv':>5} {'tmout':>5} {'other':>5} "
         f"{'killed%':>7} {'expl%':>6}"
     )
     lines = [header, "-" * len(header)]
     for r in results:
         lines.append(
-            f"{r.module:<16} {r.total:>6} {r.tested:>6} {r.killed:>6} {r.survived:>5} {r.timeout:>5} {r.other:>5} "
+            f"{r.module:<26} {r.total:>6} {r.tested:>6} {r.killed:>6} {r.survived:>5} {r.timeout:>5} {r.other:>5} "
             f"{r.killed_percent:>7.1f} {r.explained_percent:>6.1f}"
         )
+    return "\n".join(lines)
+
+
+def format_markdown(results: list[ModuleResult], when: datetime.date, load: tuple[float, float, float]) -> str:
+    """The table as Markdown for tests/MUTANTS.md, with the date and the machine's load averages."""
+    lines = [
+        "| module | total | tested | killed | survived | timeout | other | killed % | explained % |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in results:
+        lines.append(
+            f"| `{r.module}` | {r.total} | {r.tested} | {r.killed} | {r.survived} | {r.timeout} | {r.other} "
+            f"| {r.killed_percent:.1f} | {r.explained_percent:.1f} |"
+        )
+    lines.append("")
+    lines.append(
+        f"Table of {when.isoformat()}; load averages {load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f} (1, 5, 15 min)."
+    )
     return "\n".join(lines)
 
 
@@ -164,6 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--all-survivors", action="store_true", help="also list the survivors already explained in MUTANTS.md"
     )
+    parser.add_argument(
+        "--markdown", action="store_true", help="print only the table, as Markdown with the date and the load"
+    )
     args = parser.parse_args(argv)
     if hasattr(signal, "SIGPIPE"):  # `make mutants-report | head` ends quietly
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
@@ -176,12 +220,16 @@ def main(argv: list[str] | None = None) -> int:
     equivalent = equivalent_names(args.equivalent)
     results = [summarise(meta, args.mutants_dir, equivalent) for meta in metas]
     # a package names its modules too: kin.minsnap is kin.minsnap.fast, kin.minsnap.qp, ...
-    results = [r for r in results if (_in(r.module, wanted) if wanted else r.tested)]
+    results = [r for r in results if r.total and (_in(r.module, wanted) if wanted else r.tested)]
     if not results:
         print("No tested mutants for the modules asked for.", file=sys.stderr)
         return 1
 
-    print(format_table(results))
+    if args.markdown:
+        load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+        print(format_markdown(with_package_totals(results), datetime.date.today(), load))
+        return 0
+    print(format_table(with_package_totals(results)))
     for r in results:
         unexplained = [n for n in r.survivors if args.all_survivors or n not in r.explained]
         if unexplained:
