@@ -835,3 +835,12 @@ def test_chebyshev_fit_keeps_the_pieces_in_order_when_one_is_refitted():
     t = np.linspace(-1.0, -1e-9, 50)
     np.testing.assert_allclose(fit(t), _t23(2 * t + 1, 0), rtol=0, atol=1e-11)
     np.testing.assert_allclose(fit(-t[::-1])[:, 0], np.sin(-t[::-1]), rtol=0, atol=1e-14)
+
+
+def test_chebyshev_fit_refits_on_twice_the_nodes_up_to_max_nodes():
+    # the aliased first fit (16 nodes) is refitted on 32: allowed when max_nodes is 32, refused below
+    fit = PiecewiseChebyshev.fit(_t23, [-1.0, 1.0], max_nodes=32)
+    assert len(fit.coefficients[0]) == 24
+    np.testing.assert_allclose(fit(np.linspace(-1.0, 1.0, 101)), _t23(np.linspace(-1.0, 1.0, 101), 0), atol=1e-12)
+    with pytest.raises(ValueError, match=r"not resolved on the piece \[-1, 1\] s with 16 Chebyshev nodes"):
+        PiecewiseChebyshev.fit(_t23, [-1.0, 1.0], max_nodes=31)
