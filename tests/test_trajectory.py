@@ -1015,3 +1015,20 @@ def test_a_line_within_the_reach_tolerance_of_the_axis_goes_through_it(offset, t
     else:
         with pytest.raises(Unreachable, match=r"passes 9e-10 mm from the base axis, not through it"):
             straight_line(Lynxmotion(), keys, 50.0)
+
+
+def test_keyframe_joints_bound_the_reach_by_the_position_alone():
+    # the bound |x|, |y|, |z| <= d1 + L1 + L2 + L3 reads the position, never the angles, and is inclusive
+    arm = Lynxmotion(L3=0.0)  # reach 700 mm
+    q = keyframe_joints(arm, [[500.0, 250.0, 100.0, 800.0, 0.0], [0.0, 0.0, 700.0, math.pi / 2, 0.0]])
+    np.testing.assert_allclose(q[1], [0.0, math.pi / 2, 0.0, 0.0, 0.0], atol=1e-12)
+    assert q[0, 0] == pytest.approx(math.atan2(250.0, 500.0), abs=1e-12)
+    with pytest.raises(Unreachable, match=r"the point \(2000, 0, 0\) mm is beyond the arm's reach of 850 mm"):
+        keyframe_joints(Lynxmotion(), [[2000.0, 0.0, 0.0, 0.0, 0.0]])  # 100 + 300 + 300 + 150
+
+
+def test_keyframe_joints_keep_to_the_joint_ranges_by_default():
+    narrow = Lynxmotion(L3=0.0, limits=((-0.2, 0.3),) + ((-math.pi, math.pi),) * 4)  # theta1 of K0 is 0.46 rad
+    with pytest.raises(Unreachable, match="keyframe K0 cannot be reached: pose .* no solution lies within"):
+        keyframe_joints(narrow, [[500.0, 250.0, 100.0, 0.0, 0.0]])
+    assert keyframe_joints(narrow, [[500.0, 250.0, 100.0, 0.0, 0.0]], limits=False).shape == (1, 5)
