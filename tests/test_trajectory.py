@@ -1032,3 +1032,14 @@ def test_keyframe_joints_keep_to_the_joint_ranges_by_default():
     with pytest.raises(Unreachable, match="keyframe K0 cannot be reached: pose .* no solution lies within"):
         keyframe_joints(narrow, [[500.0, 250.0, 100.0, 0.0, 0.0]])
     assert keyframe_joints(narrow, [[500.0, 250.0, 100.0, 0.0, 0.0]], limits=False).shape == (1, 5)
+
+
+@pytest.mark.parametrize("breaks", [[0.0, 1.0, 1.0], [0.0, 2.0, 1.0]])
+def test_sample_times_refuse_breaks_that_do_not_increase(breaks):
+    with pytest.raises(ValueError, match=rf"breaks must hold at least 2 increasing times, got \[{breaks[0]}, "):
+        sample_times(breaks, 0.1)
+
+
+def test_sample_times_name_the_first_six_breaks():
+    with pytest.raises(ValueError, match=r"got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"):
+        sample_times([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 5.0], 0.1)
