@@ -308,6 +308,22 @@ def test_no_solution_within_limits_message():
     assert np.isnan(arm.ik(np.array([pose, TABLE2[0]]), limits=True)[0]).all()
 
 
+def test_no_solution_within_limits_names_each_joint_out_of_range():
+    # theta1 limited to (-0.2, 0.3) rad: the pose's theta1 is atan2(250, 500) = 0.4636 (front) or 0.4636 - pi (back),
+    # all four out of range; the back-shoulder pair also has theta2 outside [0, 180] deg
+    limits = list(Lynxmotion().limits)
+    limits[0] = (-0.2, 0.3)
+    arm = Lynxmotion(limits=tuple(limits))
+    with pytest.raises(Unreachable) as caught:
+        arm.ik([500, 250, 100, 0, 0], limits=True)
+    message = str(caught.value)
+    assert (
+        "theta1 in [-11.4592, 17.1887] deg; the solutions have theta1 = 0.4636, 0.4636, -2.6779, -2.6779 rad" in message
+    )
+    assert "theta2 in [0, 180] deg; the solutions have theta2 = " in message
+    assert "theta3" not in message and "theta4" not in message and "theta5" not in message
+
+
 @pytest.mark.parametrize(
     "call, match",
     [

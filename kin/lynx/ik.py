@@ -14,7 +14,7 @@ from ..angles import wrap_unchecked
 from ..errors import Unreachable
 from .checks import _five, _fmt, _near, _wrapped
 from .model import _HALF_PI, _MATH, _NUMPY, BRANCHES, Elbow, Float, Shoulder, _Geometry, _Ops
-from .workspace import _in_limits
+from .workspace import _in_limits, _joints_in_limits
 
 if TYPE_CHECKING:
     from .arm import Lynxmotion
@@ -300,10 +300,17 @@ def _why_not(arm: Lynxmotion, pose: Float, shoulder: str, limits: bool, solution
     """Why ``ik`` found no solution for one pose: out of reach, or reachable only outside the joint ranges."""
     reachable = ~np.isnan(solutions[:, 0])
     if limits and reachable.any():
-        deg = np.degrees(arm.limits[1])
-        t2 = ", ".join(f"{a:.4f}" for a in solutions[reachable, 1])
-        return (
-            f"pose {_fmt(pose)} is reachable but no solution lies within the joint ranges "
-            f"(theta2 in [{deg[0]:g}, {deg[1]:g}] deg; the solutions have theta2 = {t2} rad)"
-        )
+        outside = _outside(arm, solutions[reachable])
+        return f"pose {_fmt(pose)} is reachable but no solution lies within the joint ranges ({outside})"
     return _reach_message(arm, pose, shoulder)
+
+
+def _outside(arm: Lynxmotion, solutions: Float) -> str:
+    """Each joint that some solution has out of its range: the range (deg) and those solutions' angles (rad)."""
+    bad = ~_joints_in_limits(arm, solutions)
+    parts = []
+    for j in np.flatnonzero(bad.any(axis=0)):  # the five joints, not configurations
+        lo, hi = np.degrees(arm.limits[j])
+        values = ", ".join(f"{a:.4f}" for a in solutions[bad[:, j], j])
+        parts.append(f"theta{j + 1} in [{lo:g}, {hi:g}] deg; the solutions have theta{j + 1} = {values} rad")
+    return "; ".join(parts)

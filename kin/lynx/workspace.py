@@ -271,7 +271,11 @@ def within_limits(arm: Lynxmotion, q: ArrayLike) -> bool | NDArray[np.bool_]:
 
 def _in_limits(arm: Lynxmotion, q: Float) -> NDArray[np.bool_]:
     """:meth:`within_limits` for a checked array of shape (..., 5)."""
+    return np.all(_joints_in_limits(arm, q), axis=-1)
+
+
+def _joints_in_limits(arm: Lynxmotion, q: Float) -> NDArray[np.bool_]:
+    """Joint by joint, whether each angle of a checked array (..., 5) lies in its range (shape (..., 5))."""
     lo = arm._lo
     a = lo + np.mod(q - lo, _TWO_PI)  # representative in [lo, lo + 2 pi)
-    ok = (a <= arm._hi + ANGLE_TOL) | (a >= lo + _TWO_PI - ANGLE_TOL) | arm._full
-    return np.all(ok, axis=-1)
+    return (a <= arm._hi + ANGLE_TOL) | (a >= lo + _TWO_PI - ANGLE_TOL) | arm._full
