@@ -34,9 +34,15 @@ PORT ?= 8866
 app: setup
 	$(BIN)/python tools/lecture_app.py --port $(PORT)
 
-## test: lint, the page bundle up to date, unit and property tests, the slow tests, docstring examples, notebooks
-## (nbval, strict), browser tests
-test: setup lint js-check unit slow doctest nbval browser
+## test: lint, the page bundle up to date, unit and property tests, docstring examples, then the browser tests beside
+## the slow tests and nbval (the browser tests mostly wait on the page and the kernel; each part's output is printed
+## whole when it ends)
+test: setup lint js-check unit doctest
+	$(MAKE) --no-print-directory -j2 --output-sync=target browser slow-nbval
+
+.PHONY: slow-nbval
+slow-nbval: setup
+	$(MAKE) --no-print-directory -j1 slow nbval
 
 lint: setup
 	$(BIN)/ruff check .
