@@ -42,7 +42,8 @@ test: setup lint js-check unit doctest
 
 .PHONY: slow-nbval
 slow-nbval: setup
-	$(MAKE) --no-print-directory -j1 slow nbval
+	$(SLOW_TESTS)
+	$(NBVAL_TESTS)
 
 lint: setup
 	$(BIN)/ruff check .
@@ -55,16 +56,18 @@ unit: setup
 
 ## slow: the slow tests: the exercises built and graded, the table of bad inputs (a test file per worker, so that
 ## the exercises are built once), Monte Carlo and symbolic checks
+SLOW_TESTS  = $(BIN)/python -m pytest tests -q -m slow -n auto --dist loadfile
+NBVAL_TESTS = $(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg \
+	$(NOTEBOOKS) -q -n auto --dist loadfile
 slow: setup
-	$(BIN)/python -m pytest tests -q -m slow -n auto --dist loadfile
+	$(SLOW_TESTS)
 
 doctest: setup
 	$(BIN)/python -m pytest --doctest-modules kin -q
 
 ## nbval: every notebook's saved outputs against a fresh run (strict), a notebook per worker
 nbval: setup
-	$(BIN)/python -m pytest --nbval --nbval-current-env --nbval-sanitize-with notebooks/sanitize.cfg $(NOTEBOOKS) -q \
-	    -n auto --dist loadfile
+	$(NBVAL_TESTS)
 
 browser: setup
 	$(BIN)/python -m pytest tests/browser -q

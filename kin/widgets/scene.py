@@ -168,28 +168,23 @@ class Preview:
 
     def state(self) -> dict[str, Any]:
         """The preview as the page reads it."""
-        if self.kind == "fk":
-            return {
-                "kind": "fk",
+        if self.kind in ("fk", "ik"):  # both draw the arm's chain from the printed FK
+            arm = {
+                "kind": self.kind,
                 "sliders": list(self.sliders),
-                "degrees": True,
                 "dims": list(self.dims),
                 "chain": self.chain,
                 "frames": list(self.frames),
                 "frame_size": self.frame_size,
             }
-        if self.kind == "ik":
+            if self.kind == "fk":
+                return {**arm, "degrees": True}
             return {
-                "kind": "ik",
-                "sliders": list(self.sliders),
+                **arm,
                 "degrees": [name in ("psi", "mu") for name in self.sliders],
                 "shoulder": self.branch[0],
                 "elbow": self.branch[1],
                 "signs": dict(self.signs),
-                "dims": list(self.dims),
-                "chain": self.chain,
-                "frames": list(self.frames),
-                "frame_size": self.frame_size,
                 "target": self.layer,
                 "layer": self.chain,
             }
