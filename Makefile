@@ -34,16 +34,10 @@ PORT ?= 8866
 app: setup
 	$(BIN)/python tools/lecture_app.py --port $(PORT)
 
-## test: lint, the page bundle up to date, unit and property tests, docstring examples, then the browser tests beside
-## the slow tests and nbval (the browser tests mostly wait on the page and the kernel; each part's output is printed
-## whole when it ends)
-test: setup lint js-check unit doctest
-	$(MAKE) --no-print-directory -j2 --output-sync=target browser slow-nbval
-
-.PHONY: slow-nbval
-slow-nbval: setup
-	$(SLOW_TESTS)
-	$(NBVAL_TESTS)
+## test: lint, the page bundle up to date, unit and property tests, docstring examples, the slow tests, notebooks
+## (nbval, strict), browser tests; one after the other (run beside the slow tests, the browser tests' waits for
+## JupyterLab to reopen a notebook timed out on 2 cores)
+test: setup lint js-check unit doctest slow nbval browser
 
 lint: setup
 	$(BIN)/ruff check .
