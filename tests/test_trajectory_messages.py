@@ -814,3 +814,33 @@ def test_time_at_refuses_arc_lengths_off_the_leg_showing_five(s):
     law = SpeedProfile(100.0, 50.0, "trapezoid", accel=100.0)
     with pytest.raises(ValueError, match=rf"^s must lie within the leg \[0, 100\] mm, got {re.escape(str(s[:5]))}$"):
         law.time_at(s)
+
+
+def test_a_line_back_past_the_axis_is_refused_at_its_own_change_of_shoulder():
+    # the first line goes through the base axis (the shoulder changes legitimately, front to back); the second
+    # comes back 1.47e-9 mm off it and changes back: the refusal names that change, which is 611 mm at 50 mm/s
+    # and then 300 mm more into the path (18.22 s), not the first one's
+    keys = [[-311, 0, 300, 0, 0], [300, 0, 300, 0, 0], [-311, 3e-9, 300, 0, 0]]
+    with pytest.raises(Unreachable) as refused:
+        straight_line(Lynxmotion(), keys, 50.0)
+    found = re.search(
+        r"between t = (\S+) s and (\S+) s .* passes 1\.47e-09 mm .* from the back to the front shoulder",
+        str(refused.value),
+    )
+    assert found is not None, str(refused.value)
+    assert float(found[1]) < 611 / 50 + 300 / 50 < float(found[2])
+
+
+def test_a_fit_between_samples_names_where_the_path_leaves_the_workspace():
+    # a vertical line 100 mm from the shoulder of an arm with L1 = 250, L2 = 400 crosses the ball of radius 150 mm
+    # that the wrist cannot reach, between its two samples (dt = 10 s): the refusal comes from the fit, and the
+    # time it names is at or before the line's entry into the ball, (200 - sqrt(150^2 - 100^2)) / 600 s
+    arm = Lynxmotion(L1=250.0, L2=400.0, L3=0.0)
+    line = straight_line(arm, [[100, 0, arm.d1 - 200, 0, 0], [100, 0, arm.d1 + 200, 0, 0]], 600.0, dt=10.0)
+    assert len(line.t) == 2
+    with pytest.raises(
+        ValueError, match=r"^the path cannot be followed between the samples near t = (\S+) s \(piece 0\)$"
+    ) as refused:
+        line.peak_joint_speed()
+    named = float(re.search(r"t = (\S+) s", str(refused.value))[1])
+    assert 0 <= named <= (200 - math.sqrt(150**2 - 100**2)) / 600
