@@ -758,3 +758,18 @@ def test_link_clearance_from_a_centre_at_the_edge_of_floating_point(arm):
         warnings.simplefilter("error")
         got = link_clearance(arm, q, [1e308, 1e308, 0.0], 1.0)
     assert np.all(np.isfinite(got)) and got.min() == pytest.approx(math.sqrt(2) * 1e308, rel=1e-12)
+
+
+def test_a_detour_at_constant_speed_does_not_accelerate_on_its_straight_pieces():
+    # line, arc, line at 20 mm/s: the end effector's acceleration J qdd + Jdot qd is zero on the lines, up to the
+    # first tangent point and after the last, and about v^2 / r on the arc (the qdd of each piece is its own)
+    arm = Lynxmotion()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # the start and goal lie 75 mm from the ball
+        plan = avoid_sphere(arm, START, GOAL, BALL, 20.0, Timing(20.0))
+    J, Jd = arm.jacobian(plan.q)[:, :3], arm.jacobian_dot(plan.q, plan.qd)[:, :3]
+    a = np.linalg.norm(np.einsum("nij,nj->ni", J, plan.qdd) + np.einsum("nij,nj->ni", Jd, plan.qd), axis=1)
+    _, first, last, _ = plan.clearance.waypoints
+    i, j = (int(np.argmin(np.linalg.norm(plan.p - w, axis=1))) for w in (first, last))
+    assert a[:i].max() < 1e-9 and a[j + 1 :].max() < 1e-9
+    assert a[i + 1 : j].min() == pytest.approx(20.0**2 / 70.0, rel=1e-6)

@@ -844,3 +844,15 @@ def test_a_fit_between_samples_names_where_the_path_leaves_the_workspace():
         line.peak_joint_speed()
     named = float(re.search(r"t = (\S+) s", str(refused.value))[1])
     assert 0 <= named <= (200 - math.sqrt(150**2 - 100**2)) / 600
+
+
+def test_a_line_into_the_stretched_elbow_is_refused_in_the_lines_name():
+    arm = Lynxmotion(L3=0.0)
+    keys = [[300.0, 0.0, arm.d1, 0.0, 0.0], [600.0, 0.0, arm.d1, 0.0, 0.0]]  # full reach at t = 300 / 50 = 6 s
+    with pytest.raises(
+        Unreachable,
+        match=r"^straight line \(constant, 50 mm/s\): at t = 6 s the end effector cannot move at the path's "
+        r"rate: the arm is elbow stretched, and J qd misses the wanted velocity \[50, 0, 0\] mm/s by 50 mm/s "
+        r"\(more than kin\.trajectory\.RATE_RTOL = 1e-06 of the path's speed\)$",
+    ):
+        straight_line(arm, keys, 50.0, dt=0.01, limits=False)
