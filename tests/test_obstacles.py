@@ -773,3 +773,20 @@ def test_a_detour_at_constant_speed_does_not_accelerate_on_its_straight_pieces()
     i, j = (int(np.argmin(np.linalg.norm(plan.p - w, axis=1))) for w in (first, last))
     assert a[:i].max() < 1e-9 and a[j + 1 :].max() < 1e-9
     assert a[i + 1 : j].min() == pytest.approx(20.0**2 / 70.0, rel=1e-6)
+
+
+def test_a_detour_that_meets_the_ball_within_a_millimetre_turns_there_on_the_ball():
+    # clearance 74.999 mm: the start, 125 mm from the centre, is 0.5 mm from its tangent point on the inflated
+    # ball; that point is a sample, where the velocity is tangent to the ball and the acceleration points at
+    # its centre, the arc's own values at 0.5 mm into the leg
+    arm = Lynxmotion()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        plan = avoid_sphere(arm, START, GOAL, BALL, 74.999, Timing(20.0))
+    k = int(np.argmin(np.linalg.norm(plan.p - plan.clearance.waypoints[1], axis=1)))
+    assert 0 < plan.t[k] < 1.0 / 20.0  # within the leg's first millimetre
+    radial = (plan.p[k] - BALL.centre) / np.linalg.norm(plan.p[k] - BALL.centre)
+    assert abs(plan.pd[k] @ radial) < 1e-9 * np.linalg.norm(plan.pd[k])
+    J, Jd = arm.jacobian(plan.q[k])[:3], arm.jacobian_dot(plan.q[k], plan.qd[k])[:3]
+    a = J @ plan.qdd[k] + Jd @ plan.qd[k]
+    assert np.linalg.norm(np.cross(a, radial)) < 1e-9 * np.linalg.norm(a)
