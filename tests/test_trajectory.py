@@ -1043,3 +1043,16 @@ def test_sample_times_refuse_breaks_that_do_not_increase(breaks):
 def test_sample_times_name_the_first_six_breaks():
     with pytest.raises(ValueError, match=r"got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"):
         sample_times([0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 5.0], 0.1)
+
+
+def test_a_reversal_along_x_alone_is_a_turn_of_the_velocity():
+    # only x's velocity jumps (+50 to -50 mm/s); y, z and the wrist angles are constant: continuity 0
+    keys = [[300.0, 0.0, 200.0, 0.0, 0.0], [400.0, 0.0, 200.0, 0.0, 0.0], [300.0, 0.0, 200.0, 0.0, 0.0]]
+    assert straight_line(ARM, keys, 50.0).continuity == 0
+
+
+def test_a_turn_of_the_wrist_alone_however_small_is_a_turn():
+    # collinear keyframes at constant speed (the position's velocity is the same either side) while psi turns
+    # by 1e-9 rad on the first leg and stops: the wrist angles' velocity jumps, against their own scale, not mm/s
+    keys = [[300.0, 0.0, 200.0, 0.0, 0.0], [350.0, 0.0, 200.0, 1e-9, 0.0], [400.0, 0.0, 200.0, 1e-9, 0.0]]
+    assert straight_line(ARM, keys, 50.0).continuity == 0

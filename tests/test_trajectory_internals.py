@@ -161,3 +161,13 @@ def test_a_step_the_rates_cannot_explain_is_refused():
         _steps_explained_or_refuse(q, np.zeros((3, 5)), np.zeros((3, 5)), t, "path")
     q[2, 0] = 0.09  # 0.9 rad/s on average: the rates explain it
     _steps_explained_or_refuse(q, np.full((3, 5), 0.9), np.zeros((3, 5)), t, "path")
+
+
+def test_a_path_motion_ends_each_leg_at_its_keyframe_exactly():
+    # at 29.85... mm/s the speed law's s(duration) rounds to 1 ulp below the leg's length (62.785... mm): the
+    # pose at the end of the leg is still the keyframe, bit for bit
+    A, B = [300.0, 0.0, 200.0, 0.0, 0.0], [300.0, 62.7850884381992, 200.0, 0.0, 0.0]
+    line = straight_line(ARM, [A, B], 29.85315275368506)
+    leg = line.motion.legs[0]
+    assert leg.law.s(np.array([leg.law.duration]))[0] < leg.law.length
+    assert line.motion.poses(line.t[-1:])[0].tolist() == B
