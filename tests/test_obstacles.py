@@ -20,7 +20,7 @@ from kin.obstacles import (
     required_clearance,
     sphere_clearance,
 )
-from kin.trajectory import Line, Timing
+from kin.trajectory import Line, Timing, follow_path
 
 START, GOAL = np.array([500.0, 250.0, 100.0, 0, 0]), np.array([500.0, 0.0, 100.0, 0, 0])
 BALL = Sphere([500.0, 125.0, 100.0], 50.0)
@@ -790,3 +790,14 @@ def test_a_detour_that_meets_the_ball_within_a_millimetre_turns_there_on_the_bal
     J, Jd = arm.jacobian(plan.q[k])[:3], arm.jacobian_dot(plan.q[k], plan.qd[k])[:3]
     a = J @ plan.qdd[k] + Jd @ plan.qd[k]
     assert np.linalg.norm(np.cross(a, radial)) < 1e-9 * np.linalg.norm(a)
+
+
+def test_a_line_into_a_detour_along_its_first_tangent_is_c1_by_the_arc():
+    # the line runs on into the detour's first tangent at the same speed: nothing jumps at that join up to the
+    # 4th derivative; the continuity is that of the arc's ends, where the acceleration jumps (v^2 / r)
+    arm = Lynxmotion()
+    detour = detour_paths(START, GOAL, BALL, 20.0)[0]
+    u = detour.pose(np.array([1.0]))[0, :3] - START[:3]
+    before = START.copy()
+    before[:3] -= 10.0 * u / np.linalg.norm(u)
+    assert follow_path(arm, [Line(before, START), detour], Timing(20.0)).continuity == 1
