@@ -1056,3 +1056,9 @@ def test_a_turn_of_the_wrist_alone_however_small_is_a_turn():
     # by 1e-9 rad on the first leg and stops: the wrist angles' velocity jumps, against their own scale, not mm/s
     keys = [[300.0, 0.0, 200.0, 0.0, 0.0], [350.0, 0.0, 200.0, 1e-9, 0.0], [400.0, 0.0, 200.0, 1e-9, 0.0]]
     assert straight_line(ARM, keys, 50.0).continuity == 0
+
+
+def test_the_task_spline_of_a_line_shorter_than_its_speed_in_a_second():
+    # 10 mm at 50 mm/s: the speed, in mm/s, is longer than the line; the spline still gives the samples
+    line = straight_line(ARM, [[300.0, 0.0, 200.0, 0.0, 0.0], [300.0, 10.0, 200.0, 0.0, 0.0]], 50.0, dt=0.01)
+    np.testing.assert_allclose(line.motion.task_spline(line.t), line.p, rtol=0, atol=1e-9)
