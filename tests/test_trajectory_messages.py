@@ -856,3 +856,34 @@ def test_a_line_into_the_stretched_elbow_is_refused_in_the_lines_name():
         r"\(more than kin\.trajectory\.RATE_RTOL = 1e-06 of the path's speed\)$",
     ):
         straight_line(arm, keys, 50.0, dt=0.01, limits=False)
+
+
+def test_a_motion_that_starts_at_minus_1e308_s_is_refused_for_its_samples_with_its_own_duration():
+    # t0 = -1e308 s and a leg of 1e308 s: the clock advances (to 0 s, finite), so the refusal is the samples',
+    # and the duration it names is t_end - t0 = 1e308 s
+    keys = [[300.0, 0.0, 200.0, 0.0, 0.0], [300.0, 100.0, 200.0, 0.0, 0.0]]
+    with pytest.raises(
+        ValueError,
+        match=r"^at speed 1e-306 mm/s \(accel 2e-306 mm/s\^2\) the motion lasts 1e\+308 s: this call would need "
+        r"inf samples",
+    ):
+        straight_line(ARM, keys, 1e-306, t0=-1e308)
+
+
+def test_a_trajectory_of_one_sample_has_its_keyframe_times_equal():
+    assert _samples([0.0]).keyframe_times.tolist() == [0.0, 0.0]  # non-decreasing: equal times are allowed
+
+
+def test_keyframe_times_that_go_back_are_refused_showing_six():
+    times = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 4.5]
+    with pytest.raises(
+        ValueError, match=r"^keyframe_times must be non-decreasing, got \[0\.0, 1\.0, 2\.0, 3\.0, 4\.0, 5\.0\]$"
+    ):
+        Trajectory(
+            t=np.arange(7.0),
+            q=np.zeros((7, 5)),
+            qd=np.zeros((7, 5)),
+            qdd=np.zeros((7, 5)),
+            p=np.zeros((7, 3)),
+            keyframe_times=times,
+        )
