@@ -1062,3 +1062,35 @@ def test_the_task_spline_of_a_line_shorter_than_its_speed_in_a_second():
     # 10 mm at 50 mm/s: the speed, in mm/s, is longer than the line; the spline still gives the samples
     line = straight_line(ARM, [[300.0, 0.0, 200.0, 0.0, 0.0], [300.0, 10.0, 200.0, 0.0, 0.0]], 50.0, dt=0.01)
     np.testing.assert_allclose(line.motion.task_spline(line.t), line.p, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    "end, gap, joined",
+    [
+        # the join tolerance is JOIN_RTOL = 1e-9 of the largest |entry| of the pose, and at least of 1 mm
+        (500.0, 0.5e-9 * 500, True),
+        (500.0, 1.5e-9 * 500, False),
+        (1.5, 1.2e-9, True),  # of 1.5 mm
+        (0.5, 1.2e-9, False),  # of 1 mm, not of 2
+    ],
+)
+def test_geometries_are_joined_to_a_billionth_of_their_size(end, gap, joined):
+    first = Line([end, 0.0, 0.0, 0.0, 0.0], [end, end, 0.0, 0.0, 0.0])
+    second = Line([end, end + gap, 0.0, 0.0, 0.0], [end, 2 * end, 0.0, 0.0, 0.0])
+    try:  # the join is checked first; a joined path may then be out of reach, which is not the point here
+        follow_path(ARM, [first, second], 50.0, limits=False)
+    except ValueError as exc:
+        refused = "geometries[1] must start where geometries[0] ends" in str(exc)
+    else:
+        refused = False
+    assert refused is not joined
+
+
+def test_follow_path_keeps_to_the_joint_ranges_by_default():
+    arm = Lynxmotion(
+        L3=0.0, limits=((0.0, 1.0), (0.0, math.pi), (0.0, 2 * math.pi), (0.0, 2 * math.pi), (-math.inf, math.inf))
+    )
+    line = Line([300.0, -100.0, 200.0, 0.0, 0.0], [300.0, -50.0, 200.0, 0.0, 0.0])  # theta1 < 0 (or > pi - 0.4)
+    assert len(follow_path(arm, [line], 50.0, limits=False).t) > 1
+    with pytest.raises(Unreachable):
+        follow_path(arm, [line], 50.0)
