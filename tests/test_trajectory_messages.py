@@ -887,3 +887,21 @@ def test_keyframe_times_that_go_back_are_refused_showing_six():
             p=np.zeros((7, 3)),
             keyframe_times=times,
         )
+
+
+def test_keyframe_joints_names_the_shoulder_asked_for_in_its_refusal():
+    with pytest.raises(
+        Unreachable,
+        match=r"^keyframe K1 cannot be reached: pose \[650, 0, 100, 0, 0\]: wrist centre is 50 mm beyond the reach "
+        r"L1 \+ L2 = 600 mm of the shoulder \(distance 650 mm\) \(back shoulder\)$",
+    ):
+        keyframe_joints(Lynxmotion(L3=0.0), [[300, 0, 200, 0, 0], [650, 0, 100, 0, 0]], shoulder="back")
+
+
+def test_a_speed_law_takes_one_time_or_a_list_and_shows_five_it_refuses():
+    law = SpeedProfile(100.0, 50.0)
+    assert law.s(0.5).tolist() == [25.0]
+    with pytest.raises(
+        ValueError, match=r"^tau must lie within the leg's duration \[0, 2\] s, got \[-1\.0, 1\.0, 1\.5, 2\.0, 0\.0\]$"
+    ):
+        law.s([-1.0, 1.0, 1.5, 2.0, 0.0, 0.5])
