@@ -905,3 +905,14 @@ def test_a_speed_law_takes_one_time_or_a_list_and_shows_five_it_refuses():
         ValueError, match=r"^tau must lie within the leg's duration \[0, 2\] s, got \[-1\.0, 1\.0, 1\.5, 2\.0, 0\.0\]$"
     ):
         law.s([-1.0, 1.0, 1.5, 2.0, 0.0, 0.5])
+
+
+@pytest.mark.parametrize(
+    "breaks, dt, span",
+    [([0.0, 1e300], 1e-10, "1e\\+300"), ([-1e308, 1e308], 1.0, "inf")],  # T / dt overflows; the span itself does
+)
+def test_sample_times_refuses_a_span_beyond_floating_point_without_a_warning(breaks, dt, span):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=rf"^this call would need inf samples \(duration {span} s / dt {dt:g} s\)"):
+            trajectory.sample_times(breaks, dt)

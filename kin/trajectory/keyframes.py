@@ -111,15 +111,16 @@ def sample_times(breaks: ArrayLike, dt: float) -> NDArray[np.float64]:
     [0.0, 0.3333333333333333, 0.6666666666666666, 1.0, 1.25]
     """
     b = finite_array(breaks, "breaks", ndim=(1,))
-    if len(b) < 2 or np.any(np.diff(b) <= 0):
+    with np.errstate(over="ignore"):  # breaks 2e308 apart: a span of inf s, refused below for its samples
+        T = np.diff(b)
+    if len(b) < 2 or np.any(T <= 0):
         raise ValueError(f"breaks must hold at least 2 increasing times, got {b.tolist()[:6]}")
     dt = positive_scalar(dt, "dt", unit="s")
-    T = np.diff(b)
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         need = float(np.sum(np.ceil(T / dt))) + 1
     if not need <= MAX_SAMPLES:
         raise ValueError(
-            f"this call would need {need:.3g} samples (duration {b[-1] - b[0]:g} s / dt {dt:g} s), "
+            f"this call would need {need:.3g} samples (duration {float(b[-1]) - float(b[0]):g} s / dt {dt:g} s), "
             f"above the limit of {MAX_SAMPLES:.0e} samples per trajectory (kin.trajectory.MAX_SAMPLES)"
         )
     n = np.maximum(1, np.ceil(T / dt - DT_SLACK).astype(np.int64))
