@@ -63,8 +63,9 @@ doctest: setup
 nbval: setup
 	$(NBVAL_TESTS)
 
+## browser: the browser tests, on two workers of a JupyterLab and a Chromium each (tests/browser/conftest.py)
 browser: setup
-	$(BIN)/python -m pytest tests/browser -q
+	$(BIN)/python -m pytest tests/browser -q -n 2 --dist loadgroup
 
 ## html: execute every notebook headless and write static HTML to build/html/ that works offline, opened from disk:
 ## each panel as the picture of its last state, MathJax copied beside the pages (tools/static_html.py)
