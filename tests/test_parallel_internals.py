@@ -43,66 +43,69 @@ def test_univariate_is_a_trigonometric_polynomial_of_degree_3():
         assert np.abs(c64[4:]).max() < 1e-13 * np.abs(c64).max() < np.abs(c64[3])
 
 
-def test_companion_roots_trim_each_end_alone():
-    lead = np.array([2.0, -3.0, 1.0, 0.0], dtype=complex)  # (z - 1)(z - 2), a zero leading term
-    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(lead)), [1.0, 2.0], atol=1e-12)
-    trail = np.array([0.0, 2.0, -3.0, 1.0], dtype=complex)  # z (z - 1)(z - 2): the root 0 dropped
-    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(trail)), [1.0, 2.0], atol=1e-12)
-    inner = np.array([1.0, 0.0, -1.0], dtype=complex)  # a zero inside stays
-    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(inner)), [-1.0, 1.0], atol=1e-12)
-    # negligible means relative to the largest coefficient: 1e-14 against 1e4 is dropped, against 1 it is not
-    tiny = np.array([2e4, -3e4, 1e4, 1e-14], dtype=complex)
-    assert P_fk._companion_roots(tiny).size == 2
-    assert P_fk._companion_roots(np.array([2.0, -3.0, 1.0, 1e-14], dtype=complex)).size == 3
+def half_angle_product(alpha, roots, pair=None):
+    """prod sin((alpha - root) / 2) over an even number of roots, times (c + cos(alpha - delta)) for pair =
+    (c, delta): a trigonometric polynomial of degree 3 with exactly those real roots."""
+    out = np.prod([np.sin(0.5 * (np.asarray(alpha) - g)) for g in roots], axis=0)
+    return out if pair is None else out * (pair[0] + np.cos(np.asarray(alpha) - pair[1]))
 
 
-def test_companion_roots_match_numpy_and_drop_vanishing_ends(rng):
-    for degree in (1, 2, 4, 6):
-        c = rng.normal(size=degree + 1) + 1j * rng.normal(size=degree + 1)
-        ours = np.sort_complex(P_fk._companion_roots(c))
-        theirs = np.sort_complex(np.roots(c[::-1]))
-        np.testing.assert_allclose(ours, theirs, rtol=1e-9)
-    c = np.array([0.0, 0.0, 2.0, -3.0, 1.0, 0.0, 1e-30], dtype=complex)  # z^2 (z - 1)(z - 2): a degree-2 core
-    np.testing.assert_allclose(np.sort_complex(P_fk._companion_roots(c)), [1.0, 2.0], atol=1e-12)
-    assert P_fk._companion_roots(np.array([0.0, 3.0, 0.0], dtype=complex)).size == 0
+def test_orientations_are_the_real_roots_whichever_sample_leads(rng):
+    """The sextic in tan((alpha - beta) / 2) has the same real roots for every choice of the leading sample,
+    roots at a sample (t = 0 for the opposite one) included; a pair of complex roots is left out."""
+    samples = 2 * np.pi * np.arange(8) / 8
+    cases = [(rng.uniform(-np.pi, np.pi, 6), None) for _ in range(20)]
+    cases += [(rng.uniform(-np.pi, np.pi, 4), (rng.uniform(1.2, 3.0), rng.uniform(-np.pi, np.pi))) for _ in range(20)]
+    cases.append((np.array([samples[1], samples[3], 0.4, -2.0, 2.9, -0.7]), None))  # roots at two samples
+    for roots, pair in cases:
+        F = half_angle_product(samples, roots, pair)
+        want = np.sort(np.angle(np.exp(1j * roots)))
+        for j in np.nonzero(np.abs(F) >= 0.05 * np.abs(F).max())[0]:
+            got = np.sort(P_fk._orientations(F, int(j)))
+            assert len(got) == len(want)
+            gap = np.abs(np.angle(np.exp(1j * (got[:, None] - want[None, :])))).min(axis=1)
+            assert gap.max() < 1e-9
 
 
-def test_polish_converges_quadratically_from_a_perturbed_start():
-    robot = Planar3RRR()
-    pose = np.array([30.0, -20.0, 0.3])
-    theta = robot.ik(*pose, "-+-")
+def legs_of(robot, pose, mode):
+    theta = robot.ik(*pose, mode)
     s = robot._scale
     E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
-    start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
-    r, L = robot.r / s, robot.L / s
-    X, res, taken = P_fk._polish(start, E, r, L)
-    assert res[0] < 1e-15 and same_pose(X[0] * [s, s, 1], pose) < 1e-11
+    return E.tolist(), [robot.r / s * u for u in np.exp(1j * P.PHI).tolist()], robot.L / s, s
+
+
+def test_newton_converges_quadratically_from_a_perturbed_start():
+    robot = Planar3RRR()
+    pose = np.array([30.0, -20.0, 0.3])
+    e, rU, L, s = legs_of(robot, pose, "-+-")
+    C0, a0 = complex(30.5, -20.4) / s, 0.3 + 3e-3
+    C, a, res, taken = P_fk._newton(C0, a0, e, rU, L)
+    assert res < 1e-15 and same_pose((C.real * s, C.imag * s, a), pose) < 1e-11
     assert 3 <= taken <= 5 < FK_NEWTON_STEPS  # stops once converged, well before the limit
-    X1, res1, taken1 = P_fk._polish(start, E, r, L, steps=1)
-    X0, res0, taken0 = P_fk._polish(start, E, r, L, steps=0)
+    _, _, res1, taken1 = P_fk._newton(C0, a0, e, rU, L, steps=1)
+    C00, a00, res0, taken0 = P_fk._newton(C0, a0, e, rU, L, steps=0)
     assert (taken0, taken1) == (0, 1)
-    assert res0[0] > 1e-4 > res1[0] > 1e-12  # one step is not enough: the loop really iterates
-    np.testing.assert_array_equal(X0, start)
-    Xc, resc, takenc = P_fk._polish(X, E, r, L)  # already converged: no step at all
-    assert takenc == 0 and resc[0] == res[0]
+    assert res0 > 1e-4 > res1 > 1e-12  # one step is not enough: the loop really iterates
+    assert (C00, a00) == (C0, a0)
+    _, _, resc, takenc = P_fk._newton(C, a, e, rU, L)  # already converged: no step at all
+    assert takenc == 0 and resc == res
 
 
-def test_polish_falls_back_to_least_squares(monkeypatch):
+def test_newton_step_is_the_linear_solve_and_falls_back_to_least_squares(monkeypatch):
     robot = Planar3RRR()
     pose = np.array([30.0, -20.0, 0.3])
-    theta = robot.ik(*pose, "-+-")
-    s = robot._scale
-    E = ((robot.base_joints[:, 0] + 1j * robot.base_joints[:, 1]) + robot.SA * np.exp(1j * theta)) / s
-    start = ((pose + [0.5, -0.4, 3e-3]) * [1 / s, 1 / s, 1])[None, :]
-    want = P_fk._polish(start, E, robot.r / s, robot.L / s)
-
-    def singular(*args, **kwargs):
-        raise np.linalg.LinAlgError("Singular matrix")
-
-    monkeypatch.setattr(np.linalg, "solve", singular)
-    got = P_fk._polish(start, E, robot.r / s, robot.L / s)
-    np.testing.assert_allclose(got[0], want[0], atol=1e-14)
-    assert got[2] == want[2] and got[1][0] < 1e-15
+    e, rU, L, s = legs_of(robot, pose, "-+-")
+    C0, a0 = complex(30.5, -20.4) / s, 0.3 + 3e-3
+    p, w, m, _ = P_fk._legs(C0, a0, e, rU, L)
+    J = np.array([[wi.real, wi.imag, -(wi.conjugate() * pi).imag] for wi, pi in zip(w, p)])
+    d = np.linalg.solve(J, [0.5 * (mi - L) * (mi + L) for mi in m])
+    dC, da = P_fk._newton_step(p, w, m, L)
+    np.testing.assert_allclose([dC.real, dC.imag, da], d, rtol=1e-12, atol=1e-15)
+    want = P_fk._newton(C0, a0, e, rU, L)
+    monkeypatch.setattr(P_fk, "_newton_step", lambda *args: None)  # as if every matrix were singular
+    got = P_fk._newton(C0, a0, e, rU, L)
+    assert abs(got[0] - want[0]) < 1e-14 and abs(got[1] - want[1]) < 1e-14
+    assert got[3] == want[3] and got[2] < 1e-15
 
 
 def test_distinct_of_two_rows_and_of_positions():

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import cmath
+import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -39,9 +41,10 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     ``|C + a_i(alpha)| = L`` with ``a_i = r Rot(alpha) u_i - E_i``. For a fixed ``alpha`` the
     differences of the three equations are *linear* in ``C``; solving them and substituting
     into the first leaves one equation ``F(alpha) = 0``, a trigonometric polynomial of degree
-    3 in ``alpha`` (degree 6 in ``tan(alpha / 2)``). Its coefficients come exactly from 8
-    samples by an FFT, and *all* its roots from the eigenvalues of the companion matrix of
-    ``z^3 F(z)`` (``z = e^{i alpha}``); roots on the unit circle are the real orientations.
+    3 in ``alpha`` (degree 6 in ``t = tan((alpha - beta) / 2)``). 8 samples determine it exactly;
+    the sextic's coefficients are a fixed linear map of them, and *all* its roots the eigenvalues of
+    its real companion matrix (beta is half a turn from the largest sample, so the degree never
+    drops); the roots that map onto the unit circle ``|e^{i alpha}| = 1`` are the real orientations.
     Where the linear step is rank-deficient (two of the circles ``|C + a_i| = L`` coincide,
     which happens when a side of the elbow triangle equals the platform's), ``C`` comes from
     intersecting the two distinct circles instead. Each candidate is polished by Newton's
@@ -83,8 +86,13 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     E = (robot._base_z + robot.SA * np.exp(1j * theta)) / s
     r, L = robot.r / s, robot.L / s
     start, continuum = _starting_poses(E, r, L)
-    X, residual, _ = _polish(start, E, r, L)
-    X = X[residual <= FK_RESIDUAL_TOL * (robot.SA + robot.L) / s]
+    e, rU, tol = E.tolist(), [r * u for u in _U.tolist()], FK_RESIDUAL_TOL * (robot.SA + robot.L) / s
+    rows = []
+    for C, alpha in start:  # at most six candidates (and a few where two leg circles coincide)
+        C, alpha, residual, _ = _newton(C, alpha, e, rU, L)
+        if residual <= tol:
+            rows.append((C.real, C.imag, alpha))
+    X = np.array(rows).reshape(-1, 3)
     if continuum is not None:
         raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, E, r, L)])
     return _to_poses(robot, X)
@@ -93,11 +101,10 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
 def _to_poses(robot: Planar3RRR, X: Float) -> Float:
     """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
     a = X[:, 2]
-    if not ((a > -np.pi) & (a <= np.pi)).all():  # Newton's steps may cross +-pi
+    if len(a) and not (a.min() > -np.pi and a.max() <= np.pi):  # Newton's steps may cross +-pi
         X = np.column_stack([X[:, :2], wrap_unchecked(a)])
     X = _distinct(X[np.argsort(X[:, 2])])
-    X[:, :2] *= robot._scale
-    return X
+    return X * [robot._scale, robot._scale, 1.0]
 
 
 def _self_motion(robot: Planar3RRR, theta: Float, continuum: _Continuum, isolated: Float) -> SelfMotion:
@@ -140,11 +147,27 @@ class _Continuum(NamedTuple):
 class _Univariate(NamedTuple):
     """The pieces of F(alpha) at orientations alpha (arrays over alpha; lengths scaled)."""
 
-    D: NDArray[np.complex128]  # (n, 2): rows D_i = 2 (a_i - a_1), i = 2, 3, of the linear step
+    D2: NDArray[np.complex128]  # (n,): rows D_i = 2 (a_i - a_1), i = 2, 3, of the linear step
+    D3: NDArray[np.complex128]
     det: Float  # (n,): its determinant, Im(conj(D_2) D_3)
     adj: NDArray[np.complex128]  # (n,): det * C
     F: Float  # (n,): |adj + a_1 det|^2 - (L det)^2
     size: Float  # (n,): |adj + a_1 det|^2 + (L det)^2, the size of what cancels in F
+
+
+def _linear_step(z: Any, E: Any, r: float) -> tuple[Any, Any, Any, Any, Any]:
+    """The linear step of :func:`_univariate` at ``z = e^{i alpha}``: ``a_1``, the rows ``D_2, D_3``, ``det``, ``adj``.
+
+    ``z`` is an array (the samples) or one complex number (a candidate orientation), ``E`` the three
+    elbows; the same lines serve both, one leg after the other.
+    """
+    a1, a2, a3 = z * (r * _U3[0]) - E[0], z * (r * _U3[1]) - E[1], z * (r * _U3[2]) - E[2]
+    D2, D3 = 2.0 * (a2 - a1), 2.0 * (a3 - a1)
+    sq1 = (a1 * a1.conjugate()).real
+    b2, b3 = sq1 - (a2 * a2.conjugate()).real, sq1 - (a3 * a3.conjugate()).real
+    det = (D2.conjugate() * D3).imag
+    adj = 1j * (b3 * D2 - b2 * D3)
+    return a1, D2, D3, det, adj
 
 
 def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, L: float) -> _Univariate:
@@ -155,112 +178,127 @@ def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, 
     those of legs 2 and 3 gives ``Re(conj(D_i) C) = b_i`` with ``D_i = 2 (a_i - a_1)``; by
     Cramer's rule ``C = i (b_3 D_2 - b_2 D_3) / det`` with ``det = Im(conj(D_2) D_3)``.
     """
-    a = z[:, None] * (r * _U) - E
-    D = 2.0 * (a[:, 1:] - a[:, :1])
-    sq = (a * a.conj()).real
-    b = sq[:, :1] - sq[:, 1:]
-    det = (D[:, 0].conj() * D[:, 1]).imag
-    adj = 1j * (b[:, 1] * D[:, 0] - b[:, 0] * D[:, 1])
-    w = adj + a[:, 0] * det
+    a1, D2, D3, det, adj = _linear_step(z, E, r)
+    w = adj + a1 * det
     ww, dd = (w * w.conj()).real, (L * det) ** 2
-    return _Univariate(D, det, adj, ww - dd, ww + dd)
+    return _Univariate(D2, D3, det, adj, ww - dd, ww + dd)
 
 
-def _regular(D: NDArray[np.complex128], det: Float, L: float, tol: float) -> NDArray[np.bool_]:
-    """Where the linear step (rows D, (k, 2)) is regular: ``|det|`` above ``tol`` times its largest squared row.
+def _regular(D2: Any, D3: Any, det: Any, L: float, tol: float, maximum: Callable[[Any, Any], Any] = np.maximum) -> Any:
+    """Where the linear step (rows D2, D3) is regular: ``|det|`` above ``tol`` times its largest squared row.
 
     The rows are measured against at least ``(2 L)^2``: rows much shorter than the circles' radius
-    mean two nearly coinciding circles, which the linear step cannot separate either.
+    mean two nearly coinciding circles, which the linear step cannot separate either. Arrays, or one
+    candidate's numbers with ``maximum=max``.
     """
-    rows = np.maximum((D * D.conj()).real.max(axis=1), 4 * L * L)
-    return np.abs(det) > tol * rows
+    rows = maximum(maximum((D2 * D2.conjugate()).real, (D3 * D3.conjugate()).real), 4 * L * L)
+    return abs(det) > tol * rows
 
 
-def _companion_roots(coefficients: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """All roots of ``sum_k coefficients[k] z^k`` as eigenvalues of its companion matrix.
+def _orientations(F: Float, j: int) -> list[float]:
+    """The orientations alpha (rad) where F vanishes, from its samples ``F`` at :data:`_SAMPLES`.
 
-    Leading (and trailing) coefficients that are zero to rounding are dropped first, so that a
-    lower degree does not produce roots at infinity (or at zero).
+    They are the real roots of the sextic ``(1 + t^2)^3 F(beta + 2 atan t)``, whose coefficients are a fixed
+    linear map of the samples (their DFT and the substitution ``e^{i alpha} = e^{i beta} (1 + i t) / (1 - i t)``,
+    :data:`_CAYLEY`), found as the eigenvalues of its real companion matrix. beta is half a turn from the
+    sample ``j`` of largest ``|F|``, so the leading coefficient is that sample: the degree never drops and no
+    root is at infinity. Each root maps back to ``z``; those with ``| |z| - 1 |`` under
+    :data:`FK_UNIT_CIRCLE_TOL` are kept, as the unit-circle roots of ``z^3 F(z)`` would be.
     """
-    size = np.abs(coefficients)
-    small = _EIGHT_EPS * size.max()
-    c = coefficients
-    if not (size[0] > small and size[-1] > small):
-        live = np.nonzero(size > small)[0]
-        c = coefficients[live[0] : live[-1] + 1]
-    degree = len(c) - 1
-    if degree < 1:
-        return np.empty(0, dtype=complex)
-    M = np.eye(degree, k=-1, dtype=complex) if degree != 6 else _COMPANION6.copy()
-    M[:, -1] = c[:-1] * (-1.0 / c[-1])
-    if np.isfinite(M).all():  # LAPACK's geev as numpy calls it, without numpy's checks around it
-        roots, _, _, info = _ZGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)
-        if info == 0:
-            return roots
-    return np.linalg.eigvals(M).astype(complex)  # numpy's own errors for what geev refuses
+    p = F @ _CAYLEY[j]  # lowest power first; p[6] = F[j], the largest sample
+    M = _COMPANION6.copy()
+    M[:, -1] = p[:-1] * (-1.0 / p[-1])
+    wr, wi, _, _, info = _DGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)  # numpy's geev, without its checks
+    roots = (wr + 1j * wi if info == 0 else np.linalg.eigvals(M)).tolist()  # numpy's own error where geev fails
+    turn, alpha = complex(_SAMPLES[j - 4]), []  # e^{i beta}
+    for t in roots:  # six eigenvalues
+        den = 1.0 - 1j * t  # zero only for t = -i, z at infinity: not on the circle
+        if den and abs(abs((1.0 + 1j * t) / den) - 1.0) < FK_UNIT_CIRCLE_TOL:
+            alpha.append(cmath.phase(turn * (1.0 + 1j * t) / den))
+    return alpha
 
 
-_EIGHT_EPS = 8 * np.finfo(float).eps
-(_ZGEEV,) = get_lapack_funcs(("geev",), dtype=np.complex128)
-_COMPANION6 = np.eye(6, k=-1, dtype=complex)  # the sextic's, copied rather than built for every call
+def _cayley_maps() -> Float:
+    """(8, 8, 7): for each sample j, the map from the 8 samples of F to the sextic of :func:`_orientations`.
+
+    ``F = sum_{|k| <= 3} c_k z^k`` with ``c_k`` the DFT of the samples (F has degree 3, so 8 samples alias
+    nothing), and ``z^k = e^{i k beta} (1 + i t)^{3 + k} (1 - i t)^{3 - k} / (1 + t^2)^3``; the imaginary
+    parts cancel (F is real), so each map is real.
+    """
+    k = np.arange(-3, 4)
+    n = np.arange(_FFT_SAMPLES)
+    plus, minus = np.array([1.0, 1j]), np.array([1.0, -1j])  # 1 + i t, 1 - i t, lowest power first
+    basis = []
+    for kk in k:
+        poly = np.ones(1, dtype=complex)
+        for factor, times in ((plus, 3 + kk), (minus, 3 - kk)):
+            for _ in range(times):
+                poly = np.convolve(poly, factor)
+        basis.append(poly)
+    dft = np.exp(-2j * np.pi * np.outer(n, k) / _FFT_SAMPLES) / _FFT_SAMPLES  # (8 samples, 7 k)
+    maps = [(dft * _SAMPLES[j - 4] ** k) @ np.array(basis) for j in range(_FFT_SAMPLES)]  # e^{i beta} = -z_j
+    return np.ascontiguousarray(np.real(maps))
 
 
-def _starting_poses(E: NDArray[np.complex128], r: float, L: float) -> tuple[Float, _Continuum | None]:
-    """Starting poses (x, y, alpha) for Newton (scaled units), and a continuum of solutions if there is one.
+(_DGEEV,) = get_lapack_funcs(("geev",), dtype=np.float64)
+_COMPANION6 = np.eye(6, k=-1)  # the sextic's, copied rather than built for every call
+_CAYLEY = _cayley_maps()
+_DFT = np.exp(-2j * np.pi * np.outer(np.arange(_FFT_SAMPLES), np.arange(4)) / _FFT_SAMPLES) / _FFT_SAMPLES
+_U3: tuple[complex, complex, complex] = tuple(_U.tolist())  # type: ignore[assignment]
 
-    The orientations are the roots of F on the unit circle, from its exact Fourier coefficients (an
-    FFT of 8 samples) and the companion matrix of ``z^3 F(z)``, and the orientations where two of
-    the leg circles coincide. ``C`` comes from the linear step at those orientations; where that is
-    (nearly) rank-deficient, from the intersections of the two leg circles whose centres are
-    farthest apart (at a true orientation the pose lies on both).
+
+def _starting_poses(
+    E: NDArray[np.complex128], r: float, L: float
+) -> tuple[list[tuple[complex, float]], _Continuum | None]:
+    """Starting poses ``(C, alpha)`` for Newton (scaled units), and a continuum of solutions if there is one.
+
+    The orientations are the roots of F on the unit circle, from its 8 samples (:func:`_orientations`),
+    and the orientations where two of the leg circles coincide. ``C`` comes from the linear step at
+    those orientations; where that is (nearly) rank-deficient, from the intersections of the two leg
+    circles whose centres are farthest apart (at a true orientation the pose lies on both).
 
     Two kinds of continuum: where all three circles coincide at one orientation, the platform
     slides along them (a translation); where F vanishes identically while the linear step is
     regular, every orientation has a pose (a rotation, e.g. about coinciding elbows when L = r).
     """
     uni = _univariate(_SAMPLES, E, r, L)
-    c = np.fft.rfft(uni.F) / _FFT_SAMPLES  # F = sum_{|k| <= 3} c_k z^k, c_{-k} = conj(c_k)
+    size = np.abs(uni.F)
+    j = int(size.argmax())
     e = E.tolist()
     q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]  # = e^{i alpha} where circles i and j coincide
-    alpha = np.array([cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL])
+    alpha = [cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL]
     continuum: _Continuum | None = None
-    if np.abs(c).max() <= FK_ZERO_TOL * uni.size.max():  # F vanishes identically
-        if np.any(_regular(uni.D, uni.det, L, FK_ZERO_TOL)):
+    zero = FK_ZERO_TOL * uni.size.max()  # F vanishes identically where its coefficients c_k are below this:
+    if size[j] <= 7 * zero and np.abs(uni.F @ _DFT).max() <= zero:  # max |c_k| <= max |F| <= 7 max |c_k|
+        if np.any(_regular(uni.D2, uni.D3, uni.det, L, FK_ZERO_TOL)):
             continuum = _Continuum(False, _rotation_sample(E, r, L), 0j)
         # else the linear step is singular for every alpha: solutions only where two circles coincide
     else:
-        roots = _companion_roots(np.concatenate([c[3:0:-1].conj(), c[:4]]))  # z^3 F(z), lowest power first
-        on_circle = np.angle(roots[np.abs(np.abs(roots) - 1.0) < FK_UNIT_CIRCLE_TOL])
-        alpha = np.concatenate([on_circle, alpha]) if len(alpha) else on_circle
-    z = np.exp(1j * alpha)
-    at = _univariate(z, E, r, L)
-    regular = _regular(at.D, at.det, L, FK_RANK_TOL)
-    if regular.all():
-        C = at.adj / at.det
-        X = np.empty((len(alpha), 3))
-        X[:, 0], X[:, 1], X[:, 2] = C.real, C.imag, alpha
-        return X, continuum
-    C = at.adj[regular] / at.det[regular]
-    rows = [np.column_stack([C.real, C.imag, alpha[regular]])]
-    for k in np.nonzero(~regular)[0]:  # the few rank-deficient candidates
-        centres = E - r * z[k] * _U  # the leg circles |C - centre_i| = L
-        gaps = np.abs(centres[:, None] - centres[None, :])
-        i, j = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
-        if gaps[i, j] <= _annulus.COINCIDENT_TOL * L:
-            C = centres[0] + L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False))
-            continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, alpha[k])]), complex(centres[0]))
+        alpha = _orientations(uni.F, j) + alpha
+    start = []
+    for a in alpha:  # at most six roots, and the few orientations where two circles coincide
+        z = cmath.exp(1j * a)
+        _, D2, D3, det, adj = _linear_step(z, e, r)
+        if _regular(D2, D3, det, L, FK_RANK_TOL, max):
+            start.append((adj / det, a))
             continue
-        hit = _annulus.intersect_circles([centres[i].real, centres[i].imag], L, [centres[j].real, centres[j].imag], L)
-        if hit.n_points > 0:
-            rows.append(np.column_stack([hit.points, np.full(2, alpha[k])]))
-    return np.vstack(rows), continuum
+        centres = E - r * z * _U  # rank-deficient: the leg circles |C - centre_i| = L
+        gaps = np.abs(centres[:, None] - centres[None, :])
+        i, k = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
+        if gaps[i, k] <= _annulus.COINCIDENT_TOL * L:
+            C = centres[0] + L * np.exp(1j * np.linspace(0, 2 * np.pi, 8, endpoint=False))
+            continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, a)]), complex(centres[0]))
+            continue
+        hit = _annulus.intersect_circles([centres[i].real, centres[i].imag], L, [centres[k].real, centres[k].imag], L)
+        start += [(complex(x, y), a) for x, y in hit.points[: hit.n_points].tolist()]
+    return start, continuum
 
 
 def _rotation_sample(E: NDArray[np.complex128], r: float, L: float) -> Float:
     """Poses (scaled units) along a continuum where F vanishes identically: C(alpha) for eight alpha."""
     alpha = np.linspace(-np.pi, np.pi, 9)[1:]
     uni = _univariate(np.exp(1j * alpha), E, r, L)
-    ok = _regular(uni.D, uni.det, L, FK_RANK_TOL)
+    ok = _regular(uni.D2, uni.D3, uni.det, L, FK_RANK_TOL)
     C = uni.adj[ok] / uni.det[ok]
     return np.column_stack([C.real, C.imag, alpha[ok]])
 
@@ -271,48 +309,65 @@ def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r:
         gap = np.abs(np.angle(np.exp(1j * (X[:, 2] - continuum.poses[0, 2]))))
         return gap <= FK_RANK_TOL
     uni = _univariate(np.exp(1j * X[:, 2]), E, r, L)
-    regular = _regular(uni.D, uni.det, L, FK_RANK_TOL)
+    regular = _regular(uni.D2, uni.D3, uni.det, L, FK_RANK_TOL)
     C = uni.adj / np.where(regular, uni.det, 1.0)
     return regular & (np.abs(X[:, 0] + 1j * X[:, 1] - C) <= FK_RANK_TOL)
 
 
-def _polish(
-    X: Float, E: NDArray[np.complex128], r: float, L: float, steps: int = FK_NEWTON_STEPS
-) -> tuple[Float, Float, int]:
-    """Newton's method on ``g_i = |C + r Rot(alpha) u_i - E_i|^2 - L^2 = 0`` for all candidates at once.
+def _legs(C: complex, alpha: float, e: list[complex], rU: list[complex], L: float) -> tuple[Any, ...]:
+    """One pose's legs: ``p_i = P_i - C``, ``w_i = P_i - E_i``, ``|w_i|`` and the largest ``| |w_i| - L |``."""
+    z = cmath.exp(1j * alpha)
+    p = z * rU[0], z * rU[1], z * rU[2]
+    w = C + p[0] - e[0], C + p[1] - e[1], C + p[2] - e[2]
+    m = abs(w[0]), abs(w[1]), abs(w[2])
+    return p, w, m, max(abs(m[0] - L), abs(m[1] - L), abs(m[2] - L))
 
-    Returns the best iterate of each candidate (scaled units), its largest leg-length error
-    ``max_i | |w_i| - L |`` there (``w_i = P_i - E_i``), and the number of steps taken: at most
-    ``steps``, fewer once every candidate closes its legs to rounding.
+
+def _newton_step(p: tuple[Any, ...], w: tuple[Any, ...], m: tuple[Any, ...], L: float) -> tuple[complex, float] | None:
+    """The Newton step ``(dC, dalpha)`` of ``g_i = |w_i|^2 - L^2`` (Cramer's rule); None where its matrix is singular.
+
+    Row i of the matrix is half of ``dg_i / d(x, y, alpha)``: ``(Re w_i, Im w_i, h_i)`` with
+    ``h_i = -Im(conj(w_i) p_i)``. With ``k_i = Im(conj(w_j) w_k)`` over the cyclic (i, j, k), the
+    determinant is ``sum h_i k_i``, ``dalpha = sum g_i k_i / det`` and
+    ``dC = i sum g_i (h_j w_k - h_k w_j) / det`` (``g_i`` half the leg's error).
     """
-    J = np.empty((len(X), 3, 3))
-    rU = r * _U
+    h = [-(wi.real * pi.imag - wi.imag * pi.real) for wi, pi in zip(w, p)]
+    g = [0.5 * (mi - L) * (mi + L) for mi in m]
+    k = [w[j].real * w[n].imag - w[j].imag * w[n].real for j, n in ((1, 2), (2, 0), (0, 1))]
+    det = h[0] * k[0] + h[1] * k[1] + h[2] * k[2]
+    if det == 0.0:
+        return None
+    dC = g[0] * (h[1] * w[2] - h[2] * w[1]) + g[1] * (h[2] * w[0] - h[0] * w[2]) + g[2] * (h[0] * w[1] - h[1] * w[0])
+    return 1j * dC / det, (g[0] * k[0] + g[1] * k[1] + g[2] * k[2]) / det
+
+
+def _newton(
+    C: complex, alpha: float, e: list[complex], rU: list[complex], L: float, steps: int = FK_NEWTON_STEPS
+) -> tuple[complex, float, float, int]:
+    """Newton's method on ``g_i = |C + r Rot(alpha) u_i - E_i|^2 - L^2 = 0`` for one candidate (C, alpha).
+
+    ``e`` holds the elbows and ``rU`` the platform joints from {C} at alpha = 0 (scaled units, complex).
+    Returns the best iterate ``(C, alpha)``, its largest leg-length error ``max_i | |w_i| - L |``
+    (``w_i = P_i - E_i``) and the number of steps taken: at most ``steps``, fewer once the legs close
+    to rounding. An exactly singular step is the least-squares one; a step to inf or NaN ends the search.
+    """
     tol = _CONVERGED * (1.0 + L)
-
-    def evaluate(X: Float) -> tuple[Any, Any, Float, Float]:  # p, w (complex), |w|, largest error
-        p = np.exp(1j * X[:, 2])[:, None] * rU  # P_i - C
-        w = p + (X[:, 0] + 1j * X[:, 1])[:, None]
-        w -= E  # P_i - E_i
-        m = np.abs(w)
-        return p, w, m, np.abs(m - L).max(axis=1)
-
-    p, w, m, best_res = evaluate(X)
-    best, taken = X, 0
-    while taken < steps and not (best_res <= tol).all():
-        J[..., 0], J[..., 1], J[..., 2] = w.real, w.imag, -(w.conj() * p).imag  # half of dg_i / d(x, y, alpha)
-        half_g = 0.5 * (m - L) * (m + L)
-        try:
-            X = X - np.linalg.solve(J, half_g[..., None])[..., 0]
-        except np.linalg.LinAlgError:  # an exactly singular Jacobian (rare): least squares, candidate by candidate
-            X = X - np.stack([np.linalg.lstsq(Jk, gk, rcond=None)[0] for Jk, gk in zip(J, half_g)])
+    p, w, m, best_res = _legs(C, alpha, e, rU, L)
+    best, taken = (C, alpha), 0
+    while taken < steps and not best_res <= tol:
+        step = _newton_step(p, w, m, L)
+        if step is None:  # rare: least squares (numpy)
+            J = [[wi.real, wi.imag, -(wi.conjugate() * pi).imag] for wi, pi in zip(w, p)]
+            d = np.linalg.lstsq(np.array(J), [0.5 * (mi - L) * (mi + L) for mi in m], rcond=None)[0].tolist()
+            step = complex(d[0], d[1]), d[2]
+        C, alpha = C - step[0], alpha - step[1]
         taken += 1
-        p, w, m, res = evaluate(X)
-        better = res < best_res  # a step to inf or NaN has a NaN residual, never better: the best iterate stays
-        if better.all():
-            best, best_res = X, res
-        else:
-            best, best_res = np.where(better[:, None], X, best), np.where(better, res, best_res)
-    return best, best_res, taken
+        if not (cmath.isfinite(C) and math.isfinite(alpha)):
+            break
+        p, w, m, res = _legs(C, alpha, e, rU, L)
+        if res < best_res:
+            best, best_res = (C, alpha), res
+    return best[0], best[1], best_res, taken
 
 
 def _distinct(X: Float) -> Float:
