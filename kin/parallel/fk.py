@@ -5,6 +5,7 @@ from __future__ import annotations
 import cmath
 import math
 from collections.abc import Callable
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -92,24 +93,26 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
         C, alpha, residual, _ = _newton(C, alpha, e, rU, L)
         if residual <= tol:
             rows.append((C.real, C.imag, alpha))
-    X = np.array(rows).reshape(-1, 3)
     if continuum is not None:
-        raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, E, r, L)])
-    return _to_poses(robot, X)
+        X = np.array(rows).reshape(-1, 3)
+        raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, E, r, L)].tolist())
+    return _to_poses(robot, rows)
 
 
-def _to_poses(robot: Planar3RRR, X: Float) -> Float:
+def _to_poses(robot: Planar3RRR, rows: list[Any]) -> Float:
     """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
-    a = X[:, 2]
-    if len(a) and not (a.min() > -np.pi and a.max() <= np.pi):  # Newton's steps may cross +-pi
-        X = np.column_stack([X[:, :2], wrap_unchecked(a)])
-    X = _distinct(X[np.argsort(X[:, 2])])
-    return X * [robot._scale, robot._scale, 1.0]
+    if not all(-math.pi < a <= math.pi for _, _, a in rows):  # Newton's steps may cross +-pi
+        rows = [(x, y, float(wrap_unchecked(a))) for x, y, a in rows]
+    rows = sorted(rows, key=_ORIENTATION)
+    return _distinct(np.array(rows).reshape(-1, 3)) * [robot._scale, robot._scale, 1.0]
 
 
-def _self_motion(robot: Planar3RRR, theta: Float, continuum: _Continuum, isolated: Float) -> SelfMotion:
+_ORIENTATION = itemgetter(2)
+
+
+def _self_motion(robot: Planar3RRR, theta: Float, continuum: _Continuum, rows: list[Any]) -> SelfMotion:
     """The SelfMotion error: what moves, a sample of the continuum and the isolated poses (mm, rad)."""
-    poses, isolated = _to_poses(robot, continuum.poses), _to_poses(robot, isolated)
+    poses, isolated = _to_poses(robot, continuum.poses.tolist()), _to_poses(robot, rows)
     angles = ", ".join(f"{t:.6g}" for t in theta)
     if continuum.translation:
         tidy = lambda v, unit: 0.0 if abs(v) <= 1e-12 * unit else v  # noqa: E731 - no 1e-17 in the message
@@ -331,14 +334,19 @@ def _newton_step(p: tuple[Any, ...], w: tuple[Any, ...], m: tuple[Any, ...], L: 
     determinant is ``sum h_i k_i``, ``dalpha = sum g_i k_i / det`` and
     ``dC = i sum g_i (h_j w_k - h_k w_j) / det`` (``g_i`` half the leg's error).
     """
-    h = [-(wi.real * pi.imag - wi.imag * pi.real) for wi, pi in zip(w, p)]
-    g = [0.5 * (mi - L) * (mi + L) for mi in m]
-    k = [w[j].real * w[n].imag - w[j].imag * w[n].real for j, n in ((1, 2), (2, 0), (0, 1))]
-    det = h[0] * k[0] + h[1] * k[1] + h[2] * k[2]
+    (w0, w1, w2), (p0, p1, p2), (m0, m1, m2) = w, p, m
+    h0 = w0.imag * p0.real - w0.real * p0.imag
+    h1 = w1.imag * p1.real - w1.real * p1.imag
+    h2 = w2.imag * p2.real - w2.real * p2.imag
+    g0, g1, g2 = 0.5 * (m0 - L) * (m0 + L), 0.5 * (m1 - L) * (m1 + L), 0.5 * (m2 - L) * (m2 + L)
+    k0 = w1.real * w2.imag - w1.imag * w2.real
+    k1 = w2.real * w0.imag - w2.imag * w0.real
+    k2 = w0.real * w1.imag - w0.imag * w1.real
+    det = h0 * k0 + h1 * k1 + h2 * k2
     if det == 0.0:
         return None
-    dC = g[0] * (h[1] * w[2] - h[2] * w[1]) + g[1] * (h[2] * w[0] - h[0] * w[2]) + g[2] * (h[0] * w[1] - h[1] * w[0])
-    return 1j * dC / det, (g[0] * k[0] + g[1] * k[1] + g[2] * k[2]) / det
+    dC = g0 * (h1 * w2 - h2 * w1) + g1 * (h2 * w0 - h0 * w2) + g2 * (h0 * w1 - h1 * w0)
+    return 1j * dC / det, (g0 * k0 + g1 * k1 + g2 * k2) / det
 
 
 def _newton(
