@@ -58,6 +58,30 @@ def test_single_configuration_path_agrees_with_batch(dims, rng):
     np.testing.assert_array_equal(arm.fk([1, 0, 0, 0, 2]), arm.fk([1.0, 0.0, 0.0, 0.0, 2.0]))
 
 
+def test_a_list_of_five_floats_is_checked_inline(monkeypatch, rng):
+    """The usual single call (a list of five Python floats) skips even _five; every other form goes through it,
+    and a list that is not five finite floats falls back to it (and to the full check)."""
+    import kin.lynx.fk as lynx_fk
+    import kin.lynx.velocity as lynx_velocity
+
+    arm = Lynxmotion()
+    Q = rng.uniform(-4, 4, (10, 5))
+    want = {"fk": arm.fk(Q), "jacobian": arm.jacobian(Q), "geometric_jacobian": arm.geometric_jacobian(Q)}
+
+    def declined(value):
+        raise AssertionError("_five was called")
+
+    for module in (lynx_fk, lynx_velocity):
+        monkeypatch.setattr(module, "_five", declined)
+    for name, batch in want.items():
+        f = getattr(arm, name)
+        for q, b in zip(Q, batch):
+            np.testing.assert_array_equal(f(q.tolist()), b)
+        for form in (Q[0], tuple(Q[0].tolist()), [0, 0.0, 0.0, 0.0, 0.0], [0.0, math.nan, 0.0, 0.0, 0.0], [0.0] * 4):
+            with pytest.raises(AssertionError, match="_five was called"):
+                f(form)
+
+
 def test_fk_shapes(rng):
     arm = Lynxmotion()
     q = rng.uniform(-3, 3, (10, 5))

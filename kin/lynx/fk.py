@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -85,9 +86,13 @@ def fk(arm: Lynxmotion, q: ArrayLike) -> Float:
     >>> arm.fk([0.4636, -0.3717, 0.7435, -0.3717, 0.0]).round(4).tolist()   # Table 3 -> Table 4, K0
     [500.0109, 249.9757, 100.028, 0.0001, 0.0]
     """
+    if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
+        a, b, c, d, e = q
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
+            return np.array(_SINGLE.pose(q, arm._dims))  # five floats: a float64 array
     one = _five(q)
     if one is not None:
-        return np.array(_SINGLE.pose(one, arm._dims))  # five floats: a float64 array
+        return np.array(_SINGLE.pose(one, arm._dims))
     Q = _joint_array(q, "q")
     t = Q.T
     out = np.empty(Q.shape)

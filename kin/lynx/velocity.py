@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from typing import TYPE_CHECKING, Any
 
@@ -66,9 +67,13 @@ def jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
            [  0.,   1.,   1.,   1.,   0.],
            [  0.,   0.,   0.,   0.,   1.]])
     """
+    if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
+        a, b, c, d, e = q
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
+            return np.fromiter(_SINGLE.jacobian(q, arm._dims), float, 25).reshape(5, 5)  # floats only
     one = _five(q)
     if one is not None:
-        return np.fromiter(_SINGLE.jacobian(one, arm._dims), float, 25).reshape(5, 5)  # floats only
+        return np.fromiter(_SINGLE.jacobian(one, arm._dims), float, 25).reshape(5, 5)
     Q, single = _batch(q)
     J = _fill(_jacobian_fn("numpy"), list(Q.T), arm.dimensions, (5, 5))
     return J[0] if single else J
@@ -138,6 +143,10 @@ def geometric_jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
            [ 0., -1., -1., -1.,  0.],
            [ 1.,  0.,  0.,  0.,  0.]])
     """
+    if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
+        a, b, c, d, e = q
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
+            return np.fromiter(_SINGLE.geometric(q, arm._dims), float, 30).reshape(6, 5)
     one = _five(q)
     if one is not None:
         return np.fromiter(_SINGLE.geometric(one, arm._dims), float, 30).reshape(6, 5)

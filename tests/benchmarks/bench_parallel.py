@@ -71,7 +71,7 @@ def single_calls(robot):
         (
             "Planar3RRR.fk, one set of angles",
             f"{t_fk * 1e6:.0f} us",
-            f"{len(sols)} modes; fsolve, 1 mode: {t_fsolve * 1e6:.0f} us",
+            f"{t_fk / t_base:.0f}x plain math ik; {len(sols)} modes; fsolve, 1 mode: {t_fsolve * 1e6:.0f} us",
             "<= 150 us",
         ),
     ]
