@@ -108,6 +108,17 @@ def test_newton_step_is_the_linear_solve_and_falls_back_to_least_squares(monkeyp
     assert got[3] == want[3] and got[2] < 1e-15
 
 
+def test_newton_stops_at_a_step_to_far_away_inf_or_nan(monkeypatch):
+    """A diverging step ends the search with the best iterate (no OverflowError from abs() of a huge complex)."""
+    robot = Planar3RRR()
+    e, rU, L, s = legs_of(robot, np.array([30.0, -20.0, 0.3]), "-+-")
+    C0, a0 = complex(30.5, -20.4) / s, 0.3 + 3e-3
+    start = P_fk._legs(C0, a0, e, rU, L)[3]
+    for step in [(complex(1.5e308, 1.5e308), 0.0), (0j, 1e200), (complex(math.nan, 0.0), 0.0), (0j, math.inf)]:
+        monkeypatch.setattr(P_fk, "_newton_step", lambda *args, step=step: step)
+        assert P_fk._newton(C0, a0, e, rU, L) == (C0, a0, start, 1)
+
+
 def test_distinct_of_two_rows_and_of_positions():
     X = np.array([[0.1, 0.2, 0.5], [0.1, 0.2 + 0.7e-9, 0.5]])  # 0.7e-9 apart in y only: one pose
     assert len(P_fk._distinct(X)) == 1

@@ -84,10 +84,11 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     """
     theta = _angles3(theta)
     s = robot._scale
-    E = (robot._base_z + robot.SA * np.exp(1j * theta)) / s
+    g = robot._geometry
+    e = [complex(x + g.SA * math.cos(t), y + g.SA * math.sin(t)) / s for x, y, t in zip(g.bx, g.by, theta.tolist())]
     r, L = robot.r / s, robot.L / s
-    start, continuum = _starting_poses(E, r, L)
-    e, rU, tol = E.tolist(), [r * u for u in _U.tolist()], FK_RESIDUAL_TOL * (robot.SA + robot.L) / s
+    start, continuum = _starting_poses(e, r, L)
+    rU, tol = [r * u for u in _U3], FK_RESIDUAL_TOL * (robot.SA + robot.L) / s
     rows = []
     for C, alpha in start:  # at most six candidates (and a few where two leg circles coincide)
         C, alpha, residual, _ = _newton(C, alpha, e, rU, L)
@@ -95,7 +96,7 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
             rows.append((C.real, C.imag, alpha))
     if continuum is not None:
         X = np.array(rows).reshape(-1, 3)
-        raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, E, r, L)].tolist())
+        raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, e, r, L)].tolist())
     return _to_poses(robot, rows)
 
 
@@ -103,8 +104,9 @@ def _to_poses(robot: Planar3RRR, rows: list[Any]) -> Float:
     """Scaled (x, y, alpha) rows to distinct poses in mm and rad in (-pi, pi], sorted by alpha."""
     if not all(-math.pi < a <= math.pi for _, _, a in rows):  # Newton's steps may cross +-pi
         rows = [(x, y, float(wrap_unchecked(a))) for x, y, a in rows]
-    rows = sorted(rows, key=_ORIENTATION)
-    return _distinct(np.array(rows).reshape(-1, 3)) * [robot._scale, robot._scale, 1.0]
+    X = _distinct(np.array(sorted(rows, key=_ORIENTATION)).reshape(-1, 3))
+    X[:, :2] *= robot._scale  # X is new (or a new selection of rows): scaled in place
+    return X
 
 
 _ORIENTATION = itemgetter(2)
@@ -147,6 +149,9 @@ class _Continuum(NamedTuple):
     centre: complex
 
 
+_Elbows = list[complex] | NDArray[np.complex128]  # E_1, E_2, E_3 (scaled units)
+
+
 class _Univariate(NamedTuple):
     """The pieces of F(alpha) at orientations alpha (arrays over alpha; lengths scaled)."""
 
@@ -173,7 +178,7 @@ def _linear_step(z: Any, E: Any, r: float) -> tuple[Any, Any, Any, Any, Any]:
     return a1, D2, D3, det, adj
 
 
-def _univariate(z: NDArray[np.complex128], E: NDArray[np.complex128], r: float, L: float) -> _Univariate:
+def _univariate(z: NDArray[np.complex128], E: _Elbows, r: float, L: float) -> _Univariate:
     """F(alpha) = det^2 (|C(alpha) + a_1|^2 - L^2) at ``z = e^{i alpha}``, with C from the two linear equations.
 
     Points of the plane are complex numbers (scaled units); the leg circles are ``|C + a_i| = L`` with
@@ -213,11 +218,13 @@ def _orientations(F: Float, j: int) -> list[float]:
     M[:, -1] = p[:-1] * (-1.0 / p[-1])
     wr, wi, _, _, info = _DGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)  # numpy's geev, without its checks
     roots = (wr + 1j * wi if info == 0 else np.linalg.eigvals(M)).tolist()  # numpy's own error where geev fails
-    turn, alpha = complex(_SAMPLES[j - 4]), []  # e^{i beta}
+    turn, alpha = _TURNS[j], []  # e^{i beta}
     for t in roots:  # six eigenvalues
         den = 1.0 - 1j * t  # zero only for t = -i, z at infinity: not on the circle
-        if den and abs(abs((1.0 + 1j * t) / den) - 1.0) < FK_UNIT_CIRCLE_TOL:
-            alpha.append(cmath.phase(turn * (1.0 + 1j * t) / den))
+        if den:
+            z = (1.0 + 1j * t) / den
+            if abs(abs(z) - 1.0) < FK_UNIT_CIRCLE_TOL:
+                alpha.append(cmath.phase(turn * z))
     return alpha
 
 
@@ -246,13 +253,13 @@ def _cayley_maps() -> Float:
 (_DGEEV,) = get_lapack_funcs(("geev",), dtype=np.float64)
 _COMPANION6 = np.eye(6, k=-1)  # the sextic's, copied rather than built for every call
 _CAYLEY = _cayley_maps()
+_TURNS = [complex(_SAMPLES[j - 4]) for j in range(_FFT_SAMPLES)]  # e^{i beta} = -z_j
 _DFT = np.exp(-2j * np.pi * np.outer(np.arange(_FFT_SAMPLES), np.arange(4)) / _FFT_SAMPLES) / _FFT_SAMPLES
+_FAR = 1e100  # scaled units: |w_i| stays far from overflow in abs()
 _U3: tuple[complex, complex, complex] = tuple(_U.tolist())  # type: ignore[assignment]
 
 
-def _starting_poses(
-    E: NDArray[np.complex128], r: float, L: float
-) -> tuple[list[tuple[complex, float]], _Continuum | None]:
+def _starting_poses(e: list[complex], r: float, L: float) -> tuple[list[tuple[complex, float]], _Continuum | None]:
     """Starting poses ``(C, alpha)`` for Newton (scaled units), and a continuum of solutions if there is one.
 
     The orientations are the roots of F on the unit circle, from its 8 samples (:func:`_orientations`),
@@ -264,17 +271,16 @@ def _starting_poses(
     slides along them (a translation); where F vanishes identically while the linear step is
     regular, every orientation has a pose (a rotation, e.g. about coinciding elbows when L = r).
     """
-    uni = _univariate(_SAMPLES, E, r, L)
+    uni = _univariate(_SAMPLES, e, r, L)
     size = np.abs(uni.F)
     j = int(size.argmax())
-    e = E.tolist()
     q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]  # = e^{i alpha} where circles i and j coincide
     alpha = [cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL]
     continuum: _Continuum | None = None
     zero = FK_ZERO_TOL * uni.size.max()  # F vanishes identically where its coefficients c_k are below this:
     if size[j] <= 7 * zero and np.abs(uni.F @ _DFT).max() <= zero:  # max |c_k| <= max |F| <= 7 max |c_k|
         if np.any(_regular(uni.D2, uni.D3, uni.det, L, FK_ZERO_TOL)):
-            continuum = _Continuum(False, _rotation_sample(E, r, L), 0j)
+            continuum = _Continuum(False, _rotation_sample(e, r, L), 0j)
         # else the linear step is singular for every alpha: solutions only where two circles coincide
     else:
         alpha = _orientations(uni.F, j) + alpha
@@ -285,7 +291,7 @@ def _starting_poses(
         if _regular(D2, D3, det, L, FK_RANK_TOL, max):
             start.append((adj / det, a))
             continue
-        centres = E - r * z * _U  # rank-deficient: the leg circles |C - centre_i| = L
+        centres = np.array(e) - r * z * _U  # rank-deficient: the leg circles |C - centre_i| = L
         gaps = np.abs(centres[:, None] - centres[None, :])
         i, k = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
         if gaps[i, k] <= _annulus.COINCIDENT_TOL * L:
@@ -297,7 +303,7 @@ def _starting_poses(
     return start, continuum
 
 
-def _rotation_sample(E: NDArray[np.complex128], r: float, L: float) -> Float:
+def _rotation_sample(E: _Elbows, r: float, L: float) -> Float:
     """Poses (scaled units) along a continuum where F vanishes identically: C(alpha) for eight alpha."""
     alpha = np.linspace(-np.pi, np.pi, 9)[1:]
     uni = _univariate(np.exp(1j * alpha), E, r, L)
@@ -306,7 +312,7 @@ def _rotation_sample(E: NDArray[np.complex128], r: float, L: float) -> Float:
     return np.column_stack([C.real, C.imag, alpha[ok]])
 
 
-def _on_continuum(continuum: _Continuum, X: Float, E: NDArray[np.complex128], r: float, L: float) -> NDArray[np.bool_]:
+def _on_continuum(continuum: _Continuum, X: Float, E: _Elbows, r: float, L: float) -> NDArray[np.bool_]:
     """Which poses X (scaled units) belong to the continuum (rather than being isolated assembly modes)."""
     if continuum.translation:
         gap = np.abs(np.angle(np.exp(1j * (X[:, 2] - continuum.poses[0, 2]))))
@@ -357,7 +363,8 @@ def _newton(
     ``e`` holds the elbows and ``rU`` the platform joints from {C} at alpha = 0 (scaled units, complex).
     Returns the best iterate ``(C, alpha)``, its largest leg-length error ``max_i | |w_i| - L |``
     (``w_i = P_i - E_i``) and the number of steps taken: at most ``steps``, fewer once the legs close
-    to rounding. An exactly singular step is the least-squares one; a step to inf or NaN ends the search.
+    to rounding. An exactly singular step is the least-squares one; a step beyond ``_FAR`` (the poses are
+    within a few units), to inf or to NaN ends the search.
     """
     tol = _CONVERGED * (1.0 + L)
     p, w, m, best_res = _legs(C, alpha, e, rU, L)
@@ -370,7 +377,7 @@ def _newton(
             step = complex(d[0], d[1]), d[2]
         C, alpha = C - step[0], alpha - step[1]
         taken += 1
-        if not (cmath.isfinite(C) and math.isfinite(alpha)):
+        if not (abs(C.real) < _FAR and abs(C.imag) < _FAR and abs(alpha) < _FAR):  # diverged (or inf, NaN)
             break
         p, w, m, res = _legs(C, alpha, e, rU, L)
         if res < best_res:
@@ -387,8 +394,8 @@ def _distinct(X: Float) -> Float:
     """
     if len(X) < 2:
         return X
-    a = np.sort(X[:, 2])
-    if min((a[1:] - a[:-1]).min(), 2 * np.pi - (a[-1] - a[0])) > 2 * FK_SAME_POSE_TOL:
+    a = sorted(X[:, 2].tolist())  # a handful of floats
+    if min(min([u - v for v, u in zip(a, a[1:])]), 2 * math.pi - (a[-1] - a[0])) > 2 * FK_SAME_POSE_TOL:
         return X
     position = np.hypot(X[:, None, 0] - X[None, :, 0], X[:, None, 1] - X[None, :, 1])
     chord = 2 * np.abs(np.sin(0.5 * (X[:, None, 2] - X[None, :, 2])))  # |e^{i a} - e^{i b}|
