@@ -24,6 +24,9 @@ from .symbolic import (
     _symbolic_rows,
 )
 
+# the single call's functions under one name each: the module-attribute lookups are ~5% of a 1.4 us call
+_isfinite, _array = math.isfinite, np.array
+
 if TYPE_CHECKING:
     from .arm import Lynxmotion
 
@@ -88,8 +91,8 @@ def fk(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
         a, b, c, d, e = q
-        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
-            return np.array(_SINGLE.pose(q, arm._dims))  # five floats: a float64 array
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and _isfinite(a + b + c + d + e):
+            return _array(_SINGLE.pose(q, arm._dims))  # five floats: a float64 array
     one = _five(q)
     if one is not None:
         return np.array(_SINGLE.pose(one, arm._dims))

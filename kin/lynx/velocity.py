@@ -27,6 +27,9 @@ from .symbolic import (
     _symbolic_jacobian,
 )
 
+# the single call's functions under one name each: the module-attribute lookups are ~5% of a 1.4 us call
+_isfinite, _fromiter = math.isfinite, np.fromiter
+
 if TYPE_CHECKING:
     from .arm import Lynxmotion
 
@@ -69,8 +72,8 @@ def jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
         a, b, c, d, e = q
-        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
-            return np.fromiter(_SINGLE.jacobian(q, arm._dims), float, 25).reshape(5, 5)  # floats only
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and _isfinite(a + b + c + d + e):
+            return _fromiter(_SINGLE.jacobian(q, arm._dims), float, 25).reshape(5, 5)  # floats only
     one = _five(q)
     if one is not None:
         return np.fromiter(_SINGLE.jacobian(one, arm._dims), float, 25).reshape(5, 5)
@@ -145,8 +148,8 @@ def geometric_jacobian(arm: Lynxmotion, q: ArrayLike) -> Float:
     """
     if type(q) is list and len(q) == 5:  # five Python floats, the usual single call: _five's first test, inline
         a, b, c, d, e = q
-        if type(a) is type(b) is type(c) is type(d) is type(e) is float and math.isfinite(a + b + c + d + e):
-            return np.fromiter(_SINGLE.geometric(q, arm._dims), float, 30).reshape(6, 5)
+        if type(a) is type(b) is type(c) is type(d) is type(e) is float and _isfinite(a + b + c + d + e):
+            return _fromiter(_SINGLE.geometric(q, arm._dims), float, 30).reshape(6, 5)
     one = _five(q)
     if one is not None:
         return np.fromiter(_SINGLE.geometric(one, arm._dims), float, 30).reshape(6, 5)
