@@ -274,7 +274,7 @@ def _starting_poses(e: list[complex], r: float, L: float) -> tuple[list[tuple[co
     uni = _univariate(_SAMPLES, e, r, L)
     size = np.abs(uni.F)
     j = int(size.argmax())
-    q = [(e[i] - e[j]) / (r * du) for i, j, du in _PAIRS]  # = e^{i alpha} where circles i and j coincide
+    q = [(e[i] - e[k]) / (r * du) for i, k, du in _PAIRS]  # = e^{i alpha} where circles i and k coincide
     alpha = [cmath.phase(v) for v in q if abs(abs(v) - 1.0) <= FK_RANK_TOL]
     continuum: _Continuum | None = None
     zero = FK_ZERO_TOL * uni.size.max()  # F vanishes identically where its coefficients c_k are below this:

@@ -12,6 +12,7 @@ import numpy as np
 
 from kin import wrap
 from kin.lynx import BRANCHES, Lynxmotion
+from kin.lynx.symbolic import _SINGLE
 
 from . import best_time
 
@@ -153,6 +154,18 @@ def run():
     ]:
         t_kin, t_ref = paired(fn, ref, arg)
         rows.append((label, f"{t_kin * 1e6:.2f} us", f"{t_kin / t_ref:.1f}x plain math ({t_ref * 1e6:.2f} us)", target))
+    # what holds the single Jacobian back: its printed kernel and the (5, 5) array from its 25 floats, no checks
+    dims, jac = arm._dims, _SINGLE.jacobian
+    t_floor, t_ref = paired(lambda q: np.fromiter(jac(q, dims), float, 25).reshape(5, 5), math_fk, q1)
+    t_array, _ = paired(lambda J: np.fromiter(J, float, 25).reshape(5, 5), lambda _: math_fk(q1), jac(q1, dims))
+    rows.append(
+        (
+            "  jacobian floor: kernel + (5, 5) array, unchecked",
+            f"{t_floor * 1e6:.2f} us",
+            f"{t_floor / t_ref:.1f}x plain math; the array alone {t_array / t_ref:.1f}x",
+            "",
+        )
+    )
     t_tf1 = per_call(arm.transforms, q1)
     rows.append(("transforms(q), one configuration", f"{t_tf1 * 1e6:.2f} us", "", ""))
     t_frame, t_ref = paired(arm.ik_frame, lambda _: math_fk(q1), frame1, number=500)
