@@ -67,6 +67,18 @@ def test_orientations_are_the_real_roots_whichever_sample_leads(rng):
             assert gap.max() < 1e-9
 
 
+def test_orientations_fall_back_to_numpy_where_geev_reports_failure(monkeypatch, rng):
+    samples = 2 * np.pi * np.arange(8) / 8
+    F = half_angle_product(samples, rng.uniform(-np.pi, np.pi, 6))
+    j = int(np.abs(F).argmax())
+    want = np.sort(P_fk._orientations(F, j))
+    geev = P_fk._DGEEV
+    monkeypatch.setattr(P_fk, "_DGEEV", lambda *args, **kwargs: (*geev(*args, **kwargs)[:4], 1))  # info = 1
+    np.testing.assert_allclose(np.sort(P_fk._orientations(F, j)), want, atol=1e-12)
+    monkeypatch.setattr(np.linalg, "eigvals", lambda M: np.array([]))  # the fallback is what answers
+    assert P_fk._orientations(F, j) == []
+
+
 def legs_of(robot, pose, mode):
     theta = robot.ik(*pose, mode)
     s = robot._scale

@@ -217,7 +217,10 @@ def _orientations(F: Float, j: int) -> list[float]:
     M = _COMPANION6.copy()
     M[:, -1] = p[:-1] * (-1.0 / p[-1])
     wr, wi, _, _, info = _DGEEV(M, compute_vl=0, compute_vr=0, overwrite_a=1)  # numpy's geev, without its checks
-    roots = (wr + 1j * wi if info == 0 else np.linalg.eigvals(M)).tolist()  # numpy's own error where geev fails
+    if info == 0:
+        roots = [complex(x, y) for x, y in zip(wr.tolist(), wi.tolist())]
+    else:
+        roots = np.linalg.eigvals(M).tolist()  # numpy's own error where geev fails
     turn, alpha = _TURNS[j], []  # e^{i beta}
     for t in roots:  # six eigenvalues
         den = 1.0 - 1j * t  # zero only for t = -i, z at infinity: not on the circle
