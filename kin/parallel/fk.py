@@ -302,7 +302,8 @@ def _starting_poses(e: list[complex], r: float, L: float) -> tuple[list[tuple[co
             continuum = _Continuum(True, np.column_stack([C.real, C.imag, np.full(8, a)]), complex(centres[0]))
             continue
         hit = _annulus.intersect_circles([centres[i].real, centres[i].imag], L, [centres[k].real, centres[k].imag], L)
-        start += [(complex(x, y), a) for x, y in hit.points[: hit.n_points].tolist()]
+        if hit.n_points > 0:  # not -1: circles that coincide within its tolerance give no point
+            start += [(complex(x, y), a) for x, y in hit.points[: int(hit.n_points)].tolist()]
     return start, continuum
 
 
