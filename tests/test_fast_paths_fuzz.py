@@ -17,6 +17,7 @@ import kin.minsnap.fast as ms_fast
 import kin.parallel.fk as pfk
 from kin import Lynxmotion, Unreachable
 from kin.errors import SelfMotion
+from kin.lynx import BRANCHES
 from kin.minsnap import min_snap
 from kin.parallel import Planar3RRR
 from kin.parallel.model import FK_SAME_POSE_TOL
@@ -88,12 +89,10 @@ def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     for kind, T in _frames(arm, rng, 400):
         one, batch = arm.ik_frame(T), _batch_rows(arm, T)
         assert one.dtype == np.float64 and one.ndim == 2 and one.shape[1] == 5
-        assert one.shape == batch.shape, (kind, T.tolist(), one, batch)
+        # the kernel's code run on Python floats and on numpy columns: the same count, the same bits
+        np.testing.assert_array_equal(one, batch, err_msg=f"{kind} {T.tolist()}")
         assert np.isfinite(one).all()
         assert ((one > -np.pi) & (one <= np.pi)).all()
-        # L1 = L2 with a folded elbow leaves theta2 free: the rounding of the two paths picks different ones
-        if not (kind == "folded" and arm.L1 == arm.L2):
-            assert _angle_gap(one, batch) <= 1e-9, (kind, T.tolist(), one, batch)
         for q in one:  # an FK round trip of every solution: the frame itself, not only the other path's numbers
             E = arm.tool_frame(q)
             assert np.abs(E[:3, 3] - T[:3, 3]).max() <= 1e-9 * size
@@ -111,8 +110,8 @@ def test_one_frame_stack_and_list_agree():
     S = arm.ik_frame(T)
     for k in range(6):
         rows = S[k][~np.isnan(S[k, :, 0])]
-        one = arm.ik_frame(T[k])  # the kernel's rounding is not the batch's (see the xfails below)
-        assert one.shape == rows.shape and _angle_gap(one, rows) <= 1e-12
+        one = arm.ik_frame(T[k])
+        np.testing.assert_array_equal(one, rows)
         np.testing.assert_array_equal(arm.ik_frame(T[k].tolist()), one)  # a list takes the checked path
         np.testing.assert_array_equal(arm.ik_frame(np.asfortranarray(T[k])), one)
 
@@ -195,16 +194,16 @@ def test_huge_and_tiny_positions_are_no_solution_not_nan():
         assert one.shape == batch.shape and np.isfinite(one).all()
 
 
-# One-frame kernel vs batch: the kernel is printed from the same lines, but its arithmetic is not the batch's
-# (math.hypot vs np.hypot differ by one ulp for 0.6% of arguments; sympy reorders sums of three terms), so
-# where a threshold is met to the last bit the two paths take different branches.
-_ON_AXIS = [
+# Frames where a threshold is met to the last bit. The kernel is printed once and run on Python floats (one frame)
+# and on numpy columns (a stack); before that the stack ran the Python lines, whose sums sympy orders otherwise,
+# and math.hypot and np.hypot differ by one ulp for 0.5% of arguments: these two frames took different branches.
+_ON_AXIS = [  # hypot(px, py) = tol = 8.5e-10 (math.hypot 8.500000000000001e-10): was 0 solutions one, 4 batch
     [0.8008395892334133, -0.5846729271378783, 0.12966696028087912, -8.387054548863241e-10],
     [-0.4066036196540939, -0.6897899784889404, -0.5990519861083977, -1.381056115584164e-10],
     [0.4396924479686304, 0.4270214910847605, -0.7901412515184237, -21.312449392942995],
     [0.0, 0.0, 0.0, 1.0],
 ]
-_AT_REACH = [
+_AT_REACH = [  # the wrist centre at D = L1 + L2 + tol: was 2 solutions one, 0 batch
     [-0.5425708521077565, -0.7943691759338529, 0.27311990547968934, 259.17741419808095],
     [-0.6303688377846223, 0.599939374789316, 0.4926539098875287, 467.5044326592277],
     [-0.5552044657539487, 0.09513337428881667, -0.8262551919977849, 372.8723682584539],
@@ -212,29 +211,92 @@ _AT_REACH = [
 ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="one-frame kernel and batch decide thresholds on different roundings: on the base axis at "
-    "hypot(px, py) = tol (math.hypot 8.500000000000001e-10 > tol, np.hypot 8.5e-10 <= tol) the kernel finds 0 "
-    "solutions, the batch 4; at the reach limit D = L1 + L2 + tol the kernel 2, the batch 0",
-)
 @pytest.mark.parametrize("frame", [_ON_AXIS, _AT_REACH], ids=["on-axis", "at-reach"])
-def test_threshold_frames_get_the_same_count(frame):
+def test_threshold_frames_get_the_same_solutions(frame):
     arm = Lynxmotion()
     T = np.array(frame)
-    assert len(arm.ik_frame(T)) == len(_batch_rows(arm, T))
+    np.testing.assert_array_equal(arm.ik_frame(T), _batch_rows(arm, T))  # the same count, the same bits
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="with L1 = L2 and the elbow folded to 1e-11 rad theta2 is ill-conditioned: the kernel's and the "
-    "batch's roundings give theta2 2.8e-5 rad apart (both reproduce the frame)",
-)
+def _threshold_frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Frames whose wrist centre is within a few ulps of the reach limit L1 + L2 + tol, of the inner limit
+    |L1 - L2| - tol, or whose origin is within a few ulps of the base-axis tolerance tol from the base axis."""
+    g = arm._g
+    out = []
+    for k in range(n):
+        q = rng.uniform(-np.pi, np.pi, 5)
+        T = arm.tool_frame(q).copy()
+        kind, j = k % 3, int(rng.integers(-4, 5))
+        if kind < 2:  # the wrist centre moved along its direction from the shoulder to the limit, give or take ulps
+            shoulder = np.array([0.0, 0.0, g.d1])
+            w = T[:3, 3] - g.L3 * T[:3, 2] - shoulder
+            limit = g.outer + g.tol if kind == 0 else max(g.inner - g.tol, 0.0)
+            T[:3, 3] = shoulder + g.L3 * T[:3, 2] + w / np.linalg.norm(w) * (limit + j * math.ulp(limit))
+        else:  # the origin at tol from the base axis, in a random direction
+            a = rng.uniform(-np.pi, np.pi)
+            T[:2, 3] = np.array([math.cos(a), math.sin(a)]) * (g.tol + j * math.ulp(g.tol))
+        out.append(T)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["report", "L1<L2", "huge"])
+def test_frames_at_the_thresholds_get_the_batch_bits(name):
+    """Hundreds of frames on the reach, inner-reach and base-axis thresholds to the last bit: one frame and the
+    stack take the same branches and return the same bits (each path's own rounding would split about 1 in 100)."""
+    arm = ARMS[name]
+    F = _threshold_frames(arm, np.random.default_rng(len(name)), 900)
+    S = arm.ik_frame(F)
+    counts = set()
+    for T, rows in zip(F, S):
+        one = arm.ik_frame(T)
+        np.testing.assert_array_equal(one, rows[~np.isnan(rows[:, 0])], err_msg=str(T.tolist()))
+        counts.add(len(one))
+    assert len(counts) >= 2  # the thresholds were met from both sides
+
+
+def test_poses_at_the_thresholds_get_the_batch_bits():
+    """ik of one pose (Python floats) and of a batch (numpy) at the reach and base-axis thresholds: the same bits."""
+    rng = np.random.default_rng(5)
+    for arm in (ARMS["report"], ARMS["L1<L2"], ARMS["huge"]):
+        g, P = arm._g, []
+        for k in range(600):
+            x, y, z, psi, mu = arm.fk(rng.uniform(-np.pi, np.pi, 5))
+            j = int(rng.integers(-4, 5))
+            if k % 2:  # the end of the chain at tol from the base axis
+                a = rng.uniform(-np.pi, np.pi)
+                x, y = np.array([math.cos(a), math.sin(a)]) * (g.tol + j * math.ulp(g.tol))
+            else:  # the wrist centre at L1 + L2 + tol, give or take ulps
+                rho, a = math.hypot(x, y), math.atan2(y, x)
+                u, v = rho - g.L3 * math.sin(psi), z - g.d1 + g.L3 * math.cos(psi)
+                s = (g.outer + g.tol + j * math.ulp(g.outer)) / math.hypot(u, v)
+                rho = u * s + g.L3 * math.sin(psi)
+                x, y, z = rho * math.cos(a), rho * math.sin(a), v * s + g.d1 - g.L3 * math.cos(psi)
+            P.append([x, y, z, psi, mu])
+        P = np.array(P)
+        for shoulder, elbow in BRANCHES:
+            batch = arm.ik(P, elbow=elbow, shoulder=shoulder)
+            for p, b in zip(P.tolist(), batch):
+                try:
+                    one = arm.ik(p, elbow=elbow, shoulder=shoulder)
+                except Unreachable:
+                    one = np.full(5, np.nan)
+                np.testing.assert_array_equal(one, b, err_msg=str(p))
+        assert np.isnan(batch[:, 0]).any() and not np.isnan(batch[:, 0]).all()
+
+
 def test_nearly_folded_elbow_gives_the_batch_values():
+    """L1 = L2, the elbow folded to 1e-11 rad: the wrist centre is 4e-9 mm from the shoulder and theta2 is known to
+    about eps L / r = 3e-5 rad only (see ik_frame's Notes), yet one frame and the stack agree to the bit; every
+    solution reproduces the frame."""
     arm = Lynxmotion()
     q = [-1.8529268437301454, -0.15723874989468767, 3.1415926535864296, -1.7274695951895418, -1.9123090960012326]
     T = arm.tool_frame(q)
-    assert _angle_gap(arm.ik_frame(T), _batch_rows(arm, T)) <= 1e-9
+    one = arm.ik_frame(T)
+    np.testing.assert_array_equal(one, _batch_rows(arm, T))
+    assert len(one) == 4
+    for s in one:
+        E = arm.tool_frame(s)
+        assert np.abs(E[:3, 3] - T[:3, 3]).max() <= 4 * arm._g.tol and np.abs(E[:3, :3] - T[:3, :3]).max() <= 1e-12
 
 
 # ------------------------------------------------------------------------------------------ 2. fk, Jacobians

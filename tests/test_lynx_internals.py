@@ -24,7 +24,6 @@ CACHES = (
     symbolic._fk_position,
     symbolic._fk_frames,
     symbolic._fk_end_frame,
-    symbolic._frame_residual,
     frame._frame_kernel,
 )
 
@@ -155,20 +154,21 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
     """An end frame that is off in one entry (position x, or rotation R00) for the solutions with theta3 < 0 only."""
     arm = Lynxmotion()
     T = arm.transforms([0.3, 0.8, -0.7, 0.2, 0.1])[-1]
-    residual, kernel = symbolic._frame_residual, frame._frame_kernel
+    kernel, on_columns = frame._frame_kernel(), frame._frame_kernel_numpy()  # printed before the patches
 
-    def shifted():  # the batch's check
-        f = residual()
+    def shifted():  # the batch's check: the kernel's code on numpy columns
+        f = on_columns
 
         def g(*args):
-            position, rotation = f(*args)
-            off = np.where(args[2] < 0, 1e-6, 0.0)
-            return [position + off, rotation] if what == "position" else [position, rotation + off]
+            out = list(f(*args))
+            for k in range(1, 33, 8):  # per branch: reaches, theta1..theta5, position and rotation errors
+                out[k + (6 if what == "position" else 7)] += np.where(out[k + 3] < 0, 1e-6, 0.0)
+            return out
 
         return g
 
     def shifted_one():  # the one-frame kernel's check
-        f = kernel()
+        f = kernel
 
         def g(*args):
             out = list(f(*args))
@@ -178,7 +178,7 @@ def test_the_residual_check_drops_exactly_the_rows_that_miss(monkeypatch, entry,
 
         return g
 
-    monkeypatch.setattr(frame, "_frame_residual", shifted)
+    monkeypatch.setattr(frame, "_frame_kernel_numpy", shifted)
     monkeypatch.setattr(frame, "_frame_kernel", shifted_one)
     sols = arm.ik_frame(T)
     assert len(sols) == 2 and np.all(sols[:, 2] > 0), what

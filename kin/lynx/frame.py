@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from functools import cache
+from functools import cache, lru_cache, reduce
+from types import FunctionType
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -31,7 +32,7 @@ from .model import (
     _Ops,
     _pick,
 )
-from .symbolic import _TARGET, _frame_residual, _residual_of, _symbolic_frames
+from .symbolic import _TARGET, _residual_of, _symbolic_frames
 
 if TYPE_CHECKING:
     from .arm import Lynxmotion
@@ -120,34 +121,19 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
 
     Solutions (N, 4, 5) in :data:`BRANCHES` order (NaN where a branch does not reach the frame or
     repeats the one before it), the out-of-plane angle (N,) (rad) and the wrist-centre distance (N,).
+    The one-frame kernel's code on columns: the decisions of :func:`_frame_solutions_one`, on the same bits.
     """
     g = arm._g
-    phi, psi, mu, u_end, out = _frame_plane(
-        _NUMPY,
-        g.tol,
-        F[:, 0, 3],
-        F[:, 1, 3],
-        F[:, 0, 2],
-        F[:, 1, 2],
-        F[:, 2, 2],
-        F[:, 0, 0],
-        F[:, 0, 1],
-        F[:, 1, 0],
-        F[:, 1, 1],
-    )
+    with np.errstate(over="ignore", invalid="ignore"):  # a frame far out of reach overflows: NaN, refused below
+        out, *branches = _frame_kernel_numpy()([F[:, i, j] for i in range(3) for j in range(4)], g)
     in_plane = out <= _PLANE_SINE
-    S = np.full((len(F), 4, 5), np.nan)
-    for b, (shoulder, elbow) in enumerate(BRANCHES):
-        with np.errstate(over="ignore", invalid="ignore"):  # a frame far out of reach overflows: NaN below
-            ok, q = _frame_branch(_NUMPY, g, phi, psi, mu, u_end, F[:, 2, 3], shoulder, elbow)
-        S[:, b] = np.where((in_plane & ok)[:, None], wrap_unchecked(np.stack(q, axis=-1)), np.nan)
-    # residual check before returning: every solution must reproduce its frame
-    flat = S.reshape(-1, 5)
-    has = np.flatnonzero(~np.isnan(flat[:, 0]))
-    if len(has):
-        target = np.repeat(F[:, :3].reshape(-1, 12), 4, axis=0)[has].T
-        position, rotation = _frame_residual()(*flat[has].T, *arm.dimensions, *target)
-        flat[has[(position > _position_tol(arm)) | (rotation > _ROTATION_TOL)]] = np.nan
+    position = _position_tol(arm)
+    S = np.empty((len(F), 4, 5))
+    for b, k in enumerate(
+        range(0, 32, 8)
+    ):  # per branch: reaches, theta1..theta5 (wrapped), position and rotation errors
+        keep = in_plane & branches[k] & (branches[k + 6] <= position) & (branches[k + 7] <= _ROTATION_TOL)
+        S[:, b] = np.where(keep[:, None], np.stack(branches[k + 1 : k + 6], axis=-1), np.nan)
     wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
     return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 
@@ -176,21 +162,25 @@ def _real(name: str) -> Any:
 
 
 #: The IK steps on sympy expressions: the same _frame_plane, _frame_branch and _plane_ik lines build the kernel of
-#: one frame. Each operation stays an unevaluated function, printed as the float operation it stands for.
+#: frames. Each operation stays an unevaluated function, printed by name as the float operation it stands for.
 _SYMBOLIC = _Ops(
-    _real("hypot"),
+    _real("norm"),
     sp.sin,
     sp.cos,
     sp.sqrt,
-    _real("atan2"),
+    _real("arctan2"),
     _real("where"),
     _real("maximum"),
     _real("minimum"),
     _real("absolute"),
 )
+#: What the printed names stand for on one frame (Python floats) and on a batch (numpy columns): the one code,
+#: run on either, takes every step in the same order with correctly rounded or identical operations (the two
+#: ``_Ops``' ``hypot`` are ``sqrt(x x + y y)``; sin, cos, atan2 and sqrt are libm's in both), so one frame and a
+#: stack decide every threshold (reach, base axis, plane, residuals) on the same bits and return the same angles.
 _PRINTED = {
-    "hypot": math.hypot,
-    "atan2": math.atan2,
+    "norm": _MATH.hypot,
+    "arctan2": math.atan2,
     "where": _pick,
     "maximum": max,
     "minimum": min,
@@ -198,13 +188,37 @@ _PRINTED = {
     "wrapped": _wrap_one,
     "math": math,
 }
+_PRINTED_NUMPY = {
+    "norm": _NUMPY.hypot,
+    "arctan2": np.arctan2,
+    "where": np.where,
+    "minimum": np.minimum,
+    "maximum": lambda *a: reduce(np.maximum, a),  # the residuals' largest of 3 and of 9 entries
+    "absolute": np.abs,
+    "wrapped": wrap_unchecked,
+    "sin": np.sin,
+    "cos": np.cos,
+    "sqrt": np.sqrt,
+}
 
 
 class _ExactPrinter(PythonCodePrinter):
-    """Python code with every float printed exactly (``repr``: pi is 3.141592653589793, not 3.14159265358979)."""
+    """Python code with every float printed exactly (``repr``: pi is 3.141592653589793, not 3.14159265358979).
+
+    The logic is printed as ``&``, ``|`` and ``^ True``, which mean the same on Python bools and numpy's bool arrays.
+    """
 
     def _print_Float(self, expr: sp.Float) -> str:
         return repr(float(expr))
+
+    def _print_And(self, expr: Any) -> str:
+        return "(" + " & ".join(self._print(a) for a in expr.args) + ")"
+
+    def _print_Or(self, expr: Any) -> str:
+        return "(" + " | ".join(self._print(a) for a in expr.args) + ")"
+
+    def _print_Not(self, expr: Any) -> str:
+        return f"({self._print(expr.args[0])} ^ True)"
 
 
 @cache
@@ -244,6 +258,16 @@ def _frame_kernel() -> Callable[..., list[Any]]:
     printer = _ExactPrinter({"fully_qualified_modules": False, "inline": True, "allow_unknown_functions": True})
     lambdify: Any = sp.lambdify  # cse may be a function (its stubs say bool)
     return lambdify((_TARGET, G), outputs, modules=[_PRINTED, "math"], cse=staged, printer=printer)
+
+
+def _frame_kernel_numpy() -> Callable[..., list[Any]]:
+    """:func:`_frame_kernel`'s code on numpy columns: ``f(target, g)`` with ``target`` 12 arrays (N,)."""
+    return _on_columns(_frame_kernel())
+
+
+@lru_cache(maxsize=2)  # keyed by the kernel: a kernel printed again gets its own twin
+def _on_columns(kernel: Callable[..., list[Any]]) -> Callable[..., list[Any]]:
+    return cast(Any, FunctionType(kernel.__code__, {**kernel.__globals__, **_PRINTED_NUMPY}, "_frame_kernel_numpy"))
 
 
 #: A solution reproduces its frame to these (RESIDUAL_FACTOR): rotation entries, and position (times the arm's size).
@@ -291,6 +315,15 @@ def ik_frame(arm: Lynxmotion, T: ArrayLike, *, strict: bool = False) -> Float:
     kin.Unreachable
         With ``strict``, for a frame no solution reaches: by how many degrees its tool axis
         leaves the arm's plane, or by how many mm its wrist centre is out of reach.
+
+    Notes
+    -----
+    One frame and a stack run the same printed code (Python floats, numpy columns) and
+    return the same bits, thresholds included. Near the shoulder theta2 is ill-conditioned:
+    the wrist centre is computed to about ``eps L`` mm (``L`` the arm's size, eps = 2.2e-16),
+    so at a distance ``r`` from the shoulder (``L1 = L2``, elbow nearly folded) theta2 is
+    known to about ``eps L / r`` rad only (3e-5 rad at r = 4e-9 mm for the report's arm);
+    every solution still reproduces ``T`` to the tolerances above.
 
     Examples
     --------

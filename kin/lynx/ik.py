@@ -71,7 +71,7 @@ def _solve(arm: Lynxmotion, P: Float, shoulder: str, elbow: str) -> tuple[Float,
     """
     front = shoulder == "front"
     x, y, z, psi, mu = P.T  # Eq. 7: the pose; mu is theta5 (Eq. 16)
-    rho = np.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane
+    rho = _NUMPY.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane (the bits of _solve_one's)
     with np.errstate(over="ignore", invalid="ignore"):  # a pose far out of reach overflows, and is NaN below
         ok, t2, t3, t4, single = _plane_ik(_NUMPY, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     # Eq. 17: theta1 = atan2(y, x), or + pi with the back shoulder; on the base axis atan2(0, 0) = 0: theta1 := 0
@@ -85,7 +85,7 @@ def _solve_one(arm: Lynxmotion, p: Sequence[float], shoulder: str, elbow: str) -
     """One branch for one pose of Python floats (the fast path); None if out of reach."""
     front = shoulder == "front"
     x, y, z, psi, mu = p  # Eq. 7; mu is theta5 (Eq. 16)
-    rho = math.hypot(x, y)  # Eq. 8
+    rho = _MATH.hypot(x, y)  # Eq. 8
     ok, t2, t3, t4, single = _plane_ik(_MATH, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     if not ok:
         return None

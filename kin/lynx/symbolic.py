@@ -94,19 +94,6 @@ def _residual_of(T: Any, largest: Callable[..., Any], absolute: Callable[..., An
     ]
 
 
-@cache
-def _frame_residual() -> Callable[..., list[Any]]:
-    """The largest position error (mm) and rotation-entry error of T05(q) against target frames, for a batch.
-
-    ik_frame's check that each solution reproduces its frame (columns, numpy); the one-frame kernel of
-    :mod:`kin.lynx.frame` prints the same :func:`_residual_of`.
-    """
-    errors = _residual_of(
-        _symbolic_frames()[-1], lambda *a: sp.Max(*a, evaluate=False), lambda e: sp.Abs(e, evaluate=False)
-    )
-    return sp.lambdify((*THETA, *DIMENSIONS, *_TARGET), errors, modules="numpy", cse=True)
-
-
 # ------------------------------------------------------------------------------ velocity kinematics (sympy)
 # Differentiated from the same symbolic chain as the FK above, so the Jacobians cannot drift from Eq. 6.
 
