@@ -12,6 +12,7 @@ excursion of the exact trajectory from its start waypoint):
 * the cost (relative), and the waypoints (exactly, by construction).
 """
 
+from fractions import Fraction
 from math import factorial
 
 import numpy as np
@@ -93,6 +94,7 @@ def test_refinement_is_what_brings_the_backward_error_down(monkeypatch):
     traj = min_snap(W, T)
     assert traj.report.backward_error <= 2.5e-16 and traj.report.refinement_steps >= 1
     monkeypatch.setattr(ms_fast, "MAX_REFINEMENT_STEPS", 0)
+    monkeypatch.setattr(ms_fast, "MAX_EXTENDED_STEPS", 0)  # the LU path's refinement in twice the precision too
     with pytest.raises(ValueError, match=r"solved only to a backward error of .* \(limit 1e-13\) .* ratio of 1e\+04"):
         min_snap(W, T)
 
@@ -114,7 +116,8 @@ def test_ill_spread_durations_fall_back_to_the_pivoted_lu(monkeypatch):
     # factor shrinks the backward error by only 0.02 a step, so the augmented system's LU takes over
     W, T = STIFF
     traj = min_snap(W, T)
-    assert traj.report.bandwidth == 6 and traj.report.refinement_steps == 1
+    # one step in working precision, one with residuals in twice the precision (at rounding level at once)
+    assert traj.report.bandwidth == 6 and traj.report.refinement_steps == 2
     zero = np.zeros((3, 2))
     assert max(errors(traj, W, T, 4, zero, zero)) <= ACCURACY
     stiffer = np.array([MAX_SPREAD, 1.0, MAX_SPREAD])  # cond(H) ~ 2e16: the normal equations diverge
@@ -127,6 +130,71 @@ def test_ill_spread_durations_fall_back_to_the_pivoted_lu(monkeypatch):
     monkeypatch.setattr(ms_fast, "_augmented_solver", normal_again)
     with pytest.raises(ValueError, match=r"solved only to a backward error of .* ratio of 1e\+06"):
         min_snap(W, stiffer)
+
+
+def test_error_free_products_and_sums_are_exact():
+    rng = np.random.default_rng(8)
+    a = rng.standard_normal(500) * 10.0 ** rng.integers(-100, 100, 500)  # no product underflows or overflows
+    b = rng.standard_normal(500) * 10.0 ** rng.integers(-100, 100, 500)
+    for f, exact_of in ((ms_fast._two_product, lambda x, y: x * y), (ms_fast._two_sum, lambda x, y: x + y)):
+        hi, lo = f(a, b)
+        for x, y, h, e in zip(a, b, hi, lo):
+            assert Fraction(h) + Fraction(e) == exact_of(Fraction(x), Fraction(y)) and h == float(exact_of(x, y))
+
+
+def _lu_blocks(W, T, r, v0, v1):
+    from kin.minsnap.problem import _inputs, _scale
+
+    return ms_fast._blocks(_scale(_inputs(W, T, None, v0, v1, r)))
+
+
+def test_extended_residuals_are_those_of_the_lu_system_in_exact_arithmetic():
+    """The residuals (knots, rows) of the augmented system whose entries are ``F c`` rounded, at random x and
+    lambda: each within 2 ulps of its exact value (the working-precision residual is off by ~1e-3 relative here)."""
+    W, T = STIFF
+    B = _lu_blocks(W, T, 4, np.zeros((3, 2)), np.zeros((3, 2)))
+    rng = np.random.default_rng(4)
+    D, M1, q = B.value.shape
+    x = rng.standard_normal((D, M1, q)) * 10.0 ** rng.integers(-6, 6, (D, M1, q))
+    lam = rng.standard_normal((D, M1 - 1, len(B.F)))
+    knots, rows = ms_fast._extended_residuals(B, x, lam)
+    A = B.F[None] * B.c[:, None]
+    fx = np.vectorize(Fraction, otypes=[object])
+    Af, xf, lf = fx(A), fx(x), fx(lam)
+    X = np.concatenate([xf[:, :-1], xf[:, 1:]], axis=2)
+    want_rows = fx(B.b) + lf - np.einsum("kai,dki->dka", Af, X)
+    want_knots = np.zeros(x.shape, dtype=object) * Fraction(0)
+    want_knots[:, :-1] -= np.einsum("kai,dka->dki", Af[:, :, :q], lf)
+    want_knots[:, 1:] -= np.einsum("kai,dka->dki", Af[:, :, q:], lf)
+    want_knots[:, B.fixed] = fx(B.value[:, B.fixed]) - xf[:, B.fixed]
+    for got, want in ((rows, want_rows), (knots, want_knots)):
+        w = want.astype(float)
+        assert np.all(np.abs(got - w) <= 2 * np.spacing(np.abs(w)) + 1e-300), np.abs(got - w).max()
+
+
+def _crackle():
+    from .test_fast_paths_fuzz import _CRACKLE_T, _CRACKLE_V0, _CRACKLE_V1, _CRACKLE_W
+
+    return np.array(_CRACKLE_W), np.array(_CRACKLE_T), 5, np.array(_CRACKLE_V0), np.array(_CRACKLE_V1)
+
+
+def _extended_correction(W, T, r, v0, v1):
+    """The largest relative change of the LU path's answer by one more step in twice the precision."""
+    B = _lu_blocks(W, T, r, v0, v1)
+    x, lam, _, _, kl = ms_fast._solve_blocks(B)
+    assert kl == 2 * r - 2  # the LU path
+    x = np.ascontiguousarray(x.transpose(2, 0, 1))
+    dx, _ = ms_fast._augmented_solver(B)(*ms_fast._extended_residuals(B, x, lam))
+    return float(np.max(np.abs(dx) / (np.abs(x) + np.abs(x).max())))
+
+
+def test_the_lu_answer_is_refined_in_twice_the_precision(monkeypatch):
+    """The crackle at a duration spread of 1e5 (its derivatives were 6.6e-9 off with a backward error of 8.5e-16):
+    the answer is a fixed point of refinement in twice the precision, which it is not without that refinement."""
+    problem = _crackle()
+    assert _extended_correction(*problem) <= ms_fast.EXTENDED_TARGET
+    monkeypatch.setattr(ms_fast, "MAX_EXTENDED_STEPS", 0)
+    assert _extended_correction(*problem) > 1e-12
 
 
 def test_refinement_only_when_the_first_backward_error_asks(monkeypatch):

@@ -13,6 +13,10 @@ semi-normal equations): the componentwise backward error is measured on the augm
 taken only while it asks for one. Where the durations make ``H`` too ill-conditioned for that (a short
 segment between much longer ones: cond(H) grows about as the spread^3 for the snap, 5e13 at 1e4), the
 steps stall and the augmented system's banded LU with partial pivoting (half-bandwidth 2r - 2) takes over.
+There a backward error at rounding level still leaves a forward error of about eps times the system's
+condition (6.6e-9 of the natural scale in the crackle's derivatives at a spread of 1e5), so the LU's answer is
+refined again with residuals computed as if in twice the precision (error-free products and sums, Dot2),
+until a correction is at rounding level: the answer is then the system's solution to about its rounding.
 """
 
 from __future__ import annotations
@@ -236,6 +240,100 @@ def _residuals(
     return res_knots, res_rows, _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
 
 
+# ----------------------------------------------------------------------------- residuals in twice the precision
+_SPLITTER = 2.0**27 + 1.0  # Dekker's split of a double into two halves of 26 bits
+
+#: Extended-precision refinement of the LU path: steps until a correction is at rounding level, at most this many.
+MAX_EXTENDED_STEPS = 4
+#: A correction at rounding level: every ``|dx_i| <= EXTENDED_TARGET (|x_i| + max |x|)`` (a few units of eps).
+EXTENDED_TARGET = 8 * _EPS
+
+
+def _two_sum(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
+    """``a + b`` as the rounded sum and its exact error (Knuth), elementwise."""
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _two_product(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
+    """``a b`` as the rounded product and its exact error (Dekker, no fused multiply-add), elementwise.
+
+    Exact while neither the product's error underflows nor a split overflows (``|a|, |b| < 1e290``,
+    ``|a b| > 1e-290``): the scaled system's entries and unknowns are within a few dozen decades of 1.
+    """
+    p = a * b
+    t = _SPLITTER * a
+    ah = t - (t - a)
+    t = _SPLITTER * b
+    bh = t - (t - b)
+    al, bl = a - ah, b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _dot2(start: NDArray[np.float64], terms: list[tuple[NDArray[np.float64], NDArray[np.float64]]]) -> _Pair:
+    """``start + sum a b`` over (a, b) pairs as a sum and its correction, as if in twice the precision (Dot2)."""
+    s, c = start, np.zeros_like(start)
+    for a, b in terms:
+        p, e = _two_product(a, b)
+        s, f = _two_sum(s, p)
+        c += e + f
+    return s, c
+
+
+def _extended_residuals(
+    B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The augmented system's residuals (knots, rows), each computed as if in twice the precision, then rounded.
+
+    The system is the LU's own (entries ``F c`` rounded as in :func:`_augmented_band`), so that refining with
+    these residuals converges to its solution rounded, not to the working-precision limit ``eps cond``. None if
+    a product overflows (no better answer than the one at hand).
+    """
+    q = B.c.shape[1] // 2
+    A = B.F[None] * B.c[:, None]  # (M, r, 2q)
+    X = np.concatenate([x[:, :-1], x[:, 1:]], axis=2)  # (D, M, 2q)
+    with np.errstate(over="ignore", invalid="ignore"):
+        s, c = _two_sum(B.b, lam)  # rows: b + lambda - A [x_k; x_k+1]
+        s, c2 = _dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
+        rows = s + (c + c2)
+        r = len(B.F)  # knots: -(A_k^T lambda_k at the left knot + A_{k-1}^T lambda_{k-1} at the right one)
+        zero = np.zeros(x.shape[:1] + lam.shape[1:2] + (q,))
+        sl, cl = _dot2(zero, [(-A[None, :, a, :q], lam[:, :, a, None]) for a in range(r)])
+        sr, cr = _dot2(zero, [(-A[None, :, a, q:], lam[:, :, a, None]) for a in range(r)])
+        knots_s, knots_c = np.zeros(x.shape), np.zeros(x.shape)
+        knots_s[:, :-1], knots_c[:, :-1] = sl, cl
+        total, e = _two_sum(knots_s[:, 1:], sr)
+        knots_s[:, 1:], knots_c[:, 1:] = total, knots_c[:, 1:] + cr + e
+        knots = knots_s + knots_c
+    ends = [0, -1]
+    knots[:, ends] = np.where(B.fixed[ends], B.value[:, ends] - x[:, ends], knots[:, ends])
+    if not (np.isfinite(rows).all() and np.isfinite(knots).all()):
+        return None
+    return knots, rows
+
+
+def _refine_extended(
+    B: _Blocks, correction: _Correction, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+    """Refine with residuals in twice the precision until a correction is at rounding level: (x, lambda, steps).
+
+    A componentwise backward error at rounding level still leaves the LU path's forward error at about
+    ``cond eps`` (6.6e-9 of the natural scale in the crackle's derivatives at a duration spread of 1e5);
+    residuals in twice the precision take it to the rounding of the answer (4.7e-13 there).
+    """
+    steps = 0
+    for steps in range(1, MAX_EXTENDED_STEPS + 1):
+        res = _extended_residuals(B, x, lam)
+        if res is None:
+            return x, lam, steps - 1
+        dx, dlam = correction(*res)
+        x, lam = x + dx, lam + dlam
+        if np.all(np.abs(dx) <= EXTENDED_TARGET * (np.abs(x) + np.abs(x).max())):
+            break
+    return x, lam, steps
+
+
 def _refine(
     B: _Blocks, correction: _Correction, slowest: float, work: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float]:
@@ -272,8 +370,11 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
         x, lam, steps, berr = _refine(B, correction, _SLOW_REFINEMENT, work)
         if berr <= REFINEMENT_TARGET:
             return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q - 1
-    x, lam, steps, berr = _refine(B, _augmented_solver(B), np.inf, work)
-    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q
+    lu = _augmented_solver(B)
+    x, lam, steps, berr = _refine(B, lu, np.inf, work)
+    x, lam, more = _refine_extended(B, lu, x, lam)
+    _, _, berr = _residuals(B, x, lam, work)
+    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps + more, berr, 2 * q
 
 
 def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float, int]:
