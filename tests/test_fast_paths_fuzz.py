@@ -476,6 +476,56 @@ def test_parallel_fk_near_merging_assembly_modes(monkeypatch):
     assert closest < 2 * FK_SAME_POSE_TOL  # the shortcut was declined at least once
 
 
+def _poses_at_full_stretch(robot, rng, n):
+    """Poses with one leg (in turn) within a few ulps of full stretch S_A + L + tol and the others reaching."""
+    from kin.parallel.model import _MATH, _leg_vector
+
+    g, out = robot._geometry, []
+    while len(out) < n:
+        i = len(out) % 3
+        x, y = rng.uniform(-0.6, 0.6, 2) * robot.R
+        a = rng.uniform(-np.pi, np.pi)
+        dx, dy = _leg_vector(_MATH, g, i, x, y, a)
+        length = math.hypot(dx, dy)
+        target = g.reach + g.tol + int(rng.integers(-2, 3)) * math.ulp(g.reach)
+        x, y = x + (target - length) * dx / length, y + (target - length) * dy / length
+        others = [math.hypot(*_leg_vector(_MATH, g, k, x, y, a)) for k in range(3) if k != i]
+        if all(g.fold + g.tol < v < g.reach - g.tol for v in others):
+            out.append((float(x), float(y), float(a)))
+    return out
+
+
+def test_parallel_ik_and_reachable_agree_at_full_stretch():
+    """reachable(), ik of one pose and ik of a batch decide a leg's reach on the same bits: at full stretch, to the
+    last bit, the three agree (reachable() tested squared lengths, ik the hypot: they split about 1 pose in 50)."""
+    robot = Planar3RRR()
+    P = _poses_at_full_stretch(robot, np.random.default_rng(9), 600)
+    X, Y, A = (np.array(v) for v in zip(*P))
+    batch, can = robot.ik(X, Y, A, "+-+"), robot.reachable(X, Y, A)
+    for (x, y, a), b, c in zip(P, batch, can):
+        try:
+            one = robot.ik(x, y, a, "+-+")
+        except Unreachable:
+            one = np.full(3, np.nan)
+        np.testing.assert_array_equal(one, b, err_msg=str((x, y, a)))
+        assert bool(c) == (not np.isnan(b[0])), (x, y, a)
+    assert can.any() and not can.all()  # both sides of the threshold were met
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_reachable_squares_are_the_ik_lengths(name):
+    """The squared-length interval of reachable() ends exactly where ik's sqrt(s) crosses its limits."""
+    from kin.parallel.ik import _squared_limits
+    from kin.parallel.model import _reaches
+
+    g = ROBOTS[name]._geometry
+    lo2, hi2 = _squared_limits(g)
+    for s, inside in ((hi2, True), (math.nextafter(hi2, math.inf), False)) + (
+        ((lo2, True), (math.nextafter(lo2, -math.inf), False)) if lo2 > 0 else ()
+    ):
+        assert bool(_reaches(g, math.sqrt(s))) == inside, (s, inside)
+
+
 # ------------------------------------------------------------------------------------------ 4. min_snap fast
 def _durations(rng, pattern, M, spread):
     if pattern == "random":

@@ -13,6 +13,8 @@ import numpy as np
 import sympy as sp
 from numpy.typing import NDArray
 
+from .._norm import norm_array, norm_one
+
 Float = NDArray[np.float64]
 Elbow = Literal["up", "down"]
 Shoulder = Literal["front", "back"]
@@ -139,21 +141,5 @@ def _pick(condition: Any, a: Any, b: Any) -> Any:
     return a if condition else b
 
 
-def _norm_one(x: float, y: float) -> float:
-    """``hypot(x, y)`` as ``sqrt(x x + y y)``: correctly rounded steps, so :func:`_norm_array` gives the same bits.
-
-    ``math.hypot`` and ``np.hypot`` differ in the last bit for about 0.5% of arguments, and the IK decides its
-    reach and base-axis thresholds on this value: one pose or frame must take the same branch on both paths.
-    Within 1 ulp of the exact value; a square that overflows is a distance far beyond any reach (inf).
-    """
-    return math.sqrt(x * x + y * y)
-
-
-def _norm_array(x: Any, y: Any) -> Any:
-    """:func:`_norm_one` on arrays, bit for bit (no fused or reordered operations in numpy's ufuncs)."""
-    with np.errstate(over="ignore", under="ignore"):
-        return np.sqrt(x * x + y * y)
-
-
-_NUMPY = _Ops(_norm_array, np.sin, np.cos, np.sqrt, np.arctan2, np.where, np.maximum, np.minimum, np.abs)
-_MATH = _Ops(_norm_one, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, min, abs)
+_NUMPY = _Ops(norm_array, np.sin, np.cos, np.sqrt, np.arctan2, np.where, np.maximum, np.minimum, np.abs)
+_MATH = _Ops(norm_one, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, min, abs)

@@ -50,17 +50,39 @@ def reachable(robot: Planar3RRR, x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -
     """
     x, y, alpha = robot._checked(x, y, alpha)  # a scalar alpha stays scalar: 6 trig calls
     g = robot._geometry
-    hi2, lo2 = (g.reach + g.tol) ** 2, max(g.fold - g.tol, 0.0) ** 2
-    mid, half = 0.5 * (hi2 + lo2), 0.5 * (hi2 - lo2)
+    lo2, hi2 = _squared_limits(g)
     ok = np.ones(np.broadcast_shapes(x.shape, y.shape, alpha.shape), dtype=bool)
     with np.errstate(over="ignore"):  # squared distances; an overflow is inf: out of reach
         for i in range(3):  # three legs: lo2 <= |d_i|^2 <= hi2, in place
             dx, dy = _leg_vector(_NUMPY, g, i, x, y, alpha)
             dx = dx * dx
-            dx += dy * dy
-            dx -= mid
-            ok &= np.abs(dx) <= half
+            dx += dy * dy  # the square ik's hypot takes the root of (sqrt(x x + y y)), to the bit
+            ok &= dx <= hi2
+            ok &= dx >= lo2
     return ok
+
+
+def _squared_limits(g: Any) -> tuple[float, float]:
+    """The squared leg lengths ``s`` that ik accepts: ``lo2 <= s <= hi2`` exactly where ``_reaches(sqrt(s))``.
+
+    The rounded square root is monotone, so the set of ``s`` it takes within the reach is an interval: its
+    ends are found from the squares of the limits by stepping a few ulps. reachable() then tests the squares,
+    as fast as before, and says True exactly where ik solves.
+    """
+    hi, lo = g.reach + g.tol, g.fold - g.tol  # the floats _reaches compares with
+    hi2 = hi * hi
+    while math.sqrt(hi2) > hi:
+        hi2 = math.nextafter(hi2, -math.inf)
+    while math.sqrt(math.nextafter(hi2, math.inf)) <= hi:
+        hi2 = math.nextafter(hi2, math.inf)
+    if lo <= 0.0:
+        return -math.inf, hi2
+    lo2 = lo * lo
+    while math.sqrt(lo2) < lo:
+        lo2 = math.nextafter(lo2, math.inf)
+    while math.sqrt(math.nextafter(lo2, -math.inf)) >= lo:
+        lo2 = math.nextafter(lo2, -math.inf)
+    return lo2, hi2
 
 
 def _unreachable(robot: Planar3RRR, x: Any, y: Any, alpha: Any) -> Unreachable:
@@ -68,7 +90,7 @@ def _unreachable(robot: Planar3RRR, x: Any, y: Any, alpha: Any) -> Unreachable:
     g = robot._geometry
     parts = []
     for i in range(3):
-        n = math.hypot(*_leg_vector(_MATH, g, i, float(x), float(y), float(alpha)))
+        n = _MATH.hypot(*_leg_vector(_MATH, g, i, float(x), float(y), float(alpha)))  # the bits ik decided on
         if n > g.reach + g.tol:
             parts.append(
                 f"leg {i + 1}: |P{i + 1} - B{i + 1}| = {n:.6g} mm exceeds S_A + L = {g.reach:g} mm "

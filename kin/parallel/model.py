@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._check import finite_array
+from .._norm import norm_array, norm_one
 
 Float = NDArray[np.float64]
 
@@ -84,17 +85,18 @@ class _Ops(NamedTuple):
     select: Callable[[Any, Any, Any], Any]
 
 
+# hypot as sqrt(x x + y y) on both paths: one pose and a batch decide a leg's reach on the same bits
 _MATH = _Ops(
     math.cos,
     math.sin,
-    math.hypot,
+    norm_one,
     math.atan2,
     math.sqrt,
     lambda v, lo, hi: min(max(v, lo), hi),
     lambda c, a, b: a if c else b,
 )
 _NUMPY = _Ops(
-    np.cos, np.sin, np.hypot, np.arctan2, np.sqrt, lambda v, lo, hi: np.minimum(np.maximum(v, lo), hi), np.where
+    np.cos, np.sin, norm_array, np.arctan2, np.sqrt, lambda v, lo, hi: np.minimum(np.maximum(v, lo), hi), np.where
 )
 
 
