@@ -108,8 +108,8 @@ def _reach_message(arm: Lynxmotion, pose: ArrayLike, shoulder: str) -> str:
     """Why ``pose`` cannot be reached with the given shoulder (for Unreachable)."""
     d1, _, _, L3 = arm.dimensions
     x, y, z, psi, _ = np.asarray(pose, dtype=float)
-    rho = math.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)
-    D = math.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
+    rho = _MATH.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)  # the lengths the IK decided on
+    D = _MATH.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
     return f"pose {_fmt(pose)}: {_reach_words(arm, D)} ({shoulder} shoulder)"
 
 
