@@ -148,7 +148,7 @@ def _lu_blocks(W, T, r, v0, v1):
     return ms_fast._blocks(_scale(_inputs(W, T, None, v0, v1, r)))
 
 
-def test_extended_residuals_are_those_of_the_lu_system_in_exact_arithmetic():
+def test_extended_residuals_are_those_of_the_lu_system_in_exact_arithmetic(monkeypatch):
     """The residuals (knots, rows) of the augmented system whose entries are ``F c`` rounded, at random x and
     lambda: each within 2 ulps of its exact value (the working-precision residual is off by ~1e-3 relative here)."""
     W, T = STIFF
@@ -170,6 +170,9 @@ def test_extended_residuals_are_those_of_the_lu_system_in_exact_arithmetic():
     for got, want in ((rows, want_rows), (knots, want_knots)):
         w = want.astype(float)
         assert np.all(np.abs(got - w) <= 2 * np.spacing(np.abs(w)) + 1e-300), np.abs(got - w).max()
+    monkeypatch.setattr(ms_fast, "_EXTENDED_BLOCK", 1)  # blocks of one segment: the same bits
+    for got, again in zip((knots, rows), ms_fast._extended_residuals(B, x, lam)):
+        np.testing.assert_array_equal(got, again)
 
 
 def _crackle():

@@ -248,7 +248,12 @@ def _frame_kernel() -> Callable[..., list[Any]]:
     def staged(_: Any) -> tuple[list[tuple[Any, Any]], list[Any]]:
         shared, (o, *rest) = sp.cse([out, *reach, *angles])
         defs = [(s, e) for Q, k in zip(joints, range(4)) for s, e in zip(Q, rest[4 + 5 * k : 9 + 5 * k])]
-        shared2, err = cast(Any, sp.cse(errors, symbols=sp.numbered_symbols("y")))
+        # both elbows of a shoulder have the same theta1 and theta5: their residuals share those sines and cosines
+        first: dict[Any, Any] = {}
+        for s, e in defs:
+            first.setdefault(e, s)
+        same = {s: first[e] for s, e in defs if first[e] is not s}
+        shared2, err = cast(Any, sp.cse([e.xreplace(same) for e in errors], symbols=sp.numbered_symbols("y")))
         result = [o]
         for k, Q in enumerate(joints):
             result += [rest[k], *Q, err[2 * k], err[2 * k + 1]]

@@ -281,6 +281,11 @@ def _dot2(start: NDArray[np.float64], terms: list[tuple[NDArray[np.float64], NDA
     return s, c
 
 
+#: Segments per block of the residuals in twice the precision: their temporaries (about 20 arrays of
+#: D x r x block doubles) stay within a few MB at any number of segments.
+_EXTENDED_BLOCK = 4096
+
+
 def _extended_residuals(
     B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
@@ -290,22 +295,26 @@ def _extended_residuals(
     these residuals converges to its solution rounded, not to the working-precision limit ``eps cond``. None if
     a product overflows (no better answer than the one at hand).
     """
-    q = B.c.shape[1] // 2
-    A = B.F[None] * B.c[:, None]  # (M, r, 2q)
-    X = np.concatenate([x[:, :-1], x[:, 1:]], axis=2)  # (D, M, 2q)
+    D, M1, q = x.shape
+    r = len(B.F)
+    rows = np.empty_like(lam)
+    left, right = np.empty((2, D, M1 - 1, q)), np.empty((2, D, M1 - 1, q))  # (sum, correction) per segment
     with np.errstate(over="ignore", invalid="ignore"):
-        s, c = _two_sum(B.b, lam)  # rows: b + lambda - A [x_k; x_k+1]
-        s, c2 = _dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
-        rows = s + (c + c2)
-        r = len(B.F)  # knots: -(A_k^T lambda_k at the left knot + A_{k-1}^T lambda_{k-1} at the right one)
-        zero = np.zeros(x.shape[:1] + lam.shape[1:2] + (q,))
-        sl, cl = _dot2(zero, [(-A[None, :, a, :q], lam[:, :, a, None]) for a in range(r)])
-        sr, cr = _dot2(zero, [(-A[None, :, a, q:], lam[:, :, a, None]) for a in range(r)])
-        knots_s, knots_c = np.zeros(x.shape), np.zeros(x.shape)
-        knots_s[:, :-1], knots_c[:, :-1] = sl, cl
-        total, e = _two_sum(knots_s[:, 1:], sr)
-        knots_s[:, 1:], knots_c[:, 1:] = total, knots_c[:, 1:] + cr + e
-        knots = knots_s + knots_c
+        for k0 in range(0, M1 - 1, _EXTENDED_BLOCK):  # blocks of segments, not one segment at a time
+            k = slice(k0, min(k0 + _EXTENDED_BLOCK, M1 - 1))
+            A = B.F[None] * B.c[k, None]  # (m, r, 2q)
+            X = np.concatenate([x[:, :-1][:, k], x[:, 1:][:, k]], axis=2)  # (D, m, 2q)
+            s, c = _two_sum(B.b[:, k], lam[:, k])  # rows: b + lambda - A [x_k; x_k+1]
+            s, c2 = _dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
+            rows[:, k] = s + (c + c2)
+            zero = np.zeros((D, len(A), q))  # knots: -(A_k^T lambda_k at the left knot, A_k^T lambda_k at the right)
+            left[:, :, k] = _dot2(zero, [(-A[None, :, a, :q], lam[:, k, a, None]) for a in range(r)])
+            right[:, :, k] = _dot2(zero, [(-A[None, :, a, q:], lam[:, k, a, None]) for a in range(r)])
+        knots = np.zeros(x.shape)
+        knots[:, :-1] = left[0] + left[1]
+        total, e = _two_sum(left[0, :, 1:], right[0, :, :-1])  # inner knots: both segments' sums, then corrections
+        knots[:, 1:-1] = total + (left[1, :, 1:] + right[1, :, :-1] + e)
+        knots[:, -1] = right[0, :, -1] + right[1, :, -1]
     ends = [0, -1]
     knots[:, ends] = np.where(B.fixed[ends], B.value[:, ends] - x[:, ends], knots[:, ends])
     if not (np.isfinite(rows).all() and np.isfinite(knots).all()):
