@@ -61,13 +61,16 @@ def _frame_plane(
 def _frame_branch(
     ops: _Ops, g: _Geometry, phi: Any, psi: Any, mu: Any, u_end: Any, z: Any, shoulder: str, elbow: str
 ) -> tuple[Any, tuple[Any, Any, Any, Any, Any]]:
-    """One branch for end frames: whether it reaches (and is not a repeat of "up"), and the joint angles."""
+    """One branch for end frames: whether it reaches (and is not a repeat of "up"), and the joint angles.
+
+    Run on sympy symbols (``_SYMBOLIC``) to print the kernel that one frame and a stack both run.
+    """
     front = shoulder == "front"
     # the back shoulder turns the plane round: the same frame has the pose [x, y, z, -psi, mu + pi]
     p_b, m_b, u_b = (psi, mu, u_end) if front else (-psi, mu + math.pi, -u_end)
     ok, t2, t3, t4, single = _plane_ik(ops, g, u_b, z, p_b, _elbow_sign(shoulder, elbow))
     if elbow == "down":
-        ok = ok and not single if ops is _MATH else ok & ~single
+        ok = ok & ~single  # sympy's And and Not, printed as & and ^ True
     return ok, (phi + (0.0 if front else math.pi), t2, t3, t4, m_b)
 
 

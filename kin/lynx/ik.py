@@ -50,7 +50,7 @@ def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float
     # where Eq. 14 adds it); a wrist centre on the shoulder (L1 = L2) leaves theta2 free: pi/2
     t2 = ops.where(D <= g.tol, _HALF_PI, ops.atan2(k1 * v - k2 * u, k1 * u + k2 * v))
     ok = (D <= g.outer + g.tol) & (D >= g.inner - g.tol)
-    # num, den >= 0: "<= 0" is "== 0", and also a comparison for the symbolic ops that print the one-frame kernel
+    # num, den >= 0: "<= 0" is "== 0", and also a comparison for the symbolic ops that print ik_frame's kernel
     return ok, t2, t3, psi - t2 - t3, (num <= 0.0) | (den <= 0.0)  # Eq. 15: theta4 = psi - theta2 - theta3
 
 
