@@ -43,7 +43,8 @@ class SolveReport:
     backward_error : float or None
         Componentwise backward error of the refined linear system (fast, or the polishing step).
     refinement_steps : int
-        Steps of iterative refinement taken.
+        Steps of iterative refinement taken (on the fast solver's pivoted-LU path, also those with
+        residuals in twice the precision, which bring its derivatives to about 1e-12 of their scale).
     solve_time : float
         Wall time of the call (s).
     bandwidth : int or None
