@@ -200,6 +200,19 @@ def test_the_lu_answer_is_refined_in_twice_the_precision(monkeypatch):
     assert _extended_correction(*problem) > 1e-12
 
 
+def test_corrections_that_do_not_shrink_end_the_refinement_in_twice_the_precision():
+    B = _lu_blocks(*STIFF, 4, np.zeros((3, 2)), np.zeros((3, 2)))
+    x, lam, _, _, _ = ms_fast._solve_blocks(B)
+    x = np.ascontiguousarray(x.transpose(2, 0, 1))
+    step = np.full_like(x, 1e-6)
+
+    def stalled(res_knots, res_rows):  # a correction solver whose steps never shrink
+        return step, np.zeros_like(res_rows)
+
+    x1, _, steps = ms_fast._refine_extended(B, stalled, x, lam)
+    assert steps == 1 and np.array_equal(x1, x + step)  # the second step, as large as the first, is not taken
+
+
 def test_refinement_only_when_the_first_backward_error_asks(monkeypatch):
     calls = []
     real = ms_fast._PBTRS

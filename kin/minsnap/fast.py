@@ -245,7 +245,8 @@ _SPLITTER = 2.0**27 + 1.0  # Dekker's split of a double into two halves of 26 bi
 
 #: Extended-precision refinement of the LU path: steps until a correction is at rounding level, at most this many.
 MAX_EXTENDED_STEPS = 4
-#: A correction at rounding level: every ``|dx_i| <= EXTENDED_TARGET (|x_i| + max |x|)`` (a few units of eps).
+#: A correction at rounding level: every ``|dx_i| <= EXTENDED_TARGET (|x_i| + max |x|)`` (a few units of eps);
+#: one that is not half the one before ends the refinement without being taken.
 EXTENDED_TARGET = 8 * _EPS
 
 
@@ -331,14 +332,17 @@ def _refine_extended(
     ``cond eps`` (6.6e-9 of the natural scale in the crackle's derivatives at a duration spread of 1e5);
     residuals in twice the precision take it to the rounding of the answer (4.7e-13 there).
     """
-    steps = 0
+    steps, previous = 0, np.inf
     for steps in range(1, MAX_EXTENDED_STEPS + 1):
         res = _extended_residuals(B, x, lam)
         if res is None:
             return x, lam, steps - 1
         dx, dlam = correction(*res)
-        x, lam = x + dx, lam + dlam
-        if np.all(np.abs(dx) <= EXTENDED_TARGET * (np.abs(x) + np.abs(x).max())):
+        size = float(np.max(np.abs(dx) / (np.abs(x) + np.abs(x).max() + _TINY)))
+        if size > 0.5 * previous:  # the corrections do not shrink: keep the answer at hand
+            return x, lam, steps - 1
+        x, lam, previous = x + dx, lam + dlam, size
+        if size <= EXTENDED_TARGET:
             break
     return x, lam, steps
 
