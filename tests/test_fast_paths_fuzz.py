@@ -245,11 +245,15 @@ def test_frames_at_the_thresholds_get_the_batch_bits(name):
     stack take the same branches and return the same bits (each path's own rounding would split about 1 in 100)."""
     arm = ARMS[name]
     F = _threshold_frames(arm, np.random.default_rng(len(name)), 900)
-    S = arm.ik_frame(F)
+    S, poses = arm.ik_frame(F), arm.pose_of_frame(F)
     counts = set()
-    for T, rows in zip(F, S):
+    for T, rows, pose in zip(F, S, poses):
         one = arm.ik_frame(T)
         np.testing.assert_array_equal(one, rows[~np.isnan(rows[:, 0])], err_msg=str(T.tolist()))
+        try:  # its plane: the same base-axis decision (one frame out of the plane is refused, a stack's is NaN)
+            np.testing.assert_array_equal(arm.pose_of_frame(T), pose)
+        except Unreachable:
+            assert np.isnan(pose).all()
         counts.add(len(one))
     assert len(counts) >= 2  # the thresholds were met from both sides
 
