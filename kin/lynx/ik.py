@@ -50,7 +50,7 @@ def _plane_ik(ops: _Ops, g: _Geometry, u_end: Any, z: Any, psi: Any, sign: float
     # where Eq. 14 adds it); a wrist centre on the shoulder (L1 = L2) leaves theta2 free: pi/2
     t2 = ops.where(D <= g.tol, _HALF_PI, ops.atan2(k1 * v - k2 * u, k1 * u + k2 * v))
     ok = (D <= g.outer + g.tol) & (D >= g.inner - g.tol)
-    # num, den >= 0: "<= 0" is "== 0", and also a comparison for the symbolic ops that print the one-frame kernel
+    # num, den >= 0: "<= 0" is "== 0", and also a comparison for the symbolic ops that print ik_frame's kernel
     return ok, t2, t3, psi - t2 - t3, (num <= 0.0) | (den <= 0.0)  # Eq. 15: theta4 = psi - theta2 - theta3
 
 
@@ -71,7 +71,7 @@ def _solve(arm: Lynxmotion, P: Float, shoulder: str, elbow: str) -> tuple[Float,
     """
     front = shoulder == "front"
     x, y, z, psi, mu = P.T  # Eq. 7: the pose; mu is theta5 (Eq. 16)
-    rho = np.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane
+    rho = _NUMPY.hypot(x, y)  # Eq. 8: X_e, the end of the chain along the arm's plane (the bits of _solve_one's)
     with np.errstate(over="ignore", invalid="ignore"):  # a pose far out of reach overflows, and is NaN below
         ok, t2, t3, t4, single = _plane_ik(_NUMPY, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     # Eq. 17: theta1 = atan2(y, x), or + pi with the back shoulder; on the base axis atan2(0, 0) = 0: theta1 := 0
@@ -85,7 +85,7 @@ def _solve_one(arm: Lynxmotion, p: Sequence[float], shoulder: str, elbow: str) -
     """One branch for one pose of Python floats (the fast path); None if out of reach."""
     front = shoulder == "front"
     x, y, z, psi, mu = p  # Eq. 7; mu is theta5 (Eq. 16)
-    rho = math.hypot(x, y)  # Eq. 8
+    rho = _MATH.hypot(x, y)  # Eq. 8
     ok, t2, t3, t4, single = _plane_ik(_MATH, arm._g, rho if front else -rho, z, psi, _elbow_sign(shoulder, elbow))
     if not ok:
         return None
@@ -108,8 +108,8 @@ def _reach_message(arm: Lynxmotion, pose: ArrayLike, shoulder: str) -> str:
     """Why ``pose`` cannot be reached with the given shoulder (for Unreachable)."""
     d1, _, _, L3 = arm.dimensions
     x, y, z, psi, _ = np.asarray(pose, dtype=float)
-    rho = math.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)
-    D = math.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
+    rho = _MATH.hypot(x, y) * (1.0 if shoulder == "front" else -1.0)  # the lengths the IK decided on
+    D = _MATH.hypot(rho - L3 * math.sin(psi), z - d1 + L3 * math.cos(psi))
     return f"pose {_fmt(pose)}: {_reach_words(arm, D)} ({shoulder} shoulder)"
 
 

@@ -13,6 +13,8 @@ import numpy as np
 import sympy as sp
 from numpy.typing import NDArray
 
+from .._norm import norm_array, norm_one
+
 Float = NDArray[np.float64]
 Elbow = Literal["up", "down"]
 Shoulder = Literal["front", "back"]
@@ -139,5 +141,5 @@ def _pick(condition: Any, a: Any, b: Any) -> Any:
     return a if condition else b
 
 
-_NUMPY = _Ops(np.hypot, np.sin, np.cos, np.sqrt, np.arctan2, np.where, np.maximum, np.minimum, np.abs)
-_MATH = _Ops(math.hypot, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, min, abs)
+_NUMPY = _Ops(norm_array, np.sin, np.cos, np.sqrt, np.arctan2, np.where, np.maximum, np.minimum, np.abs)
+_MATH = _Ops(norm_one, math.sin, math.cos, math.sqrt, math.atan2, _pick, max, min, abs)

@@ -13,6 +13,10 @@ semi-normal equations): the componentwise backward error is measured on the augm
 taken only while it asks for one. Where the durations make ``H`` too ill-conditioned for that (a short
 segment between much longer ones: cond(H) grows about as the spread^3 for the snap, 5e13 at 1e4), the
 steps stall and the augmented system's banded LU with partial pivoting (half-bandwidth 2r - 2) takes over.
+There a backward error at rounding level still leaves a forward error of about eps times the system's
+condition (6.6e-9 of the natural scale in the crackle's derivatives at a spread of 1e5), so the LU's answer is
+refined again with residuals computed as if in twice the precision (error-free products and sums, Dot2),
+until a correction is at rounding level: the answer is then the system's solution to about its rounding.
 """
 
 from __future__ import annotations
@@ -236,6 +240,113 @@ def _residuals(
     return res_knots, res_rows, _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
 
 
+# ----------------------------------------------------------------------------- residuals in twice the precision
+_SPLITTER = 2.0**27 + 1.0  # Dekker's split of a double into two halves of 26 bits
+
+#: Extended-precision refinement of the LU path: steps until a correction is at rounding level, at most this many.
+MAX_EXTENDED_STEPS = 4
+#: A correction at rounding level: every ``|dx_i| <= EXTENDED_TARGET (|x_i| + max |x|)`` (a few units of eps);
+#: one that is not half the one before ends the refinement without being taken.
+EXTENDED_TARGET = 8 * _EPS
+
+
+def _two_sum(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
+    """``a + b`` as the rounded sum and its exact error (Knuth), elementwise."""
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _two_product(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
+    """``a b`` as the rounded product and its exact error (Dekker, no fused multiply-add), elementwise.
+
+    Exact while neither the product's error underflows nor a split overflows (``|a|, |b| < 1e290``,
+    ``|a b| > 1e-290``): the scaled system's entries and unknowns are within a few dozen decades of 1.
+    """
+    p = a * b
+    t = _SPLITTER * a
+    ah = t - (t - a)
+    t = _SPLITTER * b
+    bh = t - (t - b)
+    al, bl = a - ah, b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _dot2(start: NDArray[np.float64], terms: list[tuple[NDArray[np.float64], NDArray[np.float64]]]) -> _Pair:
+    """``start + sum a b`` over (a, b) pairs as a sum and its correction, as if in twice the precision (Dot2)."""
+    s, c = start, np.zeros_like(start)
+    for a, b in terms:
+        p, e = _two_product(a, b)
+        s, f = _two_sum(s, p)
+        c += e + f
+    return s, c
+
+
+#: Segments per block of the residuals in twice the precision: their temporaries (about 20 arrays of
+#: D x r x block doubles) stay within a few MB at any number of segments.
+_EXTENDED_BLOCK = 4096
+
+
+def _extended_residuals(
+    B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The augmented system's residuals (knots, rows), each computed as if in twice the precision, then rounded.
+
+    The system is the LU's own (entries ``F c`` rounded as in :func:`_augmented_band`), so that refining with
+    these residuals converges to its solution rounded, not to the working-precision limit ``eps cond``. None if
+    a product overflows (no better answer than the one at hand).
+    """
+    D, M1, q = x.shape
+    r = len(B.F)
+    rows = np.empty_like(lam)
+    left, right = np.empty((2, D, M1 - 1, q)), np.empty((2, D, M1 - 1, q))  # (sum, correction) per segment
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k0 in range(0, M1 - 1, _EXTENDED_BLOCK):  # blocks of segments, not one segment at a time
+            k = slice(k0, min(k0 + _EXTENDED_BLOCK, M1 - 1))
+            A = B.F[None] * B.c[k, None]  # (m, r, 2q)
+            X = np.concatenate([x[:, :-1][:, k], x[:, 1:][:, k]], axis=2)  # (D, m, 2q)
+            s, c = _two_sum(B.b[:, k], lam[:, k])  # rows: b + lambda - A [x_k; x_k+1]
+            s, c2 = _dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
+            rows[:, k] = s + (c + c2)
+            zero = np.zeros((D, len(A), q))  # knots: -(A_k^T lambda_k at the left knot, A_k^T lambda_k at the right)
+            left[:, :, k] = _dot2(zero, [(-A[None, :, a, :q], lam[:, k, a, None]) for a in range(r)])
+            right[:, :, k] = _dot2(zero, [(-A[None, :, a, q:], lam[:, k, a, None]) for a in range(r)])
+        knots = np.zeros(x.shape)
+        knots[:, :-1] = left[0] + left[1]
+        total, e = _two_sum(left[0, :, 1:], right[0, :, :-1])  # inner knots: both segments' sums, then corrections
+        knots[:, 1:-1] = total + (left[1, :, 1:] + right[1, :, :-1] + e)
+        knots[:, -1] = right[0, :, -1] + right[1, :, -1]
+    ends = [0, -1]
+    knots[:, ends] = np.where(B.fixed[ends], B.value[:, ends] - x[:, ends], knots[:, ends])
+    if not (np.isfinite(rows).all() and np.isfinite(knots).all()):
+        return None
+    return knots, rows
+
+
+def _refine_extended(
+    B: _Blocks, correction: _Correction, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+    """Refine with residuals in twice the precision until a correction is at rounding level: (x, lambda, steps).
+
+    A componentwise backward error at rounding level still leaves the LU path's forward error at about
+    ``cond eps`` (6.6e-9 of the natural scale in the crackle's derivatives at a duration spread of 1e5);
+    residuals in twice the precision take it to the rounding of the answer (4.7e-13 there).
+    """
+    steps, previous = 0, np.inf
+    for steps in range(1, MAX_EXTENDED_STEPS + 1):
+        res = _extended_residuals(B, x, lam)
+        if res is None:
+            return x, lam, steps - 1
+        dx, dlam = correction(*res)
+        size = float(np.max(np.abs(dx) / (np.abs(x) + np.abs(x).max() + _TINY)))
+        if size > 0.5 * previous:  # the corrections do not shrink: keep the answer at hand
+            return x, lam, steps - 1
+        x, lam, previous = x + dx, lam + dlam, size
+        if size <= EXTENDED_TARGET:
+            break
+    return x, lam, steps
+
+
 def _refine(
     B: _Blocks, correction: _Correction, slowest: float, work: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float]:
@@ -272,8 +383,11 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
         x, lam, steps, berr = _refine(B, correction, _SLOW_REFINEMENT, work)
         if berr <= REFINEMENT_TARGET:
             return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q - 1
-    x, lam, steps, berr = _refine(B, _augmented_solver(B), np.inf, work)
-    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q
+    lu = _augmented_solver(B)
+    x, lam, steps, berr = _refine(B, lu, np.inf, work)
+    x, lam, more = _refine_extended(B, lu, x, lam)
+    _, _, berr = _residuals(B, x, lam, work)
+    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps + more, berr, 2 * q
 
 
 def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float, int]:
