@@ -38,6 +38,27 @@ ARMS = {
 }
 
 
+def _numpy_trig_is_libm() -> bool:
+    """Whether numpy's float64 sin, cos and arctan2 give libm's bits here (the single calls run math's, the
+    batches numpy's). They do with numpy's x86-64 loops up to AVX2; numpy's AVX-512 loops (SVML) may differ by an
+    ulp, and there the single and batch paths agree to rounding, not to the last bit."""
+    x = np.random.default_rng(0).uniform(-10.0, 10.0, 20_000)
+    y = np.random.default_rng(1).uniform(-10.0, 10.0, 20_000)
+    return bool(
+        np.array_equal(np.sin(x), [math.sin(v) for v in x])
+        and np.array_equal(np.cos(x), [math.cos(v) for v in x])
+        and np.array_equal(np.arctan2(y, x), [math.atan2(b, a) for a, b in zip(x, y)])
+    )
+
+
+#: the tests that ask the one-frame (one-pose, one-configuration) path for the batch's bits
+bitwise = pytest.mark.skipif(
+    not _numpy_trig_is_libm(),
+    reason="numpy's float64 sin/cos/arctan2 are not libm's on this CPU (AVX-512 loops): bit equality of the "
+    "single and batch paths is not promised here",
+)
+
+
 def _angle_gap(a: np.ndarray, b: np.ndarray) -> float:
     """Largest difference of angles modulo 2 pi (pi and -pi + 1 ulp are neighbours, not 2 pi apart)."""
     return float(np.abs(np.angle(np.exp(1j * (a - b)))).max(initial=0.0))
@@ -80,6 +101,7 @@ def _frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> list[tuple[str
 
 
 # ------------------------------------------------------------------------------------------ 1. ik_frame
+@bitwise
 @pytest.mark.parametrize("name", list(ARMS))
 def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     arm = ARMS[name]
@@ -103,6 +125,7 @@ def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     assert {0, 2, 4} <= counts  # out of reach, stretched / folded, generic: every case was met
 
 
+@bitwise
 def test_one_frame_stack_and_list_agree():
     arm = Lynxmotion()
     rng = np.random.default_rng(3)
@@ -211,6 +234,7 @@ _AT_REACH = [  # the wrist centre at D = L1 + L2 + tol: was 2 solutions one, 0 b
 ]
 
 
+@bitwise
 @pytest.mark.parametrize("frame", [_ON_AXIS, _AT_REACH], ids=["on-axis", "at-reach"])
 def test_threshold_frames_get_the_same_solutions(frame):
     arm = Lynxmotion()
@@ -239,6 +263,7 @@ def _threshold_frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> np.n
     return np.array(out)
 
 
+@bitwise
 @pytest.mark.parametrize("name", ["report", "L1<L2", "huge"])
 def test_frames_at_the_thresholds_get_the_batch_bits(name):
     """Hundreds of frames on the reach, inner-reach and base-axis thresholds to the last bit: one frame and the
@@ -258,6 +283,7 @@ def test_frames_at_the_thresholds_get_the_batch_bits(name):
     assert len(counts) >= 2  # the thresholds were met from both sides
 
 
+@bitwise
 def test_poses_at_the_thresholds_get_the_batch_bits():
     """ik of one pose (Python floats) and of a batch (numpy) at the reach and base-axis thresholds: the same bits."""
     rng = np.random.default_rng(5)
@@ -288,6 +314,7 @@ def test_poses_at_the_thresholds_get_the_batch_bits():
         assert np.isnan(batch[:, 0]).any() and not np.isnan(batch[:, 0]).all()
 
 
+@bitwise
 def test_nearly_folded_elbow_gives_the_batch_values():
     """L1 = L2, the elbow folded to 1e-11 rad: the wrist centre is 4e-9 mm from the shoulder and theta2 is known to
     about eps L / r = 3e-5 rad only (see ik_frame's Notes), yet one frame and the stack agree to the bit; every
@@ -307,6 +334,7 @@ def test_nearly_folded_elbow_gives_the_batch_values():
 _SINGLE = ("fk", "jacobian", "geometric_jacobian", "tool_frame", "transforms")
 
 
+@bitwise
 @pytest.mark.parametrize("name", ["report", "L3=0", "d1=0", "tiny", "huge"])
 def test_single_calls_equal_the_batch_bit_for_bit(name):
     arm = ARMS[name]

@@ -179,8 +179,9 @@ _SYMBOLIC = _Ops(
 )
 #: What the printed names stand for on one frame (Python floats) and on a batch (numpy columns): the one code,
 #: run on either, takes every step in the same order with correctly rounded or identical operations (the two
-#: ``_Ops``' ``hypot`` are ``sqrt(x x + y y)``; sin, cos, atan2 and sqrt are libm's in both), so one frame and a
-#: stack decide every threshold (reach, base axis, plane, residuals) on the same bits and return the same angles.
+#: ``_Ops``' ``hypot`` are ``sqrt(x x + y y)``; sin, cos, atan2 and sqrt are libm's in both, as numpy's x86-64
+#: loops up to AVX2 are; its AVX-512 loops may differ by an ulp), so one frame and a stack decide every threshold
+#: (reach, base axis, plane, residuals) on the same bits and return the same angles.
 _PRINTED = {
     "norm": _MATH.hypot,
     "arctan2": math.atan2,
