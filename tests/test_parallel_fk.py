@@ -6,6 +6,7 @@ changes of leg 3's length error along alpha are refined with brentq.
 """
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -391,3 +392,112 @@ def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
         robot.ik_all(x, 50.0, 0.5)
     with pytest.raises(AssertionError, match="array path"):
         robot.ik(50.0, float("nan"), 0.5)
+
+
+# ------------------------------------------------------------------------------------------ near a self-motion
+def exact_self_motions():
+    """(robot, theta) at translational self-motions: R = r with equal angles on two robots, and Table 5's own."""
+    cases = []
+    for robot in (Planar3RRR(r=290.0), Planar3RRR(SA=200.0, L=150.0, R=250.0, r=250.0)):
+        cases += [(robot, np.full(3, t)) for t in (0.5, 1.0, -2.0)]
+    return cases + [table5_self_motion(sign)[::2] for sign in (1.0, -1.0)]
+
+
+DIRECTIONS = ([0.0, 1.0, 0.0], [1.0, -0.5, 0.3], [-0.2, 0.7, 1.0])
+
+
+def exact_pose(robot, theta, pose):
+    """The exact assembly mode nearest a pose: Newton's method in 50-digit arithmetic (mpmath), written out here."""
+    mpmath = pytest.importorskip("mpmath")
+    with mpmath.workdps(50):
+        phi = [mpmath.radians(p) for p in PHI_DEG]
+        E = [
+            (robot.R * mpmath.cos(p) + robot.SA * mpmath.cos(t), robot.R * mpmath.sin(p) + robot.SA * mpmath.sin(t))
+            for p, t in zip(phi, [mpmath.mpf(float(t)) for t in theta])
+        ]
+
+        def legs(x, y, a):
+            return [
+                (x + robot.r * mpmath.cos(a + p) - ex) ** 2 + (y + robot.r * mpmath.sin(a + p) - ey) ** 2 - robot.L**2
+                for (ex, ey), p in zip(E, phi)
+            ]
+
+        X = mpmath.findroot(legs, [mpmath.mpf(float(v)) for v in pose], tol=mpmath.mpf(10) ** -40, maxsteps=100)
+        return np.array([float(v) for v in X])
+
+
+def smallest_gap(X):
+    """The smallest distance between two rows of X (inf for fewer than two): same_pose over the pairs."""
+    return min((same_pose(a, b) for i, a in enumerate(X) for b in X[:i]), default=math.inf)
+
+
+def near_self_motion_outcome(robot, theta):
+    """fk's answer at theta, checked: at most six poses, each closing every leg to the tolerance, none repeated;
+    or SelfMotion naming the distances and the limit. Returns the number of poses, or None for SelfMotion."""
+    tol = FK_RESIDUAL_TOL * (robot.SA + robot.L) + 1e-12
+    try:
+        sols = robot.fk(theta)
+    except SelfMotion as info:
+        message = str(info)
+        if "continuum" in message:  # the exact case, within its own tolerance
+            return None
+        assert re.search(r"is \S+ mm from a self-motion .* within FK_RANK_TOL \* .* no finite list", message), message
+        assert len(info.poses) >= 1 and len(info.poses) + len(info.isolated) <= 6
+        for s in np.vstack([info.poses, info.isolated]):
+            assert max(leg_errors(robot, theta, s)) <= tol
+        return None
+    assert len(sols) <= 6, (theta, sols)
+    for s in sols:
+        assert max(leg_errors(robot, theta, s)) <= tol
+    assert smallest_gap(sols) > P.FK_RANK_TOL * robot._scale, sols  # no mode twice
+    return len(sols)
+
+
+@pytest.mark.parametrize("case", range(8))
+def test_near_a_self_motion_at_most_six_poses_or_self_motion(case):
+    """Issue 23: 1e-3 .. 1e-12 rad from a self-motion the residual is nearly flat along a near-continuum of poses;
+    fk used to return up to 16 near-copies there, each passing the residual check. Now at most six distinct modes
+    come back while the tolerance tells them apart (every offset down to 1e-5 rad), and SelfMotion where it
+    cannot (1e-10 rad and closer)."""
+    robot, theta0 = exact_self_motions()[case]
+    for direction in DIRECTIONS:
+        offsets = {k: theta0 + 10.0**-k * np.array(direction) for k in np.arange(3.0, 12.6, 0.5)}
+        counts = {k: near_self_motion_outcome(robot, theta) for k, theta in offsets.items()}
+        assert all(counts[k] is not None for k in (3, 4, 5)), counts
+        assert all(counts[k] is None for k in (10, 11, 12)), counts
+
+
+def test_the_issue_23_case_is_refused_with_the_distance_and_the_limit():
+    robot = Planar3RRR(r=290.0)
+    theta = [0.5, 0.5 + 1e-9, 0.5]
+    with pytest.raises(
+        SelfMotion,
+        match=r"^theta = \[0\.5, 0\.5, 0\.5\] rad is 5\.78e-08 mm from a self-motion .* within FK_RANK_TOL \* 290 "
+        r"= 0\.00029 mm\) and the residual check fixes 4 of the 6 poses only to \S+ mm, above FK_RANK_TOL",
+    ) as info:
+        robot.fk(theta)
+    assert len(info.value.poses) == 4 and len(info.value.isolated) == 2
+    assert np.all(np.abs(info.value.isolated[:, 2]) > 0.4)  # the two modes away from the near-continuum
+
+
+def test_switching_the_resolution_off_returns_more_than_six_poses(monkeypatch):
+    """The check above fails without the conditioning-aware merge and refusal: the raw candidates come back."""
+    monkeypatch.setattr(P_fk, "_resolve", lambda robot, theta, rows, *rest: rows)
+    robot = Planar3RRR(r=290.0)
+    assert len(robot.fk([0.5, 0.5 + 1e-9, 0.5])) > 6
+    with pytest.raises(AssertionError):
+        near_self_motion_outcome(robot, [0.5, 0.5 + 1e-8, 0.5])
+
+
+@pytest.mark.parametrize("case, k", [(0, 7), (0, 8), (4, 8), (6, 7)])
+def test_modes_resolved_near_a_self_motion_are_distinct_and_within_the_stated_accuracy(case, k):
+    """Each pose returned 1e-7 or 1e-8 rad from a self-motion lies within FK_RANK_TOL of an exact mode (50-digit
+    Newton from it), and no two of them polish to the same mode."""
+    robot, theta0 = exact_self_motions()[case]
+    theta = theta0 + 10.0**-k * np.array(DIRECTIONS[1])
+    sols = robot.fk(theta)
+    assert 2 <= len(sols) <= 6
+    exact = np.array([exact_pose(robot, theta, s) for s in sols])
+    for s, x in zip(sols, exact):
+        assert same_pose(s, x) <= P.FK_RANK_TOL * robot._scale
+    assert smallest_gap(exact) > 1e-3

@@ -4,10 +4,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 
 import kin.parallel as P
 import kin.parallel.fk as P_fk
 import kin.parallel.model as P_model
+from kin.errors import SelfMotion
 from kin.parallel import FK_NEWTON_STEPS, Planar3RRR
 
 
@@ -91,15 +93,15 @@ def test_newton_converges_quadratically_from_a_perturbed_start():
     pose = np.array([30.0, -20.0, 0.3])
     e, rU, L, s = legs_of(robot, pose, "-+-")
     C0, a0 = complex(30.5, -20.4) / s, 0.3 + 3e-3
-    C, a, res, taken = P_fk._newton(C0, a0, e, rU, L)
+    C, a, res, taken, _ = P_fk._newton(C0, a0, e, rU, L)
     assert res < 1e-15 and same_pose((C.real * s, C.imag * s, a), pose) < 1e-11
     assert 3 <= taken <= 5 < FK_NEWTON_STEPS  # stops once converged, well before the limit
-    _, _, res1, taken1 = P_fk._newton(C0, a0, e, rU, L, steps=1)
-    C00, a00, res0, taken0 = P_fk._newton(C0, a0, e, rU, L, steps=0)
+    _, _, res1, taken1, _ = P_fk._newton(C0, a0, e, rU, L, steps=1)
+    C00, a00, res0, taken0, _ = P_fk._newton(C0, a0, e, rU, L, steps=0)
     assert (taken0, taken1) == (0, 1)
     assert res0 > 1e-4 > res1 > 1e-12  # one step is not enough: the loop really iterates
     assert (C00, a00) == (C0, a0)
-    _, _, resc, takenc = P_fk._newton(C, a, e, rU, L)  # already converged: no step at all
+    _, _, resc, takenc, _ = P_fk._newton(C, a, e, rU, L)  # already converged: no step at all
     assert takenc == 0 and resc == res
 
 
@@ -128,7 +130,7 @@ def test_newton_stops_at_a_step_to_far_away_inf_or_nan(monkeypatch):
     start = P_fk._legs(C0, a0, e, rU, L)[3]
     for step in [(complex(1.5e308, 1.5e308), 0.0), (0j, 1e200), (complex(math.nan, 0.0), 0.0), (0j, math.inf)]:
         monkeypatch.setattr(P_fk, "_newton_step", lambda *args, step=step: step)
-        assert P_fk._newton(C0, a0, e, rU, L) == (C0, a0, start, 1)
+        assert P_fk._newton(C0, a0, e, rU, L)[:4] == (C0, a0, start, 1)
 
 
 def test_distinct_of_two_rows_and_of_positions():
@@ -203,3 +205,62 @@ def test_distinct_skips_the_pairwise_comparison_when_the_orientations_are_apart(
     wrapped = np.array([[0.1, 0.2, np.pi - 0.5e-9], [0.1, 0.2, -np.pi + 0.5e-9]])  # 1e-9 apart across +-pi
     with pytest.raises(AssertionError, match="compared pairwise"):
         P_fk._distinct(wrapped)
+
+
+# ------------------------------------------------------------------------------------------ near a self-motion
+def test_radius_is_the_first_order_bound_from_the_inverse_jacobian():
+    """_radius = sqrt(3) (max |w_i| + L) / 2 ||J^-1||_F with J built here by numpy, and it bounds a real error:
+    a pose moved by dX off an exact one has legs off by rho with |dX| <= rho * radius (to first order)."""
+    robot = Planar3RRR()
+    pose = np.array([30.0, -20.0, 0.3])
+    e, rU, L, s = legs_of(robot, pose, "-+-")
+    C, a = complex(pose[0], pose[1]) / s, pose[2]
+    p, w, m, _ = P_fk._legs(C, a, e, rU, L)
+    J = np.array([[wi.real, wi.imag, -(wi.conjugate() * pi).imag] for wi, pi in zip(w, p)])
+    want = math.sqrt(3) * (max(m) + L) / 2 * np.linalg.norm(np.linalg.inv(J))
+    assert P_fk._radius(p, w, m, L) == pytest.approx(want, rel=1e-12)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        d = rng.normal(size=3) * 1e-7
+        *_, rho = P_fk._legs(C + complex(d[0], d[1]), a + d[2], e, rU, L)
+        assert np.linalg.norm(d) <= rho * P_fk._radius(p, w, m, L)
+    singular = (w[0], w[0], w[0])  # three equal rows: no inverse
+    assert P_fk._radius(p, singular, m, L) == math.inf
+
+
+def test_self_motion_distance_is_zero_at_a_self_motion_and_grows_with_the_offset():
+    robot = Planar3RRR(r=290.0)
+    s = robot._scale
+    r, L = robot.r / s, robot.L / s
+    E = scaled_elbows(robot, [0.5, 0.5, 0.5])
+    assert P_fk._self_motion_distance(E.tolist(), r, L) < 1e-15  # a translated copy of the platform
+    u = np.exp(1j * P.PHI)
+    for d in (1e-3, 1e-6, 1e-9):
+        moved = scaled_elbows(robot, [0.5, 0.5 + d, 0.5])
+        centred = moved - moved.mean()
+        spread = lambda a, c=centred: np.abs(c - r * np.exp(1j * a) * u)  # noqa: E731
+        best = minimize_scalar(
+            lambda a, f=spread: np.sum(f(a) ** 2), bounds=(-0.1, 0.1), method="bounded", options={"xatol": 1e-14}
+        )
+        want = spread(best.x).max()  # the centres' spread at the best-fitting turn, by a scalar search
+        assert P_fk._self_motion_distance(moved.tolist(), r, L) == pytest.approx(want, rel=1e-6)
+        assert 0.2 * robot.SA * d / s < want < robot.SA * d / s  # of the order of E_2's move
+    coinciding = Planar3RRR(SA=290.0, L=130.0, R=290.0, r=130.0)  # elbows at the centre, L = r: a rotation
+    E = scaled_elbows(coinciding, np.radians([270.0, 30.0, 150.0])).tolist()
+    assert P_fk._self_motion_distance(E, coinciding.r / 290.0, coinciding.L / 290.0) < 1e-15
+
+
+def test_resolve_merges_poses_within_their_radii_and_keeps_the_first():
+    robot = Planar3RRR()
+    rows = [(0.1, 0.2, 0.5 + 1e-12), (0.1 + 3e-8, 0.2, 0.5), (0.3, 0.2, 0.5), (0.1, 0.2, -1.0)]
+    out = P_fk._resolve(robot, np.zeros(3), rows, [2e-8, 2e-8, 1e-14, 1e-14], 1e-7)
+    assert out == [rows[3], rows[1], rows[2]]  # 3e-8 apart, within 4e-8: one mode, the first by alpha kept
+    out = P_fk._resolve(robot, np.zeros(3), rows, [1e-8, 1e-8, 1e-14, 1e-14], 1e-7)
+    assert len(out) == 4  # within 2e-8 only: two
+    far = [(0.1, 0.2, 0.5), (0.1 + 2e-6, 0.2, 0.5), (0.3, 0.2, 0.5)]
+    assert len(P_fk._resolve(robot, np.zeros(3), far, [9e-7, 9e-7, 1e-14], 1e-7)) == 3  # merging capped at 1e-6
+    with pytest.raises(SelfMotion, match=r"fixes 1 of the 2 poses only to 0\.00058 mm, above FK_RANK_TOL \* 290"):
+        P_fk._resolve(robot, np.zeros(3), far[1:], [2e-6, 1e-14], 1e-7)
+    seven = [(0.1 * k, 0.0, 0.0) for k in range(7)]
+    with pytest.raises(SelfMotion, match="7 poses remain apart, more than a 3-RRR's six"):
+        P_fk._resolve(robot, np.zeros(3), seven, [1e-14] * 7, 1e-7)

@@ -52,6 +52,19 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     method on the full 3x3 system and kept only if every leg closes to
     :data:`FK_RESIDUAL_TOL`. Lengths are scaled by the largest dimension inside.
 
+    Accuracy. A pose whose legs close to ``rho`` (plus the rounding of that residual, 4 eps) is, to
+    first order, within ``kappa rho`` of an exact assembly mode, where ``kappa`` is the norm of the
+    inverse of the legs' Jacobian at the pose (its adjugate over its determinant): the pose's
+    *radius*. Far from singularities it is near 1e-14 of the largest dimension; near a type II
+    singularity or a self-motion the Jacobian is nearly singular and the residual check cannot tell
+    apart poses closer than their radii. Where the elbows are within :data:`FK_RANK_TOL` (relative to
+    the largest dimension) of a self-motion, such poses are one assembly mode (the first by
+    orientation is kept), so at most six come back; where the radius of a pose there exceeds
+    FK_RANK_TOL times the largest dimension, no finite list is backed by the tolerance and
+    SelfMotion is raised. Elsewhere poses closer than :data:`FK_SAME_POSE_TOL` are one, as before;
+    near a fold of two modes (a type II singularity) the first-order radius does not hold, and a pose
+    is accurate to about the square root of its residual.
+
     Parameters
     ----------
     theta : array_like, shape (3,)
@@ -60,7 +73,10 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     Returns
     -------
     poses : ndarray, shape (k, 3), 0 <= k <= 6
-        ``(x, y, alpha)`` of each assembly mode (mm, mm, rad in (-pi, pi]), sorted by alpha.
+        ``(x, y, alpha)`` of each assembly mode (mm, mm, rad in (-pi, pi]), sorted by alpha; each closes
+        every leg to :data:`FK_RESIDUAL_TOL` times ``S_A + L``; where the elbows are within
+        :data:`FK_RANK_TOL` (relative) of a self-motion, each is also within FK_RANK_TOL times the
+        largest dimension of an exact one, to first order (generically within about 1e-14 of it).
 
     Raises
     ------
@@ -68,7 +84,11 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
         Where the platform has a continuum of poses (it moves with the actuators locked): when
         the elbows form a copy of the platform triangle (it can then translate on a circle of
         radius ``L``), or when they coincide and ``L = r`` (it can turn about them). The
-        exception's ``poses`` is a sample of the continuum.
+        exception's ``poses`` is a sample of the continuum. Also raised *near* a self-motion, where
+        the elbows are within :data:`FK_RANK_TOL` times the largest dimension of a self-motion and
+        the residual check fixes a pose only to more than that: the message names both distances
+        (mm) and the limit; ``poses`` then holds the poses not resolved, ``isolated``
+        the others.
 
     Examples
     --------
@@ -81,6 +101,12 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     Traceback (most recent call last):
     ...
     kin.errors.SelfMotion: theta = [0.5, 0.5, 0.5] rad gives a continuum of platform poses, not a finite list: ...
+    >>> len(Planar3RRR(r=290.0).fk([0.5, 0.5 + 1e-8, 0.5]))  # 1e-8 rad from it: six modes, resolved
+    6
+    >>> Planar3RRR(r=290.0).fk([0.5, 0.5 + 1e-9, 0.5])
+    Traceback (most recent call last):
+    ...
+    kin.errors.SelfMotion: theta = [0.5, 0.5, 0.5] rad is 5.78e-08 mm from a self-motion (...) and ...
     """
     theta = _angles3(theta)
     s = robot._scale
@@ -89,15 +115,81 @@ def fk(robot: Planar3RRR, theta: ArrayLike) -> Float:
     r, L = robot.r / s, robot.L / s
     start, continuum = _starting_poses(e, r, L)
     rU, tol = [r * u for u in _U3], FK_RESIDUAL_TOL * (robot.SA + robot.L) / s
-    rows = []
+    distance = _self_motion_distance(e, r, L)
+    near = distance <= FK_RANK_TOL  # then the candidates are told apart by what their residuals resolve
+    rows, radii, rounding = [], [], _CONVERGED * (1.0 + L)  # rounding: what the residual's own error can be
     for C, alpha in start:  # at most six candidates (and a few where two leg circles coincide)
-        C, alpha, residual, _ = _newton(C, alpha, e, rU, L)
+        C, alpha, residual, _, (p, w, m) = _newton(C, alpha, e, rU, L)
         if residual <= tol:
             rows.append((C.real, C.imag, alpha))
+            if near:  # how far from an exact pose (scaled units)
+                radii.append((residual + rounding) * _radius(p, w, m, L))
     if continuum is not None:
         X = np.array(rows).reshape(-1, 3)
         raise _self_motion(robot, theta, continuum, X[~_on_continuum(continuum, X, e, r, L)].tolist())
+    if radii:
+        rows = _resolve(robot, theta, rows, radii, distance)
     return _to_poses(robot, rows)
+
+
+def _resolve(robot: Planar3RRR, theta: Float, rows: list[Any], radii: list[float], distance: float) -> list[Any]:
+    """Near a self-motion, the candidates (scaled units) the residual check tells apart, or SelfMotion.
+
+    ``distance`` is the elbows' from the self-motion (:func:`_self_motion_distance`), at most
+    :data:`FK_RANK_TOL`: there the legs' Jacobian is nearly singular along a near-continuum of poses, and
+    Newton's iterates from different starts stop apart by up to their radii, each closing the legs.
+
+    Two candidates are one assembly mode when they are closer than the sum of their radii (:func:`_radius`
+    times the residual and its rounding; at least :data:`FK_SAME_POSE_TOL`); the first by orientation is
+    kept, as :func:`_distinct` keeps it. The merging distance is capped at :data:`FK_RANK_TOL`: beyond it
+    the first-order radius is not to be trusted (at a fold it is unbounded) and distinct modes stay
+    apart. Where a kept pose's radius exceeds FK_RANK_TOL, or more than six modes remain, the tolerance
+    cannot tell theta from a self-motion: the poses are not a finite list it can back.
+    """
+    kept: list[int] = []
+    for i in sorted(range(len(rows)), key=lambda i: math.remainder(rows[i][2], _TAU)):  # as _to_poses orders them
+        x, y, a = rows[i]
+        if all(
+            math.hypot(x - rows[k][0], y - rows[k][1], 2 * math.sin(0.5 * (a - rows[k][2])))
+            > max(FK_SAME_POSE_TOL, min(radii[i] + radii[k], FK_RANK_TOL))
+            for k in kept
+        ):
+            kept.append(i)
+    worst = max(radii[i] for i in kept)
+    if len(kept) <= 6 and worst <= FK_RANK_TOL:
+        return [rows[i] for i in kept]
+    s, angles = robot._scale, ", ".join(f"{t:.6g}" for t in theta)
+    loose = [rows[i] for i in kept if radii[i] > FK_RANK_TOL]
+    firm = [rows[i] for i in kept if radii[i] <= FK_RANK_TOL]
+    limit = f"FK_RANK_TOL * {s:g} = {FK_RANK_TOL * s:.3g} mm"
+    why = (
+        f"the residual check fixes {len(loose)} of the {len(kept)} poses only to {worst * s:.3g} mm, above {limit}"
+        if len(kept) <= 6
+        else f"{len(kept)} poses remain apart, more than a 3-RRR's six assembly modes"
+    )
+    raise SelfMotion(
+        f"theta = [{angles}] rad is {distance * s:.3g} mm from a self-motion (the elbows' distance from a copy "
+        f"of the platform triangle, or from coinciding with L = r; within {limit}) and {why}: no finite list "
+        f"of poses is backed by the tolerance (a near self-motion, a type II singularity; SelfMotion.poses "
+        f"holds the poses not resolved, SelfMotion.isolated the others)",
+        _to_poses(robot, loose),
+        _to_poses(robot, firm),
+    )
+
+
+def _self_motion_distance(e: list[complex], r: float, L: float) -> float:
+    """How far (scaled units) the elbows ``e`` are from a self-motion: the smaller of two distances.
+
+    A translation needs the leg circles' centres ``E_i - r z u_i`` to coincide at one ``|z| = 1``: their
+    largest distance from their mean (the elbows' mean) at the best ``z``, the phase of
+    ``sum (E_i - mean) conj(u_i)``. A rotation needs the elbows to coincide and ``L = r``.
+    """
+    mean = (e[0] + e[1] + e[2]) / 3
+    d = [v - mean for v in e]
+    S = sum(di * ui.conjugate() for di, ui in zip(d, _U3))
+    z = S / abs(S) if S else 1.0
+    translation = max(abs(di - r * z * ui) for di, ui in zip(d, _U3))
+    return min(translation, max(abs(d[0]), abs(d[1]), abs(d[2]), abs(L - r)))
 
 
 def _to_poses(robot: Planar3RRR, rows: list[Any]) -> Float:
@@ -336,43 +428,79 @@ def _legs(C: complex, alpha: float, e: list[complex], rU: list[complex], L: floa
     return p, w, m, max(abs(m[0] - L), abs(m[1] - L), abs(m[2] - L))
 
 
+def _adjugate(p: tuple[Any, ...], w: tuple[Any, ...]) -> tuple[float, ...]:
+    """The adjugate of :func:`_newton_step`'s matrix at one pose, and its determinant: ``(k, u, v, det)`` flat.
+
+    Row i of the matrix is ``(Re w_i, Im w_i, h_i)`` with ``h_i = -Im(conj(w_i) p_i)``. With
+    ``k_i = Im(conj(w_j) w_k)`` and ``u_i + i v_i = h_j w_k - h_k w_j`` over the cyclic (i, j, k), its inverse
+    maps ``g`` to ``dC = i sum g_i (u_i + i v_i) / det`` and ``dalpha = sum g_i k_i / det``, ``det = sum h_i k_i``.
+    """
+    (w0, w1, w2), (p0, p1, p2) = w, p
+    x0, y0, x1, y1, x2, y2 = w0.real, w0.imag, w1.real, w1.imag, w2.real, w2.imag
+    h0, h1, h2 = y0 * p0.real - x0 * p0.imag, y1 * p1.real - x1 * p1.imag, y2 * p2.real - x2 * p2.imag
+    k0, k1, k2 = x1 * y2 - y1 * x2, x2 * y0 - y2 * x0, x0 * y1 - y0 * x1
+    return (
+        k0,
+        k1,
+        k2,
+        h1 * x2 - h2 * x1,
+        h2 * x0 - h0 * x2,
+        h0 * x1 - h1 * x0,
+        h1 * y2 - h2 * y1,
+        h2 * y0 - h0 * y2,
+        h0 * y1 - h1 * y0,
+        h0 * k0 + h1 * k1 + h2 * k2,
+    )
+
+
 def _newton_step(p: tuple[Any, ...], w: tuple[Any, ...], m: tuple[Any, ...], L: float) -> tuple[complex, float] | None:
     """The Newton step ``(dC, dalpha)`` of ``g_i = |w_i|^2 - L^2`` (Cramer's rule); None where its matrix is singular.
 
-    Row i of the matrix is half of ``dg_i / d(x, y, alpha)``: ``(Re w_i, Im w_i, h_i)`` with
-    ``h_i = -Im(conj(w_i) p_i)``. With ``k_i = Im(conj(w_j) w_k)`` over the cyclic (i, j, k), the
-    determinant is ``sum h_i k_i``, ``dalpha = sum g_i k_i / det`` and
-    ``dC = i sum g_i (h_j w_k - h_k w_j) / det`` (``g_i`` half the leg's error).
+    Row i of the matrix is half of ``dg_i / d(x, y, alpha)`` (:func:`_adjugate`; ``g_i`` half the leg's error).
     """
-    (w0, w1, w2), (p0, p1, p2), (m0, m1, m2) = w, p, m
-    h0 = w0.imag * p0.real - w0.real * p0.imag
-    h1 = w1.imag * p1.real - w1.real * p1.imag
-    h2 = w2.imag * p2.real - w2.real * p2.imag
-    g0, g1, g2 = 0.5 * (m0 - L) * (m0 + L), 0.5 * (m1 - L) * (m1 + L), 0.5 * (m2 - L) * (m2 + L)
-    k0 = w1.real * w2.imag - w1.imag * w2.real
-    k1 = w2.real * w0.imag - w2.imag * w0.real
-    k2 = w0.real * w1.imag - w0.imag * w1.real
-    det = h0 * k0 + h1 * k1 + h2 * k2
+    k0, k1, k2, u0, u1, u2, v0, v1, v2, det = _adjugate(p, w)
     if det == 0.0:
         return None
-    dC = g0 * (h1 * w2 - h2 * w1) + g1 * (h2 * w0 - h0 * w2) + g2 * (h0 * w1 - h1 * w0)
-    return 1j * dC / det, (g0 * k0 + g1 * k1 + g2 * k2) / det
+    m0, m1, m2 = m
+    g0, g1, g2 = 0.5 * (m0 - L) * (m0 + L), 0.5 * (m1 - L) * (m1 + L), 0.5 * (m2 - L) * (m2 + L)
+    return complex(-(g0 * v0 + g1 * v1 + g2 * v2), g0 * u0 + g1 * u1 + g2 * u2) / det, (
+        g0 * k0 + g1 * k1 + g2 * k2
+    ) / det
+
+
+def _radius(p: tuple[Any, ...], w: tuple[Any, ...], m: tuple[Any, ...], L: float) -> float:
+    """How far (first order, scaled units) a pose closing every leg to 1 can be from the one closing them exactly.
+
+    The pose's error ``dX = (dx, dy, dalpha)`` solves ``J dX = g`` (:func:`_adjugate`'s matrix) with
+    ``|g_i| = | |w_i| - L | (|w_i| + L) / 2``; so ``|dX| <= ||J^{-1}||_F ||g||`` with ``||J^{-1}||_F`` the
+    norm of the adjugate over ``|det|`` and ``||g|| <= sqrt(3) (max |w_i| + L) / 2`` per unit of leg error.
+    Infinite where the matrix is singular.
+    """
+    *adj, det = _adjugate(p, w)
+    if det == 0.0:
+        return math.inf
+    return _SQRT3_2 * (max(m) + L) * math.hypot(*adj) / abs(det)
+
+
+_SQRT3_2 = 0.5 * math.sqrt(3.0)
+_TAU = 2 * math.pi
 
 
 def _newton(
     C: complex, alpha: float, e: list[complex], rU: list[complex], L: float, steps: int = FK_NEWTON_STEPS
-) -> tuple[complex, float, float, int]:
+) -> tuple[complex, float, float, int, tuple[Any, Any, Any]]:
     """Newton's method on ``g_i = |C + r Rot(alpha) u_i - E_i|^2 - L^2 = 0`` for one candidate (C, alpha).
 
     ``e`` holds the elbows and ``rU`` the platform joints from {C} at alpha = 0 (scaled units, complex).
     Returns the best iterate ``(C, alpha)``, its largest leg-length error ``max_i | |w_i| - L |``
-    (``w_i = P_i - E_i``) and the number of steps taken: at most ``steps``, fewer once the legs close
-    to rounding. An exactly singular step is the least-squares one; a step beyond ``_FAR`` (the poses are
-    within a few units), to inf or to NaN ends the search.
+    (``w_i = P_i - E_i``), the number of steps taken (at most ``steps``, fewer once the legs close to
+    rounding) and the iterate's ``(p, w, m)`` of :func:`_legs`. An exactly singular step is the
+    least-squares one; a step beyond ``_FAR`` (the poses are within a few units), to inf or to NaN ends
+    the search.
     """
     tol = _CONVERGED * (1.0 + L)
     p, w, m, best_res = _legs(C, alpha, e, rU, L)
-    best, taken = (C, alpha), 0
+    best, taken, legs = (C, alpha), 0, (p, w, m)
     while taken < steps and not best_res <= tol:
         step = _newton_step(p, w, m, L)
         if step is None:  # rare: least squares (numpy)
@@ -385,8 +513,8 @@ def _newton(
             break
         p, w, m, res = _legs(C, alpha, e, rU, L)
         if res < best_res:
-            best, best_res = (C, alpha), res
-    return best[0], best[1], best_res, taken
+            best, best_res, legs = (C, alpha), res, (p, w, m)
+    return best[0], best[1], best_res, taken, legs
 
 
 def _distinct(X: Float) -> Float:
