@@ -396,11 +396,13 @@ def test_one_pose_of_floats_takes_the_scalar_path(monkeypatch):
 
 # ------------------------------------------------------------------------------------------ near a self-motion
 def exact_self_motions():
-    """(robot, theta) at translational self-motions: R = r with equal angles on two robots, and Table 5's own."""
+    """(robot, theta) at self-motions: translations (R = r with equal angles on two robots, and Table 5's own)
+    and a rotation (S_A = R, L = r, every elbow at the centre)."""
     cases = []
     for robot in (Planar3RRR(r=290.0), Planar3RRR(SA=200.0, L=150.0, R=250.0, r=250.0)):
         cases += [(robot, np.full(3, t)) for t in (0.5, 1.0, -2.0)]
-    return cases + [table5_self_motion(sign)[::2] for sign in (1.0, -1.0)]
+    cases += [table5_self_motion(sign)[::2] for sign in (1.0, -1.0)]
+    return cases + [(Planar3RRR(SA=290.0, L=130.0, R=290.0, r=130.0), np.radians([270.0, 30.0, 150.0]))]
 
 
 DIRECTIONS = ([0.0, 1.0, 0.0], [1.0, -0.5, 0.3], [-0.2, 0.7, 1.0])
@@ -453,7 +455,7 @@ def near_self_motion_outcome(robot, theta):
     return len(sols)
 
 
-@pytest.mark.parametrize("case", range(8))
+@pytest.mark.parametrize("case", range(9))
 def test_near_a_self_motion_at_most_six_poses_or_self_motion(case):
     """Issue 23: 1e-3 .. 1e-12 rad from a self-motion the residual is nearly flat along a near-continuum of poses;
     fk used to return up to 16 near-copies there, each passing the residual check. Now at most six distinct modes
@@ -489,7 +491,7 @@ def test_switching_the_resolution_off_returns_more_than_six_poses(monkeypatch):
         near_self_motion_outcome(robot, [0.5, 0.5 + 1e-8, 0.5])
 
 
-@pytest.mark.parametrize("case, k", [(0, 7), (0, 8), (4, 8), (6, 7)])
+@pytest.mark.parametrize("case, k", [(0, 7), (0, 8), (4, 8), (6, 7), (8, 8)])
 def test_modes_resolved_near_a_self_motion_are_distinct_and_within_the_stated_accuracy(case, k):
     """Each pose returned 1e-7 or 1e-8 rad from a self-motion lies within FK_RANK_TOL of an exact mode (50-digit
     Newton from it), and no two of them polish to the same mode."""

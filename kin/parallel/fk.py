@@ -184,12 +184,13 @@ def _self_motion_distance(e: list[complex], r: float, L: float) -> float:
     largest distance from their mean (the elbows' mean) at the best ``z``, the phase of
     ``sum (E_i - mean) conj(u_i)``. A rotation needs the elbows to coincide and ``L = r``.
     """
-    mean = (e[0] + e[1] + e[2]) / 3
-    d = [v - mean for v in e]
-    S = sum(di * ui.conjugate() for di, ui in zip(d, _U3))
-    z = S / abs(S) if S else 1.0
-    translation = max(abs(di - r * z * ui) for di, ui in zip(d, _U3))
-    return min(translation, max(abs(d[0]), abs(d[1]), abs(d[2]), abs(L - r)))
+    e0, e1, e2 = e
+    mean = (e0 + e1 + e2) / 3
+    d0, d1, d2 = e0 - mean, e1 - mean, e2 - mean
+    S = d0 * _U3_CONJ[0] + d1 * _U3_CONJ[1] + d2 * _U3_CONJ[2]
+    rz = r * S / abs(S) if S else r
+    translation = max(abs(d0 - rz * _U3[0]), abs(d1 - rz * _U3[1]), abs(d2 - rz * _U3[2]))
+    return min(translation, max(abs(d0), abs(d1), abs(d2), abs(L - r)))
 
 
 def _to_poses(robot: Planar3RRR, rows: list[Any]) -> Float:
@@ -352,6 +353,7 @@ _TURNS = [complex(_SAMPLES[j - 4]) for j in range(_FFT_SAMPLES)]  # e^{i beta} =
 _DFT = np.exp(-2j * np.pi * np.outer(np.arange(_FFT_SAMPLES), np.arange(4)) / _FFT_SAMPLES) / _FFT_SAMPLES
 _FAR = 1e100  # scaled units: |w_i| stays far from overflow in abs()
 _U3: tuple[complex, complex, complex] = tuple(_U.tolist())  # type: ignore[assignment]
+_U3_CONJ = tuple(u.conjugate() for u in _U3)
 
 
 def _starting_poses(e: list[complex], r: float, L: float) -> tuple[list[tuple[complex, float]], _Continuum | None]:
