@@ -257,7 +257,7 @@ def test_resolve_merges_poses_within_their_radii_and_keeps_the_first():
     assert out == [rows[3], rows[1], rows[2]]  # 3e-8 apart, within 4e-8: one mode, the first by alpha kept
     out = P_fk._resolve(robot, np.zeros(3), rows, [1e-8, 1e-8, 1e-14, 1e-14], 1e-7)
     assert len(out) == 4  # within 2e-8 only: two
-    far = [(0.1, 0.2, 0.5), (0.1 + 2e-6, 0.2, 0.5), (0.3, 0.2, 0.5)]
+    far = [(0.1, 0.2, 0.5), (0.1 + 1.5e-6, 0.2, 0.5), (0.3, 0.2, 0.5)]  # 1.5e-6 apart, radii summing to 1.8e-6
     assert len(P_fk._resolve(robot, np.zeros(3), far, [9e-7, 9e-7, 1e-14], 1e-7)) == 3  # merging capped at 1e-6
     with pytest.raises(SelfMotion, match=r"fixes 1 of the 2 poses only to 0\.00058 mm, above FK_RANK_TOL \* 290"):
         P_fk._resolve(robot, np.zeros(3), far[1:], [2e-6, 1e-14], 1e-7)
