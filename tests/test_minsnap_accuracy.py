@@ -21,10 +21,12 @@ import pytest
 import kin.minsnap as ms
 import kin.minsnap.fast as ms_fast
 import kin.minsnap.qp as ms_qp
+import kin.minsnap.refine as ms_refine
 from kin.minsnap import MAX_SPREAD, min_snap
 from kin.ppoly import PiecewisePolynomial
 
-from .minsnap_reference import ACCURACY, cost, errors, exact
+from .minsnap_reference import ACCURACY, cost, errors, evaluate, exact, ff
+from .minsnap_reference import q as rational
 
 #: The accuracy promised for durations spread up to MAX_SPREAD (measured: about 1e-12).
 
@@ -136,10 +138,26 @@ def test_error_free_products_and_sums_are_exact():
     rng = np.random.default_rng(8)
     a = rng.standard_normal(500) * 10.0 ** rng.integers(-100, 100, 500)  # no product underflows or overflows
     b = rng.standard_normal(500) * 10.0 ** rng.integers(-100, 100, 500)
-    for f, exact_of in ((ms_fast._two_product, lambda x, y: x * y), (ms_fast._two_sum, lambda x, y: x + y)):
+    for f, exact_of in ((ms_refine.two_product, lambda x, y: x * y), (ms_refine.two_sum, lambda x, y: x + y)):
         hi, lo = f(a, b)
         for x, y, h, e in zip(a, b, hi, lo):
             assert Fraction(h) + Fraction(e) == exact_of(Fraction(x), Fraction(y)) and h == float(exact_of(x, y))
+
+
+def test_sparse_residual_is_that_of_exact_arithmetic_rounded():
+    import scipy.sparse as sps
+
+    rng = np.random.default_rng(9)
+    K = sps.random(60, 60, density=0.2, random_state=rng, format="csr")
+    K.data = rng.standard_normal(K.nnz) * 10.0 ** rng.integers(-8, 8, K.nnz)
+    y = rng.standard_normal(60) * 10.0 ** rng.integers(-8, 8, 60)
+    b = K @ y * (1 + 1e-12 * rng.standard_normal(60))  # residuals far below the terms: all cancellation
+    got = ms_refine.sparse_residual(K, y, b)
+    dense = K.toarray()
+    for i in range(60):
+        want = Fraction(b[i]) - sum(Fraction(a) * Fraction(x) for a, x in zip(dense[i], y) if a)
+        assert abs(got[i] - float(want)) <= 2 * np.spacing(abs(float(want))) + 1e-300, i
+    assert np.max(np.abs((b - K @ y) - got)) > 1e-6 * np.max(np.abs(got))  # working precision is far off here
 
 
 def _lu_blocks(W, T, r, v0, v1):
@@ -195,9 +213,39 @@ def test_the_lu_answer_is_refined_in_twice_the_precision(monkeypatch):
     """The crackle at a duration spread of 1e5 (its derivatives were 6.6e-9 off with a backward error of 8.5e-16):
     the answer is a fixed point of refinement in twice the precision, which it is not without that refinement."""
     problem = _crackle()
-    assert _extended_correction(*problem) <= ms_fast.EXTENDED_TARGET
+    assert _extended_correction(*problem) <= ms_refine.EXTENDED_TARGET
     monkeypatch.setattr(ms_fast, "MAX_EXTENDED_STEPS", 0)
     assert _extended_correction(*problem) > 1e-12
+
+
+def _polish_correction(monkeypatch, W, T, r, v0, v1):
+    """The largest relative change of the polishing KKT solve's answer by one more step in twice the precision."""
+    import scipy.sparse as sps
+
+    from kin.minsnap.problem import _inputs, _scale
+
+    seen = []
+    real = ms_qp.refine_extended
+
+    def spy(residuals, correction, parts, max_steps):
+        parts, steps = real(residuals, correction, parts, max_steps)
+        delta = correction(*residuals(*parts))
+        seen.append(float(np.max(np.abs(delta[0]) / (np.abs(parts[0]) + np.abs(parts[0]).max()))))
+        return parts, steps
+
+    monkeypatch.setattr(ms_qp, "refine_extended", spy)
+    qp = ms_qp._qp_structure(_scale(_inputs(W, T, None, v0, v1, r)))
+    ms_qp._kkt_solve(qp, sps.csr_matrix((0, qp.size * W.shape[1])), np.zeros(0))  # the polish without inequalities
+    return seen[-1]
+
+
+def test_the_polishing_kkt_solve_is_refined_in_twice_the_precision(monkeypatch):
+    """The crackle at a duration spread of 1e5 (the polished derivatives were 2.0e-9 off, backward error 3.5e-16):
+    the polished answer is a fixed point of refinement in twice the precision, which it is not without it."""
+    problem = _crackle()
+    assert _polish_correction(monkeypatch, *problem) <= ms_refine.EXTENDED_TARGET
+    monkeypatch.setattr(ms_qp, "MAX_EXTENDED_STEPS", 0)
+    assert _polish_correction(monkeypatch, *problem) > 1e-12
 
 
 def test_corrections_that_do_not_shrink_end_the_refinement_in_twice_the_precision():
@@ -294,3 +342,88 @@ def test_polishing_is_what_makes_cvxpy_accurate(monkeypatch):
         min_snap(W, T, method="cvxpy")
     mild = min_snap(W, [1.0, 2.0, 3.0], method="cvxpy")  # within MAX_UNPOLISHED_SPREAD: Clarabel's own
     assert not mild.report.polished and mild.report.solver_error is None and mild.segment_costs is None
+
+
+def _exact_with_active_speeds(W, T, r, active):
+    """The exact optimum (rest at both ends, D = 1) with speed rows ``sign v(s T_k) = vmax`` as equalities.
+
+    Written here, independently of kin: monomial coefficients per segment, the KKT system
+    ``[2 Q, A^T; A, 0] [c; nu] = [0; d]`` solved in rationals. Returns (coefficients, Tq, the multipliers
+    nu of the active rows), coefficients as :func:`tests.minsnap_reference.exact` gives them.
+    """
+    import flint
+
+    M, m = len(T), 2 * r
+    N, Tq = M * m, [rational(t) for t in T]
+    rows = []  # (dict column -> value, right-hand side)
+
+    def deriv(k, nu, tau):  # the nu-th derivative of segment k at local time tau
+        return {k * m + j: flint.fmpq(ff(j, nu)) * tau ** (j - nu) for j in range(nu, m)}
+
+    for k in range(M):
+        rows += [(deriv(k, 0, flint.fmpq(0)), rational(W[k, 0])), (deriv(k, 0, Tq[k]), rational(W[k + 1, 0]))]
+    for k in range(M - 1):
+        for nu in range(1, r):
+            row = deriv(k, nu, Tq[k])
+            for key, val in deriv(k + 1, nu, flint.fmpq(0)).items():
+                row[key] = row.get(key, flint.fmpq(0)) - val
+            rows.append((row, flint.fmpq(0)))
+    for nu in range(1, r):
+        rows += [(deriv(0, nu, flint.fmpq(0)), flint.fmpq(0)), (deriv(M - 1, nu, Tq[-1]), flint.fmpq(0))]
+    first = len(rows)
+    for k, s, sign, vmax in active:
+        rows.append(({key: sign * val for key, val in deriv(k, 1, s * Tq[k]).items()}, rational(vmax)))
+    K, rhs = flint.fmpq_mat(N + len(rows), N + len(rows)), flint.fmpq_mat(N + len(rows), 1)
+    for k in range(M):
+        for i in range(r, m):
+            for j in range(r, m):
+                p = i + j - 2 * r + 1
+                K[k * m + i, k * m + j] = 2 * flint.fmpq(ff(i, r) * ff(j, r), p) * Tq[k] ** p
+    for c, (row, b) in enumerate(rows):
+        for col, val in row.items():
+            K[N + c, col] = K[col, N + c] = val
+        rhs[N + c, 0] = b
+    sol = K.solve(rhs)
+    coeffs = [[[sol[k * m + j, 0]] for j in range(m)] for k in range(M)]
+    return coeffs, Tq, [sol[N + first + i, 0] for i in range(len(active))]
+
+
+def test_polish_with_an_active_speed_bound_is_the_exact_optimum_of_the_sampled_qp():
+    """A crackle with an active speed bound at its samples: the exact optimum, certified in rationals (every
+    sampled bound holds, the active ones with multipliers >= 0: the KKT conditions of the convex QP), against
+    the polished answer, to ACCURACY in the trajectory, its derivatives 1..2r-1 and the cost."""
+    import flint
+
+    W, T, r, samples = np.array([[0.0], [100.0], [40.0], [160.0], [90.0]]), np.array([1.0, 100.0, 1.0, 30.0]), 5, 8
+    vmax = 3.0 * 120.0  # three times the fastest average speed
+    traj = min_snap(W, T, derivative=r, max_speed=vmax, method="cvxpy", samples_per_segment=samples)
+    assert traj.report.polished and traj.report.refinement_steps >= 1
+    s = [flint.fmpq(2 * i + 1, 2 * samples) for i in range(samples)]
+    speed = np.array([traj(traj.breaks[k] + (np.arange(samples) + 0.5) / samples * T[k], 1)[:, 0] for k in range(4)])
+    active = [(k, s[i], int(np.sign(speed[k, i])), vmax) for k, i in zip(*np.nonzero(np.abs(speed) > vmax * 0.999))]
+    assert active  # the bound binds
+    C, Tq, nu = _exact_with_active_speeds(W, T, r, active)
+    assert all(x >= 0 for x in nu)  # the exact multipliers: each active bound pushes the right way
+    bound = rational(vmax)
+    for k in range(4):  # and every sampled bound holds exactly
+        for si in s:
+            v = sum((ff(j, 1) * C[k][j][0] * (si * Tq[k]) ** (j - 1) for j in range(1, 2 * r)), flint.fmpq(0))
+            assert -bound <= v <= bound, (k, si)
+    sizes = []
+    for k in range(4):
+        tau = np.linspace(0.0, 1.0, 11) * T[k]
+        ref = np.array([evaluate(C, k, rational(t), 0) for t in tau])
+        sizes.append(max(np.abs(ref - W[k]).max(), np.abs(W[k + 1] - W[k]).max()))  # the segment's own size
+        assert np.abs(traj(traj.breaks[k] + tau) - ref).max() <= ACCURACY * sizes[k]
+    worst = 0.0
+    for k in range(4):
+        for nu_ in range(1, 2 * r):
+            for coeffs, tau_ in ((traj.normalised, flint.fmpq(0)), (traj.normalised_end, Tq[k])):
+                want = evaluate(C, k, tau_, nu_)
+                # relative to the natural scale, or to the value where the active bounds make it far larger
+                scale = max(sizes[k] * factorial(nu_) / T[k] ** nu_, float(np.abs(want).max()))
+                got = factorial(nu_) * coeffs[k, nu_] / T[k] ** nu_
+                worst = max(worst, float(np.abs(got - want).max()) / scale)
+    assert worst <= ACCURACY, worst
+    J = cost(C, Tq, r)
+    assert abs(traj.cost() - J) <= ACCURACY * J

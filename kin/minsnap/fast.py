@@ -29,19 +29,18 @@ from numpy.typing import NDArray
 
 from .cost import _tables
 from .options import (
-    _EPS,
     _GBTRF,
     _GBTRS,
     _NAMES,
     _PBTRF,
     _PBTRS,
-    _TINY,
     ACCURACY,
     BACKWARD_ERROR_TOL,
     MAX_REFINEMENT_STEPS,
     REFINEMENT_TARGET,
 )
 from .problem import _hermite, _Inputs, _scale, _Scaled, _taylor
+from .refine import MAX_EXTENDED_STEPS, backward_error, dot2, refine_extended, two_sum
 from .result import MinSnapTrajectory
 from .verify import _verified
 
@@ -208,16 +207,6 @@ def _augmented_solver(B: _Blocks) -> _Correction:
     return correction
 
 
-def _backward_error(parts: list[tuple[NDArray[np.float64], NDArray[np.float64]]]) -> float:
-    """Componentwise backward error ``max_i |r_i| / (|A| |z| + |b|)_i`` over (residual, scale) parts.
-
-    The denominators are floored at rounding level of the largest one, so that a row whose every
-    term is negligible beside the rest of the system does not count.
-    """
-    floor = _EPS * max(float(scale.max()) for _, scale in parts) + _TINY
-    return max(float(np.max(np.abs(res) / (scale + floor))) for res, scale in parts)
-
-
 def _residuals(
     B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64], work: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
@@ -237,51 +226,10 @@ def _residuals(
     value, xe = B.value[:, ends], x[:, ends]
     res_knots[:, ends] = np.where(given[ends], value - xe, res_knots[:, ends])
     scale_knots[:, ends] = np.where(given[ends], np.abs(xe) + np.abs(value), scale_knots[:, ends])
-    return res_knots, res_rows, _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
+    return res_knots, res_rows, backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
 
 
 # ----------------------------------------------------------------------------- residuals in twice the precision
-_SPLITTER = 2.0**27 + 1.0  # Dekker's split of a double into two halves of 26 bits
-
-#: Extended-precision refinement of the LU path: steps until a correction is at rounding level, at most this many.
-MAX_EXTENDED_STEPS = 4
-#: A correction at rounding level: every ``|dx_i| <= EXTENDED_TARGET (|x_i| + max |x|)`` (a few units of eps);
-#: one that is not half the one before ends the refinement without being taken.
-EXTENDED_TARGET = 8 * _EPS
-
-
-def _two_sum(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
-    """``a + b`` as the rounded sum and its exact error (Knuth), elementwise."""
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _two_product(a: NDArray[np.float64], b: NDArray[np.float64]) -> _Pair:
-    """``a b`` as the rounded product and its exact error (Dekker, no fused multiply-add), elementwise.
-
-    Exact while neither the product's error underflows nor a split overflows (``|a|, |b| < 1e290``,
-    ``|a b| > 1e-290``): the scaled system's entries and unknowns are within a few dozen decades of 1.
-    """
-    p = a * b
-    t = _SPLITTER * a
-    ah = t - (t - a)
-    t = _SPLITTER * b
-    bh = t - (t - b)
-    al, bl = a - ah, b - bh
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def _dot2(start: NDArray[np.float64], terms: list[tuple[NDArray[np.float64], NDArray[np.float64]]]) -> _Pair:
-    """``start + sum a b`` over (a, b) pairs as a sum and its correction, as if in twice the precision (Dot2)."""
-    s, c = start, np.zeros_like(start)
-    for a, b in terms:
-        p, e = _two_product(a, b)
-        s, f = _two_sum(s, p)
-        c += e + f
-    return s, c
-
-
 #: Segments per block of the residuals in twice the precision: their temporaries (about 20 arrays of
 #: D x r x block doubles) stay within a few MB at any number of segments.
 _EXTENDED_BLOCK = 4096
@@ -305,15 +253,15 @@ def _extended_residuals(
             k = slice(k0, min(k0 + _EXTENDED_BLOCK, M1 - 1))
             A = B.F[None] * B.c[k, None]  # (m, r, 2q)
             X = np.concatenate([x[:, :-1][:, k], x[:, 1:][:, k]], axis=2)  # (D, m, 2q)
-            s, c = _two_sum(B.b[:, k], lam[:, k])  # rows: b + lambda - A [x_k; x_k+1]
-            s, c2 = _dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
+            s, c = two_sum(B.b[:, k], lam[:, k])  # rows: b + lambda - A [x_k; x_k+1]
+            s, c2 = dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
             rows[:, k] = s + (c + c2)
             zero = np.zeros((D, len(A), q))  # knots: -(A_k^T lambda_k at the left knot, A_k^T lambda_k at the right)
-            left[:, :, k] = _dot2(zero, [(-A[None, :, a, :q], lam[:, k, a, None]) for a in range(r)])
-            right[:, :, k] = _dot2(zero, [(-A[None, :, a, q:], lam[:, k, a, None]) for a in range(r)])
+            left[:, :, k] = dot2(zero, [(-A[None, :, a, :q], lam[:, k, a, None]) for a in range(r)])
+            right[:, :, k] = dot2(zero, [(-A[None, :, a, q:], lam[:, k, a, None]) for a in range(r)])
         knots = np.zeros(x.shape)
         knots[:, :-1] = left[0] + left[1]
-        total, e = _two_sum(left[0, :, 1:], right[0, :, :-1])  # inner knots: both segments' sums, then corrections
+        total, e = two_sum(left[0, :, 1:], right[0, :, :-1])  # inner knots: both segments' sums, then corrections
         knots[:, 1:-1] = total + (left[1, :, 1:] + right[1, :, :-1] + e)
         knots[:, -1] = right[0, :, -1] + right[1, :, -1]
     ends = [0, -1]
@@ -332,18 +280,9 @@ def _refine_extended(
     ``cond eps`` (6.6e-9 of the natural scale in the crackle's derivatives at a duration spread of 1e5);
     residuals in twice the precision take it to the rounding of the answer (4.7e-13 there).
     """
-    steps, previous = 0, np.inf
-    for steps in range(1, MAX_EXTENDED_STEPS + 1):
-        res = _extended_residuals(B, x, lam)
-        if res is None:
-            return x, lam, steps - 1
-        dx, dlam = correction(*res)
-        size = float(np.max(np.abs(dx) / (np.abs(x) + np.abs(x).max() + _TINY)))
-        if size > 0.5 * previous:  # the corrections do not shrink: keep the answer at hand
-            return x, lam, steps - 1
-        x, lam, previous = x + dx, lam + dlam, size
-        if size <= EXTENDED_TARGET:
-            break
+    (x, lam), steps = refine_extended(
+        lambda x, lam: _extended_residuals(B, x, lam), correction, (x, lam), MAX_EXTENDED_STEPS
+    )
     return x, lam, steps
 
 

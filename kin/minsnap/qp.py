@@ -14,7 +14,6 @@ from numpy.typing import ArrayLike, NDArray
 from .._check import finite_array, finite_scalar
 from ..ppoly import falling_factorial
 from .cost import _tables
-from .fast import _backward_error
 from .options import (
     _TINY,
     ACTIVE_DUAL,
@@ -38,6 +37,7 @@ from .options import (
     _Sparse,
 )
 from .problem import _Inputs, _scale, _Scaled, _taylor
+from .refine import MAX_EXTENDED_STEPS, backward_error, refine_extended, sparse_residual
 from .result import MinSnapTrajectory
 from .verify import _natural, _verified
 
@@ -340,10 +340,14 @@ def _kkt_solve(
     steps, berr = 0, np.inf
     for steps in range(MAX_REFINEMENT_STEPS + 1):
         res = b - K @ y
-        berr = _backward_error([(res, absK @ np.abs(y) + np.abs(b))])
+        berr = backward_error([(res, absK @ np.abs(y) + np.abs(b))])
         if berr <= REFINEMENT_TARGET or steps == MAX_REFINEMENT_STEPS:
             break
         y = y + lu.solve(res)
+    y, more = _refine_kkt(K, lu, b, y, slice(nr, nr + nz))
+    if more:
+        berr = backward_error([(b - K @ y, absK @ np.abs(y) + np.abs(b))])
+    steps += more
     if not np.all(np.isfinite(y)) or not berr <= BACKWARD_ERROR_TOL:
         raise ValueError(
             f"the KKT system of the QP was solved only to a backward error of {berr:.1e} (limit "
@@ -352,6 +356,37 @@ def _kkt_solve(
     lam = y[:nr].reshape(D, len(qp.S.Tn), -1)
     costs = np.sum(lam**2, axis=(0, 2))
     return y[nr : nr + nz], y[nr + nz + qp.equality[0].shape[0] * D :], costs, steps, berr
+
+
+def _refine_kkt(
+    K: _Sparse, lu: Any, b: NDArray[np.float64], y: NDArray[np.float64], unknowns: slice
+) -> tuple[NDArray[np.float64], int]:
+    """Refine the KKT solve with residuals in twice the precision: (y, steps).
+
+    Steps are taken until a correction of ``y[unknowns]`` (the QP's unknowns) is at rounding level.
+    A backward error at rounding level leaves the polished answer about ``eps cond`` off (2.0e-9 of the natural
+    scale in the crackle's derivatives at a duration spread of 1e5); these residuals, of ``K`` as stored, take
+    it to the rounding of that system's solution.
+    """
+    rest = np.ones(len(y), dtype=bool)
+    rest[unknowns] = False
+
+    def split(v: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return v[unknowns], v[rest]
+
+    def join(answer: NDArray[np.float64], others: NDArray[np.float64]) -> NDArray[np.float64]:
+        v = np.empty(len(y))
+        v[unknowns], v[rest] = answer, others
+        return v
+
+    def residuals(answer: NDArray[np.float64], others: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...] | None:
+        res = sparse_residual(K, join(answer, others), b)
+        return None if res is None else split(res)
+
+    (answer, others), steps = refine_extended(
+        residuals, lambda ra, ro: split(lu.solve(join(ra, ro))), split(y), MAX_EXTENDED_STEPS
+    )
+    return join(answer, others), steps
 
 
 def _polish(
