@@ -658,7 +658,7 @@ def test_two_hundred_segments_hit_their_waypoints_and_match_the_lu(monkeypatch):
 
 # Derivatives of the crackle (r = 5) with durations of 1 s and 9.6e4 s, jumbled, 30 segments: the LU path refined
 # in working precision was 6.6e-9 off the exact optimum in the derivatives (cvxpy 2.0e-9) with a backward error of
-# 8.5e-16 and status "optimal"; residuals in twice the precision take it to 5.8e-13.
+# 8.5e-16 and status "optimal"; residuals in twice the precision take it to 5.8e-13 (cvxpy's polish 5.7e-13).
 # fmt: off
 _CRACKLE_W = [[-68.94974573528611, 133.19413685305602], [-124.9162651675905, -15.059799836040494], [34.69527857023623, -10.444706906656219], [-80.22875453678814, -86.83891967525209], [42.53944258208237, -103.0480450166701], [64.62427057150406, -152.4148363645292], [-55.49830967166842, 3.630602236974604], [-125.21519434446158, 65.20108635265922], [-1.853881330950251, -103.60736815895426], [-151.88882297503955, -156.55893713726405], [5.103394513032868, -115.68301070665343], [-136.4879600732452, -23.12259354922106], [227.75005248530337, 27.75403612334572], [76.29188335006009, 21.271834626863832], [78.29821661085862, -134.3088650464953], [-43.05119701925849, 26.13508456100389], [-1.7916816054972757, -19.199322011209137], [-66.58760797429369, -25.83831027042033], [-77.41978238913315, -242.1833014859781], [-119.45084417055867, 47.56529388744398], [155.70779556716278, 181.3580171323687], [9.675174368870822, 89.33836234441344], [90.79779107107238, -69.22591838680748], [-169.79398304606042, 3.0887319354812974], [-176.22009972405382, -31.99296129548269], [60.81170867893684, -142.00694881000024], [3.229538393163682, 124.00181153090652], [36.15124740209637, 52.23217007496789], [90.6740413816745, 173.29630721311798], [15.14230817231868, 122.95008614331246], [-6.416921633742404, -54.61688154334842]]
 _CRACKLE_V0 = [[-18.17438543975013, -17.193876472996966], [-18.232218913267403, -68.862725865995]]
@@ -667,12 +667,20 @@ _CRACKLE_T = [1.0000000000001161, 1.000000000000804, 0.9999999999994958, 1.00000
 # fmt: on
 
 
-@pytest.mark.slow  # 9 s: the exact reference of 30 crackle segments
-def test_crackle_with_jumbled_long_and_short_segments_meets_the_accuracy():
+@pytest.mark.slow  # 11 s: the exact reference of 30 crackle segments (once, for both methods), Clarabel 2 s
+def test_crackle_with_jumbled_long_and_short_segments_meets_the_accuracy(monkeypatch):
+    import tests.minsnap_reference as reference
+
     W, T = np.array(_CRACKLE_W), np.array(_CRACKLE_T)
     v0, v1 = np.array(_CRACKLE_V0), np.array(_CRACKLE_V1)
-    traj = min_snap(W, T, start=v0, end=v1, derivative=5, method="fast")
-    assert np.array_equal(traj(traj.breaks), W) and traj.report.status == "optimal"
-    assert traj.report.bandwidth == 8  # the pivoted LU
-    p, d, j, c = errors(traj, W, T, 5, v0, v1)
-    assert max(p, d, j, c) <= ACCURACY, (p, d, j, c)
+    solution = reference.exact(W, T, 5, v0, v1)
+    monkeypatch.setattr(reference, "exact", lambda *args: solution)  # errors() compares both against it
+    for method in ("fast", "cvxpy"):
+        traj = min_snap(W, T, start=v0, end=v1, derivative=5, method=method)
+        assert np.array_equal(traj(traj.breaks), W) and traj.report.status == "optimal"
+        if method == "fast":
+            assert traj.report.bandwidth == 8  # the pivoted LU
+        else:
+            assert traj.report.polished  # the KKT solve refined in twice the precision
+        p, d, j, c = errors(traj, W, T, 5, v0, v1)
+        assert max(p, d, j, c) <= ACCURACY, (method, p, d, j, c)
