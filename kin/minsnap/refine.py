@@ -30,7 +30,12 @@ EXTENDED_TARGET = 8 * _EPS
 
 
 def two_sum(a: _Array, b: _Array) -> _Pair:
-    """``a + b`` as the rounded sum and its exact error (Knuth), elementwise."""
+    """``a + b`` as the rounded sum and its exact error (Knuth), elementwise.
+
+    >>> s, e = two_sum(np.array([1.0]), np.array([1e-17]))
+    >>> float(s[0]), float(e[0])
+    (1.0, 1e-17)
+    """
     s = a + b
     bb = s - a
     return s, (a - (s - bb)) + (b - bb)
