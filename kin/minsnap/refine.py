@@ -80,18 +80,30 @@ def sparse_residual(K: _Sparse, y: _Array, b: _Array) -> _Array | None:
     """``b - K y`` for a sparse matrix, computed as if in twice the precision, then rounded (None on overflow).
 
     Every row's products are summed by Dot2, all rows at once: one pass per position within a row (as
-    many passes as the longest row has entries), so memory stays that of the matrix.
+    many passes as the longest row has entries). Rows of similar lengths (the KKT systems' are) are laid
+    out padded, one contiguous vector per position; very unequal ones are gathered position by position.
     """
     K = K.tocsr()
     counts = np.diff(K.indptr)
+    width, n = int(counts.max(initial=0)), len(b)
     with np.errstate(over="ignore", invalid="ignore"):
         p, e = two_product(-K.data, y[K.indices])
-        s, c = b.astype(float, copy=True), np.zeros(len(b))
-        for i in range(int(counts.max(initial=0))):
-            rows = np.flatnonzero(counts > i)
-            at = K.indptr[rows] + i
-            s[rows], f = two_sum(s[rows], p[at])
-            c[rows] += e[at] + f
+        if width * n <= 4 * K.nnz + n:  # padded: zeros add nothing, exactly
+            row = np.repeat(np.arange(n), counts)
+            at = (np.arange(K.nnz) - K.indptr[row], row)
+            P, E = np.zeros((width, n)), np.zeros((width, n))
+            P[at], E[at] = p, e
+            s, c = b.astype(float, copy=True), E.sum(axis=0)
+            for i in range(width):
+                s, f = two_sum(s, P[i])
+                c += f
+        else:
+            s, c = b.astype(float, copy=True), np.zeros(n)
+            for i in range(width):
+                rows = np.flatnonzero(counts > i)
+                at = K.indptr[rows] + i
+                s[rows], f = two_sum(s[rows], p[at])
+                c[rows] += e[at] + f
         res = s + c
     return res if np.isfinite(res).all() else None
 
