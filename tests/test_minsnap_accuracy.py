@@ -144,11 +144,18 @@ def test_error_free_products_and_sums_are_exact():
             assert Fraction(h) + Fraction(e) == exact_of(Fraction(x), Fraction(y)) and h == float(exact_of(x, y))
 
 
-def test_sparse_residual_is_that_of_exact_arithmetic_rounded():
+@pytest.mark.parametrize("long_row, block", [(False, 2048), (True, 2048), (False, 7)])
+def test_sparse_residual_is_that_of_exact_arithmetic_rounded(monkeypatch, long_row, block):
+    """Padded rows, rows too unequal for padding (one full row), and blocks of rows: each residual within
+    2 ulps of its exact value, where the working-precision one is off by more than 1e-6 of the largest."""
     import scipy.sparse as sps
 
+    monkeypatch.setattr(ms_refine, "ROW_BLOCK", block)
     rng = np.random.default_rng(9)
-    K = sps.random(60, 60, density=0.2, random_state=rng, format="csr")
+    K = sps.random(60, 60, density=0.2, random_state=rng, format="lil")
+    if long_row:
+        K[5, :] = 1.0
+    K = sps.csr_matrix(K)
     K.data = rng.standard_normal(K.nnz) * 10.0 ** rng.integers(-8, 8, K.nnz)
     y = rng.standard_normal(60) * 10.0 ** rng.integers(-8, 8, 60)
     b = K @ y * (1 + 1e-12 * rng.standard_normal(60))  # residuals far below the terms: all cancellation

@@ -76,36 +76,88 @@ def backward_error(parts: Sequence[tuple[_Array, _Array]]) -> float:
     return max(float(np.max(np.abs(res) / (scale + floor))) for res, scale in parts)
 
 
+#: Rows per block of :func:`sparse_residual`; its arithmetic is done in place in scratch of a block's size,
+#: since fresh temporaries of a whole system's size cost more in page faults than the arithmetic itself.
+ROW_BLOCK = 2048
+
+
+def _two_product_into(a: _Array, b: _Array, p: _Array, e: _Array, w: _Array) -> None:
+    """:func:`two_product` into ``p`` and ``e``, the same operations in the same order, with scratch ``w`` (5, n)."""
+    ah, bh, al, bl, t = w
+    np.multiply(a, b, out=p)
+    np.multiply(SPLITTER, a, out=t)
+    np.subtract(t, a, out=ah)
+    np.subtract(t, ah, out=ah)
+    np.multiply(SPLITTER, b, out=t)
+    np.subtract(t, b, out=bh)
+    np.subtract(t, bh, out=bh)
+    np.subtract(a, ah, out=al)
+    np.subtract(b, bh, out=bl)
+    np.multiply(ah, bh, out=e)
+    e -= p
+    for x, y in ((ah, bl), (al, bh), (al, bl)):
+        np.multiply(x, y, out=t)
+        e += t
+
+
+def _two_sum_into(a: _Array, b: _Array, s: _Array, e: _Array, w: _Array) -> None:
+    """:func:`two_sum` into ``s`` and ``e`` (neither may be ``a`` or ``b``), with scratch ``w`` (2, n)."""
+    bb, t = w
+    np.add(a, b, out=s)
+    np.subtract(s, a, out=bb)
+    np.subtract(s, bb, out=t)
+    np.subtract(a, t, out=e)
+    np.subtract(b, bb, out=t)
+    e += t
+
+
 def sparse_residual(K: _Sparse, y: _Array, b: _Array) -> _Array | None:
     """``b - K y`` for a sparse matrix, computed as if in twice the precision, then rounded (None on overflow).
 
-    Every row's products are summed by Dot2, all rows at once: one pass per position within a row (as
-    many passes as the longest row has entries). Rows of similar lengths (the KKT systems' are) are laid
-    out padded, one contiguous vector per position; very unequal ones are gathered position by position.
+    Every row's products are summed by Dot2, a block of rows at once: one pass per position within a row
+    (as many passes as the block's longest row has entries). Rows of similar lengths (the KKT systems' are)
+    are laid out padded, one contiguous vector per position; very unequal ones are gathered position by
+    position.
     """
     K = K.tocsr()
-    counts = np.diff(K.indptr)
-    width, n = int(counts.max(initial=0)), len(b)
+    res = np.empty(len(b))
     with np.errstate(over="ignore", invalid="ignore"):
-        p, e = two_product(-K.data, y[K.indices])
-        if width * n <= 4 * K.nnz + n:  # padded: zeros add nothing, exactly
-            row = np.repeat(np.arange(n), counts)
-            at = (np.arange(K.nnz) - K.indptr[row], row)
-            P, E = np.zeros((width, n)), np.zeros((width, n))
-            P[at], E[at] = p, e
-            s, c = b.astype(float, copy=True), E.sum(axis=0)
-            for i in range(width):
-                s, f = two_sum(s, P[i])
-                c += f
-        else:
-            s, c = b.astype(float, copy=True), np.zeros(n)
-            for i in range(width):
-                rows = np.flatnonzero(counts > i)
-                at = K.indptr[rows] + i
-                s[rows], f = two_sum(s[rows], p[at])
-                c[rows] += e[at] + f
-        res = s + c
+        for r0 in range(0, len(b), ROW_BLOCK):
+            r1 = min(r0 + ROW_BLOCK, len(b))
+            start, stop = int(K.indptr[r0]), int(K.indptr[r1])
+            res[r0:r1] = _block_residual(
+                K.data[start:stop], y[K.indices[start:stop]], K.indptr[r0 : r1 + 1] - start, b[r0:r1]
+            )
     return res if np.isfinite(res).all() else None
+
+
+def _block_residual(data: _Array, values: _Array, indptr: NDArray[np.intp], b: _Array) -> _Array:
+    """``b - sum data values`` by rows (CSR ``indptr``) in twice the precision, rounded: one block of rows."""
+    counts = np.diff(indptr)
+    width, n = int(counts.max(initial=0)), len(b)
+    s = b.astype(float, copy=True)
+    if width * n > 4 * len(data) + n:  # very unequal rows: gathered position by position
+        p, e = two_product(-data, values)
+        c = np.zeros(n)
+        for i in range(width):
+            rows = np.flatnonzero(counts > i)
+            at = indptr[rows] + i
+            s[rows], f = two_sum(s[rows], p[at])
+            c[rows] += e[at] + f
+        return s + c
+    # padded, row by row (zeros add nothing, exactly): entry j of row i at i * width + j
+    at = np.arange(len(data)) + np.repeat(np.arange(n) * width - indptr[:-1], counts)
+    A, X = np.zeros(width * n), np.zeros(width * n)
+    A[at], X[at] = data, values
+    np.negative(A, out=A)
+    P, E = np.empty((n, width)).T, np.empty((n, width)).T  # (width, n) views: position i of every row is P[i]
+    _two_product_into(A, X, P.T.reshape(-1), E.T.reshape(-1), np.empty((5, width * n)))
+    c, other, f, w = E.sum(axis=0), np.empty(n), np.empty(n), np.empty((2, n))
+    for i in range(width):
+        _two_sum_into(s, P[i], other, f, w)
+        c += f
+        s, other = other, s
+    return s + c
 
 
 def refine_extended(
