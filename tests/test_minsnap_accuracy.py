@@ -434,3 +434,14 @@ def test_polish_with_an_active_speed_bound_is_the_exact_optimum_of_the_sampled_q
     assert worst <= ACCURACY, worst
     J = cost(C, Tq, r)
     assert abs(traj.cost() - J) <= ACCURACY * J
+
+
+def test_more_active_bounds_than_unknowns_are_refused_without_blas_noise(capfd):
+    """Clarabel's answer at a spread of 1e5 marks 34 sampled bounds active for 12 unknowns: the polishing KKT
+    system is singular, and SuperLU printed 'On entry to DTRSV parameter number 6 had an illegal value' (and
+    DGEMV) on it, seven times; the count alone refuses it now, and the answer is refused as before."""
+    W, T = np.array([[0.0], [100.0], [40.0], [160.0], [90.0]]), np.array([1.0, 1e5, 1.0, 1e5])
+    with pytest.raises(ValueError, match=r"could not be polished and verified, .* ratio of 1e\+05"):
+        min_snap(W, T, derivative=5, max_speed=2 * 120.0, method="cvxpy", samples_per_segment=8)
+    out, err = capfd.readouterr()
+    assert "illegal value" not in out + err, out + err

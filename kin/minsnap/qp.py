@@ -328,13 +328,16 @@ def _kkt_solve(
     nr, nz, ne = G.shape[0], G.shape[1], C.shape[0]
     K = sps.bmat([[-sps.eye(nr), G, None], [G.T, None, C.T], [None, C, sps.csr_matrix((ne, ne))]], format="csc")
     b = np.concatenate([g, np.zeros(nz), d])
+    singular = ValueError(
+        "the constraints do not determine the trajectory (the KKT system is singular): the "
+        "order is too low for them, or active bounds conflict"
+    )
+    if ne > nz:  # more equalities than unknowns: singular, and SuperLU's BLAS calls print errors on it
+        raise singular
     try:
         lu = spla.splu(K, permc_spec="MMD_AT_PLUS_A")  # a symmetric ordering keeps the pivots of the band
     except RuntimeError as exc:
-        raise ValueError(
-            "the constraints do not determine the trajectory (the KKT system is singular): the "
-            "order is too low for them, or active bounds conflict"
-        ) from exc
+        raise singular from exc
     y = lu.solve(b)
     absK = abs(K)
     steps, berr = 0, np.inf
