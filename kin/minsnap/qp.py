@@ -317,8 +317,9 @@ def _kkt_solve(
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], int, float]:
     """Least squares on the cost rows subject to ``rows vec(z) = rhs``, by the augmented system (sparse LU).
 
-    Returns vec(z) (nz D,), the multipliers of ``rows``, each segment's nondimensional cost, refinement
-    steps and the backward error.
+    Refined in working precision to a componentwise backward error at rounding level, then with residuals in
+    twice the precision (:func:`_refine_kkt`). Returns vec(z) (nz D,), the multipliers of ``rows``, each
+    segment's nondimensional cost, refinement steps (both kinds) and the backward error.
     """
     D = qp.S.inp.W.shape[1]
     G = _stack_dims(qp.cost[0], D)
