@@ -252,7 +252,7 @@ def test_the_polishing_kkt_solve_is_refined_in_twice_the_precision(monkeypatch):
     problem = _crackle()
     assert _polish_correction(monkeypatch, *problem) <= ms_refine.EXTENDED_TARGET
     monkeypatch.setattr(ms_qp, "MAX_EXTENDED_STEPS", 0)
-    assert _polish_correction(monkeypatch, *problem) > 1e-12
+    assert _polish_correction(monkeypatch, *problem) > 1e-13  # measured 1.7e-12 without, 2.6e-17 with it
 
 
 def test_corrections_that_do_not_shrink_end_the_refinement_in_twice_the_precision():
