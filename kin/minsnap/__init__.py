@@ -22,14 +22,15 @@ Two solvers share these reduced unknowns:
   light ones of long segments: errors reach 1e-9 when durations differ 100-fold and 1e-2 at
   10^4-fold (a short segment is then nearly of degree ``< r``, a direction its rounded cost matrix
   cannot see).
-  So the solver keeps the weighted rows apart, in the augmented (KKT) form
-  ``[-I, G; G^T, 0] [lambda; x] = [b; 0]``, ordered knot by knot into a band of half-width
-  ``2r - 2``, scaled analytically (each segment's rows by ``T_k^((1-2r)/2)``, each knot's unknowns
-  by its shorter neighbour's time scale), factored once by banded LU (LAPACK ``gbtrf``) and refined
-  by a few steps of iterative refinement until the componentwise backward error is at rounding
-  level. Time and memory are linear in ``M``; there is no Python loop over segments. The rows
-  ``lambda_k`` are each segment's cost factor, so the cost itself comes out accurate even where it
-  is far below the segments' size.
+  So the solver scales the problem analytically first (each segment's rows by ``T_k^((1-2r)/2)``, each
+  knot's unknowns by its shorter neighbour's time scale), factors the scaled normal equations by banded
+  Cholesky (LAPACK ``pbtrf``, half-width ``2r - 3``, no pivoting) and refines on the augmented (KKT) form
+  ``[-I, G; G^T, 0] [lambda; x] = [b; 0]``, which keeps the weighted rows apart, while the componentwise
+  backward error asks for a step. Where the durations make the normal equations too ill-conditioned for
+  that, the augmented system's banded LU (``gbtrf``, half-width ``2r - 2``) takes over, refined again with
+  residuals in twice the precision (``refine``) until a correction is at rounding level. Time and memory
+  are linear in ``M``; there is no Python loop over segments. The rows ``lambda_k`` are each segment's
+  cost factor, so the cost itself comes out accurate even where it is far below the segments' size.
 * ``method="cvxpy"`` hands the same reduced problem to cvxpy and the Clarabel interior-point solver,
   with speed and acceleration bounds at sample times and a spherical keep-out zone (sequential
   convex programming) as linear inequalities in the same unknowns, so that waypoints are still hit
@@ -37,8 +38,9 @@ Two solvers share these reduced unknowns:
   first ``r - 1`` derivatives at both ends, orthonormal in the cost); orders below add linear
   degree constraints. Clarabel alone loses accuracy on spread durations, so its answer is
   *polished* as OSQP does: its active inequalities are taken as equalities and the resulting KKT
-  system is solved directly (sparse LU, iterative refinement), and the result is accepted only if
-  it satisfies every inequality with non-negative multipliers.
+  system is solved directly (sparse LU, iterative refinement, then refinement with residuals in twice the
+  precision), and the result is accepted only if it satisfies every inequality with non-negative
+  multipliers.
 
 After every solve the answer is checked, and refused with a ``ValueError`` rather than returned
 wrong: waypoints, continuity, end conditions (and degree constraints), the optimality conditions
@@ -55,9 +57,10 @@ Units: whatever the waypoints are in (mm in ``kin``) and seconds.
 Modules
 -------
 ``options`` (options, limits, tolerances), ``problem`` (the inputs, checked and scaled), ``cost`` (the exact
-Hermite tables and :func:`snap_matrix`), ``result`` (:class:`MinSnapTrajectory`, :class:`SolveReport`),
-``verify`` (the checks of every answer), ``fast`` (the linear-time banded solver), ``qp`` (the cvxpy QP and its
-polish), ``solve`` (:func:`min_snap`), ``qp_matrices`` (Eq. 50 literally) and ``allocation`` (:func:`allocate_times`).
+Hermite tables and :func:`snap_matrix`), ``result`` (:class:`MinSnapTrajectory`, :class:`SolveReport`), ``verify``
+(the checks of every answer), ``fast`` (the linear-time banded solver), ``refine`` (refinement with residuals in
+twice the precision, for both solvers), ``qp`` (the cvxpy QP and its polish), ``solve`` (:func:`min_snap`),
+``qp_matrices`` (Eq. 50 literally) and ``allocation`` (:func:`allocate_times`).
 """
 
 from .allocation import allocate_times

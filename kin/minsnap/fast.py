@@ -22,7 +22,7 @@ until a correction is at rounding level: the answer is then the system's solutio
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -43,9 +43,6 @@ from .problem import _hermite, _Inputs, _scale, _Scaled, _taylor
 from .refine import MAX_EXTENDED_STEPS, backward_error, dot2, refine_extended, two_sum
 from .result import MinSnapTrajectory
 from .verify import _verified
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
 
 
 # ----------------------------------------------------------------------------- fast: the least squares by segment
