@@ -25,7 +25,7 @@ def exact(W, T, r, v0, v1):
     """Exact minimiser: per segment a list of n + 1 coefficient columns (ascending, local time), fmpq."""
     W, T = np.asarray(W, float), np.asarray(T, float)
     M, D, n = len(T), W.shape[1], 2 * r - 1
-    m, N = n + 1, len(T) * (2 * r)
+    m = n + 1
     Tq = [q(t) for t in T]
     rows = []
 
@@ -50,6 +50,17 @@ def exact(W, T, r, v0, v1):
         rows.append((deriv(0, nu, False), [q(x) for x in v]))
     for nu, v in enumerate(v1, start=1):
         rows.append((deriv(M - 1, nu, True), [q(x) for x in v]))
+    sol = kkt_solution(rows, Tq, r, D)
+    coeffs = [[[sol[k * m + j, d] for d in range(D)] for j in range(m)] for k in range(M)]
+    return coeffs, Tq
+
+
+def kkt_solution(rows, Tq, r, D):
+    """The exact solution of the KKT system: the cost of every segment in its monomial coefficients (the Hessian
+    of Eq. 48 in local time) bordered by the equality ``rows`` (dict column -> value, right-hand side per
+    dimension); the coefficients first (segment by segment, ``2 r`` each), then the multipliers."""
+    M, m = len(Tq), 2 * r
+    N = M * m
     K = flint.fmpq_mat(N + len(rows), N + len(rows))
     rhs = flint.fmpq_mat(N + len(rows), D)
     for k in range(M):
@@ -59,13 +70,10 @@ def exact(W, T, r, v0, v1):
                 K[k * m + i, k * m + j] = 2 * flint.fmpq(ff(i, r) * ff(j, r), p) * Tq[k] ** p
     for c, (row, b) in enumerate(rows):
         for col, val in row.items():
-            K[N + c, col] = val
-            K[col, N + c] = val
+            K[N + c, col] = K[col, N + c] = val
         for d in range(D):
             rhs[N + c, d] = b[d]
-    sol = K.solve(rhs)
-    coeffs = [[[sol[k * m + j, d] for d in range(D)] for j in range(m)] for k in range(M)]
-    return coeffs, Tq
+    return K.solve(rhs)
 
 
 def evaluate(C, k, tau, nu):

@@ -25,7 +25,7 @@ import kin.minsnap.refine as ms_refine
 from kin.minsnap import MAX_SPREAD, min_snap
 from kin.ppoly import PiecewisePolynomial
 
-from .minsnap_reference import ACCURACY, cost, errors, evaluate, exact, ff
+from .minsnap_reference import ACCURACY, cost, errors, evaluate, exact, ff, kkt_solution
 from .minsnap_reference import q as rational
 
 #: The accuracy promised for durations spread up to MAX_SPREAD (measured: about 1e-12).
@@ -380,17 +380,7 @@ def _exact_with_active_speeds(W, T, r, active):
     first = len(rows)
     for k, s, sign, vmax in active:
         rows.append(({key: sign * val for key, val in deriv(k, 1, s * Tq[k]).items()}, rational(vmax)))
-    K, rhs = flint.fmpq_mat(N + len(rows), N + len(rows)), flint.fmpq_mat(N + len(rows), 1)
-    for k in range(M):
-        for i in range(r, m):
-            for j in range(r, m):
-                p = i + j - 2 * r + 1
-                K[k * m + i, k * m + j] = 2 * flint.fmpq(ff(i, r) * ff(j, r), p) * Tq[k] ** p
-    for c, (row, b) in enumerate(rows):
-        for col, val in row.items():
-            K[N + c, col] = K[col, N + c] = val
-        rhs[N + c, 0] = b
-    sol = K.solve(rhs)
+    sol = kkt_solution([(row, [b]) for row, b in rows], Tq, r, 1)
     coeffs = [[[sol[k * m + j, 0]] for j in range(m)] for k in range(M)]
     return coeffs, Tq, [sol[N + first + i, 0] for i in range(len(active))]
 
