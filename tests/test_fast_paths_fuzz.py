@@ -17,6 +17,7 @@ import kin.minsnap.fast as ms_fast
 import kin.parallel.fk as pfk
 from kin import Lynxmotion, Unreachable
 from kin.errors import SelfMotion
+from kin.lynx import BRANCHES
 from kin.minsnap import min_snap
 from kin.parallel import Planar3RRR
 from kin.parallel.model import FK_SAME_POSE_TOL
@@ -35,6 +36,27 @@ ARMS = {
     "huge": Lynxmotion(d1=1e6, L1=3e6, L2=2e6, L3=1e6),
     "limits": Lynxmotion(limits=((0.0, 1.0), (0.0, 1.0), (-1.0, 0.0), (0.0, 0.5), (-1.0, 1.0))),
 }
+
+
+def _numpy_trig_is_libm() -> bool:
+    """Whether numpy's float64 sin, cos and arctan2 give libm's bits here (the single calls run math's, the
+    batches numpy's). They do with numpy's x86-64 loops up to AVX2; numpy's AVX-512 loops (SVML) may differ by an
+    ulp, and there the single and batch paths agree to rounding, not to the last bit."""
+    x = np.random.default_rng(0).uniform(-10.0, 10.0, 20_000)
+    y = np.random.default_rng(1).uniform(-10.0, 10.0, 20_000)
+    return bool(
+        np.array_equal(np.sin(x), [math.sin(v) for v in x])
+        and np.array_equal(np.cos(x), [math.cos(v) for v in x])
+        and np.array_equal(np.arctan2(y, x), [math.atan2(b, a) for a, b in zip(x, y)])
+    )
+
+
+#: the tests that ask the one-frame (one-pose, one-configuration) path for the batch's bits
+bitwise = pytest.mark.skipif(
+    not _numpy_trig_is_libm(),
+    reason="numpy's float64 sin/cos/arctan2 are not libm's on this CPU (AVX-512 loops): bit equality of the "
+    "single and batch paths is not promised here",
+)
 
 
 def _angle_gap(a: np.ndarray, b: np.ndarray) -> float:
@@ -79,6 +101,7 @@ def _frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> list[tuple[str
 
 
 # ------------------------------------------------------------------------------------------ 1. ik_frame
+@bitwise
 @pytest.mark.parametrize("name", list(ARMS))
 def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     arm = ARMS[name]
@@ -88,12 +111,10 @@ def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     for kind, T in _frames(arm, rng, 400):
         one, batch = arm.ik_frame(T), _batch_rows(arm, T)
         assert one.dtype == np.float64 and one.ndim == 2 and one.shape[1] == 5
-        assert one.shape == batch.shape, (kind, T.tolist(), one, batch)
+        # the kernel's code run on Python floats and on numpy columns: the same count, the same bits
+        np.testing.assert_array_equal(one, batch, err_msg=f"{kind} {T.tolist()}")
         assert np.isfinite(one).all()
         assert ((one > -np.pi) & (one <= np.pi)).all()
-        # L1 = L2 with a folded elbow leaves theta2 free: the rounding of the two paths picks different ones
-        if not (kind == "folded" and arm.L1 == arm.L2):
-            assert _angle_gap(one, batch) <= 1e-9, (kind, T.tolist(), one, batch)
         for q in one:  # an FK round trip of every solution: the frame itself, not only the other path's numbers
             E = arm.tool_frame(q)
             assert np.abs(E[:3, 3] - T[:3, 3]).max() <= 1e-9 * size
@@ -104,6 +125,7 @@ def test_one_frame_kernel_matches_the_batch_and_reproduces_the_frame(name):
     assert {0, 2, 4} <= counts  # out of reach, stretched / folded, generic: every case was met
 
 
+@bitwise
 def test_one_frame_stack_and_list_agree():
     arm = Lynxmotion()
     rng = np.random.default_rng(3)
@@ -111,8 +133,8 @@ def test_one_frame_stack_and_list_agree():
     S = arm.ik_frame(T)
     for k in range(6):
         rows = S[k][~np.isnan(S[k, :, 0])]
-        one = arm.ik_frame(T[k])  # the kernel's rounding is not the batch's (see the xfails below)
-        assert one.shape == rows.shape and _angle_gap(one, rows) <= 1e-12
+        one = arm.ik_frame(T[k])
+        np.testing.assert_array_equal(one, rows)
         np.testing.assert_array_equal(arm.ik_frame(T[k].tolist()), one)  # a list takes the checked path
         np.testing.assert_array_equal(arm.ik_frame(np.asfortranarray(T[k])), one)
 
@@ -195,16 +217,16 @@ def test_huge_and_tiny_positions_are_no_solution_not_nan():
         assert one.shape == batch.shape and np.isfinite(one).all()
 
 
-# One-frame kernel vs batch: the kernel is printed from the same lines, but its arithmetic is not the batch's
-# (math.hypot vs np.hypot differ by one ulp for 0.6% of arguments; sympy reorders sums of three terms), so
-# where a threshold is met to the last bit the two paths take different branches.
-_ON_AXIS = [
+# Frames where a threshold is met to the last bit. The kernel is printed once and run on Python floats (one frame)
+# and on numpy columns (a stack); before that the stack ran the Python lines, whose sums sympy orders otherwise,
+# and math.hypot and np.hypot differ by one ulp for 0.5% of arguments: these two frames took different branches.
+_ON_AXIS = [  # hypot(px, py) = tol = 8.5e-10 (math.hypot 8.500000000000001e-10): was 0 solutions one, 4 batch
     [0.8008395892334133, -0.5846729271378783, 0.12966696028087912, -8.387054548863241e-10],
     [-0.4066036196540939, -0.6897899784889404, -0.5990519861083977, -1.381056115584164e-10],
     [0.4396924479686304, 0.4270214910847605, -0.7901412515184237, -21.312449392942995],
     [0.0, 0.0, 0.0, 1.0],
 ]
-_AT_REACH = [
+_AT_REACH = [  # the wrist centre at D = L1 + L2 + tol: was 2 solutions one, 0 batch
     [-0.5425708521077565, -0.7943691759338529, 0.27311990547968934, 259.17741419808095],
     [-0.6303688377846223, 0.599939374789316, 0.4926539098875287, 467.5044326592277],
     [-0.5552044657539487, 0.09513337428881667, -0.8262551919977849, 372.8723682584539],
@@ -212,35 +234,107 @@ _AT_REACH = [
 ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="one-frame kernel and batch decide thresholds on different roundings: on the base axis at "
-    "hypot(px, py) = tol (math.hypot 8.500000000000001e-10 > tol, np.hypot 8.5e-10 <= tol) the kernel finds 0 "
-    "solutions, the batch 4; at the reach limit D = L1 + L2 + tol the kernel 2, the batch 0",
-)
+@bitwise
 @pytest.mark.parametrize("frame", [_ON_AXIS, _AT_REACH], ids=["on-axis", "at-reach"])
-def test_threshold_frames_get_the_same_count(frame):
+def test_threshold_frames_get_the_same_solutions(frame):
     arm = Lynxmotion()
     T = np.array(frame)
-    assert len(arm.ik_frame(T)) == len(_batch_rows(arm, T))
+    np.testing.assert_array_equal(arm.ik_frame(T), _batch_rows(arm, T))  # the same count, the same bits
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="with L1 = L2 and the elbow folded to 1e-11 rad theta2 is ill-conditioned: the kernel's and the "
-    "batch's roundings give theta2 2.8e-5 rad apart (both reproduce the frame)",
-)
+def _threshold_frames(arm: Lynxmotion, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Frames whose wrist centre is within a few ulps of the reach limit L1 + L2 + tol, of the inner limit
+    |L1 - L2| - tol, or whose origin is within a few ulps of the base-axis tolerance tol from the base axis."""
+    g = arm._g
+    out = []
+    for k in range(n):
+        q = rng.uniform(-np.pi, np.pi, 5)
+        T = arm.tool_frame(q).copy()
+        kind, j = k % 3, int(rng.integers(-4, 5))
+        if kind < 2:  # the wrist centre moved along its direction from the shoulder to the limit, give or take ulps
+            shoulder = np.array([0.0, 0.0, g.d1])
+            w = T[:3, 3] - g.L3 * T[:3, 2] - shoulder
+            limit = g.outer + g.tol if kind == 0 else max(g.inner - g.tol, 0.0)
+            T[:3, 3] = shoulder + g.L3 * T[:3, 2] + w / np.linalg.norm(w) * (limit + j * math.ulp(limit))
+        else:  # the origin at tol from the base axis, in a random direction
+            a = rng.uniform(-np.pi, np.pi)
+            T[:2, 3] = np.array([math.cos(a), math.sin(a)]) * (g.tol + j * math.ulp(g.tol))
+        out.append(T)
+    return np.array(out)
+
+
+@bitwise
+@pytest.mark.parametrize("name", ["report", "L1<L2", "huge"])
+def test_frames_at_the_thresholds_get_the_batch_bits(name):
+    """Hundreds of frames on the reach, inner-reach and base-axis thresholds to the last bit: one frame and the
+    stack take the same branches and return the same bits (each path's own rounding would split about 1 in 100)."""
+    arm = ARMS[name]
+    F = _threshold_frames(arm, np.random.default_rng(len(name)), 900)
+    S, poses = arm.ik_frame(F), arm.pose_of_frame(F)
+    counts = set()
+    for T, rows, pose in zip(F, S, poses):
+        one = arm.ik_frame(T)
+        np.testing.assert_array_equal(one, rows[~np.isnan(rows[:, 0])], err_msg=str(T.tolist()))
+        try:  # its plane: the same base-axis decision (one frame out of the plane is refused, a stack's is NaN)
+            np.testing.assert_array_equal(arm.pose_of_frame(T), pose)
+        except Unreachable:
+            assert np.isnan(pose).all()
+        counts.add(len(one))
+    assert len(counts) >= 2  # the thresholds were met from both sides
+
+
+@bitwise
+def test_poses_at_the_thresholds_get_the_batch_bits():
+    """ik of one pose (Python floats) and of a batch (numpy) at the reach and base-axis thresholds: the same bits."""
+    rng = np.random.default_rng(5)
+    for arm in (ARMS["report"], ARMS["L1<L2"], ARMS["huge"]):
+        g, P = arm._g, []
+        for k in range(600):
+            x, y, z, psi, mu = arm.fk(rng.uniform(-np.pi, np.pi, 5))
+            j = int(rng.integers(-4, 5))
+            if k % 2:  # the end of the chain at tol from the base axis
+                a = rng.uniform(-np.pi, np.pi)
+                x, y = np.array([math.cos(a), math.sin(a)]) * (g.tol + j * math.ulp(g.tol))
+            else:  # the wrist centre at L1 + L2 + tol, give or take ulps
+                rho, a = math.hypot(x, y), math.atan2(y, x)
+                u, v = rho - g.L3 * math.sin(psi), z - g.d1 + g.L3 * math.cos(psi)
+                s = (g.outer + g.tol + j * math.ulp(g.outer)) / math.hypot(u, v)
+                rho = u * s + g.L3 * math.sin(psi)
+                x, y, z = rho * math.cos(a), rho * math.sin(a), v * s + g.d1 - g.L3 * math.cos(psi)
+            P.append([x, y, z, psi, mu])
+        P = np.array(P)
+        for shoulder, elbow in BRANCHES:
+            batch = arm.ik(P, elbow=elbow, shoulder=shoulder)
+            for p, b in zip(P.tolist(), batch):
+                try:
+                    one = arm.ik(p, elbow=elbow, shoulder=shoulder)
+                except Unreachable:
+                    one = np.full(5, np.nan)
+                np.testing.assert_array_equal(one, b, err_msg=str(p))
+        assert np.isnan(batch[:, 0]).any() and not np.isnan(batch[:, 0]).all()
+
+
+@bitwise
 def test_nearly_folded_elbow_gives_the_batch_values():
+    """L1 = L2, the elbow folded to 1e-11 rad: the wrist centre is 4e-9 mm from the shoulder and theta2 is known to
+    about eps L / r = 3e-5 rad only (see ik_frame's Notes), yet one frame and the stack agree to the bit; every
+    solution reproduces the frame."""
     arm = Lynxmotion()
     q = [-1.8529268437301454, -0.15723874989468767, 3.1415926535864296, -1.7274695951895418, -1.9123090960012326]
     T = arm.tool_frame(q)
-    assert _angle_gap(arm.ik_frame(T), _batch_rows(arm, T)) <= 1e-9
+    one = arm.ik_frame(T)
+    np.testing.assert_array_equal(one, _batch_rows(arm, T))
+    assert len(one) == 4
+    for s in one:
+        E = arm.tool_frame(s)
+        assert np.abs(E[:3, 3] - T[:3, 3]).max() <= 4 * arm._g.tol and np.abs(E[:3, :3] - T[:3, :3]).max() <= 1e-12
 
 
 # ------------------------------------------------------------------------------------------ 2. fk, Jacobians
 _SINGLE = ("fk", "jacobian", "geometric_jacobian", "tool_frame", "transforms")
 
 
+@bitwise
 @pytest.mark.parametrize("name", ["report", "L3=0", "d1=0", "tiny", "huge"])
 def test_single_calls_equal_the_batch_bit_for_bit(name):
     arm = ARMS[name]
@@ -414,6 +508,56 @@ def test_parallel_fk_near_merging_assembly_modes(monkeypatch):
     assert closest < 2 * FK_SAME_POSE_TOL  # the shortcut was declined at least once
 
 
+def _poses_at_full_stretch(robot, rng, n):
+    """Poses with one leg (in turn) within a few ulps of full stretch S_A + L + tol and the others reaching."""
+    from kin.parallel.model import _MATH, _leg_vector
+
+    g, out = robot._geometry, []
+    while len(out) < n:
+        i = len(out) % 3
+        x, y = rng.uniform(-0.6, 0.6, 2) * robot.R
+        a = rng.uniform(-np.pi, np.pi)
+        dx, dy = _leg_vector(_MATH, g, i, x, y, a)
+        length = math.hypot(dx, dy)
+        target = g.reach + g.tol + int(rng.integers(-2, 3)) * math.ulp(g.reach)
+        x, y = x + (target - length) * dx / length, y + (target - length) * dy / length
+        others = [math.hypot(*_leg_vector(_MATH, g, k, x, y, a)) for k in range(3) if k != i]
+        if all(g.fold + g.tol < v < g.reach - g.tol for v in others):
+            out.append((float(x), float(y), float(a)))
+    return out
+
+
+def test_parallel_ik_and_reachable_agree_at_full_stretch():
+    """reachable(), ik of one pose and ik of a batch decide a leg's reach on the same bits: at full stretch, to the
+    last bit, the three agree (reachable() tested squared lengths, ik the hypot: they split about 1 pose in 50)."""
+    robot = Planar3RRR()
+    P = _poses_at_full_stretch(robot, np.random.default_rng(9), 600)
+    X, Y, A = (np.array(v) for v in zip(*P))
+    batch, can = robot.ik(X, Y, A, "+-+"), robot.reachable(X, Y, A)
+    for (x, y, a), b, c in zip(P, batch, can):
+        try:
+            one = robot.ik(x, y, a, "+-+")
+        except Unreachable:
+            one = np.full(3, np.nan)
+        np.testing.assert_array_equal(one, b, err_msg=str((x, y, a)))
+        assert bool(c) == (not np.isnan(b[0])), (x, y, a)
+    assert can.any() and not can.all()  # both sides of the threshold were met
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_reachable_squares_are_the_ik_lengths(name):
+    """The squared-length interval of reachable() ends exactly where ik's sqrt(s) crosses its limits."""
+    from kin.parallel.ik import _squared_limits
+    from kin.parallel.model import _reaches
+
+    g = ROBOTS[name]._geometry
+    lo2, hi2 = _squared_limits(g)
+    for s, inside in ((hi2, True), (math.nextafter(hi2, math.inf), False)) + (
+        ((lo2, True), (math.nextafter(lo2, -math.inf), False)) if lo2 > 0 else ()
+    ):
+        assert bool(_reaches(g, math.sqrt(s))) == inside, (s, inside)
+
+
 # ------------------------------------------------------------------------------------------ 4. min_snap fast
 def _durations(rng, pattern, M, spread):
     if pattern == "random":
@@ -466,8 +610,6 @@ def test_fast_min_snap_equals_the_exact_reference_long(pattern):
         r = (2, 3, 4, 5)[k % 4]
         M = int(rng.choice([20, 30, 40]))  # the exact reference of 200 segments takes minutes and GBs
         spread = 10.0 ** rng.uniform(0.0, 6.0)
-        if r == 5 and spread > 1e3:
-            continue  # the crackle beyond 1e3: see the xfail below
         _check_min_snap(rng, r, M, _durations(rng, pattern, M, spread))
 
 
@@ -514,9 +656,9 @@ def test_two_hundred_segments_hit_their_waypoints_and_match_the_lu(monkeypatch):
         assert abs(traj.cost() - lu.cost()) <= ACCURACY * lu.cost()
 
 
-# Derivatives of the crackle (r = 5) with durations of 1 s and 9.6e4 s, jumbled, 30 segments: the fast solver
-# is 6.6e-9 off the exact optimum in the derivatives (cvxpy 2.0e-9), both beyond ACCURACY = 1e-9, while the
-# report says "optimal" with a backward error of 8.5e-16. Waypoints are exact and the cost is right to 7e-16.
+# Derivatives of the crackle (r = 5) with durations of 1 s and 9.6e4 s, jumbled, 30 segments: the LU path refined
+# in working precision was 6.6e-9 off the exact optimum in the derivatives (cvxpy 2.0e-9) with a backward error of
+# 8.5e-16 and status "optimal"; residuals in twice the precision take it to 5.8e-13 (cvxpy's polish 5.7e-13).
 # fmt: off
 _CRACKLE_W = [[-68.94974573528611, 133.19413685305602], [-124.9162651675905, -15.059799836040494], [34.69527857023623, -10.444706906656219], [-80.22875453678814, -86.83891967525209], [42.53944258208237, -103.0480450166701], [64.62427057150406, -152.4148363645292], [-55.49830967166842, 3.630602236974604], [-125.21519434446158, 65.20108635265922], [-1.853881330950251, -103.60736815895426], [-151.88882297503955, -156.55893713726405], [5.103394513032868, -115.68301070665343], [-136.4879600732452, -23.12259354922106], [227.75005248530337, 27.75403612334572], [76.29188335006009, 21.271834626863832], [78.29821661085862, -134.3088650464953], [-43.05119701925849, 26.13508456100389], [-1.7916816054972757, -19.199322011209137], [-66.58760797429369, -25.83831027042033], [-77.41978238913315, -242.1833014859781], [-119.45084417055867, 47.56529388744398], [155.70779556716278, 181.3580171323687], [9.675174368870822, 89.33836234441344], [90.79779107107238, -69.22591838680748], [-169.79398304606042, 3.0887319354812974], [-176.22009972405382, -31.99296129548269], [60.81170867893684, -142.00694881000024], [3.229538393163682, 124.00181153090652], [36.15124740209637, 52.23217007496789], [90.6740413816745, 173.29630721311798], [15.14230817231868, 122.95008614331246], [-6.416921633742404, -54.61688154334842]]
 _CRACKLE_V0 = [[-18.17438543975013, -17.193876472996966], [-18.232218913267403, -68.862725865995]]
@@ -525,17 +667,20 @@ _CRACKLE_T = [1.0000000000001161, 1.000000000000804, 0.9999999999994958, 1.00000
 # fmt: on
 
 
-@pytest.mark.slow  # 9 s: the exact reference of 30 crackle segments
-@pytest.mark.xfail(
-    strict=True,
-    reason="min-snap derivative error beyond ACCURACY for the crackle (r=5) at spread 9.6e4 "
-    "(fast 6.6e-9, cvxpy 2.0e-9) with status 'optimal'",
-)
-def test_crackle_with_jumbled_long_and_short_segments_meets_the_accuracy():
+@pytest.mark.slow  # 11 s: the exact reference of 30 crackle segments (once, for both methods), Clarabel 2 s
+def test_crackle_with_jumbled_long_and_short_segments_meets_the_accuracy(monkeypatch):
+    import tests.minsnap_reference as reference
+
     W, T = np.array(_CRACKLE_W), np.array(_CRACKLE_T)
     v0, v1 = np.array(_CRACKLE_V0), np.array(_CRACKLE_V1)
-    traj = min_snap(W, T, start=v0, end=v1, derivative=5, method="fast")
-    assert np.array_equal(traj(traj.breaks), W) and traj.report.status == "optimal"
-    p, d, j, c = errors(traj, W, T, 5, v0, v1)
-    assert p <= ACCURACY and j <= ACCURACY and c <= ACCURACY  # positions, jumps and cost are right
-    assert d <= ACCURACY  # the derivatives are not
+    solution = reference.exact(W, T, 5, v0, v1)
+    monkeypatch.setattr(reference, "exact", lambda *args: solution)  # errors() compares both against it
+    for method in ("fast", "cvxpy"):
+        traj = min_snap(W, T, start=v0, end=v1, derivative=5, method=method)
+        assert np.array_equal(traj(traj.breaks), W) and traj.report.status == "optimal"
+        if method == "fast":
+            assert traj.report.bandwidth == 8  # the pivoted LU
+        else:
+            assert traj.report.polished  # the KKT solve refined in twice the precision
+        p, d, j, c = errors(traj, W, T, 5, v0, v1)
+        assert max(p, d, j, c) <= ACCURACY, (method, p, d, j, c)

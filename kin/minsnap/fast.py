@@ -13,36 +13,36 @@ semi-normal equations): the componentwise backward error is measured on the augm
 taken only while it asks for one. Where the durations make ``H`` too ill-conditioned for that (a short
 segment between much longer ones: cond(H) grows about as the spread^3 for the snap, 5e13 at 1e4), the
 steps stall and the augmented system's banded LU with partial pivoting (half-bandwidth 2r - 2) takes over.
+There a backward error at rounding level still leaves a forward error of about eps times the system's
+condition (6.6e-9 of the natural scale in the crackle's derivatives at a spread of 1e5), so the LU's answer is
+refined again with residuals computed as if in twice the precision (error-free products and sums, Dot2),
+until a correction is at rounding level: the answer is then the system's solution to about its rounding.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .cost import _tables
 from .options import (
-    _EPS,
     _GBTRF,
     _GBTRS,
     _NAMES,
     _PBTRF,
     _PBTRS,
-    _TINY,
     ACCURACY,
     BACKWARD_ERROR_TOL,
     MAX_REFINEMENT_STEPS,
     REFINEMENT_TARGET,
 )
 from .problem import _hermite, _Inputs, _scale, _Scaled, _taylor
+from .refine import MAX_EXTENDED_STEPS, backward_error, dot2, refine_extended, two_sum
 from .result import MinSnapTrajectory
 from .verify import _verified
-
-if TYPE_CHECKING:  # pragma: no cover
-    pass
 
 
 # ----------------------------------------------------------------------------- fast: the least squares by segment
@@ -204,16 +204,6 @@ def _augmented_solver(B: _Blocks) -> _Correction:
     return correction
 
 
-def _backward_error(parts: list[tuple[NDArray[np.float64], NDArray[np.float64]]]) -> float:
-    """Componentwise backward error ``max_i |r_i| / (|A| |z| + |b|)_i`` over (residual, scale) parts.
-
-    The denominators are floored at rounding level of the largest one, so that a row whose every
-    term is negligible beside the rest of the system does not count.
-    """
-    floor = _EPS * max(float(scale.max()) for _, scale in parts) + _TINY
-    return max(float(np.max(np.abs(res) / (scale + floor))) for res, scale in parts)
-
-
 def _residuals(
     B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64], work: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
@@ -233,7 +223,64 @@ def _residuals(
     value, xe = B.value[:, ends], x[:, ends]
     res_knots[:, ends] = np.where(given[ends], value - xe, res_knots[:, ends])
     scale_knots[:, ends] = np.where(given[ends], np.abs(xe) + np.abs(value), scale_knots[:, ends])
-    return res_knots, res_rows, _backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
+    return res_knots, res_rows, backward_error([(res_rows, scale_rows), (res_knots, scale_knots)])
+
+
+# ----------------------------------------------------------------------------- residuals in twice the precision
+#: Segments per block of the residuals in twice the precision: their temporaries (about 20 arrays of
+#: D x r x block doubles) stay within a few MB at any number of segments.
+_EXTENDED_BLOCK = 4096
+
+
+def _extended_residuals(
+    B: _Blocks, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The augmented system's residuals (knots, rows), each computed as if in twice the precision, then rounded.
+
+    The system is the LU's own (entries ``F c`` rounded as in :func:`_augmented_band`), so that refining with
+    these residuals converges to its solution rounded, not to the working-precision limit ``eps cond``. None if
+    a product overflows (no better answer than the one at hand).
+    """
+    D, M1, q = x.shape
+    r = len(B.F)
+    rows = np.empty_like(lam)
+    left, right = np.empty((2, D, M1 - 1, q)), np.empty((2, D, M1 - 1, q))  # (sum, correction) per segment
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k0 in range(0, M1 - 1, _EXTENDED_BLOCK):  # blocks of segments, not one segment at a time
+            k = slice(k0, min(k0 + _EXTENDED_BLOCK, M1 - 1))
+            A = B.F[None] * B.c[k, None]  # (m, r, 2q)
+            X = np.concatenate([x[:, :-1][:, k], x[:, 1:][:, k]], axis=2)  # (D, m, 2q)
+            s, c = two_sum(B.b[:, k], lam[:, k])  # rows: b + lambda - A [x_k; x_k+1]
+            s, c2 = dot2(s, [(-A[None, :, :, i], X[:, :, None, i]) for i in range(2 * q)])
+            rows[:, k] = s + (c + c2)
+            zero = np.zeros((D, len(A), q))  # knots: -(A_k^T lambda_k at the left knot, A_k^T lambda_k at the right)
+            left[:, :, k] = dot2(zero, [(-A[None, :, a, :q], lam[:, k, a, None]) for a in range(r)])
+            right[:, :, k] = dot2(zero, [(-A[None, :, a, q:], lam[:, k, a, None]) for a in range(r)])
+        knots = np.zeros(x.shape)
+        knots[:, :-1] = left[0] + left[1]
+        total, e = two_sum(left[0, :, 1:], right[0, :, :-1])  # inner knots: both segments' sums, then corrections
+        knots[:, 1:-1] = total + (left[1, :, 1:] + right[1, :, :-1] + e)
+        knots[:, -1] = right[0, :, -1] + right[1, :, -1]
+    ends = [0, -1]
+    knots[:, ends] = np.where(B.fixed[ends], B.value[:, ends] - x[:, ends], knots[:, ends])
+    if not (np.isfinite(rows).all() and np.isfinite(knots).all()):
+        return None
+    return knots, rows
+
+
+def _refine_extended(
+    B: _Blocks, correction: _Correction, x: NDArray[np.float64], lam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
+    """Refine with residuals in twice the precision until a correction is at rounding level: (x, lambda, steps).
+
+    A componentwise backward error at rounding level still leaves the LU path's forward error at about
+    ``cond eps`` (6.6e-9 of the natural scale in the crackle's derivatives at a duration spread of 1e5);
+    residuals in twice the precision take it to the rounding of the answer (4.7e-13 there).
+    """
+    (x, lam), steps = refine_extended(
+        lambda x, lam: _extended_residuals(B, x, lam), correction, (x, lam), MAX_EXTENDED_STEPS
+    )
+    return x, lam, steps
 
 
 def _refine(
@@ -272,8 +319,11 @@ def _solve_blocks(B: _Blocks) -> tuple[NDArray[np.float64], NDArray[np.float64],
         x, lam, steps, berr = _refine(B, correction, _SLOW_REFINEMENT, work)
         if berr <= REFINEMENT_TARGET:
             return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q - 1
-    x, lam, steps, berr = _refine(B, _augmented_solver(B), np.inf, work)
-    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps, berr, 2 * q
+    lu = _augmented_solver(B)
+    x, lam, steps, berr = _refine(B, lu, np.inf, work)
+    x, lam, more = _refine_extended(B, lu, x, lam)
+    _, _, berr = _residuals(B, x, lam, work)
+    return np.ascontiguousarray(x.transpose(1, 2, 0)), lam, steps + more, berr, 2 * q
 
 
 def _fast_knots(S: _Scaled) -> tuple[NDArray[np.float64], NDArray[np.float64], int, float, int]:
