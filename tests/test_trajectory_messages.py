@@ -916,3 +916,8 @@ def test_sample_times_refuses_a_span_beyond_floating_point_without_a_warning(bre
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match=rf"^this call would need inf samples \(duration {span} s / dt {dt:g} s\)"):
             trajectory.sample_times(breaks, dt)
+
+
+def test_a_trajectory_of_something_not_an_arm_names_its_type():
+    with pytest.raises(ValueError, match=r"^arm must be a kin\.lynx\.Lynxmotion, got str 'arm'$"):
+        straight_line("arm", TABLE2, 50.0)
