@@ -1094,3 +1094,8 @@ def test_follow_path_keeps_to_the_joint_ranges_by_default():
     assert len(follow_path(arm, [line], 50.0, limits=False).t) > 1
     with pytest.raises(Unreachable):
         follow_path(arm, [line], 50.0)
+
+
+def test_a_speed_profile_keeps_its_speed_as_a_float():
+    law = SpeedProfile(100, np.int64(50))  # given as integers, kept as the floats the profile was computed from
+    assert type(law.speed) is float and type(law.length) is float and law.speed == 50.0
