@@ -1099,3 +1099,10 @@ def test_follow_path_keeps_to_the_joint_ranges_by_default():
 def test_a_speed_profile_keeps_its_speed_as_a_float():
     law = SpeedProfile(100, np.int64(50))  # given as integers, kept as the floats the profile was computed from
     assert type(law.speed) is float and type(law.length) is float and law.speed == 50.0
+
+
+def test_sample_times_allow_exactly_max_samples():
+    # 999999 steps of 1 s and the end: 1e6 samples, the limit, allowed; one step more is refused
+    assert len(sample_times([0.0, 999999.0], 1.0)) == trajectory.MAX_SAMPLES
+    with pytest.raises(ValueError, match=r"this call would need 1e\+06 samples"):
+        sample_times([0.0, 1e6], 1.0)
