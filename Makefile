@@ -13,10 +13,12 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 setup: $(STAMP)
 
 # uv (a pinned wheel from the package index) installs the ~190 pinned packages in about 10 s where pip takes two
-# minutes; where uv cannot reach the index (a proxy or mirror set up for pip only), pip does the same install
+# minutes; where uv cannot reach the index (a proxy or mirror set up for pip only), pip does the same install.
+# Both write the packages' bytecode (pip by default, uv when asked): without it, where PYTHONDONTWRITEBYTECODE is
+# set, every process of the tests (kernels, graders, workers) compiles sympy, scipy and the rest from source again
 UV_VERSION := 0.13.15
 PIP := $(BIN)/python -m pip install --quiet --disable-pip-version-check
-UV  := $(BIN)/uv pip install --quiet --python $(BIN)/python
+UV  := $(BIN)/uv pip install --quiet --compile-bytecode --python $(BIN)/python
 $(STAMP): environment.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP) uv==$(UV_VERSION) && $(UV) -r environment.txt || $(PIP) -r environment.txt
