@@ -132,11 +132,10 @@ def _frame_solutions(arm: Lynxmotion, F: Float) -> tuple[Float, Float, Float]:
     in_plane = out <= _PLANE_SINE
     position = _position_tol(arm)
     S = np.empty((len(F), 4, 5))
-    for b, k in enumerate(
-        range(0, 32, 8)
-    ):  # per branch: reaches, theta1..theta5 (wrapped), position and rotation errors
-        keep = in_plane & branches[k] & (branches[k + 6] <= position) & (branches[k + 7] <= _ROTATION_TOL)
-        S[:, b] = np.where(keep[:, None], np.stack(branches[k + 1 : k + 6], axis=-1), np.nan)
+    for b in range(4):  # the four branches, 8 outputs each: reaches, theta1..theta5 (wrapped), position, rotation
+        reaches, *q, miss, turn = branches[8 * b : 8 * b + 8]
+        keep = in_plane & reaches & (miss <= position) & (turn <= _ROTATION_TOL)
+        S[:, b] = np.where(keep[:, None], np.stack(q, axis=-1), np.nan)
     wrist = F[:, :3, 3] - g.L3 * F[:, :3, 2] - [0.0, 0.0, g.d1]
     return S, np.arcsin(np.minimum(out, 1.0)), np.hypot(np.hypot(wrist[:, 0], wrist[:, 1]), wrist[:, 2])
 

@@ -36,9 +36,10 @@ def two_sum(a: _Array, b: _Array) -> _Pair:
     >>> float(s[0]), float(e[0])
     (1.0, 1e-17)
     """
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
+    shape = np.broadcast_shapes(np.shape(a), np.shape(b))
+    s, e = np.empty(shape), np.empty(shape)
+    _two_sum_into(a, b, s, e, np.empty((2, *shape)))
+    return s, e
 
 
 def two_product(a: _Array, b: _Array) -> _Pair:
@@ -47,13 +48,10 @@ def two_product(a: _Array, b: _Array) -> _Pair:
     Exact while neither the product's error underflows nor a split overflows (``|a|, |b| < 1e290``,
     ``|a b| > 1e-290``): the scaled systems' entries and unknowns are within a few dozen decades of 1.
     """
-    p = a * b
-    t = SPLITTER * a
-    ah = t - (t - a)
-    t = SPLITTER * b
-    bh = t - (t - b)
-    al, bl = a - ah, b - bh
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+    shape = np.broadcast_shapes(np.shape(a), np.shape(b))
+    p, e = np.empty(shape), np.empty(shape)
+    _two_product_into(a, b, p, e, np.empty((5, *shape)))
+    return p, e
 
 
 def dot2(start: _Array, terms: Sequence[tuple[_Array, _Array]]) -> _Pair:
@@ -82,7 +80,11 @@ ROW_BLOCK = 2048
 
 
 def _two_product_into(a: _Array, b: _Array, p: _Array, e: _Array, w: _Array) -> None:
-    """:func:`two_product` into ``p`` and ``e``, the same operations in the same order, with scratch ``w`` (5, n)."""
+    """:func:`two_product` into ``p`` and ``e`` (arrays of the broadcast shape), with scratch ``w`` (5, *shape).
+
+    ``p = a b``; ``a`` and ``b`` split into 26-bit halves ``ah + al``, ``bh + bl`` (Dekker); then
+    ``e = (((ah bh - p) + ah bl) + al bh) + al bl``, the product's exact error.
+    """
     ah, bh, al, bl, t = w
     np.multiply(a, b, out=p)
     np.multiply(SPLITTER, a, out=t)
@@ -101,7 +103,10 @@ def _two_product_into(a: _Array, b: _Array, p: _Array, e: _Array, w: _Array) -> 
 
 
 def _two_sum_into(a: _Array, b: _Array, s: _Array, e: _Array, w: _Array) -> None:
-    """:func:`two_sum` into ``s`` and ``e`` (neither may be ``a`` or ``b``), with scratch ``w`` (2, n)."""
+    """:func:`two_sum` into ``s`` and ``e`` (neither may be ``a`` or ``b``), with scratch ``w`` (2, *shape).
+
+    ``s = a + b``, ``bb = s - a``, ``e = (a - (s - bb)) + (b - bb)``, the sum's exact error (Knuth).
+    """
     bb, t = w
     np.add(a, b, out=s)
     np.subtract(s, a, out=bb)
